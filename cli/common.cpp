@@ -1,0 +1,178 @@
+#include "common.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "command.hpp"
+#include "ilp/error.hpp"
+#include "ilp/ground_truth.hpp"
+
+namespace ilp::cli {
+
+void add_scene_options(po::options_description& desc, SceneArgs& args) {
+    desc.add_options()
+        ("scene", po::value(&args.path)->required(), "scene file (OBJ+MTL, PLY, OFF, STL)")
+        ("scale", po::value(&args.scale)->default_value(1.0f), "multiply scene coordinates (e.g. 0.01 for cm)")
+        ("up", po::value(&args.up)->default_value("y"), "up axis of the scene file: x, y, z, -x, -y, -z");
+}
+
+Scene load_scene(const SceneArgs& args) {
+    SceneOptions o;
+    if (!(args.scale > 0) || !std::isfinite(args.scale))
+        throw UsageError("--scale must be a positive number");
+    o.scale = args.scale;
+    try {
+        o.up = parse_up_axis(args.up);
+    } catch (const Error& e) {
+        throw UsageError(std::string("--up: ") + e.what());
+    }
+    return Scene::load(args.path, o);
+}
+
+void add_goal_options(po::options_description& desc, GoalArgs& args) {
+    desc.add_options()
+        ("goal", po::value(&args.path)->required(), "goal file (JSON, see README)")
+        ("sensors", po::value(&args.sensors)->default_value(0), "number of sensors (0: as the goal file says)")
+        ("sensor-seed", po::value(&args.seed)->default_value(-1), "sensor sampling seed (-1: as the goal file says)");
+}
+
+Goal load_goal(const GoalArgs& args) {
+    Goal g = Goal::load(args.path);
+    if (args.sensors < 0) throw UsageError("--sensors must be >= 0");
+    if (args.sensors > 0) g.sensor_count = args.sensors;
+    if (args.seed >= 0) g.seed = static_cast<uint64_t>(args.seed);
+    return g;
+}
+
+void add_estimator_options(po::options_description& desc, EstimatorArgs& args) {
+    desc.add_options()
+        ("estimator", po::value(&args.name)->default_value("direct"), "estimator plugin by name (see: ilp estimators)")
+        ("estimator-option", po::value(&args.options)->composing(), "key=value passed to the estimator (repeatable)")
+        ("plugin-path", po::value(&args.plugin_paths)->composing(), "extra plugin file or folder (repeatable)");
+}
+
+std::unique_ptr<PluginRegistry> make_registry(const EstimatorArgs& args) {
+    return std::make_unique<PluginRegistry>(args.plugin_paths);
+}
+
+std::unique_ptr<RadianceEstimator> make_estimator(const EstimatorArgs& args,
+                                                  const PluginRegistry& registry) {
+    EstimatorOptions options;
+    for (const auto& text : args.options) {
+        try {
+            options.push_back(parse_estimator_option(text));
+        } catch (const Error& e) {
+            throw UsageError(std::string("--estimator-option: ") + e.what());
+        }
+    }
+    return registry.create(args.name, options);
+}
+
+void add_candidate_options(po::options_description& desc, CandidateArgs& args) {
+    desc.add_options()
+        ("cell-size", po::value(&args.cell_size)->default_value(0.0f), "candidate grid spacing in scene units (0: from --candidates)")
+        ("candidates", po::value(&args.count)->default_value(10000), "wanted number of grid cells before filtering")
+        ("box", po::value(&args.box)->multitoken(), "candidate domain: minx miny minz maxx maxy maxz")
+        ("min-distance-geometry", po::value(&args.min_distance_geometry)->default_value(0.05f), "drop candidates closer than this to any surface")
+        ("min-distance-goal", po::value(&args.min_distance_goal)->default_value(0.5f), "drop candidates closer than this to any sensor")
+        ("near-geometry", po::value(&args.near_geometry)->default_value(0.0f), "keep only candidates within this distance of geometry (0: off)")
+        ("mount-material", po::value(&args.mount_materials)->composing(), "mount lights on surfaces of this material (repeatable)")
+        ("mount-group", po::value(&args.mount_groups)->composing(), "mount lights on surfaces of this group (repeatable)")
+        ("mount-facing", po::value(&args.mount_facing), "mount only on surfaces facing this way, e.g. down (ceilings)")
+        ("mount-offset", po::value(&args.mount_offset)->default_value(0.05f), "distance of mounted lights from their surface");
+}
+
+CandidateOptions candidate_options(const CandidateArgs& args, const Scene& scene) {
+    CandidateOptions o;
+    if (args.cell_size < 0 || !std::isfinite(args.cell_size)) throw UsageError("--cell-size must be >= 0");
+    if (args.cell_size == 0 && args.count == 0) throw UsageError("--candidates must be > 0");
+    o.cell_size = args.cell_size;
+    o.target_count = args.count;
+    if (!args.box.empty()) {
+        if (args.box.size() != 6) throw UsageError("--box needs 6 numbers: minx miny minz maxx maxy maxz");
+        Bounds b;
+        b.extend({args.box[0], args.box[1], args.box[2]});
+        b.extend({args.box[3], args.box[4], args.box[5]});
+        o.box = b;
+    }
+    o.min_distance_geometry = args.min_distance_geometry;
+    o.min_distance_goal = args.min_distance_goal;
+    o.near_geometry = args.near_geometry;
+    if (!args.mount_materials.empty() || !args.mount_groups.empty() || !args.mount_facing.empty()) {
+        Selector s;
+        s.materials = args.mount_materials;
+        s.groups = args.mount_groups;
+        s.facing = args.mount_facing;
+        o.mounting = s;
+        o.mounting_offset = args.mount_offset;
+    }
+    if (o.near_geometry > 0 && o.mounting)
+        throw UsageError("--near-geometry and --mount-* contradict each other: choose one");
+    (void)scene;
+    return o;
+}
+
+std::optional<po::variables_map> parse_command_line(const std::vector<std::string>& args,
+                                                    po::options_description& desc,
+                                                    const std::string& usage,
+                                                    const po::positional_options_description* positional) {
+    desc.add_options()("help,h", "show this help");
+    po::variables_map vm;
+    po::command_line_parser parser(args);
+    parser.options(desc);
+    if (positional) parser.positional(*positional);
+    po::store(parser.run(), vm);
+    if (vm.count("help")) {
+        std::cout << "usage: " << usage << "\n\n" << desc << "\n";
+        return std::nullopt;
+    }
+    po::notify(vm);
+    return vm;
+}
+
+Progress progress_bar() {
+    Progress p;
+    const bool tty = isatty(fileno(stderr));
+    auto state = std::make_shared<std::pair<std::string, int>>("", -1);
+    auto mutex = std::make_shared<std::mutex>();
+    p.callback = [tty, state, mutex](const std::string& stage, double fraction) {
+        std::lock_guard<std::mutex> lock(*mutex);
+        int percent = static_cast<int>(std::floor(fraction * 100.0));
+        if (stage != state->first) {
+            if (tty && state->second >= 0 && state->second < 100) std::fputc('\n', stderr);
+            state->first = stage;
+            state->second = -1;
+        }
+        int step = tty ? 1 : 10;
+        if (percent / step == state->second / step && percent != 100) return true;
+        if (percent == state->second) return true;
+        state->second = percent;
+        if (tty) {
+            int filled = percent * 30 / 100;
+            std::fprintf(stderr, "\r%-22s [%.*s%*s] %3d%%", stage.c_str(), filled,
+                         "##############################", 30 - filled, "", percent);
+            if (percent >= 100) std::fputc('\n', stderr);
+        } else {
+            std::fprintf(stderr, "%s: %d%%\n", stage.c_str(), percent);
+        }
+        std::fflush(stderr);
+        return true;
+    };
+    return p;
+}
+
+SensorSet make_sensors(const Scene& scene, const Goal& goal, RadianceEstimator* estimator) {
+    SensorSet sensors = sample_sensors(scene, goal);
+    if (goal.kind == GoalKind::GroundTruth) {
+        if (!estimator) throw Error(goal.source, 0, "a ground-truth goal needs an estimator");
+        apply_ground_truth(goal, *estimator, sensors);
+    }
+    return sensors;
+}
+
+}  // namespace ilp::cli

@@ -1,0 +1,76 @@
+// Option groups and wiring shared by the subcommands: each subcommand adds the groups it needs,
+// so a flag means the same thing everywhere.
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <boost/program_options.hpp>
+
+#include "ilp/candidates.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/goal.hpp"
+#include "ilp/progress.hpp"
+#include "ilp/scene.hpp"
+#include "ilp/sensor.hpp"
+
+namespace ilp::cli {
+
+namespace po = boost::program_options;
+
+struct SceneArgs {
+    std::string path;
+    float scale = 1.0f;
+    std::string up = "y";
+};
+void add_scene_options(po::options_description& desc, SceneArgs& args);
+Scene load_scene(const SceneArgs& args);
+
+struct GoalArgs {
+    std::string path;
+    int sensors = 0;       // 0: as the goal file says
+    long long seed = -1;   // -1: as the goal file says
+};
+void add_goal_options(po::options_description& desc, GoalArgs& args);
+Goal load_goal(const GoalArgs& args);
+
+struct EstimatorArgs {
+    std::string name = "direct";
+    std::vector<std::string> options;       // key=value
+    std::vector<std::string> plugin_paths;  // --plugin-path, searched before ILP_PLUGIN_PATH
+};
+void add_estimator_options(po::options_description& desc, EstimatorArgs& args);
+std::unique_ptr<PluginRegistry> make_registry(const EstimatorArgs& args);
+std::unique_ptr<RadianceEstimator> make_estimator(const EstimatorArgs& args,
+                                                  const PluginRegistry& registry);
+
+struct CandidateArgs {
+    float cell_size = 0;
+    size_t count = 10000;
+    std::vector<float> box;        // 6 numbers: min xyz, max xyz
+    float min_distance_geometry = 0.05f;
+    float min_distance_goal = 0.5f;
+    float near_geometry = 0;
+    std::vector<std::string> mount_materials;
+    std::vector<std::string> mount_groups;
+    std::string mount_facing;      // "down" for ceilings, etc.
+    float mount_offset = 0.05f;
+};
+void add_candidate_options(po::options_description& desc, CandidateArgs& args);
+CandidateOptions candidate_options(const CandidateArgs& args, const Scene& scene);
+
+// Parses `args` against `desc` (+ positional names). Returns std::nullopt after printing help
+// when --help was given. Throws UsageError for unknown options or missing required ones.
+std::optional<po::variables_map> parse_command_line(const std::vector<std::string>& args,
+                                                    po::options_description& desc,
+                                                    const std::string& usage,
+                                                    const po::positional_options_description* positional = nullptr);
+
+// A progress bar on stderr (redrawn in place on a terminal, a line per 10% otherwise).
+Progress progress_bar();
+
+// Scene + goal -> sensors, with ground-truth targets evaluated by `estimator` when needed.
+SensorSet make_sensors(const Scene& scene, const Goal& goal, RadianceEstimator* estimator);
+
+}  // namespace ilp::cli

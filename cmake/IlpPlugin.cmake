@@ -1,0 +1,20 @@
+# ilp_add_estimator_plugin(<target> SOURCES <files...> [LIBRARIES <libs...>])
+# Builds an estimator plugin as a loadable module in the plugin folder beside libilp (in the
+# build tree and after installation). Plugins see only the plugin SDK (plugin_abi.h, plugin.hpp)
+# and export only ilp_plugin_entry.
+function(ilp_add_estimator_plugin target)
+  cmake_parse_arguments(ARG "" "OUTPUT_DIRECTORY" "SOURCES;LIBRARIES" ${ARGN})
+  add_library(${target} MODULE ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE ilp::plugin_sdk ${ARG_LIBRARIES})
+  set_target_properties(${target} PROPERTIES
+    PREFIX "" CXX_VISIBILITY_PRESET hidden C_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  if(ARG_OUTPUT_DIRECTORY)
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${ARG_OUTPUT_DIRECTORY}")
+  else()
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${ILP_PLUGIN_OUTPUT_DIRECTORY}")
+    install(TARGETS ${target} LIBRARY DESTINATION "${ILP_INSTALL_PLUGINDIR}")
+  endif()
+  if(COMMAND ilp_set_warnings)
+    ilp_set_warnings(${target})
+  endif()
+endfunction()

@@ -1,0 +1,49 @@
+// The answer: a light design and everything needed to judge how it was reached.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ilp/math.hpp"
+
+namespace ilp {
+
+struct Light {
+    Vec3 position;
+    Rgb flux;              // per channel, in LightDesign::flux_unit
+    int64_t candidate = -1;  // grid candidate it came from (-1 after continuous refinement moved it)
+};
+
+// One level of the light tree (paper Fig. 8): its error from clustering and, when it was
+// optimised, after simulated annealing.
+struct CutRecord {
+    size_t light_count = 0;
+    double tree_error = 0;        // relative L2 error in %, as built by clustering
+    double annealed_error = -1;   // after annealing, or -1 when the cut was skipped (eps_opt)
+    std::vector<double> convergence;  // annealing: best error (%) after each iteration (Fig. 5)
+};
+
+struct StageTiming {
+    std::string stage;    // "nnls", "tree", "cut search", "refine", ...
+    double seconds = 0;
+};
+
+struct LightDesign {
+    std::vector<Light> lights;
+    double error = 0;              // relative L2 error over all sensors and channels, in %
+    std::string goal_unit;         // e.g. "lx"
+    std::string flux_unit;         // e.g. "lm"
+    std::string method = "coverage";
+    std::string estimator;         // name of the estimator used
+    size_t sensor_count = 0;
+    size_t candidate_count = 0;
+    size_t initial_light_count = 0;  // |P_initial| after NNLS
+    double error_before_refine = 0;  // % after cut search, before Nelder-Mead
+    std::vector<CutRecord> cuts;     // ordered by light_count ascending
+    std::vector<StageTiming> timings;
+    std::vector<std::pair<std::string, std::string>> options;  // everything that shaped the run
+    uint64_t seed = 0;
+};
+
+}  // namespace ilp

@@ -1,0 +1,37 @@
+// The one exception type libilp throws. It carries where the problem is (file, line, field)
+// so that a user can fix the input without reading our code.
+#pragma once
+#include <stdexcept>
+#include <string>
+
+namespace ilp {
+
+class Error : public std::runtime_error {
+public:
+    explicit Error(const std::string& message) : std::runtime_error(message) {}
+    // Formats "file:line: message" (line omitted when 0, file omitted when empty).
+    Error(const std::string& file, int line, const std::string& message)
+        : std::runtime_error(format(file, line, message)), file_(file), line_(line) {}
+
+    const std::string& file() const noexcept { return file_; }
+    int line() const noexcept { return line_; }
+
+private:
+    static std::string format(const std::string& file, int line, const std::string& message) {
+        std::string s;
+        if (!file.empty()) s += file;
+        if (line > 0) s += ":" + std::to_string(line);
+        if (!s.empty()) s += ": ";
+        return s + message;
+    }
+    std::string file_;
+    int line_ = 0;
+};
+
+// Thrown when a cooperative cancellation request (see progress.hpp) stops a long stage.
+class Cancelled : public Error {
+public:
+    Cancelled() : Error("cancelled") {}
+};
+
+}  // namespace ilp

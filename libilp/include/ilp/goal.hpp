@@ -1,0 +1,54 @@
+// The goal: what illumination the designer wants, and where. Three kinds:
+//  - regions:      surfaces selected by name/box/facing, each with an RGB target and weight;
+//  - painted:      the target is the mesh's per-vertex colour (times `paint_scale`);
+//  - ground_truth: known lights whose irradiance (through the chosen estimator) is the target.
+// See README "Goal files" for the JSON format.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ilp/math.hpp"
+#include "ilp/selector.hpp"
+
+namespace ilp {
+
+enum class GoalKind { Regions, Painted, GroundTruth };
+
+struct GoalRegion {
+    std::string name;
+    Selector select;
+    Rgb target;            // 0 is legal: "keep this dark"
+    float weight = 1.0f;
+    int sensors = -1;      // explicit sensor count, or -1: share of Goal::sensor_count by area
+};
+
+struct GroundTruthLight {
+    Vec3 position;
+    Rgb flux;              // in the goal's unit (e.g. lm for a goal in lx)
+};
+
+struct Goal {
+    GoalKind kind = GoalKind::Regions;
+    std::string unit = "W/m^2";      // unit of every target; lights come out in the matching flux unit
+    std::vector<GoalRegion> regions; // for painted / ground-truth goals: where sensors go (targets unused)
+    std::vector<GroundTruthLight> lights;  // ground_truth only
+    int sensor_count = 500;
+    uint64_t seed = 1;
+    float offset = 1e-3f;            // sensors sit this far off the surface, in scene units
+    float paint_scale = 1.0f;        // painted only: target = vertex colour * paint_scale
+    std::string source = "<memory>";
+
+    // Parses a goal JSON file. Throws ilp::Error with file, line and field on any problem.
+    static Goal load(const std::string& path);
+    static Goal parse(const std::string& json_text, const std::string& source_name = "<memory>");
+};
+
+// Distributes sensors uniformly by area over the selected surfaces (stratified, seeded,
+// deterministic). Targets of ground-truth goals are left at 0 (see ground_truth.hpp).
+// Throws ilp::Error for unknown names (listing those that exist) or a region selecting nothing.
+std::vector<struct Sensor> sample_sensors(const class Scene& scene, const Goal& goal);
+
+std::string flux_unit_for(const std::string& goal_unit);  // "lx" -> "lm", "W/m^2" -> "W"
+
+}  // namespace ilp

@@ -1,0 +1,14 @@
+// The paper's correctness experiment: targets produced by known lights through an estimator.
+#pragma once
+#include "ilp/goal.hpp"
+#include "ilp/sensor.hpp"
+
+namespace ilp {
+
+class RadianceEstimator;
+
+// Sets every sensor's target to the irradiance of goal.lights (the estimator must already know
+// the scene). Throws ilp::Error when the goal is not a ground-truth goal.
+void apply_ground_truth(const Goal& goal, RadianceEstimator& estimator, SensorSet& sensors);
+
+}  // namespace ilp

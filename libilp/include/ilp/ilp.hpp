@@ -1,0 +1,16 @@
+// Everything a host application needs.
+#pragma once
+#include "ilp/candidates.hpp"
+#include "ilp/contribution.hpp"
+#include "ilp/design.hpp"
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/goal.hpp"
+#include "ilp/ground_truth.hpp"
+#include "ilp/math.hpp"
+#include "ilp/progress.hpp"
+#include "ilp/scene.hpp"
+#include "ilp/selector.hpp"
+#include "ilp/sensor.hpp"
+#include "ilp/solver.hpp"
+#include "ilp/version.hpp"

@@ -1,0 +1,113 @@
+/* The estimator plugin boundary: a versioned C ABI, so that plugins built by other compilers
+ * (or other languages) can be loaded by any libilp of the same ABI major version.
+ *
+ * Rules (see docs/plugin-abi.md):
+ *  - A plugin exports exactly one symbol, ilp_plugin_entry(). The host passes the ABI version
+ *    it speaks; the plugin returns its table, or NULL when it cannot serve that version.
+ *  - Every struct starts with struct_size. New fields are only ever appended; a reader checks
+ *    struct_size before touching an appended field. Removing or reordering a field, or changing
+ *    the meaning of one, bumps ILP_PLUGIN_ABI_VERSION.
+ *  - No allocation, exception or C++ type crosses the boundary. The host owns all buffers.
+ *    Every call returns an ilp_status and writes a NUL-terminated message into the host's
+ *    buffer on failure.
+ *  - Lights are isotropic with unit flux (1 in the goal's flux unit); irradiance is returned
+ *    per RGB channel.
+ */
+#ifndef ILP_PLUGIN_ABI_H
+#define ILP_PLUGIN_ABI_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define ILP_PLUGIN_ABI_VERSION 1u
+
+#if defined(_WIN32)
+#define ILP_PLUGIN_EXPORT __declspec(dllexport)
+#else
+#define ILP_PLUGIN_EXPORT __attribute__((visibility("default")))
+#endif
+
+typedef enum ilp_status {
+    ILP_STATUS_OK = 0,
+    ILP_STATUS_INVALID_ARGUMENT = 1, /* bad option, bad buffer, call out of order */
+    ILP_STATUS_UNSUPPORTED = 2,      /* e.g. no OpenCL device matches the option */
+    ILP_STATUS_OUT_OF_MEMORY = 3,
+    ILP_STATUS_DEVICE_ERROR = 4,     /* a backend (Embree, OpenCL) reported a failure */
+    ILP_STATUS_INTERNAL = 5          /* anything else, including exceptions caught at the boundary */
+} ilp_status;
+
+/* Capability bits in ilp_plugin_table.capabilities. */
+#define ILP_CAP_GLOBAL_ILLUMINATION (1ull << 0) /* contributions include indirect light */
+#define ILP_CAP_STOCHASTIC (1ull << 1)          /* Monte Carlo: std_error is meaningful */
+#define ILP_CAP_COLOURED (1ull << 2)            /* channels may differ (albedo is used) */
+
+typedef struct ilp_option {
+    const char* key;   /* e.g. "bounces" */
+    const char* value; /* e.g. "2" */
+} ilp_option;
+
+typedef struct ilp_scene_desc {
+    size_t struct_size;        /* sizeof(ilp_scene_desc) */
+    const float* positions;    /* 3 floats per vertex */
+    size_t vertex_count;
+    const uint32_t* indices;   /* 3 per triangle */
+    size_t triangle_count;
+    const float* albedo;       /* 3 floats per triangle (linear RGB reflectance) */
+    float up[3];               /* unit up vector of the scene */
+} ilp_scene_desc;
+
+typedef struct ilp_sensor_desc {
+    float position[3];         /* already offset off the surface */
+    float normal[3];           /* unit; the measured side */
+} ilp_sensor_desc;
+
+typedef struct ilp_estimate_args {
+    size_t struct_size;        /* sizeof(ilp_estimate_args) */
+    const float* lights;       /* 3 floats per light position */
+    size_t light_count;
+    size_t sensor_begin;       /* half-open range into the sensors given to set_sensors */
+    size_t sensor_end;
+    /* irradiance[((l * (sensor_end - sensor_begin)) + s) * 3 + c], written completely */
+    float* irradiance;
+    /* same layout, standard error of each entry; NULL when the host does not want it */
+    float* std_error;
+} ilp_estimate_args;
+
+typedef struct ilp_instance ilp_instance; /* opaque, owned by the plugin */
+
+typedef struct ilp_plugin_table {
+    size_t struct_size;        /* sizeof(ilp_plugin_table) as the plugin was compiled */
+    uint32_t abi_version;      /* ILP_PLUGIN_ABI_VERSION the plugin was compiled against */
+    const char* name;          /* short, unique: "direct", "pathtrace", "opencl" */
+    const char* version;       /* the plugin's own version, e.g. "1.0.0" */
+    const char* description;   /* one line */
+    uint64_t capabilities;     /* ILP_CAP_* bits */
+
+    /* Extra lines for listings (e.g. OpenCL devices seen), '\n'-separated, written into buf.
+     * May be NULL. Must not require an instance. */
+    ilp_status (*describe)(char* buf, size_t buf_size);
+
+    ilp_status (*create)(const ilp_option* options, size_t option_count, ilp_instance** out,
+                         char* message, size_t message_size);
+    void (*destroy)(ilp_instance* instance);
+    ilp_status (*set_scene)(ilp_instance* instance, const ilp_scene_desc* scene, char* message,
+                            size_t message_size);
+    ilp_status (*set_sensors)(ilp_instance* instance, const ilp_sensor_desc* sensors,
+                              size_t sensor_count, char* message, size_t message_size);
+    ilp_status (*estimate)(ilp_instance* instance, const ilp_estimate_args* args, char* message,
+                           size_t message_size);
+} ilp_plugin_table;
+
+/* The one exported symbol. */
+typedef const ilp_plugin_table* (*ilp_plugin_entry_fn)(uint32_t host_abi_version);
+#define ILP_PLUGIN_ENTRY_SYMBOL "ilp_plugin_entry"
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* ILP_PLUGIN_ABI_H */

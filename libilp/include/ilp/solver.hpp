@@ -1,0 +1,44 @@
+// The estimator-independent coverage solver (paper §3.3-3.6):
+//   NNLS over all candidates -> light tree by coverage -> top-down cut search with simulated
+//   annealing -> Nelder-Mead refinement of the continuous positions with nested NNLS.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "ilp/candidates.hpp"
+#include "ilp/contribution.hpp"
+#include "ilp/design.hpp"
+#include "ilp/progress.hpp"
+#include "ilp/sensor.hpp"
+
+namespace ilp {
+
+class RadianceEstimator;
+
+struct SolveOptions {
+    std::string method = "coverage";   // coverage | hld | nnls-threshold | greedy
+    double eps_opt = 0.25;             // cuts with a tree error above this are not annealed
+    double eps_improv = 0.1;           // stop when the relative improvement falls below this
+    size_t max_lights = 0;             // 0 = no limit
+    size_t exact_lights = 0;           // 0 = let eps_improv decide
+    double presence_threshold = 1e-3;  // P_initial keeps a_j > threshold * max a
+    size_t annealing_iterations = 1000;
+    size_t mutation_candidates = 12;   // m: pick among the m most similar complements
+    bool refine = true;                // Nelder-Mead on continuous positions (§3.6)
+    size_t refine_sweeps = 4;          // light-by-light simplex sweeps
+    uint64_t seed = 1;
+    unsigned threads = 0;              // 0 = hardware concurrency; results do not depend on it
+};
+
+// Throws ilp::Error on contradictory options, an empty goal, all-zero targets, or a goal no
+// candidate reaches (naming the regions). `goal_unit` and `flux_unit` label the result.
+LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
+                  const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                  const SolveOptions& options = {}, const Progress& progress = {});
+
+// Relative L2 error (%) of a set of lights at the sensors, evaluated through the estimator:
+// the number every method reports, recomputed independently of how the lights were found.
+double design_error(const SensorSet& sensors, const std::vector<struct Light>& lights,
+                    RadianceEstimator& estimator);
+
+}  // namespace ilp

@@ -1,0 +1,1 @@
+ilp_add_estimator_plugin(estimator_direct SOURCES direct_estimator.cpp LIBRARIES embree Threads::Threads)

@@ -1,0 +1,1 @@
+# estimator_opencl: not implemented yet (issue 5). Nothing is built.

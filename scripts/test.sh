@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Quick start, command 2 (and CI): install dependencies, build with warnings as errors, run
+# every test.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+BUILD_DIR=${BUILD_DIR:-build-test} bash scripts/build.sh -DILP_WERROR=ON
+cd "${BUILD_DIR:-build-test}"
+ctest --output-on-failure -j"$(nproc)" --timeout 600

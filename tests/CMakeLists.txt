@@ -1,0 +1,34 @@
+# One doctest binary; CTest sees each TEST_CASE.
+find_package(doctest REQUIRED)
+include(doctest)
+file(GLOB_RECURSE ILP_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp")
+list(FILTER ILP_TEST_SOURCES EXCLUDE REGEX "/fixtures/")
+add_executable(ilp_tests ${ILP_TEST_SOURCES})
+target_link_libraries(ilp_tests PRIVATE ilp::ilp doctest::doctest nlohmann_json::nlohmann_json
+  Eigen3::Eigen embree)
+target_include_directories(ilp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/libilp/src)
+set(ILP_TEST_PLUGIN_DIR "${PROJECT_BINARY_DIR}/tests/plugins")
+target_compile_definitions(ilp_tests PRIVATE
+  ILP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ILP_SHARED_SCENES="${PROJECT_SOURCE_DIR}/../shared/scenes"
+  ILP_CLI_PATH="$<TARGET_FILE:ilp_cli>"
+  ILP_PLUGIN_DIR="${ILP_PLUGIN_OUTPUT_DIRECTORY}"
+  ILP_TEST_PLUGIN_DIR="${ILP_TEST_PLUGIN_DIR}")
+ilp_set_warnings(ilp_tests)
+
+# Deliberately broken or foreign plugins for the loader's tests: one module per fixture file.
+file(GLOB ILP_TEST_PLUGINS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/plugin/fixtures/*.cpp")
+foreach(src ${ILP_TEST_PLUGINS})
+  get_filename_component(stem ${src} NAME_WE)
+  ilp_add_estimator_plugin(test_plugin_${stem} SOURCES ${src} OUTPUT_DIRECTORY "${ILP_TEST_PLUGIN_DIR}")
+  set_target_properties(test_plugin_${stem} PROPERTIES OUTPUT_NAME ${stem})
+  add_dependencies(ilp_tests test_plugin_${stem})
+endforeach()
+add_dependencies(ilp_tests ilp_cli)
+foreach(p estimator_direct estimator_pathtrace estimator_opencl)
+  if(TARGET ${p})
+    add_dependencies(ilp_tests ${p})
+  endif()
+endforeach()
+
+doctest_discover_tests(ilp_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
