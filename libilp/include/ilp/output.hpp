@@ -1,0 +1,30 @@
+// Writing results. Every writer goes through write_file_atomic: a temporary file beside the
+// target, then rename(), so an existing output is never left half-written.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "ilp/design.hpp"
+#include "ilp/sensor.hpp"
+
+namespace ilp {
+
+// Writes `content` to `path` atomically. Throws ilp::Error naming the path on failure, and
+// refuses to overwrite any path listed in `protected_inputs` (inputs are never outputs).
+void write_file_atomic(const std::string& path, const std::string& content,
+                       const std::vector<std::string>& protected_inputs = {});
+
+// Sensors as a coloured PLY point cloud: position, normal and one RGB value per sensor
+// (e.g. the target, the result, or the error), tone-mapped to 8 bits by dividing by `scale`
+// (0 = the maximum value).
+void write_sensors_ply(const std::string& path, const SensorSet& sensors,
+                       const std::vector<Rgb>& values, float scale = 0.0f);
+
+// The design as JSON (schema in README "Result file"), and back.
+std::string design_to_json(const LightDesign& design);
+LightDesign design_from_json(const std::string& json_text, const std::string& source_name);
+void write_design_json(const std::string& path, const LightDesign& design,
+                       const std::vector<std::string>& protected_inputs = {});
+LightDesign read_design_json(const std::string& path);
+
+}  // namespace ilp
