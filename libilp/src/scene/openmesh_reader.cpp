@@ -1,0 +1,215 @@
+// PLY, OFF and STL through OpenMesh. Read into a PolyMesh and triangulate(): a TriMesh import
+// fan-triangulates inside the importer and loses or duplicates triangles next to non-manifold
+// edges, the PolyMesh route keeps every polygon (OpenMesh re-adds unconnectable ones on copies
+// of their vertices).
+//
+// Names: one material "default" (albedo 0.8) and one group named after the file stem. Face
+// colours are *not* turned into materials: in these formats a colour is much more often a
+// painted value than a measured albedo, and an albedo guessed from display colours would
+// silently change the lighting. A painted goal needs per-vertex colours, so face colours
+// (when the file has no vertex colours) become vertex colours on unshared triangle corners.
+// GCC 12 reports -Wmaybe-uninitialized inside OpenMesh's own property templates (a Vec2f
+// texture-coordinate push_back instantiated by ImporterT); the warning is in OpenMesh, not
+// here, and it would break -Werror builds. It must stay off for the whole file because GCC
+// emits it at the end of the translation unit, after any push/pop.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "ilp/error.hpp"
+#include "scene/file_text.hpp"
+#include "scene/mesh_data.hpp"
+#include "scene/text_scan.hpp"
+
+namespace ilp::detail {
+namespace {
+
+struct ColorTraits : public OpenMesh::DefaultTraits {
+    // Float colours: OpenMesh's importer converts 8-bit colours to [0, 1] on the way in and
+    // keeps float PLY colours exact.
+    typedef OpenMesh::Vec3f Color;
+    VertexAttributes(OpenMesh::Attributes::Color);
+    FaceAttributes(OpenMesh::Attributes::Color);
+};
+using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<ColorTraits>;
+
+std::string lower(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+// OpenMesh trusts header counts and can allocate without bound or read past the data on a
+// damaged file, so the header is sanity-checked against the file size first.
+void check_header(const std::string& path, const std::string& ext, const std::string& data) {
+    const double size = static_cast<double>(data.size());
+    auto too_many = [&](double count, double min_bytes_each) { return count * min_bytes_each > size; };
+    if (ext == "ply") {
+        if (data.compare(0, 3, "ply") != 0 || data.size() < 4 || (data[3] != '\n' && data[3] != '\r'))
+            throw Error(path, 1, "not a PLY file (no 'ply' magic line)");
+        size_t end = data.find("end_header");
+        if (end == std::string::npos) throw Error(path, 0, "PLY header has no end_header");
+        bool binary = false, format = false;
+        int line = 0;
+        bool fail = false;
+        std::string fail_msg;
+        int fail_line = 0;
+        for_each_line(std::string_view(data).substr(0, end), [&](int l, std::string_view text) {
+            line = l;
+            if (fail) return;
+            LineScanner s(text);
+            std::string_view k = s.token();
+            if (k == "format") {
+                std::string_view f = s.token();
+                format = true;
+                if (f == "binary_little_endian" || f == "binary_big_endian") binary = true;
+                else if (f != "ascii") { fail = true; fail_line = l; fail_msg = "unknown PLY format '" + std::string(f) + "'"; }
+            } else if (k == "element") {
+                s.token();
+                std::string_view n = s.token();
+                long long count = -1;
+                if (parse_int_prefix(n, count) != n.size() || count < 0) {
+                    fail = true; fail_line = l; fail_msg = "bad element count '" + std::string(n) + "'";
+                } else if (too_many(static_cast<double>(count), binary ? 1.0 : 2.0)) {
+                    fail = true; fail_line = l;
+                    fail_msg = "element count " + std::to_string(count) + " does not fit in the file (truncated or corrupt)";
+                }
+            }
+        });
+        (void)line;
+        if (fail) throw Error(path, fail_line, fail_msg);
+        if (!format) throw Error(path, 0, "PLY header has no format line");
+    } else if (ext == "off") {
+        LineScanner s(std::string_view(data).substr(0, data.find('\n')));
+        std::string_view magic = s.token();
+        if (magic.size() < 3 || magic.substr(magic.size() - 3) != "OFF")
+            throw Error(path, 1, "not an OFF file (no OFF magic)");
+        if (magic.find("4") != std::string_view::npos || magic.find('n') == 0)
+            throw Error(path, 1, "OFF variant '" + std::string(magic) + "' (4-D or n-D) is not supported");
+        // Counts may follow on the first line or on the next non-comment line.
+        std::string_view rest = std::string_view(data);
+        long long counts[2] = {-1, -1};
+        int found = 0;
+        bool header_done = false;
+        for_each_line(rest, [&](int l, std::string_view text) {
+            if (header_done) return;
+            LineScanner ls(text);
+            if (l == 1) ls.token();
+            for (std::string_view t = ls.token(); !t.empty() && found < 2; t = ls.token()) {
+                long long v = -1;
+                if (parse_int_prefix(t, v) != t.size() || v < 0) {
+                    header_done = true;
+                    return;
+                }
+                counts[found++] = v;
+            }
+            if (found == 2) header_done = true;
+        });
+        if (found < 2) throw Error(path, 0, "OFF header has no vertex / face counts");
+        if (too_many(static_cast<double>(counts[0]) + static_cast<double>(counts[1]), 2.0))
+            throw Error(path, 0, "OFF counts (" + std::to_string(counts[0]) + " vertices, " +
+                                     std::to_string(counts[1]) + " faces) do not fit in the file");
+    } else if (ext == "stl") {
+        const bool ascii = data.compare(0, 5, "solid") == 0 && data.find("facet", 5) != std::string::npos;
+        if (!ascii) {
+            if (data.size() < 84) throw Error(path, 0, "not an STL file (too short for a binary STL)");
+            uint32_t n;
+            std::memcpy(&n, data.data() + 80, 4);
+            if (84.0 + 50.0 * n != size)
+                throw Error(path, 0, "binary STL says " + std::to_string(n) + " triangles but the file has " +
+                                         std::to_string(data.size()) + " bytes (expected " +
+                                         std::to_string(84ull + 50ull * n) + ")");
+        }
+    }
+}
+
+}  // namespace
+
+MeshData read_openmesh(const std::string& path, float scale) {
+    std::filesystem::path p(path);
+    std::string ext = lower(p.extension().string());
+    if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+    const std::string data = read_file_text(path);
+    check_header(path, ext, data);
+
+    PolyMesh mesh;
+    OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexColor | OpenMesh::IO::Options::FaceColor;
+    // OpenMesh picks its reader by (lower-case) extension; hand it the stream so "X.PLY" works too.
+    bool ok = false;
+    {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw Error(path, 0, "cannot open");
+        // The stream STL reader cannot look at the file size, so it is told which kind it is.
+        if (ext == "stl" && !(data.compare(0, 5, "solid") == 0 && data.find("facet", 5) != std::string::npos))
+            opt += OpenMesh::IO::Options::Binary;
+        try {
+            ok = OpenMesh::IO::read_mesh(mesh, in, ext, opt);
+        } catch (const std::exception& e) {
+            throw Error(path, 0, std::string("OpenMesh failed: ") + e.what());
+        }
+    }
+    if (!ok) throw Error(path, 0, "OpenMesh could not read this " + ext + " file (malformed or unsupported)");
+    if (mesh.n_faces() == 0) throw Error(path, 0, "no faces: the file has no triangles");
+
+    const bool vcolor = opt.check(OpenMesh::IO::Options::VertexColor);
+    const bool fcolor = opt.check(OpenMesh::IO::Options::FaceColor) && !vcolor;
+
+    MeshData out;
+    out.materials.push_back(Material{"default", Rgb(0.8f)});
+    out.groups.push_back(p.stem().string().empty() ? "default" : p.stem().string());
+
+    auto point = [&](PolyMesh::VertexHandle v) {
+        const auto& q = mesh.point(v);
+        return Vec3{q[0] * scale, q[1] * scale, q[2] * scale};
+    };
+    auto color = [](const OpenMesh::Vec3f& c) {
+        return Rgb(std::clamp(c[0], 0.0f, 1.0f), std::clamp(c[1], 0.0f, 1.0f), std::clamp(c[2], 0.0f, 1.0f));
+    };
+
+    if (!fcolor) {
+        out.positions.reserve(mesh.n_vertices());
+        for (auto v : mesh.vertices()) {
+            out.positions.push_back(point(v));
+            if (vcolor) out.vertex_colors.push_back(color(mesh.color(v)));
+        }
+    }
+    // Own fan over each polygon rather than mesh.triangulate(): the same triangles (triangulate()
+    // fans from the face's first halfedge too) but the polygon's face colour stays at hand.
+    std::vector<uint32_t> ids;
+    for (auto f : mesh.faces()) {
+        ids.clear();
+        for (auto v : mesh.fv_range(f)) {
+            if (fcolor) {
+                ids.push_back(static_cast<uint32_t>(out.positions.size()));
+                out.positions.push_back(point(v));
+                out.vertex_colors.push_back(color(mesh.color(f)));
+            } else {
+                ids.push_back(static_cast<uint32_t>(v.idx()));
+            }
+        }
+        for (size_t k = 1; k + 1 < ids.size(); ++k) {
+            Triangle t;
+            t.v[0] = ids[0];
+            t.v[1] = ids[k];
+            t.v[2] = ids[k + 1];
+            out.triangles.push_back(t);
+        }
+    }
+    for (size_t i = 0; i < out.positions.size(); ++i) {
+        const Vec3& q = out.positions[i];
+        if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
+            throw Error(path, 0, "vertex " + std::to_string(i + 1) + " has a non-finite coordinate");
+    }
+    return out;
+}
+
+}  // namespace ilp::detail
