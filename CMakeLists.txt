@@ -47,6 +47,55 @@ if(ILP_BUILD_OPENCL)
 endif()
 add_subdirectory(cli)
 
+# The CMake package and pkg-config file (see examples/ for consumers of both). Paths inside are
+# relative to the install prefix, so an installation can be moved or unpacked anywhere.
+include(CMakePackageConfigHelpers)
+set(ILP_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/ilp")
+install(EXPORT ilpTargets NAMESPACE ilp:: DESTINATION "${ILP_INSTALL_CMAKEDIR}")
+configure_package_config_file(cmake/ilpConfig.cmake.in "${PROJECT_BINARY_DIR}/ilpConfig.cmake"
+  INSTALL_DESTINATION "${ILP_INSTALL_CMAKEDIR}" PATH_VARS ILP_INSTALL_PLUGINDIR)
+# Before 1.0 a minor release may break the C++ API (the soname says the same, libilp.so.0.1).
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(ILP_PACKAGE_COMPATIBILITY SameMinorVersion)
+else()
+  set(ILP_PACKAGE_COMPATIBILITY SameMajorVersion)
+endif()
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/ilpConfigVersion.cmake"
+  COMPATIBILITY ${ILP_PACKAGE_COMPATIBILITY})
+install(FILES "${PROJECT_BINARY_DIR}/ilpConfig.cmake" "${PROJECT_BINARY_DIR}/ilpConfigVersion.cmake"
+  cmake/IlpPlugin.cmake DESTINATION "${ILP_INSTALL_CMAKEDIR}")
+# pkg-config paths follow ${pcfiledir} (relocatable) unless the layout uses absolute dirs.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(ILP_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  set(ILP_PC_LIBDIR "${CMAKE_INSTALL_FULL_LIBDIR}")
+  set(ILP_PC_INCLUDEDIR "${CMAKE_INSTALL_FULL_INCLUDEDIR}")
+  set(ILP_PC_PLUGINDIR "${CMAKE_INSTALL_FULL_LIBDIR}/${ILP_PLUGIN_SUBDIR}")
+else()
+  file(RELATIVE_PATH ILP_PC_UP "/ilp-root/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/ilp-root")
+  string(REGEX REPLACE "/$" "" ILP_PC_UP "${ILP_PC_UP}")
+  set(ILP_PC_PREFIX "\${pcfiledir}/${ILP_PC_UP}")
+  set(ILP_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+  set(ILP_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+  set(ILP_PC_PLUGINDIR "\${prefix}/${ILP_INSTALL_PLUGINDIR}")
+endif()
+configure_file(cmake/ilp.pc.in "${PROJECT_BINARY_DIR}/ilp.pc" @ONLY)
+install(FILES "${PROJECT_BINARY_DIR}/ilp.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+
+# API reference: `cmake --build <dir> --target docs` (not part of ALL) -> <dir>/docs/html.
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  file(WRITE "${PROJECT_BINARY_DIR}/Doxyfile.build"
+    "@INCLUDE = ${PROJECT_SOURCE_DIR}/docs/Doxyfile\n"
+    "OUTPUT_DIRECTORY = ${PROJECT_BINARY_DIR}/docs\n"
+    "WARN_LOGFILE = ${PROJECT_BINARY_DIR}/docs/doxygen-warnings.log\n")
+  add_custom_target(docs
+    COMMAND ${CMAKE_COMMAND} -E make_directory "${PROJECT_BINARY_DIR}/docs"
+    COMMAND Doxygen::doxygen "${PROJECT_BINARY_DIR}/Doxyfile.build"
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/docs"
+    COMMENT "API reference -> ${PROJECT_BINARY_DIR}/docs/html/index.html"
+    VERBATIM)
+endif()
+
 if(ILP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -10,9 +10,18 @@ target_link_libraries(ilp
   PUBLIC Threads::Threads
   PRIVATE embree Eigen3::Eigen OpenMeshCore nlohmann_json::nlohmann_json PNG::PNG ${CMAKE_DL_LIBS})
 target_compile_definitions(ilp PRIVATE ILP_PLUGIN_SUBDIR="${ILP_PLUGIN_SUBDIR}")
+# Before 1.0 every minor release may change the C++ ABI, so the soname carries major.minor
+# (libilp.so.0.1); from 1.0 on it is the major version alone. ilpConfigVersion.cmake agrees.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(ILP_SOVERSION "${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}")
+else()
+  set(ILP_SOVERSION "${PROJECT_VERSION_MAJOR}")
+endif()
 set_target_properties(ilp PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  VERSION ${PROJECT_VERSION} SOVERSION ${ILP_SOVERSION}
   CXX_VISIBILITY_PRESET default EXPORT_NAME ilp)
+# The public headers use C++17 (std::optional, if constexpr), so consumers are told so.
+target_compile_features(ilp PUBLIC cxx_std_17)
 ilp_set_warnings(ilp)
 
 # The plugin SDK: headers only, so third-party plugins link nothing of ours.
@@ -21,4 +30,17 @@ add_library(ilp::plugin_sdk ALIAS ilp_plugin_sdk)
 target_include_directories(ilp_plugin_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(ilp_plugin_sdk INTERFACE cxx_std_17)
 set_target_properties(ilp_plugin_sdk PROPERTIES EXPORT_NAME plugin_sdk)
+
+# Installation: the shared library (runtime + namelink for developers), the public headers, and
+# both targets in one export set so find_package(ilp) recreates ilp::ilp and ilp::plugin_sdk.
+# Embree, OpenMesh, Eigen, PNG and nlohmann are PRIVATE to a shared library, so they stay out of
+# the exported interface: a consumer needs only Threads.
+install(TARGETS ilp ilp_plugin_sdk EXPORT ilpTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/ilp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
