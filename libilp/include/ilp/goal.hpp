@@ -5,6 +5,7 @@
 // See README "Goal files" for the JSON format.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,7 @@ struct Goal {
     uint64_t seed = 1;
     float offset = 1e-3f;            // sensors sit this far off the surface, in scene units
     float paint_scale = 1.0f;        // painted only: target = vertex colour * paint_scale
+    std::optional<Rgb> unpainted;    // painted only: a triangle touching this colour is no goal
     std::string source = "<memory>";
 
     // Parses a goal JSON file. Throws ilp::Error with file, line and field on any problem.

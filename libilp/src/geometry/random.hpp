@@ -1,0 +1,37 @@
+// A small, portable PRNG. std:: distributions are implementation-defined, so a seed would give
+// different sensors with libstdc++ and libc++; these functions give the same bits everywhere.
+#pragma once
+#include <cstdint>
+
+namespace ilp {
+namespace geometry {
+
+// SplitMix64 (Steele, Lea & Flood 2014): one 64-bit state, passes BigCrush, trivially seekable.
+class Random {
+public:
+    explicit Random(uint64_t seed = 0) : state_(seed) {}
+    uint64_t next() {
+        uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    // Uniform in [0, 1): the top 24 bits, so every value is exactly representable.
+    float uniform() { return float(next() >> 40) * (1.0f / 16777216.0f); }
+    double uniform_double() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }
+    // Uniform integer in [0, n) without modulo bias worth mentioning for n << 2^64.
+    uint64_t below(uint64_t n) { return n ? next() % n : 0; }
+
+private:
+    uint64_t state_;
+};
+
+// Independent streams for independent purposes (region i, candidate j, ...): hash the seed and
+// the stream id so that adding a region does not shift the sensors of the others.
+inline uint64_t stream_seed(uint64_t seed, uint64_t stream) {
+    Random r(seed ^ (stream * 0xD1B54A32D192ED03ull + 0x8CB92BA72F3D8DD7ull));
+    return r.next();
+}
+
+}  // namespace geometry
+}  // namespace ilp

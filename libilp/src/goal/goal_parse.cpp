@@ -1,0 +1,360 @@
+// Goal files. The format, every key of it (the README copies this block):
+//
+// {
+//   "type":        "regions" | "painted" | "ground_truth"      (default "regions")
+//   "unit":        unit of every target, e.g. "lx", "fc", "W/m^2" (default "W/m^2"); lights come
+//                  out in the matching flux unit (lx -> lm, W/m^2 -> W, fc -> lm, else unit·m^2)
+//   "sensors":     total number of measurement points, 1 .. 10,000,000 (default 500); regions
+//                  without their own "sensors" share it in proportion to their area
+//   "seed":        non-negative integer seed of the sensor sampling (default 1)
+//   "offset":      sensors sit this far off the surface along the measured side, scene units,
+//                  >= 0 (default 0.001)
+//   "paint_scale": painted only, > 0: target = interpolated vertex colour * paint_scale (default 1)
+//   "unpainted":   painted only, [r,g,b]: a triangle with any vertex of exactly this colour is
+//                  not part of the goal (so painted areas never blend with the "no goal" colour)
+//   "lights":      ground_truth only, required, non-empty:
+//                  [{"position": [x,y,z], "flux": 1000 or [r,g,b]}]  (finite position, flux >= 0,
+//                  in the flux unit matching "unit")
+//   "regions": [{                                 (regions goals: required, non-empty; painted and
+//                                                  ground_truth: optional, default every triangle)
+//       "name":             label used in messages and reports (default "regions[i]")
+//       "material":         "floor" or ["floor", ...]   OR over names (usemtl); default any
+//       "group":            "floor_kitchen" or [...]    OR over names (g / o); default any
+//       "box":              {"min": [x,y,z], "max": [x,y,z]}  triangle centroid must lie inside
+//       "facing":           "up" | "down" | "horizontal" | "+x" | "-z" | ... | [x,y,z]: the
+//                           unoriented normal must lie within facing_tolerance of it ("horizontal":
+//                           within facing_tolerance of perpendicular to up, i.e. walls); the
+//                           measured side is then the one along the direction
+//       "facing_tolerance": degrees, 0 .. 90 (default 30)
+//       "side":             "auto" | "front" | "back" (default "auto": along "facing" when it names
+//                           a direction, else the side that faces enclosed space, found by rays);
+//                           "front"/"back" = the winding's normal or its opposite, overriding facing
+//       "target":           regions goals only, required: irradiance >= 0 (0 = keep dark), a number
+//                           or [r,g,b], in "unit"
+//       "weight":           relative importance, > 0 (default 1)
+//       "sensors":          explicit sensor count for this region, 1 .. 10,000,000
+//   }]
+// }
+//
+// All criteria of a region are ANDed. Unknown keys are errors (a typo must not silently change a
+// design); so are keys that the goal's type does not use.
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "goal/json_lines.hpp"
+#include "goal/name_list.hpp"
+#include "ilp/error.hpp"
+#include "ilp/goal.hpp"
+
+namespace ilp {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr long long kMaxSensors = 10000000;
+
+class Parser {
+public:
+    Parser(const std::string& text, const std::string& source) : text_(text), source_(source) {}
+
+    Goal run() {
+        json root;
+        try {
+            root = json::parse(text_);
+        } catch (const json::parse_error& e) {
+            int line = 1, column = 1;
+            size_t end = std::min<size_t>(e.byte == 0 ? 0 : e.byte - 1, text_.size());
+            for (size_t i = 0; i < end; ++i) {
+                if (text_[i] == '\n') { ++line; column = 1; } else { ++column; }
+            }
+            std::string what = e.what();
+            // nlohmann's own text repeats a position we already give; keep its reason only.
+            size_t colon = what.find(": ", what.find("parse error"));
+            std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
+            throw Error(source_, line, "column " + std::to_string(column) + ": malformed JSON: " + reason);
+        }
+        lines_ = goal_detail::json_lines(text_);
+        if (!root.is_object()) fail("", "expected a JSON object {...} at the top level");
+
+        Goal g;
+        g.source = source_;
+        check_keys(root, "", {"type", "unit", "sensors", "seed", "offset", "paint_scale", "unpainted",
+                              "lights", "regions"});
+        if (root.contains("type")) {
+            std::string t = string(root["type"], "type");
+            if (t == "regions") g.kind = GoalKind::Regions;
+            else if (t == "painted") g.kind = GoalKind::Painted;
+            else if (t == "ground_truth") g.kind = GoalKind::GroundTruth;
+            else fail("type", "unknown goal type '" + t + "' (expected regions, painted or ground_truth)");
+        }
+        const char* type_name = g.kind == GoalKind::Regions ? "regions"
+                                : g.kind == GoalKind::Painted ? "painted" : "ground_truth";
+        if (root.contains("unit")) {
+            g.unit = string(root["unit"], "unit");
+            if (g.unit.empty()) fail("unit", "must not be empty");
+        }
+        if (root.contains("sensors")) g.sensor_count = int(count(root["sensors"], "sensors"));
+        if (root.contains("seed")) {
+            const json& s = root["seed"];
+            if (s.is_number_unsigned()) g.seed = s.get<uint64_t>();
+            else if (s.is_number_integer() && s.get<long long>() >= 0) g.seed = uint64_t(s.get<long long>());
+            else fail("seed", "expected a non-negative integer");
+        }
+        if (root.contains("offset")) {
+            g.offset = number(root["offset"], "offset");
+            if (!(g.offset >= 0)) fail("offset", "must be >= 0");
+        }
+        if (root.contains("paint_scale")) {
+            if (g.kind != GoalKind::Painted) fail("paint_scale", only_for("painted", type_name));
+            g.paint_scale = number(root["paint_scale"], "paint_scale");
+            if (!(g.paint_scale > 0)) fail("paint_scale", "must be > 0");
+        }
+        if (root.contains("unpainted")) {
+            if (g.kind != GoalKind::Painted) fail("unpainted", only_for("painted", type_name));
+            g.unpainted = rgb(root["unpainted"], "unpainted", false);
+        }
+        if (root.contains("lights")) {
+            if (g.kind != GoalKind::GroundTruth) fail("lights", only_for("ground_truth", type_name));
+            const json& ls = root["lights"];
+            if (!ls.is_array()) fail("lights", "expected an array of {\"position\", \"flux\"}");
+            for (size_t i = 0; i < ls.size(); ++i) {
+                std::string p = "lights[" + std::to_string(i) + "]";
+                const json& l = ls[i];
+                if (!l.is_object()) fail(p, "expected an object {\"position\": [x,y,z], \"flux\": ...}");
+                check_keys(l, p, {"position", "flux"});
+                if (!l.contains("position")) fail(p, "missing \"position\"");
+                if (!l.contains("flux")) fail(p, "missing \"flux\"");
+                GroundTruthLight light;
+                light.position = vec3(l["position"], p + ".position");
+                light.flux = rgb(l["flux"], p + ".flux", true);
+                g.lights.push_back(light);
+            }
+        }
+        if (g.kind == GoalKind::GroundTruth && g.lights.empty())
+            fail(root.contains("lights") ? "lights" : "", "a ground_truth goal needs at least one light in \"lights\"");
+
+        if (root.contains("regions")) {
+            const json& rs = root["regions"];
+            if (!rs.is_array()) fail("regions", "expected an array of region objects");
+            long long explicit_total = 0;
+            for (size_t i = 0; i < rs.size(); ++i) {
+                g.regions.push_back(region(rs[i], "regions[" + std::to_string(i) + "]", g.kind));
+                if (g.regions.back().sensors > 0) explicit_total += g.regions.back().sensors;
+            }
+            if (explicit_total > kMaxSensors)
+                fail("regions", "the regions ask for " + std::to_string(explicit_total) +
+                                    " sensors in all; at most " + std::to_string(kMaxSensors));
+        }
+        if (g.regions.empty()) {
+            if (g.kind == GoalKind::Regions)
+                fail(root.contains("regions") ? "regions" : "",
+                     "a regions goal needs at least one region in \"regions\"");
+            GoalRegion all;  // an empty selector takes every triangle, side auto
+            all.name = "all surfaces";
+            g.regions.push_back(all);
+        }
+        return g;
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+        auto it = lines_.find(path);
+        int line = it == lines_.end() ? 0 : it->second;
+        throw Error(source_, line, path.empty() ? message : path + ": " + message);
+    }
+
+    static std::string only_for(const char* wanted, const char* actual) {
+        return std::string("only a ") + wanted + " goal uses this key (this goal's type is " + actual + ")";
+    }
+
+    void check_keys(const json& obj, const std::string& path, const std::vector<std::string>& allowed) const {
+        for (auto it = obj.begin(); it != obj.end(); ++it) {
+            const std::string& key = it.key();
+            bool ok = false;
+            for (const auto& a : allowed) ok = ok || a == key;
+            if (ok) continue;
+            std::string best;
+            size_t best_d = 3;  // suggest only near misses
+            for (const auto& a : allowed) {
+                size_t d = goal_detail::edit_distance(key, a);
+                if (d < best_d) { best_d = d; best = a; }
+            }
+            std::string list;
+            for (size_t i = 0; i < allowed.size(); ++i) list += (i ? ", " : "") + allowed[i];
+            fail(path.empty() ? key : path + "." + key,
+                 "unknown key" + (best.empty() ? std::string() : " (did you mean \"" + best + "\"?)") +
+                     "; expected one of: " + list);
+        }
+    }
+
+    std::string string(const json& v, const std::string& path) const {
+        if (!v.is_string()) fail(path, "expected a string");
+        return v.get<std::string>();
+    }
+
+    float number(const json& v, const std::string& path) const {
+        if (!v.is_number()) fail(path, "expected a number");
+        double d = v.get<double>();
+        if (!std::isfinite(d) || std::fabs(d) > std::numeric_limits<float>::max())
+            fail(path, "expected a finite number");
+        return float(d);
+    }
+
+    long long count(const json& v, const std::string& path) const {
+        if (!v.is_number()) fail(path, "expected an integer count");
+        double d = v.get<double>();
+        if (!(d == std::floor(d))) fail(path, "expected an integer count");
+        if (!(d > 0 && d <= double(kMaxSensors)))
+            fail(path, "must lie in 1 .. " + std::to_string(kMaxSensors));
+        return (long long)d;
+    }
+
+    Vec3 vec3(const json& v, const std::string& path) const {
+        if (!v.is_array() || v.size() != 3) fail(path, "expected [x, y, z]");
+        Vec3 r;
+        for (int k = 0; k < 3; ++k) r[k] = number(v[size_t(k)], path + "[" + std::to_string(k) + "]");
+        return r;
+    }
+
+    // A scalar or [r,g,b], each finite and >= 0 (NaN and infinities never reach here as JSON
+    // cannot spell them, but 1e999 can).
+    Rgb rgb(const json& v, const std::string& path, bool scalar_ok) const {
+        Rgb r;
+        if (v.is_number() && scalar_ok) {
+            r = Rgb(number(v, path));
+        } else if (v.is_array() && v.size() == 3) {
+            for (int k = 0; k < 3; ++k) {
+                const json& c = v[size_t(k)];
+                if (!c.is_number()) fail(path, scalar_ok ? "expected a number or [r,g,b]" : "expected [r,g,b]");
+                r[k] = number(c, path + "[" + std::to_string(k) + "]");
+            }
+        } else {
+            fail(path, scalar_ok ? "expected a number or [r,g,b]" : "expected [r,g,b]");
+        }
+        for (int k = 0; k < 3; ++k)
+            if (!(r[k] >= 0)) fail(path, "must be >= 0 (got " + std::to_string(r[k]) + ")");
+        return r;
+    }
+
+    std::vector<std::string> names(const json& v, const std::string& path) const {
+        std::vector<std::string> out;
+        if (v.is_string()) {
+            out.push_back(v.get<std::string>());
+        } else if (v.is_array() && !v.empty()) {
+            for (size_t i = 0; i < v.size(); ++i) out.push_back(string(v[i], path + "[" + std::to_string(i) + "]"));
+        } else {
+            fail(path, "expected a name or a non-empty array of names");
+        }
+        return out;
+    }
+
+    GoalRegion region(const json& r, const std::string& path, GoalKind kind) const {
+        if (!r.is_object()) fail(path, "expected a region object {...}");
+        check_keys(r, path, {"name", "material", "group", "box", "facing", "facing_tolerance", "side",
+                             "target", "weight", "sensors"});
+        GoalRegion out;
+        out.name = r.contains("name") ? string(r["name"], path + ".name") : path;
+        if (r.contains("material")) out.select.materials = names(r["material"], path + ".material");
+        if (r.contains("group")) out.select.groups = names(r["group"], path + ".group");
+        if (r.contains("box")) {
+            const json& b = r["box"];
+            std::string bp = path + ".box";
+            if (!b.is_object()) fail(bp, "expected {\"min\": [x,y,z], \"max\": [x,y,z]}");
+            check_keys(b, bp, {"min", "max"});
+            if (!b.contains("min") || !b.contains("max")) fail(bp, "needs both \"min\" and \"max\"");
+            Bounds box;
+            box.lo = vec3(b["min"], bp + ".min");
+            box.hi = vec3(b["max"], bp + ".max");
+            if (box.empty()) fail(bp, "min must not exceed max on any axis");
+            out.select.box = box;
+        }
+        if (r.contains("facing")) {
+            const json& f = r["facing"];
+            std::string fp = path + ".facing";
+            if (f.is_string()) {
+                out.select.facing = f.get<std::string>();
+                static const std::set<std::string> known = {"up", "down", "horizontal", "x", "y", "z", "+x", "+y",
+                                                            "+z", "-x", "-y", "-z", "X", "Y", "Z", "+X", "+Y",
+                                                            "+Z", "-X", "-Y", "-Z"};
+                if (!known.count(out.select.facing))
+                    fail(fp, "unknown direction '" + out.select.facing +
+                                 "' (expected up, down, horizontal, +x, -x, +y, -y, +z, -z or [x,y,z])");
+            } else if (f.is_array()) {
+                Vec3 d = vec3(f, fp);
+                if (length(d) == 0) fail(fp, "the direction has zero length");
+                std::ostringstream os;
+                os.precision(9);
+                os << d.x << "," << d.y << "," << d.z;
+                out.select.facing = os.str();
+            } else {
+                fail(fp, "expected a direction name or [x,y,z]");
+            }
+        }
+        if (r.contains("facing_tolerance")) {
+            float t = number(r["facing_tolerance"], path + ".facing_tolerance");
+            if (!(t >= 0 && t <= 90)) fail(path + ".facing_tolerance", "must lie in [0, 90] degrees");
+            out.select.facing_tolerance_deg = t;
+        }
+        if (r.contains("side")) {
+            std::string s = string(r["side"], path + ".side");
+            if (s == "auto") out.select.side = SideRule::Auto;
+            else if (s == "front") out.select.side = SideRule::Front;
+            else if (s == "back") out.select.side = SideRule::Back;
+            else fail(path + ".side", "unknown side '" + s + "' (expected auto, front or back)");
+        }
+        if (r.contains("target")) {
+            if (kind != GoalKind::Regions)
+                fail(path + ".target", std::string("a ") +
+                                           (kind == GoalKind::Painted ? "painted goal takes its targets from the vertex colours"
+                                                                      : "ground_truth goal takes its targets from its lights") +
+                                           "; remove this key");
+            out.target = rgb(r["target"], path + ".target", true);
+        } else if (kind == GoalKind::Regions) {
+            fail(path, "missing \"target\" (the wanted irradiance, a number or [r,g,b])");
+        }
+        if (r.contains("weight")) {
+            out.weight = number(r["weight"], path + ".weight");
+            if (!(out.weight > 0)) fail(path + ".weight", "must be > 0");
+        }
+        if (r.contains("sensors")) out.sensors = int(count(r["sensors"], path + ".sensors"));
+        return out;
+    }
+
+    const std::string& text_;
+    std::string source_;
+    std::map<std::string, int> lines_;
+};
+
+}  // namespace
+
+Goal Goal::parse(const std::string& json_text, const std::string& source_name) {
+    return Parser(json_text, source_name).run();
+}
+
+Goal Goal::load(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path, 0, "cannot open the goal file");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) throw Error(path, 0, "cannot read the goal file");
+    return parse(ss.str(), path);
+}
+
+std::string flux_unit_for(const std::string& goal_unit) {
+    if (goal_unit == "lx") return "lm";
+    if (goal_unit == "W/m^2" || goal_unit == "W/m2") return "W";
+    // A foot-candle is a lumen per square foot: the flux is in lumens when the scene is in feet
+    // (with a scene in metres, lm·ft^-2·m^2 would be the honest unit; we keep "lm" and say so in
+    // the README, since fc goals come from imperial drawings).
+    if (goal_unit == "fc") return "lm";
+    return goal_unit + "\xC2\xB7m^2";  // "<unit>·m^2": irradiance times area
+}
+
+}  // namespace ilp

@@ -1,0 +1,50 @@
+// Targets from known lights (the paper's correctness experiment): by linearity, the irradiance
+// of a light of flux Φ is Φ times that of a unit-flux light at the same place, per channel.
+#include "ilp/ground_truth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+
+namespace ilp {
+
+void apply_ground_truth(const Goal& goal, RadianceEstimator& estimator, SensorSet& sensors) {
+    if (goal.kind != GoalKind::GroundTruth)
+        throw Error(goal.source, 0, "apply_ground_truth needs a ground_truth goal");
+    if (goal.lights.empty()) throw Error(goal.source, 0, "a ground_truth goal needs at least one light");
+    for (const auto& l : goal.lights)
+        for (int k = 0; k < 3; ++k)
+            if (!std::isfinite(l.position[k]) || !(l.flux[k] >= 0) || !std::isfinite(l.flux[k]))
+                throw Error(goal.source, 0, "ground-truth light with a non-finite position or a negative flux");
+
+    std::vector<SensorPoint> points;
+    points.reserve(sensors.size());
+    for (const Sensor& s : sensors) points.push_back({s.position, s.normal});
+    estimator.set_sensors(points);
+    if (estimator.sensor_count() != sensors.size())
+        throw Error("estimator '" + estimator.info().name + "' reports " +
+                    std::to_string(estimator.sensor_count()) + " sensors after set_sensors(" +
+                    std::to_string(sensors.size()) + ")");
+
+    std::vector<Vec3> lights;
+    for (const auto& l : goal.lights) lights.push_back(l.position);
+    for (Sensor& s : sensors) s.target = Rgb(0.0f);
+
+    // Blocks of sensors bound the buffer (lights x block x 3 floats) for million-sensor goals.
+    const size_t block = std::max<size_t>(1, (size_t(1) << 22) / (3 * lights.size()));
+    std::vector<float> e;
+    for (size_t begin = 0; begin < sensors.size(); begin += block) {
+        size_t end = std::min(sensors.size(), begin + block), n = end - begin;
+        e.assign(lights.size() * n * 3, 0.0f);
+        estimator.estimate(lights.data(), lights.size(), begin, end, e.data(), nullptr);
+        for (size_t l = 0; l < lights.size(); ++l)
+            for (size_t i = 0; i < n; ++i)
+                for (int c = 0; c < 3; ++c)
+                    sensors[begin + i].target[c] += goal.lights[l].flux[c] * e[(l * n + i) * 3 + size_t(c)];
+    }
+}
+
+}  // namespace ilp
