@@ -1,0 +1,173 @@
+// The C-table adapter: a RadianceEstimator backed by a plugin's ilp_plugin_table.
+//
+// Thread-safety: like every RadianceEstimator, one instance is used from one thread at a time
+// (the host serialises calls); plugins parallelise inside estimate(). Distinct instances may be
+// used from different threads concurrently.
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "estimator/plugin_module.hpp"
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/scene.hpp"
+
+namespace ilp::detail {
+
+namespace {
+
+const char* status_name(ilp_status s) {
+    switch (s) {
+        case ILP_STATUS_OK: return "ok";
+        case ILP_STATUS_INVALID_ARGUMENT: return "invalid argument";
+        case ILP_STATUS_UNSUPPORTED: return "unsupported";
+        case ILP_STATUS_OUT_OF_MEMORY: return "out of memory";
+        case ILP_STATUS_DEVICE_ERROR: return "device error";
+        case ILP_STATUS_INTERNAL: return "internal error";
+    }
+    return "unknown status";
+}
+
+// Room for the plugin's message; always NUL-terminated before it is read, since a plugin may
+// forget to terminate a truncated message.
+struct MessageBuffer {
+    char text[2048];
+    MessageBuffer() { text[0] = '\0'; }
+    std::string str(ilp_status status) {
+        text[sizeof text - 1] = '\0';
+        std::string s = text;
+        if (s.empty()) s = std::string("failed with status '") + status_name(status) + "' (no message)";
+        return s;
+    }
+};
+
+class PluginEstimator final : public RadianceEstimator {
+public:
+    PluginEstimator(std::shared_ptr<const PluginModule> module, const EstimatorOptions& options)
+        : module_(std::move(module)), table_(module_->table), info_(module_->info) {
+        std::vector<ilp_option> opts;
+        opts.reserve(options.size());
+        for (const auto& kv : options) opts.push_back({kv.first.c_str(), kv.second.c_str()});
+        MessageBuffer msg;
+        ilp_instance* instance = nullptr;
+        ilp_status st = table_->create(opts.data(), opts.size(), &instance, msg.text, sizeof msg.text);
+        if (st != ILP_STATUS_OK) fail(msg.str(st));
+        if (!instance) fail("create() reported success but returned no instance");
+        instance_ = instance;
+    }
+    ~PluginEstimator() override {
+        if (instance_) table_->destroy(instance_);
+    }
+
+    const EstimatorInfo& info() const override { return info_; }
+
+    void set_scene(const Scene& scene) override {
+        std::vector<float> positions;
+        positions.reserve(scene.positions().size() * 3);
+        for (const Vec3& p : scene.positions()) positions.insert(positions.end(), {p.x, p.y, p.z});
+        std::vector<uint32_t> indices;
+        std::vector<float> albedo;
+        indices.reserve(scene.triangle_count() * 3);
+        albedo.reserve(scene.triangle_count() * 3);
+        for (size_t t = 0; t < scene.triangle_count(); ++t) {
+            const Triangle& tri = scene.triangles()[t];
+            indices.insert(indices.end(), {tri.v[0], tri.v[1], tri.v[2]});
+            Rgb a = scene.albedo(t);
+            albedo.insert(albedo.end(), {a.r, a.g, a.b});
+        }
+        ilp_scene_desc desc{};
+        desc.struct_size = sizeof desc;
+        desc.positions = positions.data();
+        desc.vertex_count = scene.positions().size();
+        desc.indices = indices.data();
+        desc.triangle_count = scene.triangle_count();
+        desc.albedo = albedo.data();
+        const Vec3 up = scene.up();
+        desc.up[0] = up.x;
+        desc.up[1] = up.y;
+        desc.up[2] = up.z;
+        MessageBuffer msg;
+        ilp_status st = table_->set_scene(instance_, &desc, msg.text, sizeof msg.text);
+        if (st != ILP_STATUS_OK) fail("set_scene: " + msg.str(st));
+        has_scene_ = true;
+    }
+
+    void set_sensors(const std::vector<SensorPoint>& sensors) override {
+        std::vector<ilp_sensor_desc> desc(sensors.size());
+        for (size_t i = 0; i < sensors.size(); ++i) {
+            const SensorPoint& s = sensors[i];
+            desc[i] = {{s.position.x, s.position.y, s.position.z}, {s.normal.x, s.normal.y, s.normal.z}};
+        }
+        MessageBuffer msg;
+        ilp_status st = table_->set_sensors(instance_, desc.data(), desc.size(), msg.text, sizeof msg.text);
+        if (st != ILP_STATUS_OK) {
+            sensor_count_ = 0;
+            fail("set_sensors: " + msg.str(st));
+        }
+        sensor_count_ = sensors.size();
+    }
+
+    size_t sensor_count() const override { return sensor_count_; }
+
+    void estimate(const Vec3* lights, size_t light_count, size_t sensor_begin, size_t sensor_end,
+                  float* irradiance, float* std_error) override {
+        if (!has_scene_) fail("estimate() called before set_scene()");
+        if (sensor_begin > sensor_end || sensor_end > sensor_count_)
+            fail("sensor range [" + std::to_string(sensor_begin) + ", " + std::to_string(sensor_end) +
+                 ") outside the " + std::to_string(sensor_count_) + " sensors given to set_sensors()");
+        const size_t ns = sensor_end - sensor_begin;
+        if (light_count == 0 || ns == 0) return;
+        if (!lights || !irradiance) fail("estimate(): NULL light or output buffer");
+        // Vec3 is three packed floats, which is exactly the ABI's light layout.
+        static_assert(sizeof(Vec3) == 3 * sizeof(float), "Vec3 must be three packed floats");
+        ilp_estimate_args args{};
+        args.struct_size = sizeof args;
+        args.lights = reinterpret_cast<const float*>(lights);
+        args.light_count = light_count;
+        args.sensor_begin = sensor_begin;
+        args.sensor_end = sensor_end;
+        args.irradiance = irradiance;
+        args.std_error = std_error;
+        MessageBuffer msg;
+        ilp_status st = table_->estimate(instance_, &args, msg.text, sizeof msg.text);
+        if (st != ILP_STATUS_OK) fail(msg.str(st));
+        const size_t n = light_count * ns * 3;
+        check_output(irradiance, n, "irradiance", ns);
+        if (std_error) check_output(std_error, n, "standard error", ns);
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& message) const {
+        throw Error("estimator " + info_.name + ": " + message);
+    }
+
+    // A plugin's bad number must not reach the solver, where it would surface far from its cause.
+    void check_output(const float* v, size_t n, const char* what, size_t ns) const {
+        for (size_t k = 0; k < n; ++k) {
+            const float x = v[k];
+            if (std::isfinite(x) && x >= 0.0f) continue;
+            const size_t l = k / (3 * ns), s = (k / 3) % ns, c = k % 3;
+            const char* kind = std::isnan(x) ? "NaN" : (std::isinf(x) ? "an infinite value" : "a negative value");
+            fail(std::string("returned ") + kind + " as " + what + " (light " + std::to_string(l) +
+                 " of the block, sensor " + std::to_string(s) + " of the block, channel " +
+                 std::to_string(c) + ")");
+        }
+    }
+
+    std::shared_ptr<const PluginModule> module_;
+    const ilp_plugin_table* table_;
+    EstimatorInfo info_;
+    ilp_instance* instance_ = nullptr;
+    size_t sensor_count_ = 0;
+    bool has_scene_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<RadianceEstimator> make_plugin_estimator(std::shared_ptr<const PluginModule> module,
+                                                         const EstimatorOptions& options) {
+    return std::make_unique<PluginEstimator>(std::move(module), options);
+}
+
+}  // namespace ilp::detail
