@@ -1,0 +1,55 @@
+// The estimator conformance check: what `ilp check-estimator` runs, callable from a host
+// application or a test suite. It judges an estimator by what the solver relies on, on a tiny
+// scene whose answer is known in closed form:
+//   - analytic:      unoccluded pairs match E = Φ·max(0, n·ω)/(4π d²) (Φ = 1);
+//   - back side:     a sensor facing away from a light gets exactly 0;
+//   - occluder:      whether visibility is handled ("shadows: yes/no"); either answer passes,
+//                    a mixture (or one that depends on triangle winding) fails;
+//   - block tiling:  any split of lights × sensors into blocks gives the same numbers;
+//   - determinism:   two instances (and two calls) give the same numbers;
+//   - error report:  an unknown option is refused through the ABI with a message, not a crash;
+//   - finite output: extreme inputs (a light 0.1 mm from a sensor, grazing, far away) still
+//                    give finite, non-negative irradiance and standard error.
+// Every surface of the test scene is black (albedo 0), so an estimator with global
+// illumination must return exactly the direct light too.
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ilp/estimator.hpp"
+
+namespace ilp {
+
+struct ConformanceCheck {
+    std::string name;      // short, stable: "analytic", "back side", "occluder", ...
+    bool passed = false;
+    std::string detail;    // what was compared and the worst number found
+};
+
+struct ConformanceReport {
+    EstimatorInfo info;                 // of the estimator checked (empty name if none was created)
+    std::vector<ConformanceCheck> checks;
+    bool shadows = false;               // the occluder case found visibility handled
+    bool passed() const;                // every check passed (false when there are none)
+};
+
+struct ConformanceOptions {
+    EstimatorOptions estimator_options;  // passed to every instance created
+    double tolerance = 1e-2;             // relative tolerance against the analytic values
+};
+
+// Creates estimator instances with the options it is given; throws ilp::Error to refuse them.
+using EstimatorFactory = std::function<std::unique_ptr<RadianceEstimator>(const EstimatorOptions&)>;
+
+// Runs every check. Never throws for a misbehaving estimator: each failure is a failed check.
+ConformanceReport check_estimator(const EstimatorFactory& factory,
+                                  const ConformanceOptions& options = {});
+
+// The same for a plugin found by `registry`. Throws ilp::Error (the registry's message, listing
+// what was found and refused) when no usable plugin has that name.
+ConformanceReport check_estimator(const PluginRegistry& registry, const std::string& name,
+                                  const ConformanceOptions& options = {});
+
+}  // namespace ilp
