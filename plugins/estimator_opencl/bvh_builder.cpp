@@ -1,0 +1,196 @@
+#include "bvh_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace ilp::opencl {
+namespace {
+
+struct Box {
+    float lo[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
+                   std::numeric_limits<float>::infinity()};
+    float hi[3] = {-std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                   -std::numeric_limits<float>::infinity()};
+    void extend(const float* p) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], p[k]);
+            hi[k] = std::max(hi[k], p[k]);
+        }
+    }
+    void extend(const Box& b) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], b.lo[k]);
+            hi[k] = std::max(hi[k], b.hi[k]);
+        }
+    }
+    bool empty() const { return !(lo[0] <= hi[0]); }
+    float half_area() const {
+        if (empty()) return 0.0f;
+        float dx = hi[0] - lo[0], dy = hi[1] - lo[1], dz = hi[2] - lo[2];
+        return dx * dy + dy * dz + dz * dx;
+    }
+};
+
+constexpr int kBins = 16;
+constexpr size_t kLeafTarget = 4;  // SAH may stop earlier; never split below this
+constexpr size_t kLeafMax = 16;    // above this, split even when SAH prefers a leaf
+// SAH costs relative to one triangle test: a box test is cheaper than a triangle test.
+constexpr float kTraversalCost = 0.5f;
+
+class Builder {
+public:
+    Builder(const float* positions, const uint32_t* indices, size_t n)
+        : positions_(positions), indices_(indices), boxes_(n), centroids_(3 * n), order_(n) {
+        for (size_t t = 0; t < n; ++t) {
+            for (int c = 0; c < 3; ++c) boxes_[t].extend(positions_ + 3 * size_t(indices_[3 * t + c]));
+            for (int k = 0; k < 3; ++k)
+                centroids_[3 * t + k] = 0.5f * (boxes_[t].lo[k] + boxes_[t].hi[k]);
+            order_[t] = uint32_t(t);
+        }
+    }
+
+    FlatBvh run() {
+        FlatBvh out;
+        if (order_.empty()) return out;
+        out.nodes.reserve(2 * order_.size() / kLeafTarget + 1);
+        build(out, 0, order_.size(), 1);
+        out.triangle_count = order_.size();
+        out.triangles.resize(order_.size() * 12);
+        for (size_t i = 0; i < order_.size(); ++i) {
+            const uint32_t* tri = indices_ + 3 * size_t(order_[i]);
+            for (int c = 0; c < 3; ++c) {
+                const float* p = positions_ + 3 * size_t(tri[c]);
+                float* dst = &out.triangles[i * 12 + c * 4];
+                dst[0] = p[0];
+                dst[1] = p[1];
+                dst[2] = p[2];
+                dst[3] = 0.0f;
+            }
+        }
+        return out;
+    }
+
+private:
+    // Emits the subtree of order_[begin, end) in depth-first order; returns its node index.
+    size_t build(FlatBvh& out, size_t begin, size_t end, unsigned depth) {
+        out.depth = std::max(out.depth, depth);
+        size_t index = out.nodes.size();
+        out.nodes.push_back({});
+        Box bounds, cbounds;
+        for (size_t i = begin; i < end; ++i) {
+            bounds.extend(boxes_[order_[i]]);
+            cbounds.extend(&centroids_[3 * size_t(order_[i])]);
+        }
+        size_t count = end - begin;
+        size_t mid = count > kLeafTarget && depth < kMaxBvhDepth ? split(begin, end, bounds, cbounds) : begin;
+        if (mid == begin || mid == end) {
+            BvhNode& node = out.nodes[index];
+            set_bounds(node, bounds);
+            node.a = uint32_t(begin);
+            node.b = uint32_t(count);
+            return index;
+        }
+        build(out, begin, mid, depth + 1);
+        size_t right = build(out, mid, end, depth + 1);
+        BvhNode& node = out.nodes[index];  // the vector may have grown: index, not reference
+        set_bounds(node, bounds);
+        node.a = uint32_t(right);
+        node.b = 0;
+        return index;
+    }
+
+    static void set_bounds(BvhNode& node, const Box& b) {
+        for (int k = 0; k < 3; ++k) {
+            node.lo[k] = b.lo[k];
+            node.hi[k] = b.hi[k];
+        }
+    }
+
+    // Best binned-SAH partition over all three axes; returns the split point, or `begin` when a
+    // leaf is cheaper (and small enough) or the centroids cannot be separated.
+    size_t split(size_t begin, size_t end, const Box& bounds, const Box& cbounds) {
+        size_t count = end - begin;
+        float best_cost = std::numeric_limits<float>::infinity();
+        int best_axis = -1, best_bin = 0;
+        for (int axis = 0; axis < 3; ++axis) {
+            float extent = cbounds.hi[axis] - cbounds.lo[axis];
+            if (!(extent > 0.0f)) continue;
+            float scale = kBins / extent;
+            Box bin_box[kBins];
+            size_t bin_count[kBins] = {};
+            for (size_t i = begin; i < end; ++i) {
+                uint32_t t = order_[i];
+                int b = bin_of(centroids_[3 * size_t(t) + axis], cbounds.lo[axis], scale);
+                bin_box[b].extend(boxes_[t]);
+                ++bin_count[b];
+            }
+            // Sweep from the right to get the right-hand areas, then from the left.
+            float right_area[kBins];
+            size_t right_count[kBins];
+            Box acc;
+            size_t n = 0;
+            for (int b = kBins - 1; b > 0; --b) {
+                acc.extend(bin_box[b]);
+                n += bin_count[b];
+                right_area[b] = acc.half_area();
+                right_count[b] = n;
+            }
+            Box left;
+            size_t nl = 0;
+            for (int b = 0; b < kBins - 1; ++b) {
+                left.extend(bin_box[b]);
+                nl += bin_count[b];
+                size_t nr = right_count[b + 1];
+                if (nl == 0 || nr == 0) continue;
+                float cost = left.half_area() * float(nl) + right_area[b + 1] * float(nr);
+                if (cost < best_cost) {
+                    best_cost = cost;
+                    best_axis = axis;
+                    best_bin = b;
+                }
+            }
+        }
+        if (best_axis < 0) return begin;  // all centroids coincide: nothing to separate
+        float leaf_cost = float(count);
+        float split_cost = kTraversalCost + best_cost / std::max(bounds.half_area(), 1e-30f);
+        if (split_cost >= leaf_cost && count <= kLeafMax) return begin;
+        int axis = best_axis;
+        float lo = cbounds.lo[axis];
+        float scale = kBins / (cbounds.hi[axis] - lo);
+        auto it = std::stable_partition(order_.begin() + std::ptrdiff_t(begin),
+                                        order_.begin() + std::ptrdiff_t(end), [&](uint32_t t) {
+                                            return bin_of(centroids_[3 * size_t(t) + axis], lo, scale) <= best_bin;
+                                        });
+        return size_t(it - order_.begin());
+    }
+
+    static int bin_of(float c, float lo, float scale) {
+        int b = int((c - lo) * scale);
+        return std::min(std::max(b, 0), kBins - 1);
+    }
+
+    const float* positions_;
+    const uint32_t* indices_;
+    std::vector<Box> boxes_;
+    std::vector<float> centroids_;
+    std::vector<uint32_t> order_;
+};
+
+}  // namespace
+
+FlatBvh build_bvh(const float* positions, size_t vertex_count, const uint32_t* indices,
+                  size_t triangle_count) {
+    if (triangle_count > std::numeric_limits<uint32_t>::max() / 2)
+        throw std::length_error("too many triangles for 32-bit BVH indices");
+    for (size_t i = 0; i < 3 * triangle_count; ++i)
+        if (indices[i] >= vertex_count)
+            throw std::out_of_range("triangle " + std::to_string(i / 3) + " references vertex " +
+                                    std::to_string(indices[i]) + " of " +
+                                    std::to_string(vertex_count));
+    return Builder(positions, indices, triangle_count).run();
+}
+
+}  // namespace ilp::opencl

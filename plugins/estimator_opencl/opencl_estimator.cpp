@@ -1,0 +1,256 @@
+// The OpenCL estimator: the same direct-light contribution as estimator_direct,
+//
+//   E = Φ/(4π) · max(0, n·ω) / d² · V(x, p),   Φ = 1, the same value in all three channels,
+//
+// computed by OpenCL 1.2 kernels (kernels/*.cl, embedded at build time) over a binned-SAH BVH
+// built on the host. The scene is uploaded once per set_scene, sensors once per set_sensors;
+// estimate() uploads only the block's light positions. Each entry is computed independently,
+// so results do not depend on the block tiling or on the work-group size.
+//
+// Options:
+//   platform=<index | name or vendor substring>   default: every platform
+//   device=<index within its platform | name substring>
+//   type=cpu|gpu|accelerator|all                  default all (a GPU is preferred when several match)
+//   work_group=N                                  work-items per group along the sensors; 0 = driver's choice
+//   threads=N                                     accepted for uniformity with `direct`, ignored: the
+//                                                 OpenCL runtime schedules (PoCL: POCL_MAX_PTHREAD_COUNT)
+//   inject_build_error=1                          TESTING AID: appends a syntax error to the kernel
+//                                                 source so the build-failure path can be exercised
+#include <CL/cl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "bvh_builder.hpp"
+#include "cl_device.hpp"
+#include "cl_handles.hpp"
+#include "cl_program.hpp"
+#include "ilp/plugin.hpp"
+
+namespace {
+
+using ilp::plugin::Failure;
+using namespace ilp::opencl;
+
+constexpr float kTNear = 1e-5f;  // as estimator_direct: well below any sensor offset
+// Output of one kernel launch. Bounds device memory, and on GPUs keeps each launch far below
+// display-watchdog limits; the block is computed in as many launches as needed.
+constexpr size_t kMaxPairsPerLaunch = size_t(1) << 22;
+
+class OpenclEstimator final : public ilp::plugin::Estimator {
+public:
+    explicit OpenclEstimator(ilp::plugin::Options& options) {
+        DeviceSelection sel;
+        sel.platform = options.get("platform", "");
+        sel.device = options.get("device", "");
+        sel.type = options.get("type", "all");
+        work_group_ = size_t(options.get_int("work_group", 0, 0, 1 << 16));
+        (void)options.get_int("threads", 0, 0, 1 << 16);
+        bool inject_error = options.get_int("inject_build_error", 0, 0, 1) != 0;
+        options.finish();  // refuse typos before paying for a kernel build
+
+        device_ = select_device(sel);
+        cl_int err = CL_SUCCESS;
+        cl_context_properties props[] = {CL_CONTEXT_PLATFORM,
+                                         reinterpret_cast<cl_context_properties>(device_.platform), 0};
+        context_.reset(clCreateContext(props, 1, &device_.device, nullptr, nullptr, &err));
+        check(err, "clCreateContext");
+        queue_.reset(clCreateCommandQueue(context_.get(), device_.device, 0, &err));
+        check(err, "clCreateCommandQueue");
+
+        std::string source = embedded_program_source();
+        if (inject_error) source += "\n#line 1 \"inject_build_error\"\nthis is not OpenCL C (\n";
+        auto t0 = std::chrono::steady_clock::now();
+        program_ = build_program(context_.get(), device_.device, source, device_.c_version, device_.name);
+        build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        kernel_.reset(clCreateKernel(program_.get(), "contribution", &err));
+        check(err, "clCreateKernel(contribution)");
+
+        if (work_group_) {
+            size_t kernel_max = 0;
+            check(clGetKernelWorkGroupInfo(kernel_.get(), device_.device, CL_KERNEL_WORK_GROUP_SIZE,
+                                           sizeof kernel_max, &kernel_max, nullptr),
+                  "clGetKernelWorkGroupInfo");
+            size_t limit = std::min(kernel_max, device_.max_work_group);
+            if (work_group_ > limit)
+                throw Failure(ILP_STATUS_INVALID_ARGUMENT,
+                              "option work_group=" + std::to_string(work_group_) + ": '" + device_.name +
+                                  "' allows at most " + std::to_string(limit) + " for this kernel");
+        }
+    }
+
+    // Every device this process can see, so `ilp estimators` shows what platform= / device= can name.
+    static std::string describe() {
+        std::string reason;
+        auto devices = enumerate_devices(&reason);
+        std::string s = "OpenCL 1.2 kernels; options: platform=, device=, type=cpu|gpu|all, work_group=N";
+        if (devices.empty()) return s + "\n" + reason;
+        return s + "\n" + describe_devices(devices);
+    }
+
+    void set_scene(const ilp_scene_desc& desc) override {
+        if (desc.vertex_count == 0 || desc.triangle_count == 0 || !desc.positions || !desc.indices)
+            throw Failure(ILP_STATUS_INVALID_ARGUMENT, "set_scene: the scene has no triangles");
+        FlatBvh bvh;
+        try {
+            bvh = build_bvh(desc.positions, desc.vertex_count, desc.indices, desc.triangle_count);
+        } catch (const std::logic_error& e) {  // out_of_range, length_error: bad input
+            throw Failure(ILP_STATUS_INVALID_ARGUMENT, std::string("set_scene: ") + e.what());
+        }
+        if (bvh.depth > kMaxBvhDepth)
+            throw Failure(ILP_STATUS_INTERNAL, "set_scene: BVH deeper than the kernels' stack");
+        BufferHandle nodes = upload(bvh.nodes.data(), bvh.nodes.size() * sizeof(BvhNode), "BVH nodes");
+        BufferHandle tris = upload(bvh.triangles.data(), bvh.triangles.size() * sizeof(float), "triangles");
+        nodes_ = std::move(nodes);
+        tris_ = std::move(tris);
+        node_count_ = cl_uint(bvh.nodes.size());
+    }
+
+    void set_sensors(const ilp_sensor_desc* sensors, size_t count) override {
+        if (count > size_t(UINT32_MAX) / 2)
+            throw Failure(ILP_STATUS_INVALID_ARGUMENT, "set_sensors: too many sensors");
+        std::vector<float> packed(8 * std::max<size_t>(count, 1), 0.0f);
+        for (size_t i = 0; i < count; ++i) {
+            for (int k = 0; k < 3; ++k) {
+                if (!std::isfinite(sensors[i].position[k]) || !std::isfinite(sensors[i].normal[k]))
+                    throw Failure(ILP_STATUS_INVALID_ARGUMENT,
+                                  "set_sensors: sensor " + std::to_string(i) + " is not finite");
+                packed[8 * i + k] = sensors[i].position[k];
+                packed[8 * i + 4 + k] = sensors[i].normal[k];
+            }
+        }
+        sensors_ = upload(packed.data(), packed.size() * sizeof(float), "sensors");
+        sensor_count_ = count;
+    }
+
+    void estimate(const ilp_estimate_args& args) override {
+        if (!nodes_) throw Failure(ILP_STATUS_INVALID_ARGUMENT, "estimate: set_scene was not called");
+        if (args.sensor_end > sensor_count_)
+            throw Failure(ILP_STATUS_INVALID_ARGUMENT,
+                          "estimate: sensor range ends at " + std::to_string(args.sensor_end) + " but only " +
+                              std::to_string(sensor_count_) + " sensors are set");
+        for (size_t i = 0; i < 3 * args.light_count; ++i)
+            if (!std::isfinite(args.lights[i]))
+                throw Failure(ILP_STATUS_INVALID_ARGUMENT,
+                              "estimate: light " + std::to_string(i / 3) + " is not finite");
+        const size_t ns = args.sensor_end - args.sensor_begin;
+        if (args.std_error)  // exact up to float rounding: no Monte Carlo error
+            std::fill(args.std_error, args.std_error + 3 * ns * args.light_count, 0.0f);
+        if (ns == 0 || args.light_count == 0) return;
+
+        // Tile the block: whole sensor rows where they fit, so each launch's output is one
+        // contiguous slice of the host's buffer and reads back without a rectangle copy.
+        const size_t max_pairs = std::max<size_t>(
+            1, std::min<size_t>(kMaxPairsPerLaunch, size_t(device_.max_alloc / (3 * sizeof(float)))));
+        const size_t sensors_per_launch = std::min(ns, max_pairs);
+        const size_t lights_per_launch = std::max<size_t>(1, max_pairs / sensors_per_launch);
+        ensure_capacity(std::min(lights_per_launch, args.light_count), sensors_per_launch);
+
+        std::vector<float> packed;
+        for (size_t l0 = 0; l0 < args.light_count; l0 += lights_per_launch) {
+            const size_t nl = std::min(lights_per_launch, args.light_count - l0);
+            packed.assign(4 * nl, 0.0f);
+            for (size_t l = 0; l < nl; ++l)
+                std::memcpy(&packed[4 * l], args.lights + 3 * (l0 + l), 3 * sizeof(float));
+            check(clEnqueueWriteBuffer(queue_.get(), lights_.get(), CL_FALSE, 0, packed.size() * sizeof(float),
+                                       packed.data(), 0, nullptr, nullptr),
+                  "clEnqueueWriteBuffer(lights)");
+            for (size_t s0 = 0; s0 < ns; s0 += sensors_per_launch) {
+                const size_t nsl = std::min(sensors_per_launch, ns - s0);
+                launch(args.sensor_begin + s0, nsl, nl);
+                float* dst = args.irradiance + 3 * (l0 * ns + s0);
+                if (nsl == ns) {
+                    check(clEnqueueReadBuffer(queue_.get(), out_.get(), CL_TRUE, 0, 3 * sizeof(float) * nl * nsl,
+                                              dst, 0, nullptr, nullptr),
+                          "clEnqueueReadBuffer(irradiance)");
+                } else {
+                    // Sensor rows longer than one launch (millions of sensors): nl == 1 here.
+                    const size_t origin[3] = {0, 0, 0};
+                    const size_t region[3] = {3 * sizeof(float) * nsl, nl, 1};
+                    check(clEnqueueReadBufferRect(queue_.get(), out_.get(), CL_TRUE, origin, origin, region,
+                                                  region[0], 0, 3 * sizeof(float) * ns, 0, dst, 0, nullptr,
+                                                  nullptr),
+                          "clEnqueueReadBufferRect(irradiance)");
+                }
+            }
+        }
+    }
+
+private:
+    BufferHandle upload(const void* data, size_t bytes, const char* what) {
+        if (bytes > device_.max_alloc)
+            throw Failure(ILP_STATUS_OUT_OF_MEMORY, std::string("opencl: ") + what + " need " +
+                                                        std::to_string(bytes) + " bytes, '" + device_.name +
+                                                        "' allows " + std::to_string(device_.max_alloc) +
+                                                        " per buffer");
+        cl_int err = CL_SUCCESS;
+        // CL_MEM_COPY_HOST_PTR, not USE_HOST_PTR: the data lives on the device, as it must on a
+        // discrete GPU; the host copy can be freed at once.
+        BufferHandle b(clCreateBuffer(context_.get(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, bytes,
+                                      const_cast<void*>(data), &err));
+        check(err, (std::string("clCreateBuffer(") + what + ")").c_str());
+        return b;
+    }
+
+    void ensure_capacity(size_t lights, size_t sensors) {
+        cl_int err = CL_SUCCESS;
+        if (lights > light_capacity_) {
+            lights_.reset(clCreateBuffer(context_.get(), CL_MEM_READ_ONLY, 4 * sizeof(float) * lights, nullptr, &err));
+            check(err, "clCreateBuffer(lights)");
+            light_capacity_ = lights;
+        }
+        if (lights * sensors > out_capacity_) {
+            out_.reset(clCreateBuffer(context_.get(), CL_MEM_WRITE_ONLY, 3 * sizeof(float) * lights * sensors,
+                                      nullptr, &err));
+            check(err, "clCreateBuffer(irradiance)");
+            out_capacity_ = lights * sensors;
+        }
+    }
+
+    void launch(size_t sensor_first, size_t sensors, size_t lights) {
+        cl_kernel k = kernel_.get();
+        cl_mem nodes = nodes_.get(), tris = tris_.get(), sens = sensors_.get(), lts = lights_.get(),
+               out = out_.get();
+        cl_uint first = cl_uint(sensor_first), ns = cl_uint(sensors), nl = cl_uint(lights);
+        float tnear = kTNear;
+        cl_int e = CL_SUCCESS;
+        e |= clSetKernelArg(k, 0, sizeof(cl_mem), &nodes);
+        e |= clSetKernelArg(k, 1, sizeof(cl_uint), &node_count_);
+        e |= clSetKernelArg(k, 2, sizeof(cl_mem), &tris);
+        e |= clSetKernelArg(k, 3, sizeof(cl_mem), &sens);
+        e |= clSetKernelArg(k, 4, sizeof(cl_uint), &first);
+        e |= clSetKernelArg(k, 5, sizeof(cl_uint), &ns);
+        e |= clSetKernelArg(k, 6, sizeof(cl_mem), &lts);
+        e |= clSetKernelArg(k, 7, sizeof(cl_uint), &nl);
+        e |= clSetKernelArg(k, 8, sizeof(float), &tnear);
+        e |= clSetKernelArg(k, 9, sizeof(cl_mem), &out);
+        check(e == CL_SUCCESS ? CL_SUCCESS : CL_INVALID_KERNEL_ARGS, "clSetKernelArg");
+        size_t global[2] = {sensors, lights};
+        size_t local[2] = {work_group_, 1};
+        if (work_group_) global[0] = (sensors + work_group_ - 1) / work_group_ * work_group_;
+        check(clEnqueueNDRangeKernel(queue_.get(), k, 2, nullptr, global, work_group_ ? local : nullptr, 0,
+                                     nullptr, nullptr),
+              "clEnqueueNDRangeKernel(contribution)");
+    }
+
+    DeviceInfo device_;
+    size_t work_group_ = 0;
+    double build_seconds_ = 0.0;
+    ContextHandle context_;
+    QueueHandle queue_;
+    ProgramHandle program_;
+    KernelHandle kernel_;
+    BufferHandle nodes_, tris_, sensors_, lights_, out_;
+    cl_uint node_count_ = 0;
+    size_t sensor_count_ = 0;
+    size_t light_capacity_ = 0, out_capacity_ = 0;
+};
+
+}  // namespace
+
+ILP_EXPORT_ESTIMATOR(OpenclEstimator, "opencl", "1.0.0",
+                     "direct light with exact visibility (OpenCL 1.2 kernels, BVH shadow rays)", 0)
