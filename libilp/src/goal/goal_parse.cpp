@@ -38,6 +38,7 @@
 //
 // All criteria of a region are ANDed. Unknown keys are errors (a typo must not silently change a
 // design); so are keys that the goal's type does not use.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -79,6 +80,18 @@ public:
             size_t colon = what.find(": ", what.find("parse error"));
             std::string reason = colon == std::string::npos ? what : what.substr(colon + 2);
             throw Error(source_, line, "column " + std::to_string(column) + ": malformed JSON: " + reason);
+        } catch (const json::exception& e) {
+            // e.g. out_of_range 406 "number overflow parsing '1e999'": no position, so find the
+            // quoted token in the text.
+            std::string what = e.what();
+            int line = 0;
+            size_t q1 = what.find('\''), q2 = q1 == std::string::npos ? q1 : what.find('\'', q1 + 1);
+            if (q2 != std::string::npos) {
+                size_t at = text_.find(what.substr(q1 + 1, q2 - q1 - 1));
+                if (at != std::string::npos) line = 1 + int(std::count(text_.begin(), text_.begin() + long(at), '\n'));
+            }
+            size_t bracket = what.find("] ");
+            throw Error(source_, line, "invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
         }
         lines_ = goal_detail::json_lines(text_);
         if (!root.is_object()) fail("", "expected a JSON object {...} at the top level");
@@ -223,8 +236,8 @@ private:
         return r;
     }
 
-    // A scalar or [r,g,b], each finite and >= 0 (NaN and infinities never reach here as JSON
-    // cannot spell them, but 1e999 can).
+    // A scalar or [r,g,b], each finite and >= 0. JSON cannot spell NaN and the reader refuses
+    // overflowing literals, but 1e300 is finite in double and not in float.
     Rgb rgb(const json& v, const std::string& path, bool scalar_ok) const {
         Rgb r;
         if (v.is_number() && scalar_ok) {
