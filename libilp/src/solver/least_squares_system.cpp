@@ -1,0 +1,127 @@
+#include "solver/least_squares_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "ilp/error.hpp"
+#include "solver/kernels.hpp"
+#include "solver/parallel.hpp"
+
+namespace ilp::solver {
+
+LeastSquaresSystem::LeastSquaresSystem(const ContributionMatrix& matrix, const SensorSet& sensors,
+                                       unsigned threads, const Progress& progress)
+    : matrix_(&matrix), threads_(resolve_threads(threads)) {
+    if (matrix.sensors() != sensors.size())
+        throw Error("contribution matrix has " + std::to_string(matrix.sensors()) +
+                    " sensors but the sensor set has " + std::to_string(sensors.size()));
+    const size_t ns = sensors.size(), nl = matrix.candidates();
+    w3_.resize(3 * ns);
+    y_.resize(3 * ns);
+    for (size_t i = 0; i < ns; ++i)
+        for (int c = 0; c < 3; ++c) {
+            w3_[3 * i + c] = sensors[i].weight;
+            y_[3 * i + c] = sensors[i].target[c];
+            yy_[c] += double(sensors[i].weight) * double(sensors[i].target[c]) * sensors[i].target[c];
+        }
+    b_.resize(nl);
+    norm_.resize(nl);
+    const size_t n3v = 3 * ns;
+    parallel_for(nl, threads_, [&](size_t begin, size_t end, unsigned worker) {
+        for (size_t j = begin; j < end; ++j) {
+            const float* col = matrix.column(j);
+            double by[3], cc[3];
+            dot3d(col, y_.data(), w3_.data(), n3v, by);
+            dot3d(col, col, w3_.data(), n3v, cc);
+            for (int c = 0; c < 3; ++c) {
+                b_[j][c] = by[c];
+                norm_[j][c] = std::sqrt(cc[c]);
+            }
+            if (worker == 0 && (j - begin) % 1024 == 0)
+                progress.report("nnls", 0.05 * double(j - begin) / double(end - begin));
+        }
+    });
+}
+
+const Rgb3& LeastSquaresSystem::gram(uint32_t j, uint32_t k) {
+    auto it = gram_.find(key(j, k));
+    if (it != gram_.end()) return it->second;
+    double g[3];
+    dot3d(column(j), column(k), w3_.data(), n3(), g);
+    return gram_[key(j, k)] = Rgb3{g[0], g[1], g[2]};
+}
+
+void LeastSquaresSystem::ensure_gram(const std::vector<uint32_t>& set) {
+    size_t missing = 0;
+    for (size_t a = 0; a < set.size(); ++a)
+        for (size_t b = a; b < set.size(); ++b) missing += gram_.count(key(set[a], set[b])) == 0;
+    if (missing < 2048) {
+        for (size_t a = 0; a < set.size(); ++a)
+            for (size_t b = a; b < set.size(); ++b) gram(set[a], set[b]);
+        return;
+    }
+    // Many pairs: one GEMM per channel on the gathered, sqrt(w)-scaled columns.
+    const size_t ns = sensors(), n = set.size();
+    Eigen::MatrixXd x(ns, n);
+    for (int c = 0; c < 3; ++c) {
+        for (size_t a = 0; a < n; ++a) {
+            const float* col = column(set[a]);
+            for (size_t i = 0; i < ns; ++i) x(i, a) = std::sqrt(double(w3_[3 * i])) * col[3 * i + c];
+        }
+        Eigen::MatrixXd g = x.transpose() * x;
+        for (size_t a = 0; a < n; ++a)
+            for (size_t b = a; b < n; ++b) gram_[key(set[a], set[b])][c] = g(a, b);
+    }
+}
+
+void LeastSquaresSystem::project_all(const float* v, std::vector<float>& out) const {
+    const size_t nl = candidates(), n3v = n3();
+    out.resize(3 * nl);
+    parallel_for(nl, threads_, [&](size_t begin, size_t end, unsigned) {
+        for (size_t j = begin; j < end; ++j) {
+            double d[3];
+            dot3f(column(j), v, n3v, d);
+            out[3 * j] = float(d[0]);
+            out[3 * j + 1] = float(d[1]);
+            out[3 * j + 2] = float(d[2]);
+        }
+    });
+}
+
+Rgb3 LeastSquaresSystem::squared_error(const std::vector<uint32_t>& set, const std::vector<Rgb3>& a) {
+    Rgb3 e = yy_;
+    for (size_t p = 0; p < set.size(); ++p) {
+        for (int c = 0; c < 3; ++c) e[c] -= 2 * a[p][c] * b_[set[p]][c];
+        for (size_t q = 0; q < set.size(); ++q) {
+            const Rgb3& g = gram(set[p], set[q]);
+            for (int c = 0; c < 3; ++c) e[c] += a[p][c] * a[q][c] * g[c];
+        }
+    }
+    for (auto& v : e) v = std::max(0.0, v);
+    return e;
+}
+
+double LeastSquaresSystem::relative_error(const Rgb3& sq) const {
+    double den = yy_[0] + yy_[1] + yy_[2];
+    return den > 0 ? 100.0 * std::sqrt((sq[0] + sq[1] + sq[2]) / den) : 0.0;
+}
+
+std::vector<float> LeastSquaresSystem::residual(const std::vector<uint32_t>& set,
+                                                const std::vector<Rgb3>& a) const {
+    const size_t n3v = n3();
+    std::vector<double> r(y_.begin(), y_.end());
+    for (size_t p = 0; p < set.size(); ++p) {
+        const float* col = column(set[p]);
+        const Rgb3& ap = a[p];
+        for (size_t e = 0; e < n3v; e += 3) {
+            r[e] -= ap[0] * col[e];
+            r[e + 1] -= ap[1] * col[e + 1];
+            r[e + 2] -= ap[2] * col[e + 2];
+        }
+    }
+    return std::vector<float>(r.begin(), r.end());
+}
+
+}  // namespace ilp::solver

@@ -1,0 +1,66 @@
+// The weighted least-squares system every solver stage shares (paper Eq. 2):
+//   minimise  sum_i w_i * sum_c (I_goal(s_i, c) - sum_j a_jc * C(j, i, c))^2,   a >= 0,
+// with the three channels independent. Built once from the contribution matrix: targets,
+// weights, A^T W y and column norms for every candidate, plus a lazily filled Gram cache for the
+// small sets that the tree and the annealing work on.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "ilp/contribution.hpp"
+#include "ilp/progress.hpp"
+#include "ilp/sensor.hpp"
+
+namespace ilp::solver {
+
+using Rgb3 = std::array<double, 3>;
+
+class LeastSquaresSystem {
+public:
+    LeastSquaresSystem(const ContributionMatrix& matrix, const SensorSet& sensors, unsigned threads,
+                       const Progress& progress = {});
+
+    size_t candidates() const { return matrix_->candidates(); }
+    size_t sensors() const { return matrix_->sensors(); }
+    size_t n3() const { return 3 * matrix_->sensors(); }
+    unsigned threads() const { return threads_; }
+    const float* column(size_t j) const { return matrix_->column(j); }
+
+    const std::vector<float>& weights3() const { return w3_; }   // w_i repeated per channel
+    const std::vector<float>& target() const { return y_; }      // I_goal, interleaved
+    const Rgb3& yy() const { return yy_; }                        // y^T W y per channel
+    const Rgb3& b(size_t j) const { return b_[j]; }               // c_j^T W y
+    const Rgb3& norm(size_t j) const { return norm_[j]; }         // sqrt(c_j^T W c_j)
+
+    // c_j^T W c_k per channel, computed once per pair and cached.
+    const Rgb3& gram(uint32_t j, uint32_t k);
+    // Fills the cache for every pair of `set` (a GEMM when many pairs are missing).
+    void ensure_gram(const std::vector<uint32_t>& set);
+
+    // out[3j + c] = sum_i C(j, i, c) * v[3i + c] for every candidate (parallel, thread-count
+    // independent). `v` is interleaved like a column.
+    void project_all(const float* v, std::vector<float>& out) const;
+
+    // Squared weighted error per channel of presence factors `a` on `set`, from the Gram cache.
+    Rgb3 squared_error(const std::vector<uint32_t>& set, const std::vector<Rgb3>& a);
+    // Relative L2 error in %: 100 * sqrt(sum_c err_c / sum_c yy_c).
+    double relative_error(const Rgb3& squared) const;
+
+    // y - sum_j a_j c_j, interleaved (double precision accumulation, float result).
+    std::vector<float> residual(const std::vector<uint32_t>& set, const std::vector<Rgb3>& a) const;
+
+private:
+    static uint64_t key(uint32_t j, uint32_t k) {
+        return j < k ? (uint64_t(j) << 32 | k) : (uint64_t(k) << 32 | j);
+    }
+    const ContributionMatrix* matrix_;
+    unsigned threads_;
+    std::vector<float> w3_, y_;
+    Rgb3 yy_{};
+    std::vector<Rgb3> b_, norm_;
+    std::unordered_map<uint64_t, Rgb3> gram_;
+};
+
+}  // namespace ilp::solver
