@@ -1,0 +1,207 @@
+// Contribution-matrix throughput of estimator_opencl next to estimator_direct (Embree), on the
+// same scenes and the same inputs in the same run: demo/apartment.obj and every scene under
+// ../shared/scenes, 10,000 lights x 1,000 floor sensors by default, median of 3.
+//
+// Also measures the first kernel build: POCL_CACHE_DIR is pointed at a fresh empty folder
+// before OpenCL is touched, so the first create() pays PoCL's full LLVM compile and the second
+// one shows what PoCL's disk cache leaves (set ILP_BENCH_KEEP_POCL_CACHE=1 to use the normal one).
+//
+//   bench_opencl [--lights N] [--sensors N] [--repeats N] [--option key=value]... [scene.obj ...]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/scene.hpp"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct Inputs {
+    std::vector<ilp::SensorPoint> sensors;
+    std::vector<ilp::Vec3> lights;
+};
+
+// Floor sensors (upward-facing triangles, area-weighted, 1e-3 above) and lights uniform in the
+// bounds shrunk by 5 %: the shape of the solver's candidate grid against a floor goal.
+Inputs sample_inputs(const ilp::Scene& scene, size_t lights, size_t sensors, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const ilp::Vec3 up = scene.up();
+    std::vector<size_t> floors;
+    std::vector<double> cdf;
+    double total = 0;
+    for (size_t i = 0; i < scene.triangle_count(); ++i) {
+        float a = scene.triangle_area(i);
+        if (!(a > 0.0f) || std::fabs(ilp::dot(scene.triangle_normal(i), up)) < 0.9f) continue;
+        floors.push_back(i);
+        total += a;
+        cdf.push_back(total);
+    }
+    if (floors.empty()) throw ilp::Error(scene.source(), 0, "no upward-facing triangles");
+    Inputs in;
+    const auto& P = scene.positions();
+    for (size_t s = 0; s < sensors; ++s) {
+        double x = u(rng) * total;
+        size_t k = std::min(size_t(std::lower_bound(cdf.begin(), cdf.end(), x) - cdf.begin()), floors.size() - 1);
+        const ilp::Triangle& tri = scene.triangles()[floors[k]];
+        float r1 = std::sqrt(u(rng)), r2 = u(rng);
+        ilp::Vec3 q = P[tri.v[0]] * (1 - r1) + P[tri.v[1]] * (r1 * (1 - r2)) + P[tri.v[2]] * (r1 * r2);
+        in.sensors.push_back({q + up * 1e-3f, up});
+    }
+    const ilp::Bounds& b = scene.bounds();
+    ilp::Vec3 lo = b.lo + b.extent() * 0.05f, ext = b.extent() * 0.9f;
+    for (size_t l = 0; l < lights; ++l)
+        in.lights.push_back({lo.x + ext.x * u(rng), lo.y + ext.y * u(rng), lo.z + ext.z * u(rng)});
+    return in;
+}
+
+struct Timing {
+    double set_scene = 0, median = 0;
+    std::vector<float> out;
+};
+
+Timing measure(ilp::RadianceEstimator& e, const ilp::Scene& scene, const Inputs& in, int repeats) {
+    Timing t;
+    auto t0 = Clock::now();
+    e.set_scene(scene);
+    e.set_sensors(in.sensors);
+    t.set_scene = seconds_since(t0);
+    t.out.assign(in.lights.size() * in.sensors.size() * 3, 0.0f);
+    std::vector<double> runs;
+    for (int r = 0; r < repeats; ++r) {
+        t0 = Clock::now();
+        e.estimate(in.lights.data(), in.lights.size(), 0, in.sensors.size(), t.out.data(), nullptr);
+        runs.push_back(seconds_since(t0));
+    }
+    std::sort(runs.begin(), runs.end());
+    t.median = runs[runs.size() / 2];
+    return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    size_t lights = 10000, sensors = 1000;
+    int repeats = 3;
+    ilp::EstimatorOptions ocl_options;
+    std::vector<std::string> scenes;
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        auto next = [&]() -> std::string {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "%s needs a value\n", a.c_str());
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (a == "--lights") lights = std::stoul(next());
+        else if (a == "--sensors") sensors = std::stoul(next());
+        else if (a == "--repeats") repeats = std::max(1, std::stoi(next()));
+        else if (a == "--option") ocl_options.push_back(ilp::parse_estimator_option(next()));
+        else scenes.push_back(a);
+    }
+
+    std::string cache_note = "PoCL's usual kernel cache";
+    std::string fresh_cache;
+    if (!std::getenv("ILP_BENCH_KEEP_POCL_CACHE")) {
+        std::string tmpl = (fs::temp_directory_path() / "ilp_bench_pocl.XXXXXX").string();
+        std::vector<char> buf(tmpl.begin(), tmpl.end());
+        buf.push_back('\0');
+        if (mkdtemp(buf.data())) {
+            fresh_cache = buf.data();
+            setenv("POCL_CACHE_DIR", fresh_cache.c_str(), 1);  // before anything loads OpenCL
+            cache_note = "a fresh, empty POCL_CACHE_DIR";
+        }
+    }
+
+    try {
+        ilp::PluginRegistry registry;
+        auto t0 = Clock::now();
+        auto ocl = registry.create("opencl", ocl_options);
+        double cold = seconds_since(t0);
+        t0 = Clock::now();
+        { auto second = registry.create("opencl", ocl_options); }
+        double warm = seconds_since(t0);
+        auto direct = registry.create("direct");
+        std::string details;
+        for (const auto& r : registry.records())
+            if (r.info.name == "opencl") details = r.info.details;
+        std::printf("estimator_opencl devices:\n%s\n", details.c_str());
+        std::printf("opencl create() incl. kernel build: first %.3f s (%s), second %.3f s (cache hit)\n\n",
+                    cold, cache_note.c_str(), warm);
+
+        if (scenes.empty()) {
+            std::string demo = std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj";
+            if (fs::exists(demo)) scenes.push_back(demo);
+            else std::printf("note: %s absent\n", demo.c_str());
+            fs::path root = ILP_SHARED_SCENES;
+            std::vector<std::string> shared;
+            if (fs::is_directory(root)) {
+                for (const auto& dir : fs::directory_iterator(root))
+                    if (dir.is_directory())
+                        for (const auto& f : fs::directory_iterator(dir.path()))
+                            if (f.path().extension() == ".obj") shared.push_back(f.path().string());
+            } else {
+                std::printf("note: shared scenes folder %s absent: only the demo is measured\n",
+                            root.string().c_str());
+            }
+            std::sort(shared.begin(), shared.end());
+            scenes.insert(scenes.end(), shared.begin(), shared.end());
+        }
+
+        std::printf("%zu lights x %zu sensors per scene, median of %d; Mpairs/s counts every (light, sensor)"
+                    " entry, Mrays/s only the front-facing ones that trace a shadow ray\n\n",
+                    lights, sensors, repeats);
+        std::printf("%-26s %9s %7s | %8s %8s %8s | %8s %8s %8s | %7s %9s\n", "scene", "triangles", "front%",
+                    "direct s", "Mpairs/s", "Mrays/s", "opencl s", "Mpairs/s", "Mrays/s", "ocl/dir",
+                    "vis.diff%");
+        for (const auto& path : scenes) {
+            ilp::Scene scene = ilp::Scene::load(path);
+            Inputs in = sample_inputs(scene, lights, sensors, 2024);
+            size_t front = 0;
+            for (const auto& l : in.lights)
+                for (const auto& s : in.sensors)
+                    if (ilp::dot(s.normal, l - s.position) > 0) ++front;
+            Timing d = measure(*direct, scene, in, repeats);
+            Timing o = measure(*ocl, scene, in, repeats);
+            size_t differs = 0;
+            for (size_t i = 0; i < d.out.size(); i += 3) differs += (d.out[i] > 0) != (o.out[i] > 0);
+            const double pairs = double(lights) * double(sensors);
+            std::printf("%-26s %9zu %6.1f%% | %8.3f %8.2f %8.2f | %8.3f %8.2f %8.2f | %7.3f %9.4f\n",
+                        fs::path(path).filename().string().c_str(), scene.triangle_count(),
+                        100.0 * double(front) / pairs, d.median, pairs / d.median * 1e-6,
+                        double(front) / d.median * 1e-6, o.median, pairs / o.median * 1e-6,
+                        double(front) / o.median * 1e-6, d.median / o.median, 100.0 * double(differs) / pairs);
+            std::printf("%-26s set_scene+set_sensors: direct %.3f s, opencl %.3f s (BVH build + upload)\n", "",
+                        d.set_scene, o.set_scene);
+            std::fflush(stdout);
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_opencl: %s\n", e.what());
+        if (!fresh_cache.empty()) fs::remove_all(fresh_cache);
+        return 1;
+    }
+    if (!fresh_cache.empty()) {
+        std::error_code ec;
+        fs::remove_all(fresh_cache, ec);
+    }
+    return 0;
+}
