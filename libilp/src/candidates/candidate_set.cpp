@@ -1,0 +1,335 @@
+// Candidate lights (paper §3.3): a fine grid over the free space, thinned by filters in a fixed
+// order, each reported with how many candidates remain:
+//   grid -> free space -> away from goal -> near geometry (optional) -> sees a sensor (optional)
+// or, with a mounting constraint, points on the mounting surfaces instead of the grid:
+//   mounting -> free space -> away from goal -> sees a sensor (optional)
+// "Near geometry" (paper §4) uses the exact closest-surface distance from Embree point queries
+// rather than a voxelised, dilated mesh: it costs one query per surviving cell and has no
+// voxelisation error.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <string>
+#include <unordered_map>
+
+#include "candidates/constraint.hpp"
+#include "geometry/parallel.hpp"
+#include "geometry/random.hpp"
+#include "geometry/ray_scene.hpp"
+#include "geometry/surface_sampling.hpp"
+#include "goal/measured_side.hpp"
+#include "ilp/candidates.hpp"
+#include "ilp/error.hpp"
+#include "ilp/scene.hpp"
+
+namespace ilp {
+
+namespace {
+
+constexpr size_t kMaxCells = size_t(1) << 26;  // 67M cells: 8 bytes of flags each is still sane
+
+// Sensors bucketed by a cubic cell of side `radius`: a point's neighbours within `radius` lie in
+// the 27 surrounding buckets, so "nearest sensor closer than d" costs O(local density).
+class SensorHash {
+public:
+    SensorHash(const SensorSet& sensors, float radius) : sensors_(sensors), r_(radius) {
+        for (uint32_t i = 0; i < sensors.size(); ++i) buckets_[key(cell_of(sensors[i].position))].push_back(i);
+    }
+    bool any_within(Vec3 p) const {
+        if (sensors_.empty()) return false;
+        auto c = cell_of(p);
+        float r2 = r_ * r_;
+        for (int64_t dz = -1; dz <= 1; ++dz)
+            for (int64_t dy = -1; dy <= 1; ++dy)
+                for (int64_t dx = -1; dx <= 1; ++dx) {
+                    auto it = buckets_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
+                    if (it == buckets_.end()) continue;
+                    for (uint32_t i : it->second) {
+                        Vec3 d = sensors_[i].position - p;
+                        if (dot(d, d) < r2) return true;
+                    }
+                }
+        return false;
+    }
+
+private:
+    struct Cell { int64_t v[3]; int64_t operator[](int i) const { return v[i]; } };
+    Cell cell_of(Vec3 p) const {
+        return {{int64_t(std::floor(p.x / r_)), int64_t(std::floor(p.y / r_)), int64_t(std::floor(p.z / r_))}};
+    }
+    static uint64_t key(Cell c) {
+        // 21 bits per axis covers 2M cells of any size in each direction around the origin.
+        auto f = [](int64_t v) { return uint64_t(v + (int64_t(1) << 20)) & 0x1FFFFFu; };
+        return f(c[0]) | (f(c[1]) << 21) | (f(c[2]) << 42);
+    }
+    const SensorSet& sensors_;
+    float r_;
+    std::unordered_map<uint64_t, std::vector<uint32_t>> buckets_;
+};
+
+// Whether p sees at least one sensor's measured side. Sensors are visited from a per-candidate
+// start with a stride coprime to their count, so neighbouring candidates probe different
+// sensors first and visible candidates exit after a few rays.
+bool sees_a_sensor(const geometry::RayScene& rays, const SensorSet& sensors, Vec3 p, uint64_t salt) {
+    const size_t n = sensors.size();
+    if (n == 0) return false;
+    static const uint64_t primes[] = {7919, 104729, 1299709, 15485863, 32452843};
+    uint64_t stride = 1;
+    for (uint64_t q : primes)
+        if (n % q != 0) { stride = q % n == 0 ? 1 : q; break; }
+    uint64_t at = geometry::Random(salt).next() % n;
+    const float eps = rays.epsilon();
+    for (size_t k = 0; k < n; ++k, at = (at + stride) % n) {
+        const Sensor& s = sensors[at];
+        if (!(dot(s.normal, p - s.position) > 0)) continue;
+        if (!rays.occluded(s.position, p, eps)) return true;
+    }
+    return false;
+}
+
+std::string fmt(float v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", double(v));
+    return buf;
+}
+
+[[noreturn]] void nothing_left(const Scene& scene, const std::string& filter, const CandidateOptions& o,
+                               size_t before, const SensorSet& sensors) {
+    std::string advice;
+    if (filter == "grid")
+        advice = "the candidate domain holds no cell; check CandidateOptions::box (--box) and cell_size";
+    else if (filter == "mounting")
+        advice = "the mounting surfaces offer no point inside the candidate domain; check the mounting "
+                 "selector and box";
+    else if (filter == "free space")
+        advice = "every cell lies within min_distance_geometry = " + fmt(o.min_distance_geometry) +
+                 " of a surface; lower it (--min-distance-geometry) or use a finer cell_size";
+    else if (filter == "away from goal")
+        advice = "every remaining cell lies within min_distance_goal = " + fmt(o.min_distance_goal) +
+                 " of a sensor; lower it (--min-distance-goal)";
+    else if (filter == "near geometry")
+        advice = "no remaining cell lies within near_geometry = " + fmt(o.near_geometry) +
+                 " of a surface; raise it (--near-geometry) or use a finer cell_size";
+    else
+        advice = sensors.empty() ? "there are no sensors to see"
+                                 : "no remaining candidate sees the measured side of any sensor; check "
+                                   "the goal regions' facing/side, or turn require_visible off";
+    throw Error(scene.source(), 0,
+                "candidates: the \"" + filter + "\" filter removed the last " + std::to_string(before) +
+                    " candidates: " + advice);
+}
+
+}  // namespace
+
+bool CandidateSet::Constraint::admissible(Vec3 p) const {
+    if (!domain.contains(p)) return false;
+    if (free_distance > 0 && rays->within(p, free_distance)) return false;
+    if (near_geometry > 0 && !rays->within(p, near_geometry)) return false;
+    if (mounting && !mounting->within(p, mounting_distance)) return false;
+    if (!use_cells) return true;
+    Vec3 q = (p - cells.origin) / cells.cell;
+    int64_t i = int64_t(std::floor(q.x)), j = int64_t(std::floor(q.y)), k = int64_t(std::floor(q.z));
+    if (cells.get(i, j, k)) return true;
+    // p's own cell was dropped (its centre may sit in a wall while p is free): accept p when it
+    // has a clear line to a neighbouring surviving cell centre, i.e. lies in the same open space
+    // and not inside a closed solid.
+    for (int64_t dz = -1; dz <= 1; ++dz)
+        for (int64_t dy = -1; dy <= 1; ++dy)
+            for (int64_t dx = -1; dx <= 1; ++dx) {
+                if (!cells.get(i + dx, j + dy, k + dz)) continue;
+                if (!rays->occluded(p, cells.centre(i + dx, j + dy, k + dz), rays->epsilon())) return true;
+            }
+    return false;
+}
+
+bool CandidateSet::admissible(Vec3 p) const {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return false;
+    if (!constraint_) return domain_.contains(p);
+    return constraint_->admissible(p);
+}
+
+CandidateSet CandidateSet::from_positions(std::vector<Vec3> positions, Bounds domain) {
+    CandidateSet c;
+    c.positions_ = std::move(positions);
+    c.domain_ = domain;
+    c.report_.push_back({"explicit", c.positions_.size()});
+    return c;
+}
+
+CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, const CandidateOptions& o) {
+    auto bad = [&](const std::string& m) { throw Error(scene.source(), 0, "candidates: " + m); };
+    if (!(o.min_distance_geometry >= 0) || !std::isfinite(o.min_distance_geometry)) bad("min_distance_geometry must be >= 0");
+    if (!(o.min_distance_goal >= 0) || !std::isfinite(o.min_distance_goal)) bad("min_distance_goal must be >= 0");
+    if (!(o.near_geometry >= 0) || !std::isfinite(o.near_geometry)) bad("near_geometry must be >= 0");
+    if (!(o.cell_size >= 0) || !std::isfinite(o.cell_size)) bad("cell_size must be >= 0");
+    if (o.cell_size == 0 && o.target_count == 0) bad("target_count must be > 0 when cell_size is 0");
+    if (!(o.mounting_offset > 0) && o.mounting) bad("mounting_offset must be > 0");
+
+    CandidateSet out;
+    auto constraint = std::make_shared<Constraint>();
+    auto rays = std::make_shared<geometry::RayScene>(scene);
+    constraint->rays = rays;
+
+    Bounds domain = o.box ? *o.box : scene.bounds();
+    if (!o.box && !o.mounting) {
+        domain.lo = domain.lo + Vec3(1, 1, 1) * o.min_distance_geometry;
+        domain.hi = domain.hi - Vec3(1, 1, 1) * o.min_distance_geometry;
+    }
+    if (domain.empty()) bad("the candidate domain is empty (a scene or box thinner than 2 x min_distance_geometry?)");
+    Vec3 ext = domain.extent();
+    float cell = o.cell_size;
+    if (cell == 0) {
+        double volume = double(ext.x) * ext.y * ext.z;
+        if (!(volume > 0)) bad("the candidate domain is flat; give a box or a cell_size");
+        cell = float(std::cbrt(volume / double(o.target_count)));
+    }
+    int64_t n[3];
+    for (int a = 0; a < 3; ++a) {
+        // Rounded, and centred in the domain, so every centre lies inside it (see grid below).
+        n[a] = std::max<int64_t>(1, int64_t(std::llround(double(ext[a]) / cell)));
+    }
+    if (double(n[0]) * double(n[1]) * double(n[2]) > double(kMaxCells))
+        bad("a cell size of " + fmt(cell) + " gives " + fmt(float(double(n[0]) * n[1] * n[2])) +
+            " cells; use a larger cell_size or a smaller target_count");
+    CellGrid& grid = constraint->cells;
+    grid.cell = cell;
+    for (int a = 0; a < 3; ++a) {
+        grid.n[a] = n[a];
+        grid.origin[a] = domain.center()[a] - 0.5f * float(n[a]) * cell;
+    }
+    out.cell_size_ = cell;
+    out.domain_ = domain;
+    constraint->domain = domain;
+    constraint->free_distance = o.min_distance_geometry;
+    constraint->near_geometry = o.near_geometry;
+
+    std::vector<Vec3> pts;
+    std::vector<size_t> cell_of;  // grid cell of each point (grid mode)
+
+    if (!o.mounting) {
+        pts.reserve(grid.size());
+        for (int64_t k = 0; k < n[2]; ++k)
+            for (int64_t j = 0; j < n[1]; ++j)
+                for (int64_t i = 0; i < n[0]; ++i) {
+                    Vec3 c = grid.centre(i, j, k);
+                    // Grid rounding may push an outermost centre a hair outside a thin domain.
+                    pts.push_back(min(max(c, domain.lo), domain.hi));
+                    cell_of.push_back(grid.index(i, j, k));
+                }
+        out.report_.push_back({"grid", pts.size()});
+        if (pts.empty()) nothing_left(scene, "grid", o, 0, sensors);
+    } else {
+        std::vector<uint32_t> tris;
+        try {
+            tris = o.mounting->select(scene, "mounting");
+        } catch (const Error& e) {
+            bad(e.what());
+        }
+        geometry::AreaTable table = geometry::area_table(scene, tris);
+        if (table.triangles.empty()) bad("the mounting selector selects no triangles");
+        size_t count = size_t(std::max(1.0, std::round(table.total() / (double(cell) * cell))));
+        if (count > kMaxCells) bad("the mounting surfaces would hold " + std::to_string(count) + " candidates; use a larger cell_size");
+        geometry::Random rng(geometry::stream_seed(0x6D6F756E74ull, 0));  // "mount": fixed, reproducible
+        auto samples = geometry::sample_area(scene, table, count, rng);
+        goal_detail::SideResolver sides(scene, *o.mounting);
+        std::vector<uint32_t> used;
+        for (const auto& s : samples) used.push_back(s.triangle);
+        sides.prepare(used, [&]() -> const geometry::RayScene& { return *rays; });
+        Bounds loose = domain;
+        loose.lo = loose.lo - Vec3(1, 1, 1) * o.mounting_offset;
+        loose.hi = loose.hi + Vec3(1, 1, 1) * o.mounting_offset;
+        for (const auto& s : samples) {
+            Vec3 p = s.position + sides.normal(s.triangle) * o.mounting_offset;
+            if (loose.contains(p)) pts.push_back(p);
+        }
+        out.domain_ = loose;
+        constraint->domain = loose;
+        for (int a = 0; a < 3; ++a) {
+            n[a] = int64_t(std::ceil(double(loose.extent()[a]) / cell)) + 1;
+            grid.n[a] = n[a];
+            grid.origin[a] = loose.lo[a] - 0.5f * cell;
+        }
+        if (double(n[0]) * double(n[1]) * double(n[2]) > double(kMaxCells))
+            bad("the mounting domain needs too many cells of size " + fmt(cell) + "; use a larger cell_size");
+        // Lights sit mounting_offset off the surface; keep them off every surface by a margin
+        // below that, whatever min_distance_geometry says, or the filter would undo the mounting.
+        constraint->free_distance = std::min(o.min_distance_geometry, 0.5f * o.mounting_offset);
+        constraint->near_geometry = 0;
+        constraint->mounting = std::make_shared<geometry::RayScene>(scene, table.triangles);
+        constraint->mounting_distance = 2.0f * o.mounting_offset;
+        out.report_.push_back({"mounting", pts.size()});
+        if (pts.empty()) nothing_left(scene, "mounting", o, count, sensors);
+    }
+
+    // keep[i]: 1 while point i survives; flags are per point so threads never share a byte.
+    std::vector<uint8_t> keep(pts.size(), 1);
+    auto remaining = [&] { return size_t(std::count(keep.begin(), keep.end(), uint8_t(1))); };
+    auto apply = [&](const char* name, auto predicate, size_t chunk) {
+        size_t before = remaining();
+        geometry::parallel_for(pts.size(), chunk, [&](size_t lo, size_t hi) {
+            for (size_t i = lo; i < hi; ++i)
+                if (keep[i] && !predicate(i)) keep[i] = 0;
+        });
+        size_t after = remaining();
+        out.report_.push_back({name, after});
+        if (after == 0) nothing_left(scene, name, o, before, sensors);
+    };
+
+    const float free_d = constraint->free_distance;
+    apply("free space", [&](size_t i) { return free_d <= 0 || !rays->within(pts[i], free_d); }, 1024);
+
+    // Visibility is decided for every free cell, not only those away from the goal: admissible()
+    // needs it for the cells near the goal too, and those are the cheap ones (they see a sensor
+    // with the first rays).
+    std::vector<uint8_t> near_ok(pts.size(), 1);
+    if (o.near_geometry > 0 && !o.mounting) {
+        geometry::parallel_for(pts.size(), 1024, [&](size_t lo, size_t hi) {
+            for (size_t i = lo; i < hi; ++i)
+                if (keep[i]) near_ok[i] = rays->within(pts[i], o.near_geometry) ? 1 : 0;
+        });
+    }
+    std::vector<uint8_t> visible(pts.size(), 1);
+    if (o.require_visible) {
+        geometry::parallel_for(pts.size(), 64, [&](size_t lo, size_t hi) {
+            for (size_t i = lo; i < hi; ++i)
+                if (keep[i] && near_ok[i]) visible[i] = sees_a_sensor(*rays, sensors, pts[i], i) ? 1 : 0;
+        });
+        if (!o.mounting) {
+            constraint->use_cells = true;
+            grid.allocate();
+            for (size_t i = 0; i < pts.size(); ++i)
+                if (keep[i] && near_ok[i] && visible[i]) grid.set(cell_of[i]);
+        }
+    }
+
+    if (o.min_distance_goal > 0) {
+        SensorHash hash(sensors, o.min_distance_goal);
+        apply("away from goal", [&](size_t i) { return !hash.any_within(pts[i]); }, 1024);
+    } else {
+        apply("away from goal", [](size_t) { return true; }, 1 << 20);
+    }
+    if (o.near_geometry > 0 && !o.mounting) apply("near geometry", [&](size_t i) { return near_ok[i] != 0; }, 1 << 16);
+    if (o.require_visible) apply("sees a sensor", [&](size_t i) { return visible[i] != 0; }, 1 << 16);
+
+    if (o.mounting && o.require_visible) {
+        // Mounted candidates are not on the grid: record their cells so that admissible() keeps
+        // refined lights in the open space they were found in.
+        constraint->use_cells = true;
+        grid.allocate();
+        for (size_t i = 0; i < pts.size(); ++i) {
+            if (!(keep[i] && visible[i])) continue;
+            Vec3 q = (pts[i] - grid.origin) / grid.cell;
+            int64_t a = int64_t(std::floor(q.x)), b = int64_t(std::floor(q.y)), c = int64_t(std::floor(q.z));
+            if (a >= 0 && b >= 0 && c >= 0 && a < n[0] && b < n[1] && c < n[2]) grid.set(grid.index(a, b, c));
+        }
+    }
+
+    for (size_t i = 0; i < pts.size(); ++i)
+        if (keep[i]) out.positions_.push_back(pts[i]);
+    out.constraint_ = constraint;
+    return out;
+}
+
+}  // namespace ilp

@@ -1,0 +1,48 @@
+// What admissible() needs after build(): the geometry queries and a compact record of which
+// grid cells survived the free-space and visibility filters (paper §3.6 keeps refined lights
+// where candidates could have been).
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "geometry/ray_scene.hpp"
+#include "ilp/candidates.hpp"
+
+namespace ilp {
+
+// A bitset over a regular grid of cells; cell (i, j, k) has centre origin + (i+½, j+½, k+½)·cell.
+struct CellGrid {
+    Vec3 origin;
+    float cell = 1;
+    int64_t n[3] = {0, 0, 0};
+    std::vector<uint64_t> bits;
+
+    size_t size() const { return size_t(n[0] * n[1] * n[2]); }
+    size_t index(int64_t i, int64_t j, int64_t k) const { return size_t((k * n[1] + j) * n[0] + i); }
+    Vec3 centre(int64_t i, int64_t j, int64_t k) const {
+        return origin + Vec3(float(i) + 0.5f, float(j) + 0.5f, float(k) + 0.5f) * cell;
+    }
+    void set(size_t idx) { bits[idx >> 6] |= uint64_t(1) << (idx & 63); }
+    bool get(size_t idx) const { return (bits[idx >> 6] >> (idx & 63)) & 1; }
+    bool get(int64_t i, int64_t j, int64_t k) const {
+        if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2]) return false;
+        return get(index(i, j, k));
+    }
+    void allocate() { bits.assign((size() + 63) / 64, 0); }
+};
+
+struct CandidateSet::Constraint {
+    Bounds domain;
+    std::shared_ptr<const geometry::RayScene> rays;       // the whole scene
+    std::shared_ptr<const geometry::RayScene> mounting;   // mounting surfaces only (or null)
+    float free_distance = 0;      // closest surface must be at least this far
+    float near_geometry = 0;      // > 0: some surface within this distance
+    float mounting_distance = 0;  // mounting: some mounting surface within this distance
+    bool use_cells = false;       // false: no visibility record (require_visible was off)
+    CellGrid cells;               // cells that passed free space (+ near geometry) and visibility
+
+    bool admissible(Vec3 p) const;
+};
+
+}  // namespace ilp
