@@ -3,8 +3,9 @@
 #
 # Builds an estimator plugin as a loadable module that sees only the plugin SDK (plugin_abi.h,
 # plugin.hpp: headers, nothing to link) and exports only ilp_plugin_entry: hidden visibility,
-# and symbols of static libraries it links are kept out of its dynamic symbol table, so two
-# plugins bundling different copies of a library cannot interpose on each other.
+# plus (on ELF) a linker version script, since template instantiations from the standard
+# library and symbols of static libraries escape -fvisibility=hidden; two plugins bundling
+# different copies of a library then cannot interpose on each other or on the host.
 #
 # This one file serves two callers:
 #  - the libilp source tree: the module goes to ILP_PLUGIN_OUTPUT_DIRECTORY (the folder beside
@@ -48,7 +49,12 @@ function(ilp_add_estimator_plugin target)
   set_target_properties(${target} PROPERTIES
     PREFIX "" CXX_VISIBILITY_PRESET hidden C_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   if(CMAKE_SYSTEM_NAME MATCHES "Linux|BSD")
-    target_link_options(${target} PRIVATE "LINKER:--exclude-libs,ALL")
+    set(map "${CMAKE_BINARY_DIR}/ilp_plugin_exports.map")
+    if(NOT EXISTS "${map}")
+      file(WRITE "${map}" "{\n  global: ilp_plugin_entry;\n  local: *;\n};\n")
+    endif()
+    target_link_options(${target} PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--version-script=${map}")
+    set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS "${map}")
   endif()
 
   if(in_tree)
