@@ -127,19 +127,34 @@ bool CandidateSet::Constraint::admissible(Vec3 p) const {
     if (!domain.contains(p)) return false;
     if (free_distance > 0 && rays->within(p, free_distance)) return false;
     if (near_geometry > 0 && !rays->within(p, near_geometry)) return false;
-    if (mounting && !mounting->within(p, mounting_distance)) return false;
+    if (mounting) {
+        auto c = mounting->closest(p, mounting_distance);
+        if (!c) return false;
+        auto it = mounting_normals.find(c->triangle);
+        if (it == mounting_normals.end() || !(dot(p - c->point, it->second) > 0)) return false;
+    }
     if (!use_cells) return true;
     Vec3 q = (p - cells.origin) / cells.cell;
     int64_t i = int64_t(std::floor(q.x)), j = int64_t(std::floor(q.y)), k = int64_t(std::floor(q.z));
-    if (cells.get(i, j, k)) return true;
-    // p's own cell was dropped (its centre may sit in a wall while p is free): accept p when it
-    // has a clear line to a neighbouring surviving cell centre, i.e. lies in the same open space
-    // and not inside a closed solid.
+    if (mounted) {
+        // Mounted candidates lie off the cell centres; the side test above already keeps p in
+        // front of its surface, so being near a surviving candidate is enough.
+        for (int64_t dz = -1; dz <= 1; ++dz)
+            for (int64_t dy = -1; dy <= 1; ++dy)
+                for (int64_t dx = -1; dx <= 1; ++dx)
+                    if (cells.get(i + dx, j + dy, k + dz)) return true;
+        return false;
+    }
+    // p is admissible when a clear line joins it to the centre of a surviving cell (its own or
+    // a neighbour): it is then in the same open space, not behind a wall nor inside a solid,
+    // even where p's own cell centre was dropped or lies on the other side of a thin wall.
+    const float eps = rays->epsilon();
+    if (cells.get(i, j, k) && !rays->occluded(p, cells.centre(i, j, k), eps)) return true;
     for (int64_t dz = -1; dz <= 1; ++dz)
         for (int64_t dy = -1; dy <= 1; ++dy)
             for (int64_t dx = -1; dx <= 1; ++dx) {
-                if (!cells.get(i + dx, j + dy, k + dz)) continue;
-                if (!rays->occluded(p, cells.centre(i + dx, j + dy, k + dz), rays->epsilon())) return true;
+                if ((dx | dy | dz) == 0 || !cells.get(i + dx, j + dy, k + dz)) continue;
+                if (!rays->occluded(p, cells.centre(i + dx, j + dy, k + dz), eps)) return true;
             }
     return false;
 }
@@ -234,9 +249,8 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         geometry::Random rng(geometry::stream_seed(0x6D6F756E74ull, 0));  // "mount": fixed, reproducible
         auto samples = geometry::sample_area(scene, table, count, rng);
         goal_detail::SideResolver sides(scene, *o.mounting);
-        std::vector<uint32_t> used;
-        for (const auto& s : samples) used.push_back(s.triangle);
-        sides.prepare(used, [&]() -> const geometry::RayScene& { return *rays; });
+        sides.prepare(table.triangles, [&]() -> const geometry::RayScene& { return *rays; });
+        for (uint32_t t : table.triangles) constraint->mounting_normals[t] = sides.normal(t);
         Bounds loose = domain;
         loose.lo = loose.lo - Vec3(1, 1, 1) * o.mounting_offset;
         loose.hi = loose.hi + Vec3(1, 1, 1) * o.mounting_offset;
@@ -317,6 +331,7 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         // Mounted candidates are not on the grid: record their cells so that admissible() keeps
         // refined lights in the open space they were found in.
         constraint->use_cells = true;
+        constraint->mounted = true;
         grid.allocate();
         for (size_t i = 0; i < pts.size(); ++i) {
             if (!(keep[i] && visible[i])) continue;

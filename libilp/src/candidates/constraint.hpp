@@ -4,6 +4,7 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "geometry/ray_scene.hpp"
@@ -38,7 +39,9 @@ struct CandidateSet::Constraint {
     std::shared_ptr<const geometry::RayScene> mounting;   // mounting surfaces only (or null)
     float free_distance = 0;      // closest surface must be at least this far
     float near_geometry = 0;      // > 0: some surface within this distance
-    float mounting_distance = 0;  // mounting: some mounting surface within this distance
+    float mounting_distance = 0;  // mounting: some mounting surface within this distance ...
+    std::unordered_map<uint32_t, Vec3> mounting_normals;  // ... on its measured side
+    bool mounted = false;         // cells record candidate positions, not free cell centres
     bool use_cells = false;       // false: no visibility record (require_visible was off)
     CellGrid cells;               // cells that passed free space (+ near geometry) and visibility
 

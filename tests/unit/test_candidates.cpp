@@ -1,0 +1,288 @@
+// Candidate lights: the grid, its filters (in their order), mounting, and admissible().
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "geometry/ray_scene.hpp"
+#include "ilp/candidates.hpp"
+#include "ilp/error.hpp"
+#include "ilp/goal.hpp"
+#include "ilp/scene.hpp"
+#include "unit/test_goal_builder.inc"
+
+using ilp::Vec3;
+
+namespace {
+
+float segment_distance(Vec3 p, Vec3 a, Vec3 b) {
+    Vec3 ab = b - a;
+    float t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0f, 1.0f);
+    return length(p - (a + ab * t));
+}
+
+// Reference point-triangle distance (plane projection + edges), independent of the library's.
+float triangle_distance(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
+    Vec3 n = cross(b - a, c - a);
+    float nn = dot(n, n);
+    Vec3 q = p - n * (dot(p - a, n) / nn);
+    float u = dot(cross(c - b, q - b), n) / nn, v = dot(cross(a - c, q - c), n) / nn, w = 1 - u - v;
+    if (u >= 0 && v >= 0 && w >= 0) return length(p - q);
+    return std::min({segment_distance(p, a, b), segment_distance(p, b, c), segment_distance(p, c, a)});
+}
+
+float scene_distance(const ilp::Scene& s, Vec3 p) {
+    float best = std::numeric_limits<float>::infinity();
+    for (const auto& t : s.triangles())
+        best = std::min(best, triangle_distance(p, s.positions()[t.v[0]], s.positions()[t.v[1]], s.positions()[t.v[2]]));
+    return best;
+}
+
+// The 4 x 2.5 x 3 room with a closed, floating solid cube (1..2, 0.3..1.3, 1..2), so the floor
+// sensors under it are outside it.
+ilp::Scene furnished_room() {
+    ilp_test_goal::Builder b;
+    b.box({0, 0, 0}, {4, 2.5f, 3}, true, "room");
+    b.box({1, 0.3f, 1}, {2, 1.3f, 2}, false, "cube", false, "furniture", "furniture", "furniture");
+    return b.scene("room.obj");
+}
+
+ilp::SensorSet floor_sensors(const ilp::Scene& s, int n = 300) {
+    ilp::Goal g = ilp::Goal::parse("{\"sensors\": " + std::to_string(n) +
+                                   ", \"regions\": [{\"group\": \"floor_room\", \"facing\": \"up\", \"target\": 100}]}");
+    return ilp::sample_sensors(s, g);
+}
+
+bool inside_cube(Vec3 p) { return p.x > 1 && p.x < 2 && p.y > 0.3f && p.y < 1.3f && p.z > 1 && p.z < 2; }
+bool inside_room(Vec3 p) { return p.x > 0 && p.x < 4 && p.y > 0 && p.y < 2.5f && p.z > 0 && p.z < 3; }
+
+ilp::CandidateOptions grid_options() {
+    ilp::CandidateOptions o;
+    o.cell_size = 0.2f;
+    ilp::Bounds box;
+    box.lo = {-1, -1, -1};
+    box.hi = {5, 3.4f, 4};  // larger than the room: the outside must be filtered away
+    o.box = box;
+    return o;
+}
+
+}  // namespace
+
+TEST_CASE("candidates: ray scene queries") {
+    ilp::Scene s = furnished_room();
+    ilp::geometry::RayScene rays(s);
+    // distances from the room centre line: floor 0, ceiling 2.5, cube top 1.3
+    auto hit = rays.intersect({3, 2, 1.5f}, {0, -1, 0});
+    REQUIRE(hit.has_value());
+    CHECK(hit->distance == doctest::Approx(2.0));
+    CHECK(s.groups()[s.triangles()[hit->triangle].group] == "floor_room");
+    hit = rays.intersect({1.5f, 2, 1.5f}, {0, -1, 0});
+    REQUIRE(hit.has_value());
+    CHECK(hit->distance == doctest::Approx(0.7));
+    CHECK(rays.occluded({1.5f, 2, 1.5f}, {1.5f, 0.01f, 1.5f}, 1e-4f));
+    CHECK_FALSE(rays.occluded({3, 2, 1.5f}, {3, 0.01f, 1.5f}, 1e-4f));
+    CHECK_FALSE(rays.intersect({3, 2, 1.5f}, {0, -1, 0}, 0, 1.5f).has_value());
+    // closest surface: matches the brute-force reference
+    for (Vec3 p : {Vec3(3, 1.2f, 1.5f), Vec3(0.3f, 2.4f, 0.2f), Vec3(1.5f, 0.8f, 1.5f), Vec3(2.3f, 1.4f, 2.2f)}) {
+        auto c = rays.closest(p);
+        REQUIRE(c.has_value());
+        CHECK(c->distance == doctest::Approx(scene_distance(s, p)).epsilon(1e-4));
+        CHECK(length(c->point - p) == doctest::Approx(c->distance).epsilon(1e-4));
+        CHECK(rays.within(p, c->distance * 1.01f));
+        CHECK_FALSE(rays.within(p, c->distance * 0.99f));
+    }
+    CHECK_FALSE(rays.closest({3, 1.2f, 1.5f}, 0.1f).has_value());
+    // a subset scene reports indices into the full scene
+    std::vector<uint32_t> ceiling;
+    for (uint32_t t = 0; t < s.triangle_count(); ++t)
+        if (s.groups()[s.triangles()[t].group] == "ceiling_room") ceiling.push_back(t);
+    ilp::geometry::RayScene only(s, ceiling);
+    auto up = only.intersect({3, 0.5f, 1.5f}, {0, 1, 0});
+    REQUIRE(up.has_value());
+    CHECK(up->distance == doctest::Approx(2.0));
+    CHECK(s.groups()[s.triangles()[up->triangle].group] == "ceiling_room");
+    CHECK(only.closest({3, 0.5f, 1.5f})->distance == doctest::Approx(2.0));
+}
+
+TEST_CASE("candidates: the filters keep free, visible cells away from the goal") {
+    ilp::Scene s = furnished_room();
+    ilp::SensorSet sensors = floor_sensors(s);
+    ilp::CandidateOptions o = grid_options();
+    ilp::CandidateSet c = ilp::CandidateSet::build(s, sensors, o);
+
+    const auto& r = c.report();
+    REQUIRE(r.size() == 4);
+    CHECK(r[0].filter == "grid");
+    CHECK(r[1].filter == "free space");
+    CHECK(r[2].filter == "away from goal");
+    CHECK(r[3].filter == "sees a sensor");
+    CHECK(r[0].remaining == 30 * 22 * 25);  // 6 x 4.4 x 5 at 0.2
+    for (size_t i = 1; i < r.size(); ++i) CHECK(r[i].remaining <= r[i - 1].remaining);
+    CHECK(r.back().remaining == c.size());
+    CHECK(c.cell_size() == doctest::Approx(0.2));
+    REQUIRE(c.size() > 100);
+
+    for (Vec3 p : c.positions()) {
+        CHECK(scene_distance(s, p) >= o.min_distance_geometry);
+        float nearest = std::numeric_limits<float>::infinity();
+        for (const auto& x : sensors) nearest = std::min(nearest, length(x.position - p));
+        CHECK(nearest >= o.min_distance_goal);
+        CHECK_FALSE(inside_cube(p));
+        CHECK(inside_room(p));  // the room is closed: nothing outside sees a sensor
+    }
+    // The room's free air at >= 0.5 m above the floor minus the cube region is large; a fair
+    // share of the in-room cells must survive (the filters are not over-eager).
+    size_t room_cells = 0;
+    for (int k = 0; k < 25; ++k)
+        for (int j = 0; j < 22; ++j)
+            for (int i = 0; i < 30; ++i) {
+                Vec3 p{-1 + (i + 0.5f) * 0.2f, -1 + (j + 0.5f) * 0.2f, -1 + (k + 0.5f) * 0.2f};
+                room_cells += inside_room(p) && p.y > 0.55f && p.y < 2.45f && !inside_cube(p) ? 1 : 0;
+            }
+    CHECK(c.size() > room_cells * 8 / 10);
+
+    // deterministic
+    ilp::CandidateSet again = ilp::CandidateSet::build(s, sensors, o);
+    CHECK(again.positions() == c.positions());
+}
+
+TEST_CASE("candidates: a candidate inside a closed box is removed, even without a domain box") {
+    ilp::Scene s = furnished_room();
+    ilp::SensorSet sensors = floor_sensors(s);
+    ilp::CandidateOptions o;
+    o.cell_size = 0.1f;
+    o.min_distance_goal = 0.2f;
+    ilp::CandidateSet c = ilp::CandidateSet::build(s, sensors, o);
+    size_t in_cube = 0;
+    for (Vec3 p : c.positions()) in_cube += inside_cube(p);
+    CHECK(in_cube == 0);
+    // ... while without the visibility filter the cube's interior cells are kept
+    o.require_visible = false;
+    ilp::CandidateSet all = ilp::CandidateSet::build(s, sensors, o);
+    in_cube = 0;
+    for (Vec3 p : all.positions()) in_cube += inside_cube(p);
+    CHECK(in_cube > 300);  // 0.9^3 m^3 of cells 0.1 m apart at >= 0.05 m from the faces
+    CHECK(all.report().back().filter == "away from goal");
+}
+
+TEST_CASE("candidates: near geometry keeps only cells within the distance") {
+    ilp::Scene s = furnished_room();
+    ilp::SensorSet sensors = floor_sensors(s);
+    ilp::CandidateOptions o = grid_options();
+    o.near_geometry = 0.3f;
+    ilp::CandidateSet c = ilp::CandidateSet::build(s, sensors, o);
+    REQUIRE(c.report().size() == 5);
+    CHECK(c.report()[3].filter == "near geometry");
+    ilp::CandidateSet free = ilp::CandidateSet::build(s, sensors, grid_options());
+    CHECK(c.size() < free.size());
+    CHECK(c.size() > 50);
+    for (Vec3 p : c.positions()) {
+        float d = scene_distance(s, p);
+        CHECK(d <= 0.3f + 1e-5f);
+        CHECK(d >= 0.05f);
+    }
+    // every free candidate within 0.3 of a surface is kept
+    size_t expected = 0;
+    for (Vec3 p : free.positions()) expected += scene_distance(s, p) <= 0.3f;
+    CHECK(c.size() == expected);
+    CHECK(c.admissible(c.positions()[0]));
+    CHECK_FALSE(c.admissible({3, 1.4f, 1.5f}));  // 1.1 m from every surface
+}
+
+TEST_CASE("candidates: mounting puts candidates just below the ceiling") {
+    ilp::Scene s = furnished_room();
+    ilp::SensorSet sensors = floor_sensors(s);
+    ilp::CandidateOptions o;
+    o.cell_size = 0.25f;
+    ilp::Selector ceiling;
+    ceiling.groups = {"ceiling_room"};
+    ceiling.facing = "down";
+    o.mounting = ceiling;
+    o.mounting_offset = 0.05f;
+    ilp::CandidateSet c = ilp::CandidateSet::build(s, sensors, o);
+    CHECK(c.report().front().filter == "mounting");
+    CHECK(c.report().front().remaining == 192);  // 12 m^2 / 0.25^2
+    CHECK(c.report().back().filter == "sees a sensor");
+    REQUIRE(c.size() > 150);
+    for (Vec3 p : c.positions()) {
+        CHECK(p.y == doctest::Approx(2.45));
+        CHECK(inside_room(p));
+    }
+    CHECK(c.admissible({2, 2.45f, 1.5f}));
+    CHECK(c.admissible({2.1f, 2.42f, 1.45f}));
+    CHECK_FALSE(c.admissible({2, 1.2f, 1.5f}));   // far from the ceiling
+    CHECK_FALSE(c.admissible({2, 2.55f, 1.5f}));  // above the ceiling, outside the room
+    CHECK_FALSE(c.admissible({2, 2.49f, 1.5f}));  // touching it
+
+    // The ceiling's auto side (no facing) is found by rays, with the same result.
+    ceiling.facing.clear();
+    o.mounting = ceiling;
+    ilp::CandidateSet a = ilp::CandidateSet::build(s, sensors, o);
+    for (Vec3 p : a.positions()) CHECK(p.y == doctest::Approx(2.45));
+}
+
+TEST_CASE("candidates: admissible rejects solids and walls, accepts free cells") {
+    ilp::Scene s = furnished_room();
+    ilp::SensorSet sensors = floor_sensors(s);
+    ilp::CandidateSet c = ilp::CandidateSet::build(s, sensors, grid_options());
+    for (size_t i = 0; i < c.size(); i += 97) CHECK(c.admissible(c.positions()[i]));
+    CHECK(c.admissible({3.05f, 1.61f, 0.77f}));      // free air, off the cell centres
+    CHECK(c.admissible({3.5f, 0.3f, 2.5f}));         // free air near the goal (refinement may go there)
+    CHECK_FALSE(c.admissible({1.5f, 0.8f, 1.5f}));   // inside the solid cube
+    CHECK_FALSE(c.admissible({1.08f, 0.4f, 1.9f}));  // inside it, near a corner
+    CHECK_FALSE(c.admissible({3, 1.2f, 0.02f}));     // within min_distance_geometry of a wall
+    CHECK_FALSE(c.admissible({3, 1.2f, -0.3f}));     // outside the room (in the domain box)
+    CHECK_FALSE(c.admissible({3, 1.2f, 10}));        // outside the domain
+    CHECK_FALSE(c.admissible({NAN, 1, 1}));
+
+    ilp::Bounds box;
+    box.lo = {0, 0, 0};
+    box.hi = {1, 1, 1};
+    ilp::CandidateSet e = ilp::CandidateSet::from_positions({{0.5f, 0.5f, 0.5f}}, box);
+    CHECK(e.size() == 1);
+    CHECK(e.admissible({0.9f, 0.1f, 0.0f}));
+    CHECK_FALSE(e.admissible({1.1f, 0.5f, 0.5f}));
+}
+
+TEST_CASE("candidates: nothing left names the filter and the option to relax") {
+    ilp::Scene s = furnished_room();
+    ilp::SensorSet sensors = floor_sensors(s);
+    auto error_of = [&](const ilp::SensorSet& ss, const ilp::CandidateOptions& o) -> std::string {
+        try {
+            ilp::CandidateSet::build(s, ss, o);
+        } catch (const ilp::Error& e) {
+            return e.what();
+        }
+        return "";
+    };
+    ilp::CandidateOptions o = grid_options();
+    o.min_distance_goal = 50;
+    std::string e = error_of(sensors, o);
+    CHECK(e.find("room.obj") != std::string::npos);
+    CHECK(e.find("\"away from goal\"") != std::string::npos);
+    CHECK(e.find("min_distance_goal") != std::string::npos);
+
+    o = grid_options();
+    o.min_distance_geometry = 3;
+    e = error_of(sensors, o);
+    CHECK(e.find("\"free space\"") != std::string::npos);
+    CHECK(e.find("min_distance_geometry") != std::string::npos);
+
+    // sensors measuring the underside of the floor see nothing inside the room
+    ilp::SensorSet down = sensors;
+    for (auto& x : down) {
+        x.normal = -x.normal;
+        x.position.y = -x.position.y;
+    }
+    e = error_of(down, ilp::CandidateOptions{});  // domain = the room (a larger box would see them)
+    CHECK(e.find("\"sees a sensor\"") != std::string::npos);
+    CHECK(e.find("require_visible") != std::string::npos);
+
+    o = grid_options();
+    o.min_distance_goal = 0;
+    o.near_geometry = 0.01f;
+    e = error_of(sensors, o);
+    CHECK(e.find("\"near geometry\"") != std::string::npos);
+}
