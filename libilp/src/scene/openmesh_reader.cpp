@@ -18,7 +18,11 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <cstdio>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -132,6 +136,31 @@ void check_header(const std::string& path, const std::string& ext, const std::st
     }
 }
 
+// A uniquely named file in the temporary folder, removed when this goes out of scope.
+class TempFile {
+public:
+    TempFile() = default;
+    TempFile(const TempFile&) = delete;
+    TempFile& operator=(const TempFile&) = delete;
+    ~TempFile() {
+        if (!path_.empty()) std::remove(path_.c_str());
+    }
+    const std::string& create(const std::string& contents, const std::string& ext) {
+        static std::atomic<unsigned> counter{0};
+        std::error_code ec;
+        auto dir = std::filesystem::temp_directory_path(ec);
+        if (ec) dir = "/tmp";
+        path_ = (dir / ("ilp-scene-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ext)).string();
+        std::ofstream f(path_, std::ios::binary);
+        f << contents;
+        if (!f) throw Error(path_, 0, "cannot write a temporary file");
+        return path_;
+    }
+
+private:
+    std::string path_;
+};
+
 }  // namespace
 
 MeshData read_openmesh(const std::string& path, float scale) {
@@ -141,27 +170,37 @@ MeshData read_openmesh(const std::string& path, float scale) {
     const std::string data = read_file_text(path);
     check_header(path, ext, data);
 
+    // OpenMesh's OFF reader knows no '#' comments (legal in OFF): strip them into a temporary
+    // copy. Reading goes through the file name, not a stream: the stream readers cannot tell
+    // binary from ascii STL and miss the COFF colour flag.
+    std::string om_path = path;
+    TempFile stripped;
+    if (ext == "off" && data.find('#') != std::string::npos &&
+        data.substr(0, data.find('\n')).find("BINARY") == std::string::npos) {
+        std::string clean;
+        clean.reserve(data.size());
+        for_each_line(data, [&](int, std::string_view l) {
+            clean.append(l.substr(0, l.find('#')));
+            clean.push_back('\n');
+        });
+        om_path = stripped.create(clean, ".off");
+    }
     PolyMesh mesh;
-    OpenMesh::IO::Options opt = OpenMesh::IO::Options::VertexColor | OpenMesh::IO::Options::FaceColor;
-    // OpenMesh picks its reader by (lower-case) extension; hand it the stream so "X.PLY" works too.
+    // STL has no standard colour; OpenMesh reports colours for STL that it never read.
+    OpenMesh::IO::Options opt = ext == "stl" ? OpenMesh::IO::Options(OpenMesh::IO::Options::Default)
+                                             : OpenMesh::IO::Options(OpenMesh::IO::Options::VertexColor |
+                                                                     OpenMesh::IO::Options::FaceColor);
     bool ok = false;
-    {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw Error(path, 0, "cannot open");
-        // The stream STL reader cannot look at the file size, so it is told which kind it is.
-        if (ext == "stl" && !(data.compare(0, 5, "solid") == 0 && data.find("facet", 5) != std::string::npos))
-            opt += OpenMesh::IO::Options::Binary;
-        try {
-            ok = OpenMesh::IO::read_mesh(mesh, in, ext, opt);
-        } catch (const std::exception& e) {
-            throw Error(path, 0, std::string("OpenMesh failed: ") + e.what());
-        }
+    try {
+        ok = OpenMesh::IO::read_mesh(mesh, om_path, opt);
+    } catch (const std::exception& e) {
+        throw Error(path, 0, std::string("OpenMesh failed: ") + e.what());
     }
     if (!ok) throw Error(path, 0, "OpenMesh could not read this " + ext + " file (malformed or unsupported)");
     if (mesh.n_faces() == 0) throw Error(path, 0, "no faces: the file has no triangles");
 
-    const bool vcolor = opt.check(OpenMesh::IO::Options::VertexColor);
-    const bool fcolor = opt.check(OpenMesh::IO::Options::FaceColor) && !vcolor;
+    const bool vcolor = ext != "stl" && opt.check(OpenMesh::IO::Options::VertexColor);
+    const bool fcolor = ext != "stl" && opt.check(OpenMesh::IO::Options::FaceColor) && !vcolor;
 
     MeshData out;
     out.materials.push_back(Material{"default", Rgb(0.8f)});
