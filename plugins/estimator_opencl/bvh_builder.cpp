@@ -52,11 +52,14 @@ public:
         }
     }
 
-    FlatBvh run() {
+    FlatBvh run(unsigned max_depth) {
         FlatBvh out;
         if (order_.empty()) return out;
-        out.nodes.reserve(2 * order_.size() / kLeafTarget + 1);
-        build(out, 0, order_.size(), 1);
+        max_depth_ = max_depth;
+        binary_.clear();
+        binary_.reserve(2 * order_.size() / kLeafTarget + 1);
+        build(0, order_.size(), 1, out.binary_depth);
+        collapse(out);
         out.triangle_count = order_.size();
         out.triangles.resize(order_.size() * 12);
         for (size_t i = 0; i < order_.size(); ++i) {
@@ -75,31 +78,100 @@ public:
 
 private:
     // Emits the subtree of order_[begin, end) in depth-first order; returns its node index.
-    size_t build(FlatBvh& out, size_t begin, size_t end, unsigned depth) {
-        out.depth = std::max(out.depth, depth);
-        size_t index = out.nodes.size();
-        out.nodes.push_back({});
+    size_t build(size_t begin, size_t end, unsigned depth, unsigned& max_seen) {
+        max_seen = std::max(max_seen, depth);
+        size_t index = binary_.size();
+        binary_.push_back({});
         Box bounds, cbounds;
         for (size_t i = begin; i < end; ++i) {
             bounds.extend(boxes_[order_[i]]);
             cbounds.extend(&centroids_[3 * size_t(order_[i])]);
         }
         size_t count = end - begin;
-        size_t mid = count > kLeafTarget && depth < kMaxBvhDepth ? split(begin, end, bounds, cbounds) : begin;
+        size_t mid = count > kLeafTarget && depth < max_depth_ ? split(begin, end, bounds, cbounds) : begin;
         if (mid == begin || mid == end) {
-            BvhNode& node = out.nodes[index];
+            BvhNode& node = binary_[index];
             set_bounds(node, bounds);
             node.a = uint32_t(begin);
             node.b = uint32_t(count);
             return index;
         }
-        build(out, begin, mid, depth + 1);
-        size_t right = build(out, mid, end, depth + 1);
-        BvhNode& node = out.nodes[index];  // the vector may have grown: index, not reference
+        build(begin, mid, depth + 1, max_seen);
+        size_t right = build(mid, end, depth + 1, max_seen);
+        BvhNode& node = binary_[index];  // the vector may have grown: index, not reference
         set_bounds(node, bounds);
         node.a = uint32_t(right);
         node.b = 0;
         return index;
+    }
+
+    static float half_area(const BvhNode& n) {
+        float dx = n.hi[0] - n.lo[0], dy = n.hi[1] - n.lo[1], dz = n.hi[2] - n.lo[2];
+        return dx * dy + dy * dz + dz * dx;
+    }
+
+    // Collapses the binary tree into 4-wide nodes, in depth-first order from the root.
+    void collapse(FlatBvh& out) {
+        out.nodes.reserve(binary_.size() / 2 + 1);
+        if (binary_[0].b > 0) {  // the whole scene is one leaf: a root with a single slot
+            out.nodes.push_back(empty_node());
+            put_child(out.nodes[0], 0, binary_[0], binary_[0].a, binary_[0].b);
+            out.stack_need = 0;
+            return;
+        }
+        out.stack_need = emit(out, 0);
+    }
+
+    static Bvh4Node empty_node() {
+        Bvh4Node n{};
+        for (int i = 0; i < 4; ++i) {
+            n.child[i] = kEmptyChild;
+            n.count[i] = 0;
+        }
+        return n;
+    }
+
+    static void put_child(Bvh4Node& n, int slot, const BvhNode& b, uint32_t child, uint32_t count) {
+        n.lo_x[slot] = b.lo[0];
+        n.lo_y[slot] = b.lo[1];
+        n.lo_z[slot] = b.lo[2];
+        n.hi_x[slot] = b.hi[0];
+        n.hi_y[slot] = b.hi[1];
+        n.hi_z[slot] = b.hi[2];
+        n.child[slot] = child;
+        n.count[slot] = count;
+    }
+
+    // Emits the 4-wide node for binary interior node `b`; returns the stack entries its subtree
+    // can need: the traversal pushes every hit interior child, then pops one.
+    unsigned emit(FlatBvh& out, size_t b) {
+        size_t kids[4] = {b + 1, binary_[b].a, 0, 0};
+        int k = 2;
+        while (k < 4) {  // open the interior child with the largest surface: best SAH collapse
+            int pick = -1;
+            for (int i = 0; i < k; ++i)
+                if (binary_[kids[i]].b == 0 && (pick < 0 || half_area(binary_[kids[i]]) > half_area(binary_[kids[pick]])))
+                    pick = i;
+            if (pick < 0) break;
+            size_t open = kids[pick];
+            kids[pick] = open + 1;
+            kids[k++] = binary_[open].a;
+        }
+        size_t index = out.nodes.size();
+        out.nodes.push_back(empty_node());
+        unsigned interior = 0, deepest = 0;
+        for (int i = 0; i < k; ++i) {
+            const BvhNode& c = binary_[kids[i]];
+            if (c.b > 0) {
+                put_child(out.nodes[index], i, c, c.a, c.b);
+            } else {
+                ++interior;
+                uint32_t child_index = uint32_t(out.nodes.size());  // emit() appends it next
+                deepest = std::max(deepest, emit(out, kids[i]));
+                put_child(out.nodes[index], i, binary_[kids[i]], child_index, 0);
+            }
+        }
+        return interior == 0 ? 0 : std::max(interior, interior - 1 + deepest);
     }
 
     static void set_bounds(BvhNode& node, const Box& b) {
@@ -174,6 +246,8 @@ private:
 
     const float* positions_;
     const uint32_t* indices_;
+    unsigned max_depth_ = 0;
+    std::vector<BvhNode> binary_;
     std::vector<Box> boxes_;
     std::vector<float> centroids_;
     std::vector<uint32_t> order_;
@@ -190,7 +264,13 @@ FlatBvh build_bvh(const float* positions, size_t vertex_count, const uint32_t* i
             throw std::out_of_range("triangle " + std::to_string(i / 3) + " references vertex " +
                                     std::to_string(indices[i]) + " of " +
                                     std::to_string(vertex_count));
-    return Builder(positions, indices, triangle_count).run();
+    Builder builder(positions, indices, triangle_count);
+    // A depth of 48 is never reached by SAH on real scenes (~30 for 270k triangles); the loop
+    // only guards degenerate inputs (e.g. thousands of nested boxes) against stack overflow.
+    for (unsigned depth = 48;; depth = depth * 3 / 4) {
+        FlatBvh bvh = builder.run(depth);
+        if (bvh.stack_need <= kTraversalStackSize || depth < 8) return bvh;
+    }
 }
 
 }  // namespace ilp::opencl

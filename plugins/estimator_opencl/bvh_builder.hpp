@@ -10,27 +10,39 @@
 
 namespace ilp::opencl {
 
-// 32 bytes, read by the kernels as two float4. Nodes are in depth-first order: an interior
-// node's left child is the next node, so only the right child needs an index.
+// The binary tree the SAH builder produces: 32 bytes, depth-first (left child = next node).
 struct BvhNode {
     float lo[3];
     uint32_t a;  // interior: index of the right child; leaf: first triangle (in leaf order)
     float hi[3];
     uint32_t b;  // interior: 0; leaf: number of triangles (> 0)
 };
-static_assert(sizeof(BvhNode) == 32, "BvhNode must match the kernels' two-float4 layout");
+
+// What the kernels traverse: the binary tree collapsed to 4 children per node, 128 bytes read as
+// eight float4. The bounds are stored per axis across the four children (structure of arrays),
+// so one float4 slab test checks all four children at once: SSE/AVX lanes on a CPU device, and
+// a quarter of the node fetches and stack operations of a binary tree on a GPU.
+constexpr uint32_t kEmptyChild = 0xFFFFFFFFu;
+struct Bvh4Node {
+    float lo_x[4], hi_x[4], lo_y[4], hi_y[4], lo_z[4], hi_z[4];
+    uint32_t child[4];  // interior: node index; leaf: first triangle; kEmptyChild: unused slot
+    uint32_t count[4];  // 0: interior; > 0: leaf with that many triangles
+};
+static_assert(sizeof(Bvh4Node) == 128, "Bvh4Node must match the kernels' eight-float4 layout");
 
 struct FlatBvh {
-    std::vector<BvhNode> nodes;
+    std::vector<Bvh4Node> nodes;
     // Three float4 per triangle (v0, v1, v2; w = 0), in leaf order, so a leaf's triangles are
     // contiguous and no index indirection is needed on the device.
     std::vector<float> triangles;
     size_t triangle_count = 0;
-    unsigned depth = 0;  // longest root-to-leaf path (nodes), bounds the kernels' stack
+    unsigned binary_depth = 0;  // longest root-to-leaf path of the binary tree
+    unsigned stack_need = 0;    // most entries the kernels' traversal stack can hold at once
 };
 
-// The kernels' traversal stack holds this many entries; the builder never exceeds it.
-constexpr unsigned kMaxBvhDepth = 60;
+// Entries in the kernels' traversal stack (ILP_STACK_SIZE in bvh_occlusion.cl): the builder
+// limits the tree's depth so that stack_need never exceeds it.
+constexpr unsigned kTraversalStackSize = 96;
 
 FlatBvh build_bvh(const float* positions, size_t vertex_count, const uint32_t* indices,
                   size_t triangle_count);

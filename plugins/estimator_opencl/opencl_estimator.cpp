@@ -3,7 +3,7 @@
 //   E = Φ/(4π) · max(0, n·ω) / d² · V(x, p),   Φ = 1, the same value in all three channels,
 //
 // computed by OpenCL 1.2 kernels (kernels/*.cl, embedded at build time) over a binned-SAH BVH
-// built on the host. The scene is uploaded once per set_scene, sensors once per set_sensors;
+// built on the host and collapsed to 4-wide nodes. The scene is uploaded once per set_scene, sensors once per set_sensors;
 // estimate() uploads only the block's light positions. Each entry is computed independently,
 // so results do not depend on the block tiling or on the work-group size.
 //
@@ -101,9 +101,9 @@ public:
         } catch (const std::logic_error& e) {  // out_of_range, length_error: bad input
             throw Failure(ILP_STATUS_INVALID_ARGUMENT, std::string("set_scene: ") + e.what());
         }
-        if (bvh.depth > kMaxBvhDepth)
-            throw Failure(ILP_STATUS_INTERNAL, "set_scene: BVH deeper than the kernels' stack");
-        BufferHandle nodes = upload(bvh.nodes.data(), bvh.nodes.size() * sizeof(BvhNode), "BVH nodes");
+        if (bvh.stack_need > kTraversalStackSize)
+            throw Failure(ILP_STATUS_INTERNAL, "set_scene: BVH needs a deeper stack than the kernels have");
+        BufferHandle nodes = upload(bvh.nodes.data(), bvh.nodes.size() * sizeof(Bvh4Node), "BVH nodes");
         BufferHandle tris = upload(bvh.triangles.data(), bvh.triangles.size() * sizeof(float), "triangles");
         nodes_ = std::move(nodes);
         tris_ = std::move(tris);

@@ -1,8 +1,20 @@
-// Any-hit traversal of the flattened BVH (see bvh_builder.hpp): 32-byte nodes as two float4
-// in depth-first order (left child = next node), triangles as three float4 in leaf order.
+// Any-hit traversal of the flattened 4-wide BVH (see Bvh4Node in bvh_builder.hpp): eight float4
+// per node (lo_x, hi_x, lo_y, hi_y, lo_z, hi_z across the four children, then the child
+// indices and leaf counts), triangles as three float4 in leaf order.
 
-// Must be >= kMaxBvhDepth in bvh_builder.hpp; the host checks the built tree against it.
-#define ILP_STACK_SIZE 64
+// Must equal kTraversalStackSize in bvh_builder.hpp; the host checks each tree against it.
+#define ILP_STACK_SIZE 96
+#define ILP_EMPTY_CHILD 0xFFFFFFFFu
+
+// Tests the triangles of a leaf; true on the first hit (shadow rays need no closest hit).
+inline bool hit_leaf(const ShadowRay* ray, __global const float4* tris, uint first, uint count,
+                     float tmin, float tmax) {
+    for (uint i = 0u; i < count; ++i) {
+        uint t = 3u * (first + i);
+        if (hit_triangle(ray, tris[t], tris[t + 1u], tris[t + 2u], tmin, tmax)) return true;
+    }
+    return false;
+}
 
 // True when anything blocks the segment org + t * dir, t in (tmin, tmax).
 inline bool occluded(__global const float4* nodes, uint node_count, __global const float4* tris,
@@ -10,25 +22,38 @@ inline bool occluded(__global const float4* nodes, uint node_count, __global con
     if (node_count == 0u) return false;
     ShadowRay ray = make_shadow_ray(org, dir);
     float3 idir = safe_inverse(dir);
+    const float4 ox = (float4)(org.x), oy = (float4)(org.y), oz = (float4)(org.z);
+    const float4 ix = (float4)(idir.x), iy = (float4)(idir.y), iz = (float4)(idir.z);
     uint stack[ILP_STACK_SIZE];
     int top = 0;
     uint node = 0u;
     for (;;) {
-        float4 lo = nodes[2u * node];
-        float4 hi = nodes[2u * node + 1u];
-        if (hit_box(lo.xyz, hi.xyz, org, idir, tmin, tmax)) {
-            uint a = as_uint(lo.w);
-            uint count = as_uint(hi.w);
-            if (count == 0u) {
-                stack[top++] = a;  // right child later
-                node += 1u;        // left child now
-                continue;
-            }
-            for (uint i = 0u; i < count; ++i) {
-                uint t = 3u * (a + i);
-                if (hit_triangle(&ray, tris[t], tris[t + 1u], tris[t + 2u], tmin, tmax)) return true;
-            }
+        __global const float4* n = nodes + 8u * node;
+        // All four child boxes in one slab test (see hit_box for the 1 + 2^-22 widening).
+        float4 tx0 = (n[0] - ox) * ix, tx1 = (n[1] - ox) * ix;
+        float4 ty0 = (n[2] - oy) * iy, ty1 = (n[3] - oy) * iy;
+        float4 tz0 = (n[4] - oz) * iz, tz1 = (n[5] - oz) * iz;
+        float4 enter = fmax(fmax(fmin(tx0, tx1), fmin(ty0, ty1)), fmax(fmin(tz0, tz1), (float4)(tmin)));
+        float4 leave = fmin(fmin(fmax(tx0, tx1), fmax(ty0, ty1)), fmin(fmax(tz0, tz1), (float4)(tmax))) *
+                       1.00000024f;
+        uint4 child = as_uint4(n[6]);
+        uint4 count = as_uint4(n[7]);
+        int4 hit = (enter <= leave) & (child != (uint4)(ILP_EMPTY_CHILD));
+        // Leaves are tested as soon as they are reached (an early exit skips the rest);
+        // interior children go on the stack.
+#define ILP_VISIT(c)                                                                        \
+        if (hit.c) {                                                                       \
+            if (count.c != 0u) {                                                           \
+                if (hit_leaf(&ray, tris, child.c, count.c, tmin, tmax)) return true;        \
+            } else {                                                                       \
+                stack[top++] = child.c;                                                    \
+            }                                                                              \
         }
+        ILP_VISIT(s0)
+        ILP_VISIT(s1)
+        ILP_VISIT(s2)
+        ILP_VISIT(s3)
+#undef ILP_VISIT
         if (top == 0) return false;
         node = stack[--top];
     }
