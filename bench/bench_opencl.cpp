@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
 #include <unistd.h>
 
 #include "ilp/error.hpp"
@@ -73,8 +74,16 @@ Inputs sample_inputs(const ilp::Scene& scene, size_t lights, size_t sensors, uin
     return in;
 }
 
+// Process CPU time: on a shared, loaded machine wall time measures the neighbours as much as
+// the estimator, so rays per CPU-second is reported beside rays per wall-second.
+double cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 struct Timing {
-    double set_scene = 0, median = 0;
+    double set_scene = 0, median = 0, median_cpu = 0;
     std::vector<float> out;
 };
 
@@ -85,14 +94,18 @@ Timing measure(ilp::RadianceEstimator& e, const ilp::Scene& scene, const Inputs&
     e.set_sensors(in.sensors);
     t.set_scene = seconds_since(t0);
     t.out.assign(in.lights.size() * in.sensors.size() * 3, 0.0f);
-    std::vector<double> runs;
+    std::vector<double> runs, cpu;
     for (int r = 0; r < repeats; ++r) {
         t0 = Clock::now();
+        double c0 = cpu_seconds();
         e.estimate(in.lights.data(), in.lights.size(), 0, in.sensors.size(), t.out.data(), nullptr);
+        cpu.push_back(cpu_seconds() - c0);
         runs.push_back(seconds_since(t0));
     }
     std::sort(runs.begin(), runs.end());
+    std::sort(cpu.begin(), cpu.end());
     t.median = runs[runs.size() / 2];
+    t.median_cpu = cpu[cpu.size() / 2];
     return t;
 }
 
@@ -168,11 +181,12 @@ int main(int argc, char** argv) {
         }
 
         std::printf("%zu lights x %zu sensors per scene, median of %d; Mpairs/s counts every (light, sensor)"
-                    " entry, Mrays/s only the front-facing ones that trace a shadow ray\n\n",
+                    " entry, Mrays/s only the front-facing ones that trace a shadow ray, Mrays/cpu per CPU-second of this process;"
+                    " ratio = opencl speed / direct speed (wall), cpu rat = the same in CPU time\n\n",
                     lights, sensors, repeats);
-        std::printf("%-26s %9s %7s | %8s %8s %8s | %8s %8s %8s | %7s %9s\n", "scene", "triangles", "front%",
-                    "direct s", "Mpairs/s", "Mrays/s", "opencl s", "Mpairs/s", "Mrays/s", "ocl/dir",
-                    "vis.diff%");
+        std::printf("%-24s %9s %6s | %8s %8s %8s %9s | %8s %8s %8s %9s | %7s %7s %9s\n", "scene",
+                    "triangles", "front", "direct s", "Mpairs/s", "Mrays/s", "Mrays/cpu", "opencl s",
+                    "Mpairs/s", "Mrays/s", "Mrays/cpu", "ratio", "cpu rat", "vis.diff%");
         for (const auto& path : scenes) {
             ilp::Scene scene = ilp::Scene::load(path);
             Inputs in = sample_inputs(scene, lights, sensors, 2024);
@@ -185,12 +199,14 @@ int main(int argc, char** argv) {
             size_t differs = 0;
             for (size_t i = 0; i < d.out.size(); i += 3) differs += (d.out[i] > 0) != (o.out[i] > 0);
             const double pairs = double(lights) * double(sensors);
-            std::printf("%-26s %9zu %6.1f%% | %8.3f %8.2f %8.2f | %8.3f %8.2f %8.2f | %7.3f %9.4f\n",
+            std::printf("%-24s %9zu %5.1f%% | %8.3f %8.2f %8.2f %9.2f | %8.3f %8.2f %8.2f %9.2f | %7.3f %7.3f %9.4f\n",
                         fs::path(path).filename().string().c_str(), scene.triangle_count(),
                         100.0 * double(front) / pairs, d.median, pairs / d.median * 1e-6,
-                        double(front) / d.median * 1e-6, o.median, pairs / o.median * 1e-6,
-                        double(front) / o.median * 1e-6, d.median / o.median, 100.0 * double(differs) / pairs);
-            std::printf("%-26s set_scene+set_sensors: direct %.3f s, opencl %.3f s (BVH build + upload)\n", "",
+                        double(front) / d.median * 1e-6, double(front) / d.median_cpu * 1e-6, o.median,
+                        pairs / o.median * 1e-6, double(front) / o.median * 1e-6,
+                        double(front) / o.median_cpu * 1e-6, d.median / o.median, d.median_cpu / o.median_cpu,
+                        100.0 * double(differs) / pairs);
+            std::printf("%-24s set_scene+set_sensors: direct %.3f s, opencl %.3f s (BVH build + upload)\n", "",
                         d.set_scene, o.set_scene);
             std::fflush(stdout);
         }

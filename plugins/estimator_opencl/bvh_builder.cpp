@@ -38,7 +38,10 @@ constexpr int kBins = 16;
 constexpr size_t kLeafTarget = 4;  // SAH may stop earlier; never split below this
 constexpr size_t kLeafMax = 16;    // above this, split even when SAH prefers a leaf
 // SAH costs relative to one triangle test: a box test is cheaper than a triangle test.
-constexpr float kTraversalCost = 0.5f;
+constexpr float kTraversalCost = 1.0f;  // one 4-wide box test vs one 4-wide packet test
+constexpr size_t kPacket = 4;
+
+float packets_of(size_t n) { return float((n + kPacket - 1) / kPacket); }
 
 class Builder {
 public:
@@ -61,18 +64,7 @@ public:
         build(0, order_.size(), 1, out.binary_depth);
         collapse(out);
         out.triangle_count = order_.size();
-        out.triangles.resize(order_.size() * 12);
-        for (size_t i = 0; i < order_.size(); ++i) {
-            const uint32_t* tri = indices_ + 3 * size_t(order_[i]);
-            for (int c = 0; c < 3; ++c) {
-                const float* p = positions_ + 3 * size_t(tri[c]);
-                float* dst = &out.triangles[i * 12 + c * 4];
-                dst[0] = p[0];
-                dst[1] = p[1];
-                dst[2] = p[2];
-                dst[3] = 0.0f;
-            }
-        }
+        out.packet_count = out.packets.size() / 36;
         return out;
     }
 
@@ -112,14 +104,34 @@ private:
 
     // Collapses the binary tree into 4-wide nodes, in depth-first order from the root.
     void collapse(FlatBvh& out) {
+        out.nodes.clear();
+        out.packets.clear();
         out.nodes.reserve(binary_.size() / 2 + 1);
         if (binary_[0].b > 0) {  // the whole scene is one leaf: a root with a single slot
             out.nodes.push_back(empty_node());
-            put_child(out.nodes[0], 0, binary_[0], binary_[0].a, binary_[0].b);
+            uint32_t first = 0, count = 0;
+            emit_packets(out, binary_[0], first, count);
+            put_child(out.nodes[0], 0, binary_[0], first, count);
             out.stack_need = 0;
             return;
         }
         out.stack_need = emit(out, 0);
+    }
+
+    // Appends the leaf's triangles as packets of four (SoA); returns the first packet and count.
+    void emit_packets(FlatBvh& out, const BvhNode& leaf, uint32_t& first, uint32_t& count) {
+        first = uint32_t(out.packets.size() / 36);
+        count = uint32_t(packets_of(leaf.b));
+        size_t base = out.packets.size();
+        out.packets.resize(base + 36 * size_t(count), 0.0f);
+        for (uint32_t i = 0; i < leaf.b; ++i) {
+            const uint32_t* tri = indices_ + 3 * size_t(order_[leaf.a + i]);
+            float* packet = &out.packets[base + 36 * (i / kPacket)];
+            for (int v = 0; v < 3; ++v) {
+                const float* p = positions_ + 3 * size_t(tri[v]);
+                for (int k = 0; k < 3; ++k) packet[(3 * v + k) * 4 + i % kPacket] = p[k];
+            }
+        }
     }
 
     static Bvh4Node empty_node() {
@@ -163,7 +175,9 @@ private:
         for (int i = 0; i < k; ++i) {
             const BvhNode& c = binary_[kids[i]];
             if (c.b > 0) {
-                put_child(out.nodes[index], i, c, c.a, c.b);
+                uint32_t first = 0, count = 0;
+                emit_packets(out, c, first, count);
+                put_child(out.nodes[index], i, c, first, count);
             } else {
                 ++interior;
                 uint32_t child_index = uint32_t(out.nodes.size());  // emit() appends it next
@@ -217,7 +231,7 @@ private:
                 nl += bin_count[b];
                 size_t nr = right_count[b + 1];
                 if (nl == 0 || nr == 0) continue;
-                float cost = left.half_area() * float(nl) + right_area[b + 1] * float(nr);
+                float cost = left.half_area() * packets_of(nl) + right_area[b + 1] * packets_of(nr);
                 if (cost < best_cost) {
                     best_cost = cost;
                     best_axis = axis;
@@ -226,7 +240,7 @@ private:
             }
         }
         if (best_axis < 0) return begin;  // all centroids coincide: nothing to separate
-        float leaf_cost = float(count);
+        float leaf_cost = packets_of(count);
         float split_cost = kTraversalCost + best_cost / std::max(bounds.half_area(), 1e-30f);
         if (split_cost >= leaf_cost && count <= kLeafMax) return begin;
         int axis = best_axis;

@@ -25,16 +25,19 @@ struct BvhNode {
 constexpr uint32_t kEmptyChild = 0xFFFFFFFFu;
 struct Bvh4Node {
     float lo_x[4], hi_x[4], lo_y[4], hi_y[4], lo_z[4], hi_z[4];
-    uint32_t child[4];  // interior: node index; leaf: first triangle; kEmptyChild: unused slot
-    uint32_t count[4];  // 0: interior; > 0: leaf with that many triangles
+    uint32_t child[4];  // interior: node index; leaf: first packet; kEmptyChild: unused slot
+    uint32_t count[4];  // 0: interior; > 0: leaf with that many triangle packets
 };
 static_assert(sizeof(Bvh4Node) == 128, "Bvh4Node must match the kernels' eight-float4 layout");
 
 struct FlatBvh {
     std::vector<Bvh4Node> nodes;
-    // Three float4 per triangle (v0, v1, v2; w = 0), in leaf order, so a leaf's triangles are
-    // contiguous and no index indirection is needed on the device.
-    std::vector<float> triangles;
+    // Triangles in packets of four, structure of arrays: nine float4 per packet (v0.x, v0.y,
+    // v0.z, v1.x, ..., v2.z across the four triangles), so one float4 watertight test checks four
+    // triangles. A leaf's packets are contiguous; unused lanes hold a degenerate all-zero
+    // triangle, which never hits. No index indirection is needed on the device.
+    std::vector<float> packets;
+    size_t packet_count = 0;
     size_t triangle_count = 0;
     unsigned binary_depth = 0;  // longest root-to-leaf path of the binary tree
     unsigned stack_need = 0;    // most entries the kernels' traversal stack can hold at once

@@ -104,7 +104,7 @@ public:
         if (bvh.stack_need > kTraversalStackSize)
             throw Failure(ILP_STATUS_INTERNAL, "set_scene: BVH needs a deeper stack than the kernels have");
         BufferHandle nodes = upload(bvh.nodes.data(), bvh.nodes.size() * sizeof(Bvh4Node), "BVH nodes");
-        BufferHandle tris = upload(bvh.triangles.data(), bvh.triangles.size() * sizeof(float), "triangles");
+        BufferHandle tris = upload(bvh.packets.data(), bvh.packets.size() * sizeof(float), "triangles");
         nodes_ = std::move(nodes);
         tris_ = std::move(tris);
         node_count_ = cl_uint(bvh.nodes.size());

@@ -1,18 +1,16 @@
 // Any-hit traversal of the flattened 4-wide BVH (see Bvh4Node in bvh_builder.hpp): eight float4
 // per node (lo_x, hi_x, lo_y, hi_y, lo_z, hi_z across the four children, then the child
-// indices and leaf counts), triangles as three float4 in leaf order.
+// indices and leaf counts), triangles in packets of four (nine float4 each) in leaf order.
 
 // Must equal kTraversalStackSize in bvh_builder.hpp; the host checks each tree against it.
 #define ILP_STACK_SIZE 96
 #define ILP_EMPTY_CHILD 0xFFFFFFFFu
 
-// Tests the triangles of a leaf; true on the first hit (shadow rays need no closest hit).
-inline bool hit_leaf(const ShadowRay* ray, __global const float4* tris, uint first, uint count,
+// Tests the triangle packets of a leaf; true on the first hit (no closest hit needed).
+inline bool hit_leaf(const ShadowRay* ray, __global const float4* packets, uint first, uint count,
                      float tmin, float tmax) {
-    for (uint i = 0u; i < count; ++i) {
-        uint t = 3u * (first + i);
-        if (hit_triangle(ray, tris[t], tris[t + 1u], tris[t + 2u], tmin, tmax)) return true;
-    }
+    for (uint i = 0u; i < count; ++i)
+        if (hit_packet(ray, packets + 9u * (first + i), tmin, tmax)) return true;
     return false;
 }
 

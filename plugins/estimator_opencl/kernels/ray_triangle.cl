@@ -9,19 +9,17 @@
 // triangles are then evaluated identically from both sides, so a ray through an edge or vertex
 // hits at least one of them; a shadow ray cannot leak through a mesh seam.
 typedef struct {
-    float3 org;
-    uint4 perm;   // (kx, ky, kz, 3): shuffle mask that permutes a vertex into ray space
-    float3 shear; // (Sx, Sy, Sz)
+    uint kx, ky, kz;
+    float ox, oy, oz;  // the origin, permuted
+    float sx, sy, sz;  // shear constants Sx, Sy, Sz
 } ShadowRay;
 
 inline ShadowRay make_shadow_ray(float3 org, float3 dir) {
     ShadowRay r;
-    r.org = org;
     float3 a = fabs(dir);
     uint kz = (a.x >= a.y) ? ((a.x >= a.z) ? 0u : 2u) : ((a.y >= a.z) ? 1u : 2u);
     uint kx = (kz + 1u) % 3u;
     uint ky = (kx + 1u) % 3u;
-    float4 d4 = (float4)(dir, 0.0f);
     float dz = (kz == 0u) ? dir.x : ((kz == 1u) ? dir.y : dir.z);
     // Keep the winding of the sheared triangle independent of the direction's sign.
     if (dz < 0.0f) {
@@ -29,35 +27,43 @@ inline ShadowRay make_shadow_ray(float3 org, float3 dir) {
         kx = ky;
         ky = t;
     }
-    r.perm = (uint4)(kx, ky, kz, 3u);
-    float4 d = shuffle(d4, r.perm);
-    r.shear = (float3)(d.x / d.z, d.y / d.z, 1.0f / d.z);
+    float dx = (kx == 0u) ? dir.x : ((kx == 1u) ? dir.y : dir.z);
+    float dy = (ky == 0u) ? dir.x : ((ky == 1u) ? dir.y : dir.z);
+    r.kx = kx;
+    r.ky = ky;
+    r.kz = kz;
+    r.ox = (kx == 0u) ? org.x : ((kx == 1u) ? org.y : org.z);
+    r.oy = (ky == 0u) ? org.x : ((ky == 1u) ? org.y : org.z);
+    r.oz = (kz == 0u) ? org.x : ((kz == 1u) ? org.y : org.z);
+    r.sx = dx / dz;
+    r.sy = dy / dz;
+    r.sz = 1.0f / dz;
     return r;
 }
 
-// True when the triangle (v0, v1, v2) is hit at a ray parameter strictly inside (tmin, tmax).
-// Points on an edge count as hits (inclusive barycentric test); degenerate triangles never hit.
-inline bool hit_triangle(const ShadowRay* r, float4 v0, float4 v1, float4 v2, float tmin, float tmax) {
-    float4 o = (float4)(r->org, 0.0f);
-    float4 A = shuffle(v0 - o, r->perm);
-    float4 B = shuffle(v1 - o, r->perm);
-    float4 C = shuffle(v2 - o, r->perm);
-    float Ax = A.x - r->shear.x * A.z, Ay = A.y - r->shear.y * A.z;
-    float Bx = B.x - r->shear.x * B.z, By = B.y - r->shear.y * B.z;
-    float Cx = C.x - r->shear.x * C.z, Cy = C.y - r->shear.y * C.z;
-    float U = Cx * By - Cy * Bx;
-    float V = Ax * Cy - Ay * Cx;
-    float W = Bx * Ay - By * Ax;
-    if ((U < 0.0f || V < 0.0f || W < 0.0f) && (U > 0.0f || V > 0.0f || W > 0.0f)) return false;
-    float det = U + V + W;
-    if (det == 0.0f) return false;
-    float T = U * (r->shear.z * A.z) + V * (r->shear.z * B.z) + W * (r->shear.z * C.z);
+// True when any of the four triangles of packet p (nine float4: v0.x v0.y v0.z v1.x ... v2.z,
+// one triangle per lane) is hit at a ray parameter strictly inside (tmin, tmax). Points on an
+// edge count as hits (inclusive test); degenerate triangles, the padding included, never hit.
+// The ray's axis permutation is a per-ray offset into the packet, so the lanes stay SIMD.
+inline bool hit_packet(const ShadowRay* r, __global const float4* p, float tmin, float tmax) {
+    const float4 ox = (float4)(r->ox), oy = (float4)(r->oy), oz = (float4)(r->oz);
+    float4 Az = p[r->kz] - oz, Bz = p[3u + r->kz] - oz, Cz = p[6u + r->kz] - oz;
+    float4 Ax = (p[r->kx] - ox) - r->sx * Az, Ay = (p[r->ky] - oy) - r->sy * Az;
+    float4 Bx = (p[3u + r->kx] - ox) - r->sx * Bz, By = (p[3u + r->ky] - oy) - r->sy * Bz;
+    float4 Cx = (p[6u + r->kx] - ox) - r->sx * Cz, Cy = (p[6u + r->ky] - oy) - r->sy * Cz;
+    float4 U = Cx * By - Cy * Bx;
+    float4 V = Ax * Cy - Ay * Cx;
+    float4 W = Bx * Ay - By * Ax;
+    int4 negative = (U < 0.0f) | (V < 0.0f) | (W < 0.0f);
+    int4 positive = (U > 0.0f) | (V > 0.0f) | (W > 0.0f);
+    float4 det = U + V + W;
+    float4 T = U * (r->sz * Az) + V * (r->sz * Bz) + W * (r->sz * Cz);
     // Compare T/det against the interval without dividing: flip signs so that det > 0.
-    if (det < 0.0f) {
-        det = -det;
-        T = -T;
-    }
-    return T > tmin * det && T < tmax * det;
+    int4 flip = det < 0.0f;
+    det = select(det, -det, flip);
+    T = select(T, -T, flip);
+    int4 hit = ~(negative & positive) & (det != 0.0f) & (T > tmin * det) & (T < tmax * det);
+    return any(hit);
 }
 
 // Slab test against [lo, hi] for parameters in [tmin, tmax]. idir has no zero components (see
