@@ -228,7 +228,7 @@ SparseSolution nnls_all(const LeastSquaresSystem& system, const NnlsAllOptions& 
         // between column and residual); the best few of each channel join the working set.
         if (outer > 0 || fresh.empty()) {
             fresh.clear();
-            const size_t per_channel = 32 + work.size() / 2;
+            const size_t per_channel = 16 + work.size() / 4;
             for (int c = 0; c < 3; ++c) {
                 std::vector<std::pair<float, uint32_t>> violators;
                 for (size_t j = 0; j < nl; ++j) {
@@ -286,10 +286,35 @@ SparseSolution nnls_all(const LeastSquaresSystem& system, const NnlsAllOptions& 
             nnls_gram(gram[c].data(), bc.data(), new_n, x[c].data(), 1e-10, ynorm[c]);
         }
 
+        // Members at zero in every channel leave the working set (they re-enter if their
+        // gradient turns positive), so the Gram matrix stays the size of the support, not of
+        // everything ever tried.
+        {
+            std::vector<size_t> keep;
+            for (size_t a = 0; a < new_n; ++a)
+                if (x[0][a] > 0 || x[1][a] > 0 || x[2][a] > 0) keep.push_back(a);
+                else in_work[work[a]] = 0;
+            if (keep.size() < new_n) {
+                const size_t kn = keep.size();
+                std::vector<uint32_t> kw(kn);
+                for (size_t p = 0; p < kn; ++p) kw[p] = work[keep[p]];
+                work.swap(kw);
+                for (int c = 0; c < 3; ++c) {
+                    Eigen::MatrixXd g(kn, kn);
+                    for (size_t q = 0; q < kn; ++q)
+                        for (size_t p = 0; p < kn; ++p) g(p, q) = gram[c](keep[p], keep[q]);
+                    gram[c].swap(g);
+                    std::vector<double> xc(kn);
+                    for (size_t p = 0; p < kn; ++p) xc[p] = x[c][keep[p]];
+                    x[c].swap(xc);
+                }
+            }
+        }
+        const size_t wn = work.size();
+
         // Residual and gradient over all candidates: one pass over the matrix.
         std::vector<double> r(system.target().begin(), system.target().end());
-        for (size_t a = 0; a < new_n; ++a) {
-            if (x[0][a] == 0 && x[1][a] == 0 && x[2][a] == 0) continue;
+        for (size_t a = 0; a < wn; ++a) {
             const float* col = system.column(work[a]);
             for (size_t e = 0; e < n3; e += 3)
                 for (int c = 0; c < 3; ++c) r[e + c] -= x[c][a] * col[e + c];

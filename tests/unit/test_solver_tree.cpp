@@ -1,0 +1,65 @@
+// The light tree (paper §3.4): invariants of every level, on the synthetic two-room scene.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+
+#include "solver/complement_search.hpp"
+#include "solver/light_tree.hpp"
+#include "solver/nnls.hpp"
+#include "unit/test_solver_fixture.hpp"
+
+using namespace ilp;
+using namespace ilp::solver;
+
+TEST_CASE("solver: light tree records every level with lights drawn from the candidates") {
+    test::TwoRoomEstimator est;
+    SensorSet sensors = test::floor_sensors(20, 15);
+    std::vector<Vec3> cand = test::grid_candidates(0.4f);
+    // Four lights off the grid, two per room, one of them reddish.
+    test::apply_lights(est, sensors, {{-2.1f, 2.63f, 1.7f}, {-1.3f, 2.71f, 4.4f}, {1.9f, 2.55f, 2.2f}, {2.6f, 2.6f, 4.9f}},
+                       {Rgb(40, 40, 40), Rgb(30, 30, 30), Rgb(50, 20, 20), Rgb(35, 35, 35)});
+    ContributionMatrix m = test::contributions_of(est, cand, sensors);
+    LeastSquaresSystem sys(m, sensors, 2);
+    auto t0 = std::chrono::steady_clock::now();
+    SparseSolution init = nnls_all(sys, {});
+    LightConfiguration P;
+    double amax = 0;
+    for (auto& a : init.a) amax = std::max({amax, a[0], a[1], a[2]});
+    for (size_t k = 0; k < init.index.size(); ++k)
+        if (std::max({init.a[k][0], init.a[k][1], init.a[k][2]}) > 1e-3 * amax) {
+            P.lights.push_back(init.index[k]);
+            P.a.push_back(init.a[k]);
+        }
+    P = fit_configuration(sys, P.lights, &P);
+    auto t1 = std::chrono::steady_clock::now();
+    ComplementSearch search(sys);
+    std::vector<LightConfiguration> levels = build_light_tree(sys, search, P);
+    auto t2 = std::chrono::steady_clock::now();
+    MESSAGE("candidates " << cand.size() << ", P_initial " << P.lights.size() << " lights, error "
+                          << P.error << " %; nnls " << std::chrono::duration<double>(t1 - t0).count()
+                          << " s, tree " << std::chrono::duration<double>(t2 - t1).count() << " s, "
+                          << search.queries() << " queries, " << 1e3 * search.seconds() / search.queries()
+                          << " ms/query");
+    REQUIRE(levels.size() == P.lights.size());
+    for (size_t k = 0; k < levels.size(); ++k) {
+        CHECK(levels[k].lights.size() == k + 1);
+        std::set<uint32_t> unique(levels[k].lights.begin(), levels[k].lights.end());
+        CHECK(unique.size() == levels[k].lights.size());
+        for (uint32_t j : levels[k].lights) CHECK(j < cand.size());
+        for (auto& a : levels[k].a)
+            for (double v : a) CHECK(v >= 0);
+        CHECK(levels[k].error >= 0);
+        CHECK(levels[k].error <= 100.0 + 1e-9);
+    }
+    // NNLS over all candidates is the best any subset can do; one light cannot light two rooms.
+    double full = sys.relative_error(sys.squared_error(init.index, init.a));
+    CHECK(full < 2.0);  // off-grid lights: the grid itself costs a little
+    CHECK(P.error == doctest::Approx(full).epsilon(0.02));
+    CHECK(levels[0].error > levels[3].error);
+    CHECK(levels[0].error > 40.0);
+    MESSAGE("tree errors: 1 light " << levels[0].error << " %, 2: " << levels[1].error << " %, 4: "
+                                    << levels[3].error << " %, 8: " << levels[std::min<size_t>(7, levels.size() - 1)].error);
+    CHECK(levels[3].error < 15.0);
+}
