@@ -1,2 +1,4 @@
-# estimator_pathtrace: not implemented yet (issue 4). Nothing is built, so `ilp estimators`
-# does not list it and nothing can pretend to compute global illumination.
+# estimator_pathtrace: Monte Carlo global illumination through Embree 3 (see pathtrace_estimator.cpp).
+ilp_add_estimator_plugin(estimator_pathtrace
+  SOURCES pathtrace_estimator.cpp thread_pool.hpp gather_paths.cpp light_connection.cpp embree_scene.cpp
+  LIBRARIES embree Threads::Threads)

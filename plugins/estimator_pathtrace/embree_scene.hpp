@@ -1,0 +1,38 @@
+// The scene as the path tracer sees it: an Embree BVH over the triangles plus the per-triangle
+// data a Lambertian bounce needs (unit geometric normal, RGB albedo). Owns the Embree handles.
+#pragma once
+#include <embree3/rtcore.h>
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "ilp/plugin_abi.h"
+
+namespace ilp::pathtrace {
+
+using Float3 = std::array<float, 3>;
+
+class EmbreeScene {
+public:
+    EmbreeScene(const ilp_scene_desc& desc, unsigned threads);
+    ~EmbreeScene();
+    EmbreeScene(const EmbreeScene&) = delete;
+    EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+    RTCScene handle() const { return scene_; }
+    const Float3& normal(unsigned triangle) const { return normals_[triangle]; }
+    const Float3& albedo(unsigned triangle) const { return albedo_[triangle]; }
+    // Offset applied to path vertices along their oriented normal, in scene units: scaled to the
+    // scene so that neither centimetre nor kilometre scenes self-intersect.
+    float surface_offset() const { return offset_; }
+
+private:
+    RTCDevice device_ = nullptr;
+    RTCScene scene_ = nullptr;
+    std::vector<Float3> normals_;
+    std::vector<Float3> albedo_;
+    float offset_ = 1e-4f;
+};
+
+}  // namespace ilp::pathtrace

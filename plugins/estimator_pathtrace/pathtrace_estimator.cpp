@@ -1,0 +1,187 @@
+// estimator_pathtrace: direct plus indirect irradiance (up to `bounces` Lambertian bounces) of
+// unit-flux isotropic point lights, by gather paths traced once per sensor and connected to every
+// light of a block with shadow rays (see gather_paths.hpp and light_connection.hpp).
+//
+// Options:
+//   bounces=B       path vertices per path, 0..8 (default 2); 0 reproduces estimator_direct
+//   samples=N       gather paths per sensor, 1..65536 (default 64)
+//   seed=S          sensor i's paths depend on (S, i) only (default 1)
+//   threads=T       worker threads, 0 = all hardware threads (default 0); never changes results
+//   max_cache_mb=M  bound on the cached path vertices (default 1024); above it the same paths
+//                   are re-traced for every block instead (identical results, slower)
+//   light_radius=r  near-light treatment (default 0): a path vertex closer than r to a light
+//                   is treated as if it were at distance r. 0 keeps the estimator unbiased; its
+//                   variance then grows without bound as lights approach surfaces (the 1/d^2 of
+//                   the connection), which the reported std_error shows. r > 0 trades that
+//                   variance for a bias confined to surfaces within r of a light. The exact
+//                   direct term at the sensor is never clamped.
+//
+// Set ILP_PATHTRACE_STATS=1 in the environment to log vertex and shadow-ray counts to stderr.
+#include <algorithm>
+#include <atomic>
+#include <limits>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "embree_scene.hpp"
+#include "gather_paths.hpp"
+#include "ilp/plugin.hpp"
+#include "light_connection.hpp"
+#include "thread_pool.hpp"
+
+namespace ilp::pathtrace {
+namespace {
+
+bool stats_enabled() {
+    const char* v = std::getenv("ILP_PATHTRACE_STATS");
+    return v && *v && std::string(v) != "0";
+}
+
+}  // namespace
+
+class PathtraceEstimator : public plugin::Estimator {
+public:
+    explicit PathtraceEstimator(plugin::Options& options) {
+        settings_.bounces = static_cast<uint32_t>(options.get_int("bounces", 2, 0, kMaxBounces));
+        settings_.samples = static_cast<uint32_t>(options.get_int("samples", 64, 1, 65536));
+        settings_.seed = static_cast<uint64_t>(
+            options.get_int("seed", 1, std::numeric_limits<long long>::min(),
+                            std::numeric_limits<long long>::max()));
+        long long threads = options.get_int("threads", 0, 0, 1024);
+        threads_ = threads > 0 ? static_cast<unsigned>(threads)
+                               : std::max(1u, std::thread::hardware_concurrency());
+        max_cache_bytes_ =
+            static_cast<size_t>(options.get_int("max_cache_mb", 1024, 0, 1 << 24)) << 20;
+        double radius = options.get_double("light_radius", 0.0, 0.0, 1e18);
+        min_distance2_ = static_cast<float>(radius * radius);
+        stats_ = stats_enabled();
+        pool_ = std::make_unique<ThreadPool>(threads_);
+    }
+
+    void set_scene(const ilp_scene_desc& desc) override {
+        scene_.reset();
+        scene_ = std::make_unique<EmbreeScene>(desc, threads_);
+        if (!sensors_.empty()) build_cache();
+    }
+
+    void set_sensors(const ilp_sensor_desc* sensors, size_t count) override {
+        for (size_t i = 0; i < count; ++i) {
+            const ilp_sensor_desc& s = sensors[i];
+            float nn = s.normal[0] * s.normal[0] + s.normal[1] * s.normal[1] +
+                       s.normal[2] * s.normal[2];
+            bool finite = std::isfinite(s.position[0]) && std::isfinite(s.position[1]) &&
+                          std::isfinite(s.position[2]) && std::isfinite(nn);
+            if (!finite || std::fabs(nn - 1.0f) > 1e-3f)
+                throw plugin::Failure(ILP_STATUS_INVALID_ARGUMENT,
+                                      "set_sensors: sensor " + std::to_string(i) +
+                                          " has a non-finite position or a non-unit normal");
+        }
+        sensors_.assign(sensors, sensors + count);
+        if (scene_) build_cache();
+    }
+
+    void estimate(const ilp_estimate_args& args) override {
+        if (!scene_)
+            throw plugin::Failure(ILP_STATUS_INVALID_ARGUMENT, "estimate: set_scene was not called");
+        if (args.sensor_end > sensors_.size())
+            throw plugin::Failure(ILP_STATUS_INVALID_ARGUMENT,
+                                  "estimate: sensor range [" + std::to_string(args.sensor_begin) +
+                                      ", " + std::to_string(args.sensor_end) + ") past the " +
+                                      std::to_string(sensors_.size()) + " sensors set");
+        for (size_t l = 0; l < 3 * args.light_count; ++l)
+            if (!std::isfinite(args.lights[l]))
+                throw plugin::Failure(ILP_STATUS_INVALID_ARGUMENT,
+                                      "estimate: light " + std::to_string(l / 3) +
+                                          " has a non-finite position");
+        const size_t block_sensors = args.sensor_end - args.sensor_begin;
+        std::vector<uint64_t> rays(threads_, 0);
+        std::vector<std::vector<PathVertex>> scratch(cached_ ? 0 : threads_);
+        pool_->run(block_sensors, [&](size_t k, unsigned worker) {
+            const size_t s = args.sensor_begin + k;
+            const std::vector<PathVertex>* vertices;
+            if (cached_) {
+                vertices = &cache_[s];
+            } else {
+                scratch[worker].clear();
+                trace_gather_paths(*scene_, sensors_[s], s, settings_, scratch[worker]);
+                vertices = &scratch[worker];
+            }
+            ConnectionTask task;
+            task.lights = args.lights;
+            task.light_count = args.light_count;
+            task.samples = settings_.samples;
+            task.min_distance2 = min_distance2_;
+            task.irradiance = args.irradiance + 3 * k;
+            task.std_error = args.std_error ? args.std_error + 3 * k : nullptr;
+            task.stride = 3 * block_sensors;
+            rays[worker] += connect_sensor(*scene_, sensors_[s], vertices->data(),
+                                           vertices->size(), task);
+        });
+        if (stats_) {
+            uint64_t total = 0;
+            for (uint64_t r : rays) total += r;
+            std::fprintf(stderr, "pathtrace: estimate lights=%zu sensors=%zu shadow_rays=%llu\n",
+                         args.light_count, block_sensors, static_cast<unsigned long long>(total));
+        }
+    }
+
+private:
+    // Traces every sensor's paths once; gives up (and re-traces per block instead) when the
+    // vertices would exceed max_cache_mb.
+    void build_cache() {
+        cache_.clear();
+        cached_ = false;
+        if (settings_.bounces == 0) {
+            cache_.resize(sensors_.size());
+            cached_ = true;
+            return;
+        }
+        std::vector<std::vector<PathVertex>> cache(sensors_.size());
+        std::atomic<size_t> bytes{0};
+        std::atomic<bool> overflow{false};
+        pool_->run(sensors_.size(), [&](size_t s, unsigned) {
+            if (overflow.load(std::memory_order_relaxed)) return;
+            trace_gather_paths(*scene_, sensors_[s], s, settings_, cache[s]);
+            cache[s].shrink_to_fit();
+            size_t b = cache[s].size() * sizeof(PathVertex) + sizeof(cache[s]);
+            if (bytes.fetch_add(b) + b > max_cache_bytes_) overflow = true;
+        });
+        size_t vertex_count = 0;
+        for (const auto& c : cache) vertex_count += c.size();
+        if (!overflow) {
+            cache_ = std::move(cache);
+            cached_ = true;
+        }
+        if (stats_)
+            std::fprintf(stderr,
+                         "pathtrace: set_sensors sensors=%zu samples=%u bounces=%u vertices=%zu "
+                         "(%.2f per path) cache=%s\n",
+                         sensors_.size(), settings_.samples, settings_.bounces, vertex_count,
+                         sensors_.empty() ? 0.0
+                                          : double(vertex_count) / double(sensors_.size()) /
+                                                settings_.samples,
+                         cached_ ? "yes" : "no (over max_cache_mb, re-tracing per block)");
+    }
+
+    GatherSettings settings_;
+    unsigned threads_ = 1;
+    size_t max_cache_bytes_ = 0;
+    float min_distance2_ = 0.0f;
+    bool stats_ = false;
+    std::unique_ptr<ThreadPool> pool_;
+    std::unique_ptr<EmbreeScene> scene_;
+    std::vector<ilp_sensor_desc> sensors_;
+    std::vector<std::vector<PathVertex>> cache_;
+    bool cached_ = false;
+};
+
+}  // namespace ilp::pathtrace
+
+ILP_EXPORT_ESTIMATOR(ilp::pathtrace::PathtraceEstimator, "pathtrace", "1.0.0",
+                     "Monte Carlo global illumination (Lambertian, up to 8 bounces) via Embree 3",
+                     ILP_CAP_GLOBAL_ILLUMINATION | ILP_CAP_STOCHASTIC | ILP_CAP_COLOURED)
