@@ -236,7 +236,7 @@ public:
         if (a) {
             report_.info = a->info();
             std::vector<float> full;
-            if (guard("set up", [&] {
+            if (guard("analytic", [&] {
                     a->set_scene(scene_);
                     a->set_sensors(sensors_);
                     full = estimate_tiled(*a, lights_, sensors_.size(), lights_.size(),
