@@ -11,7 +11,8 @@
 //   platform=<index | name or vendor substring>   default: every platform
 //   device=<index within its platform | name substring>
 //   type=cpu|gpu|accelerator|all                  default all (a GPU is preferred when several match)
-//   work_group=N                                  work-items per group along the sensors; 0 = driver's choice
+//   work_group=N                                  work-items per group along the sensors; 0 = auto (a
+//                                                 multiple of the kernel's preferred multiple near 64)
 //   threads=N                                     accepted for uniformity with `direct`, ignored: the
 //                                                 OpenCL runtime schedules (PoCL: POCL_MAX_PTHREAD_COUNT)
 //   inject_build_error=1                          TESTING AID: appends a syntax error to the kernel
@@ -19,7 +20,6 @@
 #include <CL/cl.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -64,23 +64,34 @@ public:
 
         std::string source = embedded_program_source();
         if (inject_error) source += "\n#line 1 \"inject_build_error\"\nthis is not OpenCL C (\n";
-        auto t0 = std::chrono::steady_clock::now();
         program_ = build_program(context_.get(), device_.device, source, device_.c_version, device_.name);
-        build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         kernel_.reset(clCreateKernel(program_.get(), "contribution", &err));
         check(err, "clCreateKernel(contribution)");
 
-        if (work_group_) {
-            size_t kernel_max = 0;
-            check(clGetKernelWorkGroupInfo(kernel_.get(), device_.device, CL_KERNEL_WORK_GROUP_SIZE,
-                                           sizeof kernel_max, &kernel_max, nullptr),
-                  "clGetKernelWorkGroupInfo");
-            size_t limit = std::min(kernel_max, device_.max_work_group);
-            if (work_group_ > limit)
-                throw Failure(ILP_STATUS_INVALID_ARGUMENT,
-                              "option work_group=" + std::to_string(work_group_) + ": '" + device_.name +
-                                  "' allows at most " + std::to_string(limit) + " for this kernel");
+        size_t kernel_max = 0, multiple = 1;
+        check(clGetKernelWorkGroupInfo(kernel_.get(), device_.device, CL_KERNEL_WORK_GROUP_SIZE, sizeof kernel_max,
+                                       &kernel_max, nullptr),
+              "clGetKernelWorkGroupInfo(CL_KERNEL_WORK_GROUP_SIZE)");
+        check(clGetKernelWorkGroupInfo(kernel_.get(), device_.device, CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE,
+                                       sizeof multiple, &multiple, nullptr),
+              "clGetKernelWorkGroupInfo(CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE)");
+        size_t item_max[3] = {0, 0, 0};
+        check(clGetDeviceInfo(device_.device, CL_DEVICE_MAX_WORK_ITEM_SIZES, sizeof item_max, item_max, nullptr),
+              "clGetDeviceInfo(CL_DEVICE_MAX_WORK_ITEM_SIZES)");
+        const size_t limit = std::max<size_t>(1, std::min({kernel_max, device_.max_work_group, item_max[0]}));
+        if (work_group_ > limit)
+            throw Failure(ILP_STATUS_INVALID_ARGUMENT,
+                          "option work_group=" + std::to_string(work_group_) + ": '" + device_.name +
+                              "' allows at most " + std::to_string(limit) + " for this kernel");
+        if (work_group_ == 0) {
+            // Never leave the local size to the driver: PoCL compiles a work-group function per
+            // local size it derives from each global size (~0.6 s each), and the solver's calls
+            // come in every shape. One fixed size, a multiple of the device's preferred multiple
+            // (warp / wavefront / SIMD width) near 64, means one compile and coherent groups.
+            multiple = std::max<size_t>(1, multiple);
+            work_group_ = std::min(limit, multiple * std::max<size_t>(1, 64 / multiple));
         }
+        warm_up();
     }
 
     // Every device this process can see, so `ilp estimators` shows what platform= / device= can name.
@@ -211,6 +222,27 @@ private:
         }
     }
 
+    // One empty launch at create time, so that a driver compiling lazily per local size (PoCL)
+    // does it here, where the caller expects set-up cost, and not inside the first estimate().
+    void warm_up() {
+        cl_int err = CL_SUCCESS;
+        BufferHandle dummy(clCreateBuffer(context_.get(), CL_MEM_READ_WRITE, 64, nullptr, &err));
+        check(err, "clCreateBuffer(warm-up)");
+        cl_mem d = dummy.get();
+        cl_uint zero = 0;
+        float tnear = kTNear;
+        cl_kernel k = kernel_.get();
+        cl_int e = CL_SUCCESS;
+        for (cl_uint i : {0u, 2u, 3u, 6u, 9u}) e |= clSetKernelArg(k, i, sizeof(cl_mem), &d);
+        for (cl_uint i : {1u, 4u, 5u, 7u}) e |= clSetKernelArg(k, i, sizeof(cl_uint), &zero);
+        e |= clSetKernelArg(k, 8, sizeof(float), &tnear);
+        check(e == CL_SUCCESS ? CL_SUCCESS : CL_INVALID_KERNEL_ARGS, "clSetKernelArg(warm-up)");
+        size_t global[2] = {work_group_, 1}, local[2] = {work_group_, 1};
+        check(clEnqueueNDRangeKernel(queue_.get(), k, 2, nullptr, global, local, 0, nullptr, nullptr),
+              "clEnqueueNDRangeKernel(warm-up)");
+        check(clFinish(queue_.get()), "clFinish(warm-up)");
+    }
+
     void launch(size_t sensor_first, size_t sensors, size_t lights) {
         cl_kernel k = kernel_.get();
         cl_mem nodes = nodes_.get(), tris = tris_.get(), sens = sensors_.get(), lts = lights_.get(),
@@ -229,17 +261,14 @@ private:
         e |= clSetKernelArg(k, 8, sizeof(float), &tnear);
         e |= clSetKernelArg(k, 9, sizeof(cl_mem), &out);
         check(e == CL_SUCCESS ? CL_SUCCESS : CL_INVALID_KERNEL_ARGS, "clSetKernelArg");
-        size_t global[2] = {sensors, lights};
+        size_t global[2] = {(sensors + work_group_ - 1) / work_group_ * work_group_, lights};
         size_t local[2] = {work_group_, 1};
-        if (work_group_) global[0] = (sensors + work_group_ - 1) / work_group_ * work_group_;
-        check(clEnqueueNDRangeKernel(queue_.get(), k, 2, nullptr, global, work_group_ ? local : nullptr, 0,
-                                     nullptr, nullptr),
+        check(clEnqueueNDRangeKernel(queue_.get(), k, 2, nullptr, global, local, 0, nullptr, nullptr),
               "clEnqueueNDRangeKernel(contribution)");
     }
 
     DeviceInfo device_;
     size_t work_group_ = 0;
-    double build_seconds_ = 0.0;
     ContextHandle context_;
     QueueHandle queue_;
     ProgramHandle program_;
