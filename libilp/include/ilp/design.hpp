@@ -22,6 +22,8 @@ struct CutRecord {
     double tree_error = 0;        // relative L2 error in %, as built by clustering
     double annealed_error = -1;   // after annealing, or -1 when the cut was skipped (eps_opt)
     std::vector<double> convergence;  // annealing: best error (%) after each iteration (Fig. 5)
+    std::vector<Light> lights;          // the cut as built by clustering (grid candidates)
+    std::vector<Light> annealed_lights; // after annealing (empty when skipped)
 };
 
 struct StageTiming {

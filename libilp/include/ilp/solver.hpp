@@ -23,6 +23,8 @@ struct SolveOptions {
     size_t exact_lights = 0;           // 0 = let eps_improv decide
     double presence_threshold = 1e-3;  // P_initial keeps a_j > threshold * max a
     size_t annealing_iterations = 1000;
+    size_t annealing_patience = 200;   // a cut's annealing stops after this many iterations
+                                       // without a new best (it has converged; saves time)
     size_t mutation_candidates = 12;   // m: pick among the m most similar complements
     bool refine = true;                // Nelder-Mead on continuous positions (§3.6)
     size_t refine_sweeps = 4;          // light-by-light simplex sweeps

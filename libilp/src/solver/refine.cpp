@@ -1,0 +1,212 @@
+#include "solver/refine.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "solver/kernels.hpp"
+#include "solver/nnls.hpp"
+
+namespace ilp::solver {
+
+namespace {
+
+// The configuration being refined: one contribution column per light, their Gram matrices and
+// right-hand sides, so that moving one light costs one estimator call and k inner products.
+struct State {
+    LeastSquaresSystem* sys;
+    std::vector<Vec3> pos;
+    std::vector<int64_t> candidate;
+    std::vector<std::vector<float>> col;
+    std::vector<Rgb3> b;
+    std::vector<std::vector<Rgb3>> g;  // g[p][q]
+
+    size_t size() const { return pos.size(); }
+
+    Rgb3 rhs(const std::vector<float>& c) const {
+        double v[3];
+        dot3d(c.data(), sys->target().data(), sys->weights3().data(), sys->n3(), v);
+        return {v[0], v[1], v[2]};
+    }
+    Rgb3 inner(const std::vector<float>& c1, const std::vector<float>& c2) const {
+        double v[3];
+        dot3d(c1.data(), c2.data(), sys->weights3().data(), sys->n3(), v);
+        return {v[0], v[1], v[2]};
+    }
+
+    // NNLS on the current Gram, with light `l` optionally replaced by (gl, bl); returns the error
+    // in % and the factors.
+    double solve(std::vector<Rgb3>& a, size_t l = size_t(-1), const std::vector<Rgb3>* gl = nullptr,
+                 const Rgb3* bl = nullptr) const {
+        const size_t k = size();
+        a.assign(k, Rgb3{0, 0, 0});
+        std::vector<double> G(k * k), bb(k), x(k, 0.0);
+        Rgb3 sq{};
+        for (int c = 0; c < 3; ++c) {
+            for (size_t p = 0; p < k; ++p) {
+                for (size_t q = 0; q < k; ++q) {
+                    double v = (p == l && gl) ? (*gl)[q][c] : (q == l && gl) ? (*gl)[p][c] : g[p][q][c];
+                    G[q * k + p] = v;
+                }
+                bb[p] = (p == l && bl) ? (*bl)[c] : b[p][c];
+                x[p] = 0;
+            }
+            nnls_gram(G.data(), bb.data(), k, x.data(), 1e-10, std::sqrt(sys->yy()[c]));
+            double e = sys->yy()[c];
+            for (size_t p = 0; p < k; ++p) {
+                a[p][c] = x[p];
+                double gx = 0;
+                for (size_t q = 0; q < k; ++q) gx += G[q * k + p] * x[q];
+                e += x[p] * (gx - 2 * bb[p]);
+            }
+            sq[c] = std::max(0.0, e);
+        }
+        return sys->relative_error(sq);
+    }
+};
+
+}  // namespace
+
+RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& candidates,
+                              RadianceEstimator& estimator, const LightConfiguration& start,
+                              const RefineOptions& options, const Progress& progress) {
+    RefineResult out;
+    State st;
+    st.sys = &system;
+    const size_t k = start.lights.size(), n3 = system.n3(), ns = system.sensors();
+    for (uint32_t j : start.lights) {
+        st.pos.push_back(candidates.positions()[j]);
+        st.candidate.push_back(j);
+        st.col.emplace_back(system.column(j), system.column(j) + n3);
+    }
+    st.b.resize(k);
+    st.g.assign(k, std::vector<Rgb3>(k));
+    for (size_t p = 0; p < k; ++p) {
+        st.b[p] = system.b(start.lights[p]);
+        for (size_t q = 0; q < k; ++q) st.g[p][q] = system.gram(start.lights[p], start.lights[q]);
+    }
+    std::vector<Rgb3> a;
+    double current = st.solve(a);
+
+    float h = candidates.cell_size();
+    if (!(h > 0)) {
+        Vec3 e = candidates.domain().extent();
+        h = std::max({e.x, e.y, e.z}) / 50.0f;
+    }
+    std::vector<float> column(n3);
+    auto evaluate = [&](size_t l, Vec3 p, std::vector<Rgb3>& gl, Rgb3& bl) -> double {
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !candidates.admissible(p))
+            return std::numeric_limits<double>::infinity();
+        estimator.estimate(&p, 1, 0, ns, column.data(), nullptr);
+        ++out.estimator_calls;
+        gl.assign(k, Rgb3{});
+        for (size_t q = 0; q < k; ++q) gl[q] = q == l ? st.inner(column, column) : st.inner(column, st.col[q]);
+        bl = st.rhs(column);
+        std::vector<Rgb3> tmp;
+        return st.solve(tmp, l, &gl, &bl);
+    };
+
+    const size_t total_steps = std::max<size_t>(1, options.sweeps * k);
+    for (size_t sweep = 0; sweep < options.sweeps && k > 0; ++sweep) {
+        const double before = current;
+        for (size_t l = 0; l < k; ++l) {
+            progress.report("refine", double(sweep * k + l) / double(total_steps));
+            // Simplex: the light and three points one cell away along the axes (mirrored when
+            // the first choice is not admissible).
+            std::array<Vec3, 4> v;
+            std::array<double, 4> f;
+            std::vector<Rgb3> gl;
+            Rgb3 bl;
+            v[0] = st.pos[l];
+            f[0] = current;
+            for (int d = 0; d < 3; ++d) {
+                Vec3 p = st.pos[l];
+                p[d] += h;
+                if (!candidates.admissible(p)) p[d] -= 2 * h;
+                v[d + 1] = p;
+                f[d + 1] = evaluate(l, p, gl, bl);
+            }
+            size_t evals = 3;
+            while (evals < options.evaluations_per_light) {
+                std::array<int, 4> order = {0, 1, 2, 3};
+                std::sort(order.begin(), order.end(), [&](int x, int y) { return f[x] < f[y] || (f[x] == f[y] && x < y); });
+                std::array<Vec3, 4> vs;
+                std::array<double, 4> fs;
+                for (int i = 0; i < 4; ++i) {
+                    vs[i] = v[order[i]];
+                    fs[i] = f[order[i]];
+                }
+                v = vs;
+                f = fs;
+                double size = 0;
+                for (int i = 1; i < 4; ++i) size = std::max(size, double(length(v[i] - v[0])));
+                if (size < 0.01 * h || (std::isfinite(f[3]) && f[3] - f[0] <= 1e-7 * std::max(f[0], 1e-12))) break;
+                Vec3 centroid = (v[0] + v[1] + v[2]) / 3.0f;
+                auto at = [&](float t) { return centroid + (centroid - v[3]) * t; };
+                Vec3 xr = at(1.0f);
+                double fr = evaluate(l, xr, gl, bl);
+                ++evals;
+                if (fr < f[0]) {
+                    Vec3 xe = at(2.0f);
+                    double fe = evaluate(l, xe, gl, bl);
+                    ++evals;
+                    if (fe < fr) { v[3] = xe; f[3] = fe; } else { v[3] = xr; f[3] = fr; }
+                } else if (fr < f[2]) {
+                    v[3] = xr;
+                    f[3] = fr;
+                } else {
+                    Vec3 xc = fr < f[3] ? at(0.5f) : at(-0.5f);
+                    double fc = evaluate(l, xc, gl, bl);
+                    ++evals;
+                    if (fc < std::min(fr, f[3])) {
+                        v[3] = xc;
+                        f[3] = fc;
+                    } else {
+                        for (int i = 1; i < 4; ++i) {
+                            v[i] = v[0] + (v[i] - v[0]) * 0.5f;
+                            f[i] = evaluate(l, v[i], gl, bl);
+                            ++evals;
+                        }
+                    }
+                }
+            }
+            size_t best = 0;
+            for (size_t i = 1; i < 4; ++i)
+                if (f[i] < f[best]) best = i;
+            if (f[best] < current) {
+                Vec3 p = v[best];
+                estimator.estimate(&p, 1, 0, ns, column.data(), nullptr);
+                ++out.estimator_calls;
+                st.pos[l] = p;
+                st.candidate[l] = -1;
+                st.col[l] = column;
+                for (size_t q = 0; q < k; ++q) {
+                    Rgb3 gq = q == l ? st.inner(column, column) : st.inner(column, st.col[q]);
+                    st.g[l][q] = st.g[q][l] = gq;
+                }
+                st.b[l] = st.rhs(column);
+                current = st.solve(a);
+            }
+        }
+        out.sweep_errors.push_back(current);
+        if (before - current <= options.min_sweep_gain * before) break;
+    }
+
+    current = st.solve(a);
+    double amax = 0;
+    for (auto& x : a) amax = std::max({amax, x[0], x[1], x[2]});
+    for (size_t p = 0; p < k; ++p) {
+        if (!(std::max({a[p][0], a[p][1], a[p][2]}) > 1e-9 * amax)) continue;
+        Light light;
+        light.position = st.pos[p];
+        light.flux = Rgb(float(a[p][0]), float(a[p][1]), float(a[p][2]));
+        light.candidate = st.candidate[p];
+        out.lights.push_back(light);
+    }
+    out.error = current;
+    progress.report("refine", 1.0);
+    return out;
+}
+
+}  // namespace ilp::solver

@@ -1,0 +1,218 @@
+// solve(): the four stages of the coverage method wired together, with the input checks that
+// turn a bad problem into an ilp::Error instead of a meaningless design.
+#include "ilp/solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+#include "solver/complement_search.hpp"
+#include "solver/cut_search.hpp"
+#include "solver/initial_configuration.hpp"
+#include "solver/light_tree.hpp"
+#include "solver/parallel.hpp"
+#include "solver/refine.hpp"
+
+namespace ilp {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string num(double v) {
+    std::ostringstream s;
+    s.precision(10);
+    s << v;
+    return s.str();
+}
+
+void check_options(const SolveOptions& o) {
+    if (o.method != "coverage")
+        throw Error("solve: method '" + o.method + "' is not the coverage method (solve() implements only 'coverage')");
+    if (!(o.eps_opt > 0 && o.eps_opt <= 1))
+        throw Error("solve: eps_opt must be in (0, 1] (a fraction, 0.25 = 25 %), got " + num(o.eps_opt));
+    if (!(o.eps_improv >= 0 && o.eps_improv < 1))
+        throw Error("solve: eps_improv must be in [0, 1), got " + num(o.eps_improv));
+    if (o.exact_lights > 0 && o.max_lights > 0 && o.exact_lights > o.max_lights)
+        throw Error("solve: exact_lights (" + std::to_string(o.exact_lights) + ") exceeds max_lights (" +
+                    std::to_string(o.max_lights) + ")");
+    if (!(o.presence_threshold >= 0 && o.presence_threshold < 1))
+        throw Error("solve: presence_threshold must be in [0, 1), got " + num(o.presence_threshold));
+    if (o.mutation_candidates == 0) throw Error("solve: mutation_candidates must be at least 1");
+    if (o.refine && o.refine_sweeps == 0) throw Error("solve: refine_sweeps must be at least 1 when refining");
+}
+
+void check_inputs(const SensorSet& sensors, const CandidateSet& candidates, const ContributionMatrix& m,
+                  unsigned threads) {
+    if (sensors.empty()) throw Error("solve: the goal has no sensors");
+    if (candidates.size() == 0) throw Error("solve: there are no candidate lights");
+    if (m.sensors() != sensors.size() || m.candidates() != candidates.size())
+        throw Error("solve: the contribution matrix is " + std::to_string(m.candidates()) + " candidates x " +
+                    std::to_string(m.sensors()) + " sensors, but there are " + std::to_string(candidates.size()) +
+                    " candidates and " + std::to_string(sensors.size()) + " sensors");
+    bool any = false;
+    for (size_t i = 0; i < sensors.size(); ++i) {
+        const Sensor& s = sensors[i];
+        for (int c = 0; c < 3; ++c) {
+            if (!std::isfinite(s.target[c]) || s.target[c] < 0)
+                throw Error("solve: sensor " + std::to_string(i) + " (region " + std::to_string(s.region) +
+                            ") has an invalid target " + num(s.target[c]));
+            any |= s.target[c] > 0 && s.weight > 0;
+        }
+        if (!std::isfinite(s.weight) || s.weight < 0)
+            throw Error("solve: sensor " + std::to_string(i) + " has an invalid weight " + num(s.weight));
+    }
+    if (!any) throw Error("solve: every target is zero (or has zero weight): there is nothing to light");
+
+    // A region asking for light that no candidate reaches can never be satisfied: say which.
+    const size_t ns = sensors.size(), n3 = 3 * ns;
+    std::vector<std::vector<char>> reached(solver::resolve_threads(threads), std::vector<char>(ns, 0));
+    solver::parallel_for(m.candidates(), threads, [&](size_t b, size_t e, unsigned w) {
+        std::vector<char>& r = reached[w];
+        for (size_t j = b; j < e; ++j) {
+            const float* col = m.column(j);
+            for (size_t k = 0; k < n3; ++k)
+                if (col[k] > 0) r[k / 3] = 1;
+        }
+    });
+    uint32_t max_region = 0;
+    for (const Sensor& s : sensors) max_region = std::max(max_region, s.region);
+    std::vector<char> wants(max_region + 1, 0), gets(max_region + 1, 0);
+    for (size_t i = 0; i < ns; ++i) {
+        const Sensor& s = sensors[i];
+        if (!(s.weight > 0) || !(s.target.r > 0 || s.target.g > 0 || s.target.b > 0)) continue;
+        wants[s.region] = 1;
+        for (auto& r : reached)
+            if (r[i]) gets[s.region] = 1;
+    }
+    std::string dark;
+    for (uint32_t r = 0; r <= max_region; ++r)
+        if (wants[r] && !gets[r]) dark += (dark.empty() ? "" : ", ") + std::to_string(r);
+    if (!dark.empty())
+        throw Error("solve: no candidate light reaches goal region(s) " + dark +
+                    " (indices into the goal's regions); widen the candidate box or relax the candidate filters");
+}
+
+Light light_of(const CandidateSet& candidates, uint32_t j, const solver::Rgb3& a) {
+    Light l;
+    l.position = candidates.positions()[j];
+    l.flux = Rgb(float(a[0]), float(a[1]), float(a[2]));
+    l.candidate = j;
+    return l;
+}
+
+std::vector<Light> lights_of(const CandidateSet& candidates, const solver::LightConfiguration& c) {
+    std::vector<Light> out;
+    for (size_t p = 0; p < c.lights.size(); ++p) out.push_back(light_of(candidates, c.lights[p], c.a[p]));
+    return out;
+}
+
+}  // namespace
+
+LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
+                  const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                  const SolveOptions& options, const Progress& progress) {
+    using namespace solver;
+    const auto t_start = Clock::now();
+    auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    check_options(options);
+    check_inputs(sensors, candidates, contributions, options.threads);
+
+    LightDesign design;
+    design.method = "coverage";
+    design.estimator = estimator.info().name;
+    design.sensor_count = sensors.size();
+    design.candidate_count = candidates.size();
+    design.seed = options.seed;
+    design.options = {{"eps_opt", num(options.eps_opt)},
+                      {"eps_improv", num(options.eps_improv)},
+                      {"max_lights", std::to_string(options.max_lights)},
+                      {"exact_lights", std::to_string(options.exact_lights)},
+                      {"presence_threshold", num(options.presence_threshold)},
+                      {"annealing_iterations", std::to_string(options.annealing_iterations)},
+                      {"annealing_patience", std::to_string(options.annealing_patience)},
+                      {"mutation_candidates", std::to_string(options.mutation_candidates)},
+                      {"refine", options.refine ? "true" : "false"},
+                      {"refine_sweeps", std::to_string(options.refine_sweeps)},
+                      {"seed", std::to_string(options.seed)}};
+
+    // 1. P_initial.
+    LeastSquaresSystem system(contributions, sensors, options.threads, progress);
+    NnlsReport nnls_report;
+    LightConfiguration initial = initial_configuration(system, options.presence_threshold, &nnls_report, progress);
+    if (initial.lights.empty())
+        throw Error("solve: NNLS over all candidates found no light that brings the result closer to the goal");
+    design.initial_light_count = initial.lights.size();
+    progress.report("nnls", 1.0);
+    const auto t_nnls = Clock::now();
+
+    // 2. The light tree.
+    ComplementSearch search(system);
+    std::vector<LightConfiguration> levels = build_light_tree(system, search, initial, progress);
+    if (options.exact_lights > levels.size()) {
+        LightConfiguration c = levels.back();
+        while (levels.size() < options.exact_lights) {
+            LightConfiguration g = grow_configuration(system, search, c, c.lights.size() + 1);
+            if (g.lights.size() == c.lights.size())
+                throw Error("solve: exact_lights " + std::to_string(options.exact_lights) + " exceeds the " +
+                            std::to_string(candidates.size()) + " candidates");
+            levels.push_back(g);
+            c = g;
+        }
+    }
+    progress.report("tree", 1.0);
+    const auto t_tree = Clock::now();
+
+    // 3. The optimal cut.
+    AnnealingOptions ao;
+    ao.iterations = options.annealing_iterations;
+    ao.mutation_candidates = options.mutation_candidates;
+    ao.patience = options.annealing_patience;
+    ao.seed = options.seed;
+    CutSearchResult cuts = search_cuts(system, search, levels, options, ao, progress);
+    for (const CutOutcome& c : cuts.cuts) {
+        CutRecord r;
+        r.light_count = c.light_count;
+        r.tree_error = c.tree_error;
+        r.lights = lights_of(candidates, levels[c.light_count - 1]);
+        if (c.annealed) {
+            r.annealed_error = c.annealing.best.error;
+            r.convergence = c.annealing.convergence;
+            r.annealed_lights = lights_of(candidates, c.annealing.best);
+        }
+        design.cuts.push_back(std::move(r));
+    }
+    progress.report("cut search", 1.0);
+    const auto t_cut = Clock::now();
+
+    // 4. Continuous refinement.
+    design.error_before_refine = cuts.best.error;
+    if (options.refine) {
+        std::vector<SensorPoint> points;
+        points.reserve(sensors.size());
+        for (const Sensor& s : sensors) points.push_back({s.position, s.normal});
+        estimator.set_sensors(points);
+        RefineOptions ro;
+        ro.sweeps = options.refine_sweeps;
+        RefineResult refined = refine_positions(system, candidates, estimator, cuts.best, ro, progress);
+        design.lights = refined.lights;
+        design.error = refined.error;
+    } else {
+        for (size_t p = 0; p < cuts.best.lights.size(); ++p)
+            if (cuts.best.a[p][0] > 0 || cuts.best.a[p][1] > 0 || cuts.best.a[p][2] > 0)
+                design.lights.push_back(light_of(candidates, cuts.best.lights[p], cuts.best.a[p]));
+        design.error = cuts.best.error;
+    }
+    const auto t_end = Clock::now();
+    design.timings = {{"nnls", seconds(t_start, t_nnls)},
+                      {"tree", seconds(t_nnls, t_tree)},
+                      {"cut search", seconds(t_tree, t_cut)},
+                      {"refine", seconds(t_cut, t_end)},
+                      {"total", seconds(t_start, t_end)}};
+    return design;
+}
+
+}  // namespace ilp
