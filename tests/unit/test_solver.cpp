@@ -168,4 +168,3 @@ TEST_CASE("solver: bad problems raise ilp::Error naming the cause") {
         if (s.region == 1) s.target = Rgb(0.0f);
     CHECK(message([&] { solve(left, p.set, shut, p.est, o); }) == "no error");
 }
-}
