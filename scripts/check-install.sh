@@ -19,7 +19,7 @@ fi
 log="$work/log"
 mkdir -p "$log"
 
-step() { printf '\n== %s\n' "$*"; }
+step() { printf '\n== %s  (%ds)\n' "$*" "$SECONDS"; }
 pass() { printf 'ok: %s\n' "$*"; }
 fail() { printf 'FAIL: %s\n' "$*" >&2; exit 1; }
 # run NAME CMD...: runs quietly, shows the log when it fails.
@@ -46,8 +46,10 @@ step "install into a temporary prefix, then move it"
 run install cmake --install "$build" --prefix "$work/staging"
 mv "$work/staging" "$work/prefix"
 prefix="$work/prefix"
-libdir=$(cd "$prefix" && ls -d lib lib64 lib/*-linux-gnu 2>/dev/null | while read -r d; do
-  [[ -e "$prefix/$d/libilp.so" ]] && echo "$d"; done | head -n1)
+libdir=""
+for d in lib lib64 "lib/$(gcc -print-multiarch 2>/dev/null || true)"; do
+  if [[ -e "$prefix/$d/libilp.so" ]]; then libdir=$d; break; fi
+done
 [[ -n "$libdir" ]] || fail "no libilp.so under $prefix"
 for f in bin/ilp "$libdir/libilp.so" include/ilp/ilp.hpp include/ilp/plugin.hpp \
          include/ilp/plugin_abi.h include/ilp/conformance.hpp \
@@ -190,4 +192,4 @@ set -e
   || { cat "$log/abi99-check.log" >&2; fail "check-estimator abi99 should fail cleanly (exit 1, reason), got exit $rc"; }
 pass "ilp estimators and ilp check-estimator report the refusal (exit $rc)"
 
-printf '\ncheck-install: all checks passed\n'
+printf '\ncheck-install: all checks passed in %ds\n' "$SECONDS"

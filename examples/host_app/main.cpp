@@ -42,12 +42,15 @@ int main(int argc, char** argv) {
                     scene.source().c_str(), scene.triangle_count(), sensors.size(),
                     candidates.size(), estimator->info().name.c_str(),
                     estimator->info().version.c_str());
-        std::printf("%zu lights, relative error %.2f %%\n", design.lights.size(), design.error);
+        // The solver works in whatever unit the goal is in; the goal names it.
+        const std::string flux_unit = ilp::flux_unit_for(goal.unit);
+        std::printf("%zu lights, relative error %.2f %% (goal in %s, flux in %s)\n",
+                    design.lights.size(), design.error, goal.unit.c_str(), flux_unit.c_str());
         for (size_t i = 0; i < design.lights.size(); ++i) {
             const ilp::Light& l = design.lights[i];
             std::printf("  light %2zu  at (%7.3f, %7.3f, %7.3f)  flux (%.1f, %.1f, %.1f) %s\n", i,
                         l.position.x, l.position.y, l.position.z, l.flux.r, l.flux.g, l.flux.b,
-                        design.flux_unit.c_str());
+                        flux_unit.c_str());
         }
         return 0;
     } catch (const ilp::Error& e) {
