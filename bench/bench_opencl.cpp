@@ -208,6 +208,22 @@ int main(int argc, char** argv) {
                         100.0 * double(differs) / pairs);
             std::printf("%-24s set_scene+set_sensors: direct %.3f s, opencl %.3f s (BVH build + upload)\n", "",
                         d.set_scene, o.set_scene);
+            // The solver's refinement asks for one light at a time over varying sensor ranges:
+            // per-call overhead (launch, transfer, any per-shape recompilation) shows up here.
+            const int calls = 40;
+            double small[2] = {0, 0};
+            std::vector<float> buf(in.sensors.size() * 3);
+            ilp::RadianceEstimator* both[2] = {direct.get(), ocl.get()};
+            for (int which = 0; which < 2; ++which) {
+                auto c0 = Clock::now();
+                for (int c = 0; c < calls; ++c) {
+                    size_t n = in.sensors.size() - size_t(c) * (in.sensors.size() / (2 * calls));
+                    both[which]->estimate(&in.lights[size_t(c)], 1, 0, n, buf.data(), nullptr);
+                }
+                small[which] = seconds_since(c0) / calls;
+            }
+            std::printf("%-24s one-light calls (%d sensor counts): direct %.3f ms, opencl %.3f ms per call\n", "",
+                        calls, 1e3 * small[0], 1e3 * small[1]);
             std::fflush(stdout);
         }
     } catch (const std::exception& e) {

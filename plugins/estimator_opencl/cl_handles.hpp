@@ -14,8 +14,8 @@ const char* cl_error_name(cl_int code);
 
 inline void check(cl_int code, const char* what) {
     if (code != CL_SUCCESS)
-        throw ilp::plugin::Failure(code == CL_OUT_OF_HOST_MEMORY || code == CL_MEM_OBJECT_ALLOCATION_FAILURE ||
-                                           code == CL_OUT_OF_RESOURCES
+        // Not CL_OUT_OF_RESOURCES: GPU drivers also report a faulting or timed-out kernel so.
+        throw ilp::plugin::Failure(code == CL_OUT_OF_HOST_MEMORY || code == CL_MEM_OBJECT_ALLOCATION_FAILURE
                                        ? ILP_STATUS_OUT_OF_MEMORY
                                        : ILP_STATUS_DEVICE_ERROR,
                                    std::string("OpenCL ") + what + " failed: " + cl_error_name(code));

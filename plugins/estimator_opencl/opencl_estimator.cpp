@@ -98,7 +98,9 @@ public:
     static std::string describe() {
         std::string reason;
         auto devices = enumerate_devices(&reason);
-        std::string s = "OpenCL 1.2 kernels; options: platform=, device=, type=cpu|gpu|all, work_group=N";
+        std::string s =
+            "OpenCL 1.2 kernels; options: platform=<index|name>, device=<index in its platform|name>, "
+            "type=cpu|gpu|all, work_group=N (0 = auto)";
         if (devices.empty()) return s + "\n" + reason;
         return s + "\n" + describe_devices(devices);
     }
