@@ -286,3 +286,35 @@ TEST_CASE("candidates: nothing left names the filter and the option to relax") {
     e = error_of(sensors, o);
     CHECK(e.find("\"near geometry\"") != std::string::npos);
 }
+
+TEST_CASE("candidates: demo apartment, grid and ceiling mounting") {
+    ilp::Scene scene;
+    try {
+        scene = ilp::Scene::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj");
+    } catch (const ilp::Error& e) {
+        MESSAGE("demo apartment not loadable: " << e.what());
+        return;
+    }
+    ilp::Goal goal = ilp::Goal::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment-goal.json");
+    ilp::SensorSet sensors = ilp::sample_sensors(scene, goal);
+    ilp::CandidateOptions o;
+    o.cell_size = 0.25f;
+    ilp::CandidateSet c = ilp::CandidateSet::build(scene, sensors, o);
+    REQUIRE(c.size() > 1000);
+    ilp::geometry::RayScene rays(scene);
+    for (Vec3 p : c.positions()) {
+        CHECK(p.y > 0.05f);
+        CHECK(p.y < 2.55f);
+        // not inside a 0.1 m wall slab: the closest surface is at least min_distance_geometry away
+        CHECK(rays.closest(p)->distance >= o.min_distance_geometry);
+        // inside the footprint
+        CHECK((p.x > 0.1f && p.x < 11.9f && p.z > 0.1f && p.z < 8.9f));
+    }
+    ilp::Selector ceilings;
+    ceilings.materials = {"ceiling"};
+    ceilings.facing = "down";
+    o.mounting = ceilings;
+    ilp::CandidateSet m = ilp::CandidateSet::build(scene, sensors, o);
+    REQUIRE(m.size() > 500);
+    for (Vec3 p : m.positions()) CHECK(p.y == doctest::Approx(2.55));
+}

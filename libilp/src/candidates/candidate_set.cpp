@@ -71,7 +71,9 @@ private:
 
 // Whether p sees at least one sensor's measured side. Sensors are visited from a per-candidate
 // start with a stride coprime to their count, so neighbouring candidates probe different
-// sensors first and visible candidates exit after a few rays.
+// sensors first and visible candidates exit after a packet or two; the ones that see nothing
+// (inside solids, outside the building) must test every facing sensor, so they go by packets
+// of segments from p, which share an origin and trace coherently.
 bool sees_a_sensor(const geometry::RayScene& rays, const SensorSet& sensors, Vec3 p, uint64_t salt) {
     const size_t n = sensors.size();
     if (n == 0) return false;
@@ -81,12 +83,18 @@ bool sees_a_sensor(const geometry::RayScene& rays, const SensorSet& sensors, Vec
         if (n % q != 0) { stride = q % n == 0 ? 1 : q; break; }
     uint64_t at = geometry::Random(salt).next() % n;
     const float eps = rays.epsilon();
+    Vec3 batch[geometry::RayScene::kPacket];
+    int filled = 0;
     for (size_t k = 0; k < n; ++k, at = (at + stride) % n) {
         const Sensor& s = sensors[at];
         if (!(dot(s.normal, p - s.position) > 0)) continue;
-        if (!rays.occluded(s.position, p, eps)) return true;
+        batch[filled++] = s.position;
+        if (filled == geometry::RayScene::kPacket) {
+            if (rays.occluded_from(p, batch, filled, eps) != (1u << filled) - 1) return true;
+            filled = 0;
+        }
     }
-    return false;
+    return filled > 0 && rays.occluded_from(p, batch, filled, eps) != (1u << filled) - 1;
 }
 
 std::string fmt(float v) {

@@ -179,6 +179,41 @@ bool RayScene::occluded(Vec3 a, Vec3 b, float epsilon) const {
     return occluded_ray(a, d / len, epsilon, len - epsilon);
 }
 
+uint32_t RayScene::occluded_from(Vec3 o, const Vec3* targets, int count, float epsilon) const {
+    count = std::min(count, kPacket);
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCRay8 ray;
+    alignas(32) int valid[8];
+    uint32_t blocked = 0;
+    for (int i = 0; i < 8; ++i) {
+        ray.org_x[i] = o.x; ray.org_y[i] = o.y; ray.org_z[i] = o.z;
+        ray.time[i] = 0;
+        ray.mask[i] = 0xFFFFFFFFu;
+        ray.id[i] = unsigned(i);
+        ray.flags[i] = 0;
+        valid[i] = 0;
+        ray.dir_x[i] = ray.dir_y[i] = 0;
+        ray.dir_z[i] = 1;
+        ray.tnear[i] = 0;
+        ray.tfar[i] = 0;
+        if (i >= count) continue;
+        Vec3 d = targets[i] - o;
+        float len = length(d);
+        if (!(len > 2 * epsilon)) continue;  // coincident points: nothing between them
+        d = d / len;
+        ray.dir_x[i] = d.x; ray.dir_y[i] = d.y; ray.dir_z[i] = d.z;
+        ray.tnear[i] = epsilon;
+        ray.tfar[i] = len - epsilon;
+        valid[i] = -1;
+    }
+    rtcOccluded8(valid, impl_->scene, &ctx, &ray);
+    for (int i = 0; i < count; ++i)
+        if (valid[i] && ray.tfar[i] < 0) blocked |= 1u << i;
+    return blocked;
+}
+
 std::optional<RayHit> RayScene::intersect(Vec3 o, Vec3 d, float t_near, float t_far) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);

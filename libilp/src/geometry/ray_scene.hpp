@@ -41,6 +41,11 @@ public:
     // Whether anything lies on the open segment between a and b, ignoring `epsilon` (scene
     // units) at both ends so that points lying on surfaces do not shadow themselves.
     bool occluded(Vec3 a, Vec3 b, float epsilon) const;
+    // Segments from one point to up to 8 targets, traced as one packet: rays sharing an origin
+    // are coherent, and packet traversal is several times faster than 8 single rays. Bit i of
+    // the result is set when the segment to targets[i] is blocked (epsilon as in occluded()).
+    static constexpr int kPacket = 8;
+    uint32_t occluded_from(Vec3 origin, const Vec3* targets, int count, float epsilon) const;
     // Whether anything lies along origin + t·direction for t in (t_near, t_far).
     bool occluded_ray(Vec3 origin, Vec3 direction, float t_near, float t_far) const;
     // First hit along origin + t·direction for t in (t_near, t_far).
