@@ -1,0 +1,214 @@
+// The result file: a LightDesign as JSON and back (schema "ilp-design" version 1).
+//
+//   { "format": "ilp-design", "version": 1,
+//     "method", "estimator", "goal_unit", "flux_unit", "seed",
+//     "error_percent", "error_before_refine_percent",
+//     "sensor_count", "candidate_count", "initial_light_count",
+//     "lights": [ {"position": [x,y,z], "flux": [r,g,b], "candidate": j} ],   // candidate -1: off-grid
+//     "cuts": [ {"light_count", "tree_error_percent", "annealed_error_percent" (null: skipped),
+//                "convergence": [...], "lights": [...], "annealed_lights": [...]} ],
+//     "timings": [ {"stage", "seconds"} ],
+//     "options": { "name": "value", ... } }
+//
+// Floats are written with enough digits to read back bit-identical.
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "ilp/error.hpp"
+#include "ilp/output.hpp"
+
+namespace ilp {
+
+namespace {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+ordered_json light_json(const Light& l) {
+    ordered_json j;
+    j["position"] = {l.position.x, l.position.y, l.position.z};
+    j["flux"] = {l.flux.r, l.flux.g, l.flux.b};
+    j["candidate"] = l.candidate;
+    return j;
+}
+
+ordered_json lights_json(const std::vector<Light>& lights) {
+    ordered_json a = ordered_json::array();
+    for (const Light& l : lights) a.push_back(light_json(l));
+    return a;
+}
+
+[[noreturn]] void fail(const std::string& source, const std::string& field, const std::string& what) {
+    throw Error(source, 0, "field '" + field + "': " + what);
+}
+
+const json& member(const json& j, const std::string& key, const std::string& source, const std::string& path) {
+    if (!j.is_object()) fail(source, path, "expected an object");
+    auto it = j.find(key);
+    if (it == j.end()) fail(source, path.empty() ? key : path + "." + key, "missing");
+    return *it;
+}
+
+double number(const json& j, const std::string& source, const std::string& path) {
+    if (!j.is_number()) fail(source, path, "expected a number");
+    return j.get<double>();
+}
+
+template <class T>
+T number_or(const json& j, const std::string& key, T fallback, const std::string& source, const std::string& path) {
+    auto it = j.find(key);
+    if (it == j.end()) return fallback;
+    return static_cast<T>(number(*it, source, path + key));
+}
+
+std::string text_or(const json& j, const std::string& key, const std::string& source) {
+    auto it = j.find(key);
+    if (it == j.end()) return "";
+    if (!it->is_string()) fail(source, key, "expected a string");
+    return it->get<std::string>();
+}
+
+
+template <class V>
+V triple(const json& j, const std::string& source, const std::string& path) {
+    if (!j.is_array() || j.size() != 3) fail(source, path, "expected an array of 3 numbers");
+    V v;
+    for (int k = 0; k < 3; ++k) v[k] = float(number(j[size_t(k)], source, path + "[" + std::to_string(k) + "]"));
+    return v;
+}
+
+std::vector<Light> read_lights(const json& j, const std::string& source, const std::string& path) {
+    if (!j.is_array()) fail(source, path, "expected an array of lights");
+    std::vector<Light> out;
+    for (size_t k = 0; k < j.size(); ++k) {
+        const std::string p = path + "[" + std::to_string(k) + "]";
+        Light l;
+        l.position = triple<Vec3>(member(j[k], "position", source, p), source, p + ".position");
+        l.flux = triple<Rgb>(member(j[k], "flux", source, p), source, p + ".flux");
+        l.candidate = number_or<int64_t>(j[k], "candidate", -1, source, p + ".");
+        out.push_back(l);
+    }
+    return out;
+}
+
+}  // namespace
+
+std::string design_to_json(const LightDesign& d) {
+    ordered_json j;
+    j["format"] = "ilp-design";
+    j["version"] = 1;
+    j["method"] = d.method;
+    j["estimator"] = d.estimator;
+    j["goal_unit"] = d.goal_unit;
+    j["flux_unit"] = d.flux_unit;
+    j["seed"] = d.seed;
+    j["error_percent"] = d.error;
+    j["error_before_refine_percent"] = d.error_before_refine;
+    j["sensor_count"] = d.sensor_count;
+    j["candidate_count"] = d.candidate_count;
+    j["initial_light_count"] = d.initial_light_count;
+    j["lights"] = lights_json(d.lights);
+    ordered_json cuts = ordered_json::array();
+    for (const CutRecord& c : d.cuts) {
+        ordered_json cj;
+        cj["light_count"] = c.light_count;
+        cj["tree_error_percent"] = c.tree_error;
+        if (c.annealed_error >= 0)
+            cj["annealed_error_percent"] = c.annealed_error;
+        else
+            cj["annealed_error_percent"] = nullptr;
+        cj["convergence"] = c.convergence;
+        cj["lights"] = lights_json(c.lights);
+        cj["annealed_lights"] = lights_json(c.annealed_lights);
+        cuts.push_back(std::move(cj));
+    }
+    j["cuts"] = std::move(cuts);
+    ordered_json t = ordered_json::array();
+    for (const StageTiming& s : d.timings) t.push_back({{"stage", s.stage}, {"seconds", s.seconds}});
+    j["timings"] = std::move(t);
+    ordered_json o = ordered_json::object();
+    for (const auto& kv : d.options) o[kv.first] = kv.second;
+    j["options"] = std::move(o);
+    return j.dump(1) + "\n";
+}
+
+LightDesign design_from_json(const std::string& text, const std::string& source) {
+    json j;
+    try {
+        j = json::parse(text);
+    } catch (const json::parse_error& e) {
+        throw Error(source, 0, std::string("not valid JSON: ") + e.what());
+    }
+    if (!j.is_object()) throw Error(source, 0, "expected a JSON object (an ilp design)");
+    if (text_or(j, "format", source) != "ilp-design") fail(source, "format", "expected \"ilp-design\"");
+    if (number_or<int>(j, "version", 0, source, "") != 1) fail(source, "version", "only version 1 is understood");
+    LightDesign d;
+    d.method = text_or(j, "method", source);
+    d.estimator = text_or(j, "estimator", source);
+    d.goal_unit = text_or(j, "goal_unit", source);
+    d.flux_unit = text_or(j, "flux_unit", source);
+    d.seed = number_or<uint64_t>(j, "seed", 0, source, "");
+    d.error = number(member(j, "error_percent", source, ""), source, "error_percent");
+    d.error_before_refine = number_or<double>(j, "error_before_refine_percent", 0, source, "");
+    d.sensor_count = number_or<size_t>(j, "sensor_count", 0, source, "");
+    d.candidate_count = number_or<size_t>(j, "candidate_count", 0, source, "");
+    d.initial_light_count = number_or<size_t>(j, "initial_light_count", 0, source, "");
+    d.lights = read_lights(member(j, "lights", source, ""), source, "lights");
+    if (j.contains("cuts")) {
+        const json& cuts = j["cuts"];
+        if (!cuts.is_array()) fail(source, "cuts", "expected an array");
+        for (size_t k = 0; k < cuts.size(); ++k) {
+            const std::string p = "cuts[" + std::to_string(k) + "]";
+            const json& c = cuts[k];
+            CutRecord r;
+            r.light_count = size_t(number(member(c, "light_count", source, p), source, p + ".light_count"));
+            r.tree_error = number(member(c, "tree_error_percent", source, p), source, p + ".tree_error_percent");
+            auto a = c.find("annealed_error_percent");
+            r.annealed_error = (a == c.end() || a->is_null()) ? -1 : number(*a, source, p + ".annealed_error_percent");
+            if (c.contains("convergence")) {
+                const json& cv = c["convergence"];
+                if (!cv.is_array()) fail(source, p + ".convergence", "expected an array of numbers");
+                for (size_t i = 0; i < cv.size(); ++i)
+                    r.convergence.push_back(number(cv[i], source, p + ".convergence[" + std::to_string(i) + "]"));
+            }
+            if (c.contains("lights")) r.lights = read_lights(c["lights"], source, p + ".lights");
+            if (c.contains("annealed_lights"))
+                r.annealed_lights = read_lights(c["annealed_lights"], source, p + ".annealed_lights");
+            d.cuts.push_back(std::move(r));
+        }
+    }
+    if (j.contains("timings")) {
+        const json& t = j["timings"];
+        if (!t.is_array()) fail(source, "timings", "expected an array");
+        for (size_t k = 0; k < t.size(); ++k) {
+            const std::string p = "timings[" + std::to_string(k) + "]";
+            const json& stage = member(t[k], "stage", source, p);
+            if (!stage.is_string()) fail(source, p + ".stage", "expected a string");
+            d.timings.push_back({stage.get<std::string>(), number(member(t[k], "seconds", source, p), source, p + ".seconds")});
+        }
+    }
+    if (j.contains("options")) {
+        const json& o = j["options"];
+        if (!o.is_object()) fail(source, "options", "expected an object");
+        for (auto it = o.begin(); it != o.end(); ++it)
+            d.options.emplace_back(it.key(), it->is_string() ? it->get<std::string>() : it->dump());
+    }
+    return d;
+}
+
+void write_design_json(const std::string& path, const LightDesign& design,
+                       const std::vector<std::string>& protected_inputs) {
+    write_file_atomic(path, design_to_json(design), protected_inputs);
+}
+
+LightDesign read_design_json(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path, 0, "cannot open the design file");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return design_from_json(s.str(), path);
+}
+
+}  // namespace ilp
