@@ -50,7 +50,9 @@ public:
         sel.type = options.get("type", "all");
         work_group_ = size_t(options.get_int("work_group", 0, 0, 1 << 16));
         (void)options.get_int("threads", 0, 0, 1 << 16);
-        bool inject_error = options.get_int("inject_build_error", 0, 0, 1) != 0;
+        // Read only when given, so that the testing aid stays out of the "known options" list.
+        bool inject_error =
+            options.has("inject_build_error") && options.get_int("inject_build_error", 0, 0, 1) != 0;
         options.finish();  // refuse typos before paying for a kernel build
 
         device_ = select_device(sel);
