@@ -213,13 +213,28 @@ TEST_CASE("plugin: NaN or negative output is refused, naming the estimator") {
     std::vector<float> out(2 * 2 * 3);
     std::vector<ilp::Vec3> lights = {{0, 2, 0}, {1, 2, 0}};
     std::string msg = error_of([&] { est->estimate(lights.data(), 2, 0, 2, out.data(), nullptr); });
-    CHECK(msg.rfind("estimator test_nan: returned NaN as irradiance (light 1", 0) == 0);
+    CHECK(msg.rfind("estimator test_nan: returned NaN (or left an entry unwritten) as irradiance (light 1", 0) == 0);
     CHECK(msg.find("sensor 1 of the block, channel 2") != std::string::npos);
     lights[0].x = 5;
     msg = error_of([&] { est->estimate(lights.data(), 2, 0, 2, out.data(), nullptr); });
     CHECK(msg.rfind("estimator test_nan: returned a negative value", 0) == 0);
     msg = error_of([&] { est->estimate(lights.data(), 2, 1, 3, out.data(), nullptr); });
     CHECK(msg.find("outside the 2 sensors") != std::string::npos);
+
+    // An entry the plugin never writes is caught as well (the adapter NaN-fills the buffer).
+    auto skipping = reg.create("test_nan", {{"mode", "skip"}});
+    skipping->set_scene(floor_scene());
+    skipping->set_sensors({{{0, 0.001f, 0}, {0, 1, 0}}});
+    std::fill(out.begin(), out.end(), 1.0f);
+    msg = error_of([&] { skipping->estimate(lights.data(), 1, 0, 1, out.data(), nullptr); });
+    CHECK(msg.find("left an entry unwritten") != std::string::npos);
+    CHECK(msg.find("channel 2") != std::string::npos);
+}
+
+TEST_CASE("plugin: a repeated option is refused by the SDK") {
+    ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
+    CHECK(error_of([&] { reg.create("direct", {{"threads", "1"}, {"threads", "2"}}); }) ==
+          "estimator direct: option 'threads' given more than once");
 }
 
 TEST_CASE("plugin: an estimator keeps its module loaded after the registry is gone") {

@@ -34,6 +34,8 @@ using EstimatorOptions = std::vector<std::pair<std::string, std::string>>;
 // Parses "key=value" (as given to --estimator-option). Throws ilp::Error on a missing '='.
 std::pair<std::string, std::string> parse_estimator_option(const std::string& text);
 
+// Thread-safety: one instance is used from one thread at a time (the caller serialises calls);
+// implementations parallelise inside estimate(). Distinct instances may run concurrently.
 class RadianceEstimator {
 public:
     virtual ~RadianceEstimator() = default;

@@ -48,7 +48,10 @@ public:
         for (size_t i = 0; i < count; ++i) {
             if (!options[i].key || !options[i].value)
                 throw Failure(ILP_STATUS_INVALID_ARGUMENT, "option with a NULL key or value");
-            values_[options[i].key] = options[i].value;
+            // A repeated key is refused: silently keeping one of two values hides a mistake.
+            if (!values_.emplace(options[i].key, options[i].value).second)
+                throw Failure(ILP_STATUS_INVALID_ARGUMENT,
+                              std::string("option '") + options[i].key + "' given more than once");
         }
     }
     bool has(const std::string& key) const { return values_.count(key) != 0; }

@@ -3,7 +3,9 @@
 // Thread-safety: like every RadianceEstimator, one instance is used from one thread at a time
 // (the host serialises calls); plugins parallelise inside estimate(). Distinct instances may be
 // used from different threads concurrently.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -129,10 +131,14 @@ public:
         args.sensor_end = sensor_end;
         args.irradiance = irradiance;
         args.std_error = std_error;
+        // NaN-filled first: an entry the plugin forgets to write is then caught like a NaN it
+        // writes, instead of passing stale memory to the solver.
+        const size_t n = light_count * ns * 3;
+        std::fill(irradiance, irradiance + n, std::numeric_limits<float>::quiet_NaN());
+        if (std_error) std::fill(std_error, std_error + n, std::numeric_limits<float>::quiet_NaN());
         MessageBuffer msg;
         ilp_status st = table_->estimate(instance_, &args, msg.text, sizeof msg.text);
         if (st != ILP_STATUS_OK) fail(msg.str(st));
-        const size_t n = light_count * ns * 3;
         check_output(irradiance, n, "irradiance", ns);
         if (std_error) check_output(std_error, n, "standard error", ns);
     }
@@ -148,7 +154,7 @@ private:
             const float x = v[k];
             if (std::isfinite(x) && x >= 0.0f) continue;
             const size_t l = k / (3 * ns), s = (k / 3) % ns, c = k % 3;
-            const char* kind = std::isnan(x) ? "NaN" : (std::isinf(x) ? "an infinite value" : "a negative value");
+            const char* kind = std::isnan(x) ? "NaN (or left an entry unwritten)" : (std::isinf(x) ? "an infinite value" : "a negative value");
             fail(std::string("returned ") + kind + " as " + what + " (light " + std::to_string(l) +
                  " of the block, sensor " + std::to_string(s) + " of the block, channel " +
                  std::to_string(c) + ")");
