@@ -60,31 +60,33 @@ int enclosure_side(const Scene& scene, const geometry::RayScene& rays, uint32_t 
     return hits[1] > hits[0] ? -1 : 1;
 }
 
-SideResolver::SideResolver(const Scene& scene, const Selector& selector)
+SideResolver::SideResolver(const Scene& scene, const Selector& selector, SideCache* shared)
     : scene_(scene), selector_(selector) {
+    if (shared) side_ = shared;
     if (selector.side == SideRule::Auto) {
         if (!selector.facing.empty() && selector.facing != "horizontal") {
             direction_ = resolve_direction(selector.facing, scene);
             use_direction_ = true;
         } else {
             needs_rays_ = true;
-            side_.assign(scene.triangle_count(), 0);
+            if (side_->size() != scene.triangle_count()) side_->assign(scene.triangle_count(), 0);
         }
     }
 }
 
 void SideResolver::prepare_with(const std::vector<uint32_t>& triangles, const geometry::RayScene& rays) {
     std::vector<uint32_t> todo;
+    SideCache& side = *side_;
     for (uint32_t t : triangles)
-        if (side_[t] == 0) {
-            side_[t] = 2;  // mark queued, so duplicates are tested once
+        if (side[t] == 0) {
+            side[t] = 2;  // mark queued, so duplicates are tested once
             todo.push_back(t);
         }
     std::vector<int8_t> result(todo.size());
     geometry::parallel_for(todo.size(), 64, [&](size_t lo, size_t hi) {
         for (size_t i = lo; i < hi; ++i) result[i] = int8_t(enclosure_side(scene_, rays, todo[i]));
     });
-    for (size_t i = 0; i < todo.size(); ++i) side_[todo[i]] = result[i];
+    for (size_t i = 0; i < todo.size(); ++i) side[todo[i]] = result[i];
 }
 
 Vec3 SideResolver::normal(uint32_t triangle) const {
@@ -95,7 +97,7 @@ Vec3 SideResolver::normal(uint32_t triangle) const {
         case SideRule::Auto: break;
     }
     if (use_direction_) return dot(n, direction_) >= 0 ? n : -n;
-    int8_t s = side_[triangle];
+    int8_t s = (*side_)[triangle];
     if (s != 1 && s != -1) throw Error("internal: measured side of triangle " + std::to_string(triangle) + " not prepared");
     return s > 0 ? n : -n;
 }

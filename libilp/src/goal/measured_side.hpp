@@ -24,11 +24,17 @@ constexpr int kSideRays = 24;
 // +1 when the winding normal's side faces enclosed space, -1 for the opposite side (ties: +1).
 int enclosure_side(const Scene& scene, const geometry::RayScene& rays, uint32_t triangle);
 
-// Resolves measured sides for one selector, caching the ray test per triangle. Not thread-safe;
-// call prepare() with all triangles first to run the ray tests in parallel.
+// Per scene triangle: 0 not tested yet, +1 / -1 the enclosure_side() answer. Shared by the
+// resolvers of several regions so that each triangle is ray-tested once.
+using SideCache = std::vector<int8_t>;
+
+// Resolves measured sides for one selector. Not thread-safe; prepare() runs the ray tests of
+// all listed triangles in parallel, and normal() then only reads.
 class SideResolver {
 public:
-    SideResolver(const Scene& scene, const Selector& selector);
+    SideResolver(const Scene& scene, const Selector& selector, SideCache* shared = nullptr);
+    SideResolver(const SideResolver&) = delete;  // side_ may point at own_
+    SideResolver& operator=(const SideResolver&) = delete;
     // Ray tests for every listed triangle that needs one (parallel); `rays` is built on demand
     // through `get_rays` so that goals with an explicit facing never pay for a BVH.
     template <class GetRays>
@@ -47,7 +53,8 @@ private:
     bool needs_rays_ = false;
     Vec3 direction_;
     bool use_direction_ = false;
-    std::vector<int8_t> side_;  // per scene triangle: 0 unknown, +1 front, -1 back
+    SideCache own_;
+    SideCache* side_ = &own_;
 };
 
 }  // namespace goal_detail

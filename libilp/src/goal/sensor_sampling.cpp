@@ -102,6 +102,7 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal) {
         return *rays;
     };
 
+    goal_detail::SideCache side_cache;
     std::vector<Sensor> sensors;
     size_t total = 0;
     for (size_t c : counts) total += c;
@@ -112,7 +113,7 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal) {
         geometry::Random rng(geometry::stream_seed(goal.seed, r));
         std::vector<geometry::SurfaceSample> samples = geometry::sample_area(scene, tables[r], counts[r], rng);
 
-        goal_detail::SideResolver sides(scene, region.select);
+        goal_detail::SideResolver sides(scene, region.select, &side_cache);
         if (sides.needs_rays()) {
             std::vector<uint32_t> used;
             used.reserve(samples.size());
