@@ -27,7 +27,7 @@ struct SolveOptions {
                                        // without a new best (it has converged; saves time)
     size_t mutation_candidates = 12;   // m: pick among the m most similar complements
     bool refine = true;                // Nelder-Mead on continuous positions (§3.6)
-    size_t refine_sweeps = 4;          // light-by-light simplex sweeps
+    size_t refine_sweeps = 6;          // light-by-light simplex sweeps (each restarts at half the step)
     uint64_t seed = 1;
     unsigned threads = 0;              // 0 = hardware concurrency; results do not depend on it
 };

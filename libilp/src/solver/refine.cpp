@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Dense>
+
 #include "solver/kernels.hpp"
 #include "solver/nnls.hpp"
 
@@ -66,6 +68,106 @@ struct State {
     }
 };
 
+
+// Recomputes light l's Gram row and right-hand side after its column changed.
+void update_light(State& st, size_t l) {
+    for (size_t q = 0; q < st.size(); ++q) {
+        Rgb3 g = st.inner(st.col[l], st.col[q]);
+        st.g[l][q] = st.g[q][l] = g;
+    }
+    st.b[l] = st.rhs(st.col[l]);
+}
+
+// Joint Levenberg-Marquardt on all positions and fluxes. The per-light simplex is a coordinate
+// descent: where lights compensate each other (two neighbours sharing a room) it crawls along
+// the coupled valley, so a joint step finishes the job. Jacobian by central differences through
+// the estimator (3 k x 2 calls per iteration); fluxes re-fitted by NNLS after every step
+// (variable projection), so the result stays non-negative.
+double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet& candidates, float h,
+                    size_t iterations, size_t& calls, const Progress& progress) {
+    const size_t k = st.size(), n3 = st.sys->n3(), ns = st.sys->sensors();
+    const std::vector<float>& w3 = st.sys->weights3();
+    const std::vector<float>& y = st.sys->target();
+    std::vector<double> sw(n3);
+    for (size_t e = 0; e < n3; ++e) sw[e] = std::sqrt(double(w3[e]));
+    std::vector<Rgb3> a;
+    double err = st.solve(a);
+    double lambda = 1e-3;
+    const float fd = 0.1f * h;
+    std::vector<float> plus(n3), minus(n3);
+    auto column_at = [&](Vec3 p, std::vector<float>& out) {
+        estimator.estimate(&p, 1, 0, ns, out.data(), nullptr);
+        ++calls;
+    };
+    for (size_t it = 0; it < iterations; ++it) {
+        progress.report("refine", 0.9 + 0.1 * double(it) / double(iterations));
+        const size_t np = 3 * k, nv = 6 * k;
+        Eigen::MatrixXd J = Eigen::MatrixXd::Zero(Eigen::Index(n3), Eigen::Index(nv));
+        Eigen::VectorXd r = Eigen::VectorXd::Zero(Eigen::Index(n3));
+        for (size_t e = 0; e < n3; ++e) {
+            double v = y[e];
+            for (size_t l = 0; l < k; ++l) v -= a[l][e % 3] * st.col[l][e];
+            r[Eigen::Index(e)] = sw[e] * v;
+        }
+        for (size_t l = 0; l < k; ++l) {
+            for (int d = 0; d < 3; ++d) {
+                Vec3 pp = st.pos[l], pm = st.pos[l];
+                pp[d] += fd;
+                pm[d] -= fd;
+                bool okp = candidates.admissible(pp), okm = candidates.admissible(pm);
+                if (!okp && !okm) continue;
+                if (okp) column_at(pp, plus); else plus = st.col[l];
+                if (okm) column_at(pm, minus); else minus = st.col[l];
+                const double span = (okp && okm ? 2.0 : 1.0) * fd;
+                for (size_t e = 0; e < n3; ++e)
+                    J(Eigen::Index(e), Eigen::Index(3 * l + size_t(d))) =
+                        sw[e] * a[l][e % 3] * (double(plus[e]) - double(minus[e])) / span;
+            }
+            for (size_t e = 0; e < n3; ++e) J(Eigen::Index(e), Eigen::Index(np + 3 * l + e % 3)) = sw[e] * st.col[l][e];
+        }
+        Eigen::MatrixXd JtJ = J.transpose() * J;
+        Eigen::VectorXd Jtr = J.transpose() * r;
+        bool accepted = false;
+        for (int trial = 0; trial < 8 && !accepted; ++trial) {
+            Eigen::MatrixXd A = JtJ;
+            for (Eigen::Index i = 0; i < A.rows(); ++i) A(i, i) += lambda * std::max(JtJ(i, i), 1e-30);
+            Eigen::VectorXd delta = A.ldlt().solve(Jtr);
+            State trial_state = st;
+            bool ok = true;
+            for (size_t l = 0; l < k && ok; ++l) {
+                Vec3 step(float(delta[Eigen::Index(3 * l)]), float(delta[Eigen::Index(3 * l + 1)]),
+                          float(delta[Eigen::Index(3 * l + 2)]));
+                float len = length(step);
+                if (!(len < 1e30f)) { ok = false; break; }
+                if (len > h) step = step * (h / len);  // trust region: at most one cell per step
+                if (len == 0) continue;
+                Vec3 p = st.pos[l] + step;
+                if (!candidates.admissible(p)) { ok = false; break; }
+                trial_state.pos[l] = p;
+                trial_state.candidate[l] = -1;
+                column_at(p, trial_state.col[l]);
+            }
+            if (ok) {
+                for (size_t l = 0; l < k; ++l) update_light(trial_state, l);
+                std::vector<Rgb3> ta;
+                double te = trial_state.solve(ta);
+                if (te < err) {
+                    const double gain = (err - te) / err;
+                    st = std::move(trial_state);
+                    a = ta;
+                    err = te;
+                    lambda = std::max(1e-9, lambda / 3);
+                    accepted = true;
+                    if (gain < 1e-4) return err;
+                    continue;
+                }
+            }
+            lambda *= 4;
+        }
+        if (!accepted) break;
+    }
+    return err;
+}
 }  // namespace
 
 RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& candidates,
@@ -110,6 +212,9 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
     const size_t total_steps = std::max<size_t>(1, options.sweeps * k);
     for (size_t sweep = 0; sweep < options.sweeps && k > 0; ++sweep) {
         const double before = current;
+        // Hard shadows make the error jump as a light crosses a shadow edge, so one simplex
+        // settles on a ledge; each sweep restarts with a simplex half the size of the last.
+        const float step = h / float(1u << std::min<size_t>(sweep, 4));
         for (size_t l = 0; l < k; ++l) {
             progress.report("refine", double(sweep * k + l) / double(total_steps));
             // Simplex: the light and three points one cell away along the axes (mirrored when
@@ -122,8 +227,8 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
             f[0] = current;
             for (int d = 0; d < 3; ++d) {
                 Vec3 p = st.pos[l];
-                p[d] += h;
-                if (!candidates.admissible(p)) p[d] -= 2 * h;
+                p[d] += step;
+                if (!candidates.admissible(p)) p[d] -= 2 * step;
                 v[d + 1] = p;
                 f[d + 1] = evaluate(l, p, gl, bl);
             }
@@ -141,7 +246,7 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
                 f = fs;
                 double size = 0;
                 for (int i = 1; i < 4; ++i) size = std::max(size, double(length(v[i] - v[0])));
-                if (size < 0.01 * h || (std::isfinite(f[3]) && f[3] - f[0] <= 1e-7 * std::max(f[0], 1e-12))) break;
+                if (size < 0.01 * step || (std::isfinite(f[3]) && f[3] - f[0] <= 1e-7 * std::max(f[0], 1e-12))) break;
                 Vec3 centroid = (v[0] + v[1] + v[2]) / 3.0f;
                 auto at = [&](float t) { return centroid + (centroid - v[3]) * t; };
                 Vec3 xr = at(1.0f);
@@ -190,9 +295,13 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
             }
         }
         out.sweep_errors.push_back(current);
-        if (before - current <= options.min_sweep_gain * before) break;
+        if (sweep >= 2 && before - current <= options.min_sweep_gain * before) break;
     }
 
+    if (k > 0 && options.joint_iterations > 0) {
+        current = joint_polish(st, estimator, candidates, h, options.joint_iterations, out.estimator_calls, progress);
+        out.sweep_errors.push_back(current);
+    }
     current = st.solve(a);
     double amax = 0;
     for (auto& x : a) amax = std::max({amax, x[0], x[1], x[2]});

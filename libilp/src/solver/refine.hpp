@@ -2,7 +2,9 @@
 // Nelder-Mead simplex moves one light while the others stay put; the objective is the error
 // of the whole configuration after a nested NNLS on the emittance, with the moving light's
 // contribution re-evaluated through the estimator (exact shadow rays) at every step. DESIGN §8
-// measured that this carries a 10-light answer from ~6 % to ~1 % in three sweeps.
+// measured that this carries a 10-light answer from ~6 % to ~1 % in three sweeps. A joint
+// Levenberg-Marquardt polish on all positions and fluxes follows, for lights that compensate
+// each other (where one-light-at-a-time moves crawl).
 #pragma once
 #include <vector>
 
@@ -18,6 +20,7 @@ struct RefineOptions {
     size_t sweeps = 4;                 // light-by-light passes
     size_t evaluations_per_light = 60; // simplex steps per light and sweep
     double min_sweep_gain = 1e-3;      // stop when a sweep improves the error by less (relative)
+    size_t joint_iterations = 30;      // Levenberg-Marquardt steps on all lights at once, after the sweeps
 };
 
 struct RefineResult {

@@ -1,0 +1,116 @@
+// `ilp solve`: the whole pipeline — scene, goal, estimator, sensors, candidates, contribution
+// matrix, the coverage solver — and a result file plus a summary a designer can read.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "common.hpp"
+#include "ilp/contribution.hpp"
+#include "ilp/output.hpp"
+#include "ilp/solver.hpp"
+
+namespace ilp::cli {
+
+static int run_solve(const std::vector<std::string>& args) {
+    SceneArgs scene_args;
+    GoalArgs goal_args;
+    EstimatorArgs est_args;
+    CandidateArgs cand_args;
+    SolveOptions o;
+    std::string out_path;
+    bool no_refine = false;
+    unsigned long long seed = o.seed;
+    po::options_description desc("options");
+    add_scene_options(desc, scene_args);
+    add_goal_options(desc, goal_args);
+    add_estimator_options(desc, est_args);
+    add_candidate_options(desc, cand_args);
+    desc.add_options()
+        ("eps-opt", po::value(&o.eps_opt)->default_value(o.eps_opt), "anneal only cuts whose tree error is below this fraction (0.25 = 25 %)")
+        ("eps-improv", po::value(&o.eps_improv)->default_value(o.eps_improv), "stop when one more light improves the error by less than this fraction")
+        ("max-lights", po::value(&o.max_lights)->default_value(0), "never use more lights than this (0: no limit)")
+        ("lights", po::value(&o.exact_lights)->default_value(0), "use exactly this many lights (0: let --eps-improv decide)")
+        ("iterations", po::value(&o.annealing_iterations)->default_value(o.annealing_iterations), "simulated-annealing iterations per cut (at most)")
+        ("patience", po::value(&o.annealing_patience)->default_value(o.annealing_patience), "stop a cut's annealing after this many iterations without improvement")
+        ("mutation-candidates", po::value(&o.mutation_candidates)->default_value(o.mutation_candidates), "m: a mutation picks among the m best complements")
+        ("sweeps", po::value(&o.refine_sweeps)->default_value(o.refine_sweeps), "Nelder-Mead refinement sweeps over the lights")
+        ("no-refine", po::bool_switch(&no_refine), "keep the lights on the candidate grid (skip the continuous refinement)")
+        ("seed", po::value(&seed)->default_value(seed), "random seed of the annealing (same seed, same design)")
+        ("threads", po::value(&o.threads)->default_value(0), "worker threads (0: all cores); results do not depend on it")
+        ("out", po::value(&out_path), "write the design as JSON here (atomically; never over an input)");
+    auto vm = parse_command_line(args, desc,
+                                 "ilp solve --scene S --goal G [--out result.json] [--lights N | --max-lights N] "
+                                 "[--eps-opt 0.25] [--eps-improv 0.1] [--seed 1] [candidate and estimator options]");
+    if (!vm) return 0;
+    o.refine = !no_refine;
+    o.seed = seed;
+    if (!(o.eps_opt > 0 && o.eps_opt <= 1)) throw UsageError("--eps-opt must be a fraction in (0, 1], e.g. 0.25");
+    if (!(o.eps_improv >= 0 && o.eps_improv < 1)) throw UsageError("--eps-improv must be a fraction in [0, 1)");
+    if (o.exact_lights > 0 && o.max_lights > 0 && o.exact_lights > o.max_lights)
+        throw UsageError("--lights exceeds --max-lights");
+    if (o.mutation_candidates == 0) throw UsageError("--mutation-candidates must be at least 1");
+    std::vector<std::string> inputs = {scene_args.path, goal_args.path};
+    if (!out_path.empty() && (out_path == scene_args.path || out_path == goal_args.path))
+        throw UsageError("--out would overwrite an input file (" + out_path + ")");
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const Scene scene = load_scene(scene_args);
+    const Goal goal = load_goal(goal_args);
+    auto registry = make_registry(est_args);
+    auto estimator = make_estimator(est_args, *registry);
+    estimator->set_scene(scene);
+    const SensorSet sensors = make_sensors(scene, goal, estimator.get());
+    const CandidateSet candidates = CandidateSet::build(scene, sensors, candidate_options(cand_args, scene));
+    std::fprintf(stderr, "%zu sensors, %zu candidates (cell %.3g), estimator %s\n", sensors.size(),
+                 candidates.size(), candidates.cell_size(), estimator->info().name.c_str());
+    Progress progress = progress_bar();
+    const auto t_matrix = std::chrono::steady_clock::now();
+    const ContributionMatrix m = compute_contributions(*estimator, candidates, sensors, {}, progress);
+    const double matrix_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_matrix).count();
+    const double setup_s = std::chrono::duration<double>(t_matrix - t0).count();
+
+    LightDesign d = solve(sensors, candidates, m, *estimator, o, progress);
+    d.goal_unit = goal.unit;
+    d.flux_unit = flux_unit_for(goal.unit);
+    d.timings.insert(d.timings.begin(), {{"setup", setup_s}, {"contributions", matrix_s}});
+    d.options.emplace_back("scene", scene_args.path);
+    d.options.emplace_back("goal", goal_args.path);
+    d.options.emplace_back("cell_size", std::to_string(candidates.cell_size()));
+    if (!out_path.empty()) write_design_json(out_path, d, inputs);
+
+    std::printf("\n%zu lights, error %.2f %% (%.2f %% before refinement), %zu sensors, %zu candidates, "
+                "|P_initial| = %zu\n\n",
+                d.lights.size(), d.error, d.error_before_refine, d.sensor_count, d.candidate_count,
+                d.initial_light_count);
+    std::printf("  %-3s %10s %10s %10s   %12s %12s %12s  (flux in %s)\n", "#", "x", "y", "z", "red", "green",
+                "blue", d.flux_unit.c_str());
+    for (size_t k = 0; k < d.lights.size(); ++k) {
+        const Light& l = d.lights[k];
+        std::printf("  %-3zu %10.3f %10.3f %10.3f   %12.4g %12.4g %12.4g\n", k + 1, l.position.x, l.position.y,
+                    l.position.z, l.flux.r, l.flux.g, l.flux.b);
+    }
+    size_t last_annealed = 0;
+    for (const CutRecord& c : d.cuts)
+        if (c.annealed_error >= 0) last_annealed = c.light_count;
+    std::printf("\n  %-7s %12s %14s\n", "lights", "tree error", "annealed error");
+    for (const CutRecord& c : d.cuts) {
+        if (c.light_count > std::max<size_t>(last_annealed + 2, 12)) break;
+        if (c.annealed_error >= 0)
+            std::printf("  %-7zu %11.2f%% %13.2f%%%s\n", c.light_count, c.tree_error, c.annealed_error,
+                        c.light_count == d.lights.size() ? "  <" : "");
+        else
+            std::printf("  %-7zu %11.2f%% %14s\n", c.light_count, c.tree_error, "skipped");
+    }
+    std::printf("\n  %-14s %9s\n", "stage", "seconds");
+    for (const StageTiming& t : d.timings) std::printf("  %-14s %9.3f\n", t.stage.c_str(), t.seconds);
+    if (!out_path.empty()) std::printf("\nwrote %s\n", out_path.c_str());
+    return 0;
+}
+
+ILP_CLI_COMMAND("solve", "find the lights (number, position, RGB flux) that best produce the goal", run_solve);
+
+}  // namespace ilp::cli
