@@ -50,6 +50,7 @@ uint64_t connect_sensor(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
                         const PathVertex* vertices, size_t vertex_count, const ConnectionTask& task) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
+    // Left incoherent: RTC_INTERSECT_CONTEXT_FLAG_COHERENT measured 15-20 % slower here.
     uint64_t rays = 0;
     const double n = task.samples;
 
@@ -96,7 +97,7 @@ uint64_t connect_sensor(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
                 packet.flags[j] = 0;
                 weight[j] = 0.0f;
                 if (j >= lanes) continue;
-                const float* light = task.lights + 3 * (l0 + j);
+                const float* light = task.lights + 3 * size_t(task.order[l0 + j]);
                 float dx = light[0] - v.position[0], dy = light[1] - v.position[1],
                       dz = light[2] - v.position[2];
                 float d2 = dx * dx + dy * dy + dz * dz;
@@ -113,6 +114,8 @@ uint64_t connect_sensor(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
                 weight[j] = kInv4Pi * cosine / std::fmax(d2, task.min_distance2);
             }
             if (!any) continue;
+            // Packets of 8 measured 1.1-1.4x faster than rtcOccluded1 on the shared scenes,
+            // once lights are spatially sorted (bench_pathtrace).
             rtcOccluded8(valid, scene.handle(), &context, &packet);
             for (int j = 0; j < lanes; ++j) {
                 if (!valid[j]) continue;
@@ -124,7 +127,7 @@ uint64_t connect_sensor(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
         flush();
 
         for (int j = 0; j < lanes; ++j) {
-            const size_t l = l0 + j;
+            const size_t l = task.order[l0 + j];
             float direct = direct_irradiance(scene.handle(), context, sensor.position, sensor.normal,
                                              task.lights + 3 * l, rays);
             float* out = task.irradiance + l * task.stride;

@@ -12,6 +12,9 @@ namespace ilp::pathtrace {
 struct ConnectionTask {
     const float* lights = nullptr;  // 3 floats per light
     size_t light_count = 0;
+    // Order in which lights share ray packets (a permutation of [0, light_count)): spatially
+    // sorted, so the 8 shadow rays leaving a vertex together point in similar directions.
+    const uint32_t* order = nullptr;
     uint32_t samples = 1;           // N, the number of paths the vertices came from
     // Lower bound on the squared distance in the path-vertex connections (0 = unbiased).
     float min_distance2 = 0.0f;

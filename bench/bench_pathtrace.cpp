@@ -1,0 +1,237 @@
+// bench_pathtrace: how fast does estimator_pathtrace fill a contribution matrix?
+//
+// For the demo apartment and each shared scene present: 2,000 random lights inside the scene
+// bounds x 500 floor-ish sensors (random points on upward-facing low triangles), samples=32,
+// bounces = 0, 1, 2, threads=2. Prints the time to trace the gather paths (set_sensors), the
+// time to connect them to the lights (estimate), matrix entries/s and shadow rays/s, with
+// estimator_direct on the same inputs as the bounces=0 baseline. Shadow rays are counted by the
+// plugin itself (ILP_PATHTRACE_STATS, read back from stderr), so rays/s is exact, not a guess.
+//
+// usage: bench_pathtrace [scene.obj ...]     (default: demo/apartment.obj + ILP_SHARED_SCENES)
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/scene.hpp"
+
+namespace fs = std::filesystem;
+using ilp::Vec3;
+
+namespace {
+
+constexpr size_t kLights = 2000, kSensors = 500;
+constexpr int kSamples = 32;
+
+double now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Process CPU time: on a shared, oversubscribed machine wall time says little, while rays per
+// CPU-second times the thread count is what an idle machine would deliver.
+double cpu_now() {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+std::vector<ilp::SensorPoint> floor_sensors(const ilp::Scene& scene, std::mt19937_64& rng) {
+    const Vec3 up = scene.up();
+    const float lo = ilp::dot(scene.bounds().lo, up), hi = ilp::dot(scene.bounds().hi, up);
+    std::vector<uint32_t> tris;
+    std::vector<double> cdf;
+    for (float band : {0.25f, 1.0f}) {  // low triangles first; any upward one if there are none
+        tris.clear();
+        cdf.clear();
+        double total = 0;
+        for (size_t t = 0; t < scene.triangle_count(); ++t) {
+            const auto& v = scene.triangles()[t].v;
+            const Vec3 c = (scene.positions()[v[0]] + scene.positions()[v[1]] + scene.positions()[v[2]]) / 3.0f;
+            if (ilp::dot(scene.triangle_normal(t), up) < 0.9f || ilp::dot(c, up) > lo + band * (hi - lo)) continue;
+            total += scene.triangle_area(t);
+            tris.push_back(static_cast<uint32_t>(t));
+            cdf.push_back(total);
+        }
+        if (!tris.empty() && total > 0) break;
+    }
+    if (tris.empty()) throw ilp::Error(scene.source(), 0, "no upward-facing triangles for sensors");
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<ilp::SensorPoint> sensors;
+    for (size_t i = 0; i < kSensors; ++i) {
+        const size_t k = std::lower_bound(cdf.begin(), cdf.end(), u(rng) * cdf.back()) - cdf.begin();
+        const auto& v = scene.triangles()[tris[std::min(k, tris.size() - 1)]].v;
+        double a = u(rng), b = u(rng);
+        if (a + b > 1) a = 1 - a, b = 1 - b;
+        const Vec3 p0 = scene.positions()[v[0]], p1 = scene.positions()[v[1]], p2 = scene.positions()[v[2]];
+        sensors.push_back({p0 + (p1 - p0) * float(a) + (p2 - p0) * float(b) + up * 1e-3f, up});
+    }
+    return sensors;
+}
+
+std::vector<Vec3> random_lights(const ilp::Scene& scene, std::mt19937_64& rng) {
+    const ilp::Bounds& b = scene.bounds();
+    const Vec3 lo = b.lo + b.extent() * 0.05f, e = b.extent() * 0.9f;
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<Vec3> lights(kLights);
+    for (auto& l : lights) l = lo + Vec3{e.x * u(rng), e.y * u(rng), e.z * u(rng)};
+    return lights;
+}
+
+// Runs fn with stderr sent to a temporary file and returns what was written there.
+template <class F>
+std::string capture_stderr(F&& fn) {
+    std::fflush(stderr);
+    char path[] = "/tmp/bench_pathtrace_XXXXXX";
+    int fd = mkstemp(path);
+    if (fd < 0) {
+        fn();
+        return "";
+    }
+    int saved = dup(2);
+    dup2(fd, 2);
+    try {
+        fn();
+    } catch (...) {
+        std::fflush(stderr);
+        dup2(saved, 2);
+        close(saved);
+        close(fd);
+        unlink(path);
+        throw;
+    }
+    std::fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    close(fd);
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    unlink(path);
+    return text.str();
+}
+
+unsigned long long field(const std::string& log, const std::string& key) {
+    unsigned long long total = 0;
+    for (size_t at = log.find(key); at != std::string::npos; at = log.find(key, at + 1))
+        total += std::strtoull(log.c_str() + at + key.size(), nullptr, 10);
+    return total;
+}
+
+struct Row {
+    std::string scene;
+    size_t triangles;
+    std::string estimator;
+    double trace_s, estimate_s, entries_per_s, rays_per_s, vertices_per_path;
+    double estimate_cpu_s = NAN;
+};
+
+void bench_scene(const ilp::PluginRegistry& reg, const std::string& path, std::vector<Row>& rows) {
+    const double t0 = now();
+    ilp::Scene scene = ilp::Scene::load(path);
+    std::printf("%s: %zu triangles, loaded in %.2f s\n", fs::path(path).filename().c_str(),
+                scene.triangle_count(), now() - t0);
+    std::mt19937_64 rng(12345);
+    const auto sensors = floor_sensors(scene, rng);
+    const auto lights = random_lights(scene, rng);
+    const double entries = double(kLights) * double(kSensors);
+    std::vector<float> out(kLights * kSensors * 3), err(out.size());
+
+    {  // baseline: estimator_direct on the same inputs
+        auto est = reg.create("direct", {{"threads", "2"}});
+        est->set_scene(scene);
+        est->set_sensors(sensors);
+        const double a = now(), ca = cpu_now();
+        est->estimate(lights.data(), kLights, 0, kSensors, out.data(), nullptr);
+        const double t = now() - a, ct = cpu_now() - ca;
+        rows.push_back({fs::path(path).stem().string(), scene.triangle_count(), "direct", 0.0, t,
+                        entries / t, NAN, 0.0, ct});
+    }
+    for (int bounces : {0, 1, 2}) {
+        auto est = reg.create("pathtrace", {{"threads", "2"},
+                                            {"bounces", std::to_string(bounces)},
+                                            {"samples", std::to_string(kSamples)}});
+        est->set_scene(scene);
+        double trace = 0, estimate = 0, estimate_cpu = 0;
+        const std::string trace_log = capture_stderr([&] {
+            const double a = now();
+            est->set_sensors(sensors);
+            trace = now() - a;
+        });
+        const std::string log = capture_stderr([&] {
+            const double a = now(), ca = cpu_now();
+            est->estimate(lights.data(), kLights, 0, kSensors, out.data(), err.data());
+            estimate = now() - a;
+            estimate_cpu = cpu_now() - ca;
+        });
+        const double rays = double(field(log, "shadow_rays="));
+        const double vertices = double(field(trace_log, "vertices="));
+        rows.push_back({fs::path(path).stem().string(), scene.triangle_count(),
+                        "pathtrace b=" + std::to_string(bounces), trace, estimate, entries / estimate,
+                        rays / estimate, vertices / (double(kSensors) * kSamples), estimate_cpu});
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    setenv("ILP_PATHTRACE_STATS", "1", 1);  // the plugin reports the rays it traced
+    std::vector<std::string> scenes;
+    for (int i = 1; i < argc; ++i) scenes.push_back(argv[i]);
+    if (scenes.empty()) {
+        const std::string demo = std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj";
+        if (fs::exists(demo))
+            scenes.push_back(demo);
+        else
+            std::printf("skipped: %s is absent\n", demo.c_str());
+        const fs::path shared = ILP_SHARED_SCENES;
+        if (!fs::is_directory(shared)) {
+            std::printf("skipped: the shared scenes folder %s is absent\n", shared.c_str());
+        } else {
+            std::vector<std::string> found;
+            for (const auto& dir : fs::directory_iterator(shared))
+                if (dir.is_directory())
+                    for (const auto& f : fs::directory_iterator(dir.path()))
+                        if (f.path().extension() == ".obj") found.push_back(f.path().string());
+            std::sort(found.begin(), found.end());
+            scenes.insert(scenes.end(), found.begin(), found.end());
+        }
+    }
+    ilp::PluginRegistry reg;
+    std::vector<Row> rows;
+    for (const auto& s : scenes) {
+        try {
+            bench_scene(reg, s, rows);
+        } catch (const ilp::Error& e) {
+            std::printf("skipped %s: %s\n", s.c_str(), e.what());
+        }
+    }
+    std::printf("\n%zu lights x %zu sensors, samples=%d, threads=2\n", kLights, kSensors, kSamples);
+    std::printf("%-14s %9s %-14s %8s %10s %9s %10s %8s %10s %10s %9s\n", "scene", "triangles",
+                "estimator", "trace s", "estimate s", "cpu s", "entries/s", "Mrays/s",
+                "Mrays/cpus", "verts/path", "vs direct");
+    double direct_cpu = 0;
+    for (const Row& r : rows) {
+        if (r.estimator == "direct") direct_cpu = r.estimate_cpu_s;
+        const double rays = r.rays_per_s * r.estimate_s;
+        std::printf("%-14s %9zu %-14s %8.3f %10.3f %9.3f %10.3g %8.2f %10.2f %10.2f %9.3f\n",
+                    r.scene.substr(0, 14).c_str(), r.triangles, r.estimator.c_str(), r.trace_s,
+                    r.estimate_s, r.estimate_cpu_s, r.entries_per_s, r.rays_per_s / 1e6,
+                    rays / r.estimate_cpu_s / 1e6, r.vertices_per_path, direct_cpu / r.estimate_cpu_s);
+    }
+    std::printf("(Mrays/cpus: shadow rays per CPU-second, x2 on an idle 2-core machine. direct's rays are\n"
+                " not counted here (bench_direct does). 'vs direct': estimator_direct's CPU time over\n"
+                " this row's, on the same scene and matrix.)\n");
+    return 0;
+}
