@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -16,6 +17,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "ilp/error.hpp"
 #include "ilp/scene.hpp"
@@ -394,6 +397,80 @@ TEST_CASE("scene: the demo apartment loads with its rooms, names and orientation
     // Living room: 7.35 x 4.15 less sofa (2.2 x 0.9) and table (1.5 x 0.9), plus two door sills.
     CHECK(floor_area["floor_living"] == doctest::Approx(7.35 * 4.15 - 1.98 - 1.35 + 2 * 0.09).epsilon(1e-4));
     CHECK(floor_area["floor_corridor"] == doctest::Approx(11.8 * 1.1).epsilon(1e-4));
+}
+
+namespace {
+
+// Brute-force segment test (Moller-Trumbore) against every triangle: fine for 2,316 triangles
+// and independent of the ray-tracing code under test elsewhere.
+bool segment_blocked(const Scene& s, ilp::Vec3 a, ilp::Vec3 b) {
+    const ilp::Vec3 d = b - a;
+    for (const auto& t : s.triangles()) {
+        const ilp::Vec3 p0 = s.positions()[t.v[0]], e1 = s.positions()[t.v[1]] - p0, e2 = s.positions()[t.v[2]] - p0;
+        const ilp::Vec3 h = ilp::cross(d, e2);
+        const float det = ilp::dot(e1, h);
+        if (std::fabs(det) < 1e-12f) continue;
+        const ilp::Vec3 o = a - p0;
+        const float u = ilp::dot(o, h) / det;
+        if (u < 0 || u > 1) continue;
+        const ilp::Vec3 q = ilp::cross(o, e1);
+        const float v = ilp::dot(d, q) / det;
+        if (v < 0 || u + v > 1) continue;
+        const float tt = ilp::dot(e2, q) / det;
+        if (tt > 1e-4f && tt < 1 - 1e-4f) return true;
+    }
+    return false;
+}
+
+}  // namespace
+
+TEST_CASE("scene: demo apartment rooms are separated by solid walls and joined by doors") {
+    Scene s = Scene::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj");
+    using ilp::Vec3;
+    // Through the living | kitchen door (centre z = 2.2, 0.9 wide, 2.1 high): clear below the
+    // lintel, blocked above it and beside the opening.
+    CHECK_FALSE(segment_blocked(s, Vec3(6.5f, 1.0f, 2.2f), Vec3(8.5f, 1.0f, 2.2f)));
+    CHECK(segment_blocked(s, Vec3(6.5f, 2.3f, 2.2f), Vec3(8.5f, 2.3f, 2.2f)));
+    CHECK(segment_blocked(s, Vec3(6.5f, 1.0f, 1.6f), Vec3(8.5f, 1.0f, 1.6f)));
+    // Living -> corridor through the door at x = 3.4; bedroom -> corridor at x = 2.4.
+    CHECK_FALSE(segment_blocked(s, Vec3(3.4f, 1.0f, 3.8f), Vec3(3.4f, 1.0f, 4.9f)));
+    CHECK_FALSE(segment_blocked(s, Vec3(2.4f, 1.0f, 4.9f), Vec3(2.4f, 1.0f, 6.0f)));
+    // No straight line from the living room into the bedroom, nor out of the building.
+    CHECK(segment_blocked(s, Vec3(1.0f, 1.3f, 2.0f), Vec3(3.8f, 1.3f, 7.0f)));
+    // ...but a line that threads both doors (x = 3.1 at z = 4.3, x = 2.8 at z = 5.5) is clear.
+    CHECK_FALSE(segment_blocked(s, Vec3(3.7f, 1.3f, 2.2f), Vec3(2.3f, 1.3f, 7.2f)));
+    CHECK(segment_blocked(s, Vec3(1.0f, 1.0f, 1.0f), Vec3(1.0f, 1.0f, -1.0f)));
+    CHECK(segment_blocked(s, Vec3(1.0f, 1.0f, 1.0f), Vec3(1.0f, 5.0f, 1.0f)));
+    CHECK(segment_blocked(s, Vec3(10.0f, 1.0f, 7.0f), Vec3(13.0f, 1.0f, 7.0f)));
+    CHECK(segment_blocked(s, Vec3(6.0f, 0.5f, 7.0f), Vec3(6.0f, -0.5f, 7.0f)));
+
+    // The ground-truth fixtures: 10 lights, 0.3 m under the ceiling, inside a room, each seeing
+    // its room's centre, every room lit, the living room by three.
+    std::ifstream f(std::string(ILP_SOURCE_DIR) + "/demo/apartment-ground-truth.json");
+    const auto gt = nlohmann::json::parse(f);
+    REQUIRE(gt.at("type") == "ground_truth");
+    REQUIRE(gt.at("lights").size() == 10);
+    const std::map<std::string, std::array<float, 4>> rooms = {
+        {"living", {0.10f, 7.45f, 0.10f, 4.25f}},  {"kitchen", {7.55f, 11.90f, 0.10f, 4.25f}},
+        {"corridor", {0.10f, 11.90f, 4.35f, 5.45f}}, {"bedroom", {0.10f, 4.45f, 5.55f, 8.90f}},
+        {"study", {4.55f, 8.45f, 5.55f, 8.90f}},   {"bath", {8.55f, 11.90f, 5.55f, 8.90f}}};
+    std::map<std::string, int> lit;
+    for (const auto& light : gt.at("lights")) {
+        const Vec3 p(light["position"][0].get<float>(), light["position"][1].get<float>(), light["position"][2].get<float>());
+        CHECK(p.y == doctest::Approx(2.3f));
+        std::string room;
+        for (const auto& [name, b] : rooms)
+            if (p.x > b[0] && p.x < b[1] && p.z > b[2] && p.z < b[3]) room = name;
+        CAPTURE(p.x);
+        CAPTURE(p.z);
+        REQUIRE_FALSE(room.empty());
+        ++lit[room];
+        const auto& b = rooms.at(room);
+        // The light sees its room's centre (1 m up, above bed and bathtub): not inside a box.
+        CHECK_FALSE(segment_blocked(s, p, Vec3((b[0] + b[1]) / 2, 1.0f, (b[2] + b[3]) / 2)));
+    }
+    CHECK(lit.size() == 6);
+    CHECK(lit["living"] == 3);
 }
 
 namespace {

@@ -20,7 +20,7 @@ struct MeshData {
 // TriMesh, loses or duplicates triangles at non-manifold edges.
 MeshData read_obj(const std::string& path, float scale);
 
-// PLY (ascii/binary), OFF and STL through OpenMesh (PolyMesh, then triangulate()).
+// PLY (ascii/binary), OFF and STL through OpenMesh (PolyMesh, then a fan per polygon).
 MeshData read_openmesh(const std::string& path, float scale);
 
 // Prints "warning: <text>" on stderr. One place, so a host could later redirect it.
