@@ -78,8 +78,15 @@ static int run_contributions(const std::vector<std::string>& args) {
     std::printf("  nonzeros  %zu of %.0f (sparsity %.2f %%)\n", m.nonzeros(), 3.0 * pairs, 100.0 * m.sparsity());
     std::printf("  memory    %.1f MiB\n", double(m.memory_bytes()) / double(1 << 20));
     std::printf("  time      %.3f s (scene setup %.3f s)\n", matrix_s, load_s);
-    std::printf("  rate      %.2f M light-sensor pairs/s (%s)\n", matrix_s > 0 ? pairs / matrix_s * 1e-6 : 0.0,
-                info.name == "direct" ? "one shadow ray per pair facing the light" : "estimator-defined work per pair");
+    const double per_s = matrix_s > 0 ? 1e-6 / matrix_s : 0.0;
+    std::printf("  rate      %.2f M light-sensor pairs/s\n", pairs * per_s);
+    if (info.name == "direct") {
+        // direct casts one shadow ray per pair whose light is in front of the sensor, no others.
+        size_t rays = 0;
+        for (const Vec3& p : candidates.positions())
+            for (const Sensor& s : sensors) rays += dot(p - s.position, s.normal) > 0.0f;
+        std::printf("  rays      %zu shadow rays, %.2f M rays/s\n", rays, double(rays) * per_s);
+    }
     return 0;
 }
 

@@ -151,6 +151,7 @@ TEST_CASE("cli: ilp contributions reports the matrix, and estimator errors exit 
     CHECK(has(r.out, "nonzeros"));
     CHECK(has(r.out, "sparsity"));
     CHECK(has(r.out, "M light-sensor pairs/s"));
+    CHECK(has(r.out, "M rays/s"));
     CHECK(has(r.err, "contributions"));  // the progress bar goes to stderr
 
     r = d.ilp("contributions " + d.scene_goal() + " --estimator nope");
