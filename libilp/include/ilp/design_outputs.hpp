@@ -1,0 +1,50 @@
+// Everything a designer looks at after a solve, written into one folder:
+//   goal.png result.png error.png          perspective views (user or automatic camera)
+//   plan_goal.png plan_result.png plan_error.png   top-down plans, ceilings cut away
+//   plot_cuts.svg plot_annealing.svg       solver history (paper Fig. 8, Fig. 5)
+//   design.gltf                            scene + lights (KHR_lights_punctual)
+//   report.txt report.json                 illuminance per region, lights
+//   sensors_goal.ply sensors_result.ply sensors_error.ply   coloured sensor clouds
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ilp/design.hpp"
+#include "ilp/goal.hpp"
+#include "ilp/progress.hpp"
+#include "ilp/render.hpp"
+#include "ilp/report.hpp"
+#include "ilp/sensor.hpp"
+
+namespace ilp {
+
+class Scene;
+class RadianceEstimator;
+
+struct DesignOutputOptions {
+    int width = 640, height = 480;     // perspective views
+    std::optional<Camera> camera;      // default: auto_camera()
+    int plan_width = 800;              // plan views (height follows the footprint)
+    float cut_fraction = 0.9f;         // plan / auto camera: cut this far up the bounds
+    bool shade_by_albedo = false;
+    bool perspective = true;           // goal/result/error.png
+    bool plan = true;                  // plan_*.png
+    bool gltf = true, plots = true, report = true, ply = true;
+    std::vector<std::string> protected_inputs;  // never overwritten (scene, goal, design files)
+    Progress progress;
+};
+
+struct DesignOutputs {
+    std::vector<std::string> files;    // paths written, in order
+    IlluminanceReport report;
+    double seconds = 0;
+};
+
+// Creates `dir` when needed. The estimator must already know the scene; its sensors are
+// replaced (pixels, then the sensors). Throws ilp::Error naming the file that failed.
+DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, const Goal& goal,
+                                   const SensorSet& sensors, const LightDesign& design,
+                                   RadianceEstimator& estimator, const DesignOutputOptions& options = {});
+
+}  // namespace ilp

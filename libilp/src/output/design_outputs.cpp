@@ -1,0 +1,168 @@
+// One call that writes everything a designer looks at after a solve (see design_outputs.hpp).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ilp/design_outputs.hpp"
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/gltf.hpp"
+#include "ilp/output.hpp"
+#include "ilp/scene.hpp"
+
+namespace ilp {
+
+namespace {
+
+std::string percent(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f %%", v);
+    return buf;
+}
+
+const char* kind_name(GoalKind k) {
+    switch (k) {
+        case GoalKind::Regions: return "regions";
+        case GoalKind::Painted: return "painted";
+        case GoalKind::GroundTruth: return "ground truth";
+    }
+    return "?";
+}
+
+float channel_mean(Rgb c) { return (c.r + c.g + c.b) / 3.0f; }
+
+}  // namespace
+
+DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, const Goal& goal,
+                                   const SensorSet& sensors, const LightDesign& design_in,
+                                   RadianceEstimator& estimator, const DesignOutputOptions& o) {
+    // Hand-made designs may leave the units out; every output must still say them.
+    LightDesign design = design_in;
+    if (design.goal_unit.empty()) design.goal_unit = goal.unit;
+    if (design.flux_unit.empty()) design.flux_unit = flux_unit_for(design.goal_unit);
+    const auto start = std::chrono::steady_clock::now();
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) throw Error(dir, 0, "cannot create the output folder: " + ec.message());
+    DesignOutputs out;
+    auto path = [&](const std::string& name) { return (fs::path(dir) / name).string(); };
+    auto wrote = [&](const std::string& p) { out.files.push_back(p); };
+    const std::string unit = !design.goal_unit.empty() ? design.goal_unit : goal.unit;
+
+    // The report first: its sensor irradiance also sets the exposure when the goal is all zero.
+    const std::vector<Rgb> at_sensors = sensor_irradiance(sensors, design.lights, estimator);
+    out.report = make_illuminance_report(goal, sensors, design, at_sensors);
+    if (out.report.estimator.empty()) out.report.estimator = estimator.info().name;
+    float white = exposure_white(sensors);
+    bool goal_is_dark = true;
+    for (const auto& s : sensors) goal_is_dark = goal_is_dark && channel_mean(s.target) <= 0;
+    if (goal_is_dark) {
+        SensorSet lit = sensors;
+        for (size_t i = 0; i < lit.size(); ++i) lit[i].target = at_sensors[i];
+        white = exposure_white(lit);
+    }
+
+    if (o.report) {
+        write_file_atomic(path("report.txt"), report_to_text(out.report), o.protected_inputs);
+        wrote(path("report.txt"));
+        write_file_atomic(path("report.json"), report_to_json(out.report), o.protected_inputs);
+        wrote(path("report.json"));
+    }
+
+    float error_scale = 0;
+    if (o.perspective || o.plan) {
+        Renderer renderer(scene);
+        struct View {
+            bool on;
+            std::string prefix;
+            Camera camera;
+        };
+        std::vector<View> views;
+        views.push_back({o.perspective, "",
+                         o.camera ? *o.camera : auto_camera(scene, o.width, o.height, o.cut_fraction)});
+        views.push_back({o.plan, "plan_", plan_camera(scene, o.plan_width, 0, o.cut_fraction)});
+        const std::string result_title = "result: " + std::to_string(design.lights.size()) + " lights, error " +
+                                         percent(design.error);
+        for (const View& v : views) {
+            if (!v.on) continue;
+            o.progress.check();
+            const SurfaceBuffer surfaces = renderer.trace(v.camera);
+            const LinearImage result = render_irradiance(renderer, surfaces, design.lights, estimator, o.progress);
+            const LinearImage goal_img = render_goal(renderer, surfaces, goal, &estimator, o.progress);
+
+            ToneMapOptions tm;
+            tm.white = white;
+            tm.shade_by_albedo = o.shade_by_albedo;
+            tm.unit = unit;
+            tm.title = std::string("goal (") + kind_name(goal.kind) + ")";
+            Image g = tone_map(scene, surfaces, goal_img, tm);
+            draw_light_markers(g, renderer, v.camera, design.lights);
+            write_png(path(v.prefix + "goal.png"), g, o.protected_inputs);
+            wrote(path(v.prefix + "goal.png"));
+
+            tm.title = result_title;
+            Image r = tone_map(scene, surfaces, result, tm);
+            draw_light_markers(r, renderer, v.camera, design.lights);
+            write_png(path(v.prefix + "result.png"), r, o.protected_inputs);
+            wrote(path(v.prefix + "result.png"));
+
+            ErrorMapOptions em;
+            em.unit = unit;
+            em.title = "result - goal (error " + percent(design.error) + ")";
+            em.scale = error_scale;  // the plan uses the perspective view's scale: one colour, one value
+            Image e = error_map(surfaces, result, goal_img, em, &error_scale);
+            draw_light_markers(e, renderer, v.camera, design.lights);
+            write_png(path(v.prefix + "error.png"), e, o.protected_inputs);
+            wrote(path(v.prefix + "error.png"));
+        }
+    }
+
+    if (o.ply) {
+        // write_sensors_ply takes no protected-inputs list: guard the inputs here.
+        for (const char* name : {"sensors_goal.ply", "sensors_result.ply", "sensors_error.ply"})
+            for (const auto& input : o.protected_inputs) {
+                std::error_code e2;
+                if (!input.empty() && fs::exists(path(name), e2) && fs::equivalent(path(name), input, e2))
+                    throw Error(path(name), 0, "refusing to overwrite an input file with an output");
+            }
+        std::vector<Rgb> goal_values, error_values;
+        float s = error_scale;
+        if (!(s > 0)) {
+            std::vector<float> a;
+            for (size_t i = 0; i < sensors.size(); ++i)
+                a.push_back(std::fabs(channel_mean(at_sensors[i]) - channel_mean(sensors[i].target)));
+            std::sort(a.begin(), a.end());
+            s = a.empty() ? 1.0f : std::max(a[size_t(0.98 * double(a.size() - 1))], 0.02f * white * 0.7f);
+        }
+        for (size_t i = 0; i < sensors.size(); ++i) {
+            goal_values.push_back(sensors[i].target);
+            error_values.push_back(error_colour((channel_mean(at_sensors[i]) - channel_mean(sensors[i].target)) / s));
+        }
+        // Goal and result share one scale (the exposure's white), so their colours compare.
+        write_sensors_ply(path("sensors_goal.ply"), sensors, goal_values, white);
+        wrote(path("sensors_goal.ply"));
+        write_sensors_ply(path("sensors_result.ply"), sensors, at_sensors, white);
+        wrote(path("sensors_result.ply"));
+        write_sensors_ply(path("sensors_error.ply"), sensors, error_values, 1.0f);
+        wrote(path("sensors_error.ply"));
+    }
+    if (o.gltf) {
+        write_design_gltf(path("design.gltf"), scene, design, {}, o.protected_inputs);
+        wrote(path("design.gltf"));
+    }
+    if (o.plots) {
+        write_file_atomic(path("plot_cuts.svg"), plot_cuts_svg(design), o.protected_inputs);
+        wrote(path("plot_cuts.svg"));
+        write_file_atomic(path("plot_annealing.svg"), plot_annealing_svg(design), o.protected_inputs);
+        wrote(path("plot_annealing.svg"));
+    }
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+}
+
+}  // namespace ilp

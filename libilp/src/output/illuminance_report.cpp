@@ -1,0 +1,177 @@
+// The illuminance report: per region what was asked and what the design gives at the sensors.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/report.hpp"
+#include "output/renderer_impl.hpp"
+
+namespace ilp {
+
+std::vector<Rgb> sensor_irradiance(const SensorSet& sensors, const std::vector<Light>& lights,
+                                   RadianceEstimator& estimator) {
+    std::vector<SensorPoint> points;
+    points.reserve(sensors.size());
+    for (const auto& s : sensors) points.push_back({s.position, s.normal});
+    return output_detail::irradiance_at(points, lights, estimator, {}, "report");
+}
+
+IlluminanceReport make_illuminance_report(const Goal& goal, const SensorSet& sensors,
+                                          const LightDesign& design, RadianceEstimator& estimator) {
+    IlluminanceReport r = make_illuminance_report(goal, sensors, design,
+                                                  sensor_irradiance(sensors, design.lights, estimator));
+    if (r.estimator.empty()) r.estimator = estimator.info().name;
+    return r;
+}
+
+IlluminanceReport make_illuminance_report(const Goal& goal, const SensorSet& sensors,
+                                          const LightDesign& design, const std::vector<Rgb>& result) {
+    if (result.size() != sensors.size())
+        throw Error("illuminance report: " + std::to_string(result.size()) + " irradiance values for " +
+                    std::to_string(sensors.size()) + " sensors");
+    IlluminanceReport rep;
+    rep.goal_unit = !design.goal_unit.empty() ? design.goal_unit : goal.unit;
+    rep.flux_unit = !design.flux_unit.empty() ? design.flux_unit : flux_unit_for(rep.goal_unit);
+    rep.estimator = design.estimator;
+    rep.sensor_count = sensors.size();
+    rep.lights = design.lights;
+    for (const auto& l : design.lights) rep.total_flux += (double(l.flux.r) + l.flux.g + l.flux.b) / 3.0;
+
+    size_t regions = goal.regions.size();
+    for (const auto& s : sensors) regions = std::max(regions, size_t(s.region) + 1);
+    struct Acc {
+        size_t n = 0;
+        double target = 0, sum = 0, lo = INFINITY, hi = -INFINITY, diff2 = 0, goal2 = 0;
+    };
+    std::vector<Acc> acc(regions);
+    double diff2 = 0, goal2 = 0;
+    for (size_t i = 0; i < sensors.size(); ++i) {
+        Acc& a = acc[sensors[i].region];
+        const Rgb t = sensors[i].target, e = result[i];
+        const double mean_e = (double(e.r) + e.g + e.b) / 3.0;
+        a.n++;
+        a.target += (double(t.r) + t.g + t.b) / 3.0;
+        a.sum += mean_e;
+        a.lo = std::min(a.lo, mean_e);
+        a.hi = std::max(a.hi, mean_e);
+        for (int c = 0; c < 3; ++c) {
+            const double d = double(e[c]) - double(t[c]);
+            a.diff2 += d * d;
+            a.goal2 += double(t[c]) * double(t[c]);
+        }
+    }
+    for (size_t k = 0; k < regions; ++k) {
+        const Acc& a = acc[k];
+        diff2 += a.diff2;
+        goal2 += a.goal2;
+        if (a.n == 0) continue;
+        RegionReport g;
+        g.name = k < goal.regions.size() && !goal.regions[k].name.empty() ? goal.regions[k].name
+                                                                          : "regions[" + std::to_string(k) + "]";
+        g.sensors = a.n;
+        g.target = a.target / double(a.n);
+        g.mean = a.sum / double(a.n);
+        g.min = a.lo;
+        g.max = a.hi;
+        g.uniformity = g.mean > 0 ? g.min / g.mean : 0.0;
+        g.min_max_ratio = g.max > 0 ? g.min / g.max : 0.0;
+        // A "keep dark" region has no relative error: report the absolute one as 100 % of nothing.
+        g.error_percent = a.goal2 > 0 ? 100.0 * std::sqrt(a.diff2 / a.goal2) : (a.diff2 > 0 ? INFINITY : 0.0);
+        g.mean_deviation_percent = g.target > 0 ? 100.0 * (g.mean - g.target) / g.target : 0.0;
+        rep.regions.push_back(g);
+    }
+    rep.error_percent = goal2 > 0 ? 100.0 * std::sqrt(diff2 / goal2) : 0.0;
+    return rep;
+}
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+std::string pad(const std::string& s, size_t w, bool right = true) {
+    if (s.size() >= w) return s;
+    return right ? std::string(w - s.size(), ' ') + s : s + std::string(w - s.size(), ' ');
+}
+
+double finite_or_null(double v) { return std::isfinite(v) ? v : -1.0; }
+
+}  // namespace
+
+std::string report_to_text(const IlluminanceReport& r) {
+    std::string out;
+    const std::string u = r.goal_unit;
+    out += "Illuminance at the sensors (" + std::to_string(r.sensor_count) + " sensors, estimator " +
+           (r.estimator.empty() ? std::string("?") : r.estimator) + ", values in " + u +
+           ", channel mean)\n";
+    size_t nw = 6;
+    for (const auto& g : r.regions) nw = std::max(nw, g.name.size());
+    out += pad("region", nw, false) + pad("sensors", 9) + pad("target", 10) + pad("mean", 10) +
+           pad("min", 10) + pad("max", 10) + pad("U0", 7) + pad("Ud", 7) + pad("mean dev", 10) +
+           pad("error", 9) + "\n";
+    for (const auto& g : r.regions) {
+        out += pad(g.name, nw, false) + pad(std::to_string(g.sensors), 9) + pad(fmt("%.1f", g.target), 10) +
+               pad(fmt("%.1f", g.mean), 10) + pad(fmt("%.1f", g.min), 10) + pad(fmt("%.1f", g.max), 10) +
+               pad(fmt("%.2f", g.uniformity), 7) + pad(fmt("%.2f", g.min_max_ratio), 7) +
+               pad(fmt("%+.1f %%", g.mean_deviation_percent), 10) +
+               pad(std::isfinite(g.error_percent) ? fmt("%.1f %%", g.error_percent) : "n/a", 9) + "\n";
+    }
+    out += "relative L2 error over all sensors and channels: " + fmt("%.2f %%", r.error_percent) + "\n";
+    out += "U0 = Emin / Emean, Ud = Emin / Emax; error = |E - Egoal|_2 / |Egoal|_2 over the region\n\n";
+    out += "Lights (" + std::to_string(r.lights.size()) + ", total flux " + fmt("%.1f", r.total_flux) + " " +
+           r.flux_unit + ")\n";
+    out += pad("#", 4) + pad("x", 10) + pad("y", 10) + pad("z", 10) + pad("flux R", 11) + pad("flux G", 11) +
+           pad("flux B", 11) + "\n";
+    for (size_t i = 0; i < r.lights.size(); ++i) {
+        const Light& l = r.lights[i];
+        out += pad(std::to_string(i + 1), 4) + pad(fmt("%.3f", l.position.x), 10) +
+               pad(fmt("%.3f", l.position.y), 10) + pad(fmt("%.3f", l.position.z), 10) +
+               pad(fmt("%.1f", l.flux.r), 11) + pad(fmt("%.1f", l.flux.g), 11) + pad(fmt("%.1f", l.flux.b), 11) +
+               "\n";
+    }
+    out += "flux in " + r.flux_unit + " per channel; positions in scene units\n";
+    return out;
+}
+
+std::string report_to_json(const IlluminanceReport& r) {
+    nlohmann::ordered_json j;
+    j["goal_unit"] = r.goal_unit;
+    j["flux_unit"] = r.flux_unit;
+    j["estimator"] = r.estimator;
+    j["sensor_count"] = r.sensor_count;
+    j["error_percent"] = r.error_percent;
+    j["total_flux"] = r.total_flux;
+    j["value"] = "channel mean of the irradiance at the sensors";
+    auto& regions = j["regions"] = nlohmann::ordered_json::array();
+    for (const auto& g : r.regions) {
+        nlohmann::ordered_json e;
+        e["name"] = g.name;
+        e["sensors"] = g.sensors;
+        e["target"] = g.target;
+        e["mean"] = g.mean;
+        e["min"] = g.min;
+        e["max"] = g.max;
+        e["uniformity_u0"] = g.uniformity;
+        e["min_max_ratio"] = g.min_max_ratio;
+        e["mean_deviation_percent"] = g.mean_deviation_percent;
+        // JSON has no infinity: a "keep dark" region that is lit has error -1 (undefined).
+        e["error_percent"] = finite_or_null(g.error_percent);
+        regions.push_back(e);
+    }
+    auto& lights = j["lights"] = nlohmann::ordered_json::array();
+    for (const auto& l : r.lights)
+        lights.push_back({{"position", {l.position.x, l.position.y, l.position.z}},
+                          {"flux", {l.flux.r, l.flux.g, l.flux.b}}});
+    return j.dump(2) + "\n";
+}
+
+}  // namespace ilp

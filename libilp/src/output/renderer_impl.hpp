@@ -1,0 +1,29 @@
+// Renderer internals shared by the render_*.cpp files: the Embree scene and the block-wise
+// estimator loop that every irradiance picture and the report use.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "geometry/ray_scene.hpp"
+#include "ilp/design.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/progress.hpp"
+#include "ilp/render.hpp"
+
+namespace ilp {
+
+struct Renderer::Impl {
+    explicit Impl(const Scene& scene) : rays(scene) {}
+    geometry::RayScene rays;
+};
+
+namespace output_detail {
+
+// Irradiance of `lights` (flux per channel) at `points`: one set_sensors(), then estimate() in
+// blocks of lights × sensors so memory stays bounded and progress/cancel are polled.
+std::vector<Rgb> irradiance_at(const std::vector<SensorPoint>& points, const std::vector<Light>& lights,
+                               RadianceEstimator& estimator, const Progress& progress,
+                               const std::string& stage);
+
+}  // namespace output_detail
+}  // namespace ilp
