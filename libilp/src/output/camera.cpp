@@ -110,13 +110,14 @@ Camera auto_camera(const Scene& scene, int width, int height, float cut_fraction
     c.cut_up = up;
     c.cut_height = lo + std::clamp(cut_fraction, 0.0f, 1.0f) * (hi - lo);
 
-    // Look at the middle of what is left after the cut, from above a corner (about 50° down),
+    // Look at the middle of what is left after the cut, from above a corner (about 60° down, so
+    // that walls hide little of the floors),
     // far enough that the box's bounding sphere fits the narrower field of view.
     Bounds bb = scene.bounds();
     Vec3 centre = bb.center();
     centre = centre + up * ((lo + 0.5f * (*c.cut_height - lo)) - dot(centre, up));
     const float radius = 0.5f * length(bb.extent());
-    const Vec3 dir = normalize(a * -0.55f + b * -0.75f + up * 1.1f);
+    const Vec3 dir = normalize(a * -0.55f + b * -0.75f + up * 1.6f);
     const float tan_v = std::tan(0.5f * c.fov_deg * 3.14159265f / 180.0f);
     const float half = std::min(std::atan(tan_v), std::atan(tan_v * float(width) / float(height)));
     // The sphere overestimates a flat floor plan's projection: 0.8 frames it without wasted border.

@@ -19,8 +19,8 @@ void draw_line(Image& img, float x0, float y0, float x1, float y1, float width, 
 void fill_disc(Image& img, float cx, float cy, float radius, Colour8 c);
 void draw_ring(Image& img, float cx, float cy, float radius, float width, Colour8 c);
 
-// The project's 5×7 bitmap font (printable ASCII), each pixel drawn as scale×scale.
-constexpr int kGlyphW = 5, kGlyphH = 7;
+// The project's 5×7 bitmap font (+1 descender row) (printable ASCII), each pixel drawn as scale×scale.
+constexpr int kGlyphW = 5, kGlyphH = 8;  // 7 rows + a descender row
 int text_width(const std::string& text, int scale);   // advance is (5 + 1) × scale per character
 int text_height(int scale);
 void draw_text(Image& img, int x, int y, const std::string& text, Colour8 c, int scale);

@@ -87,7 +87,7 @@ Image tone_map(const Scene& scene, const SurfaceBuffer& surfaces, const LinearIm
             const Rgb a = o.shade_by_albedo ? scene.albedo(size_t(surfaces.triangle[i])) : Rgb(1.0f);
             d = display({e.r * a.r / white, e.g * a.g / white, e.b * a.b / white});
         } else {
-            d = Rgb(0.22f + 0.28f * surfaces.facing[i]);  // no value here: neutral grey, shaded
+            d = Rgb(0.13f + 0.17f * surfaces.facing[i]);  // no value here: dark neutral grey, shaded
         }
         const Colour8 c = to8(d);
         img.set(int(i % size_t(img.width)), int(i / size_t(img.width)), c.r, c.g, c.b);
