@@ -86,8 +86,10 @@ DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, c
         views.push_back({o.perspective, "",
                          o.camera ? *o.camera : auto_camera(scene, o.width, o.height, o.cut_fraction)});
         views.push_back({o.plan, "plan_", plan_camera(scene, o.plan_width, 0, o.cut_fraction)});
+        // The pictures quote the error recomputed here at the sensors through this estimator, so
+        // picture, report and colours agree even when the solver used another estimator.
         const std::string result_title = "result: " + std::to_string(design.lights.size()) + " lights, error " +
-                                         percent(design.error);
+                                         percent(out.report.error_percent);
         for (const View& v : views) {
             if (!v.on) continue;
             o.progress.check();
@@ -113,7 +115,7 @@ DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, c
 
             ErrorMapOptions em;
             em.unit = unit;
-            em.title = "result - goal (error " + percent(design.error) + ")";
+            em.title = "result - goal (error " + percent(out.report.error_percent) + ")";
             em.scale = error_scale;  // the plan uses the perspective view's scale: one colour, one value
             Image e = error_map(surfaces, result, goal_img, em, &error_scale);
             draw_light_markers(e, renderer, v.camera, design.lights);

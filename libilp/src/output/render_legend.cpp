@@ -55,7 +55,7 @@ Image with_legend(const Image& picture, const LegendSpec& spec) {
     int y = y0 + 6;
     draw_text(img, 10, y, spec.title, kText, s);
     // The note gives way to the title: smaller when both do not fit, left out when even that fails.
-    const int room = w - 30 - text_width(spec.title, s);
+    const int room = w - 50 - text_width(spec.title, s);
     for (int ns = s; ns >= 1 && !spec.note.empty(); --ns)
         if (text_width(spec.note, ns) <= room) {
             draw_text(img, w - 10 - text_width(spec.note, ns), y + (text_height(s) - text_height(ns)), spec.note, kDim, ns);
