@@ -3,6 +3,7 @@
 // (~5,000 sensors, >= 20,000 candidates). Also the cost of one complement query, and for
 // ground-truth goals how far the recovered lights lie from the true ones.
 // Usage: bench_solver [--quick] [--only NAME]   (--quick: paper scale only)
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -20,6 +21,8 @@
 #include "ilp/solver.hpp"
 #include "solver/complement_search.hpp"
 #include "solver/least_squares_system.hpp"
+#include "solver/light_configuration.hpp"
+#include "solver/rng.hpp"
 
 namespace {
 
@@ -51,14 +54,33 @@ void run(const Case& c, const ilp::PluginRegistry& registry) {
         ilp::ContributionMatrix m = ilp::compute_contributions(*est, cand, sensors);
         double matrix = seconds_since(t0);
 
-        // One complement query, exactly as the tree and the annealing issue it.
-        double query_ms = 0;
+        // Complement queries as the tree and the annealing issue them (residuals of random
+        // 8-light configurations): exact scan vs the 128-d prefilter with exact re-rank.
+        double query_ms = 0, prefilter_ms = 0, build_s = 0, top1 = 0, overlap = 0;
         {
             ilp::solver::LeastSquaresSystem sys(m, sensors, 0);
-            ilp::solver::ComplementSearch search(sys);
-            std::vector<float> r = sys.target();
-            for (int k = 0; k < 20; ++k) search.query(r, 12, {});
-            query_ms = 1e3 * search.seconds() / double(search.queries());
+            ilp::solver::ComplementSearch exact(sys);
+            ilp::solver::ComplementSearchOptions po;
+            po.prefilter_dims = 128;
+            ilp::solver::ComplementSearch pre(sys, po);
+            build_s = pre.build_seconds();
+            ilp::solver::Rng rng(3);
+            const int nq = 20;
+            for (int q = 0; q < nq; ++q) {
+                std::vector<uint32_t> set;
+                for (int k = 0; k < 8; ++k) set.push_back(uint32_t(rng.below(cand.size())));
+                std::sort(set.begin(), set.end());
+                set.erase(std::unique(set.begin(), set.end()), set.end());
+                auto cfg = ilp::solver::fit_configuration(sys, set);
+                auto r = sys.residual(cfg.lights, cfg.a);
+                auto a = exact.query(r, 12, set), b = pre.query(r, 12, set);
+                top1 += a[0] == b[0];
+                for (auto j : a) overlap += std::count(b.begin(), b.end(), j);
+            }
+            query_ms = 1e3 * exact.seconds() / nq;
+            prefilter_ms = 1e3 * pre.seconds() / nq;
+            top1 /= nq;
+            overlap /= 12.0 * nq;
         }
 
         ilp::SolveOptions o;
@@ -70,7 +92,8 @@ void run(const Case& c, const ilp::PluginRegistry& registry) {
                     cand.size(), d.initial_light_count, d.lights.size(), d.error_before_refine, d.error, check, setup,
                     matrix);
         for (const auto& t : d.timings) std::printf(" %6.2f", t.seconds);
-        std::printf(" %6.2f %7.2f", cpu, query_ms);
+        std::printf(" %6.2f | query exact %.2f ms, prefilter %.2f ms (build %.2f s), top-1 agree %.0f%%, top-12 overlap %.0f%%",
+                    cpu, query_ms, prefilter_ms, build_s, 100 * top1, 100 * overlap);
         if (goal.kind == ilp::GoalKind::GroundTruth) {
             double worst = 0, sum = 0;
             for (const auto& g : goal.lights) {
@@ -117,9 +140,9 @@ int main(int argc, char** argv) {
     }
     ilp::PluginRegistry registry;
     std::printf("direct estimator, default SolveOptions (threads = all cores); errors in %%, times in s\n");
-    std::printf("%-34s %6s %7s %5s %4s %7s %7s %7s | %6s %6s %6s %6s %6s %6s %6s %6s %7s\n", "case", "N_s", "N_L",
+    std::printf("%-34s %6s %7s %5s %4s %7s %7s %7s | %6s %6s %6s %6s %6s %6s %6s %6s\n", "case", "N_s", "N_L",
                 "|P0|", "k", "err cut", "err", "recheck", "setup", "matrix", "nnls", "tree", "cuts", "refine",
-                "total", "cpu", "q ms");
+                "total", "cpu");
     for (const Case& c : cases)
         if (only.empty() || c.label.find(only) != std::string::npos) run(c, registry);
     return 0;

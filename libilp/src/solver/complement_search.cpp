@@ -4,26 +4,109 @@
 #include <chrono>
 #include <cmath>
 
+#include <Eigen/Dense>
+
+#include "solver/kernels.hpp"
+#include "solver/parallel.hpp"
+#include "solver/rng.hpp"
+
 namespace ilp::solver {
 
-ComplementSearch::ComplementSearch(const LeastSquaresSystem& system) : system_(&system) {
-    const size_t nl = system.candidates();
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using MatF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic>;
+
+bool better(const std::pair<float, uint32_t>& a, const std::pair<float, uint32_t>& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+}
+
+// Fixed chunking for the basis sums, so the float summation order (and the basis) does not
+// depend on the thread count.
+constexpr size_t kChunks = 16;
+constexpr size_t kBlock = 256;
+
+}  // namespace
+
+ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const ComplementSearchOptions& options)
+    : system_(&system), options_(options) {
+    auto start = Clock::now();
+    const size_t nl = system.candidates(), n3 = system.n3();
     inv_norm_.resize(3 * nl);
     for (size_t j = 0; j < nl; ++j)
         for (int c = 0; c < 3; ++c) {
             double n = system.norm(j)[c];
             inv_norm_[3 * j + c] = n > 0 ? float(1.0 / n) : 0.0f;
         }
+    const size_t d = std::min({options.prefilter_dims, n3, nl});
+    if (d == 0) return;
+    dims_ = d;
+    const unsigned threads = resolve_threads(options.threads);
+    std::vector<float> sw(n3);
+    for (size_t e = 0; e < n3; ++e) sw[e] = std::sqrt(system.weights3()[e]);
+    // v_j = W^1/2 c_j, each channel scaled to unit norm: then v_j . u = sum_c cos(c_jc, r+_c).
+    auto gather = [&](size_t j0, size_t j1, MatF& v) {
+        v.resize(Eigen::Index(n3), Eigen::Index(j1 - j0));
+        for (size_t j = j0; j < j1; ++j) {
+            const float* col = system.column(j);
+            for (size_t e = 0; e < n3; ++e) v(Eigen::Index(e), Eigen::Index(j - j0)) = col[e] * sw[e] * inv_norm_[3 * j + e % 3];
+        }
+    };
+    // Y = V * Z summed over column blocks, chunk by chunk in a fixed order.
+    auto multiply = [&](const MatF& z /* N_L x d */) {
+        std::vector<MatF> part(kChunks, MatF::Zero(Eigen::Index(n3), Eigen::Index(d)));
+        parallel_for(kChunks, threads, [&](size_t c0, size_t c1, unsigned) {
+            MatF v;
+            for (size_t ch = c0; ch < c1; ++ch) {
+                const size_t j0 = nl * ch / kChunks, j1 = nl * (ch + 1) / kChunks;
+                for (size_t b = j0; b < j1; b += kBlock) {
+                    const size_t e = std::min(j1, b + kBlock);
+                    gather(b, e, v);
+                    part[ch].noalias() += v * z.middleRows(Eigen::Index(b), Eigen::Index(e - b));
+                }
+            }
+        });
+        MatF y = part[0];
+        for (size_t ch = 1; ch < kChunks; ++ch) y += part[ch];
+        return y;
+    };
+    auto transpose_multiply = [&](const MatF& q /* n3 x d */) {
+        MatF z{Eigen::Index(nl), Eigen::Index(d)};
+        parallel_for((nl + kBlock - 1) / kBlock, threads, [&](size_t b0, size_t b1, unsigned) {
+            MatF v;
+            for (size_t b = b0; b < b1; ++b) {
+                const size_t j0 = b * kBlock, j1 = std::min(nl, j0 + kBlock);
+                gather(j0, j1, v);
+                z.middleRows(Eigen::Index(j0), Eigen::Index(j1 - j0)).noalias() = v.transpose() * q;
+            }
+        });
+        return z;
+    };
+    auto orthonormal = [&](const MatF& y) {
+        Eigen::MatrixXd yd = y.cast<double>();
+        Eigen::HouseholderQR<Eigen::MatrixXd> qr(yd);
+        Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(yd.rows(), yd.cols());
+        return MatF(q.cast<float>());
+    };
+    Rng rng(0x5EEDC0DEull);
+    MatF omega{Eigen::Index(nl), Eigen::Index(d)};
+    for (Eigen::Index i = 0; i < omega.rows(); ++i)
+        for (Eigen::Index k = 0; k < omega.cols(); ++k) omega(i, k) = (rng.next() >> 63) ? 1.0f : -1.0f;
+    MatF q = orthonormal(multiply(omega));
+    q = orthonormal(multiply(transpose_multiply(q)));  // one power iteration
+    MatF p = transpose_multiply(q);                    // N_L x d
+    basis_.assign(q.data(), q.data() + q.size());
+    projected_.resize(d * nl);
+    for (size_t j = 0; j < nl; ++j)
+        for (size_t k = 0; k < d; ++k) projected_[j * d + k] = p(Eigen::Index(j), Eigen::Index(k));
+    build_seconds_ = std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-std::vector<uint32_t> ComplementSearch::query(const std::vector<float>& residual, size_t m,
-                                              const std::vector<uint32_t>& exclude) const {
-    auto start = std::chrono::steady_clock::now();
+std::vector<float> ComplementSearch::query_vector(const std::vector<float>& residual) const {
     const LeastSquaresSystem& sys = *system_;
-    const size_t n3 = sys.n3(), nl = sys.candidates();
+    const size_t n3 = sys.n3();
     const std::vector<float>& w3 = sys.weights3();
-
-    // Query vector: W r+, scaled per channel to unit weighted norm.
+    // W r+, scaled per channel to unit weighted norm.
     auto build = [&](const std::vector<float>& r, std::vector<float>& u) {
         double norm2[3] = {0, 0, 0};
         u.resize(n3);
@@ -39,27 +122,91 @@ std::vector<uint32_t> ComplementSearch::query(const std::vector<float>& residual
     };
     std::vector<float> u;
     if (!build(residual, u)) build(sys.target(), u);
-    sys.project_all(u.data(), dots_);
+    return u;
+}
 
+float ComplementSearch::exact_score(uint32_t j, const float* u) const {
+    double d[3];
+    dot3f(system_->column(j), u, system_->n3(), d);
+    return float(d[0]) * inv_norm_[3 * j] + float(d[1]) * inv_norm_[3 * j + 1] + float(d[2]) * inv_norm_[3 * j + 2];
+}
+
+std::vector<uint32_t> ComplementSearch::query_exact(const std::vector<float>& residual, size_t m,
+                                                    const std::vector<uint32_t>& exclude) const {
+    const size_t nl = system_->candidates();
+    std::vector<float> u = query_vector(residual);
+    system_->project_all(u.data(), dots_);
     std::vector<std::pair<float, uint32_t>> scored;
     scored.reserve(nl);
     size_t ex = 0;
     for (size_t j = 0; j < nl; ++j) {
         while (ex < exclude.size() && exclude[ex] < j) ++ex;
         if (ex < exclude.size() && exclude[ex] == j) continue;
-        float s = dots_[3 * j] * inv_norm_[3 * j] + dots_[3 * j + 1] * inv_norm_[3 * j + 1] +
-                  dots_[3 * j + 2] * inv_norm_[3 * j + 2];
+        float s = float(dots_[3 * j]) * inv_norm_[3 * j] + float(dots_[3 * j + 1]) * inv_norm_[3 * j + 1] +
+                  float(dots_[3 * j + 2]) * inv_norm_[3 * j + 2];
         scored.emplace_back(s, uint32_t(j));
     }
-    auto better = [](const std::pair<float, uint32_t>& a, const std::pair<float, uint32_t>& b) {
-        return a.first > b.first || (a.first == b.first && a.second < b.second);
-    };
     m = std::min(m, scored.size());
-    std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(m), scored.end(), better);
+    std::partial_sort(scored.begin(), scored.begin() + std::ptrdiff_t(m), scored.end(), better);
     std::vector<uint32_t> out(m);
     for (size_t k = 0; k < m; ++k) out[k] = scored[k].second;
+    return out;
+}
+
+std::vector<uint32_t> ComplementSearch::query(const std::vector<float>& residual, size_t m,
+                                              const std::vector<uint32_t>& exclude) const {
+    auto start = Clock::now();
+    std::vector<uint32_t> out;
+    if (dims_ == 0) {
+        out = query_exact(residual, m, exclude);
+    } else {
+        const size_t nl = system_->candidates(), n3 = system_->n3(), d = dims_;
+        std::vector<float> u = query_vector(residual);
+        std::vector<float> q(d, 0.0f);
+        for (size_t k = 0; k < d; ++k) {
+            const float* b = &basis_[k * n3];
+            float acc[8] = {};
+            size_t e = 0;
+            for (; e + 8 <= n3; e += 8)
+                for (int t = 0; t < 8; ++t) acc[t] += b[e + t] * u[e + t];
+            double s = 0;
+            for (int t = 0; t < 8; ++t) s += acc[t];
+            for (; e < n3; ++e) s += double(b[e]) * u[e];
+            q[k] = float(s);
+        }
+        // Approximate scores of every candidate: N_L x d, in cache; eight independent partial
+        // sums so the loop vectorises (a fixed order, so results do not depend on threads).
+        std::vector<float> approx(nl);
+        parallel_for(nl, nl >= 4096 ? resolve_threads(options_.threads) : 1, [&](size_t j0, size_t j1, unsigned) {
+            for (size_t j = j0; j < j1; ++j) {
+                const float* pj = &projected_[j * d];
+                float acc[8] = {};
+                size_t k = 0;
+                for (; k + 8 <= d; k += 8)
+                    for (int t = 0; t < 8; ++t) acc[t] += pj[k + t] * q[k + t];
+                float s = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+                for (; k < d; ++k) s += pj[k] * q[k];
+                approx[j] = s;
+            }
+        });
+        std::vector<std::pair<float, uint32_t>> scored;
+        scored.reserve(nl);
+        size_t ex = 0;
+        for (size_t j = 0; j < nl; ++j) {
+            while (ex < exclude.size() && exclude[ex] < j) ++ex;
+            if (ex < exclude.size() && exclude[ex] == j) continue;
+            scored.emplace_back(approx[j], uint32_t(j));
+        }
+        const size_t r = std::min(scored.size(), std::max(options_.rerank, m));
+        std::nth_element(scored.begin(), scored.begin() + std::ptrdiff_t(r), scored.end(), better);
+        scored.resize(r);
+        for (auto& s : scored) s.first = exact_score(s.second, u.data());
+        m = std::min(m, r);
+        std::partial_sort(scored.begin(), scored.begin() + std::ptrdiff_t(m), scored.end(), better);
+        for (size_t k = 0; k < m; ++k) out.push_back(scored[k].second);
+    }
     ++queries_;
-    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
     return out;
 }
 

@@ -11,9 +11,19 @@
 
 namespace ilp::solver {
 
+// Prefilter (large problems): the normalised columns are projected once onto a d-dimensional
+// basis of their span (randomised range finder, one power iteration); a query scores every
+// candidate in d dimensions (the projections fit in cache), then re-ranks the best `rerank`
+// exactly. Results are exact whenever the true top m are among those re-ranked.
+struct ComplementSearchOptions {
+    size_t prefilter_dims = 0;   // 0: exact scan; else d (e.g. 128)
+    size_t rerank = 96;          // candidates re-scored exactly after the prefilter
+    unsigned threads = 0;
+};
+
 class ComplementSearch {
 public:
-    explicit ComplementSearch(const LeastSquaresSystem& system);
+    explicit ComplementSearch(const LeastSquaresSystem& system, const ComplementSearchOptions& options = {});
 
     // The `m` best candidates (best first; ties by index) for `residual` (interleaved
     // I_goal - I_res), skipping the sorted indices in `exclude`. Only the positive part of the
@@ -22,15 +32,29 @@ public:
     std::vector<uint32_t> query(const std::vector<float>& residual, size_t m,
                                 const std::vector<uint32_t>& exclude) const;
 
+    // The exact scan, whatever the options (for measuring the prefilter's recall).
+    std::vector<uint32_t> query_exact(const std::vector<float>& residual, size_t m,
+                                      const std::vector<uint32_t>& exclude) const;
+
     size_t queries() const { return queries_; }
     double seconds() const { return seconds_; }
+    double build_seconds() const { return build_seconds_; }
+    size_t dims() const { return dims_; }
 
 private:
+    std::vector<float> query_vector(const std::vector<float>& residual) const;
+    float exact_score(uint32_t j, const float* u) const;
+
     const LeastSquaresSystem* system_;
+    ComplementSearchOptions options_;
+    size_t dims_ = 0;
+    std::vector<float> basis_;       // D x d, column-major (orthonormal)
+    std::vector<float> projected_;   // d x N_L, column-major: basis^T v_j
     std::vector<float> inv_norm_;   // 1 / |c_jc|_w, 0 for a candidate that misses channel c
     mutable std::vector<float> dots_;
     mutable size_t queries_ = 0;
     mutable double seconds_ = 0;
+    double build_seconds_ = 0;
 };
 
 }  // namespace ilp::solver

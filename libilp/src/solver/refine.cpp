@@ -214,7 +214,7 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
         const double before = current;
         // Hard shadows make the error jump as a light crosses a shadow edge, so one simplex
         // settles on a ledge; each sweep restarts with a simplex half the size of the last.
-        const float step = h / float(1u << std::min<size_t>(sweep, 4));
+        const float step = sweep == 0 ? 2 * h : h / float(1u << std::min<size_t>(sweep - 1, 4));
         for (size_t l = 0; l < k; ++l) {
             progress.report("refine", double(sweep * k + l) / double(total_steps));
             // Simplex: the light and three points one cell away along the axes (mirrored when
@@ -303,9 +303,41 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
         out.sweep_errors.push_back(current);
     }
     current = st.solve(a);
+    // A light left with a negligible share of the flux (< 1 % of the mean) is a fitting artefact:
+    // drop it when the error rises by at most 0.1 percentage points without it.
+    for (;;) {
+        const size_t n = st.size();
+        if (n <= 1) break;
+        double total = 0;
+        size_t weakest = 0;
+        double weakest_flux = INFINITY;
+        for (size_t p = 0; p < n; ++p) {
+            double f = a[p][0] + a[p][1] + a[p][2];
+            total += f;
+            if (f < weakest_flux) {
+                weakest_flux = f;
+                weakest = p;
+            }
+        }
+        if (!(weakest_flux < 0.01 * total / double(n))) break;
+        State without = st;
+        without.pos.erase(without.pos.begin() + std::ptrdiff_t(weakest));
+        without.candidate.erase(without.candidate.begin() + std::ptrdiff_t(weakest));
+        without.col.erase(without.col.begin() + std::ptrdiff_t(weakest));
+        without.b.erase(without.b.begin() + std::ptrdiff_t(weakest));
+        without.g.erase(without.g.begin() + std::ptrdiff_t(weakest));
+        for (auto& row : without.g) row.erase(row.begin() + std::ptrdiff_t(weakest));
+        std::vector<Rgb3> wa;
+        double we = without.solve(wa);
+        if (we > current + 0.1) break;
+        st = std::move(without);
+        a = wa;
+        current = we;
+    }
+    const size_t kept = st.size();
     double amax = 0;
     for (auto& x : a) amax = std::max({amax, x[0], x[1], x[2]});
-    for (size_t p = 0; p < k; ++p) {
+    for (size_t p = 0; p < kept; ++p) {
         if (!(std::max({a[p][0], a[p][1], a[p][2]}) > 1e-9 * amax)) continue;
         Light light;
         light.position = st.pos[p];

@@ -18,7 +18,7 @@ namespace ilp::solver {
 
 struct RefineOptions {
     size_t sweeps = 4;                 // light-by-light passes
-    size_t evaluations_per_light = 60; // simplex steps per light and sweep
+    size_t evaluations_per_light = 80; // simplex steps per light and sweep
     double min_sweep_gain = 1e-3;      // stop when a sweep improves the error by less (relative)
     size_t joint_iterations = 30;      // Levenberg-Marquardt steps on all lights at once, after the sweeps
 };

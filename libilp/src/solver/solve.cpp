@@ -150,7 +150,12 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
     const auto t_nnls = Clock::now();
 
     // 2. The light tree.
-    ComplementSearch search(system);
+    // Large problems get the reduced-dimension prefilter (bench_solver measures its recall and
+    // speed); small ones the exact scan, which is then cheaper than building the basis.
+    ComplementSearchOptions so;
+    so.threads = options.threads;
+    if (candidates.size() >= 3000 && 3 * sensors.size() >= 512) so.prefilter_dims = 128;
+    ComplementSearch search(system, so);
     std::vector<LightConfiguration> levels = build_light_tree(system, search, initial, progress);
     if (options.exact_lights > levels.size()) {
         LightConfiguration c = levels.back();

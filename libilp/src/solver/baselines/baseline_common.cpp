@@ -1,0 +1,92 @@
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "ilp/error.hpp"
+#include "solver/baselines/baselines.hpp"
+
+namespace ilp::solver::baselines {
+
+std::string format_number(double v) {
+    std::ostringstream s;
+    s.precision(10);
+    s << v;
+    return s.str();
+}
+
+void check_baseline_inputs(const std::string& method, const SensorSet& sensors,
+                           const CandidateSet& candidates, const ContributionMatrix& m,
+                           const SolveOptions& o) {
+    const std::string who = "solve (" + method + "): ";
+    if (!(o.eps_improv >= 0 && o.eps_improv < 1))
+        throw Error(who + "eps_improv must be in [0, 1), got " + format_number(o.eps_improv));
+    if (o.exact_lights > 0 && o.max_lights > 0 && o.exact_lights > o.max_lights)
+        throw Error(who + "exact_lights (" + std::to_string(o.exact_lights) + ") exceeds max_lights (" +
+                    std::to_string(o.max_lights) + ")");
+    if (sensors.empty()) throw Error(who + "the goal has no sensors");
+    if (candidates.size() == 0) throw Error(who + "there are no candidate lights");
+    if (m.sensors() != sensors.size() || m.candidates() != candidates.size())
+        throw Error(who + "the contribution matrix is " + std::to_string(m.candidates()) + " candidates x " +
+                    std::to_string(m.sensors()) + " sensors, but there are " + std::to_string(candidates.size()) +
+                    " candidates and " + std::to_string(sensors.size()) + " sensors");
+    if (o.exact_lights > candidates.size())
+        throw Error(who + "exact_lights " + std::to_string(o.exact_lights) + " exceeds the " +
+                    std::to_string(candidates.size()) + " candidates");
+    bool any = false;
+    for (size_t i = 0; i < sensors.size(); ++i) {
+        const Sensor& s = sensors[i];
+        for (int c = 0; c < 3; ++c) {
+            if (!std::isfinite(s.target[c]) || s.target[c] < 0)
+                throw Error(who + "sensor " + std::to_string(i) + " (region " + std::to_string(s.region) +
+                            ") has an invalid target " + format_number(s.target[c]));
+            any |= s.target[c] > 0 && s.weight > 0;
+        }
+        if (!std::isfinite(s.weight) || s.weight < 0)
+            throw Error(who + "sensor " + std::to_string(i) + " has an invalid weight " + format_number(s.weight));
+    }
+    if (!any) throw Error(who + "every target is zero (or has zero weight): there is nothing to light");
+}
+
+LightDesign start_design(const std::string& method, const SensorSet& sensors, const CandidateSet& candidates,
+                         RadianceEstimator& estimator, const SolveOptions& o) {
+    LightDesign d;
+    d.method = method;
+    d.estimator = estimator.info().name;
+    d.sensor_count = sensors.size();
+    d.candidate_count = candidates.size();
+    d.seed = o.seed;
+    d.options = {{"method", method},
+                 {"eps_improv", format_number(o.eps_improv)},
+                 {"max_lights", std::to_string(o.max_lights)},
+                 {"exact_lights", std::to_string(o.exact_lights)},
+                 {"seed", std::to_string(o.seed)}};
+    return d;
+}
+
+std::vector<Light> lights_of(const CandidateSet& candidates, const LightConfiguration& config) {
+    std::vector<Light> out;
+    for (size_t p = 0; p < config.lights.size(); ++p) {
+        const Rgb3& a = config.a[p];
+        if (!(a[0] > 0 || a[1] > 0 || a[2] > 0)) continue;
+        Light l;
+        l.position = candidates.positions()[config.lights[p]];
+        l.flux = Rgb(float(a[0]), float(a[1]), float(a[2]));
+        l.candidate = config.lights[p];
+        out.push_back(l);
+    }
+    return out;
+}
+
+std::vector<SensorPoint> sensor_points_of(const SensorSet& sensors) {
+    std::vector<SensorPoint> p;
+    p.reserve(sensors.size());
+    for (const Sensor& s : sensors) p.push_back({s.position, s.normal});
+    return p;
+}
+
+bool improves_enough(double previous_error, double error, double eps_improv) {
+    if (!(previous_error > 0)) return false;
+    return (previous_error - error) / previous_error >= eps_improv;
+}
+
+}  // namespace ilp::solver::baselines

@@ -1,0 +1,73 @@
+// The methods the coverage solver is compared against (paper §2 and §4, Table 1). They share
+// everything with it — sensors, candidates, contribution matrix, estimator, the NNLS and the
+// weighted least-squares system — so that a difference in the table is a difference of method:
+//   hld             Lin et al. 2013, "Interactive lighting design with hierarchical light
+//                   representation": coarse-to-fine light sampling with weak-light pruning, a
+//                   top-down spatial light hierarchy, and Nelder-Mead on every cut.
+//   nnls-threshold  NNLS over all candidates, keep the k strongest, re-fit.
+//   greedy          forward selection (OMP-style) by best complement of the positive residual.
+// Every design's `error` is recomputed from its lights through the estimator (design_error).
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ilp/candidates.hpp"
+#include "ilp/contribution.hpp"
+#include "ilp/design.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/progress.hpp"
+#include "ilp/sensor.hpp"
+#include "ilp/solver.hpp"
+#include "solver/light_configuration.hpp"
+
+namespace ilp::solver::baselines {
+
+// Lin et al.'s own knobs; SolveOptions has no place for them (the paper fixed them for its
+// comparison: weak-light threshold 5 %, improvement ratio 1.1).
+struct HldOptions {
+    double weak_threshold = 0.05;     // prune lights delivering < this fraction of the strongest
+    double improvement_ratio = 1.1;   // stop when error(previous cut) / error(cut) falls below
+    size_t levels = 0;                // coarse levels above the fine grid; 0 = from N_L (~100+ coarse cells)
+    size_t evaluations_per_light = 40;  // Nelder-Mead evaluations per light and sweep
+    size_t sweeps = 1;                  // light-by-light simplex sweeps per cut
+    size_t evaluations_per_cut = 4000;  // bound on a cut's evaluations (large cuts get fewer per light)
+};
+
+LightDesign solve_hld(const SensorSet& sensors, const CandidateSet& candidates,
+                      const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                      const SolveOptions& options, const Progress& progress = {},
+                      const HldOptions& hld = {});
+
+LightDesign solve_nnls_threshold(const SensorSet& sensors, const CandidateSet& candidates,
+                                 const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                                 const SolveOptions& options, const Progress& progress = {});
+
+LightDesign solve_greedy(const SensorSet& sensors, const CandidateSet& candidates,
+                         const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                         const SolveOptions& options, const Progress& progress = {});
+
+// --- shared by the three (baseline_common.cpp) ---
+
+// The input checks of solve(), with the method's name in every message.
+void check_baseline_inputs(const std::string& method, const SensorSet& sensors,
+                           const CandidateSet& candidates, const ContributionMatrix& contributions,
+                           const SolveOptions& options);
+
+// A design with the bookkeeping every method fills the same way.
+LightDesign start_design(const std::string& method, const SensorSet& sensors,
+                         const CandidateSet& candidates, RadianceEstimator& estimator,
+                         const SolveOptions& options);
+
+// Grid lights of a configuration (zero-flux lights dropped).
+std::vector<Light> lights_of(const CandidateSet& candidates, const LightConfiguration& config);
+
+std::vector<SensorPoint> sensor_points_of(const SensorSet& sensors);
+
+// The stopping rule of the coverage solver's cut traversal, applied to k = 1, 2, ...: keep
+// adding while the relative improvement (e_prev - e) / e_prev is at least eps_improv.
+bool improves_enough(double previous_error, double error, double eps_improv);
+
+std::string format_number(double v);
+
+}  // namespace ilp::solver::baselines

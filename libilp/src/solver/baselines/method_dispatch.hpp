@@ -1,0 +1,27 @@
+// Entry point for the comparison methods, so that ilp::solve (and `ilp solve --method`) can run
+// any of them with the same arguments as the coverage method.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "ilp/candidates.hpp"
+#include "ilp/contribution.hpp"
+#include "ilp/design.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/progress.hpp"
+#include "ilp/sensor.hpp"
+#include "ilp/solver.hpp"
+
+namespace ilp::solver {
+
+// "hld", "nnls-threshold", "greedy".
+const std::vector<std::string>& baseline_methods();
+bool is_baseline_method(const std::string& method);
+
+// Runs the baseline named by options.method. Throws ilp::Error for any other name (listing the
+// known ones, "coverage" included), and for the same bad inputs solve() refuses.
+LightDesign solve_baseline(const SensorSet& sensors, const CandidateSet& candidates,
+                           const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                           const SolveOptions& options, const Progress& progress = {});
+
+}  // namespace ilp::solver

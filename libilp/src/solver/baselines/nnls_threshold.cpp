@@ -1,0 +1,90 @@
+// nnls-threshold: the obvious sparse answer. NNLS over every candidate gives P_initial (paper
+// §3.3), hundreds of lights biased towards the goal surfaces; keep the k whose contributions are
+// strongest and re-fit their presence factors. k is exact_lights, or the first k = 1, 2, ... after
+// which one more light improves the error by less than eps_improv (the coverage solver's rule).
+// What it lacks is exactly what the light tree adds: the strongest NNLS lights are chosen for a
+// fit with all the others present, not for covering the goal on their own.
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+#include "ilp/error.hpp"
+#include "solver/baselines/baselines.hpp"
+#include "solver/nnls.hpp"
+
+namespace ilp::solver::baselines {
+
+LightDesign solve_nnls_threshold(const SensorSet& sensors, const CandidateSet& candidates,
+                                 const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                                 const SolveOptions& options, const Progress& progress) {
+    using Clock = std::chrono::steady_clock;
+    auto since = [](Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); };
+    const auto t0 = Clock::now();
+    check_baseline_inputs("nnls-threshold", sensors, candidates, contributions, options);
+    LightDesign design = start_design("nnls-threshold", sensors, candidates, estimator, options);
+
+    LeastSquaresSystem system(contributions, sensors, options.threads, progress);
+    NnlsReport report;
+    const SparseSolution all = nnls_all(system, {}, &report, progress);
+    const double t_nnls = since(t0);
+    const auto t1 = Clock::now();
+
+    // Strength = weighted L2 norm of the light's actual contribution a_j c_j, summed over
+    // channels: what the light brings to the fit, independent of how far it hangs.
+    std::vector<std::pair<double, uint32_t>> ranked;
+    for (size_t p = 0; p < all.index.size(); ++p) {
+        const Rgb3& n = system.norm(all.index[p]);
+        const double s = all.a[p][0] * n[0] + all.a[p][1] * n[1] + all.a[p][2] * n[2];
+        if (s > 0) ranked.emplace_back(s, all.index[p]);
+    }
+    std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) {
+        return x.first > y.first || (x.first == y.first && x.second < y.second);
+    });
+    if (ranked.empty())
+        throw Error("solve (nnls-threshold): NNLS over all candidates found no light that brings the result closer to the goal");
+    design.initial_light_count = ranked.size();
+
+    size_t cap = ranked.size();
+    if (options.max_lights > 0) cap = std::min(cap, options.max_lights);
+    if (options.exact_lights > 0) {
+        if (options.exact_lights > ranked.size())
+            throw Error("solve (nnls-threshold): exact_lights " + std::to_string(options.exact_lights) +
+                        " exceeds the " + std::to_string(ranked.size()) + " lights NNLS over all candidates keeps");
+        cap = options.exact_lights;
+    }
+
+    auto top = [&](size_t k) {
+        std::vector<uint32_t> set;
+        for (size_t p = 0; p < k; ++p) set.push_back(ranked[p].second);
+        return set;
+    };
+    LightConfiguration chosen;
+    if (options.exact_lights > 0) {
+        chosen = fit_configuration(system, top(cap));
+    } else {
+        chosen = fit_configuration(system, top(1));
+        for (size_t k = 2; k <= cap; ++k) {
+            progress.check();
+            LightConfiguration next = fit_configuration(system, top(k), &chosen);
+            CutRecord record;
+            record.light_count = k;
+            record.tree_error = next.error;
+            design.cuts.push_back(std::move(record));
+            if (!improves_enough(chosen.error, next.error, options.eps_improv)) break;
+            chosen = std::move(next);
+            if (chosen.error <= 0) break;
+        }
+    }
+    const double t_select = since(t1);
+
+    design.lights = lights_of(candidates, chosen);
+    design.error_before_refine = chosen.error;
+    design.options.emplace_back("nnls_support", std::to_string(ranked.size()));
+    design.options.emplace_back("nnls_outer_iterations", std::to_string(report.iterations));
+    const auto t2 = Clock::now();
+    design.error = design_error(sensors, design.lights, estimator);
+    design.timings = {{"nnls", t_nnls}, {"select", t_select}, {"error check", since(t2)}, {"total", since(t0)}};
+    return design;
+}
+
+}  // namespace ilp::solver::baselines
