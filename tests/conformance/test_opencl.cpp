@@ -344,6 +344,38 @@ TEST_CASE("conformance: opencl matches direct on every shared scene") {
     }
 }
 
+TEST_CASE("conformance: opencl matches direct on degenerate geometry") {
+    // What stresses a BVH builder rather than a traversal: 2,000 coincident triangles (no split
+    // can separate them: one huge leaf), zero-area slivers, and a chain of 480 triangles at
+    // x = 2^(-i/4), sizes shrinking alike (binned SAH peels only a few off per level: a binary
+    // tree ~40 levels deep, where scenes of 270k triangles need 25).
+    std::vector<ilp::Vec3> p;
+    std::vector<ilp::Triangle> t;
+    add_quad(p, t, {-4, 0, -4}, {-4, 0, 4}, {4, 0, 4}, {4, 0, -4});  // floor, for the sensors
+    for (int i = 0; i < 2000; ++i) {
+        uint32_t b = uint32_t(p.size());
+        p.insert(p.end(), {{-1, 1, -1}, {1, 1, -1}, {0, 1, 1}});
+        t.push_back({{b, b + 1, b + 2}, 0, 0});
+    }
+    for (int i = 0; i < 64; ++i) {  // slivers: collinear or repeated vertices
+        uint32_t b = uint32_t(p.size());
+        float x = -3 + 0.1f * float(i);
+        p.insert(p.end(), {{x, 0.5f, -3}, {x, 1.5f, -3}, {x, 2.5f, -3}});
+        t.push_back({{b, b + 1, b + 2}, 0, 0});
+        t.push_back({{b, b, b + 1}, 0, 0});
+    }
+    for (int i = 0; i < 480; ++i) {
+        uint32_t b = uint32_t(p.size());
+        float x = std::pow(2.0f, -float(i) / 4.0f), w = 0.3f * x;
+        p.insert(p.end(), {{x, 0.5f, -w}, {x, 0.5f + w, w}, {x, 0.5f - w, w}});
+        t.push_back({{b, b + 1, b + 2}, 0, 0});
+    }
+    add_quad(p, t, {-4, 3, -4}, {4, 3, -4}, {4, 3, 4}, {-4, 3, 4});  // ceiling bounds the lights
+    ilp::Scene scene = ilp::Scene::from_triangles(std::move(p), std::move(t), {}, {});
+    Inputs in = sample_inputs(scene, 200, 300, 5);
+    check_conformance(scene, in, "degenerate geometry", 0.2, 0.95);
+}
+
 TEST_CASE("opencl: results are identical across runs, block tilings and work-group sizes") {
     ilp::Scene scene = two_rooms();
     Inputs in = sample_inputs(scene, 53, 97, 3);
