@@ -1,4 +1,5 @@
 // `ilp render`: pictures, plots, glTF and the illuminance report for a design (result JSON).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -46,6 +47,7 @@ static int run_render(const std::vector<std::string>& args) {
         ("size", po::value(&size_text)->default_value("640x480"), "perspective picture size WxH")
         ("plan-width", po::value(&plan_width)->default_value(800), "plan picture width (height follows the floor plan)")
         ("cut", po::value(&cut)->default_value(0.9f), "cut-away height as a fraction of the scene height (plan, default camera)")
+        ("cut-height", po::value<float>(), "cut-away height in scene units along up (overrides --cut; for multi-storey scenes)")
         ("albedo", po::bool_switch(&albedo), "shade the pictures by surface albedo (a render, not a light meter)");
     auto vm = parse_command_line(args, desc,
                                  "ilp render --scene S --goal G --design result.json --out DIR "
@@ -73,6 +75,11 @@ static int run_render(const std::vector<std::string>& args) {
     }
     o.plan_width = plan_width;
     o.cut_fraction = cut;
+    if (vm->count("cut-height")) {
+        const float h = (*vm)["cut-height"].as<float>();
+        if (!std::isfinite(h)) throw UsageError("--cut-height must be a finite number");
+        o.cut_height = h;
+    }
     o.shade_by_albedo = albedo;
     o.protected_inputs = {scene_args.path, goal_args.path, design_path};
     o.progress = progress_bar();

@@ -27,6 +27,7 @@ struct DesignOutputOptions {
     std::optional<Camera> camera;      // default: auto_camera()
     int plan_width = 800;              // plan views (height follows the footprint)
     float cut_fraction = 0.9f;         // plan / auto camera: cut this far up the bounds
+    std::optional<float> cut_height;   // or at this height (scene units along up): multi-storey scenes
     bool shade_by_albedo = false;
     bool perspective = true;           // goal/result/error.png
     bool plan = true;                  // plan_*.png

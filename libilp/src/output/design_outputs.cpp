@@ -86,6 +86,10 @@ DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, c
         views.push_back({o.perspective, "",
                          o.camera ? *o.camera : auto_camera(scene, o.width, o.height, o.cut_fraction)});
         views.push_back({o.plan, "plan_", plan_camera(scene, o.plan_width, 0, o.cut_fraction)});
+        if (o.cut_height) {
+            if (!o.camera) views[0].camera.cut_height = *o.cut_height;
+            views[1].camera.cut_height = *o.cut_height;
+        }
         // The pictures quote the error recomputed here at the sensors through this estimator, so
         // picture, report and colours agree even when the solver used another estimator.
         const std::string result_title = "result: " + std::to_string(design.lights.size()) + " lights, error " +
