@@ -151,8 +151,10 @@ run estimators "$ilp" estimators
 grep -q unshadowed "$log/estimators.log" || { cat "$log/estimators.log" >&2; fail "ilp estimators does not list unshadowed"; }
 pass "ilp estimators lists unshadowed"
 run solve "$ilp" solve --scene "$scene" --goal "$goal" --sensors 150 --candidates 1500 \
-  --estimator unshadowed --output "$work/solve"
-pass "ilp solve --estimator unshadowed: $(grep -Eim1 'error|lights' "$log/solve.log" || echo done)"
+  --estimator unshadowed --out "$work/design-unshadowed.json"
+[[ -s "$work/design-unshadowed.json" ]] || fail "ilp solve wrote no design"
+grep -q unshadowed "$work/design-unshadowed.json" || fail "the design does not name the unshadowed estimator"
+pass "ilp solve --estimator unshadowed: $(grep -Em1 '^[0-9]+ lights' "$log/solve.log" || echo 'design written')"
 
 step "conformance of every installed plugin and the custom one"
 for name in "${installed[@]}" unshadowed; do

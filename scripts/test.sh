@@ -7,3 +7,4 @@ bash scripts/install-deps.sh
 BUILD_DIR=${BUILD_DIR:-build-test} bash scripts/build.sh -DILP_WERROR=ON
 cd "${BUILD_DIR:-build-test}"
 ctest --output-on-failure -j"$(nproc)" --timeout 600
+bash "$OLDPWD/scripts/check-install.sh" "$PWD"  # install, build examples/ from the prefix, run them
