@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
     std::vector<Case> cases;
     for (int scale = 1; scale <= (quick ? 1 : 10); scale *= 10) {
         const int ns = 500 * scale;
-        const size_t cells = scale == 1 ? 10000 : 40000;
+        const size_t cells = scale == 1 ? 14000 : 40000;  // ~10,000 and ~28,000 candidates after filtering
         const std::string tag = scale == 1 ? " 1x" : " 10x";
         cases.push_back({"apartment ground truth" + tag, src + "/demo/apartment.obj",
                          src + "/demo/apartment-ground-truth.json", ns, cells});

@@ -52,16 +52,29 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
             for (size_t e = 0; e < n3; ++e) v(Eigen::Index(e), Eigen::Index(j - j0)) = col[e] * sw[e] * inv_norm_[3 * j + e % 3];
         }
     };
-    // Y = V * Z summed over column blocks, chunk by chunk in a fixed order.
-    auto multiply = [&](const MatF& z /* N_L x d */) {
+    // The basis is found from a sample of the columns (every stride-th: neighbouring grid cells
+    // are nearly parallel, so the sample spans almost the same space at a fraction of the cost);
+    // only the final projection touches every column.
+    const size_t stride = nl >= 8 * d ? 4 : 1;
+    const size_t ns_cols = (nl + stride - 1) / stride;
+    auto gather_sample = [&](size_t s0, size_t s1, MatF& v) {
+        v.resize(Eigen::Index(n3), Eigen::Index(s1 - s0));
+        for (size_t s = s0; s < s1; ++s) {
+            const size_t j = s * stride;
+            const float* col = system.column(j);
+            for (size_t e = 0; e < n3; ++e) v(Eigen::Index(e), Eigen::Index(s - s0)) = col[e] * sw[e] * inv_norm_[3 * j + e % 3];
+        }
+    };
+    // Y = V_sample * Z summed over column blocks, chunk by chunk in a fixed order.
+    auto multiply = [&](const MatF& z /* sample x d */) {
         std::vector<MatF> part(kChunks, MatF::Zero(Eigen::Index(n3), Eigen::Index(d)));
         parallel_for(kChunks, threads, [&](size_t c0, size_t c1, unsigned) {
             MatF v;
             for (size_t ch = c0; ch < c1; ++ch) {
-                const size_t j0 = nl * ch / kChunks, j1 = nl * (ch + 1) / kChunks;
+                const size_t j0 = ns_cols * ch / kChunks, j1 = ns_cols * (ch + 1) / kChunks;
                 for (size_t b = j0; b < j1; b += kBlock) {
                     const size_t e = std::min(j1, b + kBlock);
-                    gather(b, e, v);
+                    gather_sample(b, e, v);
                     part[ch].noalias() += v * z.middleRows(Eigen::Index(b), Eigen::Index(e - b));
                 }
             }
@@ -70,13 +83,14 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
         for (size_t ch = 1; ch < kChunks; ++ch) y += part[ch];
         return y;
     };
-    auto transpose_multiply = [&](const MatF& q /* n3 x d */) {
-        MatF z{Eigen::Index(nl), Eigen::Index(d)};
-        parallel_for((nl + kBlock - 1) / kBlock, threads, [&](size_t b0, size_t b1, unsigned) {
+    auto transpose_multiply = [&](const MatF& q /* n3 x d */, bool sample) {
+        const size_t n = sample ? ns_cols : nl;
+        MatF z{Eigen::Index(n), Eigen::Index(d)};
+        parallel_for((n + kBlock - 1) / kBlock, threads, [&](size_t b0, size_t b1, unsigned) {
             MatF v;
             for (size_t b = b0; b < b1; ++b) {
-                const size_t j0 = b * kBlock, j1 = std::min(nl, j0 + kBlock);
-                gather(j0, j1, v);
+                const size_t j0 = b * kBlock, j1 = std::min(n, j0 + kBlock);
+                if (sample) gather_sample(j0, j1, v); else gather(j0, j1, v);
                 z.middleRows(Eigen::Index(j0), Eigen::Index(j1 - j0)).noalias() = v.transpose() * q;
             }
         });
@@ -89,12 +103,12 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
         return MatF(q.cast<float>());
     };
     Rng rng(0x5EEDC0DEull);
-    MatF omega{Eigen::Index(nl), Eigen::Index(d)};
+    MatF omega{Eigen::Index(ns_cols), Eigen::Index(d)};
     for (Eigen::Index i = 0; i < omega.rows(); ++i)
         for (Eigen::Index k = 0; k < omega.cols(); ++k) omega(i, k) = (rng.next() >> 63) ? 1.0f : -1.0f;
     MatF q = orthonormal(multiply(omega));
-    q = orthonormal(multiply(transpose_multiply(q)));  // one power iteration
-    MatF p = transpose_multiply(q);                    // N_L x d
+    q = orthonormal(multiply(transpose_multiply(q, true)));  // one power iteration
+    MatF p = transpose_multiply(q, false);                   // N_L x d
     basis_.assign(q.data(), q.data() + q.size());
     projected_.resize(d * nl);
     for (size_t j = 0; j < nl; ++j)
