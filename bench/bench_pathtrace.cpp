@@ -7,7 +7,14 @@
 // estimator_direct on the same inputs as the bounces=0 baseline. Shadow rays are counted by the
 // plugin itself (ILP_PATHTRACE_STATS, read back from stderr), so rays/s is exact, not a guess.
 //
-// usage: bench_pathtrace [scene.obj ...]     (default: demo/apartment.obj + ILP_SHARED_SCENES)
+// Then the paper's GI correctness experiment on the demo apartment: targets from the known
+// lights of demo/apartment-ground-truth.json through a high-sample pathtrace (the reference),
+// solved once with estimator_direct (ignoring indirect light) and once with a low-sample
+// pathtrace; every design's error is re-evaluated under the reference, independent seeds, so
+// common random numbers cannot flatter the pathtrace solve.
+//
+// usage: bench_pathtrace [--no-gi | --gi-only] [scene.obj ...]
+//        (default scenes: demo/apartment.obj + ILP_SHARED_SCENES)
 #include <time.h>
 #include <unistd.h>
 
@@ -23,9 +30,15 @@
 #include <string>
 #include <vector>
 
+#include "ilp/candidates.hpp"
+#include "ilp/contribution.hpp"
+#include "ilp/design.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
+#include "ilp/goal.hpp"
+#include "ilp/ground_truth.hpp"
 #include "ilp/scene.hpp"
+#include "ilp/solver.hpp"
 
 namespace fs = std::filesystem;
 using ilp::Vec3;
@@ -138,6 +151,7 @@ struct Row {
 };
 
 void bench_scene(const ilp::PluginRegistry& reg, const std::string& path, std::vector<Row>& rows) {
+    setenv("ILP_PATHTRACE_STATS", "1", 1);  // the plugin reports the rays it traced
     const double t0 = now();
     ilp::Scene scene = ilp::Scene::load(path);
     std::printf("%s: %zu triangles, loaded in %.2f s\n", fs::path(path).filename().c_str(),
@@ -183,12 +197,93 @@ void bench_scene(const ilp::PluginRegistry& reg, const std::string& path, std::v
     }
 }
 
+void gi_experiment(const ilp::PluginRegistry& reg) {
+    unsetenv("ILP_PATHTRACE_STATS");  // thousands of refinement calls: no per-call log here
+    const std::string dir = std::string(ILP_SOURCE_DIR) + "/demo/";
+    if (!fs::exists(dir + "apartment.obj") || !fs::exists(dir + "apartment-ground-truth.json")) {
+        std::printf("\nGI experiment skipped: demo/apartment.obj or apartment-ground-truth.json absent\n");
+        return;
+    }
+    const ilp::Scene scene = ilp::Scene::load(dir + "apartment.obj");
+    const ilp::Goal goal = ilp::Goal::load(dir + "apartment-ground-truth.json");
+    std::vector<ilp::Light> truth;
+    for (const auto& l : goal.lights) truth.push_back({l.position, l.flux, -1});
+
+    const ilp::EstimatorOptions ref_options = {{"bounces", "2"}, {"samples", "4096"}, {"seed", "1000"}};
+    auto reference = reg.create("pathtrace", ref_options);
+    reference->set_scene(scene);
+    ilp::SensorSet sensors = ilp::sample_sensors(scene, goal);
+    double t = now();
+    ilp::apply_ground_truth(goal, *reference, sensors);
+    std::printf("\nGI experiment: %zu known lights, %zu sensors, reference pathtrace bounces=2 "
+                "samples=4096 seed=1000 (%.1f s)\n", truth.size(), sensors.size(), now() - t);
+    const ilp::CandidateSet candidates = ilp::CandidateSet::build(scene, sensors);
+
+    struct Setup {
+        std::string label, name;
+        ilp::EstimatorOptions options;
+        bool solve;  // false: only the known lights' error (cheap), to compare estimators
+    };
+    auto pt = [](const char* samples, const char* radius) {
+        return ilp::EstimatorOptions{{"bounces", "2"}, {"samples", samples}, {"seed", "1"},
+                                     {"light_radius", radius}};
+    };
+    const std::vector<Setup> setups = {
+        {"direct", "direct", {}, true},
+        {"pathtrace N=16", "pathtrace", pt("16", "0"), true},
+        {"pathtrace N=64", "pathtrace", pt("64", "0"), false},
+        {"pt N=256", "pathtrace", pt("256", "0"), false},
+        {"pt N=16 r=0.1", "pathtrace", pt("16", "0.1"), false},
+        {"pt N=16 r=0.25", "pathtrace", pt("16", "0.25"), false},
+        {"pt N=64 r=0.25", "pathtrace", pt("64", "0.25"), false},
+        {"pt N=256 r=0.25", "pathtrace", pt("256", "0.25"), false},
+    };
+    std::printf("%-16s %7s %12s %14s %14s %10s %10s %9s\n", "solved with", "lights", "own error %",
+                "vs reference %", "truth, own %", "matrix s", "solve s", "total s");
+    for (const Setup& setup : setups) {
+        auto est = reg.create(setup.name, setup.options);
+        est->set_scene(scene);
+        if (!setup.solve) {
+            std::printf("%-16s %7s %12s %14s %14.2f\n", setup.label.c_str(), "-", "-", "-",
+                        ilp::design_error(sensors, truth, *est));
+            continue;
+        }
+        const double a = now();
+        const ilp::ContributionMatrix m = ilp::compute_contributions(*est, candidates, sensors);
+        const double b = now();
+        ilp::LightDesign d = ilp::solve(sensors, candidates, m, *est);
+        const double c = now();
+        // The known lights under the solving estimator: its noise floor (0 for an exact one
+        // that models the same light transport; large for direct, which misses the GI).
+        const double floor = ilp::design_error(sensors, truth, *est);
+        const double vs_reference = ilp::design_error(sensors, d.lights, *reference);
+        std::printf("%-16s %7zu %12.2f %14.2f %14.2f %10.1f %10.1f %9.1f\n", setup.label.c_str(),
+                    d.lights.size(), d.error, vs_reference, floor, b - a, c - b, c - a);
+    }
+    std::printf("(own error: as the solver measured it with its estimator; vs reference: the design's\n"
+                " lights re-evaluated with the reference pathtrace; truth, own: the known lights under\n"
+                " this estimator against the reference targets, i.e. its noise plus bias; r = light_radius.)\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-    setenv("ILP_PATHTRACE_STATS", "1", 1);  // the plugin reports the rays it traced
     std::vector<std::string> scenes;
-    for (int i = 1; i < argc; ++i) scenes.push_back(argv[i]);
+    bool gi = true, matrix = true;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--no-gi")
+            gi = false;
+        else if (a == "--gi-only")
+            matrix = false;
+        else
+            scenes.push_back(a);
+    }
+    ilp::PluginRegistry reg;
+    if (!matrix) {
+        gi_experiment(reg);
+        return 0;
+    }
     if (scenes.empty()) {
         const std::string demo = std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj";
         if (fs::exists(demo))
@@ -208,7 +303,6 @@ int main(int argc, char** argv) {
             scenes.insert(scenes.end(), found.begin(), found.end());
         }
     }
-    ilp::PluginRegistry reg;
     std::vector<Row> rows;
     for (const auto& s : scenes) {
         try {
@@ -233,5 +327,6 @@ int main(int argc, char** argv) {
     std::printf("(Mrays/cpus: shadow rays per CPU-second, x2 on an idle 2-core machine. direct's rays are\n"
                 " not counted here (bench_direct does). 'vs direct': estimator_direct's CPU time over\n"
                 " this row's, on the same scene and matrix.)\n");
+    if (gi) gi_experiment(reg);
     return 0;
 }

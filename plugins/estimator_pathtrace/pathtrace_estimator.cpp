@@ -99,6 +99,12 @@ public:
         pool_ = std::make_unique<ThreadPool>(threads_);
     }
 
+    static std::string describe() {
+        return "Embree " RTC_VERSION_STRING " (rtcIntersect1 gather paths, rtcOccluded8 connections); "
+               "options: bounces=0..8 (2), samples=1..65536 (64), seed (1), threads (0 = all), "
+               "max_cache_mb (1024), light_radius (0 = unbiased)";
+    }
+
     void set_scene(const ilp_scene_desc& desc) override {
         scene_.reset();
         scene_ = std::make_unique<EmbreeScene>(desc, threads_);

@@ -391,11 +391,11 @@ TEST_CASE("pathtrace: a pure function of the seed, whatever the tiling, threads 
         CHECK(r.value == whole.value);
         CHECK(r.error == whole.error);
     }
-    SUBCASE("blocks of 5 lights x 37 sensors") {
+    SUBCASE("blocks of 13 lights x 37 sensors (other packet mates for every light)") {
         std::vector<float> value(whole.value.size()), error(whole.error.size());
-        for (size_t l0 = 0; l0 < nl; l0 += 5)
+        for (size_t l0 = 0; l0 < nl; l0 += 13)
             for (size_t s0 = 0; s0 < ns; s0 += 37) {
-                const size_t l1 = std::min(nl, l0 + 5), s1 = std::min(ns, s0 + 37);
+                const size_t l1 = std::min(nl, l0 + 13), s1 = std::min(ns, s0 + 37);
                 const size_t bl = l1 - l0, bs = s1 - s0;
                 std::vector<float> v(bl * bs * 3), e(bl * bs * 3);
                 a->estimate(lights.data() + l0, bl, s0, s1, v.data(), e.data());
