@@ -64,10 +64,14 @@ LightDesign start_design(const std::string& method, const SensorSet& sensors, co
 }
 
 std::vector<Light> lights_of(const CandidateSet& candidates, const LightConfiguration& config) {
+    // NNLS leaves a light it has no use for at zero or at rounding noise; either way it is no
+    // light (the coverage refinement drops them by the same relative test).
+    double amax = 0;
+    for (const Rgb3& a : config.a) amax = std::max({amax, a[0], a[1], a[2]});
     std::vector<Light> out;
     for (size_t p = 0; p < config.lights.size(); ++p) {
         const Rgb3& a = config.a[p];
-        if (!(a[0] > 0 || a[1] > 0 || a[2] > 0)) continue;
+        if (!(std::max({a[0], a[1], a[2]}) > 1e-9 * amax)) continue;
         Light l;
         l.position = candidates.positions()[config.lights[p]];
         l.flux = Rgb(float(a[0]), float(a[1]), float(a[2]));
@@ -75,6 +79,16 @@ std::vector<Light> lights_of(const CandidateSet& candidates, const LightConfigur
         out.push_back(l);
     }
     return out;
+}
+
+LightConfiguration drop_negligible(LeastSquaresSystem& system, const LightConfiguration& config, double relative) {
+    double amax = 0;
+    for (const Rgb3& a : config.a) amax = std::max({amax, a[0], a[1], a[2]});
+    std::vector<uint32_t> keep;
+    for (size_t p = 0; p < config.lights.size(); ++p)
+        if (std::max({config.a[p][0], config.a[p][1], config.a[p][2]}) > relative * amax) keep.push_back(config.lights[p]);
+    if (keep.size() == config.lights.size() || keep.empty()) return config;
+    return fit_configuration(system, keep, &config);
 }
 
 std::vector<SensorPoint> sensor_points_of(const SensorSet& sensors) {

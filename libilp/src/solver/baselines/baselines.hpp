@@ -59,8 +59,14 @@ LightDesign start_design(const std::string& method, const SensorSet& sensors,
                          const CandidateSet& candidates, RadianceEstimator& estimator,
                          const SolveOptions& options);
 
-// Grid lights of a configuration (zero-flux lights dropped).
+// Grid lights of a configuration (lights NNLS left at zero flux, to 1e-9 relative, dropped).
 std::vector<Light> lights_of(const CandidateSet& candidates, const LightConfiguration& config);
+
+// Removes lights whose largest flux is at most `relative` times the largest of all and re-fits
+// the rest. NNLS on float columns leaves a light it has no use for at ~1e-7 of the others rather
+// than at exactly zero (measured: a greedy pick superseded by later ones).
+LightConfiguration drop_negligible(LeastSquaresSystem& system, const LightConfiguration& config,
+                                   double relative = 1e-6);
 
 std::vector<SensorPoint> sensor_points_of(const SensorSet& sensors);
 

@@ -70,6 +70,7 @@ LightDesign solve_greedy(const SensorSet& sensors, const CandidateSet& candidate
                     std::to_string(options.exact_lights) + " cannot be met");
     const double t_select = since(t1);
 
+    current = drop_negligible(system, current);
     design.lights = lights_of(candidates, current);
     design.initial_light_count = current.lights.size();
     design.error_before_refine = current.error;

@@ -77,6 +77,7 @@ LightDesign solve_nnls_threshold(const SensorSet& sensors, const CandidateSet& c
     }
     const double t_select = since(t1);
 
+    chosen = drop_negligible(system, chosen);
     design.lights = lights_of(candidates, chosen);
     design.error_before_refine = chosen.error;
     design.options.emplace_back("nnls_support", std::to_string(ranked.size()));

@@ -1,0 +1,120 @@
+// bench_table: the paper's Table 1 on our scenes. For every goal file in bench/goals (scenes in
+// ../shared/scenes and the demo apartment; absent scenes are skipped with a message), the four
+// methods — coverage, hld (Lin et al. 2013), nnls-threshold, greedy — run on the same sensors,
+// candidates, contribution matrix and estimator, and one Markdown table is printed: error, lights,
+// time, and the coverage solver's ratios to each baseline. Ground-truth goals run with `direct`
+// and with `pathtrace` (bounces=2). Every error in the table is the design's own, and was checked
+// against design_error recomputed through the estimator (a mismatch is printed).
+//
+// usage: bench_table [--quick] [--only TEXT] [--out table.md] [--sensors N] [--cells N]
+//   --quick   250 sensors, 4,000 candidates (GI: 120 sensors, 2,000 candidates, 8 samples)
+//   --only    run only problems whose "<scene> <goal>" contains TEXT
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+
+#include "table_runner.hpp"
+
+namespace {
+
+std::string machine() {
+    std::string cpu = "unknown CPU";
+    std::ifstream f("/proc/cpuinfo");
+    for (std::string line; std::getline(f, line);)
+        if (line.rfind("model name", 0) == 0) {
+            cpu = line.substr(line.find(':') + 2);
+            break;
+        }
+    utsname u{};
+    uname(&u);
+    return cpu + ", " + std::to_string(sysconf(_SC_NPROCESSORS_ONLN)) + " logical CPUs, " + u.sysname + " " + u.release;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    ilp::bench::BenchSettings s;
+    std::string only, out;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) {
+                std::cerr << "bench_table: " << a << " needs a value\n";
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (a == "--quick") {
+            s.sensors = 250;
+            s.cells = 4000;
+            s.gi_sensors = 120;
+            s.gi_cells = 2000;
+            s.gi_samples = 8;
+        } else if (a == "--only") {
+            only = value();
+        } else if (a == "--out") {
+            out = value();
+        } else if (a == "--sensors") {
+            s.sensors = std::atoi(value().c_str());
+        } else if (a == "--cells") {
+            s.cells = size_t(std::atol(value().c_str()));
+        } else {
+            std::cerr << "usage: bench_table [--quick] [--only TEXT] [--out table.md] [--sensors N] [--cells N]\n";
+            return 2;
+        }
+    }
+    const std::string src = ILP_SOURCE_DIR, shared = ILP_SHARED_SCENES;
+    std::vector<std::string> messages;
+    std::vector<ilp::bench::ProblemSpec> problems;
+    try {
+        problems = ilp::bench::discover_problems(src + "/bench/goals", src, shared, s, messages);
+    } catch (const ilp::Error& e) {
+        std::cerr << "bench_table: " << e.what() << "\n";
+        return 1;
+    }
+    for (const std::string& m : messages) std::printf("# %s\n", m.c_str());
+    ilp::PluginRegistry registry;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<ilp::bench::ProblemResult> results;
+    for (const auto& p : problems) {
+        if (!only.empty() && (p.scene_key + " " + p.goal_name).find(only) == std::string::npos) continue;
+        results.push_back(ilp::bench::run_problem(registry, p, ilp::bench::all_methods(), s, stdout));
+    }
+    const double total = ilp::bench::seconds_since(t0);
+
+    std::time_t now = std::time(nullptr);
+    char date[64];
+    std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    std::ostringstream doc;
+    doc << "## Table 1 on our scenes (" << date << ")\n\n"
+        << "Machine: " << machine() << ". Solver threads: all cores. Times exclude the contribution matrix "
+        << "(shared by the four methods, its own column). Direct rows: " << s.sensors << " sensors, ~" << s.cells
+        << " grid cells before filtering; GI rows (pathtrace): " << s.gi_sensors << " sensors, ~" << s.gi_cells
+        << " cells, samples=" << s.gi_samples << ", bounces=" << s.gi_bounces << ". Whole run " << ilp::bench::fixed(total, 0)
+        << " s.\n\n"
+        << ilp::bench::markdown_table(results) << "\n"
+        << ilp::bench::verdicts(results);
+    int mismatches = 0;
+    for (const auto& r : results)
+        for (const auto& m : r.runs)
+            if (m.ok && std::fabs(m.error - m.recheck) > 1e-3 * std::max(1.0, m.recheck)) {
+                doc << "- MISMATCH " << r.spec.scene_key << " / " << r.spec.goal_name << " / " << m.method
+                    << ": reported " << m.error << " %, recomputed " << m.recheck << " %\n";
+                ++mismatches;
+            }
+    std::printf("%s", doc.str().c_str());
+    if (!out.empty()) {
+        std::ofstream f(out);
+        f << doc.str();
+        if (!f) {
+            std::cerr << "bench_table: cannot write " << out << "\n";
+            return 1;
+        }
+    }
+    return mismatches ? 1 : 0;
+}

@@ -1,0 +1,357 @@
+// The benchmark behind the paper's Table 1, shared by bench_table (the full run) and the CTest
+// smoke test: for one scene and goal, one estimator, one sensor set, one candidate set and one
+// contribution matrix, run every method and recompute every design's error through the
+// estimator. Goal files are bench/goals/<scene>-<goal>.json; <scene> is a folder name of
+// ../shared/scenes, or "apartment" for demo/apartment.obj (the goal parser knows nothing of
+// scenes, so the file name carries it). A ground_truth goal runs twice: with `direct` and with
+// `pathtrace` (bounces=2, fewer sensors, candidates and samples: GI matrices cost ~50x more).
+#pragma once
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ilp/candidates.hpp"
+#include "ilp/contribution.hpp"
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/goal.hpp"
+#include "ilp/ground_truth.hpp"
+#include "ilp/scene.hpp"
+#include "ilp/solver.hpp"
+#include "solver/baselines/method_dispatch.hpp"
+
+namespace ilp::bench {
+
+struct BenchSettings {
+    int sensors = 500;           // paper scale
+    size_t cells = 10000;
+    int gi_sensors = 200;        // pathtrace rows
+    size_t gi_cells = 4000;
+    int gi_samples = 16;
+    int gi_bounces = 2;
+    unsigned threads = 0;        // solver threads (0 = all cores)
+};
+
+struct ProblemSpec {
+    std::string scene_key, scene_path, goal_name, goal_path;
+    std::string estimator = "direct";
+    EstimatorOptions estimator_options;
+    int sensors = 500;
+    size_t cells = 10000;
+};
+
+struct MethodRun {
+    std::string method;              // as run; "name@k" = the same method at the coverage solver's count
+    bool ok = false;
+    std::string failure;
+    double error = 0, recheck = 0;   // reported, and design_error recomputed here
+    size_t lights = 0;
+    double seconds = 0;              // the design's "total" (matrix excluded: shared by all)
+    double cpu_seconds = 0;          // process CPU time of the call (all threads): wall time on a
+                                     // shared machine says little, CPU time says what it cost
+    std::vector<StageTiming> stages;
+    std::string note;
+    LightDesign design;
+};
+
+struct ProblemResult {
+    ProblemSpec spec;
+    bool skipped = false;
+    std::string reason;
+    size_t sensors = 0, candidates = 0, truth_lights = 0;
+    double setup_seconds = 0, matrix_seconds = 0;
+    std::vector<MethodRun> runs;
+};
+
+inline const std::vector<std::string>& all_methods() {
+    static const std::vector<std::string> m = {"coverage", "hld", "nnls-threshold", "greedy"};
+    return m;
+}
+
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+inline double cpu_seconds_now() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// The scene file for a scene key, or "" when it is absent.
+inline std::string scene_path_for(const std::string& key, const std::string& source_dir,
+                                  const std::string& shared_dir) {
+    namespace fs = std::filesystem;
+    if (key == "apartment") {
+        fs::path p = fs::path(source_dir) / "demo" / "apartment.obj";
+        return fs::exists(p) ? p.string() : "";
+    }
+    fs::path dir = fs::path(shared_dir) / key;
+    if (!fs::is_directory(dir)) return "";
+    std::vector<std::string> objs;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().extension() == ".obj") objs.push_back(e.path().string());
+    std::sort(objs.begin(), objs.end());
+    return objs.empty() ? "" : objs.front();
+}
+
+// Every goal file in `goals_dir`, sorted, as problems; absent scenes are reported in `messages`.
+inline std::vector<ProblemSpec> discover_problems(const std::string& goals_dir, const std::string& source_dir,
+                                                  const std::string& shared_dir, const BenchSettings& s,
+                                                  std::vector<std::string>& messages) {
+    namespace fs = std::filesystem;
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(goals_dir))
+        if (e.path().extension() == ".json") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    std::vector<ProblemSpec> out;
+    for (const std::string& f : files) {
+        const std::string stem = fs::path(f).stem().string();
+        const size_t dash = stem.rfind('-');
+        if (dash == std::string::npos) {
+            messages.push_back(f + ": not named <scene>-<goal>.json, ignored");
+            continue;
+        }
+        ProblemSpec p;
+        p.scene_key = stem.substr(0, dash);
+        p.goal_name = stem.substr(dash + 1);
+        p.goal_path = f;
+        p.scene_path = scene_path_for(p.scene_key, source_dir, shared_dir);
+        if (p.scene_path.empty()) {
+            messages.push_back("scene '" + p.scene_key + "' not found (looked in " + shared_dir +
+                               "): skipping " + fs::path(f).filename().string());
+            continue;
+        }
+        p.sensors = s.sensors;
+        p.cells = s.cells;
+        const Goal g = Goal::load(f);
+        if (g.kind == GoalKind::GroundTruth) {
+            ProblemSpec gi = p;
+            p.goal_name += " (direct)";
+            out.push_back(p);
+            gi.goal_name += " (GI)";
+            gi.estimator = "pathtrace";
+            gi.estimator_options = {{"bounces", std::to_string(s.gi_bounces)},
+                                    {"samples", std::to_string(s.gi_samples)},
+                                    {"seed", "1"}};
+            gi.sensors = s.gi_sensors;
+            gi.cells = s.gi_cells;
+            out.push_back(gi);
+        } else {
+            out.push_back(p);
+        }
+    }
+    return out;
+}
+
+inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSpec& spec,
+                                 const std::vector<std::string>& methods, const BenchSettings& settings,
+                                 std::FILE* log = nullptr, bool equal_count_rows = true) {
+    ProblemResult r;
+    r.spec = spec;
+    auto log_run = [&](const MethodRun& run) {
+        if (!log) return;
+        if (run.ok)
+            std::fprintf(log, "#   %-17s %7.2f %% (recheck %7.2f %%)  %3zu lights  %7.2f s  cpu %7.2f s\n",
+                         run.method.c_str(), run.error, run.recheck, run.lights, run.seconds, run.cpu_seconds);
+        else
+            std::fprintf(log, "#   %-17s failed: %s\n", run.method.c_str(), run.failure.c_str());
+        std::fflush(log);
+    };
+    try {
+        auto t0 = std::chrono::steady_clock::now();
+        Scene scene = Scene::load(spec.scene_path);
+        Goal goal = Goal::load(spec.goal_path);
+        goal.sensor_count = spec.sensors;
+        r.truth_lights = goal.lights.size();
+        auto est = registry.create(spec.estimator, spec.estimator_options);
+        est->set_scene(scene);
+        SensorSet sensors = sample_sensors(scene, goal);
+        if (goal.kind == GoalKind::GroundTruth) apply_ground_truth(goal, *est, sensors);
+        CandidateOptions co;
+        co.target_count = spec.cells;
+        CandidateSet cand = CandidateSet::build(scene, sensors, co);
+        r.sensors = sensors.size();
+        r.candidates = cand.size();
+        r.setup_seconds = seconds_since(t0);
+        t0 = std::chrono::steady_clock::now();
+        ContributionMatrix m = compute_contributions(*est, cand, sensors);
+        r.matrix_seconds = seconds_since(t0);
+        if (log)
+            std::fprintf(log, "# %s / %s (%s): %zu sensors, %zu candidates, setup %.1f s, matrix %.1f s\n",
+                         spec.scene_key.c_str(), spec.goal_name.c_str(), spec.estimator.c_str(), r.sensors,
+                         r.candidates, r.setup_seconds, r.matrix_seconds);
+        auto run_one = [&](const std::string& method, size_t exact) {
+            MethodRun run;
+            run.method = exact > 0 ? method + "@k" : method;
+            try {
+                SolveOptions o;
+                o.method = method;
+                o.threads = settings.threads;
+                o.exact_lights = exact;
+                const double c0 = cpu_seconds_now();
+                run.design = method == "coverage" ? solve(sensors, cand, m, *est, o)
+                                                  : solver::solve_baseline(sensors, cand, m, *est, o);
+                run.cpu_seconds = cpu_seconds_now() - c0;
+                run.ok = true;
+                run.error = run.design.error;
+                run.lights = run.design.lights.size();
+                run.stages = run.design.timings;
+                for (const StageTiming& t : run.design.timings)
+                    if (t.stage == "total") run.seconds = t.seconds;
+                run.recheck = design_error(sensors, run.design.lights, *est);
+            } catch (const Error& e) {
+                run.failure = e.what();
+            }
+            log_run(run);
+            r.runs.push_back(std::move(run));
+        };
+        for (const std::string& method : methods) run_one(method, 0);
+
+        // The same budget of lights as the coverage answer, so errors compare at equal counts:
+        // nnls-threshold and greedy re-run with exact_lights = k; HLD (whose count follows its
+        // hierarchy) contributes its largest traversed cut with at most k lights.
+        const MethodRun* cov = nullptr;
+        for (const MethodRun& x : r.runs)
+            if (x.method == "coverage" && x.ok) cov = &x;
+        if (cov && equal_count_rows) {
+            const size_t k = cov->lights;
+            std::vector<MethodRun> extra;
+            for (const MethodRun& x : r.runs) {
+                if (x.method != "hld" || !x.ok) continue;
+                const CutRecord* best = nullptr;
+                for (const CutRecord& c : x.design.cuts)
+                    if (c.light_count <= k && !c.annealed_lights.empty()) best = &c;
+                MethodRun h;
+                h.method = "hld@k";
+                if (best) {
+                    h.ok = true;
+                    h.design = x.design;
+                    h.design.lights = best->annealed_lights;
+                    h.design.error = design_error(sensors, best->annealed_lights, *est);
+                    h.error = h.recheck = h.design.error;
+                    h.lights = best->annealed_lights.size();
+                    h.note = "cut of the hld run above";
+                } else {
+                    h.failure = "no traversed cut has at most " + std::to_string(k) + " lights";
+                }
+                log_run(h);
+                extra.push_back(std::move(h));
+            }
+            for (MethodRun& e : extra) r.runs.push_back(std::move(e));
+            for (const std::string& method : methods)
+                if (method == "nnls-threshold" || method == "greedy") run_one(method, k);
+        }
+    } catch (const Error& e) {
+        r.skipped = true;
+        r.reason = e.what();
+        if (log) std::fprintf(log, "# %s / %s: skipped: %s\n", spec.scene_key.c_str(), spec.goal_name.c_str(), e.what());
+    }
+    return r;
+}
+
+inline std::string fixed(double v, int digits) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return buf;
+}
+
+inline std::string stage_summary(const std::vector<StageTiming>& stages) {
+    std::string s;
+    for (const StageTiming& t : stages) {
+        if (t.stage == "total") continue;
+        if (!s.empty()) s += ", ";
+        s += t.stage + " " + fixed(t.seconds, 2);
+    }
+    return s;
+}
+
+// One Markdown table like the paper's Table 1, plus the coverage solver's ratios to each
+// baseline (error, lights, time: below 1 means coverage is lower).
+inline std::string markdown_table(const std::vector<ProblemResult>& results) {
+    std::ostringstream t;
+    t << "| scene | goal | estimator | N_s | N_L | matrix s | method | error % | lights | time s | cpu s | "
+         "cov/base error | cov/base lights | cov/base time | stages (s) |\n";
+    t << "|---|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|\n";
+    for (const ProblemResult& r : results) {
+        if (r.skipped) {
+            t << "| " << r.spec.scene_key << " | " << r.spec.goal_name << " | " << r.spec.estimator
+              << " | | | | skipped: " << r.reason << " | | | | | | | | |\n";
+            continue;
+        }
+        const MethodRun* cov = nullptr;
+        for (const MethodRun& m : r.runs)
+            if (m.method == "coverage" && m.ok) cov = &m;
+        std::string est = r.spec.estimator;
+        for (const auto& kv : r.spec.estimator_options)
+            if (kv.first != "seed") est += " " + kv.first + "=" + kv.second;
+        std::string goal = r.spec.goal_name;
+        if (r.truth_lights > 0) goal += ", " + std::to_string(r.truth_lights) + " true lights";
+        for (const MethodRun& m : r.runs) {
+            t << "| " << r.spec.scene_key << " | " << goal << " | " << est << " | " << r.sensors << " | "
+              << r.candidates << " | " << fixed(r.matrix_seconds, 1) << " | " << m.method << " | ";
+            if (!m.ok) {
+                t << "failed: " << m.failure << " | | | | | | | |\n";
+                continue;
+            }
+            const bool derived = !m.note.empty();
+            t << fixed(m.error, 2) << " | " << m.lights << " | " << (derived ? "-" : fixed(m.seconds, 2)) << " | "
+              << (derived ? "-" : fixed(m.cpu_seconds, 2)) << " | ";
+            if (cov && &m != cov) {
+                t << (m.error > 0 ? fixed(cov->error / m.error, 2) : "-") << " | "
+                  << (m.lights > 0 ? fixed(double(cov->lights) / double(m.lights), 2) : "-") << " | "
+                  << (m.seconds > 0 && !derived ? fixed(cov->seconds / m.seconds, 2) : "-") << " | ";
+            } else {
+                t << "- | - | - | ";
+            }
+            t << (derived ? m.note : stage_summary(m.stages)) << " |\n";
+        }
+    }
+    return t.str();
+}
+
+// The two questions the table is for, answered per problem.
+inline std::string verdicts(const std::vector<ProblemResult>& results) {
+    std::ostringstream t;
+    for (const ProblemResult& r : results) {
+        if (r.skipped) continue;
+        const MethodRun *cov = nullptr, *hld = nullptr, *hldk = nullptr;
+        for (const MethodRun& m : r.runs) {
+            if (m.method == "coverage" && m.ok) cov = &m;
+            if (m.method == "hld" && m.ok) hld = &m;
+            if (m.method == "hld@k" && m.ok) hldk = &m;
+        }
+        t << "- " << r.spec.scene_key << " / " << r.spec.goal_name << ": ";
+        if (!cov) {
+            t << "coverage failed\n";
+            continue;
+        }
+        if (hld)
+            t << "coverage vs HLD: error " << fixed(cov->error, 2) << " vs " << fixed(hld->error, 2) << " %, lights "
+              << cov->lights << " vs " << hld->lights << " -> "
+              << (cov->error < hld->error && cov->lights <= hld->lights ? "ahead (lower error, no more lights)"
+                  : cov->error < hld->error                               ? "lower error but more lights"
+                                                                         : "NOT ahead on error");
+        if (hldk)
+            t << "; at <= " << cov->lights << " lights HLD reaches " << fixed(hldk->error, 2) << " % with "
+              << hldk->lights << (cov->error < hldk->error ? " (coverage lower)" : " (HLD lower)");
+        if (r.truth_lights > 0) {
+            const long dk = long(cov->lights) - long(r.truth_lights);
+            t << "; truth " << r.truth_lights << " lights: coverage " << cov->lights << " (" << (dk >= 0 ? "+" : "")
+              << dk << "), error " << fixed(cov->error, 2) << " %";
+            if (r.spec.estimator == "direct")
+                t << " -> " << (std::labs(dk) <= 1 && cov->error <= 2.0 ? "recovered (count +-1, error <= 2 %)"
+                                                                        : "NOT recovered by that criterion");
+        }
+        t << "\n";
+    }
+    return t.str();
+}
+
+}  // namespace ilp::bench

@@ -1,0 +1,81 @@
+// A small run of the Table 1 benchmark (bench/table_runner.hpp, which bench_table uses): the demo
+// apartment with its 10 known lights, ~150 sensors and ~2,000 candidates, all four methods on one
+// shared contribution matrix through the real `direct` plugin (and the three baselines again at
+// the coverage answer's light count).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "../../bench/table_runner.hpp"
+
+TEST_CASE("baselines: benchmark smoke run on the demo apartment produces the table") {
+    ilp::PluginRegistry registry({ILP_PLUGIN_DIR}, false, false);
+    ilp::bench::BenchSettings s;
+    s.sensors = 150;
+    s.cells = 2000;
+    ilp::bench::ProblemSpec p;
+    p.scene_key = "apartment";
+    p.scene_path = ilp::bench::scene_path_for("apartment", ILP_SOURCE_DIR, ILP_SHARED_SCENES);
+    REQUIRE(!p.scene_path.empty());
+    p.goal_name = "truth (direct)";
+    p.goal_path = std::string(ILP_SOURCE_DIR) + "/bench/goals/apartment-truth.json";
+    p.sensors = s.sensors;
+    p.cells = s.cells;
+
+    const ilp::bench::ProblemResult r = ilp::bench::run_problem(registry, p, ilp::bench::all_methods(), s);
+    REQUIRE_MESSAGE(!r.skipped, r.reason);
+    CHECK(r.sensors == 150);
+    CHECK(r.candidates > 500);
+    CHECK(r.candidates < 4000);
+    CHECK(r.truth_lights == 10);
+    // coverage, hld, nnls-threshold, greedy, then the baselines at the coverage answer's count.
+    REQUIRE(r.runs.size() == 7);
+    CHECK(r.runs[4].method == "hld@k");
+    CHECK(r.runs[5].method == "nnls-threshold@k");
+    CHECK(r.runs[6].method == "greedy@k");
+    for (const auto& m : r.runs) {
+        INFO(m.method << ": " << m.failure);
+        REQUIRE(m.ok);
+        CHECK(m.design.method == m.method.substr(0, m.method.find('@')));
+        CHECK(m.design.estimator == "direct");
+        CHECK(m.lights >= 1);
+        // The reported error is the one design_error recomputes from the lights.
+        CHECK(std::fabs(m.error - m.recheck) <= 1e-3 * std::max(1.0, m.recheck));
+        if (m.note.empty()) CHECK(m.seconds > 0);
+        if (m.method.find("@k") != std::string::npos) CHECK(m.lights <= r.runs[0].lights);
+        CHECK(m.error < 100.0);
+    }
+    // How close each method gets is what the table measures (the solver's own tests assert the
+    // coverage recovery); here it is only reported.
+    WARN(r.runs[0].error < 10.0);
+
+    const std::string table = ilp::bench::markdown_table({r});
+    CHECK(table.find("| scene | goal |") == 0);
+    for (const char* m : {"| coverage |", "| hld |", "| nnls-threshold |", "| greedy |"})
+        CHECK(table.find(m) != std::string::npos);
+    size_t rows = 0;
+    for (size_t at = table.find("| apartment |"); at != std::string::npos; at = table.find("| apartment |", at + 1))
+        ++rows;
+    CHECK(rows == 7);
+    CHECK(ilp::bench::verdicts({r}).find("coverage vs HLD") != std::string::npos);
+}
+
+TEST_CASE("baselines: benchmark goal files name existing scenes and parse") {
+    std::vector<std::string> messages;
+    ilp::bench::BenchSettings s;
+    const auto problems = ilp::bench::discover_problems(std::string(ILP_SOURCE_DIR) + "/bench/goals", ILP_SOURCE_DIR,
+                                                        ILP_SHARED_SCENES, s, messages);
+    for (const auto& m : messages) MESSAGE(m);
+    // The apartment is in the repository: its uniform, multi-colour and ground-truth goals (the
+    // last twice: direct and GI) are always there.
+    size_t apartment = 0;
+    for (const auto& p : problems) apartment += p.scene_key == "apartment";
+    CHECK(apartment == 4);
+    for (const auto& p : problems) {
+        INFO(p.goal_path);
+        CHECK(ilp::Goal::load(p.goal_path).sensor_count > 0);
+        if (p.estimator == "pathtrace") CHECK(p.goal_name.find("(GI)") != std::string::npos);
+    }
+}
