@@ -19,6 +19,8 @@ struct SolveOptions {
     std::string method = "coverage";   // coverage | hld | nnls-threshold | greedy
     double eps_opt = 0.25;             // cuts with a tree error above this are not annealed
     double eps_improv = 0.1;           // stop when the relative improvement falls below this
+    size_t improv_patience = 2;        // ... for this many consecutive cuts (the paper: 1); one
+                                       // unlucky annealing run then does not end the traversal
     size_t max_lights = 0;             // 0 = no limit
     size_t exact_lights = 0;           // 0 = let eps_improv decide
     double presence_threshold = 1e-3;  // P_initial keeps a_j > threshold * max a

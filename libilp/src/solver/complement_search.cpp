@@ -28,7 +28,8 @@ constexpr size_t kBlock = 256;
 
 }  // namespace
 
-ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const ComplementSearchOptions& options)
+ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const ComplementSearchOptions& options,
+                                   const Progress& progress)
     : system_(&system), options_(options) {
     auto start = Clock::now();
     const size_t nl = system.candidates(), n3 = system.n3();
@@ -68,9 +69,10 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
     // Y = V_sample * Z summed over column blocks, chunk by chunk in a fixed order.
     auto multiply = [&](const MatF& z /* sample x d */) {
         std::vector<MatF> part(kChunks, MatF::Zero(Eigen::Index(n3), Eigen::Index(d)));
-        parallel_for(kChunks, threads, [&](size_t c0, size_t c1, unsigned) {
+        parallel_for(kChunks, threads, [&](size_t c0, size_t c1, unsigned w) {
             MatF v;
             for (size_t ch = c0; ch < c1; ++ch) {
+                if (w == 0) progress.report("tree", 0.0);
                 const size_t j0 = ns_cols * ch / kChunks, j1 = ns_cols * (ch + 1) / kChunks;
                 for (size_t b = j0; b < j1; b += kBlock) {
                     const size_t e = std::min(j1, b + kBlock);
@@ -89,6 +91,7 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
         parallel_for((n + kBlock - 1) / kBlock, threads, [&](size_t b0, size_t b1, unsigned) {
             MatF v;
             for (size_t b = b0; b < b1; ++b) {
+                if (b == b0 || (b - b0) % 8 == 0) progress.check();
                 const size_t j0 = b * kBlock, j1 = std::min(n, j0 + kBlock);
                 if (sample) gather_sample(j0, j1, v); else gather(j0, j1, v);
                 z.middleRows(Eigen::Index(j0), Eigen::Index(j1 - j0)).noalias() = v.transpose() * q;

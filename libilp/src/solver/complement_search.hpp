@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "ilp/progress.hpp"
 #include "solver/least_squares_system.hpp"
 
 namespace ilp::solver {
@@ -23,7 +24,8 @@ struct ComplementSearchOptions {
 
 class ComplementSearch {
 public:
-    explicit ComplementSearch(const LeastSquaresSystem& system, const ComplementSearchOptions& options = {});
+    explicit ComplementSearch(const LeastSquaresSystem& system, const ComplementSearchOptions& options = {},
+                              const Progress& progress = {});
 
     // The `m` best candidates (best first; ties by index) for `residual` (interleaved
     // I_goal - I_res), skipping the sorted indices in `exclude`. Only the positive part of the

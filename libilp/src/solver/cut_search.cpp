@@ -134,6 +134,7 @@ CutSearchResult search_cuts(LeastSquaresSystem& system, const ComplementSearch& 
     if (min_tree > threshold) threshold = 1.1 * min_tree;
 
     bool have = false;
+    size_t misses = 0;
     for (size_t k = 1; k <= limit; ++k) {
         if (levels[k - 1].error > threshold) continue;
         LightConfiguration cfg = anneal(k, double(k - 1) / double(limit), double(k) / double(limit));
@@ -145,7 +146,11 @@ CutSearchResult search_cuts(LeastSquaresSystem& system, const ComplementSearch& 
             continue;
         }
         const double improvement = (out.best.error - cfg.error) / out.best.error;
-        if (improvement < options.eps_improv) break;
+        if (improvement < options.eps_improv) {
+            if (++misses >= std::max<size_t>(1, options.improv_patience)) break;
+            continue;
+        }
+        misses = 0;
         out.best = cfg;
         out.chosen_light_count = k;
         if (out.best.error <= 0) break;

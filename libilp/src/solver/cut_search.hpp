@@ -1,6 +1,7 @@
 // The optimal cut (paper §3.5): the light tree is traversed top-down (1, 2, 3, ... lights); cuts
 // whose tree error is at most eps_opt are optimised by simulated annealing, and the traversal
-// stops when a cut improves the best optimised error by less than eps_improv (relative).
+// stops when improv_patience consecutive cuts each improve the best optimised error by less than
+// eps_improv (relative); the answer is the last cut that did improve by eps_improv.
 #pragma once
 #include <cstdint>
 #include <vector>

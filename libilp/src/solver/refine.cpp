@@ -299,7 +299,9 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
     }
 
     if (k > 0 && options.joint_iterations > 0) {
-        current = joint_polish(st, estimator, candidates, h, options.joint_iterations, out.estimator_calls, progress);
+        // Each joint step costs 6 k estimator calls; large configurations get fewer steps.
+        const size_t steps = k <= 32 ? options.joint_iterations : std::max<size_t>(1, options.joint_iterations / 3);
+        current = joint_polish(st, estimator, candidates, h, steps, out.estimator_calls, progress);
         out.sweep_errors.push_back(current);
     }
     current = st.solve(a);

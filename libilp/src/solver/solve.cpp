@@ -129,6 +129,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
     design.seed = options.seed;
     design.options = {{"eps_opt", num(options.eps_opt)},
                       {"eps_improv", num(options.eps_improv)},
+                      {"improv_patience", std::to_string(options.improv_patience)},
                       {"max_lights", std::to_string(options.max_lights)},
                       {"exact_lights", std::to_string(options.exact_lights)},
                       {"presence_threshold", num(options.presence_threshold)},
@@ -155,7 +156,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
     ComplementSearchOptions so;
     so.threads = options.threads;
     if (candidates.size() >= 3000 && 3 * sensors.size() >= 512) so.prefilter_dims = 128;
-    ComplementSearch search(system, so);
+    ComplementSearch search(system, so, progress);
     std::vector<LightConfiguration> levels = build_light_tree(system, search, initial, progress);
     if (options.exact_lights > levels.size()) {
         LightConfiguration c = levels.back();

@@ -26,7 +26,8 @@ namespace ilp::solver::baselines {
 // Lin et al.'s own knobs; SolveOptions has no place for them (the paper fixed them for its
 // comparison: weak-light threshold 5 %, improvement ratio 1.1).
 struct HldOptions {
-    double weak_threshold = 0.05;     // prune lights delivering < this fraction of the strongest
+    double weak_threshold = 0.05;     // prune lights delivering < this fraction of ...
+    bool weak_of_total = true;        // ... all lights' irradiance together (false: of the strongest light's)
     double improvement_ratio = 1.1;   // stop when error(previous cut) / error(cut) falls below
     size_t levels = 0;                // coarse levels above the fine grid; 0 = from N_L (~100+ coarse cells)
     size_t evaluations_per_light = 40;  // Nelder-Mead evaluations per light and sweep

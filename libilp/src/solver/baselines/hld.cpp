@@ -15,8 +15,13 @@
 //     admissible (inside geometry, outside the domain) or nearer the goal than any fine candidate
 //     is; then it takes the cell's fine candidate nearest the centre. NNLS over the level's
 //     lights; a light is weak when the irradiance it delivers (weighted sum over sensors and
-//     channels) is below weak_threshold times the strongest light's; the survivors' cells are
-//     split into their (up to 8) children for the next level, down to the fine candidates.
+//     channels) is below weak_threshold of what all the level's lights deliver together; the
+//     survivors' cells are split into their (up to 8) children for the next level, down to the
+//     fine candidates. "Of the total" rather than "of the strongest light" because it is what
+//     the coverage paper's numbers imply: at 5 % at most 20 lights can survive a level, and
+//     its HLD runs at 5 % ended with 11 and 16 lights, those at 1-5 % with 24-52; it is also
+//     what makes HLD "avoid placing light sources in small areas" (§4): a small room's share
+//     of the goal, split among the coarse lights that serve it, falls below the threshold.
 //     This is the under-sampling the coverage paper criticises: a small room that no coarse
 //     light serves well is pruned early and never revisited.
 //  2. Hierarchy. An octree built top-down over the fine survivors (root: their bounding cube;
@@ -185,7 +190,8 @@ int auto_levels(size_t n) {
     return l;
 }
 
-Survivors coarse_to_fine(Context& ctx, int top_level, double weak, unsigned threads, const Progress& progress) {
+Survivors coarse_to_fine(Context& ctx, int top_level, double weak, bool of_total, unsigned threads,
+                         const Progress& progress) {
     Survivors out;
     const size_t nc = ctx.candidates().size(), ns = ctx.sensors().size(), n3 = 3 * ns;
     const std::vector<float>& w3 = ctx.system().weights3();
@@ -224,17 +230,19 @@ Survivors coarse_to_fine(Context& ctx, int top_level, double weak, unsigned thre
         const SparseSolution sol = nnls_all(sys, {});
         // Delivered irradiance of each light, weighted like the objective.
         std::vector<double> strength(sol.index.size(), 0.0);
-        double strongest = 0;
+        double strongest = 0, total = 0;
         for (size_t p = 0; p < sol.index.size(); ++p) {
             const float* c = level.column(sol.index[p]);
             double s = 0;
             for (size_t e = 0; e < n3; ++e) s += sol.a[p][e % 3] * double(c[e]) * w3[e];
             strength[p] = s;
             strongest = std::max(strongest, s);
+            total += s;
         }
+        const double bar = weak * (of_total ? total : strongest);
         std::vector<uint32_t> kept;
         for (size_t p = 0; p < sol.index.size(); ++p)
-            if (strength[p] > 0 && strength[p] >= weak * strongest) kept.push_back(sol.index[p]);
+            if (strength[p] > 0 && strength[p] >= bar) kept.push_back(sol.index[p]);
 
         const std::vector<float> r = sys.residual(sol.index, sol.a);
         double num = 0;
@@ -503,7 +511,7 @@ LightDesign solve_hld(const SensorSet& sensors, const CandidateSet& candidates,
     const int top = hld.levels > 0 ? int(std::min<size_t>(hld.levels, 12)) : auto_levels(candidates.size());
 
     // 1. Coarse to fine.
-    Survivors surv = coarse_to_fine(ctx, top, hld.weak_threshold, options.threads, progress);
+    Survivors surv = coarse_to_fine(ctx, top, hld.weak_threshold, hld.weak_of_total, options.threads, progress);
     if (surv.candidates.empty())
         throw Error("solve (hld): NNLS at the coarsest level found no light that brings the result closer to the goal");
     const double t_sampling = since(t0);
@@ -588,6 +596,7 @@ LightDesign solve_hld(const SensorSet& sensors, const CandidateSet& candidates,
     design.initial_light_count = surv.candidates.size();
     design.error_before_refine = chosen_error;
     design.options.emplace_back("weak_threshold", format_number(hld.weak_threshold));
+    design.options.emplace_back("weak_of", hld.weak_of_total ? "total" : "strongest");
     design.options.emplace_back("improvement_ratio", format_number(hld.improvement_ratio));
     design.options.emplace_back("levels", std::to_string(top));
     for (const LevelStats& s : surv.levels)
