@@ -17,7 +17,7 @@ namespace ilp::cli {
 void add_scene_options(po::options_description& desc, SceneArgs& args) {
     desc.add_options()
         ("scene", po::value(&args.path)->required(), "scene file (OBJ+MTL, PLY, OFF, STL)")
-        ("scale", po::value(&args.scale)->default_value(1.0f), "multiply scene coordinates (e.g. 0.01 for cm)")
+        ("scale", po::value(&args.scale)->default_value(1.0f, "1"), "multiply scene coordinates (e.g. 0.01 for cm)")
         ("up", po::value(&args.up)->default_value("y"), "up axis of the scene file: x, y, z, -x, -y, -z");
 }
 
@@ -75,16 +75,16 @@ std::unique_ptr<RadianceEstimator> make_estimator(const EstimatorArgs& args,
 
 void add_candidate_options(po::options_description& desc, CandidateArgs& args) {
     desc.add_options()
-        ("cell-size", po::value(&args.cell_size)->default_value(0.0f), "candidate grid spacing in scene units (0: from --candidates)")
+        ("cell-size", po::value(&args.cell_size)->default_value(0.0f, "0"), "candidate grid spacing in scene units (0: from --candidates)")
         ("candidates", po::value(&args.count)->default_value(10000), "wanted number of grid cells before filtering")
         ("box", po::value(&args.box)->multitoken(), "candidate domain: minx miny minz maxx maxy maxz")
-        ("min-distance-geometry", po::value(&args.min_distance_geometry)->default_value(0.05f), "drop candidates closer than this to any surface")
-        ("min-distance-goal", po::value(&args.min_distance_goal)->default_value(0.5f), "drop candidates closer than this to any sensor")
-        ("near-geometry", po::value(&args.near_geometry)->default_value(0.0f), "keep only candidates within this distance of geometry (0: off)")
+        ("min-distance-geometry", po::value(&args.min_distance_geometry)->default_value(0.05f, "0.05"), "drop candidates closer than this to any surface")
+        ("min-distance-goal", po::value(&args.min_distance_goal)->default_value(0.5f, "0.5"), "drop candidates closer than this to any sensor")
+        ("near-geometry", po::value(&args.near_geometry)->default_value(0.0f, "0"), "keep only candidates within this distance of geometry (0: off)")
         ("mount-material", po::value(&args.mount_materials)->composing(), "mount lights on surfaces of this material (repeatable)")
         ("mount-group", po::value(&args.mount_groups)->composing(), "mount lights on surfaces of this group (repeatable)")
         ("mount-facing", po::value(&args.mount_facing), "mount only on surfaces facing this way, e.g. down (ceilings)")
-        ("mount-offset", po::value(&args.mount_offset)->default_value(0.05f), "distance of mounted lights from their surface");
+        ("mount-offset", po::value(&args.mount_offset)->default_value(0.05f, "0.05"), "distance of mounted lights from their surface");
 }
 
 CandidateOptions candidate_options(const CandidateArgs& args, const Scene& scene) {
