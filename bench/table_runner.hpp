@@ -24,6 +24,7 @@
 #include "ilp/ground_truth.hpp"
 #include "ilp/scene.hpp"
 #include "ilp/solver.hpp"
+#include "solver/baselines/baselines.hpp"
 #include "solver/baselines/method_dispatch.hpp"
 
 namespace ilp::bench {
@@ -70,7 +71,9 @@ struct ProblemResult {
 };
 
 inline const std::vector<std::string>& all_methods() {
-    static const std::vector<std::string> m = {"coverage", "hld", "nnls-threshold", "greedy"};
+    // hld at the two ends of the paper's weak-light range (5 %, its office comparison; 1 %):
+    // "varied between 1% and 5% in order to achieve the optimal results".
+    static const std::vector<std::string> m = {"coverage", "hld", "hld-1%", "nnls-threshold", "greedy"};
     return m;
 }
 
@@ -192,12 +195,19 @@ inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSp
             run.method = exact > 0 ? method + "@k" : method;
             try {
                 SolveOptions o;
-                o.method = method;
+                o.method = method == "hld-1%" ? "hld" : method;
                 o.threads = settings.threads;
                 o.exact_lights = exact;
                 const double c0 = cpu_seconds_now();
-                run.design = method == "coverage" ? solve(sensors, cand, m, *est, o)
-                                                  : solver::solve_baseline(sensors, cand, m, *est, o);
+                if (method == "coverage") {
+                    run.design = solve(sensors, cand, m, *est, o);
+                } else if (method == "hld-1%") {
+                    solver::baselines::HldOptions h;
+                    h.weak_threshold = 0.01;
+                    run.design = solver::baselines::solve_hld(sensors, cand, m, *est, o, {}, h);
+                } else {
+                    run.design = solver::solve_baseline(sensors, cand, m, *est, o);
+                }
                 run.cpu_seconds = cpu_seconds_now() - c0;
                 run.ok = true;
                 run.error = run.design.error;
@@ -223,8 +233,12 @@ inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSp
         if (cov && equal_count_rows) {
             const size_t k = cov->lights;
             std::vector<MethodRun> extra;
+            const MethodRun* best_hld = nullptr;  // the better of the two thresholds
+            for (const MethodRun& x : r.runs)
+                if ((x.method == "hld" || x.method == "hld-1%") && x.ok && (!best_hld || x.error < best_hld->error))
+                    best_hld = &x;
             for (const MethodRun& x : r.runs) {
-                if (x.method != "hld" || !x.ok) continue;
+                if (&x != best_hld) continue;
                 const CutRecord* best = nullptr;
                 for (const CutRecord& c : x.design.cuts)
                     if (c.light_count <= k && !c.annealed_lights.empty()) best = &c;
@@ -237,7 +251,7 @@ inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSp
                     h.design.error = design_error(sensors, best->annealed_lights, *est);
                     h.error = h.recheck = h.design.error;
                     h.lights = best->annealed_lights.size();
-                    h.note = "cut of the hld run above";
+                    h.note = "largest cut with <= k lights of the " + x.method + " run";
                 } else {
                     h.failure = "no traversed cut has at most " + std::to_string(k) + " lights";
                 }
@@ -324,7 +338,7 @@ inline std::string verdicts(const std::vector<ProblemResult>& results) {
         const MethodRun *cov = nullptr, *hld = nullptr, *hldk = nullptr;
         for (const MethodRun& m : r.runs) {
             if (m.method == "coverage" && m.ok) cov = &m;
-            if (m.method == "hld" && m.ok) hld = &m;
+            if ((m.method == "hld" || m.method == "hld-1%") && m.ok && (!hld || m.error < hld->error)) hld = &m;
             if (m.method == "hld@k" && m.ok) hldk = &m;
         }
         t << "- " << r.spec.scene_key << " / " << r.spec.goal_name << ": ";
@@ -333,7 +347,7 @@ inline std::string verdicts(const std::vector<ProblemResult>& results) {
             continue;
         }
         if (hld)
-            t << "coverage vs HLD: error " << fixed(cov->error, 2) << " vs " << fixed(hld->error, 2) << " %, lights "
+            t << "coverage vs HLD (" << hld->method << ", the better threshold): error " << fixed(cov->error, 2) << " vs " << fixed(hld->error, 2) << " %, lights "
               << cov->lights << " vs " << hld->lights << " -> "
               << (cov->error < hld->error && cov->lights <= hld->lights ? "ahead (lower error, no more lights)"
                   : cov->error < hld->error                               ? "lower error but more lights"

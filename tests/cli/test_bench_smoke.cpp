@@ -30,15 +30,18 @@ TEST_CASE("baselines: benchmark smoke run on the demo apartment produces the tab
     CHECK(r.candidates > 500);
     CHECK(r.candidates < 4000);
     CHECK(r.truth_lights == 10);
-    // coverage, hld, nnls-threshold, greedy, then the baselines at the coverage answer's count.
-    REQUIRE(r.runs.size() == 7);
-    CHECK(r.runs[4].method == "hld@k");
-    CHECK(r.runs[5].method == "nnls-threshold@k");
-    CHECK(r.runs[6].method == "greedy@k");
+    // coverage, hld (5 % and 1 %), nnls-threshold, greedy, then the baselines at the coverage
+    // answer's count.
+    REQUIRE(r.runs.size() == 8);
+    CHECK(r.runs[2].method == "hld-1%");
+    CHECK(r.runs[5].method == "hld@k");
+    CHECK(r.runs[6].method == "nnls-threshold@k");
+    CHECK(r.runs[7].method == "greedy@k");
     for (const auto& m : r.runs) {
         INFO(m.method << ": " << m.failure);
         REQUIRE(m.ok);
-        CHECK(m.design.method == m.method.substr(0, m.method.find('@')));
+        const std::string base = m.method == "hld-1%" ? "hld" : m.method.substr(0, m.method.find('@'));
+        CHECK(m.design.method == base);
         CHECK(m.design.estimator == "direct");
         CHECK(m.lights >= 1);
         // The reported error is the one design_error recomputes from the lights.
@@ -58,7 +61,7 @@ TEST_CASE("baselines: benchmark smoke run on the demo apartment produces the tab
     size_t rows = 0;
     for (size_t at = table.find("| apartment |"); at != std::string::npos; at = table.find("| apartment |", at + 1))
         ++rows;
-    CHECK(rows == 7);
+    CHECK(rows == 8);
     CHECK(ilp::bench::verdicts({r}).find("coverage vs HLD") != std::string::npos);
 }
 
