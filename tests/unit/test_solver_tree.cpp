@@ -8,6 +8,7 @@
 #include "solver/complement_search.hpp"
 #include "solver/light_tree.hpp"
 #include "solver/nnls.hpp"
+#include "solver/rng.hpp"
 #include "unit/test_solver_fixture.hpp"
 
 using namespace ilp;
@@ -62,4 +63,36 @@ TEST_CASE("solver: light tree records every level with lights drawn from the can
     MESSAGE("tree errors: 1 light " << levels[0].error << " %, 2: " << levels[1].error << " %, 4: "
                                     << levels[3].error << " %, 8: " << levels[std::min<size_t>(7, levels.size() - 1)].error);
     CHECK(levels[3].error < 15.0);
+}
+
+TEST_CASE("solver: complement prefilter agrees with the exact scan, whatever the thread count") {
+    test::TwoRoomEstimator est;
+    SensorSet sensors = test::floor_sensors(20, 15);
+    std::vector<Vec3> cand = test::grid_candidates(0.3f);
+    test::apply_lights(est, sensors, {{-2.1f, 2.63f, 1.7f}, {1.9f, 2.55f, 2.2f}}, {Rgb(40, 40, 40), Rgb(50, 20, 20)});
+    ContributionMatrix m = test::contributions_of(est, cand, sensors);
+    LeastSquaresSystem sys1(m, sensors, 1), sys2(m, sensors, 2);
+    ComplementSearchOptions o1, o2;
+    o1.prefilter_dims = o2.prefilter_dims = 48;
+    o1.threads = 1;
+    o2.threads = 2;
+    ComplementSearch exact(sys1), pre1(sys1, o1), pre2(sys2, o2);
+    CHECK(pre1.dims() == 48);
+    Rng rng(9);
+    size_t agree = 0;
+    const size_t queries = 30;
+    for (size_t q = 0; q < queries; ++q) {
+        std::vector<uint32_t> set;
+        for (int k = 0; k < 3; ++k) set.push_back(uint32_t(rng.below(cand.size())));
+        std::sort(set.begin(), set.end());
+        set.erase(std::unique(set.begin(), set.end()), set.end());
+        LightConfiguration c = fit_configuration(sys1, set);
+        std::vector<float> r = sys1.residual(c.lights, c.a);
+        std::vector<uint32_t> a = exact.query(r, 8, set), b = pre1.query(r, 8, set), b2 = pre2.query(r, 8, set);
+        CHECK(b == b2);
+        for (uint32_t j : b) CHECK(!std::binary_search(set.begin(), set.end(), j));
+        agree += a[0] == b[0];
+    }
+    // Re-ranking exactly makes the prefilter's best the true best nearly always.
+    CHECK(agree >= queries - 2);
 }
