@@ -7,7 +7,8 @@
 // against design_error recomputed through the estimator (a mismatch is printed).
 //
 // usage: bench_table [--quick] [--only TEXT] [--out table.md] [--sensors N] [--cells N]
-//   --quick   250 sensors, 4,000 candidates (GI: 120 sensors, 2,000 candidates, 8 samples)
+//   --quick   250 sensors, ~4,000 candidates (GI: 120 sensors, ~2,000 candidates, 8 samples)
+//   Candidate counts are after the filters (the grid target is raised once to reach them).
 //   --only    run only problems whose "<scene> <goal>" contains TEXT
 #include <sys/utsname.h>
 #include <unistd.h>
@@ -94,7 +95,7 @@ int main(int argc, char** argv) {
     doc << "## Table 1 on our scenes (" << date << ")\n\n"
         << "Machine: " << machine() << ". Solver threads: all cores. Times exclude the contribution matrix "
         << "(shared by the four methods, its own column). Direct rows: " << s.sensors << " sensors, ~" << s.cells
-        << " grid cells before filtering; GI rows (pathtrace): " << s.gi_sensors << " sensors, ~" << s.gi_cells
+        << " candidates (after filtering); GI rows (pathtrace): " << s.gi_sensors << " sensors, ~" << s.gi_cells
         << " cells, samples=" << s.gi_samples << ", bounces=" << s.gi_bounces << ". Whole run " << ilp::bench::fixed(total, 0)
         << " s.\n\n"
         << ilp::bench::markdown_table(results) << "\n"

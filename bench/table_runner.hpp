@@ -177,9 +177,15 @@ inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSp
         est->set_scene(scene);
         SensorSet sensors = sample_sensors(scene, goal);
         if (goal.kind == GoalKind::GroundTruth) apply_ground_truth(goal, *est, sensors);
+        // `cells` is the wanted candidate count after filtering (the paper's N_L): the filters
+        // remove 40-85 % of a scene's grid, so the grid target is raised once by what they took.
         CandidateOptions co;
         co.target_count = spec.cells;
         CandidateSet cand = CandidateSet::build(scene, sensors, co);
+        if (cand.size() < spec.cells * 7 / 10) {
+            co.target_count = size_t(double(spec.cells) * double(spec.cells) / double(std::max<size_t>(cand.size(), 1)));
+            cand = CandidateSet::build(scene, sensors, co);
+        }
         r.sensors = sensors.size();
         r.candidates = cand.size();
         r.setup_seconds = seconds_since(t0);

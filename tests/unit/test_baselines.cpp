@@ -225,3 +225,25 @@ TEST_CASE("baselines: bad options and unknown methods are refused with the metho
     CHECK_THROWS_WITH_AS(solver::solve_baseline(dark, p.candidates, p.matrix, p.est, o),
                          doctest::Contains("nothing to light"), Error);
 }
+
+TEST_CASE("baselines: hld measures weak lights against the level's total") {
+    Problem p;
+    make_problem(p);
+    SolveOptions o;
+    o.method = "hld";
+    solver::baselines::HldOptions h;
+    // Three lights share the goal (25-45 % each), so at 50 % of the total no light is strong
+    // enough: the method keeps the strongest one instead of failing, and ends with one light.
+    h.weak_threshold = 0.5;
+    LightDesign d = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, p.est, o, {}, h);
+    CHECK(d.initial_light_count == 1);
+    CHECK(d.lights.size() == 1);
+    CHECK(d.error > 30.0);
+    // Measured against the strongest light (the weakest true light delivers about half of
+    // what the strongest does), a 20 % bar keeps all three true cells.
+    h.weak_of_total = false;
+    h.weak_threshold = 0.2;
+    d = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, p.est, o, {}, h);
+    CHECK(d.initial_light_count >= 3);
+    CHECK(d.error < 1.0);
+}

@@ -243,6 +243,14 @@ Survivors coarse_to_fine(Context& ctx, int top_level, double weak, bool of_total
         std::vector<uint32_t> kept;
         for (size_t p = 0; p < sol.index.size(); ++p)
             if (strength[p] > 0 && strength[p] >= bar) kept.push_back(sol.index[p]);
+        // A goal spread over many lights (a uniform floor) can leave every light below a share
+        // of the total; the method then goes on with the strongest one rather than with none.
+        if (kept.empty() && strongest > 0)
+            for (size_t p = 0; p < sol.index.size(); ++p)
+                if (strength[p] == strongest) {
+                    kept.push_back(sol.index[p]);
+                    break;
+                }
 
         const std::vector<float> r = sys.residual(sol.index, sol.a);
         double num = 0;
