@@ -18,8 +18,24 @@ LightConfiguration fit_configuration(LeastSquaresSystem& system, std::vector<uin
     std::unordered_map<uint32_t, size_t> warm_at;
     if (warm)
         for (size_t p = 0; p < warm->lights.size(); ++p) warm_at.emplace(warm->lights[p], p);
+    // Grey problems (white goal, grey contributions: every direct-light goal in white) have
+    // three identical channels; solving one and copying it is exact and three times cheaper.
+    bool grey = system.yy()[0] == system.yy()[1] && system.yy()[1] == system.yy()[2];
+    for (size_t p = 0; p < k && grey; ++p) {
+        const Rgb3& bp = system.b(lights[p]);
+        grey = bp[0] == bp[1] && bp[1] == bp[2];
+        for (size_t q = p; q < k && grey; ++q) {
+            const Rgb3& gpq = system.gram(lights[p], lights[q]);
+            grey = gpq[0] == gpq[1] && gpq[1] == gpq[2];
+        }
+    }
     Rgb3 squared{};
     for (int c = 0; c < 3; ++c) {
+        if (grey && c > 0) {
+            for (size_t p = 0; p < k; ++p) out.a[p][c] = out.a[p][0];
+            squared[c] = squared[0];
+            continue;
+        }
         for (size_t p = 0; p < k; ++p) {
             for (size_t q = p; q < k; ++q) g[p * k + q] = g[q * k + p] = system.gram(lights[p], lights[q])[c];
             b[p] = system.b(lights[p])[c];
