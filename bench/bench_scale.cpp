@@ -1,14 +1,15 @@
 // bench_scale: how the methods grow with the problem. The uniform-floor goal of one large shared
 // scene (bench/goals/<scene>-uniform.json; default sponza-dabrovic) at N_s = 500, 2,000, 5,000
-// sensors x N_L = 5,000, 20,000, 50,000 grid cells (target before filtering; the filtered count is
-// printed): time per stage and peak memory of the matrix and of each method.
+// sensors x N_L = 5,000, 20,000, 50,000 candidates (after filtering, to within ~30 %; the exact
+// count is printed): time per stage and peak memory of the matrix and of each method.
 //
 // Peak memory: before a stage, "5" is written to /proc/self/clear_refs, which resets the
 // kernel's peak-RSS counter (VmHWM) to the current RSS; after it, VmHWM minus the RSS at the start
 // is the stage's own peak (MiB). Where clear_refs cannot be written, the figure is the growth of
 // getrusage's ru_maxrss instead (a lower bound: it never goes down) and is marked with '*'.
 //
-// usage: bench_scale [--scene NAME] [--methods coverage,hld,...] [--sensors 500,2000] [--cells 5000,20000]
+// usage: bench_scale [--scene NAME] [--methods coverage,hld-1%,hld,nnls-threshold,greedy]
+//                    [--sensors 500,2000] [--cells 5000,20000]    (default methods: coverage,hld-1%)
 #include <sys/resource.h>
 
 #include <cstdlib>
@@ -69,7 +70,7 @@ std::vector<long> numbers(const std::string& text) {
 
 int main(int argc, char** argv) {
     std::string scene_key = "sponza-dabrovic";
-    std::vector<std::string> methods = {"coverage", "hld"};
+    std::vector<std::string> methods = {"coverage", "hld-1%"};
     std::vector<long> sensor_counts = {500, 2000, 5000}, cell_counts = {5000, 20000, 50000};
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string a = argv[i], v = argv[i + 1];
@@ -96,7 +97,7 @@ int main(int argc, char** argv) {
     std::printf("# bench_scale: %s, goal %s, direct estimator, solver threads = all cores\n", scene_key.c_str(),
                 goal_path.c_str());
     std::printf("# memory: MiB above the stage's starting RSS (VmHWM after clear_refs; '*' = ru_maxrss growth)\n");
-    std::printf("| N_s | N_L target | N_L | matrix s | matrix MiB | method | error %% | lights | time s | MiB | stages (s) |\n");
+    std::printf("| N_s | N_L wanted | N_L | matrix s | matrix MiB | method | error %% | lights | time s | MiB | stages (s) |\n");
     std::printf("|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---|\n");
     std::fflush(stdout);
     for (long ns : sensor_counts)
@@ -108,9 +109,7 @@ int main(int argc, char** argv) {
                 auto est = registry.create("direct");
                 est->set_scene(scene);
                 ilp::SensorSet sensors = ilp::sample_sensors(scene, goal);
-                ilp::CandidateOptions co;
-                co.target_count = size_t(nl);
-                ilp::CandidateSet cand = ilp::CandidateSet::build(scene, sensors, co);
+                ilp::CandidateSet cand = ilp::bench::build_candidates(scene, sensors, size_t(nl));
                 PeakMeter meter;
                 meter.start();
                 auto t0 = std::chrono::steady_clock::now();
@@ -123,9 +122,17 @@ int main(int argc, char** argv) {
                     o.method = method;
                     std::string cells;
                     try {
-                        ilp::LightDesign d = method == "coverage"
-                                                 ? ilp::solve(sensors, cand, m, *est, o)
-                                                 : ilp::solver::solve_baseline(sensors, cand, m, *est, o);
+                        ilp::LightDesign d;
+                        if (method == "coverage") {
+                            d = ilp::solve(sensors, cand, m, *est, o);
+                        } else if (method == "hld-1%") {  // the paper's other weak-light threshold
+                            o.method = "hld";
+                            ilp::solver::baselines::HldOptions h;
+                            h.weak_threshold = 0.01;
+                            d = ilp::solver::baselines::solve_hld(sensors, cand, m, *est, o, {}, h);
+                        } else {
+                            d = ilp::solver::solve_baseline(sensors, cand, m, *est, o);
+                        }
                         double total = 0;
                         for (const auto& t : d.timings)
                             if (t.stage == "total") total = t.seconds;

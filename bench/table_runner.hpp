@@ -153,6 +153,19 @@ inline std::vector<ProblemSpec> discover_problems(const std::string& goals_dir, 
     return out;
 }
 
+// About `wanted` candidates after filtering (the paper's N_L): the filters remove 40-85 % of a
+// scene's grid, so the grid target is raised once by what they took.
+inline CandidateSet build_candidates(const Scene& scene, const SensorSet& sensors, size_t wanted) {
+    CandidateOptions co;
+    co.target_count = wanted;
+    CandidateSet cand = CandidateSet::build(scene, sensors, co);
+    if (cand.size() < wanted * 7 / 10) {
+        co.target_count = size_t(double(wanted) * double(wanted) / double(std::max<size_t>(cand.size(), 1)));
+        cand = CandidateSet::build(scene, sensors, co);
+    }
+    return cand;
+}
+
 inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSpec& spec,
                                  const std::vector<std::string>& methods, const BenchSettings& settings,
                                  std::FILE* log = nullptr, bool equal_count_rows = true) {
@@ -177,15 +190,7 @@ inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSp
         est->set_scene(scene);
         SensorSet sensors = sample_sensors(scene, goal);
         if (goal.kind == GoalKind::GroundTruth) apply_ground_truth(goal, *est, sensors);
-        // `cells` is the wanted candidate count after filtering (the paper's N_L): the filters
-        // remove 40-85 % of a scene's grid, so the grid target is raised once by what they took.
-        CandidateOptions co;
-        co.target_count = spec.cells;
-        CandidateSet cand = CandidateSet::build(scene, sensors, co);
-        if (cand.size() < spec.cells * 7 / 10) {
-            co.target_count = size_t(double(spec.cells) * double(spec.cells) / double(std::max<size_t>(cand.size(), 1)));
-            cand = CandidateSet::build(scene, sensors, co);
-        }
+        CandidateSet cand = build_candidates(scene, sensors, spec.cells);
         r.sensors = sensors.size();
         r.candidates = cand.size();
         r.setup_seconds = seconds_since(t0);
