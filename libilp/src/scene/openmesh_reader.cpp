@@ -53,8 +53,10 @@ std::string lower(std::string s) {
 }
 
 // OpenMesh trusts header counts and can allocate without bound or read past the data on a
-// damaged file, so the header is sanity-checked against the file size first.
-void check_header(const std::string& path, const std::string& ext, const std::string& data) {
+// damaged file, so the header is sanity-checked against the file size first. Returns the face
+// count the header announces (PLY, OFF), or -1 when the format has none (STL).
+long long check_header(const std::string& path, const std::string& ext, const std::string& data) {
+    long long faces = -1;
     const double size = static_cast<double>(data.size());
     auto too_many = [&](double count, double min_bytes_each) { return count * min_bytes_each > size; };
     if (ext == "ply") {
@@ -72,6 +74,15 @@ void check_header(const std::string& path, const std::string& ext, const std::st
             if (fail) return;
             LineScanner s(text);
             std::string_view k = s.token();
+            if (k == "element") {
+                LineScanner e(text);
+                e.token();
+                if (e.token() == "face") {
+                    std::string_view n = e.token();
+                    long long c = -1;
+                    if (parse_int_prefix(n, c) == n.size() && c >= 0) faces = c;
+                }
+            }
             if (k == "format") {
                 std::string_view f = s.token();
                 format = true;
@@ -122,6 +133,7 @@ void check_header(const std::string& path, const std::string& ext, const std::st
         if (too_many(static_cast<double>(counts[0]) + static_cast<double>(counts[1]), 2.0))
             throw Error(path, 0, "OFF counts (" + std::to_string(counts[0]) + " vertices, " +
                                      std::to_string(counts[1]) + " faces) do not fit in the file");
+        faces = counts[1];
     } else if (ext == "stl") {
         const bool ascii = data.compare(0, 5, "solid") == 0 && data.find("facet", 5) != std::string::npos;
         if (!ascii) {
@@ -134,6 +146,7 @@ void check_header(const std::string& path, const std::string& ext, const std::st
                                          std::to_string(84ull + 50ull * n) + ")");
         }
     }
+    return faces;
 }
 
 // A uniquely named file in the temporary folder, removed when this goes out of scope.
@@ -168,7 +181,7 @@ MeshData read_openmesh(const std::string& path, float scale) {
     std::string ext = lower(p.extension().string());
     if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
     const std::string data = read_file_text(path);
-    check_header(path, ext, data);
+    const long long header_faces = check_header(path, ext, data);
 
     // OpenMesh's OFF reader knows no '#' comments (legal in OFF): strip them into a temporary
     // copy. Reading goes through the file name, not a stream: the stream readers cannot tell
@@ -197,6 +210,14 @@ MeshData read_openmesh(const std::string& path, float scale) {
         throw Error(path, 0, std::string("OpenMesh failed: ") + e.what());
     }
     if (!ok) throw Error(path, 0, "OpenMesh could not read this " + ext + " file (malformed or unsupported)");
+    // OpenMesh drops a face whose indices are out of range or repeat a vertex, with only a line
+    // on stderr; a scene silently missing faces would be lit wrongly, so that is an error here
+    // (the OBJ reader keeps degenerate faces, these formats cannot).
+    if (header_faces > 0 && static_cast<long long>(mesh.n_faces()) < header_faces)
+        throw Error(path, 0, std::to_string(header_faces - static_cast<long long>(mesh.n_faces())) + " of " +
+                                 std::to_string(header_faces) + " faces could not be read: a vertex index outside 0.." +
+                                 std::to_string(static_cast<long long>(mesh.n_vertices()) - 1) +
+                                 ", a repeated vertex, or a malformed face line");
     if (mesh.n_faces() == 0) throw Error(path, 0, "no faces: the file has no triangles");
 
     const bool vcolor = ext != "stl" && opt.check(OpenMesh::IO::Options::VertexColor);

@@ -1,12 +1,33 @@
 // Scene invariants and queries. File formats live in scene_load.cpp and the readers beside it.
 #include "ilp/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "ilp/error.hpp"
 
 namespace ilp {
+
+namespace {
+
+// Embree refuses ray origins beyond about +-1.8e18 (an assertion in its debug builds, wrong
+// answers in release ones), and every float length, area and dot product downstream must stay
+// finite: 1e18 keeps (2e18)^2 * 3 inside float. A scene this large is a unit mistake anyway.
+constexpr float kMaxCoordinate = 1e18f;
+
+// Edge cross product in double: in float it overflows for coordinates above ~1e19 and loses
+// the normal of long thin triangles well before that.
+void cross_double(const Vec3& a, const Vec3& b, const Vec3& c, double n[3]) {
+    const double u[3] = {double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z};
+    const double v[3] = {double(c.x) - a.x, double(c.y) - a.y, double(c.z) - a.z};
+    n[0] = u[1] * v[2] - u[2] * v[1];
+    n[1] = u[2] * v[0] - u[0] * v[2];
+    n[2] = u[0] * v[1] - u[1] * v[0];
+}
+
+}  // namespace
 
 Vec3 up_vector(UpAxis axis) {
     switch (axis) {
@@ -61,6 +82,15 @@ void Scene::finalize() {
         const Vec3& p = positions_[i];
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             throw Error(source_, 0, "vertex " + std::to_string(i + 1) + " has a non-finite coordinate");
+        const float m = std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+        if (m > kMaxCoordinate) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf,
+                          "vertex %zu has a coordinate of magnitude %g, beyond the supported %g scene units "
+                          "(check the file's units or the scale option)",
+                          i + 1, double(m), double(kMaxCoordinate));
+            throw Error(source_, 0, buf);
+        }
     }
     for (size_t t = 0; t < triangles_.size(); ++t) {
         const Triangle& tri = triangles_[t];
@@ -83,14 +113,18 @@ void Scene::finalize() {
 
 Vec3 Scene::triangle_normal(size_t t) const {
     const Triangle& tri = triangles_[t];
-    Vec3 a = positions_[tri.v[0]], b = positions_[tri.v[1]], c = positions_[tri.v[2]];
-    return normalize(cross(b - a, c - a));
+    double n[3];
+    cross_double(positions_[tri.v[0]], positions_[tri.v[1]], positions_[tri.v[2]], n);
+    const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(l > 0)) return Vec3{};
+    return Vec3{float(n[0] / l), float(n[1] / l), float(n[2] / l)};
 }
 
 float Scene::triangle_area(size_t t) const {
     const Triangle& tri = triangles_[t];
-    Vec3 a = positions_[tri.v[0]], b = positions_[tri.v[1]], c = positions_[tri.v[2]];
-    return 0.5f * length(cross(b - a, c - a));
+    double n[3];
+    cross_double(positions_[tri.v[0]], positions_[tri.v[1]], positions_[tri.v[2]], n);
+    return float(0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
 }
 
 int Scene::find_material(const std::string& name) const {

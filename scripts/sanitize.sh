@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (ILP_SANITIZE=ON),
+# RelWithDebInfo so that reports carry file:line. Leak detection stays on; the only known leaks
+# are third-party ones, listed (with why) in scripts/lsan.supp.
+#
+#   scripts/sanitize.sh                 configure, build, run every test
+#   BUILD_DIR=... JOBS=... scripts/sanitize.sh
+#   scripts/sanitize.sh -R 'hostile'    extra arguments go to ctest (e.g. a subset)
+#
+# The OpenCL tests are excluded: PoCL compiles kernels with its bundled LLVM at run time, which
+# under ASan costs minutes per kernel build and reports allocations inside libLLVM/libpocl that
+# we cannot fix; the OpenCL plugin's host code is still built with the sanitizers, and its own
+# conformance job runs without them. Set ILP_SANITIZE_OPENCL=1 to include them anyway.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+BUILD_DIR=${BUILD_DIR:-build-asan}
+JOBS=${JOBS:-$(nproc)}
+
+start=$(date +%s)
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DILP_SANITIZE=ON -DILP_WERROR=ON >/dev/null
+cmake --build "$BUILD_DIR" -j"$JOBS"
+built=$(date +%s)
+
+# detect_leaks=1: libilp's own allocations must all be freed. The CLI runs that the tests spawn
+# inherit these variables, so they are checked too.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
+
+exclude=()
+if [[ "${ILP_SANITIZE_OPENCL:-0}" != 1 ]]; then exclude=(-E '^opencl:'); fi
+cd "$BUILD_DIR"
+status=0
+ctest --output-on-failure -j"$JOBS" --timeout 1800 "${exclude[@]}" "$@" || status=$?
+done_at=$(date +%s)
+echo "sanitize: build $((built - start)) s, tests $((done_at - built)) s (build dir $BUILD_DIR)"
+exit $status
