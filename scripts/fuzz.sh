@@ -35,7 +35,9 @@ for t in "${targets[@]}"; do
   rc=0
   # -timeout: one input taking 10 s is a hang; -rss_limit_mb: an input that makes a reader
   # allocate 2 GiB is a bug (headers that lie about sizes must be refused first).
-  "$BUILD_DIR/fuzz_$t" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  # -close_fd_mask=2: the readers' warnings (and OpenMesh's) would flood the log and slow every run;
+  # libFuzzer and the sanitizers still report through a duplicate of stderr.
+  "$BUILD_DIR/fuzz_$t" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -close_fd_mask=2 \
     -print_final_stats=1 -artifact_prefix="$artifacts/" "${dict[@]}" "$corpus" "fuzz/corpus/$t" >"$log" 2>&1 || rc=$?
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 || true)

@@ -210,6 +210,19 @@ TEST_CASE("hostile: truncated, out-of-range and garbage PLY files are refused, n
                                              "0 0 0 255 0 0\n1 0 0 red 0 0\n0 1 0 255 0 0\n3 0 1 2\n"));
     CHECK(has(e, "colour.ply:"));
     CHECK(!has(e, "<non-ilp exception>"));
+    // Found by fuzz/fuzz_ply: a face list OpenMesh cannot use plus face colours made its importer
+    // write the colour of the refused face at index -1, before the colour array (heap
+    // corruption; visible under scripts/sanitize.sh). Now an error, and no write.
+    const std::string face_colour =
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 2\nproperty list uchar int vertex_indreds\nproperty uchar red\nproperty uchar green\n"
+        "property uchar blue\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2 255 0 0\n3 0 2 3 0 255 0\n";
+    CHECK(has(load_error(d.write("fcolour.ply", face_colour)), "fcolour.ply:"));
+    e = load_error(d.write("fcolour_range.ply",
+                           "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                           "element face 2\nproperty list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\n"
+                           "property uchar blue\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 9 9 9\n3 0 1 9 255 0 0\n"));
+    CHECK(has(e, "fcolour_range.ply: 1 of 2 faces could not be read"));
     // The same faces in OFF: counted against the header too.
     e = load_error(d.write("range.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 9\n"));
     CHECK(has(e, "range.off: 1 of 2 faces could not be read"));

@@ -47,6 +47,36 @@ struct ColorTraits : public OpenMesh::DefaultTraits {
 };
 using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<ColorTraits>;
 
+// OpenMesh's importer stores a face's colour (or normal) even when add_face refused the face
+// (an index out of range, a repeated vertex) and returned the invalid handle -1: a heap write
+// just before the colour array, found by fuzz/fuzz_ply within seconds. Attributes of faces that
+// were never added are dropped here instead; the face count check below then names the file.
+class SafeImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
+public:
+    using Base = OpenMesh::IO::ImporterT<PolyMesh>;
+    using Base::Base;
+    using Base::set_color;
+    using Base::set_normal;
+    void set_color(OpenMesh::FaceHandle f, const OpenMesh::Vec3uc& c) override {
+        if (f.is_valid()) Base::set_color(f, c);
+    }
+    void set_color(OpenMesh::FaceHandle f, const OpenMesh::Vec4uc& c) override {
+        if (f.is_valid()) Base::set_color(f, c);
+    }
+    void set_color(OpenMesh::FaceHandle f, const OpenMesh::Vec3f& c) override {
+        if (f.is_valid()) Base::set_color(f, c);
+    }
+    void set_color(OpenMesh::FaceHandle f, const OpenMesh::Vec4f& c) override {
+        if (f.is_valid()) Base::set_color(f, c);
+    }
+    void set_normal(OpenMesh::FaceHandle f, const OpenMesh::Vec3f& n) override {
+        if (f.is_valid()) Base::set_normal(f, n);
+    }
+    void set_normal(OpenMesh::FaceHandle f, const OpenMesh::Vec3d& n) override {
+        if (f.is_valid()) Base::set_normal(f, n);
+    }
+};
+
 std::string lower(std::string s) {
     for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return s;
@@ -205,7 +235,10 @@ MeshData read_openmesh(const std::string& path, float scale) {
                                                                      OpenMesh::IO::Options::FaceColor);
     bool ok = false;
     try {
-        ok = OpenMesh::IO::read_mesh(mesh, om_path, opt);
+        // read_mesh() with our importer in place of OpenMesh's (see SafeImporter).
+        mesh.clear();
+        SafeImporter importer(mesh);
+        ok = OpenMesh::IO::IOManager().read(om_path, importer, opt);
     } catch (const std::exception& e) {
         throw Error(path, 0, std::string("OpenMesh failed: ") + e.what());
     }
