@@ -84,7 +84,7 @@ void Scene::finalize() {
             throw Error(source_, 0, "vertex " + std::to_string(i + 1) + " has a non-finite coordinate");
         const float m = std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
         if (m > kMaxCoordinate) {
-            char buf[160];
+            char buf[256];
             std::snprintf(buf, sizeof buf,
                           "vertex %zu has a coordinate of magnitude %g, beyond the supported %g scene units "
                           "(check the file's units or the scale option)",
