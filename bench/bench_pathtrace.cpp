@@ -142,12 +142,23 @@ unsigned long long field(const std::string& log, const std::string& key) {
     return total;
 }
 
+// Mean wall time of the calls Nelder-Mead refinement makes: one light, every sensor.
+// Returns CPU milliseconds per call (wall time is meaningless on an oversubscribed machine).
+double one_light_ms(ilp::RadianceEstimator& est, const std::vector<Vec3>& lights,
+                    std::vector<float>& out) {
+    constexpr int kCalls = 50;
+    const double a = cpu_now();
+    for (int k = 0; k < kCalls; ++k) est.estimate(&lights[k], 1, 0, kSensors, out.data(), nullptr);
+    return (cpu_now() - a) / kCalls * 1e3;
+}
+
 struct Row {
     std::string scene;
     size_t triangles;
     std::string estimator;
     double trace_s, estimate_s, entries_per_s, rays_per_s, vertices_per_path;
     double estimate_cpu_s = NAN;
+    double one_light_ms = NAN;  // one estimate() call with a single light, all sensors (refinement)
 };
 
 void bench_scene(const ilp::PluginRegistry& reg, const std::string& path, std::vector<Row>& rows) {
@@ -170,7 +181,7 @@ void bench_scene(const ilp::PluginRegistry& reg, const std::string& path, std::v
         est->estimate(lights.data(), kLights, 0, kSensors, out.data(), nullptr);
         const double t = now() - a, ct = cpu_now() - ca;
         rows.push_back({fs::path(path).stem().string(), scene.triangle_count(), "direct", 0.0, t,
-                        entries / t, NAN, 0.0, ct});
+                        entries / t, NAN, 0.0, ct, one_light_ms(*est, lights, out)});
     }
     for (int bounces : {0, 1, 2}) {
         auto est = reg.create("pathtrace", {{"threads", "2"},
@@ -193,7 +204,8 @@ void bench_scene(const ilp::PluginRegistry& reg, const std::string& path, std::v
         const double vertices = double(field(trace_log, "vertices="));
         rows.push_back({fs::path(path).stem().string(), scene.triangle_count(),
                         "pathtrace b=" + std::to_string(bounces), trace, estimate, entries / estimate,
-                        rays / estimate, vertices / (double(kSensors) * kSamples), estimate_cpu});
+                        rays / estimate, vertices / (double(kSensors) * kSamples), estimate_cpu,
+                        one_light_ms(*est, lights, out)});
     }
 }
 
@@ -312,21 +324,23 @@ int main(int argc, char** argv) {
         }
     }
     std::printf("\n%zu lights x %zu sensors, samples=%d, threads=2\n", kLights, kSensors, kSamples);
-    std::printf("%-14s %9s %-14s %8s %10s %9s %10s %8s %10s %10s %9s\n", "scene", "triangles",
+    std::printf("%-14s %9s %-14s %8s %10s %9s %10s %8s %10s %10s %9s %14s\n", "scene", "triangles",
                 "estimator", "trace s", "estimate s", "cpu s", "entries/s", "Mrays/s",
-                "Mrays/cpus", "verts/path", "vs direct");
+                "Mrays/cpus", "verts/path", "vs direct", "1-light cpu ms");
     double direct_cpu = 0;
     for (const Row& r : rows) {
         if (r.estimator == "direct") direct_cpu = r.estimate_cpu_s;
         const double rays = r.rays_per_s * r.estimate_s;
-        std::printf("%-14s %9zu %-14s %8.3f %10.3f %9.3f %10.3g %8.2f %10.2f %10.2f %9.3f\n",
+        std::printf("%-14s %9zu %-14s %8.3f %10.3f %9.3f %10.3g %8.2f %10.2f %10.2f %9.3f %14.2f\n",
                     r.scene.substr(0, 14).c_str(), r.triangles, r.estimator.c_str(), r.trace_s,
                     r.estimate_s, r.estimate_cpu_s, r.entries_per_s, r.rays_per_s / 1e6,
-                    rays / r.estimate_cpu_s / 1e6, r.vertices_per_path, direct_cpu / r.estimate_cpu_s);
+                    rays / r.estimate_cpu_s / 1e6, r.vertices_per_path, direct_cpu / r.estimate_cpu_s,
+                    r.one_light_ms);
     }
     std::printf("(Mrays/cpus: shadow rays per CPU-second, x2 on an idle 2-core machine. direct's rays are\n"
                 " not counted here (bench_direct does). 'vs direct': estimator_direct's CPU time over\n"
-                " this row's, on the same scene and matrix.)\n");
+                " this row's, on the same scene and matrix. 1-light cpu ms: one estimate() call with a single\n"
+                " light and all sensors, as Nelder-Mead refinement makes thousands of.)\n");
     if (gi) gi_experiment(reg);
     return 0;
 }

@@ -44,6 +44,149 @@ float direct_irradiance(RTCScene scene, RTCIntersectContext& context, const floa
 
 constexpr int kLanes = 8;
 
+// Empty packet: every lane invalid, with harmless ray data (Embree reads all lanes).
+void clear_packet(RTCRay8& packet, int valid[kLanes], float weight[kLanes]) {
+    for (int j = 0; j < kLanes; ++j) {
+        valid[j] = 0;
+        packet.org_x[j] = packet.org_y[j] = packet.org_z[j] = 0.0f;
+        packet.dir_x[j] = packet.dir_y[j] = 0.0f;
+        packet.dir_z[j] = 1.0f;
+        packet.tnear[j] = 0.0f;
+        packet.tfar[j] = 0.0f;
+        packet.time[j] = 0.0f;
+        packet.mask[j] = 0xFFFFFFFFu;
+        packet.id[j] = 0;
+        packet.flags[j] = 0;
+        weight[j] = 0.0f;
+    }
+}
+
+// Lane j := the shadow ray from vertex v to the light, or stays invalid when the light is behind
+// the vertex's surface. Both packet layouts below build their rays here, so a (vertex, light)
+// ray is bit-identical whichever packet it travels in; Embree decides each lane on its own, so
+// the result does not depend on the packet mates (the tiling tests check it).
+bool set_lane(RTCRay8& packet, int valid[kLanes], float weight[kLanes], int j, const PathVertex& v,
+              const float* light, float min_distance2) {
+    const float dx = light[0] - v.position[0], dy = light[1] - v.position[1],
+                dz = light[2] - v.position[2];
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    if (!(d2 > 0.0f)) return false;
+    const float d = std::sqrt(d2);
+    const float cosine = (v.normal[0] * dx + v.normal[1] * dy + v.normal[2] * dz) / d;
+    if (!(cosine > 0.0f)) return false;
+    valid[j] = -1;
+    packet.org_x[j] = v.position[0];
+    packet.org_y[j] = v.position[1];
+    packet.org_z[j] = v.position[2];
+    packet.dir_x[j] = dx / d;
+    packet.dir_y[j] = dy / d;
+    packet.dir_z[j] = dz / d;
+    packet.tfar[j] = d * kShadowShorten;
+    weight[j] = kInv4Pi * cosine / std::fmax(d2, min_distance2);
+    return true;
+}
+
+// Per-entry running sums over the N paths: the current path's value, and the sums of path values
+// and their squares. Vertices arrive in path order, so every entry adds the same numbers in the
+// same order whichever packet layout computed them.
+struct PathSums {
+    double sum[3] = {}, sum2[3] = {};
+    float path_value[3] = {};
+    void end_path() {
+        for (int c = 0; c < 3; ++c) {
+            const double v = path_value[c];
+            sum[c] += v;
+            sum2[c] += v * v;
+            path_value[c] = 0.0f;
+        }
+    }
+    void add(const PathVertex& v, float weight) {
+        for (int c = 0; c < 3; ++c) path_value[c] += v.throughput[c] * weight;
+    }
+};
+
+void write_entry(const ConnectionTask& task, size_t l, float direct, const PathSums& s) {
+    const double n = task.samples;
+    float* out = task.irradiance + l * task.stride;
+    float* err = task.std_error ? task.std_error + l * task.stride : nullptr;
+    for (int c = 0; c < 3; ++c) {
+        const double mean = s.sum[c] / n;
+        out[c] = direct + static_cast<float>(mean);
+        if (!err) continue;
+        // Standard error of the mean over the N paths; the direct term is exact. With one path
+        // the spread cannot be estimated, so the estimate itself is reported (a 100 % relative
+        // error) rather than a false zero.
+        if (task.samples > 1) {
+            const double var = (s.sum2[c] - s.sum[c] * mean) / (n - 1.0);
+            err[c] = static_cast<float>(std::sqrt(std::fmax(var, 0.0) / n));
+        } else {
+            err[c] = static_cast<float>(std::fabs(mean));
+        }
+    }
+}
+
+// Eight lights at once: one packet per vertex, a ray to each light. With the lights spatially
+// sorted the rays share an origin and roughly a direction; measured 1.2x faster than the layout
+// below for whole matrices.
+void connect_eight_lights(const EmbreeScene& scene, RTCIntersectContext& context,
+                          const PathVertex* vertices, size_t vertex_count, const ConnectionTask& task,
+                          const uint32_t* lights, PathSums sums[kLanes], uint64_t& rays) {
+    uint32_t current_path = vertex_count ? vertices[0].path : 0;
+    alignas(32) RTCRay8 packet;
+    alignas(32) int valid[kLanes];
+    float weight[kLanes];
+    for (size_t i = 0; i < vertex_count; ++i) {
+        const PathVertex& v = vertices[i];
+        if (v.path != current_path) {
+            for (int j = 0; j < kLanes; ++j) sums[j].end_path();
+            current_path = v.path;
+        }
+        clear_packet(packet, valid, weight);
+        bool any = false;
+        for (int j = 0; j < kLanes; ++j)
+            any |= set_lane(packet, valid, weight, j, v, task.lights + 3 * size_t(lights[j]),
+                            task.min_distance2);
+        if (!any) continue;
+        rtcOccluded8(valid, scene.handle(), &context, &packet);
+        for (int j = 0; j < kLanes; ++j) {
+            if (!valid[j]) continue;
+            ++rays;
+            if (packet.tfar[j] >= 0.0f) sums[j].add(v, weight[j]);
+        }
+    }
+    for (int j = 0; j < kLanes; ++j) sums[j].end_path();
+}
+
+// One light: packets of 8 consecutive vertices. This keeps every lane busy when a block has
+// fewer than 8 lights, as in refinement's one-light calls (measured 1.3-2.2x faster there).
+void connect_one_light(const EmbreeScene& scene, RTCIntersectContext& context,
+                       const PathVertex* vertices, size_t vertex_count, const ConnectionTask& task,
+                       const float* light, PathSums& sums, uint64_t& rays) {
+    uint32_t current_path = vertex_count ? vertices[0].path : 0;
+    alignas(32) RTCRay8 packet;
+    alignas(32) int valid[kLanes];
+    float weight[kLanes];
+    for (size_t i0 = 0; i0 < vertex_count; i0 += kLanes) {
+        const int lanes = static_cast<int>(std::min<size_t>(kLanes, vertex_count - i0));
+        clear_packet(packet, valid, weight);
+        bool any = false;
+        for (int j = 0; j < lanes; ++j)
+            any |= set_lane(packet, valid, weight, j, vertices[i0 + j], light, task.min_distance2);
+        if (any) rtcOccluded8(valid, scene.handle(), &context, &packet);
+        for (int j = 0; j < lanes; ++j) {
+            const PathVertex& v = vertices[i0 + j];
+            if (v.path != current_path) {
+                sums.end_path();
+                current_path = v.path;
+            }
+            if (!valid[j]) continue;
+            ++rays;
+            if (packet.tfar[j] >= 0.0f) sums.add(v, weight[j]);
+        }
+    }
+    sums.end_path();
+}
+
 }  // namespace
 
 uint64_t connect_sensor(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
@@ -52,101 +195,23 @@ uint64_t connect_sensor(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
     rtcInitIntersectContext(&context);
     // Left incoherent: RTC_INTERSECT_CONTEXT_FLAG_COHERENT measured 15-20 % slower here.
     uint64_t rays = 0;
-    const double n = task.samples;
-
+    const size_t full = task.light_count / kLanes * kLanes;
     for (size_t l0 = 0; l0 < task.light_count; l0 += kLanes) {
-        const int lanes = static_cast<int>(std::min<size_t>(kLanes, task.light_count - l0));
-        // Per-light sums over paths of the path value and of its square, per channel. Each entry
-        // is accumulated in path order whatever lane its light sits in, so the result does not
-        // depend on how the host tiles lights into blocks.
-        double sum[kLanes][3] = {}, sum2[kLanes][3] = {};
-        float path_value[kLanes][3] = {};
-        uint32_t current_path = vertex_count ? vertices[0].path : 0;
-        auto flush = [&] {
-            for (int j = 0; j < lanes; ++j)
-                for (int c = 0; c < 3; ++c) {
-                    double v = path_value[j][c];
-                    sum[j][c] += v;
-                    sum2[j][c] += v * v;
-                    path_value[j][c] = 0.0f;
-                }
-        };
-        for (size_t i = 0; i < vertex_count; ++i) {
-            const PathVertex& v = vertices[i];
-            if (v.path != current_path) {
-                flush();
-                current_path = v.path;
-            }
-            alignas(32) int valid[kLanes];
-            alignas(32) RTCRay8 packet;
-            float weight[kLanes];
-            bool any = false;
-            for (int j = 0; j < kLanes; ++j) {
-                valid[j] = 0;
-                packet.org_x[j] = v.position[0];
-                packet.org_y[j] = v.position[1];
-                packet.org_z[j] = v.position[2];
-                packet.dir_x[j] = 0.0f;
-                packet.dir_y[j] = 0.0f;
-                packet.dir_z[j] = 1.0f;
-                packet.tnear[j] = 0.0f;
-                packet.tfar[j] = 0.0f;
-                packet.time[j] = 0.0f;
-                packet.mask[j] = 0xFFFFFFFFu;
-                packet.id[j] = 0;
-                packet.flags[j] = 0;
-                weight[j] = 0.0f;
-                if (j >= lanes) continue;
-                const float* light = task.lights + 3 * size_t(task.order[l0 + j]);
-                float dx = light[0] - v.position[0], dy = light[1] - v.position[1],
-                      dz = light[2] - v.position[2];
-                float d2 = dx * dx + dy * dy + dz * dz;
-                if (!(d2 > 0.0f)) continue;
-                float d = std::sqrt(d2);
-                float cosine = (v.normal[0] * dx + v.normal[1] * dy + v.normal[2] * dz) / d;
-                if (!(cosine > 0.0f)) continue;
-                valid[j] = -1;
-                any = true;
-                packet.dir_x[j] = dx / d;
-                packet.dir_y[j] = dy / d;
-                packet.dir_z[j] = dz / d;
-                packet.tfar[j] = d * kShadowShorten;
-                weight[j] = kInv4Pi * cosine / std::fmax(d2, task.min_distance2);
-            }
-            if (!any) continue;
-            // Packets of 8 measured 1.1-1.4x faster than rtcOccluded1 on the shared scenes,
-            // once lights are spatially sorted (bench_pathtrace).
-            rtcOccluded8(valid, scene.handle(), &context, &packet);
-            for (int j = 0; j < lanes; ++j) {
-                if (!valid[j]) continue;
-                ++rays;
-                if (packet.tfar[j] < 0.0f) continue;
-                for (int c = 0; c < 3; ++c) path_value[j][c] += v.throughput[c] * weight[j];
-            }
+        const uint32_t* lights = task.order + l0;
+        const int count = l0 < full ? kLanes : static_cast<int>(task.light_count - l0);
+        PathSums sums[kLanes];
+        if (count == kLanes) {
+            connect_eight_lights(scene, context, vertices, vertex_count, task, lights, sums, rays);
+        } else {
+            for (int j = 0; j < count; ++j)
+                connect_one_light(scene, context, vertices, vertex_count, task,
+                                  task.lights + 3 * size_t(lights[j]), sums[j], rays);
         }
-        flush();
-
-        for (int j = 0; j < lanes; ++j) {
-            const size_t l = task.order[l0 + j];
-            float direct = direct_irradiance(scene.handle(), context, sensor.position, sensor.normal,
-                                             task.lights + 3 * l, rays);
-            float* out = task.irradiance + l * task.stride;
-            float* err = task.std_error ? task.std_error + l * task.stride : nullptr;
-            for (int c = 0; c < 3; ++c) {
-                double mean = sum[j][c] / n;
-                out[c] = direct + static_cast<float>(mean);
-                if (err) {
-                    // Standard error of the mean over the N paths; the direct term is exact.
-                    // With one path the spread cannot be estimated, so the estimate itself is
-                    // reported (a 100 % relative error) rather than a false zero.
-                    if (task.samples > 1) {
-                        double var = (sum2[j][c] - sum[j][c] * mean) / (n - 1.0);
-                        err[c] = static_cast<float>(std::sqrt(std::fmax(var, 0.0) / n));
-                    } else {
-                        err[c] = static_cast<float>(std::fabs(mean));
-                    }
-                }
-            }
+        for (int j = 0; j < count; ++j) {
+            const float* light = task.lights + 3 * size_t(lights[j]);
+            const float direct =
+                direct_irradiance(scene.handle(), context, sensor.position, sensor.normal, light, rays);
+            write_entry(task, lights[j], direct, sums[j]);
         }
     }
     return rays;

@@ -409,6 +409,17 @@ TEST_CASE("pathtrace: a pure function of the seed, whatever the tiling, threads 
         CHECK(value == whole.value);
         CHECK(error == whole.error);
     }
+    SUBCASE("one light per call, as refinement asks, equals the whole block") {
+        // Blocks of fewer than 8 lights take another packet layout (8 vertices per packet).
+        std::vector<float> v(ns * 3), e(ns * 3);
+        for (size_t l = 0; l < nl; ++l) {
+            a->estimate(&lights[l], 1, 0, ns, v.data(), e.data());
+            for (size_t i = 0; i < ns * 3; ++i) {
+                REQUIRE(v[i] == whole.value[l * ns * 3 + i]);
+                REQUIRE(e[i] == whole.error[l * ns * 3 + i]);
+            }
+        }
+    }
     SUBCASE("a moved light changes only its own column, smoothly") {
         // Common random numbers: the same paths serve every light position, so a 1 mm move
         // changes the estimate by about as much as it changes the exact answer.
