@@ -223,6 +223,16 @@ TEST_CASE("hostile: truncated, out-of-range and garbage PLY files are refused, n
                            "element face 2\nproperty list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\n"
                            "property uchar blue\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 9 9 9\n3 0 1 9 255 0 0\n"));
     CHECK(has(e, "fcolour_range.ply: 1 of 2 faces could not be read"));
+    // Also found by fuzz/fuzz_ply: OpenMesh's header parser wrote out of bounds (SEGV) on a
+    // header line it did not expect. Every header line is now checked first.
+    std::string garbled = "ply\nformat binary_big_endian 1.0\neleme\xff\xff\xffnt vertex 4\nproperty float x\nend_header\n";
+    CHECK(has(load_error(d.write("garbled.ply", garbled)), "garbled.ply:3: PLY header holds a non-text byte"));
+    CHECK(has(load_error(d.write("words.ply", "ply\nformat ascii 1.0\nelemnt vertex 3\nend_header\n")),
+              "words.ply:3: PLY header: unknown line 'elemnt'"));
+    CHECK(has(load_error(d.write("ptype.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty flot x\nend_header\n")),
+              "ptype.ply:4: PLY header: unknown property type 'flot'"));
+    CHECK(has(load_error(d.write("orphan.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n")),
+              "orphan.ply:3: PLY header: a property before any element"));
     // The same faces in OFF: counted against the header too.
     e = load_error(d.write("range.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 9\n"));
     CHECK(has(e, "range.off: 1 of 2 faces could not be read"));

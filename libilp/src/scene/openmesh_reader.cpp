@@ -82,6 +82,54 @@ std::string lower(std::string s) {
     return s;
 }
 
+// OpenMesh's PLY header parser writes out of bounds on header lines it does not expect (found by
+// fuzz/fuzz_ply: "eleme\xff\xff...nt vertex 4"), so every header line must be one of the
+// spec's, in plain text, before OpenMesh sees the file.
+void validate_ply_header(const std::string& path, std::string_view header) {
+    static const char* const types[] = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+                                        "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+    auto is_type = [](std::string_view t) {
+        for (const char* k : types)
+            if (t == k) return true;
+        return false;
+    };
+    bool in_element = false;
+    for_each_line(header, [&](int l, std::string_view text) {
+        for (char c : text)
+            if (!((c >= 0x20 && c < 0x7f) || c == '\t' || c == '\r'))
+                throw Error(path, l, "PLY header holds a non-text byte");
+        if (l == 1) return;  // the magic, checked by the caller
+        LineScanner s(text);
+        std::string_view k = s.token();
+        if (k.empty() || k == "comment" || k == "obj_info") return;
+        auto done = [&](const char* what) {
+            if (!s.token().empty()) throw Error(path, l, std::string("PLY header: extra words after the ") + what);
+        };
+        if (k == "format") {
+            s.token();
+            s.token();
+            done("format");
+        } else if (k == "element") {
+            if (s.token().empty() || s.token().empty()) throw Error(path, l, "PLY header: 'element' needs a name and a count");
+            done("element");
+            in_element = true;
+        } else if (k == "property") {
+            if (!in_element) throw Error(path, l, "PLY header: a property before any element");
+            std::string_view t = s.token();
+            if (t == "list") {
+                std::string_view a = s.token(), b = s.token();
+                if (!is_type(a) || !is_type(b)) throw Error(path, l, "PLY header: unknown list property types");
+            } else if (!is_type(t)) {
+                throw Error(path, l, "PLY header: unknown property type '" + std::string(t) + "'");
+            }
+            if (s.token().empty()) throw Error(path, l, "PLY header: a property needs a name");
+            done("property");
+        } else {
+            throw Error(path, l, "PLY header: unknown line '" + std::string(k.substr(0, 40)) + "'");
+        }
+    });
+}
+
 // OpenMesh trusts header counts and can allocate without bound or read past the data on a
 // damaged file, so the header is sanity-checked against the file size first. Returns the face
 // count the header announces (PLY, OFF), or -1 when the format has none (STL).
@@ -94,6 +142,8 @@ long long check_header(const std::string& path, const std::string& ext, const st
             throw Error(path, 1, "not a PLY file (no 'ply' magic line)");
         size_t end = data.find("end_header");
         if (end == std::string::npos) throw Error(path, 0, "PLY header has no end_header");
+        if (data[end - 1] != '\n') throw Error(path, 0, "PLY header: end_header must start a line");
+        validate_ply_header(path, std::string_view(data).substr(0, end));
         bool binary = false, format = false;
         int line = 0;
         bool fail = false;
