@@ -245,7 +245,7 @@ void gi_experiment(const ilp::PluginRegistry& reg) {
         {"pathtrace N=16", "pathtrace", pt("16", "0"), true},
         {"pathtrace N=64", "pathtrace", pt("64", "0"), false},
         {"pt N=256", "pathtrace", pt("256", "0"), false},
-        {"pt N=16 r=0.1", "pathtrace", pt("16", "0.1"), false},
+        {"pt N=16 r=0.5", "pathtrace", pt("16", "0.5"), false},
         {"pt N=16 r=0.25", "pathtrace", pt("16", "0.25"), false},
         {"pt N=64 r=0.25", "pathtrace", pt("64", "0.25"), false},
         {"pt N=256 r=0.25", "pathtrace", pt("256", "0.25"), false},
