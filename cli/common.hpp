@@ -47,7 +47,7 @@ std::unique_ptr<RadianceEstimator> make_estimator(const EstimatorArgs& args,
 
 struct CandidateArgs {
     float cell_size = 0;
-    size_t count = 10000;
+    size_t count = 20000;
     std::vector<float> box;        // 6 numbers: min xyz, max xyz
     float min_distance_geometry = 0.05f;
     float min_distance_goal = 0.5f;

@@ -10,6 +10,8 @@
 #include "command.hpp"
 #include "common.hpp"
 #include "ilp/contribution.hpp"
+#include "ilp/design_outputs.hpp"
+#include "ilp/report.hpp"
 #include "ilp/output.hpp"
 #include "ilp/solver.hpp"
 
@@ -22,6 +24,8 @@ static int run_solve(const std::vector<std::string>& args) {
     CandidateArgs cand_args;
     SolveOptions o;
     std::string out_path;
+    std::string render_dir;
+    double memory_budget_gib = 8.0;
     bool no_refine = false;
     unsigned long long seed = o.seed;
     po::options_description desc("options");
@@ -41,6 +45,9 @@ static int run_solve(const std::vector<std::string>& args) {
         ("no-refine", po::bool_switch(&no_refine), "keep the lights on the candidate grid (skip the continuous refinement)")
         ("seed", po::value(&seed)->default_value(seed), "random seed of the annealing (same seed, same design)")
         ("threads", po::value(&o.threads)->default_value(0), "worker threads (0: all cores); results do not depend on it")
+        ("method", po::value(&o.method)->default_value(o.method), "coverage (the paper's method) or a baseline: hld, nnls-threshold, greedy")
+        ("memory-budget", po::value(&memory_budget_gib)->default_value(8.0, "8"), "refuse a contribution matrix larger than this many GiB")
+        ("render", po::value(&render_dir), "also write pictures, plots, glTF, report and sensor clouds into this folder")
         ("out", po::value(&out_path), "write the design as JSON here (atomically; never over an input)");
     auto vm = parse_command_line(args, desc,
                                  "ilp solve --scene S --goal G [--out result.json] [--lights N | --max-lights N] "
@@ -69,7 +76,10 @@ static int run_solve(const std::vector<std::string>& args) {
                  candidates.size(), candidates.cell_size(), estimator->info().name.c_str());
     Progress progress = progress_bar();
     const auto t_matrix = std::chrono::steady_clock::now();
-    const ContributionMatrix m = compute_contributions(*estimator, candidates, sensors, {}, progress);
+    if (!(memory_budget_gib > 0)) throw UsageError("--memory-budget must be positive");
+    ContributionOptions copt;
+    copt.memory_budget_bytes = static_cast<size_t>(memory_budget_gib * double(size_t(1) << 30));
+    const ContributionMatrix m = compute_contributions(*estimator, candidates, sensors, copt, progress);
     const double matrix_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_matrix).count();
     const double setup_s = std::chrono::duration<double>(t_matrix - t0).count();
 
@@ -107,6 +117,16 @@ static int run_solve(const std::vector<std::string>& args) {
     }
     std::printf("\n  %-14s %9s\n", "stage", "seconds");
     for (const StageTiming& t : d.timings) std::printf("  %-14s %9.3f\n", t.stage.c_str(), t.seconds);
+    if (!render_dir.empty()) {
+        DesignOutputOptions render_options;
+        render_options.protected_inputs = inputs;
+        render_options.progress = progress;
+        const DesignOutputs outputs =
+            write_design_outputs(render_dir, scene, goal, sensors, d, *estimator, render_options);
+        std::printf("\n%s", report_to_text(outputs.report).c_str());
+        std::printf("\nwrote %zu files into %s (%.1f s)\n", outputs.files.size(), render_dir.c_str(),
+                    outputs.seconds);
+    }
     if (!out_path.empty()) std::printf("\nwrote %s\n", out_path.c_str());
     return 0;
 }

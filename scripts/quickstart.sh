@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Quick start, command 1: install dependencies, build, and run the main job on the bundled demo
-# apartment. Results land in out/demo/.
+# Quick start, command 1: install dependencies, build, and solve the bundled demo apartment's
+# design brief. The design (JSON), pictures, plots, glTF and report land in out/demo/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 mkdir -p out/demo
-./build/bin/ilp contributions --scene demo/apartment.obj --goal demo/apartment-goal.json
+./build/bin/ilp solve --scene demo/apartment.obj --goal demo/apartment-goal.json \
+  --out out/demo/result.json --render out/demo

@@ -16,7 +16,7 @@ class Scene;
 
 struct CandidateOptions {
     float cell_size = 0.0f;          // grid spacing in scene units; 0 = derive from target_count
-    size_t target_count = 10000;     // wanted number of grid cells before filtering
+    size_t target_count = 20000;     // wanted number of grid cells before filtering
     std::optional<Bounds> box;       // candidate domain; default: scene bounds
     float min_distance_geometry = 0.05f;  // drop cells closer than this to any surface
     float min_distance_goal = 0.5f;       // drop cells closer than this to any sensor (DESIGN §8)

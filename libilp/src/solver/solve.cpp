@@ -9,6 +9,7 @@
 
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
+#include "solver/baselines/method_dispatch.hpp"
 #include "solver/complement_search.hpp"
 #include "solver/cut_search.hpp"
 #include "solver/initial_configuration.hpp"
@@ -30,8 +31,6 @@ std::string num(double v) {
 }
 
 void check_options(const SolveOptions& o) {
-    if (o.method != "coverage")
-        throw Error("solve: method '" + o.method + "' is not the coverage method (solve() implements only 'coverage')");
     if (!(o.eps_opt > 0 && o.eps_opt <= 1))
         throw Error("solve: eps_opt must be in (0, 1] (a fraction, 0.25 = 25 %), got " + num(o.eps_opt));
     if (!(o.eps_improv >= 0 && o.eps_improv < 1))
@@ -116,6 +115,10 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
                   const ContributionMatrix& contributions, RadianceEstimator& estimator,
                   const SolveOptions& options, const Progress& progress) {
     using namespace solver;
+    // The comparison methods share every input with the coverage method (same sensors,
+    // candidates, matrix and estimator), so a table compares methods and nothing else.
+    if (options.method != "coverage")
+        return solve_baseline(sensors, candidates, contributions, estimator, options, progress);
     const auto t_start = Clock::now();
     auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
     check_options(options);
