@@ -233,6 +233,9 @@ TEST_CASE("hostile: truncated, out-of-range and garbage PLY files are refused, n
               "ptype.ply:4: PLY header: unknown property type 'flot'"));
     CHECK(has(load_error(d.write("orphan.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n")),
               "orphan.ply:3: PLY header: a property before any element"));
+    // And a hang (fuzz_ply): "end_header" followed by a byte other than a line end.
+    CHECK(has(load_error(d.write("endhdr.ply", ply_header("ascii", 3, 1, false).substr(0, 143) + "end_header\xd2" "0 0 0\n")),
+              "endhdr.ply: PLY header: end_header must be a line of its own"));
     // The same faces in OFF: counted against the header too.
     e = load_error(d.write("range.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 9\n"));
     CHECK(has(e, "range.off: 1 of 2 faces could not be read"));

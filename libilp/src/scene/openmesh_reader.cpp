@@ -142,7 +142,11 @@ long long check_header(const std::string& path, const std::string& ext, const st
             throw Error(path, 1, "not a PLY file (no 'ply' magic line)");
         size_t end = data.find("end_header");
         if (end == std::string::npos) throw Error(path, 0, "PLY header has no end_header");
-        if (data[end - 1] != '\n') throw Error(path, 0, "PLY header: end_header must start a line");
+        // OpenMesh loops forever on "end_header" followed by anything but a line end (fuzz_ply).
+        const size_t after = end + std::strlen("end_header");
+        if (data[end - 1] != '\n' || after >= data.size() ||
+            !(data[after] == '\n' || (data[after] == '\r' && after + 1 < data.size() && data[after + 1] == '\n')))
+            throw Error(path, 0, "PLY header: end_header must be a line of its own");
         validate_ply_header(path, std::string_view(data).substr(0, end));
         bool binary = false, format = false;
         int line = 0;
