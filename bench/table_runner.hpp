@@ -31,7 +31,7 @@ namespace ilp::bench {
 
 struct BenchSettings {
     int sensors = 500;           // paper scale
-    size_t cells = 10000;
+    size_t cells = 20000;        // the library default (CandidateOptions::target_count)
     int gi_sensors = 200;        // pathtrace rows
     size_t gi_cells = 4000;
     int gi_samples = 16;
