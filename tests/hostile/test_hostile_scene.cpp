@@ -236,6 +236,8 @@ TEST_CASE("hostile: truncated, out-of-range and garbage PLY files are refused, n
     // And a hang (fuzz_ply): "end_header" followed by a byte other than a line end.
     CHECK(has(load_error(d.write("endhdr.ply", ply_header("ascii", 3, 1, false).substr(0, 143) + "end_header\xd2" "0 0 0\n")),
               "endhdr.ply: PLY header: end_header must be a line of its own"));
+    CHECK(has(load_error(d.write("version.ply", "ply\nformat ascii '1.0\nelement vertex 0\nend_header\n")),
+              "version.ply:2: PLY header: the format version ''1.0' is not a number (expected 1.0)"));
     // The same faces in OFF: counted against the header too.
     e = load_error(d.write("range.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 9\n"));
     CHECK(has(e, "range.off: 1 of 2 faces could not be read"));
@@ -298,5 +300,5 @@ TEST_CASE("hostile: candidate grids over absurd extents are refused with the cou
     CHECK(has(error_of([&] { ilp::CandidateSet::build(s, sensors, o); }), "wide: candidates: a cell size of 0.001 gives"));
     o.cell_size = 0;
     o.box = ilp::Bounds{{0, 0, 0}, {1e30f, 1e30f, 1e30f}};
-    CHECK(has(error_of([&] { ilp::CandidateSet::build(s, sensors, o); }), "wide: candidates: the box"));
+    CHECK(has(error_of([&] { ilp::CandidateSet::build(s, sensors, o); }), "wide: candidates: the candidate box reaches beyond +-1e18 scene units"));
 }

@@ -107,7 +107,12 @@ void validate_ply_header(const std::string& path, std::string_view header) {
         };
         if (k == "format") {
             s.token();
-            s.token();
+            // OpenMesh reads the version with a stream and loops forever when it is no number
+            // (fuzz_ply: "format ascii '1.0").
+            float version = 0;
+            std::string_view v = s.token();
+            if (!parse_float(v, version) || !std::isfinite(version))
+                throw Error(path, l, "PLY header: the format version '" + std::string(v) + "' is not a number (expected 1.0)");
             done("format");
         } else if (k == "element") {
             if (s.token().empty() || s.token().empty()) throw Error(path, l, "PLY header: 'element' needs a name and a count");
