@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "solver/kernels.hpp"
+#include "solver/nelder_mead.hpp"
 #include "solver/nnls.hpp"
 
 namespace ilp::solver {
@@ -219,68 +220,14 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
             progress.report("refine", double(sweep * k + l) / double(total_steps));
             // Simplex: the light and three points one cell away along the axes (mirrored when
             // the first choice is not admissible).
-            std::array<Vec3, 4> v;
-            std::array<double, 4> f;
             std::vector<Rgb3> gl;
             Rgb3 bl;
-            v[0] = st.pos[l];
-            f[0] = current;
-            for (int d = 0; d < 3; ++d) {
-                Vec3 p = st.pos[l];
-                p[d] += step;
-                if (!candidates.admissible(p)) p[d] -= 2 * step;
-                v[d + 1] = p;
-                f[d + 1] = evaluate(l, p, gl, bl);
-            }
-            size_t evals = 3;
-            while (evals < options.evaluations_per_light) {
-                std::array<int, 4> order = {0, 1, 2, 3};
-                std::sort(order.begin(), order.end(), [&](int x, int y) { return f[x] < f[y] || (f[x] == f[y] && x < y); });
-                std::array<Vec3, 4> vs;
-                std::array<double, 4> fs;
-                for (int i = 0; i < 4; ++i) {
-                    vs[i] = v[order[i]];
-                    fs[i] = f[order[i]];
-                }
-                v = vs;
-                f = fs;
-                double size = 0;
-                for (int i = 1; i < 4; ++i) size = std::max(size, double(length(v[i] - v[0])));
-                if (size < 0.01 * step || (std::isfinite(f[3]) && f[3] - f[0] <= 1e-7 * std::max(f[0], 1e-12))) break;
-                Vec3 centroid = (v[0] + v[1] + v[2]) / 3.0f;
-                auto at = [&](float t) { return centroid + (centroid - v[3]) * t; };
-                Vec3 xr = at(1.0f);
-                double fr = evaluate(l, xr, gl, bl);
-                ++evals;
-                if (fr < f[0]) {
-                    Vec3 xe = at(2.0f);
-                    double fe = evaluate(l, xe, gl, bl);
-                    ++evals;
-                    if (fe < fr) { v[3] = xe; f[3] = fe; } else { v[3] = xr; f[3] = fr; }
-                } else if (fr < f[2]) {
-                    v[3] = xr;
-                    f[3] = fr;
-                } else {
-                    Vec3 xc = fr < f[3] ? at(0.5f) : at(-0.5f);
-                    double fc = evaluate(l, xc, gl, bl);
-                    ++evals;
-                    if (fc < std::min(fr, f[3])) {
-                        v[3] = xc;
-                        f[3] = fc;
-                    } else {
-                        for (int i = 1; i < 4; ++i) {
-                            v[i] = v[0] + (v[i] - v[0]) * 0.5f;
-                            f[i] = evaluate(l, v[i], gl, bl);
-                            ++evals;
-                        }
-                    }
-                }
-            }
-            size_t best = 0;
-            for (size_t i = 1; i < 4; ++i)
-                if (f[i] < f[best]) best = i;
-            if (f[best] < current) {
-                Vec3 p = v[best];
+            const NelderMeadResult nm = nelder_mead_3d(
+                st.pos[l], current, step, options.evaluations_per_light,
+                [&](Vec3 p) { return evaluate(l, p, gl, bl); },
+                [&](Vec3 p) { return candidates.admissible(p); });
+            if (nm.value < current) {
+                Vec3 p = nm.best;
                 estimator.estimate(&p, 1, 0, ns, column.data(), nullptr);
                 ++out.estimator_calls;
                 st.pos[l] = p;

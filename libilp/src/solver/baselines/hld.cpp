@@ -45,6 +45,7 @@
 #include "ilp/error.hpp"
 #include "solver/baselines/baselines.hpp"
 #include "solver/kernels.hpp"
+#include "solver/nelder_mead.hpp"
 #include "solver/nnls.hpp"
 
 namespace ilp::solver::baselines {
@@ -414,72 +415,16 @@ private:
     double error_ = 0;
 };
 
-// Nelder-Mead on one light's position (standard coefficients: reflect 1, expand 2, contract
-// 1/2, shrink 1/2), starting from a right-angled simplex of edge `step`.
+// Nelder-Mead on one light's position, starting from a right-angled simplex of edge `step`.
 void simplex_light(CutState& st, size_t l, float step, size_t budget, std::vector<float>& scratch,
                    const CandidateSet& candidates) {
-    std::array<Vec3, 4> v;
-    std::array<double, 4> f;
-    v[0] = st.lights()[l].position;
-    f[0] = st.error();
-    size_t evals = 0;
-    for (int d = 0; d < 3; ++d) {
-        Vec3 p = v[0];
-        p[d] += step;
-        if (!candidates.admissible(p)) p[d] -= 2 * step;
-        v[size_t(d) + 1] = p;
-        f[size_t(d) + 1] = st.try_move(l, p, scratch);
-        ++evals;
-    }
-    while (evals < budget) {
-        std::array<size_t, 4> order = {0, 1, 2, 3};
-        std::sort(order.begin(), order.end(), [&](size_t x, size_t y) { return f[x] < f[y] || (f[x] == f[y] && x < y); });
-        std::array<Vec3, 4> vs;
-        std::array<double, 4> fs;
-        for (size_t i = 0; i < 4; ++i) {
-            vs[i] = v[order[i]];
-            fs[i] = f[order[i]];
-        }
-        v = vs;
-        f = fs;
-        double size = 0;
-        for (size_t i = 1; i < 4; ++i) size = std::max(size, double(length(v[i] - v[0])));
-        if (size < 0.01 * step || (std::isfinite(f[3]) && f[3] - f[0] <= 1e-7 * std::max(f[0], 1e-12))) break;
-        const Vec3 centroid = (v[0] + v[1] + v[2]) / 3.0f;
-        auto at = [&](float t) { return centroid + (centroid - v[3]) * t; };
-        const Vec3 xr = at(1.0f);
-        const double fr = st.try_move(l, xr, scratch);
-        ++evals;
-        if (fr < f[0]) {
-            const Vec3 xe = at(2.0f);
-            const double fe = st.try_move(l, xe, scratch);
-            ++evals;
-            if (fe < fr) { v[3] = xe; f[3] = fe; } else { v[3] = xr; f[3] = fr; }
-        } else if (fr < f[2]) {
-            v[3] = xr;
-            f[3] = fr;
-        } else {
-            const Vec3 xc = fr < f[3] ? at(0.5f) : at(-0.5f);
-            const double fc = st.try_move(l, xc, scratch);
-            ++evals;
-            if (fc < std::min(fr, f[3])) {
-                v[3] = xc;
-                f[3] = fc;
-            } else {
-                for (size_t i = 1; i < 4; ++i) {
-                    v[i] = v[0] + (v[i] - v[0]) * 0.5f;
-                    f[i] = st.try_move(l, v[i], scratch);
-                    ++evals;
-                }
-            }
-        }
-    }
-    size_t best = 0;
-    for (size_t i = 1; i < 4; ++i)
-        if (f[i] < f[best]) best = i;
-    if (best != 0 && f[best] < st.error()) {
-        st.try_move(l, v[best], scratch);  // scratch <- the winner's column
-        st.move(l, v[best], scratch);
+    const NelderMeadResult nm = nelder_mead_3d(
+        st.lights()[l].position, st.error(), step, budget,
+        [&](Vec3 p) { return st.try_move(l, p, scratch); },
+        [&](Vec3 p) { return candidates.admissible(p); });
+    if (nm.index != 0 && nm.value < st.error()) {
+        st.try_move(l, nm.best, scratch);  // scratch <- the winner's column
+        st.move(l, nm.best, scratch);
     }
 }
 

@@ -1,0 +1,27 @@
+// One light's 3-D Nelder-Mead, shared by the coverage refinement (refine.cpp) and the HLD
+// baseline (baselines/hld.cpp), so the two methods differ only in their objectives.
+#pragma once
+#include <cstddef>
+#include <functional>
+
+#include "ilp/math.hpp"
+
+namespace ilp::solver {
+
+struct NelderMeadResult {
+    Vec3 best;            // the lowest vertex of the final simplex (first one on ties)
+    double value;         // its objective value
+    size_t index;         // its slot in the final simplex; 0 may still be a moved vertex
+    size_t evaluations;   // objective calls, the three initial ones included
+};
+
+// Standard coefficients (reflect 1, expand 2, contract 1/2, shrink 1/2), starting from a
+// right-angled simplex of edge `step` at `start` (an axis step is mirrored when the first
+// choice is not admissible). `start_value` is objective(start), known to the caller. Stops once
+// `budget` objective calls are spent, the simplex shrinks below 1 % of `step`, or its values
+// agree to a relative 1e-7.
+NelderMeadResult nelder_mead_3d(Vec3 start, double start_value, float step, size_t budget,
+                                const std::function<double(Vec3)>& objective,
+                                const std::function<bool(Vec3)>& admissible);
+
+}  // namespace ilp::solver
