@@ -7,7 +7,7 @@
 #   BUILD_DIR=... JOBS=... scripts/sanitize.sh
 #   scripts/sanitize.sh -R 'hostile'    extra arguments go to ctest (e.g. a subset)
 #
-# The OpenCL tests are excluded: PoCL compiles kernels with its bundled LLVM at run time, which
+# Tests whose name mentions OpenCL are excluded: PoCL compiles kernels with its bundled LLVM at run time, which
 # under ASan costs minutes per kernel build and reports allocations inside libLLVM/libpocl that
 # we cannot fix; the OpenCL plugin's host code is still built with the sanitizers, and its own
 # conformance job runs without them. Set ILP_SANITIZE_OPENCL=1 to include them anyway.
@@ -24,12 +24,21 @@ built=$(date +%s)
 
 # detect_leaks=1: libilp's own allocations must all be freed. The CLI runs that the tests spawn
 # inherit these variables, so they are checked too.
+#
+# The one third-party leak: every PluginRegistry scan loads estimator_opencl.so, whose OpenCL ICD
+# loader (libOpenCL.so.1, ocl-icd) keeps its vendor list for the life of the process and never
+# frees it; when the plugin is unloaded the loader goes with it, the list becomes unreachable and
+# LeakSanitizer reports 77 bytes in 3 blocks from "<unknown module>", which no suppression can
+# name. Preloading the loader keeps it resident (as in any real host), so its list stays
+# reachable and any leak that remains is ours, with symbols.
+icd=$(ldconfig -p | grep -o '/[^ ]*libOpenCL\.so\.1$' | head -1 || true)
+if [[ -n "$icd" ]]; then export LD_PRELOAD="$icd${LD_PRELOAD:+:$LD_PRELOAD}"; fi
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 
 exclude=()
-if [[ "${ILP_SANITIZE_OPENCL:-0}" != 1 ]]; then exclude=(-E '^opencl:'); fi
+if [[ "${ILP_SANITIZE_OPENCL:-0}" != 1 ]]; then exclude=(-E 'opencl'); fi
 cd "$BUILD_DIR"
 status=0
 ctest --output-on-failure -j"$JOBS" --timeout 1800 "${exclude[@]}" "$@" || status=$?
