@@ -32,7 +32,9 @@ built=$(date +%s)
 # name. Preloading the loader keeps it resident (as in any real host), so its list stays
 # reachable and any leak that remains is ours, with symbols.
 icd=$(ldconfig -p | grep -o '/[^ ]*libOpenCL\.so\.1$' | head -1 || true)
-if [[ -n "$icd" ]]; then export LD_PRELOAD="$icd${LD_PRELOAD:+:$LD_PRELOAD}"; fi
+# The ASan runtime must come first in the preload list (ASan refuses to start otherwise).
+asan_rt=$(${CXX:-c++} -print-file-name=libasan.so)
+if [[ -n "$icd" ]]; then export LD_PRELOAD="$asan_rt:$icd${LD_PRELOAD:+:$LD_PRELOAD}"; fi
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
