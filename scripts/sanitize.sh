@@ -34,7 +34,8 @@ built=$(date +%s)
 icd=$(ldconfig -p | grep -o '/[^ ]*libOpenCL\.so\.1$' | head -1 || true)
 # The ASan runtime must come first in the preload list (ASan refuses to start otherwise).
 asan_rt=$(${CXX:-c++} -print-file-name=libasan.so)
-if [[ -n "$icd" ]]; then export LD_PRELOAD="$asan_rt:$icd${LD_PRELOAD:+:$LD_PRELOAD}"; fi
+preload=${LD_PRELOAD:-}
+if [[ -n "$icd" ]]; then preload="$asan_rt:$icd${preload:+:$preload}"; fi
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
@@ -43,7 +44,8 @@ exclude=()
 if [[ "${ILP_SANITIZE_OPENCL:-0}" != 1 ]]; then exclude=(-E 'opencl'); fi
 cd "$BUILD_DIR"
 status=0
-ctest --output-on-failure -j"$JOBS" --timeout 1800 "${exclude[@]}" "$@" || status=$?
+# Only the test run gets the preload: this script's own tools (date) are no ASan programs.
+LD_PRELOAD="$preload" ctest --output-on-failure -j"$JOBS" --timeout 1800 "${exclude[@]}" "$@" || status=$?
 done_at=$(date +%s)
 echo "sanitize: build $((built - start)) s, tests $((done_at - built)) s (build dir $BUILD_DIR)"
 exit $status
