@@ -159,9 +159,8 @@ TEST_CASE("hostile: ilp contributions refuses a matrix over the memory budget, w
     CHECK(!has(r.out, "matrix:"));  // refused before computing
 }
 
-// `ilp solve` has no --memory-budget option (cli/solve.cpp passes default ContributionOptions),
-// although the refusal it prints names that option. Skipped until solve.cpp adds it.
-TEST_CASE("hostile: ilp solve refuses a matrix over --memory-budget" * doctest::skip()) {
+// The refusal names --memory-budget, so `ilp solve` must take it (as `ilp contributions` does).
+TEST_CASE("hostile: ilp solve refuses a matrix over --memory-budget") {
     Room d;
     const CliResult r = run_cli(d.path, "solve " + d.sg() + " --candidates 2000 --min-distance-goal 0.3 --memory-budget 0.000001 --out r.json");
     CHECK(r.status == 1);

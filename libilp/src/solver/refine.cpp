@@ -136,8 +136,8 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
             State trial_state = st;
             bool ok = true;
             for (size_t l = 0; l < k && ok; ++l) {
-                Vec3 step(float(delta[Eigen::Index(3 * l)]), float(delta[Eigen::Index(3 * l + 1)]),
-                          float(delta[Eigen::Index(3 * l + 2)]));
+                Vec3 step{float(delta[Eigen::Index(3 * l)]), float(delta[Eigen::Index(3 * l + 1)]),
+                          float(delta[Eigen::Index(3 * l + 2)])};
                 float len = length(step);
                 if (!(len < 1e30f)) { ok = false; break; }
                 if (len > h) step = step * (h / len);  // trust region: at most one cell per step
