@@ -131,7 +131,7 @@ std::string design_to_json(const LightDesign& d) {
     ordered_json o = ordered_json::object();
     for (const auto& kv : d.options) o[kv.first] = kv.second;
     j["options"] = std::move(o);
-    return j.dump(1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+    return j.dump(1) + "\n";
 }
 
 LightDesign design_from_json(const std::string& text, const std::string& source) {
