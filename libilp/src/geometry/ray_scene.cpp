@@ -233,25 +233,12 @@ std::optional<RayHit> RayScene::intersect(Vec3 o, Vec3 d, float t_near, float t_
     return RayHit{rh.ray.tfar, impl_->triangle_of(rh.hit.primID), rh.hit.u, rh.hit.v};
 }
 
-std::optional<ClosestPoint> RayScene::closest(Vec3 p, float max_distance) const {
-    if (impl_->indices.empty()) return std::nullopt;
-    RTCPointQuery q;
-    q.x = p.x; q.y = p.y; q.z = p.z;
-    q.time = 0;
-    q.radius = max_distance;
-    RTCPointQueryContext ctx;
-    rtcInitPointQueryContext(&ctx);
-    PointQueryState st;
-    st.positions = impl_->positions.data();
-    st.indices = impl_->indices.data();
-    st.stop_at_first = false;
-    rtcPointQuery(impl_->scene, &q, &ctx, point_query_callback, &st);
-    if (!st.found) return std::nullopt;
-    return ClosestPoint{st.best, impl_->triangle_of(st.prim), st.point};
-}
+namespace {
 
-bool RayScene::within(Vec3 p, float radius) const {
-    if (impl_->indices.empty() || !(radius >= 0)) return false;
+// One point query for both closest() and within(): they differ only in whether the first
+// triangle inside the radius ends the search.
+PointQueryState run_point_query(RTCScene scene, const Vec3* positions, const uint32_t* indices, Vec3 p,
+                                float radius, bool stop_at_first) {
     RTCPointQuery q;
     q.x = p.x; q.y = p.y; q.z = p.z;
     q.time = 0;
@@ -259,11 +246,26 @@ bool RayScene::within(Vec3 p, float radius) const {
     RTCPointQueryContext ctx;
     rtcInitPointQueryContext(&ctx);
     PointQueryState st;
-    st.positions = impl_->positions.data();
-    st.indices = impl_->indices.data();
-    st.stop_at_first = true;
-    rtcPointQuery(impl_->scene, &q, &ctx, point_query_callback, &st);
-    return st.found;
+    st.positions = positions;
+    st.indices = indices;
+    st.stop_at_first = stop_at_first;
+    rtcPointQuery(scene, &q, &ctx, point_query_callback, &st);
+    return st;
+}
+
+}  // namespace
+
+std::optional<ClosestPoint> RayScene::closest(Vec3 p, float max_distance) const {
+    if (impl_->indices.empty()) return std::nullopt;
+    const PointQueryState st = run_point_query(impl_->scene, impl_->positions.data(), impl_->indices.data(), p,
+                                               max_distance, false);
+    if (!st.found) return std::nullopt;
+    return ClosestPoint{st.best, impl_->triangle_of(st.prim), st.point};
+}
+
+bool RayScene::within(Vec3 p, float radius) const {
+    if (impl_->indices.empty() || !(radius >= 0)) return false;
+    return run_point_query(impl_->scene, impl_->positions.data(), impl_->indices.data(), p, radius, true).found;
 }
 
 }  // namespace geometry
