@@ -61,8 +61,13 @@ static int run_solve(const std::vector<std::string>& args) {
         throw UsageError("--lights exceeds --max-lights");
     if (o.mutation_candidates == 0) throw UsageError("--mutation-candidates must be at least 1");
     std::vector<std::string> inputs = {scene_args.path, goal_args.path};
-    if (!out_path.empty() && (out_path == scene_args.path || out_path == goal_args.path))
-        throw UsageError("--out would overwrite an input file (" + out_path + ")");
+    if (!out_path.empty()) {
+        // Fail in a second, not after the solve: the path itself, and the names the design records.
+        check_output_path(out_path, inputs);
+        LightDesign probe;
+        probe.options = {{"scene", scene_args.path}, {"goal", goal_args.path}};
+        (void)design_to_json(probe);
+    }
 
     const auto t0 = std::chrono::steady_clock::now();
     const Scene scene = load_scene(scene_args);

@@ -62,7 +62,8 @@ TEST_CASE("hostile: usage errors exit 2 naming the option, before reading any fi
         {"solve --scene room.obj --goal goal.json --lights 5 --max-lights 2", "--lights exceeds --max-lights"},
         {"solve --scene room.obj --goal goal.json --eps-opt 0", "--eps-opt must be a fraction in (0, 1]"},
         {"solve --scene room.obj --goal goal.json --eps-opt nan", "--eps-opt must be a fraction in (0, 1]"},
-        {"solve --scene room.obj --goal goal.json --sensors -3", "--sensors must be >= 0"},
+        {"solve --scene room.obj --goal goal.json --sensors -3", "--sensors must lie in 0 .. 10000000"},
+        {"sensors --scene room.obj --goal goal.json --sensors 10000001", "--sensors must lie in 0 .. 10000000"},
         {"solve --scene room.obj --goal goal.json --sensors 1000000000000", "the argument ('1000000000000') for option '--sensors' is invalid"},
         {"solve --scene room.obj --goal goal.json --candidates 1e12", "the argument ('1e12') for option '--candidates' is invalid"},
         {"contributions --scene room.obj --goal goal.json --cell-size nan", "--cell-size must be >= 0"},
@@ -119,8 +120,9 @@ TEST_CASE("hostile: --out never overwrites an input, however it is spelled") {
     for (const char* out : spellings) {
         CAPTURE(out);
         CliResult r = run_cli(d.path, "solve " + d.sg() + " --candidates 300 --sensors 20 --min-distance-goal 0.3 --sweeps 1 --out " + out);
-        CHECK(r.status != 0);
-        CHECK((has(r.err, "--out would overwrite an input file") || has(r.err, "refusing to overwrite an input file")));
+        CHECK(r.status == 1);
+        CHECK(has(r.err, "refusing to overwrite an input file with an output"));
+        CHECK(!has(r.err, "candidates (cell"));  // refused before any sensor or candidate was made
         r = run_cli(d.path, "sensors " + d.sg() + " --out " + out);
         CHECK(r.status == 2);
         CHECK(has(r.err, "is an input file; refusing to overwrite it"));
@@ -130,6 +132,22 @@ TEST_CASE("hostile: --out never overwrites an input, however it is spelled") {
     CHECK(fs::is_symlink(d.file("link.json")));
     std::vector<std::string> expected = {"goal.json", "link.json", "room.mtl", "room.obj", "sub"};
     CHECK(d.entries() == expected);
+}
+
+TEST_CASE("hostile: a scene path that is not UTF-8 is refused before the solve, not after") {
+    Room d;
+    // A Latin-1 file name: valid for the file system, not for the JSON design that records it.
+    fs::copy_file(d.file("room.obj"), d.file("r\xe9sidence.obj"));
+    CliResult r = run_cli(d.path, "solve --scene r\xe9sidence.obj --goal goal.json --candidates 300 --sensors 20 "
+                                  "--min-distance-goal 0.3 --sweeps 1 --out result.json");
+    CHECK(r.status == 1);
+    CHECK(has(r.err, "design: options.scene is not valid UTF-8 (byte 0xE9 at offset 1)"));
+    CHECK(!has(r.err, "candidates (cell"));
+    CHECK(!fs::exists(d.file("result.json")));
+    // Without --out nothing records the name, and the solve runs.
+    r = run_cli(d.path, "solve --scene r\xe9sidence.obj --goal goal.json --candidates 300 --sensors 20 "
+                        "--min-distance-goal 0.3 --sweeps 1");
+    CHECK(r.status == 0);
 }
 
 TEST_CASE("hostile: a failed solve leaves an existing result untouched") {

@@ -125,19 +125,21 @@ TEST_CASE("hostile: a serialiser that throws leaves the old output and no tempor
     CHECK(d.entries() == std::vector<std::string>{"result.json"});
 }
 
-// design_to_json (libilp/src/output/design_json.cpp) lets nlohmann's type_error 316 ("invalid
-// UTF-8 byte") escape, which the CLI reports as "internal error" (exit 3) after a whole solve.
-// Skipped until the fix lands (dump with error_handler_t::replace, or rethrow as ilp::Error).
-TEST_CASE("hostile: a non-UTF-8 name in a design is written or refused as an ilp::Error" * doctest::skip()) {
+TEST_CASE("hostile: a non-UTF-8 name in a design is refused as an ilp::Error naming the field") {
     TempDir d;
     ilp::LightDesign bad = small_design();
     bad.options.emplace_back("scene", "/data/r\xe9sidence.obj");
-    try {
-        ilp::write_design_json(d.file("r.json"), bad);
-        CHECK(has(slurp(d.file("r.json")), "/data/r"));
-    } catch (const ilp::Error& e) {
-        CHECK(has(e.what(), "UTF-8"));
-    } catch (const std::exception& e) {
-        FAIL_CHECK("not an ilp::Error: " << e.what());
+    CHECK(has(error_of([&] { ilp::write_design_json(d.file("r.json"), bad); }),
+              "design: options.scene is not valid UTF-8 (byte 0xE9 at offset 7)"));
+    CHECK(d.entries().empty());
+    // Valid multi-byte UTF-8 passes through; overlong and surrogate encodings do not.
+    ilp::LightDesign good = small_design();
+    good.options.emplace_back("scene", "/data/r\xc3\xa9sidence \xe2\x82\xac \xf0\x9f\x92\xa1.obj");
+    ilp::write_design_json(d.file("ok.json"), good);
+    CHECK(has(slurp(d.file("ok.json")), "/data/r\xc3\xa9sidence"));
+    for (const char* s : {"\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "abc\xe2\x82"}) {
+        ilp::LightDesign b2 = small_design();
+        b2.method = s;
+        CHECK(has(error_of([&] { ilp::design_to_json(b2); }), "design: method is not valid UTF-8"));
     }
 }

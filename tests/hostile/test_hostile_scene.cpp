@@ -280,14 +280,10 @@ TEST_CASE("hostile: a huge but legal scene gives normals, areas and a refused fi
     CHECK(has(error_of([&] { ilp::CandidateSet::build(s, sensors, o); }), "cells; use a larger cell_size"));
 }
 
-// Two holes in CandidateSet::build (libilp/src/candidates/candidate_set.cpp), fixed by its owner:
-//  - a cell count per axis above 2^63 overflows std::llround (undefined; on x86 it yields
-//    LLONG_MIN, clamped to 1 cell per axis), so a 1e-3 grid over 2e17 units silently becomes one
-//    candidate instead of being refused;
-//  - an explicit box beyond Embree's +-1.8e18 ray range reaches rtcOccluded with invalid rays
-//    (an assertion abort in Embree's own checks).
-// Skipped until the fix lands: the box case aborts the test process.
-TEST_CASE("hostile: candidate grids over absurd extents are refused with the count" * doctest::skip()) {
+// A cell count per axis above 2^63 must be refused before any integer conversion (llround would
+// overflow and clamp to one cell); a box beyond Embree's +-1.8e18 ray range must be refused
+// before a ray is traced.
+TEST_CASE("hostile: candidate grids over absurd extents are refused with the count") {
     const float h = 1e17f;
     Scene s = Scene::from_triangles({{-h, 0, -h}, {h, 0, -h}, {h, 0, h}, {-h, 0, h}},
                                     {{{0, 3, 2}, 0, 0}, {{0, 2, 1}, 0, 0}}, {}, {}, {}, ilp::UpAxis::Y, "wide");

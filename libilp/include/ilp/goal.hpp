@@ -30,6 +30,10 @@ struct GroundTruthLight {
 };
 
 struct Goal {
+    // The most sensors a goal may ask for (in all, and per region): 10 M sensors already make a
+    // 400 MB sensor set and a contribution matrix no budget holds.
+    static constexpr int kMaxSensors = 10000000;
+
     GoalKind kind = GoalKind::Regions;
     std::string unit = "W/m^2";      // unit of every target; lights come out in the matching flux unit
     std::vector<GoalRegion> regions; // for painted / ground-truth goals: where sensors go (targets unused)

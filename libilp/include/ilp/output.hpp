@@ -14,6 +14,11 @@ namespace ilp {
 void write_file_atomic(const std::string& path, const std::string& content,
                        const std::vector<std::string>& protected_inputs = {});
 
+// The checks write_file_atomic makes before writing (not an input — also through a link —, not
+// a folder, its folder exists), on their own: a caller runs them before a long computation so
+// a bad output path fails in a second, not after the solve.
+void check_output_path(const std::string& path, const std::vector<std::string>& protected_inputs = {});
+
 // Sensors as a coloured PLY point cloud: position, normal and one RGB value per sensor
 // (e.g. the target, the result, or the error), tone-mapped to 8 bits by dividing by `scale`
 // (0 = the maximum value).

@@ -97,9 +97,9 @@ bool sees_a_sensor(const geometry::RayScene& rays, const SensorSet& sensors, Vec
     return filled > 0 && rays.occluded_from(p, batch, filled, eps) != (1u << filled) - 1;
 }
 
-std::string fmt(float v) {
+std::string fmt(double v) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", double(v));
+    std::snprintf(buf, sizeof buf, "%g", v);
     return buf;
 }
 
@@ -195,6 +195,14 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
     auto rays = std::make_shared<geometry::RayScene>(scene);
     constraint->rays = rays;
 
+    if (o.box) {
+        // Embree's rays are valid within about +-1.8e18; the same bound the scene loader uses.
+        constexpr float kMaxCoordinate = 1e18f;
+        for (int a = 0; a < 3; ++a)
+            if (!std::isfinite(o.box->lo[a]) || !std::isfinite(o.box->hi[a]) || std::fabs(o.box->lo[a]) > kMaxCoordinate ||
+                std::fabs(o.box->hi[a]) > kMaxCoordinate)
+                bad("the candidate box reaches beyond +-1e18 scene units (or is not finite); give a box inside the scene");
+    }
     Bounds domain = o.box ? *o.box : scene.bounds();
     if (!o.box && !o.mounting) {
         domain.lo = domain.lo + Vec3(1, 1, 1) * o.min_distance_geometry;
@@ -208,14 +216,16 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         if (!(volume > 0)) bad("the candidate domain is flat; give a box or a cell_size");
         cell = float(std::cbrt(volume / double(o.target_count)));
     }
-    int64_t n[3];
-    for (int a = 0; a < 3; ++a) {
-        // Rounded, and centred in the domain, so every centre lies inside it (see grid below).
-        n[a] = std::max<int64_t>(1, int64_t(std::llround(double(ext[a]) / cell)));
-    }
-    if (double(n[0]) * double(n[1]) * double(n[2]) > double(kMaxCells))
-        bad("a cell size of " + fmt(cell) + " gives " + fmt(float(double(n[0]) * n[1] * n[2])) +
+    if (!(cell > 0) || !std::isfinite(cell)) bad("the cell size " + fmt(cell) + " is not a positive finite number");
+    // Counts in double first: an absurd extent / cell ratio must be refused, not overflow int64.
+    double nd[3];
+    for (int a = 0; a < 3; ++a) nd[a] = std::max(1.0, std::round(double(ext[a]) / double(cell)));
+    if (nd[0] * nd[1] * nd[2] > double(kMaxCells))
+        bad("a cell size of " + fmt(cell) + " gives " + fmt(nd[0] * nd[1] * nd[2]) +
             " cells; use a larger cell_size or a smaller target_count");
+    int64_t n[3];
+    // Rounded, and centred in the domain, so every centre lies inside it (see grid below).
+    for (int a = 0; a < 3; ++a) n[a] = int64_t(nd[a]);
     CellGrid& grid = constraint->cells;
     grid.cell = cell;
     for (int a = 0; a < 3; ++a) {
@@ -252,8 +262,10 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         }
         geometry::AreaTable table = geometry::area_table(scene, tris);
         if (table.triangles.empty()) bad("the mounting selector selects no triangles");
-        size_t count = size_t(std::max(1.0, std::round(table.total() / (double(cell) * cell))));
-        if (count > kMaxCells) bad("the mounting surfaces would hold " + std::to_string(count) + " candidates; use a larger cell_size");
+        double count_d = std::max(1.0, std::round(table.total() / (double(cell) * cell)));
+        if (!(count_d <= double(kMaxCells)))
+            bad("the mounting surfaces would hold " + fmt(count_d) + " candidates; use a larger cell_size");
+        size_t count = size_t(count_d);
         geometry::Random rng(geometry::stream_seed(0x6D6F756E74ull, 0));  // "mount": fixed, reproducible
         auto samples = geometry::sample_area(scene, table, count, rng);
         goal_detail::SideResolver sides(scene, *o.mounting);
@@ -268,13 +280,15 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         }
         out.domain_ = loose;
         constraint->domain = loose;
+        double md[3];
+        for (int a = 0; a < 3; ++a) md[a] = std::ceil(double(loose.extent()[a]) / cell) + 1;
+        if (!(md[0] * md[1] * md[2] <= double(kMaxCells)))
+            bad("the mounting domain needs too many cells of size " + fmt(cell) + "; use a larger cell_size");
         for (int a = 0; a < 3; ++a) {
-            n[a] = int64_t(std::ceil(double(loose.extent()[a]) / cell)) + 1;
+            n[a] = int64_t(md[a]);
             grid.n[a] = n[a];
             grid.origin[a] = loose.lo[a] - 0.5f * cell;
         }
-        if (double(n[0]) * double(n[1]) * double(n[2]) > double(kMaxCells))
-            bad("the mounting domain needs too many cells of size " + fmt(cell) + "; use a larger cell_size");
         // Lights sit mounting_offset off the surface; keep them off every surface by a margin
         // below that, whatever min_distance_geometry says, or the filter would undo the mounting.
         constraint->free_distance = std::min(o.min_distance_geometry, 0.5f * o.mounting_offset);

@@ -59,7 +59,7 @@ namespace {
 
 using nlohmann::json;
 
-constexpr long long kMaxSensors = 10000000;
+constexpr long long kMaxSensors = Goal::kMaxSensors;
 
 class Parser {
 public:

@@ -60,6 +60,9 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal) {
                     "a painted goal needs a scene with vertex colours, and " + scene.source() +
                         " has none (export the mesh with per-vertex colours, e.g. PLY or OBJ 'v x y z r g b')");
     if (goal.regions.empty()) throw Error(goal.source, 0, "the goal has no regions");
+    if (goal.sensor_count < 1 || goal.sensor_count > Goal::kMaxSensors)
+        throw Error(goal.source, 0, "sensors: " + std::to_string(goal.sensor_count) + " is not in 1 .. " +
+                                        std::to_string(Goal::kMaxSensors));
     if (!(goal.offset >= 0) || !std::isfinite(goal.offset)) throw Error(goal.source, 0, "offset must be finite and >= 0");
 
     const auto& colors = scene.vertex_colors();

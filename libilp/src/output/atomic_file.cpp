@@ -22,8 +22,7 @@ static bool same_file(const std::string& a, const std::string& b) {
     return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
 }
 
-void write_file_atomic(const std::string& path, const std::string& content,
-                       const std::vector<std::string>& protected_inputs) {
+void check_output_path(const std::string& path, const std::vector<std::string>& protected_inputs) {
     if (path.empty()) throw Error("output path is empty");
     for (const auto& input : protected_inputs)
         if (!input.empty() && same_file(path, input))
@@ -33,6 +32,13 @@ void write_file_atomic(const std::string& path, const std::string& content,
     if (fs::is_directory(target, ec)) throw Error(path, 0, "output path is a directory");
     fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
     if (!fs::is_directory(dir, ec)) throw Error(path, 0, "output folder does not exist");
+}
+
+void write_file_atomic(const std::string& path, const std::string& content,
+                       const std::vector<std::string>& protected_inputs) {
+    check_output_path(path, protected_inputs);
+    fs::path target(path);
+    fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
 
     std::string tmpl = (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
     std::vector<char> name(tmpl.begin(), tmpl.end());

@@ -11,6 +11,7 @@
 //     "options": { "name": "value", ... } }
 //
 // Floats are written with enough digits to read back bit-identical.
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -93,9 +94,48 @@ std::vector<Light> read_lights(const json& j, const std::string& source, const s
     return out;
 }
 
+// Offset of the first byte that breaks UTF-8 (RFC 3629: no overlongs, no surrogates, <= U+10FFFF),
+// or npos. JSON text must be UTF-8; checked here so the error names the field, not a byte index.
+size_t invalid_utf8_at(const std::string& s) {
+    const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+    const size_t n = s.size();
+    for (size_t i = 0; i < n;) {
+        const unsigned c = b[i];
+        size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+        if (len == 0 || i + len > n) return i;
+        unsigned cp = len == 1 ? c : len == 2 ? (c & 0x1F) : len == 3 ? (c & 0x0F) : (c & 0x07);
+        for (size_t k = 1; k < len; ++k) {
+            if ((b[i + k] & 0xC0) != 0x80) return i;
+            cp = (cp << 6) | (b[i + k] & 0x3F);
+        }
+        const unsigned min_cp[] = {0, 0, 0x80, 0x800, 0x10000};
+        if (cp < min_cp[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return i;
+        i += len;
+    }
+    return std::string::npos;
+}
+
+void require_utf8(const std::string& value, const std::string& field) {
+    const size_t at = invalid_utf8_at(value);
+    if (at == std::string::npos) return;
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", unsigned(static_cast<unsigned char>(value[at])));
+    throw Error("design: " + field + " is not valid UTF-8 (byte " + byte + " at offset " + std::to_string(at) +
+                                 "); a design is JSON, which must be UTF-8: rename the file or pass a UTF-8 name");
+}
+
 }  // namespace
 
 std::string design_to_json(const LightDesign& d) {
+    require_utf8(d.method, "method");
+    require_utf8(d.estimator, "estimator");
+    require_utf8(d.goal_unit, "goal_unit");
+    require_utf8(d.flux_unit, "flux_unit");
+    for (const StageTiming& s : d.timings) require_utf8(s.stage, "timings.stage");
+    for (const auto& kv : d.options) {
+        require_utf8(kv.first, "an option name");
+        require_utf8(kv.second, "options." + kv.first);
+    }
     ordered_json j;
     j["format"] = "ilp-design";
     j["version"] = 1;
