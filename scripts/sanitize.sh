@@ -18,7 +18,9 @@ BUILD_DIR=${BUILD_DIR:-build-asan}
 JOBS=${JOBS:-$(nproc)}
 
 start=$(date +%s)
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DILP_SANITIZE=ON -DILP_WERROR=ON >/dev/null
+# The bench programs are left out (the normal build compiles them with -Werror; no test runs them):
+# they are a third of the compile time.
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DILP_SANITIZE=ON -DILP_WERROR=ON -DILP_BUILD_BENCH=OFF >/dev/null
 cmake --build "$BUILD_DIR" -j"$JOBS"
 built=$(date +%s)
 
