@@ -6,6 +6,8 @@
 #include <limits>
 #include <string>
 
+#include "candidates/sensor_visibility.hpp"
+#include "geometry/random.hpp"
 #include "geometry/ray_scene.hpp"
 #include "ilp/candidates.hpp"
 #include "ilp/error.hpp"
@@ -146,6 +148,86 @@ TEST_CASE("candidates: the filters keep free, visible cells away from the goal")
     // deterministic
     ilp::CandidateSet again = ilp::CandidateSet::build(s, sensors, o);
     CHECK(again.positions() == c.positions());
+}
+
+namespace {
+
+// The cached walk against the plain "every facing sensor by Embree" filter, point by point, in
+// grid order (how build() walks) and shuffled (caches holding far-away blockers), and with one
+// walk per chunk of 256 like build(). Returns how many points see a sensor.
+size_t check_visibility_matches_brute_force(const ilp::Scene& s, const ilp::SensorSet& sensors, Vec3 lo, Vec3 hi,
+                                            float cell) {
+    ilp::geometry::RayScene rays(s);
+    ilp::candidates_detail::SensorVisibility sees(s, rays, sensors);
+    std::vector<Vec3> pts;
+    for (float z = lo.z; z < hi.z; z += cell)
+        for (float y = lo.y; y < hi.y; y += cell)
+            for (float x = lo.x; x < hi.x; x += cell) pts.push_back({x, y, z});
+    std::vector<uint8_t> brute(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) brute[i] = sees.sees_any_brute_force(pts[i], i);
+    size_t mismatches = 0;
+    for (size_t chunk : {size_t(256), pts.size()}) {
+        for (size_t lo_i = 0; lo_i < pts.size(); lo_i += chunk) {
+            ilp::candidates_detail::SensorVisibility::Walk walk(sensors.size());
+            for (size_t i = lo_i; i < std::min(pts.size(), lo_i + chunk); ++i)
+                mismatches += sees.sees_any(pts[i], walk) != (brute[i] != 0);
+        }
+    }
+    std::vector<size_t> perm(pts.size());
+    for (size_t i = 0; i < perm.size(); ++i) perm[i] = i;
+    ilp::geometry::Random rng(3);
+    for (size_t i = perm.size(); i > 1; --i) std::swap(perm[i - 1], perm[rng.below(i)]);
+    ilp::candidates_detail::SensorVisibility::Walk walk(sensors.size());
+    for (size_t i : perm) mismatches += sees.sees_any(pts[i], walk) != (brute[i] != 0);
+    CHECK(mismatches == 0);
+    return size_t(std::count(brute.begin(), brute.end(), uint8_t(1)));
+}
+
+}  // namespace
+
+TEST_CASE("candidates: the cached sees-a-sensor walk answers exactly as tracing every sensor") {
+    // Closed room with a floating cube: the outside and the cube's inside see nothing.
+    {
+        ilp::Scene s = furnished_room();
+        ilp::SensorSet sensors = floor_sensors(s);
+        size_t seen = check_visibility_matches_brute_force(s, sensors, {-1, -1, -1}, {5, 3.4f, 4}, 0.2f);
+        CHECK(seen > 500);
+    }
+    // A room whose front wall has a window: outside cells in front of it see some sensors,
+    // their neighbours none, so cached blockers meet segments that pass the window's edges.
+    {
+        ilp_test_goal::Builder b;
+        const float W = 4, H = 2.5f, D = 3;
+        b.quad({0, 0, 0}, {W, 0, 0}, {W, 0, D}, {0, 0, D}, "floor", "floor_room");
+        b.quad({0, H, 0}, {0, H, D}, {W, H, D}, {W, H, 0}, "ceiling", "ceiling_room");
+        b.quad({0, 0, 0}, {0, 0, D}, {0, H, D}, {0, H, 0}, "wall", "wall_room");
+        b.quad({W, 0, 0}, {W, H, 0}, {W, H, D}, {W, 0, D}, "wall", "wall_room");
+        b.quad({0, 0, 0}, {0, H, 0}, {W, H, 0}, {W, 0, 0}, "wall", "wall_room");
+        // z = D wall around a window x 1.5..2.5, y 1..2
+        b.quad({0, 0, D}, {1.5f, 0, D}, {1.5f, H, D}, {0, H, D}, "wall", "wall_room");
+        b.quad({2.5f, 0, D}, {W, 0, D}, {W, H, D}, {2.5f, H, D}, "wall", "wall_room");
+        b.quad({1.5f, 0, D}, {2.5f, 0, D}, {2.5f, 1, D}, {1.5f, 1, D}, "wall", "wall_room");
+        b.quad({1.5f, 2, D}, {2.5f, 2, D}, {2.5f, H, D}, {1.5f, H, D}, "wall", "wall_room");
+        ilp::Scene s = b.scene("window.obj");
+        ilp::SensorSet sensors = floor_sensors(s, 200);
+        size_t seen = check_visibility_matches_brute_force(s, sensors, {-1, -0.5f, -1}, {5, 3, 6}, 0.16f);
+        CHECK(seen > 500);
+    }
+}
+
+TEST_CASE("candidates: the cached sees-a-sensor walk matches on the demo apartment") {
+    ilp::Scene scene;
+    try {
+        scene = ilp::Scene::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj");
+    } catch (const ilp::Error& e) {
+        MESSAGE("demo apartment not loadable: " << e.what());
+        return;
+    }
+    ilp::Goal goal = ilp::Goal::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment-goal.json");
+    goal.sensor_count = 200;
+    ilp::SensorSet sensors = ilp::sample_sensors(scene, goal);
+    const ilp::Bounds& b = scene.bounds();
+    check_visibility_matches_brute_force(scene, sensors, b.lo - Vec3(0.5f, 0.5f, 0.5f), b.hi + Vec3(0.5f, 0.5f, 0.5f), 0.3f);
 }
 
 TEST_CASE("candidates: a candidate inside a closed box is removed, even without a domain box") {

@@ -5,7 +5,7 @@
 //   mounting -> free space -> away from goal -> sees a sensor (optional)
 // "Near geometry" (paper §4) uses the exact closest-surface distance from Embree point queries
 // rather than a voxelised, dilated mesh: it costs one query per surviving cell and has no
-// voxelisation error.
+// voxelisation error. "Sees a sensor" lives in sensor_visibility.cpp: it is most of the cost.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +15,7 @@
 #include <unordered_map>
 
 #include "candidates/constraint.hpp"
+#include "candidates/sensor_visibility.hpp"
 #include "geometry/parallel.hpp"
 #include "geometry/random.hpp"
 #include "geometry/ray_scene.hpp"
@@ -68,34 +69,6 @@ private:
     float r_;
     std::unordered_map<uint64_t, std::vector<uint32_t>> buckets_;
 };
-
-// Whether p sees at least one sensor's measured side. Sensors are visited from a per-candidate
-// start with a stride coprime to their count, so neighbouring candidates probe different
-// sensors first and visible candidates exit after a packet or two; the ones that see nothing
-// (inside solids, outside the building) must test every facing sensor, so they go by packets
-// of segments from p, which share an origin and trace coherently.
-bool sees_a_sensor(const geometry::RayScene& rays, const SensorSet& sensors, Vec3 p, uint64_t salt) {
-    const size_t n = sensors.size();
-    if (n == 0) return false;
-    static const uint64_t primes[] = {7919, 104729, 1299709, 15485863, 32452843};
-    uint64_t stride = 1;
-    for (uint64_t q : primes)
-        if (n % q != 0) { stride = q % n == 0 ? 1 : q; break; }
-    uint64_t at = geometry::Random(salt).next() % n;
-    const float eps = rays.epsilon();
-    Vec3 batch[geometry::RayScene::kPacket];
-    int filled = 0;
-    for (size_t k = 0; k < n; ++k, at = (at + stride) % n) {
-        const Sensor& s = sensors[at];
-        if (!(dot(s.normal, p - s.position) > 0)) continue;
-        batch[filled++] = s.position;
-        if (filled == geometry::RayScene::kPacket) {
-            if (rays.occluded_from(p, batch, filled, eps) != (1u << filled) - 1) return true;
-            filled = 0;
-        }
-    }
-    return filled > 0 && rays.occluded_from(p, batch, filled, eps) != (1u << filled) - 1;
-}
 
 std::string fmt(double v) {
     char buf[32];
@@ -328,9 +301,12 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
     }
     std::vector<uint8_t> visible(pts.size(), 1);
     if (o.require_visible) {
-        geometry::parallel_for(pts.size(), 64, [&](size_t lo, size_t hi) {
+        // Chunks are runs of neighbouring cells, which is what the walk's caches feed on.
+        candidates_detail::SensorVisibility sees(scene, *rays, sensors);
+        geometry::parallel_for(pts.size(), 256, [&](size_t lo, size_t hi) {
+            candidates_detail::SensorVisibility::Walk walk(sensors.size());
             for (size_t i = lo; i < hi; ++i)
-                if (keep[i] && near_ok[i]) visible[i] = sees_a_sensor(*rays, sensors, pts[i], i) ? 1 : 0;
+                if (keep[i] && near_ok[i]) visible[i] = sees.sees_any(pts[i], walk) ? 1 : 0;
         });
         if (!o.mounting) {
             constraint->use_cells = true;

@@ -156,6 +156,10 @@ void RayScene::build(const Scene& scene, const std::vector<uint32_t>* subset) {
     epsilon_ = std::max(1e-6f, 1e-5f * diag);
 }
 
+bool RayScene::culls_back_faces() const {
+    return rtcGetDeviceProperty(impl_->device, RTC_DEVICE_PROPERTY_BACKFACE_CULLING_ENABLED) != 0;
+}
+
 bool RayScene::occluded_ray(Vec3 o, Vec3 d, float t_near, float t_far) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);

@@ -62,6 +62,9 @@ public:
     // A length below which two points count as the same, relative to the scene's size: used to
     // step off surfaces before casting rays.
     float epsilon() const { return epsilon_; }
+    // Whether this Embree build ignores back-facing triangles (EMBREE_BACKFACE_CULLING): code
+    // that reasons about occlusion outside Embree must then defer to it.
+    bool culls_back_faces() const;
 
 private:
     void build(const Scene& scene, const std::vector<uint32_t>* subset);
