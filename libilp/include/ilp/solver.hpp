@@ -30,6 +30,11 @@ struct SolveOptions {
     size_t mutation_candidates = 12;   // m: pick among the m most similar complements
     bool refine = true;                // Nelder-Mead on continuous positions (§3.6)
     size_t refine_sweeps = 6;          // light-by-light simplex sweeps (each restarts at half the step)
+    bool refine_search = true;         // after refinement, prune / grow / relocate lights judged on the
+                                       // refined error (the count was chosen on grid errors, which
+                                       // quantisation dominates); needs refine
+    double min_light_gain = 0.1;       // ... a light must improve the refined error by this many
+                                       // percentage points to be added or kept
     uint64_t seed = 1;
     unsigned threads = 0;              // 0 = hardware concurrency; results do not depend on it
 };

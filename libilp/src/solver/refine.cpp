@@ -18,7 +18,7 @@ namespace {
 // The configuration being refined: one contribution column per light, their Gram matrices and
 // right-hand sides, so that moving one light costs one estimator call and k inner products.
 struct State {
-    LeastSquaresSystem* sys;
+    const LeastSquaresSystem* sys;
     std::vector<Vec3> pos;
     std::vector<int64_t> candidate;
     std::vector<std::vector<float>> col;
@@ -169,15 +169,74 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
     }
     return err;
 }
+
+// Gram rows and right-hand sides of every light, from the columns.
+void update_all(State& st) {
+    const size_t k = st.size();
+    st.b.resize(k);
+    st.g.assign(k, std::vector<Rgb3>(k));
+    for (size_t l = 0; l < k; ++l) update_light(st, l);
+}
+
+State state_of(const LeastSquaresSystem& system, PlacedLights lights) {
+    State st;
+    st.sys = &system;
+    st.pos = std::move(lights.position);
+    st.candidate = std::move(lights.candidate);
+    st.col = std::move(lights.column);
+    update_all(st);
+    return st;
+}
+
+RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEstimator& estimator,
+                          const RefineOptions& options, const Progress& progress);
+
 }  // namespace
+
+PlacedLights placed_from_grid(const LeastSquaresSystem& system, const CandidateSet& candidates,
+                              const std::vector<uint32_t>& lights) {
+    PlacedLights out;
+    const size_t n3 = system.n3();
+    for (uint32_t j : lights) out.add(candidates.positions()[j], j, std::vector<float>(system.column(j), system.column(j) + n3));
+    return out;
+}
+
+double fit_placed(const LeastSquaresSystem& system, const PlacedLights& lights, std::vector<Rgb3>& a) {
+    State st = state_of(system, lights);
+    return st.solve(a);
+}
+
+std::vector<double> removal_errors(const LeastSquaresSystem& system, const PlacedLights& lights) {
+    const State st = state_of(system, lights);
+    std::vector<double> out;
+    for (size_t l = 0; l < st.size(); ++l) {
+        State w;
+        w.sys = st.sys;
+        for (size_t p = 0; p < st.size(); ++p) {
+            if (p == l) continue;
+            w.pos.push_back(st.pos[p]);
+            w.b.push_back(st.b[p]);
+            w.g.emplace_back();
+            for (size_t q = 0; q < st.size(); ++q)
+                if (q != l) w.g.back().push_back(st.g[p][q]);
+        }
+        std::vector<Rgb3> a;
+        out.push_back(w.solve(a));
+    }
+    return out;
+}
+
+RefineResult refine_placed(LeastSquaresSystem& system, const CandidateSet& candidates, RadianceEstimator& estimator,
+                           PlacedLights start, const RefineOptions& options, const Progress& progress) {
+    return refine_state(state_of(system, std::move(start)), candidates, estimator, options, progress);
+}
 
 RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& candidates,
                               RadianceEstimator& estimator, const LightConfiguration& start,
                               const RefineOptions& options, const Progress& progress) {
-    RefineResult out;
     State st;
     st.sys = &system;
-    const size_t k = start.lights.size(), n3 = system.n3(), ns = system.sensors();
+    const size_t k = start.lights.size(), n3 = system.n3();
     for (uint32_t j : start.lights) {
         st.pos.push_back(candidates.positions()[j]);
         st.candidate.push_back(j);
@@ -189,6 +248,16 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
         st.b[p] = system.b(start.lights[p]);
         for (size_t q = 0; q < k; ++q) st.g[p][q] = system.gram(start.lights[p], start.lights[q]);
     }
+    return refine_state(std::move(st), candidates, estimator, options, progress);
+}
+
+namespace {
+
+RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEstimator& estimator,
+                          const RefineOptions& options, const Progress& progress) {
+    RefineResult out;
+    const LeastSquaresSystem& system = *st.sys;
+    const size_t k = st.size(), n3 = system.n3(), ns = system.sensors();
     std::vector<Rgb3> a;
     double current = st.solve(a);
 
@@ -293,10 +362,14 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
         light.flux = Rgb(float(a[p][0]), float(a[p][1]), float(a[p][2]));
         light.candidate = st.candidate[p];
         out.lights.push_back(light);
+        out.placed.add(st.pos[p], st.candidate[p], st.col[p]);
+        out.flux.push_back(a[p]);
     }
     out.error = current;
     progress.report("refine", 1.0);
     return out;
 }
+
+}  // namespace
 
 }  // namespace ilp::solver

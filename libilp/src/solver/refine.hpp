@@ -23,11 +23,36 @@ struct RefineOptions {
     size_t joint_iterations = 30;      // Levenberg-Marquardt steps on all lights at once, after the sweeps
 };
 
+// Lights off the grid with their contribution columns (as the estimator computed them), so that
+// a stage after refinement can move, add or remove one light without re-evaluating the others.
+struct PlacedLights {
+    std::vector<Vec3> position;
+    std::vector<int64_t> candidate;          // grid candidate, -1 once moved off the grid
+    std::vector<std::vector<float>> column;  // 3 N_s values each, interleaved like a matrix column
+    size_t size() const { return position.size(); }
+    void add(Vec3 p, int64_t c, std::vector<float> col) {
+        position.push_back(p);
+        candidate.push_back(c);
+        column.push_back(std::move(col));
+    }
+    void erase(size_t l) {
+        position.erase(position.begin() + std::ptrdiff_t(l));
+        candidate.erase(candidate.begin() + std::ptrdiff_t(l));
+        column.erase(column.begin() + std::ptrdiff_t(l));
+    }
+};
+
+// The grid lights `lights` as placed lights (columns copied from the matrix).
+PlacedLights placed_from_grid(const LeastSquaresSystem& system, const CandidateSet& candidates,
+                              const std::vector<uint32_t>& lights);
+
 struct RefineResult {
     std::vector<Light> lights;         // positions and RGB flux after the final joint NNLS
     double error = 0;                  // relative L2 error, %
     std::vector<double> sweep_errors;  // error after each sweep
     size_t estimator_calls = 0;
+    PlacedLights placed;               // the same lights as `lights`, same order, with their columns
+    std::vector<Rgb3> flux;            // ... and their presence factors
 };
 
 // The estimator must already hold `sensors` (set_sensors). Positions stay admissible
@@ -36,5 +61,16 @@ struct RefineResult {
 RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& candidates,
                               RadianceEstimator& estimator, const LightConfiguration& start,
                               const RefineOptions& options, const Progress& progress = {});
+
+// The same from lights already off the grid (any admissible positions with their columns).
+RefineResult refine_placed(LeastSquaresSystem& system, const CandidateSet& candidates,
+                           RadianceEstimator& estimator, PlacedLights start, const RefineOptions& options,
+                           const Progress& progress = {});
+
+// NNLS presence factors and error (%) of placed lights, from their columns (no estimator call).
+double fit_placed(const LeastSquaresSystem& system, const PlacedLights& lights, std::vector<Rgb3>& a);
+
+// For every light: the error (%) of the others alone, re-fitted (what the light is worth).
+std::vector<double> removal_errors(const LeastSquaresSystem& system, const PlacedLights& lights);
 
 }  // namespace ilp::solver

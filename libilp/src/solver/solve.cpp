@@ -11,6 +11,7 @@
 #include "ilp/estimator.hpp"
 #include "solver/baselines/method_dispatch.hpp"
 #include "solver/complement_search.hpp"
+#include "solver/continuous_search.hpp"
 #include "solver/cut_search.hpp"
 #include "solver/initial_configuration.hpp"
 #include "solver/light_tree.hpp"
@@ -42,6 +43,8 @@ void check_options(const SolveOptions& o) {
         throw Error("solve: presence_threshold must be in [0, 1), got " + num(o.presence_threshold));
     if (o.mutation_candidates == 0) throw Error("solve: mutation_candidates must be at least 1");
     if (o.refine && o.refine_sweeps == 0) throw Error("solve: refine_sweeps must be at least 1 when refining");
+    if (!(o.min_light_gain >= 0 && o.min_light_gain < 100))
+        throw Error("solve: min_light_gain must be in [0, 100) percentage points, got " + num(o.min_light_gain));
 }
 
 void check_inputs(const SensorSet& sensors, const CandidateSet& candidates, const ContributionMatrix& m,
@@ -141,6 +144,8 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
                       {"mutation_candidates", std::to_string(options.mutation_candidates)},
                       {"refine", options.refine ? "true" : "false"},
                       {"refine_sweeps", std::to_string(options.refine_sweeps)},
+                      {"refine_search", options.refine_search ? "true" : "false"},
+                      {"min_light_gain", num(options.min_light_gain)},
                       {"seed", std::to_string(options.seed)}};
 
     // 1. P_initial.
@@ -207,6 +212,22 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
         RefineOptions ro;
         ro.sweeps = options.refine_sweeps;
         RefineResult refined = refine_positions(system, candidates, estimator, cuts.best, ro, progress);
+        if (options.refine_search) {
+            // The light count and the cut were chosen on grid errors; judge them again off the grid.
+            ContinuousSearchOptions cs;
+            cs.eps_improv = options.eps_improv;
+            cs.min_gain = options.min_light_gain;
+            cs.fixed_count = options.exact_lights > 0;
+            cs.max_lights = options.max_lights;
+            cs.complements = std::min<size_t>(3, options.mutation_candidates);
+            cs.trial.sweeps = 2;
+            cs.trial.evaluations_per_light = 40;
+            cs.trial.joint_iterations = 10;
+            cs.final_refine = ro;
+            ContinuousSearchResult moved =
+                continuous_search(system, search, candidates, estimator, std::move(refined), cs, progress);
+            refined = std::move(moved.refined);
+        }
         design.lights = refined.lights;
         design.error = refined.error;
     } else {
