@@ -21,6 +21,7 @@
 
 #include <embree3/rtcore.h>
 
+#include "bench_inputs.hpp"
 #include "ilp/candidates.hpp"
 #include "ilp/contribution.hpp"
 #include "ilp/error.hpp"
@@ -42,42 +43,6 @@ double now() {
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
-}
-
-ilp::SensorSet floor_sensors(const ilp::Scene& scene, std::mt19937_64& rng) {
-    const Vec3 up = scene.up();
-    const float lo = ilp::dot(scene.bounds().lo, up), hi = ilp::dot(scene.bounds().hi, up);
-    std::vector<uint32_t> tris;
-    std::vector<double> cdf;
-    for (float band : {0.25f, 1.0f}) {  // low triangles first; any upward one if there are none
-        tris.clear();
-        cdf.clear();
-        double total = 0;
-        for (size_t t = 0; t < scene.triangle_count(); ++t) {
-            const auto& v = scene.triangles()[t].v;
-            const Vec3 c = (scene.positions()[v[0]] + scene.positions()[v[1]] + scene.positions()[v[2]]) / 3.0f;
-            if (ilp::dot(scene.triangle_normal(t), up) < 0.9f || ilp::dot(c, up) > lo + band * (hi - lo)) continue;
-            total += scene.triangle_area(t);
-            tris.push_back(static_cast<uint32_t>(t));
-            cdf.push_back(total);
-        }
-        if (!tris.empty() && total > 0) break;
-    }
-    if (tris.empty()) throw ilp::Error(scene.source(), 0, "no upward-facing triangles for sensors");
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    ilp::SensorSet sensors;
-    for (size_t i = 0; i < kSensors; ++i) {
-        const size_t k = std::lower_bound(cdf.begin(), cdf.end(), u(rng) * cdf.back()) - cdf.begin();
-        const auto& v = scene.triangles()[tris[std::min(k, tris.size() - 1)]].v;
-        double a = u(rng), b = u(rng);
-        if (a + b > 1) a = 1 - a, b = 1 - b;
-        const Vec3 p0 = scene.positions()[v[0]], p1 = scene.positions()[v[1]], p2 = scene.positions()[v[2]];
-        ilp::Sensor s;
-        s.position = p0 + (p1 - p0) * float(a) + (p2 - p0) * float(b) + up * 1e-3f;
-        s.normal = up;
-        sensors.push_back(s);
-    }
-    return sensors;
 }
 
 struct RawEmbree {
@@ -148,10 +113,14 @@ void bench_scene(const std::string& path, const ilp::PluginRegistry& registry) {
     const double load_s = now() - t_load;
     std::mt19937_64 rng(20161);
     const ilp::Bounds b = scene.bounds();
-    std::uniform_real_distribution<float> ux(b.lo.x, b.hi.x), uy(b.lo.y, b.hi.y), uz(b.lo.z, b.hi.z);
-    std::vector<Vec3> lights(kCandidates);
-    for (auto& p : lights) p = {ux(rng), uy(rng), uz(rng)};
-    const ilp::SensorSet sensors = floor_sensors(scene, rng);
+    const std::vector<Vec3> lights = ilp::bench::lights_in_bounds(b, kCandidates, rng);
+    ilp::SensorSet sensors;
+    for (const ilp::SensorPoint& p : ilp::bench::low_floor_sensors(scene, kSensors, rng)) {
+        ilp::Sensor s;
+        s.position = p.position;
+        s.normal = p.normal;
+        sensors.push_back(s);
+    }
     const ilp::CandidateSet candidates = ilp::CandidateSet::from_positions(lights, b);
 
     double t0 = now();

@@ -22,6 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_inputs.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/scene.hpp"
@@ -31,47 +32,11 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+using ilp::bench::Inputs;
+using ilp::bench::sample_inputs;
+
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-struct Inputs {
-    std::vector<ilp::SensorPoint> sensors;
-    std::vector<ilp::Vec3> lights;
-};
-
-// Floor sensors (upward-facing triangles, area-weighted, 1e-3 above) and lights uniform in the
-// bounds shrunk by 5 %: the shape of the solver's candidate grid against a floor goal.
-Inputs sample_inputs(const ilp::Scene& scene, size_t lights, size_t sensors, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    const ilp::Vec3 up = scene.up();
-    std::vector<size_t> floors;
-    std::vector<double> cdf;
-    double total = 0;
-    for (size_t i = 0; i < scene.triangle_count(); ++i) {
-        float a = scene.triangle_area(i);
-        if (!(a > 0.0f) || std::fabs(ilp::dot(scene.triangle_normal(i), up)) < 0.9f) continue;
-        floors.push_back(i);
-        total += a;
-        cdf.push_back(total);
-    }
-    if (floors.empty()) throw ilp::Error(scene.source(), 0, "no upward-facing triangles");
-    Inputs in;
-    const auto& P = scene.positions();
-    for (size_t s = 0; s < sensors; ++s) {
-        double x = u(rng) * total;
-        size_t k = std::min(size_t(std::lower_bound(cdf.begin(), cdf.end(), x) - cdf.begin()), floors.size() - 1);
-        const ilp::Triangle& tri = scene.triangles()[floors[k]];
-        float r1 = std::sqrt(u(rng)), r2 = u(rng);
-        ilp::Vec3 q = P[tri.v[0]] * (1 - r1) + P[tri.v[1]] * (r1 * (1 - r2)) + P[tri.v[2]] * (r1 * r2);
-        in.sensors.push_back({q + up * 1e-3f, up});
-    }
-    const ilp::Bounds& b = scene.bounds();
-    ilp::Vec3 lo = b.lo + b.extent() * 0.05f, ext = b.extent() * 0.9f;
-    for (size_t l = 0; l < lights; ++l)
-        in.lights.push_back({lo.x + ext.x * u(rng), lo.y + ext.y * u(rng), lo.z + ext.z * u(rng)});
-    return in;
 }
 
 // Process CPU time: on a shared, loaded machine wall time measures the neighbours as much as

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_inputs.hpp"
 #include "ilp/candidates.hpp"
 #include "ilp/contribution.hpp"
 #include "ilp/design.hpp"
@@ -58,48 +59,6 @@ double cpu_now() {
     timespec ts;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
-std::vector<ilp::SensorPoint> floor_sensors(const ilp::Scene& scene, std::mt19937_64& rng) {
-    const Vec3 up = scene.up();
-    const float lo = ilp::dot(scene.bounds().lo, up), hi = ilp::dot(scene.bounds().hi, up);
-    std::vector<uint32_t> tris;
-    std::vector<double> cdf;
-    for (float band : {0.25f, 1.0f}) {  // low triangles first; any upward one if there are none
-        tris.clear();
-        cdf.clear();
-        double total = 0;
-        for (size_t t = 0; t < scene.triangle_count(); ++t) {
-            const auto& v = scene.triangles()[t].v;
-            const Vec3 c = (scene.positions()[v[0]] + scene.positions()[v[1]] + scene.positions()[v[2]]) / 3.0f;
-            if (ilp::dot(scene.triangle_normal(t), up) < 0.9f || ilp::dot(c, up) > lo + band * (hi - lo)) continue;
-            total += scene.triangle_area(t);
-            tris.push_back(static_cast<uint32_t>(t));
-            cdf.push_back(total);
-        }
-        if (!tris.empty() && total > 0) break;
-    }
-    if (tris.empty()) throw ilp::Error(scene.source(), 0, "no upward-facing triangles for sensors");
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::vector<ilp::SensorPoint> sensors;
-    for (size_t i = 0; i < kSensors; ++i) {
-        const size_t k = std::lower_bound(cdf.begin(), cdf.end(), u(rng) * cdf.back()) - cdf.begin();
-        const auto& v = scene.triangles()[tris[std::min(k, tris.size() - 1)]].v;
-        double a = u(rng), b = u(rng);
-        if (a + b > 1) a = 1 - a, b = 1 - b;
-        const Vec3 p0 = scene.positions()[v[0]], p1 = scene.positions()[v[1]], p2 = scene.positions()[v[2]];
-        sensors.push_back({p0 + (p1 - p0) * float(a) + (p2 - p0) * float(b) + up * 1e-3f, up});
-    }
-    return sensors;
-}
-
-std::vector<Vec3> random_lights(const ilp::Scene& scene, std::mt19937_64& rng) {
-    const ilp::Bounds& b = scene.bounds();
-    const Vec3 lo = b.lo + b.extent() * 0.05f, e = b.extent() * 0.9f;
-    std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    std::vector<Vec3> lights(kLights);
-    for (auto& l : lights) l = lo + Vec3{e.x * u(rng), e.y * u(rng), e.z * u(rng)};
-    return lights;
 }
 
 // Runs fn with stderr sent to a temporary file and returns what was written there.
@@ -168,8 +127,8 @@ void bench_scene(const ilp::PluginRegistry& reg, const std::string& path, std::v
     std::printf("%s: %zu triangles, loaded in %.2f s\n", fs::path(path).filename().c_str(),
                 scene.triangle_count(), now() - t0);
     std::mt19937_64 rng(12345);
-    const auto sensors = floor_sensors(scene, rng);
-    const auto lights = random_lights(scene, rng);
+    const auto sensors = ilp::bench::low_floor_sensors(scene, kSensors, rng);
+    const auto lights = ilp::bench::lights_in_inner_bounds(scene.bounds(), kLights, rng);
     const double entries = double(kLights) * double(kSensors);
     std::vector<float> out(kLights * kSensors * 3), err(out.size());
 

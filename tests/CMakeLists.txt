@@ -6,7 +6,10 @@ list(FILTER ILP_TEST_SOURCES EXCLUDE REGEX "/fixtures/")
 add_executable(ilp_tests ${ILP_TEST_SOURCES})
 target_link_libraries(ilp_tests PRIVATE ilp::ilp doctest::doctest nlohmann_json::nlohmann_json
   Eigen3::Eigen embree)
-target_include_directories(ilp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/libilp/src)
+# bench/ for bench_inputs.hpp (header-only, public API): the conformance tests check estimators on
+# the same synthetic inputs the benchmarks time. Only the header is used; bench/ need not be built.
+target_include_directories(ilp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/libilp/src
+  ${PROJECT_SOURCE_DIR}/bench)
 set(ILP_TEST_PLUGIN_DIR "${PROJECT_BINARY_DIR}/tests/plugins")
 target_compile_definitions(ilp_tests PRIVATE
   ILP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_inputs.hpp"  // bench/: the inputs bench_opencl measures
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/scene.hpp"
@@ -20,6 +21,9 @@
 namespace fs = std::filesystem;
 
 namespace {
+
+using ilp::bench::Inputs;
+using ilp::bench::sample_inputs;
 
 constexpr float kInvFourPi = 0.0795774715459476679f;
 
@@ -114,46 +118,6 @@ ilp::Scene two_rooms() {
     add_box(p, t, {5.0f, 1.6f, 0.2f}, {7.5f, 1.65f, 0.9f});    // hanging panel
     add_box(p, t, {3.0f, 0, 2.4f}, {3.9f, 1.8f, 2.95f});       // cabinet
     return ilp::Scene::from_triangles(std::move(p), std::move(t), {}, {});
-}
-
-struct Inputs {
-    std::vector<ilp::SensorPoint> sensors;
-    std::vector<ilp::Vec3> lights;
-};
-
-// Sensors on upward-facing surfaces (floors, table tops), area-weighted, 1e-3 above them;
-// lights uniformly inside the scene's bounds shrunk by 5 %. The side a sensor measures is set
-// from the up vector, not from the winding, which several shared scenes get inconsistent.
-Inputs sample_inputs(const ilp::Scene& scene, size_t lights, size_t sensors, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    const ilp::Vec3 up = scene.up();
-    std::vector<size_t> floors;
-    std::vector<double> cdf;
-    double total = 0;
-    for (size_t i = 0; i < scene.triangle_count(); ++i) {
-        float a = scene.triangle_area(i);
-        if (!(a > 0.0f) || std::fabs(ilp::dot(scene.triangle_normal(i), up)) < 0.9f) continue;
-        floors.push_back(i);
-        total += a;
-        cdf.push_back(total);
-    }
-    REQUIRE_MESSAGE(!floors.empty(), "no upward-facing triangles in " << scene.source());
-    Inputs in;
-    for (size_t s = 0; s < sensors; ++s) {
-        double x = u(rng) * total;
-        size_t k = size_t(std::lower_bound(cdf.begin(), cdf.end(), x) - cdf.begin());
-        const ilp::Triangle& tri = scene.triangles()[floors[std::min(k, floors.size() - 1)]];
-        float r1 = std::sqrt(u(rng)), r2 = u(rng);
-        const auto& P = scene.positions();
-        ilp::Vec3 q = P[tri.v[0]] * (1 - r1) + P[tri.v[1]] * (r1 * (1 - r2)) + P[tri.v[2]] * (r1 * r2);
-        in.sensors.push_back({q + up * 1e-3f, up});
-    }
-    const ilp::Bounds& b = scene.bounds();
-    ilp::Vec3 lo = b.lo + b.extent() * 0.05f, ext = b.extent() * 0.9f;
-    for (size_t l = 0; l < lights; ++l)
-        in.lights.push_back({lo.x + ext.x * u(rng), lo.y + ext.y * u(rng), lo.z + ext.z * u(rng)});
-    return in;
 }
 
 std::vector<float> run(ilp::RadianceEstimator& e, const ilp::Scene& scene, const Inputs& in) {
