@@ -81,7 +81,8 @@ TEST_CASE("cli: ilp estimators --plugin-path shows refused fixtures with reasons
     CliDir d;
     const Result r = d.ilp(std::string("estimators --plugin-path ") + ILP_TEST_PLUGIN_DIR);
     CHECK(r.status == 0);
-    CHECK(has(r.out, "refused plugin files (3):"));
+    CHECK(has(r.out, "refused plugin files (4):"));
+    CHECK(has(r.out, "short_table.so\n      entry table is "));
     CHECK(has(r.out, "abi_mismatch.so\n      built against plugin ABI 2, this libilp speaks 1"));
     CHECK(has(r.out, "null_entry.so\n      the plugin declined ABI version 1"));
     CHECK(has(r.out, "no_entry.so\n      no ilp_plugin_entry symbol"));

@@ -2,6 +2,7 @@
 // file carries the reason a user needs, without crashing the host.
 #include <doctest/doctest.h>
 
+#include <cstddef>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -13,6 +14,7 @@
 
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
+#include "ilp/plugin_abi.h"
 #include "ilp/scene.hpp"
 
 namespace fs = std::filesystem;
@@ -91,6 +93,18 @@ TEST_CASE("plugin: broken fixture plugins are refused, each with its reason") {
     CHECK_FALSE(abi->usable);
     CHECK(abi->reason == "built against plugin ABI 2, this libilp speaks 1");
     CHECK(abi->info.abi_version == 2u);
+
+    // A table shorter than ABI 1's fields is refused; a longer one (fields appended by a later
+    // libilp) loads: the minimum is ABI 1's, not this header's sizeof.
+    const auto* short_table = find_record(reg, "short_table.so");
+    REQUIRE(short_table != nullptr);
+    CHECK_FALSE(short_table->usable);
+    CHECK(short_table->reason == "entry table is " + std::to_string(offsetof(ilp_plugin_table, estimate)) +
+                                     " bytes, ABI 1 needs " + std::to_string(sizeof(ilp_plugin_table)));
+    const auto* appended = find_record(reg, "appended_table.so");
+    REQUIRE(appended != nullptr);
+    CHECK(appended->usable);
+    CHECK(appended->info.name == "test_appended_table");
 
     const auto* null_entry = find_record(reg, "null_entry.so");
     REQUIRE(null_entry != nullptr);

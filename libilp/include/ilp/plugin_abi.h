@@ -4,9 +4,13 @@
  * Rules (see docs/plugin-abi.md):
  *  - A plugin exports exactly one symbol, ilp_plugin_entry(). The host passes the ABI version
  *    it speaks; the plugin returns its table, or NULL when it cannot serve that version.
- *  - Every struct starts with struct_size. New fields are only ever appended; a reader checks
- *    struct_size before touching an appended field. Removing or reordering a field, or changing
- *    the meaning of one, bumps ILP_PLUGIN_ABI_VERSION.
+ *  - The structs passed one at a time (ilp_plugin_table, ilp_scene_desc, ilp_estimate_args)
+ *    start with struct_size. New fields are only ever appended to them; a reader checks
+ *    struct_size before touching an appended field, and a table need only be as large as its
+ *    ABI version's first release (for ABI 1: through estimate). The array elements
+ *    (ilp_option, ilp_sensor_desc) carry no struct_size: their stride is fixed, so growing
+ *    them bumps ILP_PLUGIN_ABI_VERSION, as does removing or reordering any field, or changing
+ *    the meaning of one.
  *  - No allocation, exception or C++ type crosses the boundary. The host owns all buffers.
  *    Every call returns an ilp_status and writes a NUL-terminated message into the host's
  *    buffer on failure.

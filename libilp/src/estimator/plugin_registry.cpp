@@ -26,6 +26,16 @@ namespace ilp {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The smallest table ABI 1 accepts: its first release's fields, through `estimate`. Fields
+// appended later are read only where struct_size covers them, so comparing with the current
+// sizeof(ilp_plugin_table) would refuse every plugin built before an append (docs/plugin-abi.md).
+constexpr size_t kAbi1TableSize = offsetof(ilp_plugin_table, estimate) + sizeof(ilp_plugin_table::estimate);
+static_assert(kAbi1TableSize <= sizeof(ilp_plugin_table), "ABI 1 fields must stay a prefix of the table");
+
+}  // namespace
+
 namespace detail {
 
 PluginModule::~PluginModule() {
@@ -141,10 +151,9 @@ void PluginRegistry::Impl::consider_file(const std::string& path) {
                info);
         return;
     }
-    if (table->struct_size < sizeof(ilp_plugin_table)) {
+    if (table->struct_size < kAbi1TableSize) {
         refuse(path, "entry table is " + std::to_string(table->struct_size) + " bytes, ABI " +
-                         std::to_string(ILP_PLUGIN_ABI_VERSION) + " needs " +
-                         std::to_string(sizeof(ilp_plugin_table)),
+                         std::to_string(ILP_PLUGIN_ABI_VERSION) + " needs " + std::to_string(kAbi1TableSize),
                info);
         return;
     }
