@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (ILP_SANITIZE=ON),
-# RelWithDebInfo so that reports carry file:line. Leak detection stays on; the only known leaks
+# -O1 with line tables so that reports carry file:line. Leak detection stays on; the only known leaks
 # are third-party ones, listed (with why) in scripts/lsan.supp.
 #
 #   scripts/sanitize.sh                 configure, build, run every test
@@ -20,7 +20,10 @@ JOBS=${JOBS:-$(nproc)}
 start=$(date +%s)
 # The bench programs are left out (the normal build compiles them with -Werror; no test runs them):
 # they are a third of the compile time.
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DILP_SANITIZE=ON -DILP_WERROR=ON -DILP_BUILD_BENCH=OFF >/dev/null
+# -O1 -g1 (line tables only) as ASan's documentation advises: reports still name file:line, and it
+# compiles in half the time of -O2 -g (measured: refine.cpp 22 s against 52 s CPU).
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+    -DILP_SANITIZE=ON -DILP_WERROR=ON -DILP_BUILD_BENCH=OFF >/dev/null
 cmake --build "$BUILD_DIR" -j"$JOBS"
 built=$(date +%s)
 
