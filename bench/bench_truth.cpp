@@ -7,7 +7,7 @@
 //   - the answer: error, light count vs the true count, and each true light's nearest design light.
 // Pass/fail is the issue's: count within +-1 and error <= 2 %.
 //
-// usage: bench_truth [--only TEXT] [--sensors N] [--cells N] [--quiet] [--sweep] [--compare] [--goal truth|uniform|multicolour]
+// usage: bench_truth [--only TEXT] [--sensors N] [--cells N] [--quiet] [--sweep] [--compare] [--gi] [--goal truth|uniform|multicolour]
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
     std::string only;
     bool quiet = false;
     bool sweep = false;
-    bool compare = false;          // also solve without refine_search (the stage before it)
+    bool compare = false;
+    bool gi = false;               // the GI rows: pathtrace, as bench_table runs them          // also solve without refine_search (the stage before it)
     std::string goal_kind = "truth";  // or uniform / multicolour: solver rows only, no oracle  // also solve at every exact light count 1 .. true + 3 (diagnosis)
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -41,9 +42,10 @@ int main(int argc, char** argv) {
         else if (a == "--quiet") quiet = true;
         else if (a == "--sweep") sweep = true;
         else if (a == "--compare") compare = true;
+        else if (a == "--gi") gi = true;
         else if (a == "--goal") goal_kind = value();
         else {
-            std::cerr << "usage: bench_truth [--only TEXT] [--sensors N] [--cells N] [--quiet] [--sweep] [--compare] [--goal truth|uniform|multicolour]\n";
+            std::cerr << "usage: bench_truth [--only TEXT] [--sensors N] [--cells N] [--quiet] [--sweep] [--compare] [--gi] [--goal truth|uniform|multicolour]\n";
             return 2;
         }
     }
@@ -58,12 +60,12 @@ int main(int argc, char** argv) {
                                    : "\n|---|---|---|---|---|---|\n");
     for (const bench::ProblemSpec& spec : problems) {
         const bool truth = goal_kind == "truth";
-        if (spec.goal_name != (truth ? std::string("truth (direct)") : goal_kind)) continue;
+        if (spec.goal_name != (truth ? std::string(gi ? "truth (GI)" : "truth (direct)") : goal_kind)) continue;
         if (!only.empty() && spec.scene_key.find(only) == std::string::npos) continue;
         Scene scene = Scene::load(spec.scene_path);
         Goal goal = Goal::load(spec.goal_path);
         goal.sensor_count = spec.sensors;
-        auto est = registry.create("direct", {});
+        auto est = registry.create(spec.estimator, spec.estimator_options);
         est->set_scene(scene);
         SensorSet sensors = sample_sensors(scene, goal);
         if (truth) apply_ground_truth(goal, *est, sensors);

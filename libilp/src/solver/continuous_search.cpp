@@ -49,10 +49,31 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
     const size_t budget = options.max_trials > 0 ? options.max_trials : 4 * cur.placed.size() + 16;
     const size_t n3 = system.n3();
     auto grid_light = [&](uint32_t j) { return std::vector<float>(system.column(j), system.column(j) + n3); };
+    // The grid candidates to add to `lights`: the `screen` best complements of the residual
+    // (cosine to its positive part, as in the tree), re-ranked by the error they actually give
+    // when added (NNLS, no estimator call), best `keep` returned. The cosine alone favours
+    // candidates close to the goal surface that match one local peak of a refined residual.
+    auto additions = [&](const PlacedLights& lights, const std::vector<Rgb3>& flux, size_t keep) {
+        std::vector<std::pair<double, uint32_t>> ranked;
+        PlacedLights more = lights;
+        std::vector<Rgb3> a;
+        for (uint32_t j : search.query(residual_of(system, lights, flux), std::max(keep, options.screen), on_grid(lights))) {
+            more.add(candidates.positions()[j], j, grid_light(j));
+            ranked.emplace_back(fit_placed(system, more, a), j);
+            more.erase(more.size() - 1);
+        }
+        std::stable_sort(ranked.begin(), ranked.end(),
+                         [](const auto& x, const auto& y) { return x.first < y.first; });
+        std::vector<uint32_t> picked;
+        for (size_t r = 0; r < ranked.size() && r < keep; ++r) picked.push_back(ranked[r].second);
+        return picked;
+    };
     auto trial = [&](PlacedLights p) {
         ++out.trials;
         progress.report("refine", std::min(1.0, double(out.trials) / double(budget)));
-        return refine_placed(system, candidates, estimator, std::move(p), options.trial);
+        RefineResult t = refine_placed(system, candidates, estimator, std::move(p), options.trial);
+        out.estimator_calls += t.estimator_calls;
+        return t;
     };
     // Prunes are measured against the best error reached, so a chain of them cannot drift up
     // by more than min_gain in all.
@@ -72,42 +93,91 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
             changed = changed_any = true;
         };
 
-        if (!options.fixed_count && k > 1) {
+        // Below min_gain no light can earn its place, and a relocation has nothing left to win.
+        const bool can_gain = cur.error >= options.min_gain;
+        // One rule for every trial, by the light count it ended with (a trial's refinement may
+        // drop a light that became negligible): fewer lights must cost at most min_gain against
+        // the best error reached, as many must gain 1 % and min_gain, more must gain eps_improv
+        // and min_gain per step of the traversal's rule.
+        auto judge = [&](RefineResult& t) {
+            const size_t n = t.placed.size();
+            const double gain = cur.error - t.error;
+            if (n < k) {
+                if (options.fixed_count || t.error > best_seen + options.min_gain) return false;
+                accept(std::move(t), out.pruned);
+            } else if (n == k) {
+                if (!(t.error < cur.error * (1 - options.min_relocation_gain) && gain >= options.min_gain)) return false;
+                accept(std::move(t), out.relocated);
+            } else {
+                if (options.fixed_count || !(t.error <= (1 - options.eps_improv) * cur.error && gain >= options.min_gain))
+                    return false;
+                out.grown += n - k - 1;
+                accept(std::move(t), out.grown);
+            }
+            return true;
+        };
+
+        // Prune. The refined k - 1 trial is kept: refilling its hole later is a relocation too.
+        RefineResult pruned;
+        bool have_pruned = false;
+        if (k > 1 && (!options.fixed_count || can_gain)) {
             RefineResult t = trial(without(cur.placed, order[0]));
-            if (t.error <= best_seen + options.min_gain) accept(std::move(t), out.pruned);
+            if (!judge(t) && t.placed.size() < k) {
+                pruned = std::move(t);
+                have_pruned = true;
+            }
         }
         // Grow. The best k + 1 trial is kept even when it does not earn its light: dropping its
         // least needed light then is a relocation (add where light is missing, refine, drop what
         // became redundant), the one move that also fixes a light in the wrong room.
         RefineResult grown;
         bool have_grown = false;
-        if (!changed && (options.max_lights == 0 || k < options.max_lights)) {
-            const std::vector<uint32_t> top =
-                search.query(residual_of(system, cur.placed, cur.flux), options.complements, on_grid(cur.placed));
+        if (!changed && can_gain && (options.max_lights == 0 || k < options.max_lights)) {
+            const std::vector<uint32_t> top = additions(cur.placed, cur.flux, options.complements);
             for (size_t g = 0; g < top.size() && g < (options.fixed_count ? 1 : top.size()); ++g) {
                 if (out.trials >= budget) break;
                 PlacedLights p = cur.placed;
                 p.add(candidates.positions()[top[g]], top[g], grid_light(top[g]));
                 RefineResult t = trial(std::move(p));
-                if (!options.fixed_count && t.error <= (1 - options.eps_improv) * cur.error &&
-                    cur.error - t.error >= options.min_gain) {
-                    accept(std::move(t), out.grown);
-                    break;
-                }
-                if (!have_grown || t.error < grown.error) {
+                if (judge(t)) break;
+                if (t.placed.size() > k && (!have_grown || t.error < grown.error)) {
                     grown = std::move(t);
                     have_grown = true;
                 }
+            }
+        }
+        // Patience, as in the traversal: one more light that does not pay may still open the way
+        // for the next; k + 2 (+ ...) lights are held to the same rule against k.
+        if (!changed && !options.fixed_count && have_grown) {
+            RefineResult chain = grown;
+            for (size_t extra = 2; extra <= options.patience && out.trials < budget; ++extra) {
+                if (options.max_lights > 0 && chain.placed.size() >= options.max_lights) break;
+                const std::vector<uint32_t> top = additions(chain.placed, chain.flux, 1);
+                if (top.empty()) break;
+                PlacedLights p = chain.placed;
+                p.add(candidates.positions()[top[0]], top[0], grid_light(top[0]));
+                chain = trial(std::move(p));
+                if (chain.placed.size() <= k) break;
+                RefineResult candidate = chain;
+                if (judge(candidate)) break;
             }
         }
         if (!changed && have_grown && grown.placed.size() > k && out.trials < budget) {
             const std::vector<double> drop = removal_errors(system, grown.placed);
             const size_t l = size_t(std::min_element(drop.begin(), drop.end()) - drop.begin());
             RefineResult t = trial(without(grown.placed, l));
-            if (t.placed.size() <= k && t.error < cur.error * (1 - options.min_relocation_gain))
-                accept(std::move(t), out.relocated);
+            judge(t);
         }
-        if (!changed && out.trials < budget) {
+        if (!changed && can_gain && have_pruned && pruned.placed.size() < k && out.trials < budget) {
+            const std::vector<uint32_t> top = additions(pruned.placed, pruned.flux, 1);
+            if (!top.empty()) {
+                PlacedLights p = pruned.placed;
+                p.add(candidates.positions()[top[0]], top[0], grid_light(top[0]));
+                RefineResult t = trial(std::move(p));
+                judge(t);
+            }
+        }
+        if (!changed && can_gain && out.trials < budget) {
             // Every light's best swaps, ranked by the error they give before any refinement
             // (the other lights stay where they are, so this costs no estimator call); only the
             // most promising are refined.
@@ -129,8 +199,7 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
             }
             // ... and the other way round: add where light is missing, then drop whichever light
             // is then least needed (the removal above mostly refills the hole it made).
-            for (uint32_t j : search.query(residual_of(system, cur.placed, cur.flux), options.complements,
-                                           on_grid(cur.placed))) {
+            for (uint32_t j : additions(cur.placed, cur.flux, options.complements)) {
                 PlacedLights more = cur.placed;
                 more.add(candidates.positions()[j], j, grid_light(j));
                 const std::vector<double> drop = removal_errors(system, more);
@@ -142,10 +211,7 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
                 PlacedLights p = without(cur.placed, swaps[s].light);
                 p.add(candidates.positions()[swaps[s].candidate], swaps[s].candidate, grid_light(swaps[s].candidate));
                 RefineResult t = trial(std::move(p));
-                if (t.error < cur.error * (1 - options.min_relocation_gain)) {
-                    accept(std::move(t), out.relocated);
-                    break;
-                }
+                if (judge(t)) break;
             }
         }
         if (!changed) break;

@@ -23,10 +23,12 @@ namespace ilp::solver {
 struct ContinuousSearchOptions {
     double eps_improv = 0.1;       // grow: the relative improvement one more light must bring
     double min_gain = 0.1;         // percentage points a light must be worth (grow and prune)
-    double min_relocation_gain = 0.01;  // relative improvement for a relocation to count
+    double min_relocation_gain = 0.01;  // relative improvement for a relocation to count (and min_gain)
     bool fixed_count = false;      // exact_lights: relocate only
     size_t max_lights = 0;         // 0 = no limit
-    size_t complements = 3;        // grid complements considered per grow / per removed light
+    size_t patience = 2;           // grow: k + 2, ..., k + patience lights may pay off together
+    size_t complements = 3;        // grid complements refined per grow / considered per removed light
+    size_t screen = 12;            // complements screened (by their NNLS error) to pick those
     size_t relocations = 6;        // swaps refined per round (the best predicted ones)
     size_t max_trials = 0;         // refinements tried in all; 0 = 4 k + 16
     RefineOptions trial;           // the (cheaper) refinement of every trial
@@ -36,6 +38,7 @@ struct ContinuousSearchOptions {
 struct ContinuousSearchResult {
     RefineResult refined;
     size_t trials = 0, pruned = 0, relocated = 0, grown = 0;
+    size_t estimator_calls = 0;    // by the trials (the final refinement not counted)
 };
 
 // `start` is a refined configuration (refine_positions / refine_placed); the estimator holds the

@@ -219,7 +219,9 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
             cs.min_gain = options.min_light_gain;
             cs.fixed_count = options.exact_lights > 0;
             cs.max_lights = options.max_lights;
+            cs.patience = std::max<size_t>(1, options.improv_patience);
             cs.complements = std::min<size_t>(3, options.mutation_candidates);
+            cs.screen = options.mutation_candidates;
             cs.trial.sweeps = 2;
             cs.trial.evaluations_per_light = 40;
             cs.trial.joint_iterations = 10;
