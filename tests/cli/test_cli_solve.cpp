@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -59,8 +60,21 @@ TEST_CASE("cli: solve recovers the demo's known lights, opencl gives the design 
     if (fs::exists(std::string(ILP_PLUGIN_DIR) + "/estimator_opencl.so")) {
         REQUIRE(solve(dir + "/opencl.json", "--estimator opencl") == 0);
         const auto o = read_json(dir + "/opencl.json");
-        CHECK(o["lights"] == d["lights"]);
-        CHECK(std::abs(o["error_percent"].get<double>() - d["error_percent"].get<double>()) < 0.1);
+        // Same visibility, float sums in another order (kernel vs host loop): the estimates agree
+        // to ~1e-6 relative, so the solve takes the same path and ends at the same lights, each
+        // within a millimetre and 0.1 % of flux (bit equality would test summation order).
+        REQUIRE(o["lights"].size() == d["lights"].size());
+        for (size_t k = 0; k < lights; ++k) {
+            const auto& a = o["lights"][k];
+            const auto& b = d["lights"][k];
+            CAPTURE(k);
+            for (int c = 0; c < 3; ++c) {
+                CHECK(std::abs(a["position"][c].get<double>() - b["position"][c].get<double>()) < 1e-3);
+                const double fb = b["flux"][c].get<double>();
+                CHECK(std::abs(a["flux"][c].get<double>() - fb) <= 1e-3 * std::max(1.0, std::abs(fb)));
+            }
+        }
+        CHECK(std::abs(o["error_percent"].get<double>() - d["error_percent"].get<double>()) < 0.05);
     } else {
         MESSAGE("estimator_opencl not built: skipping the opencl == direct comparison");
     }
