@@ -216,13 +216,8 @@ TEST_CASE("candidates: the cached sees-a-sensor walk answers exactly as tracing 
 }
 
 TEST_CASE("candidates: the cached sees-a-sensor walk matches on the demo apartment") {
-    ilp::Scene scene;
-    try {
-        scene = ilp::Scene::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj");
-    } catch (const ilp::Error& e) {
-        MESSAGE("demo apartment not loadable: " << e.what());
-        return;
-    }
+    // The demo ships with the repository: failing to load it is a failure, not a skip.
+    const ilp::Scene scene = ilp::Scene::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj");
     ilp::Goal goal = ilp::Goal::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment-goal.json");
     goal.sensor_count = 200;
     ilp::SensorSet sensors = ilp::sample_sensors(scene, goal);
@@ -370,13 +365,8 @@ TEST_CASE("candidates: nothing left names the filter and the option to relax") {
 }
 
 TEST_CASE("candidates: demo apartment, grid and ceiling mounting") {
-    ilp::Scene scene;
-    try {
-        scene = ilp::Scene::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj");
-    } catch (const ilp::Error& e) {
-        MESSAGE("demo apartment not loadable: " << e.what());
-        return;
-    }
+    // The demo ships with the repository: failing to load it is a failure, not a skip.
+    const ilp::Scene scene = ilp::Scene::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj");
     ilp::Goal goal = ilp::Goal::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment-goal.json");
     ilp::SensorSet sensors = ilp::sample_sensors(scene, goal);
     ilp::CandidateOptions o;

@@ -268,13 +268,7 @@ TEST_CASE("sensors: ground-truth targets are the flux-weighted sum of unit-light
 
 TEST_CASE("sensors: the default ground-truth region covers the demo apartment's inner surfaces") {
     std::string path = std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj";
-    ilp::Scene scene;
-    try {
-        scene = ilp::Scene::load(path);
-    } catch (const ilp::Error& e) {
-        MESSAGE("demo apartment not loadable yet: " << e.what());
-        return;
-    }
+    const ilp::Scene scene = ilp::Scene::load(path);  // shipped with the repository: must load
     Goal g = Goal::parse(R"({"type": "ground_truth", "sensors": 2000, "lights": [{"position": [2, 2.3, 2], "flux": 1}]})");
     auto sensors = ilp::sample_sensors(scene, g);
     REQUIRE(sensors.size() == 2000);
