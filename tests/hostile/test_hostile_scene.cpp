@@ -189,8 +189,7 @@ TEST_CASE("hostile: truncated, out-of-range and garbage PLY files are refused, n
         for (int k = 0; k < 3; ++k) put(cut, float(v));
         for (int k = 0; k < 3; ++k) put(cut, uint8_t(255));
     }
-    CHECK(has(load_error(d.write("cut.ply", cut)),
-              "cut.ply: OpenMesh could not read this ply file (malformed or unsupported)"));
+    CHECK(has(load_error(d.write("cut.ply", cut)), "cut.ply: PLY data ends inside element 'vertex' 3 of 3 (truncated file)"));
     // A header with no end.
     CHECK(has(load_error(d.write("noend.ply", "ply\nformat ascii 1.0\nelement vertex 3\n")),
               "noend.ply: PLY header has no end_header"));
@@ -223,6 +222,28 @@ TEST_CASE("hostile: truncated, out-of-range and garbage PLY files are refused, n
                            "element face 2\nproperty list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\n"
                            "property uchar blue\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 9 9 9\n3 0 1 9 255 0 0\n"));
     CHECK(has(e, "fcolour_range.ply: 1 of 2 faces could not be read"));
+    // Found by fuzz/fuzz_ply: OpenMesh trusts list counts, and a negative one ("3-3" read as a
+    // count, or 0xFFFFFFFF in a binary int count) made it push vertex handles until memory ran
+    // out. The body is walked against the header first.
+    const std::string four = "0 0 0 255 0 0\n1 0 0 0 255 0\n1 0 1 0 0 255\n0 0 1 255 255 255\n";
+    CHECK(has(load_error(d.write("dash.ply", ply_header("ascii", 4, 2, true) + four + "4 0 1 2 3-3 1 4 2\n3 0 1 2\n")),
+              "dash.ply:17: PLY value '3-3' in element 'face' 1 of 2 is not a number"));
+    CHECK(has(load_error(d.write("negcount.ply", ply_header("ascii", 4, 1, true) + four + "-3 0 1 2\n")),
+              "negcount.ply:17: PLY list count '-3' in element 'face' 1 of 1 is not a count that fits in the file"));
+    CHECK(has(load_error(d.write("short.ply", ply_header("ascii", 4, 2, true) + four + "3 0 1 2\n3 0 1\n")),
+              "short.ply:18: PLY data ends inside element 'face' 2 of 2 (truncated file)"));
+    std::string huge = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                       "property float z\nelement face 1\nproperty list int int vertex_indices\nend_header\n";
+    for (int k = 0; k < 9; ++k) put(huge, float(k % 2));
+    put(huge, int32_t(-1));
+    for (int32_t i : {0, 1, 2}) put(huge, i);
+    CHECK(has(load_error(d.write("hugecount.ply", huge)),
+              "hugecount.ply: PLY list count -1 in element 'face' 1 of 1 does not fit in the file"));
+    // A well-formed binary file with an int count still loads.
+    std::string fine = huge.substr(0, huge.size() - 16);
+    put(fine, int32_t(3));
+    for (int32_t i : {0, 1, 2}) put(fine, i);
+    CHECK(Scene::load(d.write("fine.ply", fine)).triangle_count() == 1);
     // Also found by fuzz/fuzz_ply: OpenMesh's header parser wrote out of bounds (SEGV) on a
     // header line it did not expect. Every header line is now checked first.
     std::string garbled = "ply\nformat binary_big_endian 1.0\neleme\xff\xff\xffnt vertex 4\nproperty float x\nend_header\n";

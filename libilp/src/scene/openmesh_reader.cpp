@@ -33,6 +33,7 @@
 #include "ilp/error.hpp"
 #include "scene/file_text.hpp"
 #include "scene/mesh_data.hpp"
+#include "scene/ply_body_check.hpp"
 #include "scene/text_scan.hpp"
 
 namespace ilp::detail {
@@ -192,6 +193,8 @@ long long check_header(const std::string& path, const std::string& ext, const st
         (void)line;
         if (fail) throw Error(path, fail_line, fail_msg);
         if (!format) throw Error(path, 0, "PLY header has no format line");
+        const size_t body = data[after] == '\n' ? after + 1 : after + 2;
+        check_ply_body(path, std::string_view(data).substr(0, end), std::string_view(data).substr(body));
     } else if (ext == "off") {
         LineScanner s(std::string_view(data).substr(0, data.find('\n')));
         std::string_view magic = s.token();
