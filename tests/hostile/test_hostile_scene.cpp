@@ -262,6 +262,18 @@ TEST_CASE("hostile: truncated, out-of-range and garbage PLY files are refused, n
     // The same faces in OFF: counted against the header too.
     e = load_error(d.write("range.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 9\n"));
     CHECK(has(e, "range.off: 1 of 2 faces could not be read"));
+    // OFF's face sizes, like PLY's list counts: OpenMesh allocated until out of memory on a
+    // negative one. Walked first; comments are no data.
+    const std::string off = "OFF\n4 2 0\n0 0 0\n1 0 0 # a comment\n1 0 1\n0 0 1\n3 0 1 2\n";
+    CHECK(has(load_error(d.write("neg.off", off + "-3 0 2 3\n")),
+              "neg.off:8: OFF face 2 of 2: the vertex count '-3' is not a non-negative integer"));
+    CHECK(has(load_error(d.write("dash.off", off + "3-3 0 2 3\n")),
+              "dash.off:8: OFF face 2 of 2: the vertex count '3-3' is not a non-negative integer"));
+    CHECK(has(load_error(d.write("few.off", off + "4 0 2\n")), "few.off:8: OFF face 2 of 2: says 4 vertices but index 3 is missing"));
+    CHECK(has(load_error(d.write("cutoff.off", off)), "cutoff.off:7: OFF face 2 of 2: the data ends (truncated file)"));
+    CHECK(has(load_error(d.write("vert.off", "OFF\n3 1 0\n0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n")),
+              "vert.off:4: OFF vertex 2: 'x' is not a coordinate"));
+    CHECK(Scene::load(d.write("good.off", off + "3 0 2 3\n")).triangle_count() == 2);
 }
 
 TEST_CASE("hostile: enormous coordinates are refused at load, before any grid or ray") {

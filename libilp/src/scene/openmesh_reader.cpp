@@ -33,6 +33,7 @@
 #include "ilp/error.hpp"
 #include "scene/file_text.hpp"
 #include "scene/mesh_data.hpp"
+#include "scene/off_body_check.hpp"
 #include "scene/ply_body_check.hpp"
 #include "scene/text_scan.hpp"
 
@@ -226,6 +227,7 @@ long long check_header(const std::string& path, const std::string& ext, const st
             throw Error(path, 0, "OFF counts (" + std::to_string(counts[0]) + " vertices, " +
                                      std::to_string(counts[1]) + " faces) do not fit in the file");
         faces = counts[1];
+        check_off_body(path, data);
     } else if (ext == "stl") {
         const bool ascii = data.compare(0, 5, "solid") == 0 && data.find("facet", 5) != std::string::npos;
         if (!ascii) {
