@@ -29,9 +29,17 @@ LeastSquaresSystem::LeastSquaresSystem(const ContributionMatrix& matrix, const S
     b_.resize(nl);
     norm_.resize(nl);
     const size_t n3v = 3 * ns;
+    bool grey_targets = true;
+    for (size_t e = 0; e < n3v; e += 3) grey_targets &= y_[e] == y_[e + 1] && y_[e] == y_[e + 2];
+    std::vector<char> grey_columns(nl, 0);
     parallel_for(nl, threads_, [&](size_t begin, size_t end, unsigned worker) {
         for (size_t j = begin; j < end; ++j) {
             const float* col = matrix.column(j);
+            if (grey_targets) {
+                bool g = true;
+                for (size_t e = 0; e < n3v && g; e += 3) g = col[e] == col[e + 1] && col[e] == col[e + 2];
+                grey_columns[j] = g;
+            }
             double by[3], cc[3];
             dot3d(col, y_.data(), w3_.data(), n3v, by);
             dot3d(col, col, w3_.data(), n3v, cc);
@@ -43,6 +51,7 @@ LeastSquaresSystem::LeastSquaresSystem(const ContributionMatrix& matrix, const S
                 progress.report("nnls", 0.05 * double(j - begin) / double(end - begin));
         }
     });
+    grey_ = grey_targets && std::all_of(grey_columns.begin(), grey_columns.end(), [](char g) { return g != 0; });
 }
 
 const Rgb3& LeastSquaresSystem::gram(uint32_t j, uint32_t k) {
@@ -111,17 +120,30 @@ double LeastSquaresSystem::relative_error(const Rgb3& sq) const {
 std::vector<float> LeastSquaresSystem::residual(const std::vector<uint32_t>& set,
                                                 const std::vector<Rgb3>& a) const {
     const size_t n3v = n3();
-    std::vector<double> r(y_.begin(), y_.end());
-    for (size_t p = 0; p < set.size(); ++p) {
-        const float* col = column(set[p]);
-        const Rgb3& ap = a[p];
-        for (size_t e = 0; e < n3v; e += 3) {
-            r[e] -= ap[0] * col[e];
-            r[e + 1] -= ap[1] * col[e + 1];
-            r[e + 2] -= ap[2] * col[e + 2];
+    std::vector<float> out(n3v);
+    // Sensor blocks in parallel for large sets; every entry sums the lights in set order, so the
+    // result does not depend on the thread count.
+    constexpr size_t kBlock = 3 * 64;  // parallel_for wants >= 64 items per thread
+    const size_t blocks = (n3v + kBlock - 1) / kBlock;
+    const unsigned t = set.size() * n3v >= (size_t(1) << 21) ? threads_ : 1;
+    parallel_for(blocks, t, [&](size_t b0, size_t b1, unsigned) {
+        std::vector<double> r(kBlock);
+        for (size_t blk = b0; blk < b1; ++blk) {
+            const size_t e0 = blk * kBlock, e1 = std::min(n3v, e0 + kBlock), n = e1 - e0;
+            for (size_t e = 0; e < n; ++e) r[e] = y_[e0 + e];
+            for (size_t p = 0; p < set.size(); ++p) {
+                const float* col = column(set[p]) + e0;
+                const Rgb3& ap = a[p];
+                for (size_t e = 0; e < n; e += 3) {
+                    r[e] -= ap[0] * col[e];
+                    r[e + 1] -= ap[1] * col[e + 1];
+                    r[e + 2] -= ap[2] * col[e + 2];
+                }
+            }
+            for (size_t e = 0; e < n; ++e) out[e0 + e] = float(r[e]);
         }
-    }
-    return std::vector<float>(r.begin(), r.end());
+    });
+    return out;
 }
 
 }  // namespace ilp::solver

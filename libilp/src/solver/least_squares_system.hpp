@@ -33,6 +33,9 @@ public:
     const Rgb3& yy() const { return yy_; }                        // y^T W y per channel
     const Rgb3& b(size_t j) const { return b_[j]; }               // c_j^T W y
     const Rgb3& norm(size_t j) const { return norm_[j]; }         // sqrt(c_j^T W c_j)
+    // Every target and every column has three equal channels (a white goal lit by white direct
+    // light): then every channel's problem is the same, bit for bit, and solving one suffices.
+    bool grey() const { return grey_; }
 
     // c_j^T W c_k per channel, computed once per pair and cached.
     const Rgb3& gram(uint32_t j, uint32_t k);
@@ -59,6 +62,7 @@ private:
     unsigned threads_;
     std::vector<float> w3_, y_;
     Rgb3 yy_{};
+    bool grey_ = false;
     std::vector<Rgb3> b_, norm_;
     std::unordered_map<uint64_t, Rgb3> gram_;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 
 #include <Eigen/Dense>
@@ -14,25 +15,41 @@ namespace {
 
 // Lower-triangular L with L L^T = G restricted to the passive set, kept in the order the
 // variables entered. Row-major with a fixed stride so rows can be appended and deleted in place.
+// G is read as G[j * ld + m] (symmetric, so row and column order agree).
 class ActiveCholesky {
 public:
     explicit ActiveCholesky(size_t capacity) : cap_(std::max<size_t>(capacity, 1)), l_(cap_ * cap_) {}
 
     size_t size() const { return members_.size(); }
     size_t member(size_t r) const { return members_[r]; }
+    size_t capacity() const { return cap_; }
+
+    // A larger stride, contents kept.
+    void reserve(size_t capacity) {
+        if (capacity <= cap_) return;
+        std::vector<double> l(capacity * capacity);
+        for (size_t r = 0; r < members_.size(); ++r)
+            std::copy(&l_[r * cap_], &l_[r * cap_] + r + 1, &l[r * capacity]);
+        l_.swap(l);
+        cap_ = capacity;
+    }
+
+    // Variable `from` is now called `to` (the caller moved it).
+    void rename(size_t from, size_t to) {
+        for (size_t& m : members_)
+            if (m == from) m = to;
+    }
 
     // Appends variable j. Returns false (and changes nothing) when its column is numerically
     // dependent on the passive set: LH would then cycle on rounding noise.
-    bool add(size_t j, const double* G, size_t n) {
+    bool add(size_t j, const double* G, size_t ld) {
         const size_t k = members_.size();
         double* row = &l_[k * cap_];
-        double s = G[j * n + j];
+        double s = G[j * ld + j];
         const double gjj = s;
         for (size_t r = 0; r < k; ++r) {
-            double v = G[j * n + members_[r]];
             const double* lr = &l_[r * cap_];
-            for (size_t c = 0; c < r; ++c) v -= lr[c] * row[c];
-            v /= lr[r];
+            const double v = (G[j * ld + members_[r]] - dot(lr, row, r)) / lr[r];
             row[r] = v;
             s -= v * v;
         }
@@ -64,21 +81,38 @@ public:
         members_.erase(members_.begin() + static_cast<std::ptrdiff_t>(pos));
     }
 
-    // z = G_PP^{-1} rhs (both in member order).
+    // z = G_PP^{-1} rhs (both in member order). Both triangular solves walk rows of L (the
+    // back substitution as row updates): reading L by columns strides through memory and was
+    // most of nnls_all's time at 1,000+ passive variables.
     void solve(const std::vector<double>& rhs, std::vector<double>& z) const {
         const size_t k = members_.size();
         z.assign(rhs.begin(), rhs.begin() + static_cast<std::ptrdiff_t>(k));
         for (size_t r = 0; r < k; ++r) {
             const double* lr = &l_[r * cap_];
-            double v = z[r];
-            for (size_t c = 0; c < r; ++c) v -= lr[c] * z[c];
-            z[r] = v / lr[r];
+            z[r] = (z[r] - dot(lr, z.data(), r)) / lr[r];
         }
         for (size_t r = k; r-- > 0;) {
-            double v = z[r];
-            for (size_t c = r + 1; c < k; ++c) v -= l_[c * cap_ + r] * z[c];
-            z[r] = v / l_[r * cap_ + r];
+            const double* lr = &l_[r * cap_];
+            const double zr = z[r] / lr[r];
+            z[r] = zr;
+            double* zp = z.data();
+            for (size_t c = 0; c < r; ++c) zp[c] -= lr[c] * zr;
         }
+    }
+
+    // sum_c a[c] b[c], four partial sums (vectorisable; a fixed order).
+    static double dot(const double* a, const double* b, size_t n) {
+        double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+        size_t c = 0;
+        for (; c + 4 <= n; c += 4) {
+            s0 += a[c] * b[c];
+            s1 += a[c + 1] * b[c + 1];
+            s2 += a[c + 2] * b[c + 2];
+            s3 += a[c + 3] * b[c + 3];
+        }
+        double s = (s0 + s1) + (s2 + s3);
+        for (; c < n; ++c) s += a[c] * b[c];
+        return s;
     }
 
 private:
@@ -87,23 +121,13 @@ private:
     std::vector<size_t> members_;
 };
 
-}  // namespace
-
-NnlsReport nnls_gram(const double* G, const double* b, size_t n, double* x, double tolerance,
-                     double scale) {
+// Lawson-Hanson from a state whose passive set is factored in `chol` (x > 0 there, 0 elsewhere):
+// re-solves the passive set, restores feasibility, then lets KKT violators enter one at a time.
+// G is read as G[j * ld + m].
+NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, double* x, ActiveCholesky& chol,
+                         std::vector<char>& passive, double tolerance, double scale) {
     NnlsReport report;
-    for (size_t j = 0; j < n; ++j)
-        if (!(x[j] > 0) || !(G[j * n + j] > 0)) x[j] = 0;
-    ActiveCholesky chol(n);
-    std::vector<char> passive(n, 0), blocked(n, 0);
-    for (size_t j = 0; j < n; ++j)
-        if (x[j] > 0) {
-            if (chol.add(j, G, n))
-                passive[j] = 1;
-            else
-                x[j] = 0;
-        }
-
+    std::vector<char> blocked(n, 0);
     std::vector<double> rhs, z;
     auto solve_passive = [&] {
         rhs.resize(chol.size());
@@ -161,22 +185,28 @@ NnlsReport nnls_gram(const double* G, const double* b, size_t n, double* x, doub
         solve_passive();
         make_feasible();
     }
-    std::vector<double> w(n);
     const size_t max_iterations = 3 * n + 30;
     for (size_t iter = 0; iter < max_iterations; ++iter) {
+        // The most violated variable enters. Candidates with parallel columns (one a dimmer copy
+        // of the other) score the same up to rounding; the brighter one (larger G_jj, smaller
+        // factor) is preferred, so that which copy enters (and so the size of the largest factor,
+        // which P_initial's threshold is relative to) does not hinge on rounding or on the order
+        // of the variables.
         size_t best = n;
         double best_score = 0;
         for (size_t j = 0; j < n; ++j) {
             if (passive[j] || blocked[j]) continue;
-            double gjj = G[j * n + j];
+            double gjj = G[j * ld + j];
             if (!(gjj > 0)) continue;
+            const double* gj = G + j * ld;
             double wj = b[j];
-            for (size_t r = 0; r < chol.size(); ++r) wj -= G[j * n + chol.member(r)] * x[chol.member(r)];
+            for (size_t r = 0; r < chol.size(); ++r) wj -= gj[chol.member(r)] * x[chol.member(r)];
             double sj = std::sqrt(gjj);
             if (wj <= tolerance * sj * scale) continue;
             double score = wj / sj;
-            if (score > best_score) {
-                best_score = score;
+            const bool tie = best < n && std::fabs(score - best_score) <= 1e-9 * best_score;
+            if (tie ? gjj > G[best * ld + best] : score > best_score) {
+                best_score = std::max(score, best_score);
                 best = j;
             }
         }
@@ -185,7 +215,7 @@ NnlsReport nnls_gram(const double* G, const double* b, size_t n, double* x, doub
             break;
         }
         ++report.iterations;
-        if (!chol.add(best, G, n)) {
+        if (!chol.add(best, G, ld)) {
             blocked[best] = 1;
             continue;
         }
@@ -204,16 +234,132 @@ NnlsReport nnls_gram(const double* G, const double* b, size_t n, double* x, doub
     return report;
 }
 
+}  // namespace
+
+NnlsReport nnls_gram(const double* G, const double* b, size_t n, double* x, double tolerance,
+                     double scale) {
+    for (size_t j = 0; j < n; ++j)
+        if (!(x[j] > 0) || !(G[j * n + j] > 0)) x[j] = 0;
+    ActiveCholesky chol(n);
+    std::vector<char> passive(n, 0);
+    for (size_t j = 0; j < n; ++j)
+        if (x[j] > 0) {
+            if (chol.add(j, G, n))
+                passive[j] = 1;
+            else
+                x[j] = 0;
+        }
+    return lawson_hanson(G, n, b, n, x, chol, passive, tolerance, scale);
+}
+
+struct IncrementalNnls::Factor : ActiveCholesky {
+    using ActiveCholesky::ActiveCholesky;
+};
+
+IncrementalNnls::IncrementalNnls(double tolerance, double scale, size_t capacity)
+    : tol_(tolerance), scale_(scale), cap_(std::max<size_t>(capacity, 4)), g_(cap_ * cap_, 0.0),
+      chol_(std::make_unique<Factor>(cap_)) {}
+
+IncrementalNnls::~IncrementalNnls() = default;
+IncrementalNnls::IncrementalNnls(IncrementalNnls&&) noexcept = default;
+IncrementalNnls& IncrementalNnls::operator=(IncrementalNnls&&) noexcept = default;
+
+IncrementalNnls::IncrementalNnls(const IncrementalNnls& o)
+    : tol_(o.tol_), scale_(o.scale_), n_(o.n_), cap_(o.cap_), g_(o.g_), b_(o.b_), x_(o.x_), passive_(o.passive_),
+      chol_(std::make_unique<Factor>(*o.chol_)) {}
+
+IncrementalNnls& IncrementalNnls::operator=(const IncrementalNnls& o) {
+    if (this != &o) *this = IncrementalNnls(o);
+    return *this;
+}
+
+void IncrementalNnls::append(const double* g, double gjj, double bj) {
+    if (n_ == cap_) {
+        const size_t cap = 2 * cap_;
+        std::vector<double> grown(cap * cap, 0.0);
+        for (size_t m = 0; m < n_; ++m) std::copy(&g_[m * cap_], &g_[m * cap_] + n_, &grown[m * cap]);
+        g_.swap(grown);
+        cap_ = cap;
+        chol_->reserve(cap);
+    }
+    const size_t j = n_;
+    for (size_t m = 0; m < j; ++m) g_[j * cap_ + m] = g_[m * cap_ + j] = g[m];
+    g_[j * cap_ + j] = gjj;
+    b_.push_back(bj);
+    x_.push_back(0.0);
+    passive_.push_back(0);
+    ++n_;
+}
+
+void IncrementalNnls::remove(size_t i) {
+    if (passive_[i])
+        for (size_t r = 0; r < chol_->size(); ++r)
+            if (chol_->member(r) == i) {
+                chol_->remove(r);
+                break;
+            }
+    const size_t last = n_ - 1;
+    if (i != last) {
+        const double diag = g_[last * cap_ + last];
+        for (size_t m = 0; m < n_; ++m) g_[i * cap_ + m] = g_[last * cap_ + m];
+        for (size_t m = 0; m < n_; ++m) g_[m * cap_ + i] = g_[i * cap_ + m];
+        g_[i * cap_ + i] = diag;
+        b_[i] = b_[last];
+        x_[i] = x_[last];
+        passive_[i] = passive_[last];
+        chol_->rename(last, i);
+    }
+    for (size_t m = 0; m < n_; ++m) g_[last * cap_ + m] = g_[m * cap_ + last] = 0.0;
+    b_.pop_back();
+    x_.pop_back();
+    passive_.pop_back();
+    --n_;
+}
+
+void IncrementalNnls::set_x(const double* x) {
+    *chol_ = Factor(cap_);
+    for (size_t j = 0; j < n_; ++j) {
+        x_[j] = x[j] > 0 && g_[j * cap_ + j] > 0 ? x[j] : 0.0;
+        passive_[j] = 0;
+        if (x_[j] > 0) {
+            if (chol_->add(j, g_.data(), cap_))
+                passive_[j] = 1;
+            else
+                x_[j] = 0;
+        }
+    }
+}
+
+NnlsReport IncrementalNnls::solve() {
+    return lawson_hanson(g_.data(), cap_, b_.data(), n_, x_.data(), *chol_, passive_, tol_, scale_);
+}
+
+double IncrementalNnls::squared_error(double yy) const {
+    double e = yy;
+    for (size_t p = 0; p < n_; ++p) {
+        if (x_[p] == 0) continue;
+        double gx = 0;
+        const double* gp = &g_[p * cap_];
+        for (size_t q = 0; q < n_; ++q) gx += gp[q] * x_[q];
+        e += x_[p] * (gx - 2 * b_[p]);
+    }
+    return std::max(0.0, e);
+}
+
 SparseSolution nnls_all(const LeastSquaresSystem& system, const NnlsAllOptions& options,
                         NnlsReport* report_out, const Progress& progress) {
     const size_t nl = system.candidates(), ns = system.sensors(), n3 = system.n3();
     Rgb3 ynorm;
     for (int c = 0; c < 3; ++c) ynorm[c] = std::sqrt(system.yy()[c]);
+    // A grey problem has three identical channels: solve one, copy it.
+    const int channels = system.grey() ? 1 : 3;
 
     std::vector<uint32_t> work;            // the working set
     std::vector<char> in_work(nl, 0);
-    Eigen::MatrixXd gram[3];               // Gram of the working set, per channel
-    std::vector<double> x[3];
+    // The working-set problem of each channel, kept factored from one outer pass to the next.
+    std::vector<IncrementalNnls> sub;
+    for (int c = 0; c < channels; ++c) sub.emplace_back(1e-10, ynorm[c], 256);
+    auto xs = [&](size_t a, int c) { return sub[size_t(std::min(c, channels - 1))].x(a); };
     std::vector<float> grad(3 * nl);
     for (size_t j = 0; j < nl; ++j)
         for (int c = 0; c < 3; ++c) grad[3 * j + c] = float(system.b(j)[c]);
@@ -229,7 +375,7 @@ SparseSolution nnls_all(const LeastSquaresSystem& system, const NnlsAllOptions& 
         if (outer > 0 || fresh.empty()) {
             fresh.clear();
             const size_t per_channel = 16 + work.size() / 4;
-            for (int c = 0; c < 3; ++c) {
+            for (int c = 0; c < channels; ++c) {
                 std::vector<std::pair<float, uint32_t>> violators;
                 for (size_t j = 0; j < nl; ++j) {
                     if (in_work[j]) continue;
@@ -264,51 +410,39 @@ SparseSolution nnls_all(const LeastSquaresSystem& system, const NnlsAllOptions& 
         }
         ++report.iterations;
 
-        // Extend the working-set Gram by the new columns: one GEMM per channel.
+        // Extend the working-set Gram by the new columns: one GEMM per channel (the new columns
+        // against every member), appended to the factored problem.
         const size_t old_n = work.size(), add_n = fresh.size(), new_n = old_n + add_n;
         for (uint32_t j : fresh) {
             in_work[j] = 1;
             work.push_back(j);
         }
         Eigen::MatrixXd all(ns, new_n);
-        for (int c = 0; c < 3; ++c) {
+        std::vector<double> g(new_n);
+        for (int c = 0; c < channels; ++c) {
             for (size_t a = 0; a < new_n; ++a) {
                 const float* col = system.column(work[a]);
                 for (size_t i = 0; i < ns; ++i) all(i, a) = double(sqrt_w[i]) * col[3 * i + c];
             }
             Eigen::MatrixXd block = all.transpose() * all.rightCols(add_n);
-            gram[c].conservativeResize(new_n, new_n);
-            gram[c].rightCols(add_n) = block;
-            gram[c].bottomLeftCorner(add_n, old_n) = block.topRows(old_n).transpose();
-            x[c].resize(new_n, 0.0);
-            std::vector<double> bc(new_n);
-            for (size_t a = 0; a < new_n; ++a) bc[a] = system.b(work[a])[c];
-            nnls_gram(gram[c].data(), bc.data(), new_n, x[c].data(), 1e-10, ynorm[c]);
+            for (size_t a = 0; a < add_n; ++a) {
+                for (size_t m = 0; m < old_n + a; ++m) g[m] = block(Eigen::Index(m), Eigen::Index(a));
+                sub[size_t(c)].append(g.data(), block(Eigen::Index(old_n + a), Eigen::Index(a)), system.b(work[old_n + a])[c]);
+            }
+            sub[size_t(c)].solve();
         }
 
         // Members at zero in every channel leave the working set (they re-enter if their
-        // gradient turns positive), so the Gram matrix stays the size of the support, not of
-        // everything ever tried.
-        {
-            std::vector<size_t> keep;
-            for (size_t a = 0; a < new_n; ++a)
-                if (x[0][a] > 0 || x[1][a] > 0 || x[2][a] > 0) keep.push_back(a);
-                else in_work[work[a]] = 0;
-            if (keep.size() < new_n) {
-                const size_t kn = keep.size();
-                std::vector<uint32_t> kw(kn);
-                for (size_t p = 0; p < kn; ++p) kw[p] = work[keep[p]];
-                work.swap(kw);
-                for (int c = 0; c < 3; ++c) {
-                    Eigen::MatrixXd g(kn, kn);
-                    for (size_t q = 0; q < kn; ++q)
-                        for (size_t p = 0; p < kn; ++p) g(p, q) = gram[c](keep[p], keep[q]);
-                    gram[c].swap(g);
-                    std::vector<double> xc(kn);
-                    for (size_t p = 0; p < kn; ++p) xc[p] = x[c][keep[p]];
-                    x[c].swap(xc);
-                }
-            }
+        // gradient turns positive), so the problem stays the size of the support, not of
+        // everything ever tried. (Each removal moves the last member into the hole.)
+        for (size_t a = work.size(); a-- > 0;) {
+            bool zero = true;
+            for (int c = 0; c < channels; ++c) zero &= !(sub[size_t(c)].x(a) > 0);
+            if (!zero) continue;
+            in_work[work[a]] = 0;
+            for (auto& s : sub) s.remove(a);
+            work[a] = work.back();
+            work.pop_back();
         }
         const size_t wn = work.size();
 
@@ -316,8 +450,12 @@ SparseSolution nnls_all(const LeastSquaresSystem& system, const NnlsAllOptions& 
         std::vector<double> r(system.target().begin(), system.target().end());
         for (size_t a = 0; a < wn; ++a) {
             const float* col = system.column(work[a]);
-            for (size_t e = 0; e < n3; e += 3)
-                for (int c = 0; c < 3; ++c) r[e + c] -= x[c][a] * col[e + c];
+            const double x0 = xs(a, 0), x1 = xs(a, 1), x2 = xs(a, 2);
+            for (size_t e = 0; e < n3; e += 3) {
+                r[e] -= x0 * col[e];
+                r[e + 1] -= x1 * col[e + 1];
+                r[e + 2] -= x2 * col[e + 2];
+            }
         }
         std::vector<float> wr(n3);
         for (size_t e = 0; e < n3; ++e) wr[e] = float(system.weights3()[e] * r[e]);
@@ -327,9 +465,10 @@ SparseSolution nnls_all(const LeastSquaresSystem& system, const NnlsAllOptions& 
 
     SparseSolution out;
     for (size_t a = 0; a < work.size(); ++a) {
-        if (x[0][a] > 0 || x[1][a] > 0 || x[2][a] > 0) {
+        const double x0 = xs(a, 0), x1 = xs(a, 1), x2 = xs(a, 2);
+        if (x0 > 0 || x1 > 0 || x2 > 0) {
             out.index.push_back(work[a]);
-            out.a.push_back({x[0][a], x[1][a], x[2][a]});
+            out.a.push_back({x0, x1, x2});
         }
     }
     // Candidate order, so callers see the same solution whatever the working-set history.

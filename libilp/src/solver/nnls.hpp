@@ -10,6 +10,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "ilp/progress.hpp"
@@ -28,6 +29,47 @@ struct NnlsReport {
 // tolerance * sqrt(G_jj) * scale (scale: e.g. the norm of y, so the test is scale-free).
 NnlsReport nnls_gram(const double* G, const double* b, size_t n, double* x, double tolerance,
                      double scale);
+
+// An NNLS problem in Gram form whose variables come and go, kept solved between changes: the
+// Cholesky factor of the passive set persists, so removing or appending a variable and solving
+// again costs O(n^2) (plus the Lawson-Hanson steps the change causes) instead of the O(n^3) of
+// factoring afresh. The light tree drops two lights and adds one per level; nnls_all appends
+// candidates and drops those at zero on every outer pass. Same optimality test as nnls_gram.
+class IncrementalNnls {
+public:
+    IncrementalNnls(double tolerance, double scale, size_t capacity = 16);
+    ~IncrementalNnls();
+    IncrementalNnls(const IncrementalNnls&);
+    IncrementalNnls& operator=(const IncrementalNnls&);
+    IncrementalNnls(IncrementalNnls&&) noexcept;
+    IncrementalNnls& operator=(IncrementalNnls&&) noexcept;
+
+    size_t size() const { return n_; }
+    // Appends a variable at zero: g[m] = G(new, m) for the current variables m < size(), gjj its
+    // own Gram entry, bj its right-hand side.
+    void append(const double* g, double gjj, double bj);
+    // Removes variable i; the last variable takes its index.
+    void remove(size_t i);
+    // Sets the current point (entries <= 0 become 0; the positive ones are factored in order, a
+    // numerically dependent one is set to 0) without solving.
+    void set_x(const double* x);
+    // Solves from the current point.
+    NnlsReport solve();
+
+    double x(size_t i) const { return x_[i]; }
+    double b(size_t i) const { return b_[i]; }
+    double gram(size_t i, size_t j) const { return g_[i * cap_ + j]; }
+    // |y|^2_W - 2 b.x + x.G x (>= 0) at the current x, given yy = |y|^2_W.
+    double squared_error(double yy) const;
+
+private:
+    struct Factor;
+    double tol_, scale_;
+    size_t n_ = 0, cap_;
+    std::vector<double> g_, b_, x_;
+    std::vector<char> passive_;
+    std::unique_ptr<Factor> chol_;
+};
 
 struct SparseSolution {
     std::vector<uint32_t> index;  // candidates with a non-zero presence factor in some channel
