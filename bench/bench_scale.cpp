@@ -97,8 +97,8 @@ int main(int argc, char** argv) {
     std::printf("# bench_scale: %s, goal %s, direct estimator, solver threads = all cores\n", scene_key.c_str(),
                 goal_path.c_str());
     std::printf("# memory: MiB above the stage's starting RSS (VmHWM after clear_refs; '*' = ru_maxrss growth)\n");
-    std::printf("| N_s | N_L wanted | N_L | matrix s | matrix MiB | method | error %% | lights | time s | MiB | stages (s) |\n");
-    std::printf("|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---|\n");
+    std::printf("| N_s | N_L wanted | N_L | matrix s | matrix MiB | method | error %% | lights | time s | cpu s | MiB | stages (s) |\n");
+    std::printf("|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|\n");
     std::fflush(stdout);
     for (long ns : sensor_counts)
         for (long nl : cell_counts) {
@@ -122,6 +122,7 @@ int main(int argc, char** argv) {
                     o.method = method;
                     std::string cells;
                     try {
+                        const double cpu0 = ilp::bench::cpu_seconds_now();
                         ilp::LightDesign d;
                         if (method == "coverage") {
                             d = ilp::solve(sensors, cand, m, *est, o);
@@ -137,17 +138,18 @@ int main(int argc, char** argv) {
                         for (const auto& t : d.timings)
                             if (t.stage == "total") total = t.seconds;
                         cells = ilp::bench::fixed(d.error, 2) + " | " + std::to_string(d.lights.size()) + " | " +
-                                ilp::bench::fixed(total, 2) + " | " + meter.stop() + " | " +
+                                ilp::bench::fixed(total, 2) + " | " +
+                                ilp::bench::fixed(ilp::bench::cpu_seconds_now() - cpu0, 2) + " | " + meter.stop() + " | " +
                                 ilp::bench::stage_summary(d.timings);
                     } catch (const ilp::Error& e) {
-                        cells = std::string("failed: ") + e.what() + " | | | |";
+                        cells = std::string("failed: ") + e.what() + " | | | | |";
                     }
                     std::printf("| %ld | %ld | %zu | %.1f | %s | %s | %s |\n", long(sensors.size()), nl, cand.size(),
                                 matrix_s, matrix_mib.c_str(), method.c_str(), cells.c_str());
                     std::fflush(stdout);
                 }
             } catch (const ilp::Error& e) {
-                std::printf("| %ld | %ld | | | | skipped: %s | | | | | |\n", ns, nl, e.what());
+                std::printf("| %ld | %ld | | | | skipped: %s | | | | | | |\n", ns, nl, e.what());
             }
         }
     return 0;

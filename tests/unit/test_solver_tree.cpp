@@ -53,6 +53,9 @@ TEST_CASE("solver: light tree records every level with lights drawn from the can
             for (double v : a) CHECK(v >= 0);
         CHECK(levels[k].error >= 0);
         CHECK(levels[k].error <= 100.0 + 1e-9);
+        // The tree refits incrementally (one factor kept across levels): every level must still be
+        // the NNLS optimum of its lights.
+        CHECK(levels[k].error == doctest::Approx(fit_configuration(sys, levels[k].lights).error).epsilon(1e-6));
     }
     // NNLS over all candidates is the best any subset can do; one light cannot light two rooms.
     double full = sys.relative_error(sys.squared_error(init.index, init.a));

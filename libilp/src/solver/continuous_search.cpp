@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "solver/kernels.hpp"
+
 namespace ilp::solver {
 
 namespace {
@@ -34,6 +36,40 @@ std::vector<uint32_t> on_grid(const PlacedLights& lights) {
 PlacedLights without(PlacedLights lights, size_t l) {
     lights.erase(l);
     return lights;
+}
+
+double weighted_dot(const LeastSquaresSystem& sys, const std::vector<float>& a, const std::vector<float>& b) {
+    double g[3];
+    dot3d(a.data(), b.data(), sys.weights3().data(), sys.n3(), g);
+    return g[0] + g[1] + g[2];
+}
+
+// The lights of trial configuration `p` that its refinement moves: the ones it added (`added`)
+// and the `cap` others whose contributions overlap the changed columns most (largest weighted
+// cosine, > 0). Empty (= all) when there are no more lights than that anyway. A light that
+// shares no sensor with the change is not worth moving for it, and at 50 lights refining every
+// light in every trial made the continuous search quadratic in the light count.
+std::vector<size_t> near_change(const LeastSquaresSystem& sys, const PlacedLights& p,
+                                const std::vector<const std::vector<float>*>& changed, std::vector<size_t> added,
+                                size_t cap) {
+    const size_t k = p.size();
+    if (cap == 0 || k <= cap + added.size()) return {};
+    std::vector<double> changed_norm;
+    for (const std::vector<float>* c : changed) changed_norm.push_back(std::sqrt(weighted_dot(sys, *c, *c)));
+    std::vector<std::pair<double, size_t>> overlap;
+    for (size_t l = 0; l < k; ++l) {
+        if (std::find(added.begin(), added.end(), l) != added.end()) continue;
+        const double nl = std::sqrt(weighted_dot(sys, p.column[l], p.column[l]));
+        double best = 0;
+        for (size_t c = 0; c < changed.size(); ++c)
+            if (nl > 0 && changed_norm[c] > 0)
+                best = std::max(best, weighted_dot(sys, *changed[c], p.column[l]) / (nl * changed_norm[c]));
+        if (best > 0) overlap.emplace_back(best, l);
+    }
+    std::stable_sort(overlap.begin(), overlap.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+    for (size_t r = 0; r < overlap.size() && r < cap; ++r) added.push_back(overlap[r].second);
+    std::sort(added.begin(), added.end());
+    return added;
 }
 
 }  // namespace
@@ -68,10 +104,13 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
         for (size_t r = 0; r < ranked.size() && r < keep; ++r) picked.push_back(ranked[r].second);
         return picked;
     };
-    auto trial = [&](PlacedLights p) {
+    // A trial refines `p`, moving the lights it added (indices) and those near the changed columns.
+    auto trial = [&](PlacedLights p, const std::vector<const std::vector<float>*>& changed, std::vector<size_t> added) {
         ++out.trials;
         progress.report("refine", std::min(1.0, double(out.trials) / double(budget)));
-        RefineResult t = refine_placed(system, candidates, estimator, std::move(p), options.trial);
+        RefineOptions ro = options.trial;
+        ro.movable = near_change(system, p, changed, std::move(added), options.trial_neighbours);
+        RefineResult t = refine_placed(system, candidates, estimator, std::move(p), ro);
         out.estimator_calls += t.estimator_calls;
         return t;
     };
@@ -121,7 +160,7 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
         RefineResult pruned;
         bool have_pruned = false;
         if (k > 1 && (!options.fixed_count || can_gain)) {
-            RefineResult t = trial(without(cur.placed, order[0]));
+            RefineResult t = trial(without(cur.placed, order[0]), {&cur.placed.column[order[0]]}, {});
             if (!judge(t) && t.placed.size() < k) {
                 pruned = std::move(t);
                 have_pruned = true;
@@ -138,7 +177,8 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
                 if (out.trials >= budget) break;
                 PlacedLights p = cur.placed;
                 p.add(candidates.positions()[top[g]], top[g], grid_light(top[g]));
-                RefineResult t = trial(std::move(p));
+                const std::vector<float> col = p.column.back();
+                RefineResult t = trial(std::move(p), {&col}, {k});
                 if (judge(t)) break;
                 if (t.placed.size() > k && (!have_grown || t.error < grown.error)) {
                     grown = std::move(t);
@@ -156,7 +196,9 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
                 if (top.empty()) break;
                 PlacedLights p = chain.placed;
                 p.add(candidates.positions()[top[0]], top[0], grid_light(top[0]));
-                chain = trial(std::move(p));
+                const std::vector<float> col = p.column.back();
+                const size_t at = p.size() - 1;
+                chain = trial(std::move(p), {&col}, {at});
                 if (chain.placed.size() <= k) break;
                 RefineResult candidate = chain;
                 if (judge(candidate)) break;
@@ -165,7 +207,7 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
         if (!changed && have_grown && grown.placed.size() > k && out.trials < budget) {
             const std::vector<double> drop = removal_errors(system, grown.placed);
             const size_t l = size_t(std::min_element(drop.begin(), drop.end()) - drop.begin());
-            RefineResult t = trial(without(grown.placed, l));
+            RefineResult t = trial(without(grown.placed, l), {&grown.placed.column[l]}, {});
             judge(t);
         }
         if (!changed && can_gain && have_pruned && pruned.placed.size() < k && out.trials < budget) {
@@ -173,7 +215,9 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
             if (!top.empty()) {
                 PlacedLights p = pruned.placed;
                 p.add(candidates.positions()[top[0]], top[0], grid_light(top[0]));
-                RefineResult t = trial(std::move(p));
+                const std::vector<float> col = p.column.back();
+                const size_t at = p.size() - 1;
+                RefineResult t = trial(std::move(p), {&col}, {at});
                 judge(t);
             }
         }
@@ -210,7 +254,9 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
             for (size_t s = 0; s < std::min(options.relocations, swaps.size()) && out.trials < budget; ++s) {
                 PlacedLights p = without(cur.placed, swaps[s].light);
                 p.add(candidates.positions()[swaps[s].candidate], swaps[s].candidate, grid_light(swaps[s].candidate));
-                RefineResult t = trial(std::move(p));
+                const std::vector<float> col = p.column.back();
+                const size_t at = p.size() - 1;
+                RefineResult t = trial(std::move(p), {&cur.placed.column[swaps[s].light], &col}, {at});
                 if (judge(t)) break;
             }
         }

@@ -31,6 +31,9 @@ struct ContinuousSearchOptions {
     size_t screen = 12;            // complements screened (by their NNLS error) to pick those
     size_t relocations = 6;        // swaps refined per round (the best predicted ones)
     size_t max_trials = 0;         // refinements tried in all; 0 = 4 k + 16
+    size_t trial_neighbours = 24;  // a trial moves the lights it added and at most this many
+                                   // others: those whose contributions overlap the change most
+                                   // (0 = all), so a trial costs O(1), not O(k), refinements
     RefineOptions trial;           // the (cheaper) refinement of every trial
     RefineOptions final_refine;    // the refinement of the answer when it changed
 };

@@ -47,6 +47,11 @@ struct State {
         std::vector<double> G(k * k), bb(k), x(k, 0.0);
         Rgb3 sq{};
         for (int c = 0; c < 3; ++c) {
+            if (sys->grey() && c > 0) {  // three identical channels: solved once
+                for (size_t p = 0; p < k; ++p) a[p][size_t(c)] = a[p][0];
+                sq[size_t(c)] = sq[0];
+                continue;
+            }
             for (size_t p = 0; p < k; ++p) {
                 for (size_t q = 0; q < k; ++q) {
                     double v = (p == l && gl) ? (*gl)[q][c] : (q == l && gl) ? (*gl)[p][c] : g[p][q][c];
@@ -85,8 +90,13 @@ void update_light(State& st, size_t l) {
 // the estimator (3 k x 2 calls per iteration); fluxes re-fitted by NNLS after every step
 // (variable projection), so the result stays non-negative.
 double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet& candidates, float h,
-                    size_t iterations, size_t& calls, const Progress& progress) {
+                    size_t iterations, const std::vector<char>& movable, size_t& calls, const Progress& progress) {
     const size_t k = st.size(), n3 = st.sys->n3(), ns = st.sys->sensors();
+    // Position unknowns only for the movable lights (3 each), then the fluxes of all lights.
+    std::vector<size_t> pos_of(k, size_t(-1));
+    size_t km = 0;
+    for (size_t l = 0; l < k; ++l)
+        if (movable[l]) pos_of[l] = km++;
     const std::vector<float>& w3 = st.sys->weights3();
     const std::vector<float>& y = st.sys->target();
     std::vector<double> sw(n3);
@@ -102,7 +112,7 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
     };
     for (size_t it = 0; it < iterations; ++it) {
         progress.report("refine", 0.9 + 0.1 * double(it) / double(iterations));
-        const size_t np = 3 * k, nv = 6 * k;
+        const size_t np = 3 * km, nv = np + 3 * k;
         Eigen::MatrixXd J = Eigen::MatrixXd::Zero(Eigen::Index(n3), Eigen::Index(nv));
         Eigen::VectorXd r = Eigen::VectorXd::Zero(Eigen::Index(n3));
         for (size_t e = 0; e < n3; ++e) {
@@ -111,7 +121,7 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
             r[Eigen::Index(e)] = sw[e] * v;
         }
         for (size_t l = 0; l < k; ++l) {
-            for (int d = 0; d < 3; ++d) {
+            for (int d = 0; d < 3 && movable[l]; ++d) {
                 Vec3 pp = st.pos[l], pm = st.pos[l];
                 pp[d] += fd;
                 pm[d] -= fd;
@@ -121,7 +131,7 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
                 if (okm) column_at(pm, minus); else minus = st.col[l];
                 const double span = (okp && okm ? 2.0 : 1.0) * fd;
                 for (size_t e = 0; e < n3; ++e)
-                    J(Eigen::Index(e), Eigen::Index(3 * l + size_t(d))) =
+                    J(Eigen::Index(e), Eigen::Index(3 * pos_of[l] + size_t(d))) =
                         sw[e] * a[l][e % 3] * (double(plus[e]) - double(minus[e])) / span;
             }
             for (size_t e = 0; e < n3; ++e) J(Eigen::Index(e), Eigen::Index(np + 3 * l + e % 3)) = sw[e] * st.col[l][e];
@@ -136,8 +146,9 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
             State trial_state = st;
             bool ok = true;
             for (size_t l = 0; l < k && ok; ++l) {
-                Vec3 step{float(delta[Eigen::Index(3 * l)]), float(delta[Eigen::Index(3 * l + 1)]),
-                          float(delta[Eigen::Index(3 * l + 2)])};
+                if (!movable[l]) continue;
+                const Eigen::Index i0 = Eigen::Index(3 * pos_of[l]);
+                Vec3 step{float(delta[i0]), float(delta[i0 + 1]), float(delta[i0 + 2])};
                 float len = length(step);
                 if (!(len < 1e30f)) { ok = false; break; }
                 if (len > h) step = step * (h / len);  // trust region: at most one cell per step
@@ -149,7 +160,8 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
                 column_at(p, trial_state.col[l]);
             }
             if (ok) {
-                for (size_t l = 0; l < k; ++l) update_light(trial_state, l);
+                for (size_t l = 0; l < k; ++l)
+                    if (movable[l]) update_light(trial_state, l);
                 std::vector<Rgb3> ta;
                 double te = trial_state.solve(ta);
                 if (te < err) {
@@ -279,6 +291,9 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
         return st.solve(tmp, l, &gl, &bl);
     };
 
+    std::vector<char> movable(k, options.movable.empty() ? 1 : 0);
+    for (size_t l : options.movable)
+        if (l < k) movable[l] = 1;
     const size_t total_steps = std::max<size_t>(1, options.sweeps * k);
     for (size_t sweep = 0; sweep < options.sweeps && k > 0; ++sweep) {
         const double before = current;
@@ -286,6 +301,7 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
         // settles on a ledge; each sweep restarts with a simplex half the size of the last.
         const float step = sweep == 0 ? 2 * h : h / float(1u << std::min<size_t>(sweep - 1, 4));
         for (size_t l = 0; l < k; ++l) {
+            if (!movable[l]) continue;
             progress.report("refine", double(sweep * k + l) / double(total_steps));
             // Simplex: the light and three points one cell away along the axes (mirrored when
             // the first choice is not admissible).
@@ -316,8 +332,10 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
 
     if (k > 0 && options.joint_iterations > 0) {
         // Each joint step costs 6 k estimator calls; large configurations get fewer steps.
-        const size_t steps = k <= 32 ? options.joint_iterations : std::max<size_t>(1, options.joint_iterations / 3);
-        current = joint_polish(st, estimator, candidates, h, steps, out.estimator_calls, progress);
+        size_t moving = 0;
+        for (char m : movable) moving += m != 0;
+        const size_t steps = moving <= 32 ? options.joint_iterations : std::max<size_t>(1, options.joint_iterations / 3);
+        current = joint_polish(st, estimator, candidates, h, steps, movable, out.estimator_calls, progress);
         out.sweep_errors.push_back(current);
     }
     current = st.solve(a);

@@ -21,6 +21,8 @@ struct RefineOptions {
     size_t evaluations_per_light = 80; // simplex steps per light and sweep
     double min_sweep_gain = 1e-3;      // stop when a sweep improves the error by less (relative)
     size_t joint_iterations = 30;      // Levenberg-Marquardt steps on all lights at once, after the sweeps
+    std::vector<size_t> movable;       // lights whose positions the sweeps and the joint step move
+                                       // (every flux is refitted); empty = all
 };
 
 // Lights off the grid with their contribution columns (as the estimator computed them), so that
