@@ -14,6 +14,7 @@ namespace {
 
 struct Property {
     bool list = false;
+    bool count_signed = false;  // the list count's type is signed (binary)
     int count_size = 0;  // bytes of the list count (binary)
     int value_size = 0;  // bytes of the value, or of each list entry
 };
@@ -65,10 +66,9 @@ private:
 
 void check_ply_body(const std::string& path, std::string_view header, std::string_view body) {
     std::vector<Element> elements;
+    // The header was validated line by line by the caller; this is only the reading of it that
+    // the walk needs.
     bool binary = false, big_endian = false;
-    // Per property in header order: is its list count a signed type. The header was validated
-    // line by line by the caller; this is only the reading of it that the walk needs.
-    std::vector<bool> signed_count;
     int header_lines = 0;
     for_each_line(header, [&](int l, std::string_view text) {
         header_lines = l;
@@ -89,12 +89,11 @@ void check_ply_body(const std::string& path, std::string_view header, std::strin
             if (t == "list") {
                 p.list = true;
                 const std::string_view ct = s.token();
+                p.count_signed = is_signed(ct);
                 p.count_size = type_size(ct);
                 p.value_size = type_size(s.token());
-                signed_count.push_back(is_signed(ct));
             } else {
                 p.value_size = type_size(t);
-                signed_count.push_back(false);
             }
             elements.back().properties.push_back(p);
         }
@@ -141,15 +140,10 @@ void check_ply_body(const std::string& path, std::string_view header, std::strin
         return b == 0;
     }();
     size_t at = 0;
-    size_t flat = 0;  // index into signed_count
-    std::vector<size_t> first_prop(elements.size() + 1, 0);
-    for (size_t i = 0; i < elements.size(); ++i) first_prop[i + 1] = first_prop[i] + elements[i].properties.size();
-    for (size_t i = 0; i < elements.size(); ++i) {
-        const Element& e = elements[i];
+    for (const Element& e : elements) {
         for (long long k = 0; k < e.count; ++k) {
-            flat = first_prop[i];
             for (const Property& p : e.properties) {
-                const bool sgn = signed_count[flat++];
+                const bool sgn = p.count_signed;
                 if (!p.list) {
                     if (body.size() - at < size_t(p.value_size)) throw Error(path, 0, "PLY data ends inside " + where(e, k) + " (truncated file)");
                     at += size_t(p.value_size);
