@@ -85,11 +85,16 @@ void add_candidate_options(po::options_description& desc, CandidateArgs& args) {
         ("mount-material", po::value(&args.mount_materials)->composing(), "mount lights on surfaces of this material (repeatable)")
         ("mount-group", po::value(&args.mount_groups)->composing(), "mount lights on surfaces of this group (repeatable)")
         ("mount-facing", po::value(&args.mount_facing), "mount only on surfaces facing this way, e.g. down (ceilings)")
-        ("mount-offset", po::value(&args.mount_offset)->default_value(0.05f, "0.05"), "distance of mounted lights from their surface");
+        ("mount-offset", po::value(&args.mount_offset)->default_value(0.05f, "0.05"), "distance of mounted lights from their surface")
+        ("no-mount", po::bool_switch(&args.no_mount), "ignore the goal file's mount: lights anywhere in the admissible air")
+        ("allow-outside", po::bool_switch(&args.allow_outside), "let lights into the air outside the building")
+        ("keep-unreachable", po::bool_switch(&args.keep_unreachable),
+         "keep sensors that no light can reach (inside closed objects) instead of drawing others");
 }
 
-CandidateOptions candidate_options(const CandidateArgs& args, const Scene& scene) {
-    CandidateOptions o;
+CandidateOptions candidate_options(const CandidateArgs& args, const po::variables_map& vm, const Goal& goal) {
+    auto given = [&](const char* name) { return vm.count(name) && !vm[name].defaulted(); };
+    CandidateOptions o = apply_placement(CandidateOptions{}, goal.placement);
     if (args.cell_size < 0 || !std::isfinite(args.cell_size)) throw UsageError("--cell-size must be >= 0");
     if (args.cell_size == 0 && args.count == 0) throw UsageError("--candidates must be > 0");
     o.cell_size = args.cell_size;
@@ -101,21 +106,28 @@ CandidateOptions candidate_options(const CandidateArgs& args, const Scene& scene
         b.extend({args.box[3], args.box[4], args.box[5]});
         o.box = b;
     }
-    o.min_distance_geometry = args.min_distance_geometry;
-    o.min_distance_goal = args.min_distance_goal;
-    o.near_geometry = args.near_geometry;
+    if (given("min-distance-geometry")) o.min_distance_geometry = args.min_distance_geometry;
+    if (given("min-distance-goal")) o.min_distance_goal = args.min_distance_goal;
+    if (given("near-geometry")) o.near_geometry = args.near_geometry;
+    if (args.no_mount) o.mounting.reset();
     if (!args.mount_materials.empty() || !args.mount_groups.empty() || !args.mount_facing.empty()) {
         Selector s;
         s.materials = args.mount_materials;
         s.groups = args.mount_groups;
         s.facing = args.mount_facing;
         o.mounting = s;
-        o.mounting_offset = args.mount_offset;
     }
+    if (given("mount-offset")) o.mounting_offset = args.mount_offset;
+    if (args.allow_outside) o.space_options.outside_allowed = true;
     if (o.near_geometry > 0 && o.mounting)
-        throw UsageError("--near-geometry and --mount-* contradict each other: choose one");
-    (void)scene;
+        throw UsageError(given("near-geometry") ? "--near-geometry and a mount (--mount-* or the goal's placement) "
+                                                  "contradict each other: choose one (--no-mount drops the goal's)"
+                                                : "--mount-* and the goal's placement.near_geometry contradict each other");
     return o;
+}
+
+bool keep_unreachable(const CandidateArgs& args, const Goal& goal) {
+    return args.keep_unreachable || goal.placement.keep_unreachable.value_or(false);
 }
 
 std::optional<po::variables_map> parse_command_line(const std::vector<std::string>& args,
@@ -167,13 +179,36 @@ Progress progress_bar() {
     return p;
 }
 
-SensorSet make_sensors(const Scene& scene, const Goal& goal, RadianceEstimator* estimator) {
-    SensorSet sensors = sample_sensors(scene, goal);
+ReachableSensors make_sensors(const Scene& scene, const Goal& goal, RadianceEstimator* estimator,
+                              const CandidateOptions& options, bool keep) {
+    ReachableSensors reach = sample_reachable_sensors(scene, goal, options, keep);
+    for (size_t r = 0; r < goal.regions.size() && r < reach.sampling.regions.size(); ++r) {
+        const RegionSampling& rs = reach.sampling.regions[r];
+        if (rs.unreachable == 0) continue;
+        const bool lit = goal.kind != GoalKind::Regions || goal.regions[r].target.r > 0 ||
+                         goal.regions[r].target.g > 0 || goal.regions[r].target.b > 0;
+        std::fprintf(stderr, "%s: %.1f %% of its area faces no admissible air (inside closed objects)%s\n",
+                     goal.regions[r].name.c_str(), 100.0 * rs.unreachable_fraction(),
+                     reach.kept_unreachable ? "; those sensors are kept" : "; sensors drawn elsewhere");
+        if (rs.sensors == 0 && lit)
+            throw Error(goal.source, 0,
+                        goal.regions[r].name + ": no light can reach any of this region (every point drawn faces "
+                        "the inside of a closed object); fix the region, or pass --keep-unreachable");
+    }
     if (goal.kind == GoalKind::GroundTruth) {
         if (!estimator) throw Error(goal.source, 0, "a ground-truth goal needs an estimator");
-        apply_ground_truth(goal, *estimator, sensors);
+        apply_ground_truth(goal, *estimator, reach.sensors);
     }
-    return sensors;
+    return reach;
+}
+
+void record_reachability(LightDesign& design, const ReachableSensors& reach) {
+    const auto& rs = reach.sampling.regions;
+    if (design.regions.size() < rs.size()) design.regions.resize(rs.size());
+    for (size_t r = 0; r < rs.size(); ++r) {
+        design.regions[r].region = uint32_t(r);
+        design.regions[r].unreachable_fraction = rs[r].unreachable_fraction();
+    }
 }
 
 }  // namespace ilp::cli

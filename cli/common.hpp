@@ -9,6 +9,8 @@
 #include <boost/program_options.hpp>
 
 #include "ilp/candidates.hpp"
+#include "ilp/design.hpp"
+#include "ilp/reachability.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/goal.hpp"
 #include "ilp/progress.hpp"
@@ -56,9 +58,15 @@ struct CandidateArgs {
     std::vector<std::string> mount_groups;
     std::string mount_facing;      // "down" for ceilings, etc.
     float mount_offset = 0.05f;
+    bool no_mount = false;         // ignore the goal file's mount
+    bool allow_outside = false;
+    bool keep_unreachable = false;
 };
 void add_candidate_options(po::options_description& desc, CandidateArgs& args);
-CandidateOptions candidate_options(const CandidateArgs& args, const Scene& scene);
+// The candidate options of a run: the defaults, then the goal file's placement, then every
+// option the command line gives explicitly.
+CandidateOptions candidate_options(const CandidateArgs& args, const po::variables_map& vm, const Goal& goal);
+bool keep_unreachable(const CandidateArgs& args, const Goal& goal);
 
 // Parses `args` against `desc` (+ positional names). Returns std::nullopt after printing help
 // when --help was given. Throws UsageError for unknown options or missing required ones.
@@ -70,7 +78,11 @@ std::optional<po::variables_map> parse_command_line(const std::vector<std::strin
 // A progress bar on stderr (redrawn in place on a terminal, a line per 10% otherwise).
 Progress progress_bar();
 
-// Scene + goal -> sensors, with ground-truth targets evaluated by `estimator` when needed.
-SensorSet make_sensors(const Scene& scene, const Goal& goal, RadianceEstimator* estimator);
+// Scene + goal -> sensors where light can arrive (ilp/reachability.hpp), with ground-truth
+// targets evaluated by `estimator` when needed.
+ReachableSensors make_sensors(const Scene& scene, const Goal& goal, RadianceEstimator* estimator,
+                              const CandidateOptions& options, bool keep_unreachable);
+// The per-region sampling figures (unreachable share) in the design, for its report.
+void record_reachability(LightDesign& design, const ReachableSensors& reach);
 
 }  // namespace ilp::cli

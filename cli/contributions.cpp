@@ -55,12 +55,15 @@ static int run_contributions(const std::vector<std::string>& args) {
     const double load_s = seconds_since(t_load);
 
     auto t_sensors = std::chrono::steady_clock::now();
-    const SensorSet sensors = make_sensors(scene, goal, estimator.get());
+    CandidateOptions copts = candidate_options(cand_args, *vm, goal);
+    const ReachableSensors reach = make_sensors(scene, goal, estimator.get(), copts, keep_unreachable(cand_args, goal));
+    const SensorSet& sensors = reach.sensors;
+    if (reach.space.valid()) copts.space = reach.space;
     const double sensors_s = seconds_since(t_sensors);
     std::printf("sensors:   %zu (%.3f s)\n", sensors.size(), sensors_s);
 
     auto t_cand = std::chrono::steady_clock::now();
-    const CandidateSet candidates = CandidateSet::build(scene, sensors, candidate_options(cand_args, scene));
+    const CandidateSet candidates = CandidateSet::build(scene, sensors, copts);
     const double cand_s = seconds_since(t_cand);
     std::printf("candidates: cell size %.4g, %.3f s\n", candidates.cell_size(), cand_s);
     for (const FilterReport& f : candidates.report()) std::printf("  %-24s %10zu\n", f.filter.c_str(), f.remaining);

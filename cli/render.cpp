@@ -32,6 +32,7 @@ static int run_render(const std::vector<std::string>& args) {
     SceneArgs scene_args;
     GoalArgs goal_args;
     EstimatorArgs est_args;
+    CandidateArgs cand_args;
     std::string design_path, out_dir, camera_text, size_text = "640x480";
     int plan_width = 800;
     float cut = 0.9f;
@@ -40,6 +41,7 @@ static int run_render(const std::vector<std::string>& args) {
     add_scene_options(desc, scene_args);
     add_goal_options(desc, goal_args);
     add_estimator_options(desc, est_args);
+    add_candidate_options(desc, cand_args);
     desc.add_options()
         ("design", po::value(&design_path)->required(), "result JSON written by `ilp solve`")
         ("out", po::value(&out_dir)->required(), "output folder (created when needed)")
@@ -62,7 +64,9 @@ static int run_render(const std::vector<std::string>& args) {
     auto registry = make_registry(est_args);
     auto estimator = make_estimator(est_args, *registry);
     estimator->set_scene(scene);
-    const SensorSet sensors = make_sensors(scene, goal, estimator.get());
+    const ReachableSensors reach = make_sensors(scene, goal, estimator.get(), candidate_options(cand_args, *vm, goal),
+                                                keep_unreachable(cand_args, goal));
+    const SensorSet& sensors = reach.sensors;
 
     DesignOutputOptions o;
     parse_size(size_text, o.width, o.height);

@@ -26,11 +26,13 @@ static int run_sensors(const std::vector<std::string>& args) {
     SceneArgs scene_args;
     GoalArgs goal_args;
     EstimatorArgs est_args;
+    CandidateArgs cand_args;
     std::string out_path;
     po::options_description desc("options");
     add_scene_options(desc, scene_args);
     add_goal_options(desc, goal_args);
     add_estimator_options(desc, est_args);
+    add_candidate_options(desc, cand_args);
     desc.add_options()("out", po::value(&out_path), "write the sensors as a coloured PLY point set (colour = target)");
     auto vm = parse_command_line(args, desc,
                                  "ilp sensors --scene S --goal G [--out sensors.ply] [--estimator E]");
@@ -47,7 +49,9 @@ static int run_sensors(const std::vector<std::string>& args) {
         estimator->set_scene(scene);
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const SensorSet sensors = make_sensors(scene, goal, estimator.get());
+    const ReachableSensors reach = make_sensors(scene, goal, estimator.get(), candidate_options(cand_args, *vm, goal),
+                                                keep_unreachable(cand_args, goal));
+    const SensorSet& sensors = reach.sensors;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     std::printf("scene: %s (%zu triangles)\n", scene.source().c_str(), scene.triangle_count());

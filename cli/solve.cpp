@@ -75,8 +75,11 @@ static int run_solve(const std::vector<std::string>& args) {
     auto registry = make_registry(est_args);
     auto estimator = make_estimator(est_args, *registry);
     estimator->set_scene(scene);
-    const SensorSet sensors = make_sensors(scene, goal, estimator.get());
-    const CandidateSet candidates = CandidateSet::build(scene, sensors, candidate_options(cand_args, scene));
+    CandidateOptions copts = candidate_options(cand_args, *vm, goal);
+    const ReachableSensors reach = make_sensors(scene, goal, estimator.get(), copts, keep_unreachable(cand_args, goal));
+    const SensorSet& sensors = reach.sensors;
+    if (reach.space.valid()) copts.space = reach.space;
+    const CandidateSet candidates = CandidateSet::build(scene, sensors, copts);
     std::fprintf(stderr, "%zu sensors, %zu candidates (cell %.3g), estimator %s\n", sensors.size(),
                  candidates.size(), candidates.cell_size(), estimator->info().name.c_str());
     Progress progress = progress_bar();
@@ -95,6 +98,7 @@ static int run_solve(const std::vector<std::string>& args) {
     d.options.emplace_back("scene", scene_args.path);
     d.options.emplace_back("goal", goal_args.path);
     d.options.emplace_back("cell_size", std::to_string(candidates.cell_size()));
+    record_reachability(d, reach);
     if (!out_path.empty()) write_design_json(out_path, d, inputs);
 
     std::printf("\n%zu lights, error %.2f %% (%.2f %% before refinement), %zu sensors, %zu candidates, "

@@ -115,11 +115,14 @@ TEST_CASE("candidates: the filters keep free, visible cells away from the goal")
     ilp::CandidateSet c = ilp::CandidateSet::build(s, sensors, o);
 
     const auto& r = c.report();
-    REQUIRE(r.size() == 4);
+    REQUIRE(r.size() == 6);
     CHECK(r[0].filter == "grid");
     CHECK(r[1].filter == "free space");
-    CHECK(r[2].filter == "away from goal");
-    CHECK(r[3].filter == "sees a sensor");
+    CHECK(r[2].filter == "admissible air");
+    CHECK(r[3].filter == "away from goal");
+    CHECK(r[4].filter == "sees a sensor");
+    CHECK(r[5].filter == "admissible");
+    CHECK(r[5].remaining == r[4].remaining);  // the final check agrees with the filters
     CHECK(r[0].remaining == 30 * 22 * 25);  // 6 x 4.4 x 5 at 0.2
     for (size_t i = 1; i < r.size(); ++i) CHECK(r[i].remaining <= r[i - 1].remaining);
     CHECK(r.back().remaining == c.size());
@@ -235,8 +238,15 @@ TEST_CASE("candidates: a candidate inside a closed box is removed, even without 
     size_t in_cube = 0;
     for (Vec3 p : c.positions()) in_cube += inside_cube(p);
     CHECK(in_cube == 0);
-    // ... while without the visibility filter the cube's interior cells are kept
+    // ... the admissible space alone removes it, without the visibility filter ...
     o.require_visible = false;
+    ilp::CandidateSet air = ilp::CandidateSet::build(s, sensors, o);
+    in_cube = 0;
+    for (Vec3 p : air.positions()) in_cube += inside_cube(p);
+    CHECK(in_cube == 0);
+    CHECK_FALSE(air.admissible({1.5f, 0.8f, 1.5f}));
+    // ... while with neither, the cube's interior cells are kept
+    o.admissible_air = false;
     ilp::CandidateSet all = ilp::CandidateSet::build(s, sensors, o);
     in_cube = 0;
     for (Vec3 p : all.positions()) in_cube += inside_cube(p);
@@ -250,8 +260,8 @@ TEST_CASE("candidates: near geometry keeps only cells within the distance") {
     ilp::CandidateOptions o = grid_options();
     o.near_geometry = 0.3f;
     ilp::CandidateSet c = ilp::CandidateSet::build(s, sensors, o);
-    REQUIRE(c.report().size() == 5);
-    CHECK(c.report()[3].filter == "near geometry");
+    REQUIRE(c.report().size() == 7);
+    CHECK(c.report()[4].filter == "near geometry");
     ilp::CandidateSet free = ilp::CandidateSet::build(s, sensors, grid_options());
     CHECK(c.size() < free.size());
     CHECK(c.size() > 50);
@@ -281,14 +291,15 @@ TEST_CASE("candidates: mounting puts candidates just below the ceiling") {
     ilp::CandidateSet c = ilp::CandidateSet::build(s, sensors, o);
     CHECK(c.report().front().filter == "mounting");
     CHECK(c.report().front().remaining == 192);  // 12 m^2 / 0.25^2
-    CHECK(c.report().back().filter == "sees a sensor");
+    CHECK(c.report().back().filter == "admissible");
     REQUIRE(c.size() > 150);
     for (Vec3 p : c.positions()) {
         CHECK(p.y == doctest::Approx(2.45));
         CHECK(inside_room(p));
     }
     CHECK(c.admissible({2, 2.45f, 1.5f}));
-    CHECK(c.admissible({2.1f, 2.42f, 1.45f}));
+    CHECK(c.admissible({2.1f, 2.4505f, 1.45f}));    // on the mount within 2 % of the offset
+    CHECK_FALSE(c.admissible({2.1f, 2.42f, 1.45f}));  // 3 cm off the mount's offset
     CHECK_FALSE(c.admissible({2, 1.2f, 1.5f}));   // far from the ceiling
     CHECK_FALSE(c.admissible({2, 2.55f, 1.5f}));  // above the ceiling, outside the room
     CHECK_FALSE(c.admissible({2, 2.49f, 1.5f}));  // touching it
@@ -306,7 +317,7 @@ TEST_CASE("candidates: admissible rejects solids and walls, accepts free cells")
     ilp::CandidateSet c = ilp::CandidateSet::build(s, sensors, grid_options());
     for (size_t i = 0; i < c.size(); i += 97) CHECK(c.admissible(c.positions()[i]));
     CHECK(c.admissible({3.05f, 1.61f, 0.77f}));      // free air, off the cell centres
-    CHECK(c.admissible({3.5f, 0.3f, 2.5f}));         // free air near the goal (refinement may go there)
+    CHECK_FALSE(c.admissible({3.5f, 0.3f, 2.5f}));   // free air, but nearer the goal than min_distance_goal
     CHECK_FALSE(c.admissible({1.5f, 0.8f, 1.5f}));   // inside the solid cube
     CHECK_FALSE(c.admissible({1.08f, 0.4f, 1.9f}));  // inside it, near a corner
     CHECK_FALSE(c.admissible({3, 1.2f, 0.02f}));     // within min_distance_geometry of a wall

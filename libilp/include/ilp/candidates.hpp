@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "ilp/admissible_space.hpp"
+#include "ilp/goal.hpp"
 #include "ilp/math.hpp"
 #include "ilp/selector.hpp"
 #include "ilp/sensor.hpp"
@@ -24,7 +26,23 @@ struct CandidateOptions {
     float near_geometry = 0.0f;      // > 0: keep only cells within this distance of geometry
     std::optional<Selector> mounting;     // when set: candidates sit on these surfaces instead
     float mounting_offset = 0.05f;        // ... this far off them, along the measured side
+    // Keep every light in the admissible space (ilp/admissible_space.hpp): the air the goal's
+    // surfaces face, not inside closed objects or wall slabs. Off: the old rule (free space that
+    // sees a sensor), for comparison only.
+    bool admissible_air = true;
+    std::optional<AdmissibleSpace> space;  // one already built (e.g. the one that filtered the
+                                           // sensors); otherwise built from the sensors here
+    AdmissibleSpaceOptions space_options;  // when built here
 };
+
+// The goal file's placement rules over `options` (each value the placement states replaces the
+// option's; keep_unreachable is the sampler's, see reachability.hpp).
+CandidateOptions apply_placement(CandidateOptions options, const Placement& placement);
+
+// The admissible space for these candidate options: the options' own space, or one built from
+// the sensors (air outside the building is allowed when the box holds none of the inside).
+AdmissibleSpace build_admissible_space(const Scene& scene, const SensorSet& sensors,
+                                       const CandidateOptions& options);
 
 struct FilterReport {
     std::string filter;   // e.g. "grid", "free space", "away from goal", "sees a sensor"
@@ -48,9 +66,25 @@ public:
     const Bounds& domain() const { return domain_; }
     const std::vector<FilterReport>& report() const { return report_; }
 
-    // Whether a light may be placed at p during continuous refinement: inside the domain,
-    // in free space, and inside any near-geometry / mounting constraint.
+    // Whether a light may be placed at p, the one definition every stage uses: inside the
+    // domain, in the admissible space, at least min_distance_geometry from every surface and
+    // min_distance_goal from every sensor, within any near-geometry constraint, and for mounted
+    // sets on the mount surface at its offset (within 2 % of the offset).
     bool admissible(Vec3 p) const;
+
+    // How a light at p moves during continuous refinement: `dims` orthonormal axes from
+    // `origin` (3 for free lights; for mounted sets the 2 tangents of the mount surface).
+    struct MoveFrame {
+        Vec3 origin;
+        Vec3 axis[3];
+        int dims = 3;
+    };
+    MoveFrame move_frame(Vec3 p) const;
+    // The position at local coordinates u[0..dims) of a frame; for mounted sets projected onto
+    // the mount surface at its offset. Not checked: ask admissible().
+    Vec3 place(const MoveFrame& frame, const float* u) const;
+    bool mounted() const;
+    const AdmissibleSpace* space() const;  // null for explicit sets or admissible_air off
 
     struct Constraint;  // internal geometry queries behind admissible()
 

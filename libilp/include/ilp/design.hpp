@@ -31,6 +31,14 @@ struct StageTiming {
     double seconds = 0;
 };
 
+// Per goal region: how good any design could be, and how much of the region no light reaches.
+struct RegionBound {
+    uint32_t region = 0;              // index into the goal's regions
+    double bound_error = -1;          // % relative L2 error of the bound (see LightDesign) on this
+                                      // region's sensors; -1 when not computed
+    double unreachable_fraction = 0;  // share of its area facing no admissible air (0..1)
+};
+
 struct LightDesign {
     std::vector<Light> lights;
     double error = 0;              // relative L2 error over all sensors and channels, in %
@@ -42,6 +50,11 @@ struct LightDesign {
     size_t candidate_count = 0;
     size_t initial_light_count = 0;  // |P_initial| after NNLS
     double error_before_refine = 0;  // % after cut search, before Nelder-Mead
+    // % error of the NNLS optimum over every admissible candidate (every light allowed): the
+    // floor no design on this candidate grid can beat (refinement off the grid may dip a little
+    // below it). -1 when not computed.
+    double bound_error = -1;
+    std::vector<RegionBound> regions;  // indexed by goal region
     std::vector<CutRecord> cuts;     // ordered by light_count ascending
     std::vector<StageTiming> timings;
     std::vector<std::pair<std::string, std::string>> options;  // everything that shaped the run

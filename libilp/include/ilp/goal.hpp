@@ -5,6 +5,7 @@
 // See README "Goal files" for the JSON format.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,17 @@ struct GroundTruthLight {
     Rgb flux;              // in the goal's unit (e.g. lm for a goal in lx)
 };
 
+// Where lights may go, as a goal file states it ("placement"); a command line overrides each
+// value it is given (CandidateOptions are built from both, see apply_placement()).
+struct Placement {
+    std::optional<Selector> mount;          // lights on these surfaces ...
+    std::optional<float> mount_offset;      // ... this far off them
+    std::optional<Bounds> box;              // lights inside this box
+    std::optional<float> min_distance_geometry, min_distance_goal, near_geometry;
+    std::optional<bool> outside;            // lights may go into the air outside the building
+    std::optional<bool> keep_unreachable;   // keep sensors that no light can reach
+};
+
 struct Goal {
     // The most sensors a goal may ask for (in all, and per region): 10 M sensors already make a
     // 400 MB sensor set and a contribution matrix no budget holds.
@@ -43,6 +55,7 @@ struct Goal {
     float offset = 1e-3f;            // sensors sit this far off the surface, in scene units
     float paint_scale = 1.0f;        // painted only: target = vertex colour * paint_scale
     std::optional<Rgb> unpainted;    // painted only: a triangle touching this colour is no goal
+    Placement placement;             // where lights may go (optional in the file)
     std::string source = "<memory>";
 
     // Parses a goal JSON file. Throws ilp::Error with file, line and field on any problem.
@@ -54,6 +67,26 @@ struct Goal {
 // deterministic). Targets of ground-truth goals are left at 0 (see ground_truth.hpp).
 // Throws ilp::Error for unknown names (listing those that exist) or a region selecting nothing.
 std::vector<struct Sensor> sample_sensors(const class Scene& scene, const Goal& goal);
+
+// What sampling found, per region (same order as Goal::regions).
+struct RegionSampling {
+    size_t drawn = 0;        // points drawn
+    size_t unreachable = 0;  // of them, refused by the filter (no light can arrive there)
+    size_t sensors = 0;      // sensors kept
+    // Share of the region's area that the filter refuses (a Monte Carlo estimate).
+    double unreachable_fraction() const { return drawn ? double(unreachable) / double(drawn) : 0.0; }
+};
+struct SensorSamplingReport {
+    std::vector<RegionSampling> regions;
+};
+
+// As above, but a point the filter refuses (e.g. AdmissibleSpace::faces_admissible: no light
+// can arrive there) is dropped and another one drawn in its place, so each region keeps its
+// count wherever it has reachable area. The first draw of each region is the unfiltered one, so
+// a filter that refuses nothing gives exactly the sensors above.
+using SensorFilter = std::function<bool(const struct Sensor&)>;
+std::vector<struct Sensor> sample_sensors(const class Scene& scene, const Goal& goal, const SensorFilter& keep,
+                                          SensorSamplingReport* report = nullptr);
 
 std::string flux_unit_for(const std::string& goal_unit);  // "lx" -> "lm", "W/m^2" -> "W"
 

@@ -1,5 +1,6 @@
 // Everything a host application needs.
 #pragma once
+#include "ilp/admissible_space.hpp"
 #include "ilp/candidates.hpp"
 #include "ilp/contribution.hpp"
 #include "ilp/design.hpp"

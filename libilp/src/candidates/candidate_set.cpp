@@ -14,6 +14,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "candidates/admissible_space_impl.hpp"
 #include "candidates/constraint.hpp"
 #include "candidates/sensor_visibility.hpp"
 #include "geometry/parallel.hpp"
@@ -30,45 +31,6 @@ namespace ilp {
 namespace {
 
 constexpr size_t kMaxCells = size_t(1) << 26;  // 67M cells: 8 bytes of flags each is still sane
-
-// Sensors bucketed by a cubic cell of side `radius`: a point's neighbours within `radius` lie in
-// the 27 surrounding buckets, so "nearest sensor closer than d" costs O(local density).
-class SensorHash {
-public:
-    SensorHash(const SensorSet& sensors, float radius) : sensors_(sensors), r_(radius) {
-        for (uint32_t i = 0; i < sensors.size(); ++i) buckets_[key(cell_of(sensors[i].position))].push_back(i);
-    }
-    bool any_within(Vec3 p) const {
-        if (sensors_.empty()) return false;
-        auto c = cell_of(p);
-        float r2 = r_ * r_;
-        for (int64_t dz = -1; dz <= 1; ++dz)
-            for (int64_t dy = -1; dy <= 1; ++dy)
-                for (int64_t dx = -1; dx <= 1; ++dx) {
-                    auto it = buckets_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
-                    if (it == buckets_.end()) continue;
-                    for (uint32_t i : it->second) {
-                        Vec3 d = sensors_[i].position - p;
-                        if (dot(d, d) < r2) return true;
-                    }
-                }
-        return false;
-    }
-
-private:
-    struct Cell { int64_t v[3]; int64_t operator[](int i) const { return v[i]; } };
-    Cell cell_of(Vec3 p) const {
-        return {{int64_t(std::floor(p.x / r_)), int64_t(std::floor(p.y / r_)), int64_t(std::floor(p.z / r_))}};
-    }
-    static uint64_t key(Cell c) {
-        // 21 bits per axis covers 2M cells of any size in each direction around the origin.
-        auto f = [](int64_t v) { return uint64_t(v + (int64_t(1) << 20)) & 0x1FFFFFu; };
-        return f(c[0]) | (f(c[1]) << 21) | (f(c[2]) << 42);
-    }
-    const SensorSet& sensors_;
-    float r_;
-    std::unordered_map<uint64_t, std::vector<uint32_t>> buckets_;
-};
 
 std::string fmt(double v) {
     char buf[32];
@@ -87,6 +49,11 @@ std::string fmt(double v) {
     else if (filter == "free space")
         advice = "every cell lies within min_distance_geometry = " + fmt(o.min_distance_geometry) +
                  " of a surface; lower it (--min-distance-geometry) or use a finer cell_size";
+    else if (filter == "admissible air")
+        advice = "no cell lies in the air that the goal's surfaces face (the admissible space); check the "
+                 "goal regions' facing/side, or give a box (--box) that says where lights may go";
+    else if (filter == "admissible")
+        advice = "no candidate passes the final placement check (mount offset, distances)";
     else if (filter == "away from goal")
         advice = "every remaining cell lies within min_distance_goal = " + fmt(o.min_distance_goal) +
                  " of a sensor; lower it (--min-distance-goal)";
@@ -104,16 +71,62 @@ std::string fmt(double v) {
 
 }  // namespace
 
+SensorHash::SensorHash(const SensorSet& sensors, float radius) : r_(radius) {
+    positions_.reserve(sensors.size());
+    for (const Sensor& s : sensors) positions_.push_back(s.position);
+    for (uint32_t i = 0; i < positions_.size(); ++i) buckets_[key(cell_of(positions_[i]))].push_back(i);
+}
+
+SensorHash::Cell SensorHash::cell_of(Vec3 p) const {
+    return {{int64_t(std::floor(p.x / r_)), int64_t(std::floor(p.y / r_)), int64_t(std::floor(p.z / r_))}};
+}
+
+uint64_t SensorHash::key(const Cell& c) {
+    // 21 bits per axis covers 2M cells of any size in each direction around the origin.
+    auto f = [](int64_t v) { return uint64_t(v + (int64_t(1) << 20)) & 0x1FFFFFu; };
+    return f(c.v[0]) | (f(c.v[1]) << 21) | (f(c.v[2]) << 42);
+}
+
+bool SensorHash::any_within(Vec3 p) const {
+    if (positions_.empty()) return false;
+    const Cell c = cell_of(p);
+    const float r2 = r_ * r_;
+    for (int64_t dz = -1; dz <= 1; ++dz)
+        for (int64_t dy = -1; dy <= 1; ++dy)
+            for (int64_t dx = -1; dx <= 1; ++dx) {
+                auto it = buckets_.find(key({{c.v[0] + dx, c.v[1] + dy, c.v[2] + dz}}));
+                if (it == buckets_.end()) continue;
+                for (uint32_t i : it->second) {
+                    Vec3 d = positions_[i] - p;
+                    if (dot(d, d) < r2) return true;
+                }
+            }
+    return false;
+}
+
+Vec3 CandidateSet::Constraint::onto_mount(Vec3 p, float radius) const {
+    if (!mounting) return p;
+    auto c = mounting->closest(p, radius);
+    if (!c) return p;
+    auto it = mounting_normals.find(c->triangle);
+    if (it == mounting_normals.end()) return p;
+    return c->point + it->second * mounting_offset;
+}
+
 bool CandidateSet::Constraint::admissible(Vec3 p) const {
     if (!domain.contains(p)) return false;
     if (free_distance > 0 && rays->within(p, free_distance)) return false;
     if (near_geometry > 0 && !rays->within(p, near_geometry)) return false;
+    if (goal_distance > 0 && goal.any_within(p)) return false;
     if (mounting) {
-        auto c = mounting->closest(p, mounting_distance);
-        if (!c) return false;
+        // On the mount surface at its offset: the closest mount point is offset away (within
+        // the tolerance), and p lies on its measured side.
+        auto c = mounting->closest(p, mounting_offset + mounting_tolerance);
+        if (!c || c->distance < mounting_offset - mounting_tolerance) return false;
         auto it = mounting_normals.find(c->triangle);
         if (it == mounting_normals.end() || !(dot(p - c->point, it->second) > 0)) return false;
     }
+    if (space.valid()) return space.contains(p);
     if (!use_cells) return true;
     Vec3 q = (p - cells.origin) / cells.cell;
     int64_t i = int64_t(std::floor(q.x)), j = int64_t(std::floor(q.y)), k = int64_t(std::floor(q.z));
@@ -146,6 +159,74 @@ bool CandidateSet::admissible(Vec3 p) const {
     return constraint_->admissible(p);
 }
 
+bool CandidateSet::mounted() const { return constraint_ && constraint_->mounting != nullptr; }
+
+const AdmissibleSpace* CandidateSet::space() const {
+    return constraint_ && constraint_->space.valid() ? &constraint_->space : nullptr;
+}
+
+CandidateSet::MoveFrame CandidateSet::move_frame(Vec3 p) const {
+    MoveFrame f;
+    f.origin = p;
+    f.axis[0] = {1, 0, 0};
+    f.axis[1] = {0, 1, 0};
+    f.axis[2] = {0, 0, 1};
+    if (!mounted()) return f;
+    // The mount's tangent plane at the closest mount point: moves stay on the surface.
+    auto c = constraint_->mounting->closest(p, 4 * constraint_->mounting_offset + cell_size_);
+    if (!c) return f;
+    auto it = constraint_->mounting_normals.find(c->triangle);
+    const Vec3 n = it != constraint_->mounting_normals.end() ? it->second : normalize(p - c->point);
+    // The world axis least aligned with n, made orthogonal to it, then the third by a cross.
+    int least = 0;
+    for (int a = 1; a < 3; ++a)
+        if (std::fabs(n[a]) < std::fabs(n[least])) least = a;
+    Vec3 w;
+    w[least] = 1;
+    Vec3 t1 = normalize(w - n * dot(w, n));
+    Vec3 t2 = normalize(cross(n, t1));
+    f.axis[0] = t1;
+    f.axis[1] = t2;
+    f.axis[2] = n;
+    f.dims = 2;
+    return f;
+}
+
+Vec3 CandidateSet::place(const MoveFrame& f, const float* u) const {
+    Vec3 p = f.origin;
+    float moved = 0;
+    for (int d = 0; d < f.dims; ++d) {
+        p = p + f.axis[d] * u[d];
+        moved += std::fabs(u[d]);
+    }
+    if (f.dims == 3 || !mounted()) return p;
+    return constraint_->onto_mount(p, 2 * moved + 4 * constraint_->mounting_offset + cell_size_);
+}
+
+CandidateOptions apply_placement(CandidateOptions o, const Placement& p) {
+    if (p.mount) o.mounting = p.mount;
+    if (p.mount_offset) o.mounting_offset = *p.mount_offset;
+    if (p.box) o.box = p.box;
+    if (p.min_distance_geometry) o.min_distance_geometry = *p.min_distance_geometry;
+    if (p.min_distance_goal) o.min_distance_goal = *p.min_distance_goal;
+    if (p.near_geometry) o.near_geometry = *p.near_geometry;
+    if (p.outside) o.space_options.outside_allowed = *p.outside;
+    return o;
+}
+
+AdmissibleSpace build_admissible_space(const Scene& scene, const SensorSet& sensors, const CandidateOptions& o) {
+    if (o.space) return *o.space;
+    AdmissibleSpace space = AdmissibleSpace::build(scene, sensors, o.space_options);
+    // A box that holds none of the building's air says the lights go outside (a facade, a
+    // courtyard); a box that merely overlaps the outside keeps them in.
+    if (o.box && !o.space_options.outside_allowed && !space.any_admissible_in(*o.box)) {
+        AdmissibleSpaceOptions so = o.space_options;
+        so.outside_allowed = true;
+        space = AdmissibleSpace::build(scene, sensors, so);
+    }
+    return space;
+}
+
 CandidateSet CandidateSet::from_positions(std::vector<Vec3> positions, Bounds domain) {
     CandidateSet c;
     c.positions_ = std::move(positions);
@@ -165,7 +246,13 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
 
     CandidateSet out;
     auto constraint = std::make_shared<Constraint>();
-    auto rays = std::make_shared<geometry::RayScene>(scene);
+    std::shared_ptr<const geometry::RayScene> rays;
+    if (o.admissible_air) {
+        constraint->space = build_admissible_space(scene, sensors, o);
+        rays = constraint->space.internals()->rays;  // one BVH of the scene for both
+    } else {
+        rays = std::make_shared<geometry::RayScene>(scene);
+    }
     constraint->rays = rays;
 
     if (o.box) {
@@ -267,7 +354,8 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         constraint->free_distance = std::min(o.min_distance_geometry, 0.5f * o.mounting_offset);
         constraint->near_geometry = 0;
         constraint->mounting = std::make_shared<geometry::RayScene>(scene, table.triangles);
-        constraint->mounting_distance = 2.0f * o.mounting_offset;
+        constraint->mounting_offset = o.mounting_offset;
+        constraint->mounting_tolerance = 0.02f * o.mounting_offset;
         out.report_.push_back({"mounting", pts.size()});
         if (pts.empty()) nothing_left(scene, "mounting", o, count, sensors);
     }
@@ -288,54 +376,77 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
 
     const float free_d = constraint->free_distance;
     apply("free space", [&](size_t i) { return free_d <= 0 || !rays->within(pts[i], free_d); }, 1024);
-
-    // Visibility is decided for every free cell, not only those away from the goal: admissible()
-    // needs it for the cells near the goal too, and those are the cheap ones (they see a sensor
-    // with the first rays).
-    std::vector<uint8_t> near_ok(pts.size(), 1);
-    if (o.near_geometry > 0 && !o.mounting) {
-        geometry::parallel_for(pts.size(), 1024, [&](size_t lo, size_t hi) {
-            for (size_t i = lo; i < hi; ++i)
-                if (keep[i]) near_ok[i] = rays->within(pts[i], o.near_geometry) ? 1 : 0;
-        });
-    }
-    std::vector<uint8_t> visible(pts.size(), 1);
-    if (o.require_visible) {
-        // Chunks are runs of neighbouring cells, which is what the walk's caches feed on.
-        candidates_detail::SensorVisibility sees(scene, *rays, sensors);
-        geometry::parallel_for(pts.size(), 256, [&](size_t lo, size_t hi) {
-            candidates_detail::SensorVisibility::Walk walk(sensors.size());
-            for (size_t i = lo; i < hi; ++i)
-                if (keep[i] && near_ok[i]) visible[i] = sees.sees_any(pts[i], walk) ? 1 : 0;
-        });
-        if (!o.mounting) {
-            constraint->use_cells = true;
-            grid.allocate();
-            for (size_t i = 0; i < pts.size(); ++i)
-                if (keep[i] && near_ok[i] && visible[i]) grid.set(cell_of[i]);
-        }
-    }
-
     if (o.min_distance_goal > 0) {
-        SensorHash hash(sensors, o.min_distance_goal);
-        apply("away from goal", [&](size_t i) { return !hash.any_within(pts[i]); }, 1024);
-    } else {
-        apply("away from goal", [](size_t) { return true; }, 1 << 20);
+        constraint->goal = SensorHash(sensors, o.min_distance_goal);
+        constraint->goal_distance = o.min_distance_goal;
     }
-    if (o.near_geometry > 0 && !o.mounting) apply("near geometry", [&](size_t i) { return near_ok[i] != 0; }, 1 << 16);
-    if (o.require_visible) apply("sees a sensor", [&](size_t i) { return visible[i] != 0; }, 1 << 16);
+    if (o.admissible_air) {
+        // One definition of where a light may be (admissible()), so the grid, the search and
+        // the refinement agree; visibility is only a filter here, decided for the survivors.
+        const AdmissibleSpace& space = constraint->space;
+        apply("admissible air", [&](size_t i) { return space.contains(pts[i]); }, 1024);
+        apply("away from goal", [&](size_t i) { return !constraint->goal.any_within(pts[i]); }, 1024);
+        if (o.near_geometry > 0 && !o.mounting)
+            apply("near geometry", [&](size_t i) { return rays->within(pts[i], o.near_geometry); }, 1024);
+        if (o.require_visible) {
+            candidates_detail::SensorVisibility sees(scene, *rays, sensors);
+            std::vector<uint8_t> visible(pts.size(), 0);
+            geometry::parallel_for(pts.size(), 256, [&](size_t lo, size_t hi) {
+                candidates_detail::SensorVisibility::Walk walk(sensors.size());
+                for (size_t i = lo; i < hi; ++i)
+                    if (keep[i]) visible[i] = sees.sees_any(pts[i], walk) ? 1 : 0;
+            });
+            apply("sees a sensor", [&](size_t i) { return visible[i] != 0; }, 1 << 16);
+        }
+        apply("admissible", [&](size_t i) { return constraint->admissible(pts[i]); }, 256);
+    } else {
+        // Visibility is decided for every free cell, not only those away from the goal: admissible()
+        // needs it for the cells near the goal too, and those are the cheap ones (they see a sensor
+        // with the first rays).
+        std::vector<uint8_t> near_ok(pts.size(), 1);
+        if (o.near_geometry > 0 && !o.mounting) {
+            geometry::parallel_for(pts.size(), 1024, [&](size_t lo, size_t hi) {
+                for (size_t i = lo; i < hi; ++i)
+                    if (keep[i]) near_ok[i] = rays->within(pts[i], o.near_geometry) ? 1 : 0;
+            });
+        }
+        std::vector<uint8_t> visible(pts.size(), 1);
+        if (o.require_visible) {
+            // Chunks are runs of neighbouring cells, which is what the walk's caches feed on.
+            candidates_detail::SensorVisibility sees(scene, *rays, sensors);
+            geometry::parallel_for(pts.size(), 256, [&](size_t lo, size_t hi) {
+                candidates_detail::SensorVisibility::Walk walk(sensors.size());
+                for (size_t i = lo; i < hi; ++i)
+                    if (keep[i] && near_ok[i]) visible[i] = sees.sees_any(pts[i], walk) ? 1 : 0;
+            });
+            if (!o.mounting) {
+                constraint->use_cells = true;
+                grid.allocate();
+                for (size_t i = 0; i < pts.size(); ++i)
+                    if (keep[i] && near_ok[i] && visible[i]) grid.set(cell_of[i]);
+            }
+        }
 
-    if (o.mounting && o.require_visible) {
-        // Mounted candidates are not on the grid: record their cells so that admissible() keeps
-        // refined lights in the open space they were found in.
-        constraint->use_cells = true;
-        constraint->mounted = true;
-        grid.allocate();
-        for (size_t i = 0; i < pts.size(); ++i) {
-            if (!(keep[i] && visible[i])) continue;
-            Vec3 q = (pts[i] - grid.origin) / grid.cell;
-            int64_t a = int64_t(std::floor(q.x)), b = int64_t(std::floor(q.y)), c = int64_t(std::floor(q.z));
-            if (a >= 0 && b >= 0 && c >= 0 && a < n[0] && b < n[1] && c < n[2]) grid.set(grid.index(a, b, c));
+        if (o.min_distance_goal > 0) {
+            apply("away from goal", [&](size_t i) { return !constraint->goal.any_within(pts[i]); }, 1024);
+        } else {
+            apply("away from goal", [](size_t) { return true; }, 1 << 20);
+        }
+        if (o.near_geometry > 0 && !o.mounting) apply("near geometry", [&](size_t i) { return near_ok[i] != 0; }, 1 << 16);
+        if (o.require_visible) apply("sees a sensor", [&](size_t i) { return visible[i] != 0; }, 1 << 16);
+
+        if (o.mounting && o.require_visible) {
+            // Mounted candidates are not on the grid: record their cells so that admissible() keeps
+            // refined lights in the open space they were found in.
+            constraint->use_cells = true;
+            constraint->mounted = true;
+            grid.allocate();
+            for (size_t i = 0; i < pts.size(); ++i) {
+                if (!(keep[i] && visible[i])) continue;
+                Vec3 q = (pts[i] - grid.origin) / grid.cell;
+                int64_t a = int64_t(std::floor(q.x)), b = int64_t(std::floor(q.y)), c = int64_t(std::floor(q.z));
+                if (a >= 0 && b >= 0 && c >= 0 && a < n[0] && b < n[1] && c < n[2]) grid.set(grid.index(a, b, c));
+            }
         }
     }
 

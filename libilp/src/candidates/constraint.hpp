@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "geometry/ray_scene.hpp"
+#include "ilp/admissible_space.hpp"
 #include "ilp/candidates.hpp"
 
 namespace ilp {
@@ -33,8 +34,31 @@ struct CellGrid {
     void allocate() { bits.assign((size() + 63) / 64, 0); }
 };
 
+// Sensor positions bucketed by a cubic cell of side `radius`: "is any sensor closer than radius"
+// costs O(local density) (the 27 surrounding buckets).
+class SensorHash {
+public:
+    SensorHash() = default;
+    SensorHash(const SensorSet& sensors, float radius);
+    bool any_within(Vec3 p) const;
+    bool empty() const { return positions_.empty(); }
+
+private:
+    struct Cell { int64_t v[3]; };
+    Cell cell_of(Vec3 p) const;
+    static uint64_t key(const Cell& c);
+    std::vector<Vec3> positions_;
+    float r_ = 0;
+    std::unordered_map<uint64_t, std::vector<uint32_t>> buckets_;
+};
+
 struct CandidateSet::Constraint {
     Bounds domain;
+    AdmissibleSpace space;        // valid() when lights must stay in the admissible air
+    SensorHash goal;              // min_distance_goal (empty hash: no constraint)
+    float goal_distance = 0;
+    float mounting_offset = 0;    // mounted sets: lights sit this far off the mount surface ...
+    float mounting_tolerance = 0; // ... give or take this
     std::shared_ptr<const geometry::RayScene> rays;       // the whole scene
     std::shared_ptr<const geometry::RayScene> mounting;   // mounting surfaces only (or null)
     float free_distance = 0;      // closest surface must be at least this far
@@ -46,6 +70,9 @@ struct CandidateSet::Constraint {
     CellGrid cells;               // cells that passed free space (+ near geometry) and visibility
 
     bool admissible(Vec3 p) const;
+    // Mounted sets: p projected onto the mount surface at mounting_offset (p itself when no
+    // mount surface lies within `radius`).
+    Vec3 onto_mount(Vec3 p, float radius) const;
 };
 
 }  // namespace ilp

@@ -15,6 +15,16 @@
 //   "lights":      ground_truth only, required, non-empty:
 //                  [{"position": [x,y,z], "flux": 1000 or [r,g,b]}]  (finite position, flux >= 0,
 //                  in the flux unit matching "unit")
+//   "placement": {                                (optional: where lights may go; the command line
+//                                                  overrides each key it is given)
+//       "mount":   {"material", "group", "box", "facing", "facing_tolerance", "side" as in a
+//                   region, "offset": distance off the surface, > 0 (default 0.05)}: lights on
+//                   these surfaces (e.g. ceilings: "facing": "down")
+//       "box":     {"min": [x,y,z], "max": [x,y,z]}: lights inside this box
+//       "min_distance_geometry", "min_distance_goal", "near_geometry": >= 0, as the options
+//       "outside": true lets lights into the air outside the building (default false)
+//       "keep_unreachable": true keeps sensors that no light can reach (default false)
+//   }
 //   "regions": [{                                 (regions goals: required, non-empty; painted and
 //                                                  ground_truth: optional, default every triangle)
 //       "name":             label used in messages and reports (default "regions[i]")
@@ -99,7 +109,7 @@ public:
         Goal g;
         g.source = source_;
         check_keys(root, "", {"type", "unit", "sensors", "seed", "offset", "paint_scale", "unpainted",
-                              "lights", "regions"});
+                              "lights", "regions", "placement"});
         if (root.contains("type")) {
             std::string t = string(root["type"], "type");
             if (t == "regions") g.kind = GoalKind::Regions;
@@ -153,6 +163,7 @@ public:
         if (g.kind == GoalKind::GroundTruth && g.lights.empty())
             fail(root.contains("lights") ? "lights" : "", "a ground_truth goal needs at least one light in \"lights\"");
 
+        if (root.contains("placement")) g.placement = placement(root["placement"], "placement");
         if (root.contains("regions")) {
             const json& rs = root["regions"];
             if (!rs.is_array()) fail("regions", "expected an array of region objects");
@@ -268,36 +279,22 @@ private:
         return out;
     }
 
-    GoalRegion region(const json& r, const std::string& path, GoalKind kind) const {
-        if (!r.is_object()) fail(path, "expected a region object {...}");
-        check_keys(r, path, {"name", "material", "group", "box", "facing", "facing_tolerance", "side",
-                             "target", "weight", "sensors"});
-        GoalRegion out;
-        out.name = r.contains("name") ? string(r["name"], path + ".name") : path;
-        if (r.contains("material")) out.select.materials = names(r["material"], path + ".material");
-        if (r.contains("group")) out.select.groups = names(r["group"], path + ".group");
-        if (r.contains("box")) {
-            const json& b = r["box"];
-            std::string bp = path + ".box";
-            if (!b.is_object()) fail(bp, "expected {\"min\": [x,y,z], \"max\": [x,y,z]}");
-            check_keys(b, bp, {"min", "max"});
-            if (!b.contains("min") || !b.contains("max")) fail(bp, "needs both \"min\" and \"max\"");
-            Bounds box;
-            box.lo = vec3(b["min"], bp + ".min");
-            box.hi = vec3(b["max"], bp + ".max");
-            if (box.empty()) fail(bp, "min must not exceed max on any axis");
-            out.select.box = box;
-        }
+    // The surface criteria shared by regions and mounts (all ANDed).
+    Selector selector(const json& r, const std::string& path) const {
+        Selector out;
+        if (r.contains("material")) out.materials = names(r["material"], path + ".material");
+        if (r.contains("group")) out.groups = names(r["group"], path + ".group");
+        if (r.contains("box")) out.box = box(r["box"], path + ".box");
         if (r.contains("facing")) {
             const json& f = r["facing"];
             std::string fp = path + ".facing";
             if (f.is_string()) {
-                out.select.facing = f.get<std::string>();
+                out.facing = f.get<std::string>();
                 static const std::set<std::string> known = {"up", "down", "horizontal", "x", "y", "z", "+x", "+y",
                                                             "+z", "-x", "-y", "-z", "X", "Y", "Z", "+X", "+Y",
                                                             "+Z", "-X", "-Y", "-Z"};
-                if (!known.count(out.select.facing))
-                    fail(fp, "unknown direction '" + out.select.facing +
+                if (!known.count(out.facing))
+                    fail(fp, "unknown direction '" + out.facing +
                                  "' (expected up, down, horizontal, +x, -x, +y, -y, +z, -z or [x,y,z])");
             } else if (f.is_array()) {
                 Vec3 d = vec3(f, fp);
@@ -305,7 +302,7 @@ private:
                 std::ostringstream os;
                 os.precision(9);
                 os << d.x << "," << d.y << "," << d.z;
-                out.select.facing = os.str();
+                out.facing = os.str();
             } else {
                 fail(fp, "expected a direction name or [x,y,z]");
             }
@@ -313,15 +310,75 @@ private:
         if (r.contains("facing_tolerance")) {
             float t = number(r["facing_tolerance"], path + ".facing_tolerance");
             if (!(t >= 0 && t <= 90)) fail(path + ".facing_tolerance", "must lie in [0, 90] degrees");
-            out.select.facing_tolerance_deg = t;
+            out.facing_tolerance_deg = t;
         }
         if (r.contains("side")) {
-            std::string s = string(r["side"], path + ".side");
-            if (s == "auto") out.select.side = SideRule::Auto;
-            else if (s == "front") out.select.side = SideRule::Front;
-            else if (s == "back") out.select.side = SideRule::Back;
-            else fail(path + ".side", "unknown side '" + s + "' (expected auto, front or back)");
+            std::string side = string(r["side"], path + ".side");
+            if (side == "auto") out.side = SideRule::Auto;
+            else if (side == "front") out.side = SideRule::Front;
+            else if (side == "back") out.side = SideRule::Back;
+            else fail(path + ".side", "unknown side '" + side + "' (expected auto, front or back)");
         }
+        return out;
+    }
+
+    float distance(const json& v, const std::string& path) const {
+        float d = number(v, path);
+        if (!(d >= 0)) fail(path, "must be >= 0");
+        return d;
+    }
+
+    bool boolean(const json& v, const std::string& path) const {
+        if (!v.is_boolean()) fail(path, "expected true or false");
+        return v.get<bool>();
+    }
+
+    Bounds box(const json& b, const std::string& bp) const {
+        if (!b.is_object()) fail(bp, "expected {\"min\": [x,y,z], \"max\": [x,y,z]}");
+        check_keys(b, bp, {"min", "max"});
+        if (!b.contains("min") || !b.contains("max")) fail(bp, "needs both \"min\" and \"max\"");
+        Bounds out;
+        out.lo = vec3(b["min"], bp + ".min");
+        out.hi = vec3(b["max"], bp + ".max");
+        if (out.empty()) fail(bp, "min must not exceed max on any axis");
+        return out;
+    }
+
+    Placement placement(const json& p, const std::string& path) const {
+        if (!p.is_object()) fail(path, "expected an object {\"mount\": {...}, \"box\": {...}, ...}");
+        check_keys(p, path, {"mount", "box", "min_distance_geometry", "min_distance_goal", "near_geometry", "outside",
+                             "keep_unreachable"});
+        Placement out;
+        if (p.contains("mount")) {
+            const json& m = p["mount"];
+            std::string mp = path + ".mount";
+            if (!m.is_object()) fail(mp, "expected an object {\"material\": ..., \"facing\": \"down\", \"offset\": 0.05}");
+            check_keys(m, mp, {"material", "group", "box", "facing", "facing_tolerance", "side", "offset"});
+            out.mount = selector(m, mp);
+            if (m.contains("offset")) {
+                out.mount_offset = number(m["offset"], mp + ".offset");
+                if (!(*out.mount_offset > 0)) fail(mp + ".offset", "must be > 0");
+            }
+        }
+        if (p.contains("box")) out.box = box(p["box"], path + ".box");
+        if (p.contains("min_distance_geometry"))
+            out.min_distance_geometry = distance(p["min_distance_geometry"], path + ".min_distance_geometry");
+        if (p.contains("min_distance_goal")) out.min_distance_goal = distance(p["min_distance_goal"], path + ".min_distance_goal");
+        if (p.contains("near_geometry")) out.near_geometry = distance(p["near_geometry"], path + ".near_geometry");
+        if (p.contains("outside")) out.outside = boolean(p["outside"], path + ".outside");
+        if (p.contains("keep_unreachable")) out.keep_unreachable = boolean(p["keep_unreachable"], path + ".keep_unreachable");
+        if (out.mount && out.near_geometry)
+            fail(path, "\"mount\" and \"near_geometry\" contradict each other: choose one");
+        return out;
+    }
+
+    GoalRegion region(const json& r, const std::string& path, GoalKind kind) const {
+        if (!r.is_object()) fail(path, "expected a region object {...}");
+        check_keys(r, path, {"name", "material", "group", "box", "facing", "facing_tolerance", "side",
+                             "target", "weight", "sensors"});
+        GoalRegion out;
+        out.name = r.contains("name") ? string(r["name"], path + ".name") : path;
+        out.select = selector(r, path);
         if (r.contains("target")) {
             if (kind != GoalKind::Regions)
                 fail(path + ".target", std::string("a ") +

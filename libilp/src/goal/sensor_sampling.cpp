@@ -54,6 +54,11 @@ std::vector<size_t> sensor_counts(const Goal& goal, const std::vector<double>& a
 }  // namespace
 
 std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal) {
+    return sample_sensors(scene, goal, SensorFilter(), nullptr);
+}
+
+std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal, const SensorFilter& keep,
+                                   SensorSamplingReport* report) {
     const bool painted = goal.kind == GoalKind::Painted;
     if (painted && !scene.has_vertex_colors())
         throw Error(goal.source, 0,
@@ -110,35 +115,65 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal) {
     size_t total = 0;
     for (size_t c : counts) total += c;
     sensors.reserve(total);
+    if (report) report->regions.assign(goal.regions.size(), RegionSampling{});
     for (size_t r = 0; r < goal.regions.size(); ++r) {
         const GoalRegion& region = goal.regions[r];
-        // One stream per region: adding or editing a region leaves the others' sensors alone.
-        geometry::Random rng(geometry::stream_seed(goal.seed, r));
-        std::vector<geometry::SurfaceSample> samples = geometry::sample_area(scene, tables[r], counts[r], rng);
-
         goal_detail::SideResolver sides(scene, region.select, &side_cache);
-        if (sides.needs_rays()) {
-            std::vector<uint32_t> used;
-            used.reserve(samples.size());
-            for (const auto& s : samples) used.push_back(s.triangle);
-            sides.prepare(used, get_rays);
-        }
-        for (const auto& s : samples) {
-            Sensor sensor;
-            sensor.normal = sides.normal(s.triangle);
-            sensor.position = s.position + sensor.normal * goal.offset;
-            sensor.weight = region.weight;
-            sensor.region = uint32_t(r);
-            sensor.triangle = s.triangle;
-            if (painted) {
-                const Triangle& t = scene.triangles()[s.triangle];
-                const Rgb &c0 = colors[t.v[0]], &c1 = colors[t.v[1]], &c2 = colors[t.v[2]];
-                for (int k = 0; k < 3; ++k)
-                    sensor.target[k] = (c0[k] * s.b0 + c1[k] * s.b1 + c2[k] * s.b2) * goal.paint_scale;
-            } else if (goal.kind == GoalKind::Regions) {
-                sensor.target = region.target;
+        // Draws n points from one stream into sensors; returns how many the filter dropped.
+        auto draw = [&](size_t n, uint64_t stream, size_t wanted) {
+            geometry::Random rng(geometry::stream_seed(goal.seed, stream));
+            std::vector<geometry::SurfaceSample> samples = geometry::sample_area(scene, tables[r], n, rng);
+            if (sides.needs_rays()) {
+                std::vector<uint32_t> used;
+                used.reserve(samples.size());
+                for (const auto& s : samples) used.push_back(s.triangle);
+                sides.prepare(used, get_rays);
             }
-            sensors.push_back(sensor);
+            size_t dropped = 0, kept = 0;
+            for (const auto& s : samples) {
+                if (kept == wanted) break;
+                Sensor sensor;
+                sensor.normal = sides.normal(s.triangle);
+                sensor.position = s.position + sensor.normal * goal.offset;
+                sensor.weight = region.weight;
+                sensor.region = uint32_t(r);
+                sensor.triangle = s.triangle;
+                if (painted) {
+                    const Triangle& t = scene.triangles()[s.triangle];
+                    const Rgb &c0 = colors[t.v[0]], &c1 = colors[t.v[1]], &c2 = colors[t.v[2]];
+                    for (int k = 0; k < 3; ++k)
+                        sensor.target[k] = (c0[k] * s.b0 + c1[k] * s.b1 + c2[k] * s.b2) * goal.paint_scale;
+                } else if (goal.kind == GoalKind::Regions) {
+                    sensor.target = region.target;
+                }
+                if (keep && !keep(sensor)) {
+                    ++dropped;
+                    continue;
+                }
+                sensors.push_back(sensor);
+                ++kept;
+            }
+            return std::pair<size_t, size_t>(kept + dropped, dropped);
+        };
+        // One stream per region: adding or editing a region leaves the others' sensors alone.
+        // The first draw is the sampling without a filter; dropped points are replaced by
+        // further draws from the region's own later streams, sized by the share kept so far.
+        auto [drawn, dropped] = draw(counts[r], r, counts[r]);
+        size_t missing = dropped;
+        for (uint64_t attempt = 1; keep && missing > 0 && attempt <= 12; ++attempt) {
+            const double kept_share = double(drawn - dropped) / double(drawn);
+            if (kept_share == 0 && drawn >= 4 * counts[r]) break;  // the whole region faces no admissible air
+            const size_t n = kept_share > 0 ? size_t(std::ceil(double(missing) / kept_share * 1.2)) + 2
+                                            : std::max<size_t>(counts[r], 16);
+            auto [d2, x2] = draw(std::min<size_t>(n, 64 * counts[r] + 64), uint64_t(r) | (attempt << 40), missing);
+            drawn += d2;
+            dropped += x2;
+            missing -= d2 - x2;
+        }
+        if (report) {
+            report->regions[r].drawn = drawn;
+            report->regions[r].unreachable = dropped;
+            report->regions[r].sensors = counts[r] - missing;
         }
     }
     return sensors;

@@ -7,8 +7,9 @@
 namespace ilp::solver {
 
 LightConfiguration initial_configuration(LeastSquaresSystem& system, double threshold,
-                                         NnlsReport* report, const Progress& progress) {
+                                         NnlsReport* report, const Progress& progress, SparseSolution* full) {
     SparseSolution s = nnls_all(system, {}, report, progress);
+    if (full) *full = s;
     double amax = 0;
     for (auto& a : s.a) amax = std::max({amax, a[0], a[1], a[2]});
     LightConfiguration kept;

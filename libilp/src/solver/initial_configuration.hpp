@@ -9,8 +9,11 @@ namespace ilp::solver {
 
 // Keeps candidates whose largest channel exceeds threshold * the largest factor overall, and
 // re-fits them (dropping the tail changes the optimum slightly).
+// `full`, when given, receives the NNLS optimum over every candidate before the threshold (the
+// bound no design on this grid beats).
 LightConfiguration initial_configuration(LeastSquaresSystem& system, double threshold,
-                                         NnlsReport* report = nullptr, const Progress& progress = {});
+                                         NnlsReport* report = nullptr, const Progress& progress = {},
+                                         SparseSolution* full = nullptr);
 
 // Grows a configuration by best complements of its positive residual until it has `count`
 // lights (for exact_lights beyond |P_initial|).

@@ -1,9 +1,10 @@
-// One light's 3-D Nelder-Mead, shared by the coverage refinement (refine.cpp) and the HLD
+// One light's Nelder-Mead (3-D, or 2-D on a mount), shared by the coverage refinement (refine.cpp) and the HLD
 // baseline (baselines/hld.cpp), so the two methods differ only in their objectives.
 #pragma once
 #include <cstddef>
 #include <functional>
 
+#include "ilp/candidates.hpp"
 #include "ilp/math.hpp"
 
 namespace ilp::solver {
@@ -23,5 +24,20 @@ struct NelderMeadResult {
 NelderMeadResult nelder_mead_3d(Vec3 start, double start_value, float step, size_t budget,
                                 const std::function<double(Vec3)>& objective,
                                 const std::function<bool(Vec3)>& admissible);
+// The same over (x, y) only, z kept as in `start`: a mounted light moving in its mount's tangent
+// coordinates (CandidateSet::MoveFrame with 2 dimensions).
+NelderMeadResult nelder_mead_2d(Vec3 start, double start_value, float step, size_t budget,
+                                const std::function<double(Vec3)>& objective,
+                                const std::function<bool(Vec3)>& admissible);
+
+// One light's simplex search within the admissible space: 3-D for free lights, 2-D in the
+// mount's tangent coordinates for mounted ones (CandidateSet::move_frame / place), so every
+// point tried is on the mount. `objective` and the returned `best` are world positions.
+struct LightMove {
+    NelderMeadResult nm;  // nm.best in the search's own coordinates
+    Vec3 best;            // the world position of nm.best
+};
+LightMove simplex_move(const CandidateSet& candidates, Vec3 start, double start_value, float step, size_t budget,
+                       const std::function<double(Vec3)>& objective);
 
 }  // namespace ilp::solver

@@ -92,11 +92,8 @@ void update_light(State& st, size_t l) {
 double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet& candidates, float h,
                     size_t iterations, const std::vector<char>& movable, size_t& calls, const Progress& progress) {
     const size_t k = st.size(), n3 = st.sys->n3(), ns = st.sys->sensors();
-    // Position unknowns only for the movable lights (3 each), then the fluxes of all lights.
-    std::vector<size_t> pos_of(k, size_t(-1));
-    size_t km = 0;
-    for (size_t l = 0; l < k; ++l)
-        if (movable[l]) pos_of[l] = km++;
+    // Position unknowns only for the movable lights (3 each, or 2 along a mount), then the
+    // fluxes of all lights.
     const std::vector<float>& w3 = st.sys->weights3();
     const std::vector<float>& y = st.sys->target();
     std::vector<double> sw(n3);
@@ -112,7 +109,16 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
     };
     for (size_t it = 0; it < iterations; ++it) {
         progress.report("refine", 0.9 + 0.1 * double(it) / double(iterations));
-        const size_t np = 3 * km, nv = np + 3 * k;
+        std::vector<size_t> pos_of(k, size_t(-1));
+        std::vector<CandidateSet::MoveFrame> frame(k);
+        size_t np = 0;
+        for (size_t l = 0; l < k; ++l) {
+            if (!movable[l]) continue;
+            frame[l] = candidates.move_frame(st.pos[l]);
+            pos_of[l] = np;
+            np += size_t(frame[l].dims);
+        }
+        const size_t nv = np + 3 * k;
         Eigen::MatrixXd J = Eigen::MatrixXd::Zero(Eigen::Index(n3), Eigen::Index(nv));
         Eigen::VectorXd r = Eigen::VectorXd::Zero(Eigen::Index(n3));
         for (size_t e = 0; e < n3; ++e) {
@@ -121,17 +127,18 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
             r[Eigen::Index(e)] = sw[e] * v;
         }
         for (size_t l = 0; l < k; ++l) {
-            for (int d = 0; d < 3 && movable[l]; ++d) {
-                Vec3 pp = st.pos[l], pm = st.pos[l];
-                pp[d] += fd;
-                pm[d] -= fd;
+            for (int d = 0; movable[l] && d < frame[l].dims; ++d) {
+                float up[3] = {0, 0, 0}, dn[3] = {0, 0, 0};
+                up[d] = fd;
+                dn[d] = -fd;
+                const Vec3 pp = candidates.place(frame[l], up), pm = candidates.place(frame[l], dn);
                 bool okp = candidates.admissible(pp), okm = candidates.admissible(pm);
                 if (!okp && !okm) continue;
                 if (okp) column_at(pp, plus); else plus = st.col[l];
                 if (okm) column_at(pm, minus); else minus = st.col[l];
                 const double span = (okp && okm ? 2.0 : 1.0) * fd;
                 for (size_t e = 0; e < n3; ++e)
-                    J(Eigen::Index(e), Eigen::Index(3 * pos_of[l] + size_t(d))) =
+                    J(Eigen::Index(e), Eigen::Index(pos_of[l] + size_t(d))) =
                         sw[e] * a[l][e % 3] * (double(plus[e]) - double(minus[e])) / span;
             }
             for (size_t e = 0; e < n3; ++e) J(Eigen::Index(e), Eigen::Index(np + 3 * l + e % 3)) = sw[e] * st.col[l][e];
@@ -147,13 +154,14 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
             bool ok = true;
             for (size_t l = 0; l < k && ok; ++l) {
                 if (!movable[l]) continue;
-                const Eigen::Index i0 = Eigen::Index(3 * pos_of[l]);
-                Vec3 step{float(delta[i0]), float(delta[i0 + 1]), float(delta[i0 + 2])};
+                const Eigen::Index i0 = Eigen::Index(pos_of[l]);
+                Vec3 step;
+                for (int d = 0; d < frame[l].dims; ++d) step[d] = float(delta[i0 + d]);
                 float len = length(step);
                 if (!(len < 1e30f)) { ok = false; break; }
                 if (len > h) step = step * (h / len);  // trust region: at most one cell per step
                 if (len == 0) continue;
-                Vec3 p = st.pos[l] + step;
+                Vec3 p = frame[l].dims == 3 ? st.pos[l] + step : candidates.place(frame[l], &step.x);
                 if (!candidates.admissible(p)) { ok = false; break; }
                 trial_state.pos[l] = p;
                 trial_state.candidate[l] = -1;
@@ -307,12 +315,10 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
             // the first choice is not admissible).
             std::vector<Rgb3> gl;
             Rgb3 bl;
-            const NelderMeadResult nm = nelder_mead_3d(
-                st.pos[l], current, step, options.evaluations_per_light,
-                [&](Vec3 p) { return evaluate(l, p, gl, bl); },
-                [&](Vec3 p) { return candidates.admissible(p); });
-            if (nm.value < current) {
-                Vec3 p = nm.best;
+            const LightMove move = simplex_move(candidates, st.pos[l], current, step, options.evaluations_per_light,
+                                                [&](Vec3 p) { return evaluate(l, p, gl, bl); });
+            if (move.nm.value < current) {
+                Vec3 p = move.best;
                 estimator.estimate(&p, 1, 0, ns, column.data(), nullptr);
                 ++out.estimator_calls;
                 st.pos[l] = p;

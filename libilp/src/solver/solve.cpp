@@ -106,6 +106,47 @@ Light light_of(const CandidateSet& candidates, uint32_t j, const solver::Rgb3& a
     return l;
 }
 
+// The invariant every method keeps: each light of a design is admissible. Every stage only ever
+// proposes admissible positions, so a failure here is a bug, reported as one rather than written.
+void check_admissible(const CandidateSet& candidates, const LightDesign& design) {
+    for (size_t k = 0; k < design.lights.size(); ++k) {
+        const Vec3 p = design.lights[k].position;
+        if (candidates.admissible(p)) continue;
+        throw Error("solve: internal error: light " + std::to_string(k + 1) + " of the " + design.method +
+                    " design at (" + num(p.x) + ", " + num(p.y) + ", " + num(p.z) +
+                    ") is not admissible (outside the admissible space, too near a surface or the goal, or off "
+                    "its mount); please report this");
+    }
+}
+
+// The bound (LightDesign::bound_error): the error of the NNLS optimum over every candidate,
+// overall (weighted, as the design's error) and per region.
+void record_bound(const solver::LeastSquaresSystem& system, const SensorSet& sensors, const solver::SparseSolution& full,
+                  LightDesign& design) {
+    const std::vector<float> r = system.residual(full.index, full.a);
+    const std::vector<float>& y = system.target();
+    const std::vector<float>& w3 = system.weights3();
+    uint32_t regions = 0;
+    for (const Sensor& s : sensors) regions = std::max(regions, s.region + 1);
+    std::vector<double> diff2(regions, 0), goal2(regions, 0);
+    double wd = 0, wy = 0;
+    for (size_t i = 0; i < sensors.size(); ++i)
+        for (size_t c = 0; c < 3; ++c) {
+            const double d = r[3 * i + c], t = y[3 * i + c], w = w3[3 * i + c];
+            diff2[sensors[i].region] += d * d;
+            goal2[sensors[i].region] += t * t;
+            wd += w * d * d;
+            wy += w * t * t;
+        }
+    design.bound_error = wy > 0 ? 100.0 * std::sqrt(wd / wy) : 0.0;
+    design.regions.resize(std::max<size_t>(design.regions.size(), regions));
+    for (uint32_t g = 0; g < regions; ++g) {
+        design.regions[g].region = g;
+        // A dark region has no relative error (as in the report): -1.
+        design.regions[g].bound_error = goal2[g] > 0 ? 100.0 * std::sqrt(diff2[g] / goal2[g]) : -1.0;
+    }
+}
+
 std::vector<Light> lights_of(const CandidateSet& candidates, const solver::LightConfiguration& c) {
     std::vector<Light> out;
     for (size_t p = 0; p < c.lights.size(); ++p) out.push_back(light_of(candidates, c.lights[p], c.a[p]));
@@ -120,8 +161,11 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
     using namespace solver;
     // The comparison methods share every input with the coverage method (same sensors,
     // candidates, matrix and estimator), so a table compares methods and nothing else.
-    if (options.method != "coverage")
-        return solve_baseline(sensors, candidates, contributions, estimator, options, progress);
+    if (options.method != "coverage") {
+        LightDesign d = solve_baseline(sensors, candidates, contributions, estimator, options, progress);
+        check_admissible(candidates, d);
+        return d;
+    }
     const auto t_start = Clock::now();
     auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
     check_options(options);
@@ -151,7 +195,10 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
     // 1. P_initial.
     LeastSquaresSystem system(contributions, sensors, options.threads, progress);
     NnlsReport nnls_report;
-    LightConfiguration initial = initial_configuration(system, options.presence_threshold, &nnls_report, progress);
+    SparseSolution full;
+    LightConfiguration initial =
+        initial_configuration(system, options.presence_threshold, &nnls_report, progress, &full);
+    record_bound(system, sensors, full, design);
     if (initial.lights.empty())
         throw Error("solve: NNLS over all candidates found no light that brings the result closer to the goal");
     design.initial_light_count = initial.lights.size();
@@ -238,6 +285,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
                 design.lights.push_back(light_of(candidates, cuts.best.lights[p], cuts.best.a[p]));
         design.error = cuts.best.error;
     }
+    check_admissible(candidates, design);
     const auto t_end = Clock::now();
     design.timings = {{"nnls", seconds(t_start, t_nnls)},
                       {"tree", seconds(t_nnls, t_tree)},

@@ -418,13 +418,11 @@ private:
 // Nelder-Mead on one light's position, starting from a right-angled simplex of edge `step`.
 void simplex_light(CutState& st, size_t l, float step, size_t budget, std::vector<float>& scratch,
                    const CandidateSet& candidates) {
-    const NelderMeadResult nm = nelder_mead_3d(
-        st.lights()[l].position, st.error(), step, budget,
-        [&](Vec3 p) { return st.try_move(l, p, scratch); },
-        [&](Vec3 p) { return candidates.admissible(p); });
-    if (nm.index != 0 && nm.value < st.error()) {
-        st.try_move(l, nm.best, scratch);  // scratch <- the winner's column
-        st.move(l, nm.best, scratch);
+    const LightMove m = simplex_move(candidates, st.lights()[l].position, st.error(), step, budget,
+                                     [&](Vec3 p) { return st.try_move(l, p, scratch); });
+    if (m.nm.index != 0 && m.nm.value < st.error()) {
+        st.try_move(l, m.best, scratch);  // scratch <- the winner's column
+        st.move(l, m.best, scratch);
     }
 }
 
