@@ -102,9 +102,20 @@ static int run_solve(const std::vector<std::string>& args) {
     if (!out_path.empty()) write_design_json(out_path, d, inputs);
 
     std::printf("\n%zu lights, error %.2f %% (%.2f %% before refinement), %zu sensors, %zu candidates, "
-                "|P_initial| = %zu\n\n",
+                "|P_initial| = %zu\n",
                 d.lights.size(), d.error, d.error_before_refine, d.sensor_count, d.candidate_count,
                 d.initial_light_count);
+    if (d.bound_error >= 0)
+        std::printf("bound %.2f %%: the error of NNLS over all %zu admissible candidates (every light allowed); "
+                    "the design is at %.2fx the bound\n",
+                    d.bound_error, d.candidate_count, d.bound_error > 0 ? d.error / d.bound_error : 0.0);
+    for (size_t r = 0; r < d.regions.size() && r < goal.regions.size(); ++r)
+        if (d.regions[r].unreachable_fraction > 0)
+            std::printf("  %s: %.1f %% of its area no admissible light reaches (region bound %s)\n",
+                        goal.regions[r].name.c_str(), 100.0 * d.regions[r].unreachable_fraction,
+                        d.regions[r].bound_error >= 0 ? (std::to_string(d.regions[r].bound_error).substr(0, 5) + " %").c_str()
+                                                      : "n/a");
+    std::printf("\n");
     std::printf("  %-3s %10s %10s %10s   %12s %12s %12s  (flux in %s)\n", "#", "x", "y", "z", "red", "green",
                 "blue", d.flux_unit.c_str());
     for (size_t k = 0; k < d.lights.size(); ++k) {

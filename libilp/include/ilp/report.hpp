@@ -29,12 +29,16 @@ struct RegionReport {
     double min_max_ratio = 0;   // Ud = Emin / Emax
     double error_percent = 0;   // relative L2 error over the region's sensors and channels
     double mean_deviation_percent = 0;  // (mean − target) / target, 0 when target = 0
+    double bound_percent = -1;        // the best any design on the candidate grid can do here
+                                      // (LightDesign::regions), -1 when unknown or dark
+    double unreachable_percent = 0;   // share of the region's area no light can reach
 };
 
 struct IlluminanceReport {
     std::string goal_unit, flux_unit, estimator;
     size_t sensor_count = 0;
     double error_percent = 0;   // all sensors, all channels (what the design's error quotes)
+    double bound_percent = -1;  // LightDesign::bound_error (-1: not computed)
     double total_flux = 0;      // sum over lights of the channel-mean flux
     std::vector<RegionReport> regions;  // in Goal::regions order; regions without sensors omitted
     std::vector<Light> lights;

@@ -115,7 +115,7 @@ Vec3 CandidateSet::Constraint::onto_mount(Vec3 p, float radius) const {
 
 bool CandidateSet::Constraint::admissible(Vec3 p) const {
     if (!domain.contains(p)) return false;
-    if (free_distance > 0 && rays->within(p, free_distance)) return false;
+    if (free_distance > 0 && clearance && clearance->within(p, free_distance)) return false;
     if (near_geometry > 0 && !rays->within(p, near_geometry)) return false;
     if (goal_distance > 0 && goal.any_within(p)) return false;
     if (mounting) {
@@ -254,6 +254,7 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         rays = std::make_shared<geometry::RayScene>(scene);
     }
     constraint->rays = rays;
+    constraint->clearance = rays;
 
     if (o.box) {
         // Embree's rays are valid within about +-1.8e18; the same bound the scene loader uses.
@@ -349,9 +350,17 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
             grid.n[a] = n[a];
             grid.origin[a] = loose.lo[a] - 0.5f * cell;
         }
-        // Lights sit mounting_offset off the surface; keep them off every surface by a margin
-        // below that, whatever min_distance_geometry says, or the filter would undo the mounting.
-        constraint->free_distance = std::min(o.min_distance_geometry, 0.5f * o.mounting_offset);
+        constraint->free_distance = o.min_distance_geometry;
+        {
+            // The mount itself is at the offset by construction; every other surface (walls, a
+            // beam, furniture) must be min_distance_geometry away.
+            std::vector<char> on_mount(scene.triangle_count(), 0);
+            for (uint32_t t : table.triangles) on_mount[t] = 1;
+            std::vector<uint32_t> others;
+            for (uint32_t t = 0; t < scene.triangle_count(); ++t)
+                if (!on_mount[t]) others.push_back(t);
+            constraint->clearance = others.empty() ? nullptr : std::make_shared<geometry::RayScene>(scene, others);
+        }
         constraint->near_geometry = 0;
         constraint->mounting = std::make_shared<geometry::RayScene>(scene, table.triangles);
         constraint->mounting_offset = o.mounting_offset;
@@ -375,7 +384,8 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
     };
 
     const float free_d = constraint->free_distance;
-    apply("free space", [&](size_t i) { return free_d <= 0 || !rays->within(pts[i], free_d); }, 1024);
+    const geometry::RayScene* clear = constraint->clearance.get();
+    apply("free space", [&](size_t i) { return free_d <= 0 || !clear || !clear->within(pts[i], free_d); }, 1024);
     if (o.min_distance_goal > 0) {
         constraint->goal = SensorHash(sensors, o.min_distance_goal);
         constraint->goal_distance = o.min_distance_goal;

@@ -61,7 +61,9 @@ struct CandidateSet::Constraint {
     float mounting_tolerance = 0; // ... give or take this
     std::shared_ptr<const geometry::RayScene> rays;       // the whole scene
     std::shared_ptr<const geometry::RayScene> mounting;   // mounting surfaces only (or null)
-    float free_distance = 0;      // closest surface must be at least this far
+    float free_distance = 0;      // closest surface of `clearance` must be at least this far
+    std::shared_ptr<const geometry::RayScene> clearance;  // every surface, or for mounted sets
+                                                          // every surface but the mount (null: none)
     float near_geometry = 0;      // > 0: some surface within this distance
     float mounting_distance = 0;  // mounting: some mounting surface within this distance ...
     std::unordered_map<uint32_t, Vec3> mounting_normals;  // ... on its measured side

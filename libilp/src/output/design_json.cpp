@@ -4,6 +4,9 @@
 //     "method", "estimator", "goal_unit", "flux_unit", "seed",
 //     "error_percent", "error_before_refine_percent",
 //     "sensor_count", "candidate_count", "initial_light_count",
+//     "bound_error_percent": the NNLS optimum over every admissible candidate (null: not computed),
+//     "regions": [ {"region": index, "bound_error_percent" (null: dark region or not computed),
+//                   "unreachable_fraction": share of its area no light can reach} ],
 //     "lights": [ {"position": [x,y,z], "flux": [r,g,b], "candidate": j} ],   // candidate -1: off-grid
 //     "cuts": [ {"light_count", "tree_error_percent", "annealed_error_percent" (null: skipped),
 //                "convergence": [...], "lights": [...], "annealed_lights": [...]} ],
@@ -149,6 +152,18 @@ std::string design_to_json(const LightDesign& d) {
     j["sensor_count"] = d.sensor_count;
     j["candidate_count"] = d.candidate_count;
     j["initial_light_count"] = d.initial_light_count;
+    if (d.bound_error >= 0) j["bound_error_percent"] = d.bound_error;
+    else j["bound_error_percent"] = nullptr;
+    ordered_json regions = ordered_json::array();
+    for (const RegionBound& r : d.regions) {
+        ordered_json rj;
+        rj["region"] = r.region;
+        if (r.bound_error >= 0) rj["bound_error_percent"] = r.bound_error;
+        else rj["bound_error_percent"] = nullptr;
+        rj["unreachable_fraction"] = r.unreachable_fraction;
+        regions.push_back(std::move(rj));
+    }
+    j["regions"] = std::move(regions);
     j["lights"] = lights_json(d.lights);
     ordered_json cuts = ordered_json::array();
     for (const CutRecord& c : d.cuts) {
@@ -195,6 +210,23 @@ LightDesign design_from_json(const std::string& text, const std::string& source)
     d.sensor_count = number_or<size_t>(j, "sensor_count", 0, source, "");
     d.candidate_count = number_or<size_t>(j, "candidate_count", 0, source, "");
     d.initial_light_count = number_or<size_t>(j, "initial_light_count", 0, source, "");
+    if (j.contains("bound_error_percent") && !j["bound_error_percent"].is_null())
+        d.bound_error = number(j["bound_error_percent"], source, "bound_error_percent");
+    if (j.contains("regions")) {
+        const json& rs = j["regions"];
+        if (!rs.is_array()) fail(source, "regions", "expected an array");
+        for (size_t k = 0; k < rs.size(); ++k) {
+            const std::string p = "regions[" + std::to_string(k) + "]";
+            RegionBound r;
+            r.region = uint32_t(number(member(rs[k], "region", source, p), source, p + ".region"));
+            auto b = rs[k].find("bound_error_percent");
+            r.bound_error = (b == rs[k].end() || b->is_null()) ? -1 : number(*b, source, p + ".bound_error_percent");
+            r.unreachable_fraction = number_or<double>(rs[k], "unreachable_fraction", 0, source, p + ".");
+            if (!(r.unreachable_fraction >= 0 && r.unreachable_fraction <= 1))
+                fail(source, p + ".unreachable_fraction", "expected a number in [0, 1]");
+            d.regions.push_back(r);
+        }
+    }
     d.lights = read_lights(member(j, "lights", source, ""), source, "lights");
     if (j.contains("cuts")) {
         const json& cuts = j["cuts"];

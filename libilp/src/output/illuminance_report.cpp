@@ -84,9 +84,15 @@ IlluminanceReport make_illuminance_report(const Goal& goal, const SensorSet& sen
         // A "keep dark" region has no relative error: report the absolute one as 100 % of nothing.
         g.error_percent = a.goal2 > 0 ? 100.0 * std::sqrt(a.diff2 / a.goal2) : (a.diff2 > 0 ? INFINITY : 0.0);
         g.mean_deviation_percent = g.target > 0 ? 100.0 * (g.mean - g.target) / g.target : 0.0;
+        for (const RegionBound& b : design.regions)
+            if (b.region == k) {
+                g.bound_percent = b.bound_error;
+                g.unreachable_percent = 100.0 * b.unreachable_fraction;
+            }
         rep.regions.push_back(g);
     }
     rep.error_percent = goal2 > 0 ? 100.0 * std::sqrt(diff2 / goal2) : 0.0;
+    rep.bound_percent = design.bound_error;
     return rep;
 }
 
@@ -117,16 +123,23 @@ std::string report_to_text(const IlluminanceReport& r) {
     for (const auto& g : r.regions) nw = std::max(nw, g.name.size());
     out += pad("region", nw, false) + pad("sensors", 9) + pad("target", 10) + pad("mean", 10) +
            pad("min", 10) + pad("max", 10) + pad("U0", 7) + pad("Ud", 7) + pad("mean dev", 10) +
-           pad("error", 9) + "\n";
+           pad("error", 9) + pad("bound", 9) + pad("unreach.", 10) + "\n";
     for (const auto& g : r.regions) {
         out += pad(g.name, nw, false) + pad(std::to_string(g.sensors), 9) + pad(fmt("%.1f", g.target), 10) +
                pad(fmt("%.1f", g.mean), 10) + pad(fmt("%.1f", g.min), 10) + pad(fmt("%.1f", g.max), 10) +
                pad(fmt("%.2f", g.uniformity), 7) + pad(fmt("%.2f", g.min_max_ratio), 7) +
                pad(fmt("%+.1f %%", g.mean_deviation_percent), 10) +
-               pad(std::isfinite(g.error_percent) ? fmt("%.1f %%", g.error_percent) : "n/a", 9) + "\n";
+               pad(std::isfinite(g.error_percent) ? fmt("%.1f %%", g.error_percent) : "n/a", 9) +
+               pad(g.bound_percent >= 0 ? fmt("%.1f %%", g.bound_percent) : "n/a", 9) +
+               pad(fmt("%.1f %%", g.unreachable_percent), 10) + "\n";
     }
-    out += "relative L2 error over all sensors and channels: " + fmt("%.2f %%", r.error_percent) + "\n";
-    out += "U0 = Emin / Emean, Ud = Emin / Emax; error = |E - Egoal|_2 / |Egoal|_2 over the region\n\n";
+    out += "relative L2 error over all sensors and channels: " + fmt("%.2f %%", r.error_percent);
+    if (r.bound_percent >= 0) out += " (bound " + fmt("%.2f %%", r.bound_percent) + ")";
+    out += "\n";
+    out += "U0 = Emin / Emean, Ud = Emin / Emax; error = |E - Egoal|_2 / |Egoal|_2 over the region;\n"
+           "bound = the error of NNLS over every admissible candidate (every light allowed): no design on\n"
+           "this candidate grid does better; unreach. = share of the region's area that no admissible\n"
+           "light reaches (inside closed objects; its sensors were drawn elsewhere)\n\n";
     out += "Lights (" + std::to_string(r.lights.size()) + ", total flux " + fmt("%.1f", r.total_flux) + " " +
            r.flux_unit + ")\n";
     out += pad("#", 4) + pad("x", 10) + pad("y", 10) + pad("z", 10) + pad("flux R", 11) + pad("flux G", 11) +
@@ -149,6 +162,8 @@ std::string report_to_json(const IlluminanceReport& r) {
     j["estimator"] = r.estimator;
     j["sensor_count"] = r.sensor_count;
     j["error_percent"] = r.error_percent;
+    if (r.bound_percent >= 0) j["bound_percent"] = r.bound_percent;
+    else j["bound_percent"] = nullptr;
     j["total_flux"] = r.total_flux;
     j["value"] = "channel mean of the irradiance at the sensors";
     auto& regions = j["regions"] = nlohmann::ordered_json::array();
@@ -165,6 +180,9 @@ std::string report_to_json(const IlluminanceReport& r) {
         e["mean_deviation_percent"] = g.mean_deviation_percent;
         // JSON has no infinity: a "keep dark" region that is lit has error -1 (undefined).
         e["error_percent"] = finite_or_null(g.error_percent);
+        if (g.bound_percent >= 0) e["bound_percent"] = g.bound_percent;
+        else e["bound_percent"] = nullptr;
+        e["unreachable_percent"] = g.unreachable_percent;
         regions.push_back(e);
     }
     auto& lights = j["lights"] = nlohmann::ordered_json::array();

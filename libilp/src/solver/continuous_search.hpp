@@ -22,6 +22,10 @@ namespace ilp::solver {
 
 struct ContinuousSearchOptions {
     double eps_improv = 0.1;       // grow: the relative improvement one more light must bring
+    // ... while the error is above target_error, only this much (0 = target off): a design far
+    // above the bound (the best any design on the grid can do) is missing lights, not fitting noise.
+    double target_error = 0;
+    double eps_improv_above_target = 0.02;
     double min_gain = 0.1;         // percentage points a light must be worth (grow and prune)
     double min_relocation_gain = 0.01;  // relative improvement for a relocation to count (and min_gain)
     bool fixed_count = false;      // exact_lights: relocate only

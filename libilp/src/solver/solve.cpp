@@ -43,6 +43,8 @@ void check_options(const SolveOptions& o) {
         throw Error("solve: presence_threshold must be in [0, 1), got " + num(o.presence_threshold));
     if (o.mutation_candidates == 0) throw Error("solve: mutation_candidates must be at least 1");
     if (o.refine && o.refine_sweeps == 0) throw Error("solve: refine_sweeps must be at least 1 when refining");
+    if (!(o.bound_ratio == 0 || (o.bound_ratio >= 1 && std::isfinite(o.bound_ratio))))
+        throw Error("solve: bound_ratio must be 0 (off) or >= 1, got " + num(o.bound_ratio));
     if (!(o.min_light_gain >= 0 && o.min_light_gain < 100))
         throw Error("solve: min_light_gain must be in [0, 100) percentage points, got " + num(o.min_light_gain));
 }
@@ -190,6 +192,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
                       {"refine_sweeps", std::to_string(options.refine_sweeps)},
                       {"refine_search", options.refine_search ? "true" : "false"},
                       {"min_light_gain", num(options.min_light_gain)},
+                      {"bound_ratio", num(options.bound_ratio)},
                       {"seed", std::to_string(options.seed)}};
 
     // 1. P_initial.
@@ -264,6 +267,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
             ContinuousSearchOptions cs;
             cs.eps_improv = options.eps_improv;
             cs.min_gain = options.min_light_gain;
+            cs.target_error = options.bound_ratio > 0 ? options.bound_ratio * design.bound_error : 0.0;
             cs.fixed_count = options.exact_lights > 0;
             cs.max_lights = options.max_lights;
             cs.patience = std::max<size_t>(1, options.improv_patience);
