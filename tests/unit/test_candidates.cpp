@@ -364,7 +364,13 @@ TEST_CASE("candidates: nothing left names the filter and the option to relax") {
         x.normal = -x.normal;
         x.position.y = -x.position.y;
     }
+    // (nor does the room's air count as theirs: they face the outside)
     e = error_of(down, ilp::CandidateOptions{});  // domain = the room (a larger box would see them)
+    CHECK(e.find("\"admissible air\"") != std::string::npos);
+    CHECK(e.find("--box") != std::string::npos);
+    ilp::CandidateOptions old_rule;
+    old_rule.admissible_air = false;
+    e = error_of(down, old_rule);
     CHECK(e.find("\"sees a sensor\"") != std::string::npos);
     CHECK(e.find("require_visible") != std::string::npos);
 

@@ -31,6 +31,9 @@ float height_along(Vec3 up, const Bounds& b) {
 }  // namespace
 
 int32_t AdmissibleSpace::Impl::faced_component(const Sensor& s) const {
+    // Step off the surface along the measured side; at each step take the voxel there, or else
+    // the nearest of its neighbours (a sensor beside a wall or a furniture face sits under voxels
+    // that the face touches), provided a clear segment joins the sensor to its centre.
     const float eps = rays->epsilon();
     for (float t : {0.5f, 1.0f, 1.5f, 2.0f, 3.0f}) {
         Vec3 q = s.position + s.normal * (t * h);
@@ -38,10 +41,24 @@ int32_t AdmissibleSpace::Impl::faced_component(const Sensor& s) const {
         voxel_of(q, i, j, k);
         if (!inside(i, j, k)) return -1;
         int32_t c = label[index(i, j, k)];
-        if (c < 0) continue;
-        Vec3 centre_q = centre(i, j, k);
-        if (rays->occluded(s.position, centre_q, eps)) return -1;  // a surface closes the side first
-        return c;
+        if (c >= 0) return rays->occluded(s.position, centre(i, j, k), eps) ? -1 : c;
+        int32_t best = -1;
+        float best_d = INFINITY;
+        for (int64_t dz = -1; dz <= 1; ++dz)
+            for (int64_t dy = -1; dy <= 1; ++dy)
+                for (int64_t dx = -1; dx <= 1; ++dx) {
+                    if (!inside(i + dx, j + dy, k + dz)) continue;
+                    int32_t nc = label[index(i + dx, j + dy, k + dz)];
+                    if (nc < 0) continue;
+                    Vec3 cc = centre(i + dx, j + dy, k + dz);
+                    if (!(dot(cc - s.position, s.normal) > 0)) continue;  // on the measured side
+                    float d = length(cc - q);
+                    if (d < best_d && !rays->occluded(s.position, cc, eps)) {
+                        best_d = d;
+                        best = nc;
+                    }
+                }
+        if (best >= 0) return best;
     }
     return -1;
 }

@@ -166,6 +166,9 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
     if (options.method != "coverage") {
         LightDesign d = solve_baseline(sensors, candidates, contributions, estimator, options, progress);
         check_admissible(candidates, d);
+        // The same bound as the coverage method's, so every method's report can be judged by it.
+        LeastSquaresSystem system(contributions, sensors, options.threads, progress);
+        record_bound(system, sensors, nnls_all(system, {}, nullptr, progress), d);
         return d;
     }
     const auto t_start = Clock::now();
