@@ -36,8 +36,9 @@ struct SolveOptions {
     double min_light_gain = 0.1;       // ... a light must improve the refined error by this many
                                        // percentage points to be added or kept
     double bound_ratio = 1.25;         // ... and while the error is above this times the bound
-                                       // (LightDesign::bound_error), a light that improves it by 2 %
-                                       // is added (instead of eps_improv); 0 = off
+                                       // (LightDesign::bound_error; and above the bound + 1 point), a
+                                       // light that improves it by 2 % is added (instead of
+                                       // eps_improv); 0 = off
     uint64_t seed = 1;
     unsigned threads = 0;              // 0 = hardware concurrency; results do not depend on it
 };

@@ -270,7 +270,11 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
             ContinuousSearchOptions cs;
             cs.eps_improv = options.eps_improv;
             cs.min_gain = options.min_light_gain;
-            cs.target_error = options.bound_ratio > 0 ? options.bound_ratio * design.bound_error : 0.0;
+            // Within bound_ratio of the bound, or one percentage point of it where the bound is near
+            // zero (more candidates than sensors can fit almost anything; no design needs to).
+            cs.target_error = options.bound_ratio > 0
+                                  ? std::max(options.bound_ratio * design.bound_error, design.bound_error + 1.0)
+                                  : 0.0;
             cs.fixed_count = options.exact_lights > 0;
             cs.max_lights = options.max_lights;
             cs.patience = std::max<size_t>(1, options.improv_patience);

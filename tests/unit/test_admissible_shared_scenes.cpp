@@ -1,0 +1,101 @@
+// Every light of every method's design is admissible on the shared real interiors (free
+// placement, the bench's uniform briefs), checked against the library's admissible() and
+// independently (brute-force distance to every triangle, distance to every sensor). The scenes
+// live in ../shared/scenes beside the repository; a missing folder is reported, not hidden.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include "ilp/candidates.hpp"
+#include "ilp/contribution.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/goal.hpp"
+#include "ilp/reachability.hpp"
+#include "ilp/scene.hpp"
+#include "ilp/solver.hpp"
+
+using ilp::Vec3;
+
+namespace {
+
+float segment_distance(Vec3 p, Vec3 a, Vec3 b) {
+    Vec3 ab = b - a;
+    float t = std::fmin(1.0f, std::fmax(0.0f, dot(p - a, ab) / dot(ab, ab)));
+    return length(p - (a + ab * t));
+}
+
+float triangle_distance(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
+    Vec3 n = cross(b - a, c - a);
+    float nn = dot(n, n);
+    if (!(nn > 0)) return std::fmin(segment_distance(p, a, b), segment_distance(p, b, c));
+    Vec3 q = p - n * (dot(p - a, n) / nn);
+    float u = dot(cross(c - b, q - b), n) / nn, v = dot(cross(a - c, q - c), n) / nn, w = 1 - u - v;
+    if (u >= 0 && v >= 0 && w >= 0) return length(p - q);
+    return std::fmin(segment_distance(p, a, b), std::fmin(segment_distance(p, b, c), segment_distance(p, c, a)));
+}
+
+}  // namespace
+
+TEST_CASE("shared scenes: every light of every method is admissible") {
+    namespace fs = std::filesystem;
+    const std::string root = ILP_SHARED_SCENES;
+    if (!fs::is_directory(root)) {
+        MESSAGE("SKIPPED: " << root << " is absent (the shared real scenes live beside the repository)");
+        return;
+    }
+    ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
+    size_t scenes = 0;
+    for (const char* name : {"cornell-box", "veach-ajar", "sponza-dabrovic", "sibenik", "breakfast-room"}) {
+        const fs::path dir = fs::path(root) / name;
+        fs::path obj;
+        if (fs::is_directory(dir))
+            for (const auto& e : fs::directory_iterator(dir))
+                if (e.path().extension() == ".obj") obj = e.path();
+        if (obj.empty()) {
+            MESSAGE("SKIPPED: " << dir.string() << " has no scene");
+            continue;
+        }
+        ++scenes;
+        CAPTURE(name);
+        const ilp::Scene s = ilp::Scene::load(obj.string());
+        ilp::Goal goal = ilp::Goal::load(std::string(ILP_SOURCE_DIR) + "/bench/goals/" + name + "-uniform.json");
+        goal.sensor_count = 100;
+        auto est = reg.create("direct");
+        est->set_scene(s);
+        ilp::CandidateOptions co = ilp::apply_placement({}, goal.placement);
+        co.target_count = 2000;
+        const ilp::ReachableSensors r = ilp::sample_reachable_sensors(s, goal, co);
+        co.space = r.space;
+        const ilp::CandidateSet c = ilp::CandidateSet::build(s, r.sensors, co);
+        const ilp::ContributionMatrix m = ilp::compute_contributions(*est, c, r.sensors);
+        for (const char* method : {"coverage", "greedy", "nnls-threshold", "hld"}) {
+            CAPTURE(method);
+            ilp::SolveOptions so;
+            so.method = method;
+            so.annealing_iterations = 100;
+            so.refine_sweeps = 3;
+            const ilp::LightDesign d = ilp::solve(r.sensors, c, m, *est, so);
+            REQUIRE(!d.lights.empty());
+            CHECK(d.bound_error >= 0);
+            for (const ilp::Light& l : d.lights) {
+                const Vec3 p = l.position;
+                CHECK(c.admissible(p));
+                float nearest = std::numeric_limits<float>::infinity();
+                for (const ilp::Triangle& t : s.triangles())
+                    nearest = std::fmin(nearest, triangle_distance(p, s.positions()[t.v[0]], s.positions()[t.v[1]],
+                                                                   s.positions()[t.v[2]]));
+                CHECK(nearest >= co.min_distance_geometry * 0.999f);
+                float goal_d = std::numeric_limits<float>::infinity();
+                for (const ilp::Sensor& x : r.sensors) goal_d = std::fmin(goal_d, length(x.position - p));
+                CHECK(goal_d >= co.min_distance_goal * 0.999f);
+                CHECK(std::isfinite(l.flux.r));
+                CHECK(std::isfinite(l.flux.g));
+                CHECK(std::isfinite(l.flux.b));
+            }
+        }
+    }
+    MESSAGE(scenes << " shared scenes checked");
+}
