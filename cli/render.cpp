@@ -87,6 +87,7 @@ static int run_render(const std::vector<std::string>& args) {
     o.shade_by_albedo = albedo;
     o.protected_inputs = {scene_args.path, goal_args.path, design_path};
     o.progress = progress_bar();
+    if (reach.space.valid()) o.space = &reach.space;
     const DesignOutputs out = write_design_outputs(out_dir, scene, goal, sensors, design, *estimator, o);
     std::cout << report_to_text(out.report) << "\n";
     for (const auto& f : out.files) std::cout << "wrote " << f << "\n";

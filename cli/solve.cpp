@@ -41,6 +41,7 @@ static int run_solve(const std::vector<std::string>& args) {
         ("iterations", po::value(&o.annealing_iterations)->default_value(o.annealing_iterations), "simulated-annealing iterations per cut (at most)")
         ("patience", po::value(&o.annealing_patience)->default_value(o.annealing_patience), "stop a cut's annealing after this many iterations without improvement")
         ("mutation-candidates", po::value(&o.mutation_candidates)->default_value(o.mutation_candidates), "m: a mutation picks among the m best complements")
+        ("bound-ratio", po::value(&o.bound_ratio)->default_value(o.bound_ratio, "1.25"), "while the error is above this times the bound (and the bound + 1 point), a light that improves it by 2 % is added (0: off, the paper's eps-improv rule alone)")
         ("sweeps", po::value(&o.refine_sweeps)->default_value(o.refine_sweeps), "Nelder-Mead refinement sweeps over the lights")
         ("no-refine", po::bool_switch(&no_refine), "keep the lights on the candidate grid (skip the continuous refinement)")
         ("seed", po::value(&seed)->default_value(seed), "random seed of the annealing (same seed, same design)")
@@ -141,6 +142,7 @@ static int run_solve(const std::vector<std::string>& args) {
         DesignOutputOptions render_options;
         render_options.protected_inputs = inputs;
         render_options.progress = progress;
+        if (reach.space.valid()) render_options.space = &reach.space;
         const DesignOutputs outputs =
             write_design_outputs(render_dir, scene, goal, sensors, d, *estimator, render_options);
         std::printf("\n%s", report_to_text(outputs.report).c_str());

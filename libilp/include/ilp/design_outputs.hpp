@@ -1,6 +1,7 @@
 // Everything a designer looks at after a solve, written into one folder:
 //   goal.png result.png error.png          perspective views (user or automatic camera)
 //   plan_goal.png plan_result.png plan_error.png   top-down plans, ceilings cut away
+//   plan_reachable.png                     where light can arrive (with an admissible space)
 //   plot_cuts.svg plot_annealing.svg       solver history (paper Fig. 8, Fig. 5)
 //   design.gltf                            scene + lights (KHR_lights_punctual)
 //   report.txt report.json                 illuminance per region, lights
@@ -21,6 +22,7 @@ namespace ilp {
 
 class Scene;
 class RadianceEstimator;
+class AdmissibleSpace;
 
 struct DesignOutputOptions {
     int width = 640, height = 480;     // perspective views
@@ -33,6 +35,7 @@ struct DesignOutputOptions {
     bool plan = true;                  // plan_*.png
     bool gltf = true, plots = true, report = true, ply = true;
     std::vector<std::string> protected_inputs;  // never overwritten (scene, goal, design files)
+    const AdmissibleSpace* space = nullptr;     // when set: plan_reachable.png (render_reachability)
     Progress progress;
 };
 

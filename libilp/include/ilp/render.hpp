@@ -156,6 +156,12 @@ Image error_map(const SurfaceBuffer& surfaces, const LinearImage& result, const 
 Rgb error_colour(float t);          // t in [-1, 1] -> display sRGB in [0, 1]
 Rgb error_zero_colour();
 
+// Where light can arrive: goal pixels (those `goal` has a value for, i.e. seen from their
+// measured side) whose side faces the admissible space in green, those facing no admissible air
+// (the floor inside a closed sofa, under a wall slab) in magenta, other surfaces grey.
+Image render_reachability(const Renderer& renderer, const SurfaceBuffer& surfaces, const LinearImage& goal,
+                          const class AdmissibleSpace& space);
+
 // Markers at the lights' projected positions: a filled disc (colour of the light) with a dark
 // outline when visible, a hollow ring with a cross when occluded; numbered 1..N like the report.
 // Markers outside the picture are skipped. Only the picture area (not the legend) is drawn on.

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "ilp/admissible_space.hpp"
 #include "ilp/design_outputs.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
@@ -125,6 +126,25 @@ DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, c
             draw_light_markers(e, renderer, v.camera, design.lights);
             write_png(path(v.prefix + "error.png"), e, o.protected_inputs);
             wrote(path(v.prefix + "error.png"));
+            if (o.space && o.space->valid() && v.prefix == "plan_") {
+                // Seen from just above the lowest goal surface (unless the user cut elsewhere), so
+                // that the floor under furniture shows: furniture tops and walls are cut away.
+                Camera low = v.camera;
+                if (!o.cut_height && !sensors.empty()) {
+                    const Vec3 up = scene.up();
+                    float lowest = INFINITY;
+                    for (const Sensor& s : sensors) lowest = std::min(lowest, dot(s.position, up));
+                    const Vec3 ext = scene.bounds().extent();
+                    const float height = std::fabs(up.x) * ext.x + std::fabs(up.y) * ext.y + std::fabs(up.z) * ext.z;
+                    low.cut_height = lowest + std::max(0.02f * height, 10 * renderer.surface_offset());
+                    low.cut_up = up;
+                }
+                const SurfaceBuffer floor = renderer.trace(low);
+                const LinearImage floor_goal = render_goal(renderer, floor, goal, &estimator, o.progress);
+                write_png(path("plan_reachable.png"), render_reachability(renderer, floor, floor_goal, *o.space),
+                          o.protected_inputs);
+                wrote(path("plan_reachable.png"));
+            }
         }
     }
 

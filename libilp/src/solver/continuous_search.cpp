@@ -148,8 +148,9 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
                 if (!(t.error < cur.error * (1 - options.min_relocation_gain) && gain >= options.min_gain)) return false;
                 accept(std::move(t), out.relocated);
             } else {
-                const double eps = cur.error > options.target_error ? std::min(options.eps_improv, options.eps_improv_above_target)
-                                                                    : options.eps_improv;
+                const double eps = options.target_error > 0 && cur.error > options.target_error
+                                       ? std::min(options.eps_improv, options.eps_improv_above_target)
+                                       : options.eps_improv;
                 if (options.fixed_count || !(t.error <= (1 - eps) * cur.error && gain >= options.min_gain))
                     return false;
                 out.grown += n - k - 1;
