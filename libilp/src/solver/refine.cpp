@@ -161,8 +161,15 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
                 if (!(len < 1e30f)) { ok = false; break; }
                 if (len > h) step = step * (h / len);  // trust region: at most one cell per step
                 if (len == 0) continue;
+                // A light whose step leaves the admissible space (it rests against a wall or the
+                // goal distance) takes a shorter step, or none: refusing the whole joint step for
+                // one light would stall every other light with it.
                 Vec3 p = frame[l].dims == 3 ? st.pos[l] + step : candidates.place(frame[l], &step.x);
-                if (!candidates.admissible(p)) { ok = false; break; }
+                for (int half = 0; half < 4 && !candidates.admissible(p); ++half) {
+                    step = step * 0.5f;
+                    p = frame[l].dims == 3 ? st.pos[l] + step : candidates.place(frame[l], &step.x);
+                }
+                if (!candidates.admissible(p)) continue;
                 trial_state.pos[l] = p;
                 trial_state.candidate[l] = -1;
                 column_at(p, trial_state.col[l]);
