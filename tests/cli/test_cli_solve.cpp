@@ -95,3 +95,47 @@ TEST_CASE("cli: solve --method runs a baseline, --render writes the designer's f
         CHECK_MESSAGE(fs::exists(dir + "/render/" + f), f);
     fs::remove_all(dir);
 }
+
+TEST_CASE("cli: the demo brief puts every light on a ceiling; furniture cavities are reported and drawn") {
+    const std::string dir = temp_dir();
+    auto run = [&](const std::string& scene, const std::string& out, const std::string& extra) {
+        const std::string cmd = std::string(ILP_CLI_PATH) + " solve --scene " + demo(scene.c_str()) + " --goal " +
+                                demo("apartment-goal.json") + " --sensors 200 --out " + out + " " + extra + " > " +
+                                out + ".out 2> " + out + ".err";
+        const int rc = std::system(cmd.c_str());
+        return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    };
+    // The quick start's brief: mounted on the ceilings (y = 2.6) at the goal file's offset 0.05.
+    REQUIRE(run("apartment.obj", dir + "/brief.json", "") == 0);
+    const auto d = read_json(dir + "/brief.json");
+    REQUIRE(d["lights"].size() > 3);
+    for (const auto& l : d["lights"]) CHECK(std::fabs(l["position"][1].get<double>() - 2.55) <= 1e-3);
+    CHECK(d["bound_error_percent"].get<double>() > 0);
+    CHECK(d["bound_error_percent"].get<double>() <= d["error_percent"].get<double>() + 0.5);
+    for (const auto& r : d["regions"]) CHECK(r["unreachable_fraction"].get<double>() == 0.0);  // no floor under furniture
+
+    // The furnished flat (floors under open-bottomed furniture): the cavities' share is reported
+    // per region and drawn; the lights still all on the ceilings.
+    const std::string render = dir + "/furnished";
+    REQUIRE(run("apartment-furnished.obj", dir + "/furnished.json", "--candidates 4000 --render " + render) == 0);
+    const auto f = read_json(dir + "/furnished.json");
+    for (const auto& l : f["lights"]) CHECK(std::fabs(l["position"][1].get<double>() - 2.55) <= 1e-3);
+    // The bedroom (regions[2]): bed 2.0 x 2.25 m and wardrobe 0.8 x 1.55 m of a 4.35 x 3.35 m floor.
+    const double bedroom = f["regions"][2]["unreachable_fraction"].get<double>();
+    CHECK(bedroom == doctest::Approx((2.0 * 2.25 + 0.8 * 1.55) / (4.35 * 3.35)).epsilon(0.25));
+    CHECK(f["regions"][5]["unreachable_fraction"].get<double>() == 0.0);  // the corridor has no furniture
+    std::ifstream out(dir + "/furnished.json.out");
+    std::stringstream text;
+    text << out.rdbuf();
+    CHECK(text.str().find("bedroom floor: ") != std::string::npos);
+    CHECK(text.str().find("of its area no admissible light reaches") != std::string::npos);
+    CHECK(fs::exists(render + "/plan_reachable.png"));
+
+    // --no-mount frees the lights: then they are no longer all on the ceiling.
+    REQUIRE(run("apartment.obj", dir + "/free.json", "--no-mount --candidates 3000") == 0);
+    const auto g = read_json(dir + "/free.json");
+    size_t off_ceiling = 0;
+    for (const auto& l : g["lights"]) off_ceiling += std::fabs(l["position"][1].get<double>() - 2.55) > 1e-3;
+    CHECK(off_ceiling > 0);
+    fs::remove_all(dir);
+}
