@@ -1,8 +1,10 @@
 #include "common.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
@@ -77,8 +79,8 @@ std::unique_ptr<RadianceEstimator> make_estimator(const EstimatorArgs& args,
 void add_candidate_options(po::options_description& desc, CandidateArgs& args) {
     desc.add_options()
         ("cell-size", po::value(&args.cell_size)->default_value(0.0f, "0"), "candidate grid spacing in scene units (0: from --candidates)")
-        ("candidates", po::value(&args.count)->default_value(20000), "wanted number of grid cells before filtering")
-        ("box", po::value(&args.box)->multitoken(), "candidate domain: minx miny minz maxx maxy maxz")
+        ("candidates", po::value(&args.count)->default_value(Count<size_t>{20000}, "20000"), "wanted number of grid cells before filtering")
+        ("box", po::value(&args.box)->multitoken()->composing(), "candidate domain: minx miny minz maxx maxy maxz")
         ("min-distance-geometry", po::value(&args.min_distance_geometry)->default_value(0.05f, "0.05"), "drop candidates closer than this to any surface")
         ("min-distance-goal", po::value(&args.min_distance_goal)->default_value(0.5f, "0.5"), "drop candidates closer than this to any sensor")
         ("near-geometry", po::value(&args.near_geometry)->default_value(0.0f, "0"), "keep only candidates within this distance of geometry (0: off)")
@@ -91,9 +93,9 @@ void add_candidate_options(po::options_description& desc, CandidateArgs& args) {
 CandidateOptions candidate_options(const CandidateArgs& args, const Scene& scene) {
     CandidateOptions o;
     if (args.cell_size < 0 || !std::isfinite(args.cell_size)) throw UsageError("--cell-size must be >= 0");
-    if (args.cell_size == 0 && args.count == 0) throw UsageError("--candidates must be > 0");
+    if (args.cell_size == 0 && args.count.value == 0) throw UsageError("--candidates must be > 0");
     o.cell_size = args.cell_size;
-    o.target_count = args.count;
+    o.target_count = args.count.value;
     if (!args.box.empty()) {
         if (args.box.size() != 6) throw UsageError("--box needs 6 numbers: minx miny minz maxx maxy maxz");
         Bounds b;
@@ -118,13 +120,39 @@ CandidateOptions candidate_options(const CandidateArgs& args, const Scene& scene
     return o;
 }
 
+// Boost reads "-32" after `--box -8 11.5` as an option. For options that take several values,
+// the numbers that follow (negative ones included) are rewritten as `--box=-32`, so the natural
+// spelling `--box -8 11.5 -32 10 17 14` works.
+static std::vector<std::string> negative_numbers_attached(const std::vector<std::string>& args,
+                                                          const po::options_description& desc) {
+    auto is_number = [](const std::string& t) {
+        if (t.empty()) return false;
+        char* end = nullptr;
+        std::strtod(t.c_str(), &end);
+        return end == t.c_str() + t.size();
+    };
+    std::vector<std::string> out;
+    for (size_t i = 0; i < args.size(); ++i) {
+        out.push_back(args[i]);
+        if (args[i].size() < 3 || args[i].compare(0, 2, "--") != 0 || args[i].find('=') != std::string::npos) continue;
+        const po::option_description* d = desc.find_nothrow(args[i].substr(2), false);
+        if (!d || d->semantic()->max_tokens() <= 1) continue;
+        out.pop_back();
+        size_t j = i + 1;
+        for (; j < args.size() && is_number(args[j]); ++j) out.push_back(args[i] + "=" + args[j]);
+        if (j == i + 1) out.push_back(args[i]);  // no numbers: let boost say what is missing
+        i = j - 1;
+    }
+    return out;
+}
+
 std::optional<po::variables_map> parse_command_line(const std::vector<std::string>& args,
                                                     po::options_description& desc,
                                                     const std::string& usage,
                                                     const po::positional_options_description* positional) {
     desc.add_options()("help,h", "show this help");
     po::variables_map vm;
-    po::command_line_parser parser(args);
+    po::command_line_parser parser(negative_numbers_attached(args, desc));
     parser.options(desc);
     if (positional) parser.positional(*positional);
     po::store(parser.run(), vm);
@@ -134,6 +162,29 @@ std::optional<po::variables_map> parse_command_line(const std::vector<std::strin
     }
     po::notify(vm);
     return vm;
+}
+
+std::vector<std::string> run_inputs(const std::vector<std::string>& named, const Scene* scene,
+                                    const PluginRegistry* registry) {
+    std::vector<std::string> out = named;
+    if (scene)
+        for (const auto& f : scene->input_files()) out.push_back(f);
+    if (registry)
+        for (const auto& r : registry->records()) out.push_back(r.path);
+    return out;
+}
+
+size_t memory_budget_bytes(double gib) {
+    if (!(gib > 0) || !std::isfinite(gib)) throw UsageError("--memory-budget must be a positive number of GiB");
+    const double bytes = gib * double(size_t(1) << 30);
+    if (bytes >= double(std::numeric_limits<size_t>::max())) return std::numeric_limits<size_t>::max();
+    return std::max<size_t>(1, static_cast<size_t>(bytes));
+}
+
+std::string option_number(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
 }
 
 Progress progress_bar() {

@@ -8,6 +8,7 @@
 
 #include <boost/program_options.hpp>
 
+#include "count_option.hpp"
 #include "ilp/candidates.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/goal.hpp"
@@ -47,7 +48,7 @@ std::unique_ptr<RadianceEstimator> make_estimator(const EstimatorArgs& args,
 
 struct CandidateArgs {
     float cell_size = 0;
-    size_t count = 20000;
+    Count<size_t> count{20000};
     std::vector<float> box;        // 6 numbers: min xyz, max xyz
     float min_distance_geometry = 0.05f;
     float min_distance_goal = 0.5f;
@@ -66,6 +67,19 @@ std::optional<po::variables_map> parse_command_line(const std::vector<std::strin
                                                     po::options_description& desc,
                                                     const std::string& usage,
                                                     const po::positional_options_description* positional = nullptr);
+
+// Every file a run reads, for the checks that no output replaces one: `named` (scene, goal,
+// design paths as given), then the scene's material libraries and every plugin file the
+// registry opened or looked at, once those are known.
+std::vector<std::string> run_inputs(const std::vector<std::string>& named, const Scene* scene = nullptr,
+                                    const PluginRegistry* registry = nullptr);
+
+// --memory-budget in GiB -> bytes; a usage error unless positive and finite; huge values mean
+// "no limit" (SIZE_MAX), never an overflowed conversion.
+size_t memory_budget_bytes(double gib);
+
+// A number as the design's options record it: enough digits to read back the same float.
+std::string option_number(double v);
 
 // A progress bar on stderr (redrawn in place on a terminal, a line per 10% otherwise).
 Progress progress_bar();

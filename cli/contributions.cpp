@@ -41,7 +41,7 @@ static int run_contributions(const std::vector<std::string>& args) {
                                  "[--estimator direct --estimator-option k=v]");
     if (!vm) return 0;
     if (block_lights == 0 || block_sensors == 0) throw UsageError("--block-lights and --block-sensors must be > 0");
-    if (!(budget_gib > 0) || !std::isfinite(budget_gib)) throw UsageError("--memory-budget must be a positive number of GiB");
+    const size_t budget_bytes = memory_budget_bytes(budget_gib);
 
     auto t_load = std::chrono::steady_clock::now();
     const Scene scene = load_scene(scene_args);
@@ -68,7 +68,7 @@ static int run_contributions(const std::vector<std::string>& args) {
     ContributionOptions options;
     options.block_lights = block_lights;
     options.block_sensors = block_sensors;
-    options.memory_budget_bytes = static_cast<size_t>(budget_gib * double(1ull << 30));
+    options.memory_budget_bytes = budget_bytes;
     auto t_matrix = std::chrono::steady_clock::now();
     const ContributionMatrix m = compute_contributions(*estimator, candidates, sensors, options, progress_bar());
     const double matrix_s = seconds_since(t_matrix);

@@ -1,5 +1,7 @@
 // `ilp render`: pictures, plots, glTF and the illuminance report for a design (result JSON).
 #include <cmath>
+#include <cstdlib>
+#include <sstream>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -25,6 +27,44 @@ static void parse_size(const std::string& text, int& w, int& h) {
             throw std::invalid_argument(text);
     } catch (const std::exception&) {
         throw UsageError("--size must be WIDTHxHEIGHT with each between 1 and 16384, e.g. 640x480 (got '" + text + "')");
+    }
+}
+
+static const std::string* recorded(const LightDesign& d, const std::string& key) {
+    for (const auto& kv : d.options)
+        if (kv.first == key) return &kv.second;
+    return nullptr;
+}
+
+static void adopt_design_options(const LightDesign& d, const std::string& design_path, const po::variables_map& vm,
+                                 SceneArgs& scene, GoalArgs& goal, EstimatorArgs& est) {
+    auto given = [&](const char* option) { return vm.count(option) && !vm[option].defaulted(); };
+    if (const std::string* s = recorded(d, "scale")) {
+        char* end = nullptr;
+        const float v = std::strtof(s->c_str(), &end);
+        if (end == s->c_str() || *end || !(v > 0) || !std::isfinite(v))
+            throw Error(design_path, 0, "options.scale: '" + *s + "' is not a positive number");
+        if (!given("scale")) scene.scale = v;
+        else if (scene.scale != v)
+            throw UsageError("--scale " + option_number(scene.scale) + " differs from the scale " + *s + " the design " +
+                             design_path + " was solved with (its lights would sit elsewhere): leave --scale out or give " + *s);
+    }
+    if (const std::string* s = recorded(d, "up")) {
+        if (!given("up")) scene.up = *s;
+        else if (parse_up_axis(scene.up) != parse_up_axis(*s))
+            throw UsageError("--up " + scene.up + " differs from the up axis '" + *s + "' the design " + design_path +
+                             " was solved with: leave --up out or give " + *s);
+    }
+    if (const std::string* s = recorded(d, "sensors"); s && !given("sensors")) goal.sensors = std::atoi(s->c_str());
+    if (const std::string* s = recorded(d, "sensor_seed"); s && !given("sensor-seed")) goal.seed = std::atoll(s->c_str());
+    if (const std::string* s = recorded(d, "estimator"); s && !given("estimator")) {
+        est.name = *s;
+        if (!given("estimator-option"))
+            if (const std::string* eo = recorded(d, "estimator_options")) {
+                est.options.clear();
+                std::istringstream words(*eo);
+                for (std::string w; words >> w;) est.options.push_back(w);
+            }
     }
 }
 
@@ -56,15 +96,23 @@ static int run_render(const std::vector<std::string>& args) {
     if (!(cut > 0.0f && cut <= 1.0f)) throw UsageError("--cut must be in (0, 1]");
     if (plan_width <= 0 || plan_width > 16384) throw UsageError("--plan-width must be between 1 and 16384");
 
+    // The design first: the options it records (scale, up, sensors, estimator) are what its
+    // lights were placed for. Not given: use them; given differently for the geometry: refuse.
+    const LightDesign design = read_design_json(design_path);
+    adopt_design_options(design, design_path, *vm, scene_args, goal_args, est_args);
+    DesignOutputOptions o;
+    o.protected_inputs = {scene_args.path, goal_args.path, design_path};
+    o.run_description = "ilp render --design " + design_path + " --scene " + scene_args.path + " --goal " + goal_args.path;
+    check_design_outputs(out_dir, o);
     const Scene scene = load_scene(scene_args);
     const Goal goal = load_goal(goal_args);
-    const LightDesign design = read_design_json(design_path);
     auto registry = make_registry(est_args);
     auto estimator = make_estimator(est_args, *registry);
+    o.protected_inputs = run_inputs({scene_args.path, goal_args.path, design_path}, &scene, registry.get());
+    check_design_outputs(out_dir, o);
     estimator->set_scene(scene);
     const SensorSet sensors = make_sensors(scene, goal, estimator.get());
 
-    DesignOutputOptions o;
     parse_size(size_text, o.width, o.height);
     if (!camera_text.empty()) {
         try {
@@ -81,7 +129,6 @@ static int run_render(const std::vector<std::string>& args) {
         o.cut_height = h;
     }
     o.shade_by_albedo = albedo;
-    o.protected_inputs = {scene_args.path, goal_args.path, design_path};
     o.progress = progress_bar();
     const DesignOutputs out = write_design_outputs(out_dir, scene, goal, sensors, design, *estimator, o);
     std::cout << report_to_text(out.report) << "\n";

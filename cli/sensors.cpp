@@ -35,8 +35,10 @@ static int run_sensors(const std::vector<std::string>& args) {
     auto vm = parse_command_line(args, desc,
                                  "ilp sensors --scene S --goal G [--out sensors.ply] [--estimator E]");
     if (!vm) return 0;
+    if (!out_path.empty()) check_output_path(out_path, run_inputs({scene_args.path, goal_args.path}));
 
     const Scene scene = load_scene(scene_args);
+    if (!out_path.empty()) check_output_path(out_path, run_inputs({scene_args.path, goal_args.path}, &scene));
     const Goal goal = load_goal(goal_args);
     // Only ground-truth targets need light transport; other goals never load a plugin.
     std::unique_ptr<PluginRegistry> registry;
@@ -45,6 +47,8 @@ static int run_sensors(const std::vector<std::string>& args) {
         registry = make_registry(est_args);
         estimator = make_estimator(est_args, *registry);
         estimator->set_scene(scene);
+        if (!out_path.empty())
+            check_output_path(out_path, run_inputs({scene_args.path, goal_args.path}, &scene, registry.get()));
     }
     const auto t0 = std::chrono::steady_clock::now();
     const SensorSet sensors = make_sensors(scene, goal, estimator.get());
@@ -78,10 +82,7 @@ static int run_sensors(const std::vector<std::string>& args) {
 
     if (!out_path.empty()) {
         // write_sensors_ply has no protected-inputs list, so inputs are guarded here.
-        std::error_code ec;
-        for (const std::string& input : {scene_args.path, goal_args.path})
-            if (std::filesystem::exists(out_path, ec) && std::filesystem::equivalent(out_path, input, ec))
-                throw UsageError("--out " + out_path + " is an input file; refusing to overwrite it");
+        check_output_path(out_path, run_inputs({scene_args.path, goal_args.path}, &scene, registry.get()));
         std::vector<Rgb> values;
         values.reserve(sensors.size());
         for (const Sensor& s : sensors) values.push_back(s.target);

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,36 @@
 
 namespace ilp::cli {
 
+// Every option that changes the design, so that `ilp render` (and a reader) can reproduce it.
+static void record_options(LightDesign& d, const SceneArgs& scene, const GoalArgs& goal, const EstimatorArgs& est,
+                           const CandidateArgs& cand) {
+    d.options.emplace_back("scale", option_number(scene.scale));
+    d.options.emplace_back("up", scene.up);
+    if (goal.sensors > 0) d.options.emplace_back("sensors", std::to_string(goal.sensors));
+    if (goal.seed >= 0) d.options.emplace_back("sensor_seed", std::to_string(goal.seed));
+    d.options.emplace_back("estimator", est.name);
+    std::string eopts;
+    for (const auto& e : est.options) eopts += (eopts.empty() ? "" : " ") + e;
+    d.options.emplace_back("estimator_options", eopts);
+    d.options.emplace_back("candidates", std::to_string(cand.count.value));
+    std::string box;
+    for (float v : cand.box) box += (box.empty() ? "" : " ") + option_number(v);
+    if (!box.empty()) d.options.emplace_back("box", box);
+    d.options.emplace_back("min_distance_geometry", option_number(cand.min_distance_geometry));
+    d.options.emplace_back("min_distance_goal", option_number(cand.min_distance_goal));
+    d.options.emplace_back("near_geometry", option_number(cand.near_geometry));
+    auto joined = [](const std::vector<std::string>& v) {
+        std::string r;
+        for (const auto& x : v) r += (r.empty() ? "" : " ") + x;
+        return r;
+    };
+    if (!cand.mount_materials.empty()) d.options.emplace_back("mount_material", joined(cand.mount_materials));
+    if (!cand.mount_groups.empty()) d.options.emplace_back("mount_group", joined(cand.mount_groups));
+    if (!cand.mount_facing.empty()) d.options.emplace_back("mount_facing", cand.mount_facing);
+    if (!cand.mount_materials.empty() || !cand.mount_groups.empty() || !cand.mount_facing.empty())
+        d.options.emplace_back("mount_offset", option_number(cand.mount_offset));
+}
+
 static int run_solve(const std::vector<std::string>& args) {
     SceneArgs scene_args;
     GoalArgs goal_args;
@@ -27,7 +59,11 @@ static int run_solve(const std::vector<std::string>& args) {
     std::string render_dir;
     double memory_budget_gib = 8.0;
     bool no_refine = false;
-    unsigned long long seed = o.seed;
+    Count<size_t> max_lights{0}, exact_lights{0}, iterations{o.annealing_iterations},
+        patience{o.annealing_patience}, mutation{o.mutation_candidates}, sweeps{o.refine_sweeps};
+    Count<unsigned long long> seed{o.seed};
+    Count<unsigned> threads{0};
+    auto shown = [](size_t v) { return std::to_string(v); };
     po::options_description desc("options");
     add_scene_options(desc, scene_args);
     add_goal_options(desc, goal_args);
@@ -36,34 +72,75 @@ static int run_solve(const std::vector<std::string>& args) {
     desc.add_options()
         ("eps-opt", po::value(&o.eps_opt)->default_value(o.eps_opt), "anneal only cuts whose tree error is below this fraction (0.25 = 25 %)")
         ("eps-improv", po::value(&o.eps_improv)->default_value(o.eps_improv), "stop when one more light improves the error by less than this fraction")
-        ("max-lights", po::value(&o.max_lights)->default_value(0), "never use more lights than this (0: no limit)")
-        ("lights", po::value(&o.exact_lights)->default_value(0), "use exactly this many lights (0: let --eps-improv decide)")
-        ("iterations", po::value(&o.annealing_iterations)->default_value(o.annealing_iterations), "simulated-annealing iterations per cut (at most)")
-        ("patience", po::value(&o.annealing_patience)->default_value(o.annealing_patience), "stop a cut's annealing after this many iterations without improvement")
-        ("mutation-candidates", po::value(&o.mutation_candidates)->default_value(o.mutation_candidates), "m: a mutation picks among the m best complements")
-        ("sweeps", po::value(&o.refine_sweeps)->default_value(o.refine_sweeps), "Nelder-Mead refinement sweeps over the lights")
+        ("max-lights", po::value(&max_lights)->default_value(max_lights, "0"), "never use more lights than this (0: no limit)")
+        ("lights", po::value(&exact_lights)->default_value(exact_lights, "0"), "use exactly this many lights (0: let --eps-improv decide)")
+        ("iterations", po::value(&iterations)->default_value(iterations, shown(iterations.value)), "simulated-annealing iterations per cut (at most)")
+        ("patience", po::value(&patience)->default_value(patience, shown(patience.value)), "stop a cut's annealing after this many iterations without improvement")
+        ("mutation-candidates", po::value(&mutation)->default_value(mutation, shown(mutation.value)), "m: a mutation picks among the m best complements")
+        ("sweeps", po::value(&sweeps)->default_value(sweeps, shown(sweeps.value)), "Nelder-Mead refinement sweeps over the lights")
         ("no-refine", po::bool_switch(&no_refine), "keep the lights on the candidate grid (skip the continuous refinement)")
-        ("seed", po::value(&seed)->default_value(seed), "random seed of the annealing (same seed, same design)")
-        ("threads", po::value(&o.threads)->default_value(0), "worker threads (0: all cores); results do not depend on it")
+        ("seed", po::value(&seed)->default_value(seed, std::to_string(seed.value)), "random seed of the annealing (same seed, same design)")
+        ("threads", po::value(&threads)->default_value(threads, "0"), "worker threads (0: all cores); results do not depend on it")
         ("method", po::value(&o.method)->default_value(o.method), "coverage (the paper's method) or a baseline: hld, nnls-threshold, greedy")
         ("memory-budget", po::value(&memory_budget_gib)->default_value(8.0, "8"), "refuse a contribution matrix larger than this many GiB")
-        ("render", po::value(&render_dir), "also write pictures, plots, glTF, report and sensor clouds into this folder")
+        ("render", po::value(&render_dir), "also write pictures, plots, glTF, report and sensor clouds into this folder (replaced as a whole)")
         ("out", po::value(&out_path), "write the design as JSON here (atomically; never over an input)");
     auto vm = parse_command_line(args, desc,
                                  "ilp solve --scene S --goal G [--out result.json] [--lights N | --max-lights N] "
                                  "[--eps-opt 0.25] [--eps-improv 0.1] [--seed 1] [candidate and estimator options]");
     if (!vm) return 0;
     o.refine = !no_refine;
-    o.seed = seed;
+    o.seed = seed.value;
+    o.max_lights = max_lights.value;
+    o.exact_lights = exact_lights.value;
+    o.annealing_iterations = iterations.value;
+    o.annealing_patience = patience.value;
+    o.mutation_candidates = mutation.value;
+    o.refine_sweeps = sweeps.value;
+    constexpr unsigned kMaxThreads = 1024;
+    if (threads.value > kMaxThreads)
+        throw UsageError("--threads must lie in 0 .. " + std::to_string(kMaxThreads) + " (0: all cores)");
+    o.threads = threads.value;
     if (!(o.eps_opt > 0 && o.eps_opt <= 1)) throw UsageError("--eps-opt must be a fraction in (0, 1], e.g. 0.25");
     if (!(o.eps_improv >= 0 && o.eps_improv < 1)) throw UsageError("--eps-improv must be a fraction in [0, 1)");
     if (o.exact_lights > 0 && o.max_lights > 0 && o.exact_lights > o.max_lights)
         throw UsageError("--lights exceeds --max-lights");
     if (o.mutation_candidates == 0) throw UsageError("--mutation-candidates must be at least 1");
-    std::vector<std::string> inputs = {scene_args.path, goal_args.path};
+    ContributionOptions copt;
+    copt.memory_budget_bytes = memory_budget_bytes(memory_budget_gib);
+    const std::vector<std::string> named = {scene_args.path, goal_args.path};
+    std::vector<std::string> inputs = run_inputs(named);
+
+    // --out inside the --render folder: the design becomes one of the folder's files, written
+    // with the rest of the run (the folder is replaced as a whole, so a design written beside
+    // it first would be lost).
+    namespace fs = std::filesystem;
+    std::string design_in_render;  // file name inside render_dir, or empty
+    if (!out_path.empty() && !render_dir.empty()) {
+        std::error_code ec;
+        const fs::path out_abs = fs::weakly_canonical(fs::absolute(out_path, ec), ec);
+        fs::path render_abs = fs::weakly_canonical(fs::absolute(render_dir, ec), ec).lexically_normal();
+        if (!render_abs.has_filename()) render_abs = render_abs.parent_path();
+        if (out_abs.parent_path() == render_abs) {
+            design_in_render = out_abs.filename().string();
+        } else {
+            auto r = render_abs.begin();
+            auto p = out_abs.begin();
+            for (; r != render_abs.end() && p != out_abs.end() && *r == *p; ++r, ++p) {}
+            if (r == render_abs.end() || (r->empty() && std::next(r) == render_abs.end()))
+                throw UsageError("--out " + out_path + " lies in a subfolder of the --render folder " + render_dir +
+                                 ", which a render replaces as a whole: write the design beside it or directly in it");
+        }
+    }
+    DesignOutputOptions render_options;
+    if (!render_dir.empty()) {
+        render_options.protected_inputs = inputs;
+        if (!design_in_render.empty()) render_options.extra_files.push_back({design_in_render, ""});
+        check_design_outputs(render_dir, render_options);
+    }
     if (!out_path.empty()) {
         // Fail in a second, not after the solve: the path itself, and the names the design records.
-        check_output_path(out_path, inputs);
+        if (design_in_render.empty()) check_output_path(out_path, inputs);
         LightDesign probe;
         probe.options = {{"scene", scene_args.path}, {"goal", goal_args.path}};
         (void)design_to_json(probe);
@@ -73,17 +150,23 @@ static int run_solve(const std::vector<std::string>& args) {
     const Scene scene = load_scene(scene_args);
     const Goal goal = load_goal(goal_args);
     auto registry = make_registry(est_args);
+    // The material libraries and plugin files are inputs too; known only now.
+    inputs = run_inputs(named, &scene, registry.get());
+    render_options.protected_inputs = inputs;
+    if (!out_path.empty() && design_in_render.empty()) check_output_path(out_path, inputs);
+    if (!render_dir.empty()) check_design_outputs(render_dir, render_options);
     auto estimator = make_estimator(est_args, *registry);
     estimator->set_scene(scene);
     const SensorSet sensors = make_sensors(scene, goal, estimator.get());
     const CandidateSet candidates = CandidateSet::build(scene, sensors, candidate_options(cand_args, scene));
     std::fprintf(stderr, "%zu sensors, %zu candidates (cell %.3g), estimator %s\n", sensors.size(),
                  candidates.size(), candidates.cell_size(), estimator->info().name.c_str());
+    if (o.exact_lights > candidates.size())
+        throw UsageError("--lights " + std::to_string(o.exact_lights) + " exceeds the " +
+                         std::to_string(candidates.size()) +
+                         " candidate positions: ask for fewer lights, or more candidates (--candidates, --cell-size)");
     Progress progress = progress_bar();
     const auto t_matrix = std::chrono::steady_clock::now();
-    if (!(memory_budget_gib > 0)) throw UsageError("--memory-budget must be positive");
-    ContributionOptions copt;
-    copt.memory_budget_bytes = static_cast<size_t>(memory_budget_gib * double(size_t(1) << 30));
     const ContributionMatrix m = compute_contributions(*estimator, candidates, sensors, copt, progress);
     const double matrix_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_matrix).count();
     const double setup_s = std::chrono::duration<double>(t_matrix - t0).count();
@@ -95,7 +178,18 @@ static int run_solve(const std::vector<std::string>& args) {
     d.options.emplace_back("scene", scene_args.path);
     d.options.emplace_back("goal", goal_args.path);
     d.options.emplace_back("cell_size", std::to_string(candidates.cell_size()));
-    if (!out_path.empty()) write_design_json(out_path, d, inputs);
+    record_options(d, scene_args, goal_args, est_args, cand_args);
+    // design_to_json refuses a non-finite number, naming it: before any output or summary. Without
+    // an output nothing records the options (whose names need not be UTF-8 then).
+    std::string design_text;
+    if (!out_path.empty() || !render_dir.empty()) {
+        design_text = design_to_json(d);
+    } else {
+        LightDesign unrecorded = d;
+        unrecorded.options.clear();
+        (void)design_to_json(unrecorded);
+    }
+    if (!out_path.empty() && design_in_render.empty()) write_file_atomic(out_path, design_text, inputs);
 
     std::printf("\n%zu lights, error %.2f %% (%.2f %% before refinement), %zu sensors, %zu candidates, "
                 "|P_initial| = %zu\n\n",
@@ -123,8 +217,8 @@ static int run_solve(const std::vector<std::string>& args) {
     std::printf("\n  %-14s %9s\n", "stage", "seconds");
     for (const StageTiming& t : d.timings) std::printf("  %-14s %9.3f\n", t.stage.c_str(), t.seconds);
     if (!render_dir.empty()) {
-        DesignOutputOptions render_options;
-        render_options.protected_inputs = inputs;
+        if (!design_in_render.empty()) render_options.extra_files = {{design_in_render, design_text}};
+        render_options.run_description = "ilp solve --scene " + scene_args.path + " --goal " + goal_args.path;
         render_options.progress = progress;
         const DesignOutputs outputs =
             write_design_outputs(render_dir, scene, goal, sensors, d, *estimator, render_options);

@@ -1,6 +1,6 @@
 # libFuzzer targets, built with clang by scripts/fuzz.sh in their own build folder (never part of
 # the normal build). A top-level project of its own: it compiles only the libilp sources that the
-# fuzzed readers consist of (scene readers, goal parser), with libFuzzer's coverage
+# fuzzed readers consist of (scene readers, goal parser, design reader), with libFuzzer's coverage
 # instrumentation and ASan + UBSan, so a fuzz build is quick and does not wait for the rest of
 # the library (or its third-party ray tracer) to build.
 cmake_minimum_required(VERSION 3.21)
@@ -23,11 +23,15 @@ file(GLOB ILP_FUZZ_SCENE_SOURCES CONFIGURE_DEPENDS "${ILP_ROOT}/libilp/src/scene
 add_library(ilp_fuzz_readers STATIC ${ILP_FUZZ_SCENE_SOURCES}
   "${ILP_ROOT}/libilp/src/goal/goal_parse.cpp"
   "${ILP_ROOT}/libilp/src/goal/json_lines.cpp"
-  "${ILP_ROOT}/libilp/src/goal/name_list.cpp")
+  "${ILP_ROOT}/libilp/src/goal/name_list.cpp"
+  "${ILP_ROOT}/libilp/src/core/json_guard.cpp"
+  "${ILP_ROOT}/libilp/src/core/input_file.cpp"
+  "${ILP_ROOT}/libilp/src/output/design_json.cpp"
+  "${ILP_ROOT}/libilp/src/output/atomic_file.cpp")
 target_include_directories(ilp_fuzz_readers PUBLIC "${ILP_ROOT}/libilp/include" "${ILP_ROOT}/libilp/src")
 target_link_libraries(ilp_fuzz_readers PUBLIC OpenMeshCore nlohmann_json::nlohmann_json)
 
-foreach(target fuzz_goal fuzz_obj fuzz_ply)
+foreach(target fuzz_goal fuzz_obj fuzz_ply fuzz_nesting)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE ilp_fuzz_readers)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -140,7 +140,7 @@ TEST_CASE("cli: ilp sensors prints counts and area and writes the PLY") {
     CHECK(has(text, " 255 255 255\n"));  // uniform target: every point at the maximum
     // Outputs never overwrite inputs.
     const Result again = d.ilp("sensors " + d.scene_goal() + " --out " + d.path + "/goal.json");
-    CHECK(again.status == 2);
+    CHECK(again.status == 1);
     CHECK(has(slurp(d.path + "/goal.json"), "regions"));
 }
 

@@ -65,7 +65,7 @@ TEST_CASE("hostile: usage errors exit 2 naming the option, before reading any fi
         {"solve --scene room.obj --goal goal.json --sensors -3", "--sensors must lie in 0 .. 10000000"},
         {"sensors --scene room.obj --goal goal.json --sensors 10000001", "--sensors must lie in 0 .. 10000000"},
         {"solve --scene room.obj --goal goal.json --sensors 1000000000000", "the argument ('1000000000000') for option '--sensors' is invalid"},
-        {"solve --scene room.obj --goal goal.json --candidates 1e12", "the argument ('1e12') for option '--candidates' is invalid"},
+        {"solve --scene room.obj --goal goal.json --candidates 1e12", "the argument ('1e12') for option '--candidates' must be a whole number in 0 .. "},
         {"contributions --scene room.obj --goal goal.json --cell-size nan", "--cell-size must be >= 0"},
         {"contributions --scene room.obj --goal goal.json --box 0 0 0 1 1", "--box needs 6 numbers"},
         {"contributions --scene room.obj --goal goal.json --scale -1", "--scale must be a positive number"},
@@ -124,8 +124,8 @@ TEST_CASE("hostile: --out never overwrites an input, however it is spelled") {
         CHECK(has(r.err, "refusing to overwrite an input file with an output"));
         CHECK(!has(r.err, "candidates (cell"));  // refused before any sensor or candidate was made
         r = run_cli(d.path, "sensors " + d.sg() + " --out " + out);
-        CHECK(r.status == 2);
-        CHECK(has(r.err, "is an input file; refusing to overwrite it"));
+        CHECK(r.status == 1);
+        CHECK(has(r.err, "refusing to overwrite an input file with an output"));
     }
     CHECK(slurp(d.file("room.obj")) == scene);
     CHECK(slurp(d.file("goal.json")) == goal);

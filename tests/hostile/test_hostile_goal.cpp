@@ -62,9 +62,10 @@ TEST_CASE("hostile: wrong types and unknown keys name the field path and its lin
               "g.json:2: seeds: unknown key (did you mean \"seed\"?)"));
     CHECK(has(parse_error("{\"regions\": [{\"target\": 1, \"colour\": [1, 1, 1]}]}"),
               "regions[0].colour: unknown key; expected one of: name, material, group, box"));
-    // Duplicate keys: nlohmann keeps the last one; the goal is still validated as a whole.
-    Goal g = Goal::parse("{\"sensors\": 5, \"sensors\": 7, \"regions\": [{\"target\": 1}]}", "g.json");
-    CHECK(g.sensor_count == 7);
+    // Duplicate keys are refused (nlohmann would keep the last one silently): see
+    // "hostile: duplicate keys are refused" for the full set.
+    CHECK(has(parse_error("{\"sensors\": 5, \"sensors\": 7, \"regions\": [{\"target\": 1}]}"),
+              "g.json:1: sensors: duplicate key (first given on line 1)"));
 }
 
 TEST_CASE("hostile: negative, NaN-like, and float-overflowing targets are refused") {

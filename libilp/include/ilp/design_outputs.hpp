@@ -7,6 +7,7 @@
 //   sensors_goal.ply sensors_result.ply sensors_error.ply   coloured sensor clouds
 #pragma once
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,10 @@ struct DesignOutputOptions {
     bool plan = true;                  // plan_*.png
     bool gltf = true, plots = true, report = true, ply = true;
     std::vector<std::string> protected_inputs;  // never overwritten (scene, goal, design files)
+    // More files of the same run, written into the folder with the rest (e.g. the design that
+    // `ilp solve --out DIR/result.json --render DIR` writes): plain names, none of the above.
+    std::vector<std::pair<std::string, std::string>> extra_files;
+    std::string run_description;       // written into the folder's marker file
     Progress progress;
 };
 
@@ -42,10 +47,17 @@ struct DesignOutputs {
     double seconds = 0;
 };
 
-// Creates `dir` when needed. The estimator must already know the scene; its sensors are
-// replaced (pixels, then the sensors). Throws ilp::Error naming the file that failed.
+// Writes the folder as one unit: into a fresh hidden sibling, which then replaces `dir` (see
+// the marker file .ilp-output). `dir` must be absent, empty or a previous run's output folder,
+// and must hold none of options.protected_inputs; a failure leaves the previous folder as it
+// was. The estimator must already know the scene; its sensors are replaced (pixels, then the
+// sensors). Throws ilp::Error naming the file that failed.
 DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, const Goal& goal,
                                    const SensorSet& sensors, const LightDesign& design,
                                    RadianceEstimator& estimator, const DesignOutputOptions& options = {});
+
+// The refusals of write_design_outputs that need no computation (the folder, the inputs, the
+// extra file names), so that a caller can make them before a long solve.
+void check_design_outputs(const std::string& dir, const DesignOutputOptions& options = {});
 
 }  // namespace ilp

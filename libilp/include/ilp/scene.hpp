@@ -53,6 +53,9 @@ public:
     Vec3 up() const { return up_; }          // unit vector, in scene coordinates
     const Bounds& bounds() const { return bounds_; }
     const std::string& source() const { return source_; }  // file it came from
+    // Every file load() read: the scene file, then (OBJ) each material library. Outputs must
+    // never replace any of them. Empty for from_triangles().
+    const std::vector<std::string>& input_files() const { return input_files_; }
 
     size_t triangle_count() const { return triangles_.size(); }
     Vec3 triangle_normal(size_t t) const;    // unit geometric normal (winding-dependent)
@@ -74,6 +77,7 @@ private:
     Vec3 up_{0, 1, 0};
     Bounds bounds_;
     std::string source_;
+    std::vector<std::string> input_files_;
 };
 
 Vec3 up_vector(UpAxis axis);

@@ -14,6 +14,8 @@
 
 #include <dlfcn.h>
 
+#include "estimator/plugin_exit_guard.hpp"
+#include "estimator/plugin_file_check.hpp"
 #include "estimator/plugin_module.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
@@ -110,6 +112,12 @@ void PluginRegistry::Impl::consider_folder(const std::string& folder) {
 
 void PluginRegistry::Impl::consider_file(const std::string& path) {
     if (!seen_files.insert(canonical_or_same(path)).second) return;  // same file via two routes
+    const std::string problem = detail::plugin_file_problem(path);
+    if (!problem.empty()) {
+        refuse(path, problem);
+        return;
+    }
+    const detail::PluginExitGuard exit_guard(path);  // its constructors, entry and describe() run below
 
     dlerror();
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);

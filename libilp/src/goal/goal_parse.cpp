@@ -40,7 +40,6 @@
 // design); so are keys that the goal's type does not use.
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
@@ -48,6 +47,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/input_file.hpp"
+#include "core/json_guard.hpp"
 #include "goal/json_lines.hpp"
 #include "goal/name_list.hpp"
 #include "ilp/error.hpp"
@@ -60,6 +61,12 @@ namespace {
 using nlohmann::json;
 
 constexpr long long kMaxSensors = Goal::kMaxSensors;
+// Far more than any real room list, and few enough that sampling stays within seconds.
+constexpr size_t kMaxRegions = 10000;
+constexpr size_t kMaxGoalBytes = size_t(32) << 20;
+constexpr float kMaxTarget = 1e9f;  // irradiance; daylight is about 1e5 lx
+constexpr float kMaxFlux = 1e12f;
+const char* const kUnits[] = {"lx", "fc", "W/m^2", "W/m2"};
 
 class Parser {
 public:
@@ -67,6 +74,7 @@ public:
 
     Goal run() {
         json root;
+        detail::check_json_structure(text_, source_);  // depth and duplicate keys, with their line
         try {
             root = json::parse(text_);
         } catch (const json::parse_error& e) {
@@ -112,6 +120,9 @@ public:
         if (root.contains("unit")) {
             g.unit = string(root["unit"], "unit");
             if (g.unit.empty()) fail("unit", "must not be empty");
+            bool known = false;
+            for (const char* u : kUnits) known = known || g.unit == u;
+            if (!known) fail("unit", "unknown unit '" + g.unit + "' (expected lx, fc or W/m^2)");
         }
         if (root.contains("sensors")) g.sensor_count = int(count(root["sensors"], "sensors"));
         if (root.contains("seed")) {
@@ -147,6 +158,9 @@ public:
                 GroundTruthLight light;
                 light.position = vec3(l["position"], p + ".position");
                 light.flux = rgb(l["flux"], p + ".flux", true);
+                for (int k = 0; k < 3; ++k)
+                    if (light.flux[k] > kMaxFlux)
+                        fail(p + ".flux", "must be at most 1e12 (got " + json(double(light.flux[k])).dump() + ")");
                 g.lights.push_back(light);
             }
         }
@@ -156,14 +170,33 @@ public:
         if (root.contains("regions")) {
             const json& rs = root["regions"];
             if (!rs.is_array()) fail("regions", "expected an array of region objects");
+            if (rs.size() > kMaxRegions)
+                fail("regions", "the goal has " + std::to_string(rs.size()) + " regions; at most " +
+                                    std::to_string(kMaxRegions) + " (merge regions that share a target)");
             long long explicit_total = 0;
+            size_t shared = 0;  // regions without their own "sensors": they share the total
+            std::map<std::string, size_t> named;
             for (size_t i = 0; i < rs.size(); ++i) {
-                g.regions.push_back(region(rs[i], "regions[" + std::to_string(i) + "]", g.kind));
+                const std::string p = "regions[" + std::to_string(i) + "]";
+                g.regions.push_back(region(rs[i], p, g.kind));
                 if (g.regions.back().sensors > 0) explicit_total += g.regions.back().sensors;
+                else ++shared;
+                if (rs[i].is_object() && rs[i].contains("name")) {
+                    const auto [it, fresh] = named.emplace(g.regions.back().name, i);
+                    if (!fresh)
+                        fail(p + ".name", "duplicate region name '" + g.regions.back().name + "' (regions[" +
+                                              std::to_string(it->second) + "] has it too); names must be unique");
+                }
             }
             if (explicit_total > kMaxSensors)
                 fail("regions", "the regions ask for " + std::to_string(explicit_total) +
                                     " sensors in all; at most " + std::to_string(kMaxSensors));
+            if (shared > size_t(g.sensor_count))
+                fail(root.contains("sensors") ? "sensors" : "regions",
+                     std::to_string(g.sensor_count) + (root.contains("sensors") ? "" : " (the default)") +
+                         " sensors cannot cover the " + std::to_string(shared) +
+                         " regions that share them (each region needs at least one): raise \"sensors\" or "
+                         "give regions their own");
         }
         if (g.regions.empty()) {
             if (g.kind == GoalKind::Regions)
@@ -329,6 +362,11 @@ private:
                                                                       : "ground_truth goal takes its targets from its lights") +
                                            "; remove this key");
             out.target = rgb(r["target"], path + ".target", true);
+            // A target near float's range overflows the fluxes (1e38 gave inf): refuse it here.
+            for (int k = 0; k < 3; ++k)
+                if (out.target[k] > kMaxTarget)
+                    fail(path + ".target", "must be at most 1e9 (got " + json(double(out.target[k])).dump() +
+                                               "); no room needs more, check the unit");
         } else if (kind == GoalKind::Regions) {
             fail(path, "missing \"target\" (the wanted irradiance, a number or [r,g,b])");
         }
@@ -352,12 +390,7 @@ Goal Goal::parse(const std::string& json_text, const std::string& source_name) {
 }
 
 Goal Goal::load(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path, 0, "cannot open the goal file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw Error(path, 0, "cannot read the goal file");
-    return parse(ss.str(), path);
+    return parse(detail::read_input_file(path, "goal file", kMaxGoalBytes), path);
 }
 
 std::string flux_unit_for(const std::string& goal_unit) {

@@ -45,6 +45,14 @@ void apply_ground_truth(const Goal& goal, RadianceEstimator& estimator, SensorSe
                 for (int c = 0; c < 3; ++c)
                     sensors[begin + i].target[c] += goal.lights[l].flux[c] * e[(l * n + i) * 3 + size_t(c)];
     }
+    bool lit = false;
+    for (const Sensor& s : sensors) lit = lit || s.target.r > 0 || s.target.g > 0 || s.target.b > 0;
+    if (!lit)
+        throw Error(goal.source, 0,
+                    "lights: the " + std::to_string(goal.lights.size()) +
+                        " ground-truth light(s) reach none of the " + std::to_string(sensors.size()) +
+                        " sensors (outside the scene's rooms, behind walls, or of zero flux), so there is nothing "
+                        "to reproduce; check the light positions against the scene's coordinates");
 }
 
 }  // namespace ilp

@@ -11,12 +11,15 @@
 //     "options": { "name": "value", ... } }
 //
 // Floats are written with enough digits to read back bit-identical.
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "core/input_file.hpp"
+#include "core/json_guard.hpp"
 #include "ilp/error.hpp"
 #include "ilp/output.hpp"
 
@@ -124,6 +127,23 @@ void require_utf8(const std::string& value, const std::string& field) {
                                  "); a design is JSON, which must be UTF-8: rename the file or pass a UTF-8 name");
 }
 
+// JSON has no spelling for inf or NaN (nlohmann writes null): a design with one is wrong, and
+// says where. Designs are a few levels deep.
+void require_finite(const ordered_json& j, const std::string& path) {
+    if (j.is_number_float()) {
+        const double v = j.get<double>();
+        if (!std::isfinite(v))
+            throw Error("design: " + path + " is " + (std::isnan(v) ? "NaN" : v > 0 ? "+inf" : "-inf") +
+                        ", not a finite number: the computation overflowed single precision (targets, "
+                        "scene units or estimator values too large or too small); nothing was written");
+    } else if (j.is_array()) {
+        for (size_t i = 0; i < j.size(); ++i) require_finite(j[i], path + "[" + std::to_string(i) + "]");
+    } else if (j.is_object()) {
+        for (auto it = j.begin(); it != j.end(); ++it)
+            require_finite(it.value(), path.empty() ? it.key() : path + "." + it.key());
+    }
+}
+
 }  // namespace
 
 std::string design_to_json(const LightDesign& d) {
@@ -171,11 +191,13 @@ std::string design_to_json(const LightDesign& d) {
     ordered_json o = ordered_json::object();
     for (const auto& kv : d.options) o[kv.first] = kv.second;
     j["options"] = std::move(o);
+    require_finite(j, "");
     return j.dump(1) + "\n";
 }
 
 LightDesign design_from_json(const std::string& text, const std::string& source) {
     json j;
+    detail::check_json_structure(text, source);
     try {
         j = json::parse(text);
     } catch (const json::parse_error& e) {
@@ -244,11 +266,7 @@ void write_design_json(const std::string& path, const LightDesign& design,
 }
 
 LightDesign read_design_json(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path, 0, "cannot open the design file");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return design_from_json(s.str(), path);
+    return design_from_json(detail::read_input_file(path, "design file", size_t(256) << 20), path);
 }
 
 }  // namespace ilp

@@ -13,6 +13,7 @@
 #include "ilp/gltf.hpp"
 #include "ilp/output.hpp"
 #include "ilp/scene.hpp"
+#include "output/staged_folder.hpp"
 
 namespace ilp {
 
@@ -35,7 +36,25 @@ const char* kind_name(GoalKind k) {
 
 float channel_mean(Rgb c) { return (c.r + c.g + c.b) / 3.0f; }
 
+const char* const kOutputNames[] = {"goal.png", "result.png", "error.png", "plan_goal.png", "plan_result.png",
+                                    "plan_error.png", "plot_cuts.svg", "plot_annealing.svg", "design.gltf",
+                                    "report.txt", "report.json", "sensors_goal.ply", "sensors_result.ply",
+                                    "sensors_error.ply", detail::kMarkerName};
+
 }  // namespace
+
+void check_design_outputs(const std::string& dir, const DesignOutputOptions& o) {
+    detail::check_replaceable_folder(dir, o.protected_inputs);
+    for (const auto& extra : o.extra_files) {
+        const std::string& name = extra.first;
+        if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+            throw Error(dir, 0, "'" + name + "' is not a plain file name for a file of the output folder");
+        for (const char* own : kOutputNames)
+            if (name == own)
+                throw Error((std::filesystem::path(dir) / name).string(), 0,
+                            "is a file the render writes itself; write the design under another name");
+    }
+}
 
 DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, const Goal& goal,
                                    const SensorSet& sensors, const LightDesign& design_in,
@@ -46,12 +65,19 @@ DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, c
     if (design.flux_unit.empty()) design.flux_unit = flux_unit_for(design.goal_unit);
     const auto start = std::chrono::steady_clock::now();
     namespace fs = std::filesystem;
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir)) throw Error(dir, 0, "cannot create the output folder: " + ec.message());
+    check_design_outputs(dir, o);
+    // Everything goes into a fresh staging folder that replaces `dir` at the end: a failed or
+    // killed run leaves the previous folder as it was, never a mix of two runs.
+    detail::StagedFolder folder(dir, o.protected_inputs);
     DesignOutputs out;
-    auto path = [&](const std::string& name) { return (fs::path(dir) / name).string(); };
-    auto wrote = [&](const std::string& p) { out.files.push_back(p); };
+    auto path = [&](const std::string& name) { return folder.staging_path(name); };
+    auto wrote = [&](const std::string& p) {
+        out.files.push_back(folder.final_path(fs::path(p).filename().string()));
+    };
+    for (const auto& [name, content] : o.extra_files) {
+        write_file_atomic(path(name), content, o.protected_inputs);
+        wrote(path(name));
+    }
     const std::string unit = !design.goal_unit.empty() ? design.goal_unit : goal.unit;
 
     // The report first: its sensor irradiance also sets the exposure when the goal is all zero.
@@ -167,6 +193,7 @@ DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, c
         write_file_atomic(path("plot_annealing.svg"), plot_annealing_svg(design), o.protected_inputs);
         wrote(path("plot_annealing.svg"));
     }
+    folder.commit(o.run_description);
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
 }

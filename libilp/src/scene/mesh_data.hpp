@@ -14,6 +14,7 @@ struct MeshData {
     std::vector<Material> materials;
     std::vector<std::string> groups;
     std::vector<Rgb> vertex_colors;  // empty, or one per position
+    std::vector<std::string> other_files;  // files read besides the scene file (MTL libraries)
 };
 
 // Wavefront OBJ (+ MTL). Own parser: OpenMesh drops usemtl/g/o names and, read into a

@@ -11,6 +11,20 @@
 
 namespace ilp::detail {
 
+namespace {
+
+// Statements of the MTL format (and common extensions) that a Lambertian model does not use.
+bool is_known_mtl_statement(std::string_view key) {
+    static const char* const known[] = {"Ka", "Ks", "Ke", "Ns", "Ni", "d", "Tr", "Tf", "illum", "sharpness",
+                                        "bump", "disp", "decal", "refl", "norm", "Pr", "Pm", "Ps", "Pc",
+                                        "Pcr", "aniso", "anisor"};
+    for (const char* k : known)
+        if (key == k) return true;
+    return key.substr(0, 4) == "map_";
+}
+
+}  // namespace
+
 std::unordered_map<std::string, Rgb> read_mtl(const std::string& path) {
     const std::string text = read_file_text(path);
     std::unordered_map<std::string, Rgb> kd;
@@ -32,7 +46,16 @@ std::unordered_map<std::string, Rgb> read_mtl(const std::string& path) {
             kd[current] = Rgb(0.8f);
             return;
         }
-        if (key != "Kd") return;  // Ka, Ks, Ns, maps...: not used by a Lambertian model
+        if (key != "Kd") {  // Ka, Ks, Ns, maps...: not used by a Lambertian model
+            if (!is_known_mtl_statement(key)) {
+                std::string k(key), hint;
+                if (k.size() >= 2 && (k[0] == 'K' || k[0] == 'k') && (k[1] == 'd' || k[1] == 'D'))
+                    hint = k.size() == 2 ? " (did you mean 'Kd'?)" : " (did you mean 'Kd " + k.substr(2) + "'?)";
+                warn(path + ":" + std::to_string(line) + ": unknown MTL statement '" + k + "' ignored" + hint +
+                     (have_current ? "; material '" + current + "' keeps its albedo" : ""));
+            }
+            return;
+        }
         if (!have_current) throw Error(path, line, "Kd before any newmtl");
         std::string_view first = s.token();
         if (first == "spectral" || first == "xyz") {

@@ -240,6 +240,7 @@ MeshData read_obj(const std::string& path, float scale) {
             warn(path + ": material library '" + mtl_path + "' not found; its materials get albedo 0.8");
             continue;
         }
+        out.other_files.push_back(mtl_path);
         for (auto& [k, v] : read_mtl(mtl_path)) kd[k] = v;
     }
     std::vector<std::string> unknown;

@@ -31,8 +31,11 @@ Scene Scene::load(const std::string& path, const SceneOptions& options) {
     if (!detail::is_readable_file(path)) throw Error(path, 0, "not a readable file");
 
     detail::MeshData m = is_obj ? detail::read_obj(path, options.scale) : detail::read_openmesh(path, options.scale);
-    return from_triangles(std::move(m.positions), std::move(m.triangles), std::move(m.materials),
-                          std::move(m.groups), std::move(m.vertex_colors), options.up, path);
+    Scene scene = from_triangles(std::move(m.positions), std::move(m.triangles), std::move(m.materials),
+                                 std::move(m.groups), std::move(m.vertex_colors), options.up, path);
+    scene.input_files_.push_back(path);
+    for (auto& f : m.other_files) scene.input_files_.push_back(std::move(f));
+    return scene;
 }
 
 }  // namespace ilp

@@ -1,0 +1,18 @@
+// Reading a small input file (goal, design) whole, refusing what is not a plain file: a FIFO
+// would block forever, /dev/zero would never end, a folder reads as nothing. The file is opened
+// without blocking, then checked with fstat on that descriptor (no race with a rename), and
+// never read past `max_bytes`.
+#pragma once
+#include <cstddef>
+#include <string>
+
+namespace ilp::detail {
+
+// `what` names the file in messages ("goal file"). Throws ilp::Error naming `path`.
+std::string read_input_file(const std::string& path, const std::string& what, size_t max_bytes);
+
+// The same refusals without reading: a plain file that exists (folders, FIFOs, devices and
+// sockets are refused).
+void check_plain_input_file(const std::string& path, const std::string& what);
+
+}  // namespace ilp::detail
