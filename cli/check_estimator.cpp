@@ -30,18 +30,21 @@ int run_check_estimator(const std::vector<std::string>& args) {
     std::string name;
     std::vector<std::string> option_texts, plugin_paths;
     double tolerance = 1e-2;
+    double time_limit = 60;
     po::options_description desc("check-estimator options");
     desc.add_options()
         ("name", po::value(&name)->required(), "estimator plugin to check (see: ilp estimators)")
         ("estimator-option", po::value(&option_texts)->composing(), "key=value passed to every instance (repeatable)")
         ("plugin-path", po::value(&plugin_paths)->composing(), "extra plugin file or folder, searched first (repeatable)")
-        ("tolerance", po::value(&tolerance)->default_value(1e-2), "relative tolerance against the analytic values");
+        ("tolerance", po::value(&tolerance)->default_value(1e-2), "relative tolerance against the analytic values")
+        ("time-limit", po::value(&time_limit)->default_value(60), "seconds the plugin may take for all checks (it runs in a child process)");
     po::positional_options_description positional;
     positional.add("name", 1);
     if (!parse_command_line(args, desc, "ilp check-estimator NAME [--plugin-path P] [--estimator-option k=v]...",
                             &positional))
         return 0;
     if (!(tolerance > 0)) throw UsageError("--tolerance must be a positive number");
+    if (!(time_limit > 0) || time_limit > 86400) throw UsageError("--time-limit must be a number of seconds in (0, 86400]");
 
     ConformanceOptions options;
     options.tolerance = tolerance;
@@ -52,12 +55,11 @@ int run_check_estimator(const std::vector<std::string>& args) {
             throw UsageError(std::string("--estimator-option: ") + e.what());
         }
     }
-    PluginRegistry registry(plugin_paths);
-    // Refused files are worth seeing here: a plugin author's build may be the one refused.
-    for (const auto& r : registry.records())
-        if (!r.usable) std::cerr << "note: refused " << r.path << ": " << r.reason << "\n";
-
-    const ConformanceReport report = check_estimator(registry, name, options);
+    // In a child process: a plugin that crashes, exits or hangs fails a check instead of ending
+    // this program. Refused files are worth seeing here: a plugin author's build may be the one.
+    std::vector<std::string> notes;
+    const ConformanceReport report = check_estimator_isolated(plugin_paths, name, options, time_limit, &notes);
+    for (const auto& n : notes) std::cerr << "note: " << n << "\n";
     const EstimatorInfo& info = report.info;
     std::cout << "estimator " << name;
     if (!info.name.empty())

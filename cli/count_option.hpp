@@ -37,8 +37,7 @@ void validate(boost::any& v, const std::vector<std::string>& values, Count<T>*, 
     }
     if (!ok || n > static_cast<unsigned long long>(std::numeric_limits<T>::max())) {
         po::validation_error e(po::validation_error::invalid_option_value);
-        e.m_error_template = "the argument ('%value%') for option '%canonical_option%' must be a whole number in 0 .. " +
-                             std::to_string(static_cast<unsigned long long>(std::numeric_limits<T>::max()));
+        e.m_error_template = "the argument ('%value%') for option '%canonical_option%' must be a whole number >= 0";
         e.set_substitute("value", s);
         throw e;
     }

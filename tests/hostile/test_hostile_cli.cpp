@@ -65,7 +65,7 @@ TEST_CASE("hostile: usage errors exit 2 naming the option, before reading any fi
         {"solve --scene room.obj --goal goal.json --sensors -3", "--sensors must lie in 0 .. 10000000"},
         {"sensors --scene room.obj --goal goal.json --sensors 10000001", "--sensors must lie in 0 .. 10000000"},
         {"solve --scene room.obj --goal goal.json --sensors 1000000000000", "the argument ('1000000000000') for option '--sensors' is invalid"},
-        {"solve --scene room.obj --goal goal.json --candidates 1e12", "the argument ('1e12') for option '--candidates' must be a whole number in 0 .. "},
+        {"solve --scene room.obj --goal goal.json --candidates 1e12", "the argument ('1e12') for option '--candidates' must be a whole number >= 0"},
         {"contributions --scene room.obj --goal goal.json --cell-size nan", "--cell-size must be >= 0"},
         {"contributions --scene room.obj --goal goal.json --box 0 0 0 1 1", "--box needs 6 numbers"},
         {"contributions --scene room.obj --goal goal.json --scale -1", "--scale must be a positive number"},

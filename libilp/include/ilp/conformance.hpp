@@ -52,4 +52,15 @@ ConformanceReport check_estimator(const EstimatorFactory& factory,
 ConformanceReport check_estimator(const PluginRegistry& registry, const std::string& name,
                                   const ConformanceOptions& options = {});
 
+// The same in a child process (what `ilp check-estimator` runs): plugins are in-process, trusted
+// code, so one that crashes, exits or hangs would otherwise end the caller. The child builds
+// the registry from `plugin_paths` (plus ILP_PLUGIN_PATH and the default folder) and runs the
+// checks; the report gains a failed check when the plugin died of a signal ("survives": "crashed
+// with SIGSEGV in estimate()"), ended the process, gave no answer within `time_limit_seconds`
+// ("answers": the child is killed), or wrote to standard output ("quiet"). The registry's
+// refusals go to `notes`. Throws ilp::Error as check_estimator does.
+ConformanceReport check_estimator_isolated(const std::vector<std::string>& plugin_paths, const std::string& name,
+                                           const ConformanceOptions& options = {}, double time_limit_seconds = 60,
+                                           std::vector<std::string>* notes = nullptr);
+
 }  // namespace ilp

@@ -8,7 +8,7 @@ namespace ilp {
 
 class Error : public std::runtime_error {
 public:
-    explicit Error(const std::string& message) : std::runtime_error(message) {}
+    explicit Error(const std::string& message) : std::runtime_error(printable(message)) {}
     // Formats "file:line: message" (line omitted when 0, file omitted when empty).
     Error(const std::string& file, int line, const std::string& message)
         : std::runtime_error(format(file, line, message)), file_(file), line_(line) {}
@@ -22,7 +22,26 @@ private:
         if (!file.empty()) s += file;
         if (line > 0) s += ":" + std::to_string(line);
         if (!s.empty()) s += ": ";
-        return s + message;
+        return printable(s + message);
+    }
+    // A NUL or other control byte from an input (a group name, a file name) would cut or garble
+    // the message where it is printed as C text: such bytes are shown as \xNN. Line breaks and
+    // tabs stay (some messages are lists).
+    static std::string printable(const std::string& text) {
+        static const char hex[] = "0123456789ABCDEF";
+        std::string out;
+        out.reserve(text.size());
+        for (char c : text) {
+            const auto u = static_cast<unsigned char>(c);
+            if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7F) {
+                out += "\\x";
+                out += hex[u >> 4];
+                out += hex[u & 15];
+            } else {
+                out += c;
+            }
+        }
+        return out;
     }
     std::string file_;
     int line_ = 0;

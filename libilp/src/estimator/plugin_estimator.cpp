@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "estimator/plugin_call_tracker.hpp"
 #include "estimator/plugin_module.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
@@ -53,13 +54,17 @@ public:
         for (const auto& kv : options) opts.push_back({kv.first.c_str(), kv.second.c_str()});
         MessageBuffer msg;
         ilp_instance* instance = nullptr;
+        note_plugin_call("create()");
         ilp_status st = table_->create(opts.data(), opts.size(), &instance, msg.text, sizeof msg.text);
         if (st != ILP_STATUS_OK) fail(msg.str(st));
         if (!instance) fail("create() reported success but returned no instance");
         instance_ = instance;
     }
     ~PluginEstimator() override {
-        if (instance_) table_->destroy(instance_);
+        if (instance_) {
+            note_plugin_call("destroy()");
+            table_->destroy(instance_);
+        }
     }
 
     const EstimatorInfo& info() const override { return info_; }
@@ -90,6 +95,7 @@ public:
         desc.up[1] = up.y;
         desc.up[2] = up.z;
         MessageBuffer msg;
+        note_plugin_call("set_scene()");
         ilp_status st = table_->set_scene(instance_, &desc, msg.text, sizeof msg.text);
         if (st != ILP_STATUS_OK) fail("set_scene: " + msg.str(st));
         has_scene_ = true;
@@ -102,6 +108,7 @@ public:
             desc[i] = {{s.position.x, s.position.y, s.position.z}, {s.normal.x, s.normal.y, s.normal.z}};
         }
         MessageBuffer msg;
+        note_plugin_call("set_sensors()");
         ilp_status st = table_->set_sensors(instance_, desc.data(), desc.size(), msg.text, sizeof msg.text);
         if (st != ILP_STATUS_OK) {
             sensor_count_ = 0;
@@ -137,6 +144,7 @@ public:
         std::fill(irradiance, irradiance + n, std::numeric_limits<float>::quiet_NaN());
         if (std_error) std::fill(std_error, std_error + n, std::numeric_limits<float>::quiet_NaN());
         MessageBuffer msg;
+        note_plugin_call("estimate()");
         ilp_status st = table_->estimate(instance_, &args, msg.text, sizeof msg.text);
         if (st != ILP_STATUS_OK) fail(msg.str(st));
         check_output(irradiance, n, "irradiance", ns);

@@ -14,6 +14,7 @@
 
 #include <dlfcn.h>
 
+#include "estimator/plugin_call_tracker.hpp"
 #include "estimator/plugin_exit_guard.hpp"
 #include "estimator/plugin_file_check.hpp"
 #include "estimator/plugin_module.hpp"
@@ -120,6 +121,7 @@ void PluginRegistry::Impl::consider_file(const std::string& path) {
     const detail::PluginExitGuard exit_guard(path);  // its constructors, entry and describe() run below
 
     dlerror();
+    detail::note_plugin_call("loading (its constructors)");
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
         const char* err = dlerror();
@@ -136,6 +138,7 @@ void PluginRegistry::Impl::consider_file(const std::string& path) {
         return;
     }
     auto entry = reinterpret_cast<ilp_plugin_entry_fn>(sym);
+    detail::note_plugin_call(ILP_PLUGIN_ENTRY_SYMBOL "()");
     const ilp_plugin_table* table = entry(ILP_PLUGIN_ABI_VERSION);
     if (!table) {
         refuse(path, "the plugin declined ABI version " + std::to_string(ILP_PLUGIN_ABI_VERSION) +
@@ -192,6 +195,7 @@ void PluginRegistry::Impl::consider_file(const std::string& path) {
     }
     if (table->describe) {
         char buf[4096] = {0};
+        detail::note_plugin_call("describe()");
         ilp_status st = table->describe(buf, sizeof buf);
         buf[sizeof buf - 1] = '\0';
         info.details = st == ILP_STATUS_OK ? buf : std::string("describe() failed: ") + buf;

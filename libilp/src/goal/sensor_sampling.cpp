@@ -8,6 +8,7 @@
 #include "geometry/ray_scene.hpp"
 #include "geometry/surface_sampling.hpp"
 #include "goal/measured_side.hpp"
+#include "goal/region_overlap.hpp"
 #include "ilp/error.hpp"
 #include "ilp/goal.hpp"
 #include "ilp/scene.hpp"
@@ -96,6 +97,11 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal) {
                                              : "selects only zero-area triangles";
             throw Error(goal.source, 0, region_label(goal, r) + " " + why);
         }
+    }
+    {
+        std::vector<std::vector<uint32_t>> selections;
+        for (const auto& t : tables) selections.push_back(t.triangles);
+        goal_detail::warn_conflicting_regions(goal, selections, scene.triangle_count());
     }
     std::vector<size_t> counts = sensor_counts(goal, areas);
 

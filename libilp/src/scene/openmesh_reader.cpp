@@ -17,6 +17,7 @@
 #endif
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 
 #include <unistd.h>
 
@@ -298,6 +299,21 @@ MeshData read_openmesh(const std::string& path, float scale) {
                                              : OpenMesh::IO::Options(OpenMesh::IO::Options::VertexColor |
                                                                      OpenMesh::IO::Options::FaceColor);
     bool ok = false;
+    // OpenMesh narrates problems on its own streams ("1The reader encountered invalid faces…"
+    // as a user's first line of output); every one of them is an ilp::Error or warning below,
+    // so its streams stay quiet while it reads.
+    struct QuietOpenMesh {
+        QuietOpenMesh() {
+            ::omerr().disable();
+            ::omlog().disable();
+            ::omout().disable();
+        }
+        ~QuietOpenMesh() {
+            ::omerr().enable();
+            ::omlog().enable();
+            ::omout().enable();
+        }
+    } quiet;
     try {
         // read_mesh() with our importer in place of OpenMesh's (see SafeImporter).
         mesh.clear();
