@@ -79,6 +79,10 @@ void write_all(int fd, const std::string& s) {
                             const ConformanceOptions& options) {
     ::dup2(stdout_fd, 1);
     ::close(stdout_fd);
+    // The host's crash handlers (a test framework's, say) must not report the plugin's crash
+    // as the host's own: the parent reads the signal from the child's exit status.
+    for (int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL, SIGTRAP, SIGSYS, SIGTERM, SIGINT, SIGPIPE})
+        ::signal(sig, SIG_DFL);
     detail::track_plugin_calls(call, call_size);
     std::string out;
     try {
