@@ -47,6 +47,7 @@ Goal load_goal(const GoalArgs& args) {
     Goal g = Goal::load(args.path);
     if (args.sensors < 0 || args.sensors > Goal::kMaxSensors)
         throw UsageError("--sensors must lie in 0 .. " + std::to_string(Goal::kMaxSensors) + " (0: as the goal file says)");
+    if (args.seed < -1) throw UsageError("--sensor-seed must be >= 0 (or -1: as the goal file says)");
     if (args.sensors > 0) g.sensor_count = args.sensors;
     if (args.seed >= 0) g.seed = static_cast<uint64_t>(args.seed);
     return g;

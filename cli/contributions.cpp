@@ -23,7 +23,7 @@ static int run_contributions(const std::vector<std::string>& args) {
     GoalArgs goal_args;
     EstimatorArgs est_args;
     CandidateArgs cand_args;
-    size_t block_lights = 0, block_sensors = 0;
+    Count<size_t> block_lights{0}, block_sensors{0};
     double budget_gib = 0;
     ContributionOptions defaults;
     po::options_description desc("options");
@@ -32,15 +32,15 @@ static int run_contributions(const std::vector<std::string>& args) {
     add_estimator_options(desc, est_args);
     add_candidate_options(desc, cand_args);
     desc.add_options()
-        ("block-lights", po::value(&block_lights)->default_value(defaults.block_lights), "candidates per estimator call")
-        ("block-sensors", po::value(&block_sensors)->default_value(defaults.block_sensors), "sensors per estimator call")
+        ("block-lights", po::value(&block_lights)->default_value(Count<size_t>{defaults.block_lights}, std::to_string(defaults.block_lights)), "candidates per estimator call")
+        ("block-sensors", po::value(&block_sensors)->default_value(Count<size_t>{defaults.block_sensors}, std::to_string(defaults.block_sensors)), "sensors per estimator call")
         ("memory-budget", po::value(&budget_gib)->default_value(double(defaults.memory_budget_bytes) / double(1ull << 30)),
          "refuse a contribution matrix larger than this many GiB");
     auto vm = parse_command_line(args, desc,
                                  "ilp contributions --scene S --goal G [candidate options] "
                                  "[--estimator direct --estimator-option k=v]");
     if (!vm) return 0;
-    if (block_lights == 0 || block_sensors == 0) throw UsageError("--block-lights and --block-sensors must be > 0");
+    if (block_lights.value == 0 || block_sensors.value == 0) throw UsageError("--block-lights and --block-sensors must be > 0");
     const size_t budget_bytes = memory_budget_bytes(budget_gib);
 
     auto t_load = std::chrono::steady_clock::now();
@@ -66,8 +66,8 @@ static int run_contributions(const std::vector<std::string>& args) {
     for (const FilterReport& f : candidates.report()) std::printf("  %-24s %10zu\n", f.filter.c_str(), f.remaining);
 
     ContributionOptions options;
-    options.block_lights = block_lights;
-    options.block_sensors = block_sensors;
+    options.block_lights = block_lights.value;
+    options.block_sensors = block_sensors.value;
     options.memory_budget_bytes = budget_bytes;
     auto t_matrix = std::chrono::steady_clock::now();
     const ContributionMatrix m = compute_contributions(*estimator, candidates, sensors, options, progress_bar());

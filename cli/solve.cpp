@@ -101,6 +101,9 @@ static int run_solve(const std::vector<std::string>& args) {
     if (threads.value > kMaxThreads)
         throw UsageError("--threads must lie in 0 .. " + std::to_string(kMaxThreads) + " (0: all cores)");
     o.threads = threads.value;
+    // Bounds that keep a typo from running for days (the defaults are 1000 and 6).
+    if (o.annealing_iterations > 1000000) throw UsageError("--iterations must lie in 0 .. 1000000");
+    if (o.refine_sweeps > 1000) throw UsageError("--sweeps must lie in 0 .. 1000");
     if (!(o.eps_opt > 0 && o.eps_opt <= 1)) throw UsageError("--eps-opt must be a fraction in (0, 1], e.g. 0.25");
     if (!(o.eps_improv >= 0 && o.eps_improv < 1)) throw UsageError("--eps-improv must be a fraction in [0, 1)");
     if (o.exact_lights > 0 && o.max_lights > 0 && o.exact_lights > o.max_lights)

@@ -136,6 +136,7 @@ TEST_CASE("hostile: a target or light flux that would overflow the design is ref
     CHECK(has(parse_error("{\"regions\": [{\"target\": [1, 2e9, 1]}]}"), "regions[0].target: must be at most 1e9"));
     CHECK(has(parse_error("{\"type\": \"ground_truth\", \"lights\": [{\"position\": [0,0,0], \"flux\": 1e30}]}"),
               "lights[0].flux: must be at most 1e12"));
+    CHECK(has(parse_error("{\"regions\": [{\"target\": 1, \"weight\": 1e30}]}"), "regions[0].weight: must be at most 1e6"));
     CHECK(Goal::parse("{\"regions\": [{\"target\": 1e9}]}", "g.json").regions[0].target.r == 1e9f);
 }
 

@@ -166,10 +166,26 @@ TEST_CASE("hostile: negative counts are usage errors, not huge numbers") {
         const std::string name = std::string(option).substr(0, std::string(option).find(' '));
         CHECK(has(r.err, "for option '" + name + "' must be a whole number >= 0"));
     }
-    // --threads -1 ended in "internal error: std::bad_alloc", exit 3.
-    const CliResult r = run_cli(d.path, "solve " + d.sg() + " --threads 100000");
+    CliResult r = run_cli(d.path, "contributions " + d.sg() + " --block-lights -1");
     CHECK(r.status == 2);
-    CHECK(has(r.err, "--threads must lie in 0 .. 1024"));
+    CHECK(has(r.err, "for option '--block-lights' must be a whole number >= 0"));
+    // -1 means "as the goal file says"; anything below was ignored silently.
+    r = run_cli(d.path, "sensors " + d.sg() + " --sensor-seed -5");
+    CHECK(r.status == 2);
+    CHECK(has(r.err, "--sensor-seed must be >= 0 (or -1: as the goal file says)"));
+    // --threads -1 ended in "internal error: std::bad_alloc", exit 3; huge counts run for days.
+    const struct {
+        const char* option;
+        const char* says;
+    } bounds[] = {{"--threads 100000", "--threads must lie in 0 .. 1024"},
+                  {"--iterations 1000000000", "--iterations must lie in 0 .. 1000000"},
+                  {"--sweeps 1000000000", "--sweeps must lie in 0 .. 1000"}};
+    for (const auto& b : bounds) {
+        CAPTURE(b.option);
+        r = run_cli(d.path, "solve " + d.sg() + " " + b.option);
+        CHECK(r.status == 2);
+        CHECK(has(r.err, b.says));
+    }
 }
 
 TEST_CASE("hostile: --box takes negative numbers in the natural spelling") {
@@ -238,6 +254,29 @@ TEST_CASE("hostile: a plugin whose values overflow the fluxes gives an error, ne
     CHECK(has(r.err, "ilp solve: error: design: "));
     CHECK(has(r.err, "is +inf, not a finite number: the computation overflowed single precision"));
     CHECK(!fs::exists(d.file("r.json")));
+}
+
+TEST_CASE("hostile: a hand-made design cannot bring in non-finite or absurd lights") {
+    Room d;
+    const std::string head = "{\"format\": \"ilp-design\", \"version\": 1, \"error_percent\": 1, \"lights\": [";
+    d.write("inf.json", head + "{\"position\": [1, 1, 1], \"flux\": [1e39, 1, 1]}]}");
+    d.write("far.json", head + "{\"position\": [1e30, 1, 1], \"flux\": [1, 1, 1]}]}");
+    d.write("dup.json", head + "{\"position\": [1, 1, 1], \"flux\": [1, 1, 1], \"flux\": [2, 2, 2]}]}");
+    struct Case {
+        std::string design, says;
+    };
+    const Case cases[] = {
+        {"inf.json", "inf.json: field 'lights[0].flux': expected fluxes in 0 .. 1e15"},
+        {"far.json", "far.json: field 'lights[0].position': expected finite coordinates within +-1e18 scene units"},
+        {"dup.json", "dup.json:1: lights[0].flux: duplicate key"},
+    };
+    for (const Case& c : cases) {
+        CAPTURE(c.design);
+        const CliResult r = run_cli(d.path, "render " + d.sg() + " --design " + c.design + " --out R");
+        CHECK(r.status == 1);
+        CHECK(has(r.err, "ilp render: error: " + c.says));
+        CHECK(!fs::exists(d.file("R")));
+    }
 }
 
 TEST_CASE("hostile: MTL typos are warned about with file:line") {

@@ -373,6 +373,7 @@ private:
         if (r.contains("weight")) {
             out.weight = number(r["weight"], path + ".weight");
             if (!(out.weight > 0)) fail(path + ".weight", "must be > 0");
+            if (out.weight > 1e6f) fail(path + ".weight", "must be at most 1e6 (a relative importance)");
         }
         if (r.contains("sensors")) out.sensors = int(count(r["sensors"], path + ".sensors"));
         return out;

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/input_file.hpp"
+#include "core/json_finite.hpp"
 #include "core/json_guard.hpp"
 #include "ilp/error.hpp"
 #include "ilp/output.hpp"
@@ -85,6 +86,7 @@ V triple(const json& j, const std::string& source, const std::string& path) {
 
 std::vector<Light> read_lights(const json& j, const std::string& source, const std::string& path) {
     if (!j.is_array()) fail(source, path, "expected an array of lights");
+    if (j.size() > 100000) fail(source, path, std::to_string(j.size()) + " lights; a design holds at most 100000");
     std::vector<Light> out;
     for (size_t k = 0; k < j.size(); ++k) {
         const std::string p = path + "[" + std::to_string(k) + "]";
@@ -92,6 +94,13 @@ std::vector<Light> read_lights(const json& j, const std::string& source, const s
         l.position = triple<Vec3>(member(j[k], "position", source, p), source, p + ".position");
         l.flux = triple<Rgb>(member(j[k], "flux", source, p), source, p + ".flux");
         l.candidate = number_or<int64_t>(j[k], "candidate", -1, source, p + ".");
+        // A hand-made or edited design must not smuggle in what a solve never writes.
+        for (int c = 0; c < 3; ++c) {
+            if (!std::isfinite(l.position[c]) || std::fabs(l.position[c]) > 1e18f)
+                fail(source, p + ".position", "expected finite coordinates within +-1e18 scene units");
+            if (!std::isfinite(l.flux[c]) || !(l.flux[c] >= 0) || l.flux[c] > 1e15f)
+                fail(source, p + ".flux", "expected fluxes in 0 .. 1e15");
+        }
         out.push_back(l);
     }
     return out;
@@ -125,23 +134,6 @@ void require_utf8(const std::string& value, const std::string& field) {
     std::snprintf(byte, sizeof byte, "0x%02X", unsigned(static_cast<unsigned char>(value[at])));
     throw Error("design: " + field + " is not valid UTF-8 (byte " + byte + " at offset " + std::to_string(at) +
                                  "); a design is JSON, which must be UTF-8: rename the file or pass a UTF-8 name");
-}
-
-// JSON has no spelling for inf or NaN (nlohmann writes null): a design with one is wrong, and
-// says where. Designs are a few levels deep.
-void require_finite(const ordered_json& j, const std::string& path) {
-    if (j.is_number_float()) {
-        const double v = j.get<double>();
-        if (!std::isfinite(v))
-            throw Error("design: " + path + " is " + (std::isnan(v) ? "NaN" : v > 0 ? "+inf" : "-inf") +
-                        ", not a finite number: the computation overflowed single precision (targets, "
-                        "scene units or estimator values too large or too small); nothing was written");
-    } else if (j.is_array()) {
-        for (size_t i = 0; i < j.size(); ++i) require_finite(j[i], path + "[" + std::to_string(i) + "]");
-    } else if (j.is_object()) {
-        for (auto it = j.begin(); it != j.end(); ++it)
-            require_finite(it.value(), path.empty() ? it.key() : path + "." + it.key());
-    }
 }
 
 }  // namespace
@@ -191,7 +183,7 @@ std::string design_to_json(const LightDesign& d) {
     ordered_json o = ordered_json::object();
     for (const auto& kv : d.options) o[kv.first] = kv.second;
     j["options"] = std::move(o);
-    require_finite(j, "");
+    detail::require_finite_numbers(j, "design");
     return j.dump(1) + "\n";
 }
 

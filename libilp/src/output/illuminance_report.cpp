@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_finite.hpp"
+
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/report.hpp"
@@ -171,6 +173,7 @@ std::string report_to_json(const IlluminanceReport& r) {
     for (const auto& l : r.lights)
         lights.push_back({{"position", {l.position.x, l.position.y, l.position.z}},
                           {"flux", {l.flux.r, l.flux.g, l.flux.b}}});
+    detail::require_finite_numbers(j, "report");
     return j.dump(2) + "\n";
 }
 
