@@ -82,7 +82,7 @@ static int run_render(const std::vector<std::string>& args) {
     add_estimator_options(desc, est_args);
     desc.add_options()
         ("design", po::value(&design_path)->required(), "result JSON written by `ilp solve`")
-        ("out", po::value(&out_dir)->required(), "output folder (created when needed)")
+        ("out", po::value(&out_dir)->required(), "output folder, replaced as a whole (new, empty, or an earlier ilp output folder)")
         ("camera", po::value(&camera_text), "px,py,pz,lx,ly,lz,fov (default: a corner view with the ceilings cut away)")
         ("size", po::value(&size_text)->default_value("640x480"), "perspective picture size WxH")
         ("plan-width", po::value(&plan_width)->default_value(800), "plan picture width (height follows the floor plan)")

@@ -146,6 +146,12 @@ TEST_CASE("hostile: a render never deletes a folder it did not write, and cleans
     r = run_cli(d.path, "solve " + d.sg() + kQuick + " --render .");
     CHECK(r.status == 1);
     CHECK(has(r.err, "an input of this run; the output folder is replaced as a whole"));
+    // The current folder itself (empty or not) is never replaced under the user's shell.
+    fs::create_directories(d.file("empty"));
+    r = run_cli(d.file("empty"), "solve --scene ../room.obj --goal ../goal.json" + kQuick + " --render .");
+    CHECK(r.status == 1);
+    CHECK(has(r.err, ".: is the current folder or holds it"));
+    fs::remove(d.file("empty"));
     // Leftovers of a killed run (a process id that no longer runs) are removed by the next run.
     fs::create_directories(d.file(".R.ilp-staging.999999999.abcdef"));
     d.write(".r.json.tmp.999999999.abcdef", "half a design");

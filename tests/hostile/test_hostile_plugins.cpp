@@ -84,6 +84,12 @@ TEST_CASE("hostile: FIFOs, devices and folders as plugin files are refused witho
     CHECK(has(r.out, "tp/estimator_x.so"));
     CHECK(has(r.out, "(truncated file)"));
     CHECK(has(r.out, "is a FIFO (named pipe), not a plugin file"));
+    // A folder named like a plugin inside a plugin folder is listed with its reason, not skipped.
+    fs::create_directories(d.file("tp/estimator_dir.so"));
+    ilp::PluginRegistry folder({d.file("tp")}, false, false);
+    const ilp::PluginRecord* rec = record_of(folder, d.file("tp/estimator_dir.so"));
+    REQUIRE(rec != nullptr);
+    CHECK(rec->reason == "is a folder, not a plugin file");
 }
 
 TEST_CASE("hostile: a plugin that calls exit() while it is loaded makes ilp exit 1, saying so") {

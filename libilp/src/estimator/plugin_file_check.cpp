@@ -88,6 +88,7 @@ std::string plugin_file_problem(const std::string& path) {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) return std::string("cannot read: ") + std::strerror(errno);
     if (!S_ISREG(st.st_mode)) return std::string("is ") + kind_of(st.st_mode) + ", not a plugin file";
+    // (a folder reaches this check only from inside a plugin folder: a named folder is searched)
     Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
     if (f.fd < 0) return std::string("cannot open: ") + std::strerror(errno);
     if (::fstat(f.fd, &st) != 0 || !S_ISREG(st.st_mode)) return "is not a regular file";

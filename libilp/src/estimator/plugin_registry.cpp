@@ -98,9 +98,7 @@ void PluginRegistry::Impl::consider_folder(const std::string& folder) {
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
         const fs::path& p = it->path();
         if (p.extension() != ".so") continue;
-        std::error_code ec2;
-        if (fs::is_directory(p, ec2)) continue;
-        files.push_back(p.string());
+        files.push_back(p.string());  // folders named *.so too: refused with a reason, not skipped
     }
     if (ec) {
         refuse(folder, "cannot list folder: " + ec.message());

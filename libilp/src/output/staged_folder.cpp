@@ -53,6 +53,10 @@ void check_replaceable_folder(const std::string& dir, const std::vector<std::str
             throw Error(dir, 0, "holds " + input + ", an input of this run; the output folder is replaced as a whole, "
                                 "so write it elsewhere");
     std::error_code ec;
+    const fs::path cwd = fs::current_path(ec);
+    if (!ec && inside(resolved(cwd.string()), target))
+        throw Error(dir, 0, "is the current folder or holds it; the output folder is replaced as a whole, so name a "
+                            "folder of its own (e.g. out/render)");
     const fs::file_status st = fs::status(target, ec);
     if (!fs::exists(st)) {
         const fs::path parent = target.parent_path();
