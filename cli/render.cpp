@@ -1,6 +1,8 @@
 // `ilp render`: pictures, plots, glTF and the illuminance report for a design (result JSON).
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <utility>
 #include <sstream>
 #include <cstdio>
 #include <iostream>
@@ -54,6 +56,15 @@ static void adopt_design_options(const LightDesign& d, const std::string& design
         else if (parse_up_axis(scene.up) != parse_up_axis(*s))
             throw UsageError("--up " + scene.up + " differs from the up axis '" + *s + "' the design " + design_path +
                              " was solved with: leave --up out or give " + *s);
+    }
+    // Another scene or goal file than the solve's: allowed (a moved or edited file), but said.
+    for (const auto& [key, given_path] : {std::pair<const char*, std::string>{"scene", scene.path}, {"goal", goal.path}}) {
+        const std::string* s = recorded(d, key);
+        std::error_code ec;
+        if (s && std::filesystem::exists(*s, ec) && std::filesystem::exists(given_path, ec) &&
+            !std::filesystem::equivalent(*s, given_path, ec))
+            std::cerr << "warning: the design " << design_path << " was solved for the " << key << " " << *s
+                      << "; rendering it with " << given_path << "\n";
     }
     if (const std::string* s = recorded(d, "sensors"); s && !given("sensors")) goal.sensors = std::atoi(s->c_str());
     if (const std::string* s = recorded(d, "sensor_seed"); s && !given("sensor-seed")) goal.seed = std::atoll(s->c_str());

@@ -92,6 +92,7 @@ TEST_CASE("hostile: a goal that is a FIFO, a device or a folder is refused witho
         CHECK(has(r.err, "ilp solve: error: " + c.says));
         CHECK(!fs::exists(d.file("result.json")));
     }
+    CHECK(has(error_of([] { Goal::load(""); }), "the goal file path is empty"));
 }
 
 TEST_CASE("hostile: oversized goals are refused before any sampling") {

@@ -242,6 +242,11 @@ TEST_CASE("hostile: the design records every option that changes it, and ilp ren
     r = run_cli(d.path, "render " + d.sg() + " --design r.json --out R --up z");
     CHECK(r.status == 2);
     CHECK(has(r.err, "--up z differs from the up axis 'y'"));
+    // Another scene file than the solve's is rendered, with a warning.
+    fs::copy_file(d.file("room.obj"), d.file("other.obj"));
+    r = run_cli(d.path, "render --scene other.obj --goal goal.json --design r.json --out R2 --size 32x24 --plan-width 32");
+    CHECK(r.status == 0);
+    CHECK(has(r.err, "warning: the design r.json was solved for the scene room.obj; rendering it with other.obj"));
     // ...and without --scale the recorded one is used: the report's error is the solve's.
     r = run_cli(d.path, "render " + d.sg() + " --design r.json --out R --size 32x24 --plan-width 32");
     REQUIRE(r.status == 0);
@@ -294,6 +299,13 @@ TEST_CASE("hostile: MTL typos are warned about with file:line") {
     CHECK(has(r.err, "warning: room.mtl:4: unknown MTL statement 'Kd0.1' ignored (did you mean 'Kd 0.1'?)"));
     CHECK(!has(r.err, "'Ns'"));
     CHECK(!has(r.err, "'map_Kd'"));
+    // A material library that is a FIFO is not read (it would block), and the warning says why.
+    fs::remove(d.file("room.mtl"));
+    REQUIRE(::mkfifo(d.file("room.mtl").c_str(), 0600) == 0);
+    const CliResult f = run_cli(d.path, "sensors " + d.sg());
+    CHECK(f.status == 0);
+    CHECK(has(f.err, "room.obj: material library 'room.mtl' is not a readable plain file (a folder, FIFO or device?); its "
+                     "materials get albedo 0.8"));
 }
 
 TEST_CASE("hostile: messages show control bytes instead of being cut, and OpenMesh stays quiet") {

@@ -37,6 +37,7 @@ struct Fd {
 }  // namespace
 
 void check_plain_input_file(const std::string& path, const std::string& what) {
+    if (path.empty()) throw Error("the " + what + " path is empty");
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0)
         throw Error(path, 0, "cannot open the " + what + ": " + std::strerror(errno));
@@ -44,6 +45,7 @@ void check_plain_input_file(const std::string& path, const std::string& what) {
 }
 
 std::string read_input_file(const std::string& path, const std::string& what, size_t max_bytes) {
+    if (path.empty()) throw Error("the " + what + " path is empty");
     // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer.
     Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
     if (f.fd < 0) {

@@ -237,7 +237,11 @@ MeshData read_obj(const std::string& path, float scale) {
     for (const std::string& name : mtl_files) {
         const std::string mtl_path = (dir / name).string();
         if (!is_readable_file(mtl_path)) {
-            warn(path + ": material library '" + mtl_path + "' not found; its materials get albedo 0.8");
+            std::error_code ec;
+            const bool there = std::filesystem::exists(mtl_path, ec);
+            warn(path + ": material library '" + mtl_path + "' " +
+                 (there ? "is not a readable plain file (a folder, FIFO or device?)" : "not found") +
+                 "; its materials get albedo 0.8");
             continue;
         }
         out.other_files.push_back(mtl_path);
