@@ -159,6 +159,11 @@ TEST_CASE("hostile: a render never deletes a folder it did not write, and cleans
     REQUIRE(r.status == 0);
     std::vector<std::string> expected = {"R", "goal.json", "mine", "r.json", "room.mtl", "room.obj"};
     CHECK(d.entries() == expected);
+    // A folder whose parents do not exist yet is created with them, as before.
+    r = run_cli(d.path, "render " + d.sg() + " --design r.json --out new/deeper/R --size 32x24 --plan-width 32");
+    CHECK(r.status == 0);
+    CHECK(fs::exists(d.file("new/deeper/R/report.json")));
+    CHECK(fs::exists(d.file("new/deeper/R/.ilp-output")));
 }
 
 TEST_CASE("hostile: negative counts are usage errors, not huge numbers") {

@@ -103,6 +103,17 @@ TEST_CASE("hostile: a plugin that calls exit() while it is loaded makes ilp exit
                                             " called exit() while it was being loaded; a plugin must never end the program"));
 }
 
+TEST_CASE("hostile: a plugin that calls exit() during a solve makes ilp exit 1, naming the call") {
+    TempDir d;
+    write_room(d);
+    const CliResult r = run_cli(d.path, "solve --scene room.obj --goal goal.json --candidates 300 --sensors 20 "
+                                        "--min-distance-goal 0.3 --plugin-path " + kMisbehaving +
+                                        " --estimator test_misbehaving --estimator-option mode=exit --out r.json");
+    CHECK(r.status == 1);  // exit status 0 and no output before: a "successful" run with nothing written
+    CHECK(has(r.err, "error: plugin " + kMisbehaving + " called exit() in estimate(); a plugin must never end the program"));
+    CHECK(!fs::exists(d.file("r.json")));
+}
+
 TEST_CASE("hostile: check-estimator survives plugins that crash, abort, hang, exit or print") {
     TempDir d;
     struct Case {
@@ -112,7 +123,7 @@ TEST_CASE("hostile: check-estimator survives plugins that crash, abort, hang, ex
         {"segv", "FAIL  survives         the plugin crashed with SIGSEGV in estimate()"},
         {"abort", "FAIL  survives         the plugin crashed with SIGABRT in estimate()"},
         {"sleep", "FAIL  answers          no answer in 2 s in estimate() (the child process running the plugin was killed)"},
-        {"exit", "FAIL  survives         the plugin ended the process (exit status 0) in estimate() before the checks finished"},
+        {"exit", "FAIL  survives         the plugin ended the process (exit status 1) in estimate() before the checks finished"},
         {"stdout", "FAIL  quiet            the plugin wrote "},
     };
     for (const Case& c : cases) {

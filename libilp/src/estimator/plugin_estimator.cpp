@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "estimator/plugin_call_tracker.hpp"
+#include "estimator/plugin_exit_guard.hpp"
 #include "estimator/plugin_module.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
@@ -55,6 +56,7 @@ public:
         MessageBuffer msg;
         ilp_instance* instance = nullptr;
         note_plugin_call("create()");
+        const PluginExitGuard exit_guard_create(info_.path, "in create()");
         ilp_status st = table_->create(opts.data(), opts.size(), &instance, msg.text, sizeof msg.text);
         if (st != ILP_STATUS_OK) fail(msg.str(st));
         if (!instance) fail("create() reported success but returned no instance");
@@ -63,6 +65,7 @@ public:
     ~PluginEstimator() override {
         if (instance_) {
             note_plugin_call("destroy()");
+            const PluginExitGuard exit_guard(info_.path, "in destroy()");
             table_->destroy(instance_);
         }
     }
@@ -96,6 +99,7 @@ public:
         desc.up[2] = up.z;
         MessageBuffer msg;
         note_plugin_call("set_scene()");
+        const PluginExitGuard exit_guard_set_scene(info_.path, "in set_scene()");
         ilp_status st = table_->set_scene(instance_, &desc, msg.text, sizeof msg.text);
         if (st != ILP_STATUS_OK) fail("set_scene: " + msg.str(st));
         has_scene_ = true;
@@ -109,6 +113,7 @@ public:
         }
         MessageBuffer msg;
         note_plugin_call("set_sensors()");
+        const PluginExitGuard exit_guard_set_sensors(info_.path, "in set_sensors()");
         ilp_status st = table_->set_sensors(instance_, desc.data(), desc.size(), msg.text, sizeof msg.text);
         if (st != ILP_STATUS_OK) {
             sensor_count_ = 0;
@@ -145,6 +150,7 @@ public:
         if (std_error) std::fill(std_error, std_error + n, std::numeric_limits<float>::quiet_NaN());
         MessageBuffer msg;
         note_plugin_call("estimate()");
+        const PluginExitGuard exit_guard_estimate(info_.path, "in estimate()");
         ilp_status st = table_->estimate(instance_, &args, msg.text, sizeof msg.text);
         if (st != ILP_STATUS_OK) fail(msg.str(st));
         check_output(irradiance, n, "irradiance", ns);

@@ -116,7 +116,8 @@ void PluginRegistry::Impl::consider_file(const std::string& path) {
         refuse(path, problem);
         return;
     }
-    const detail::PluginExitGuard exit_guard(path);  // its constructors, entry and describe() run below
+    // Its constructors, entry and describe() run below.
+    const detail::PluginExitGuard exit_guard(path, "while it was being loaded");
 
     dlerror();
     detail::note_plugin_call("loading (its constructors)");

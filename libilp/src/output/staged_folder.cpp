@@ -59,9 +59,13 @@ void check_replaceable_folder(const std::string& dir, const std::vector<std::str
                             "folder of its own (e.g. out/render)");
     const fs::file_status st = fs::status(target, ec);
     if (!fs::exists(st)) {
-        const fs::path parent = target.parent_path();
-        if (!fs::is_directory(parent, ec)) throw Error(dir, 0, "output folder's parent folder does not exist");
-        if (::access(parent.c_str(), W_OK | X_OK) != 0)
+        // Created with its missing parents: the nearest existing ancestor must be a writable folder.
+        fs::path ancestor = target.parent_path();
+        while (!ancestor.empty() && !fs::exists(fs::symlink_status(ancestor, ec)) && ancestor != ancestor.parent_path())
+            ancestor = ancestor.parent_path();
+        if (!fs::is_directory(ancestor, ec))
+            throw Error(dir, 0, "cannot create the output folder: " + ancestor.string() + " is not a folder");
+        if (::access(ancestor.c_str(), W_OK | X_OK) != 0)
             throw Error(dir, 0, std::string("cannot create the output folder: ") + std::strerror(errno));
         return;
     }
@@ -83,6 +87,8 @@ StagedFolder::StagedFolder(const std::string& dir, const std::vector<std::string
     const fs::path parent = target.parent_path();
     const std::string base = "." + target.filename().string() + ".ilp-staging.";
     std::error_code ec;
+    fs::create_directories(parent, ec);
+    if (ec) throw Error(dir, 0, "cannot create the output folder's parent: " + ec.message());
     for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
         const std::string name = it->path().filename().string();
         std::error_code e2;
