@@ -124,7 +124,10 @@ static int run_solve(const std::vector<std::string>& args) {
         const fs::path out_abs = fs::weakly_canonical(fs::absolute(out_path, ec), ec);
         fs::path render_abs = fs::weakly_canonical(fs::absolute(render_dir, ec), ec).lexically_normal();
         if (!render_abs.has_filename()) render_abs = render_abs.parent_path();
-        if (out_abs.parent_path() == render_abs) {
+        if (out_abs == render_abs) {
+            throw UsageError("--out " + out_path + " names the --render folder itself: give the design a file name, e.g. " +
+                             (fs::path(render_dir) / "result.json").string());
+        } else if (out_abs.parent_path() == render_abs) {
             design_in_render = out_abs.filename().string();
         } else {
             auto r = render_abs.begin();

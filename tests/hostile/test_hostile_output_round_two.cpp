@@ -111,6 +111,13 @@ TEST_CASE("hostile: a render folder is written as one unit and never mixes two r
     CHECK(r.status == 1);
     CHECK(has(r.err, "R/report.json: is a file the render writes itself; write the design under another name"));
     CHECK(!has(r.err, "candidates (cell"));
+    // --out in a subfolder of the render folder, or the folder itself: usage errors.
+    r = run_cli(d.path, "solve " + d.sg() + kQuick + " --out R/sub/r.json --render R");
+    CHECK(r.status == 2);
+    CHECK(has(r.err, "--out R/sub/r.json lies in a subfolder of the --render folder R"));
+    r = run_cli(d.path, "solve " + d.sg() + kQuick + " --out R --render R");
+    CHECK(r.status == 2);
+    CHECK(has(r.err, "--out R names the --render folder itself: give the design a file name, e.g. R/result.json"));
     // A failed render (the estimator returns NaN) leaves the previous folder exactly as it was,
     // and no staging folder behind.
     const std::string design = slurp(d.file("R/result.json")), report = slurp(d.file("R/report.json"));
