@@ -259,6 +259,11 @@ TEST_CASE("hostile: the design records every option that changes it, and ilp ren
     r = run_cli(d.path, "render --scene other.obj --goal goal.json --design r.json --out R2 --size 32x24 --plan-width 32");
     CHECK(r.status == 0);
     CHECK(has(r.err, "warning: the design r.json was solved for the scene room.obj; rendering it with other.obj"));
+    // A camera far outside the scene asserted inside Embree (SIGABRT): a usage error now.
+    r = run_cli(d.path, "render " + d.sg() + " --design r.json --out R3 --camera 1e30,1,1,0,0,0,60");
+    CHECK(r.status == 2);
+    CHECK(has(r.err, "--camera: field 1 (1e+30) lies beyond +-1e18 scene units"));
+    CHECK(!fs::exists(d.file("R3")));
     // ...and without --scale the recorded one is used: the report's error is the solve's.
     r = run_cli(d.path, "render " + d.sg() + " --design r.json --out R --size 32x24 --plan-width 32");
     REQUIRE(r.status == 0);

@@ -1,6 +1,7 @@
 // Cameras: user-given, the automatic "dollhouse" view and the architect's plan.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -183,6 +184,14 @@ Camera parse_camera(const std::string& text, const Scene& scene, int width, int 
     }
     if (v.size() != 7)
         throw Error(context + ": expected 7 numbers px,py,pz,lx,ly,lz,fov, got " + std::to_string(v.size()));
+    // The ray tracer refuses (asserts on) ray origins beyond about 1.8e18: the scene's own limit.
+    for (int k = 0; k < 6; ++k)
+        if (std::fabs(v[size_t(k)]) > 1e18f) {
+            char value[32];
+            std::snprintf(value, sizeof value, "%g", double(v[size_t(k)]));
+            throw Error(context + ": field " + std::to_string(k + 1) + " (" + value +
+                        ") lies beyond +-1e18 scene units; expected px,py,pz,lx,ly,lz,fov in the scene's units");
+        }
     Camera c;
     c.position = {v[0], v[1], v[2]};
     c.look_at = {v[3], v[4], v[5]};
