@@ -316,6 +316,14 @@ TEST_CASE("hostile: MTL typos are warned about with file:line") {
     CHECK(has(r.err, "warning: room.mtl:4: unknown MTL statement 'Kd0.1' ignored (did you mean 'Kd 0.1'?)"));
     CHECK(!has(r.err, "'Ns'"));
     CHECK(!has(r.err, "'map_Kd'"));
+    // A file that is no MTL at all gives a few lines and a count, not a line per line.
+    std::string junk;
+    for (int i = 0; i < 1000; ++i) junk += "v 0 0 0\n";
+    d.write("room.mtl", junk);
+    const CliResult j = run_cli(d.path, "sensors " + d.sg());
+    CHECK(j.status == 0);
+    CHECK(has(j.err, "room.mtl: 995 more unknown MTL statements ignored (is it an MTL file?)"));
+    CHECK(std::count(j.err.begin(), j.err.end(), '\n') < 12);
     // A material library that is a FIFO is not read (it would block), and the warning says why.
     fs::remove(d.file("room.mtl"));
     REQUIRE(::mkfifo(d.file("room.mtl").c_str(), 0600) == 0);

@@ -30,6 +30,9 @@ std::unordered_map<std::string, Rgb> read_mtl(const std::string& path) {
     std::unordered_map<std::string, Rgb> kd;
     std::string current;
     bool have_current = false;
+    // A file that is no MTL at all (`mtllib scene.obj`) must not print a line per line.
+    constexpr size_t kShownUnknown = 5;
+    size_t unknown = 0;
     for_each_line(text, [&](int line, std::string_view l) {
         if (l.find('\0') != std::string_view::npos)
             throw Error(path, line, "binary data in a text MTL file");
@@ -47,6 +50,7 @@ std::unordered_map<std::string, Rgb> read_mtl(const std::string& path) {
             return;
         }
         if (key != "Kd") {  // Ka, Ks, Ns, maps...: not used by a Lambertian model
+            if (!is_known_mtl_statement(key) && ++unknown > kShownUnknown) return;  // counted, said once below
             if (!is_known_mtl_statement(key)) {
                 std::string k(key), hint;
                 if (k.size() >= 2 && (k[0] == 'K' || k[0] == 'k') && (k[1] == 'd' || k[1] == 'D'))
@@ -87,6 +91,8 @@ std::unordered_map<std::string, Rgb> read_mtl(const std::string& path) {
                  "' outside [0, 1], clamped (an albedo above 1 would create energy)");
         kd[current] = albedo;
     });
+    if (unknown > kShownUnknown)
+        warn(path + ": " + std::to_string(unknown - kShownUnknown) + " more unknown MTL statements ignored (is it an MTL file?)");
     return kd;
 }
 
