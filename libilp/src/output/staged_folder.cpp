@@ -81,7 +81,8 @@ void check_replaceable_folder(const std::string& dir, const std::vector<std::str
                             " marker); an output folder is replaced as a whole, so give a new or empty folder");
 }
 
-StagedFolder::StagedFolder(const std::string& dir, const std::vector<std::string>& protected_inputs) : dir_(dir) {
+StagedFolder::StagedFolder(const std::string& dir, const std::vector<std::string>& protected_inputs)
+    : given_(dir), dir_(dir) {
     check_replaceable_folder(dir, protected_inputs);
     const fs::path target = resolved(dir);
     const fs::path parent = target.parent_path();
@@ -113,7 +114,7 @@ StagedFolder::~StagedFolder() {
 
 std::string StagedFolder::staging_path(const std::string& name) const { return (fs::path(staging_) / name).string(); }
 
-std::string StagedFolder::final_path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
+std::string StagedFolder::final_path(const std::string& name) const { return (fs::path(given_) / name).string(); }
 
 void StagedFolder::commit(const std::string& run) {
     write_file_atomic(staging_path(kMarkerName),
@@ -122,7 +123,7 @@ void StagedFolder::commit(const std::string& run) {
     std::error_code ec;
     if (!fs::exists(fs::symlink_status(dir_, ec))) {
         if (std::rename(staging_.c_str(), dir_.c_str()) != 0)
-            throw Error(dir_, 0, std::string("cannot move the output folder into place: ") + std::strerror(errno));
+            throw Error(given_, 0, std::string("cannot move the output folder into place: ") + std::strerror(errno));
         committed_ = true;
         return;
     }
@@ -136,11 +137,11 @@ void StagedFolder::commit(const std::string& run) {
     // No atomic exchange here: move the old folder aside, then the new one in.
     const std::string old = staging_ + ".old";
     if (std::rename(dir_.c_str(), old.c_str()) != 0)
-        throw Error(dir_, 0, std::string("cannot replace the output folder: ") + std::strerror(errno));
+        throw Error(given_, 0, std::string("cannot replace the output folder: ") + std::strerror(errno));
     if (std::rename(staging_.c_str(), dir_.c_str()) != 0) {
         const int err = errno;
         std::rename(old.c_str(), dir_.c_str());
-        throw Error(dir_, 0, std::string("cannot move the output folder into place: ") + std::strerror(err));
+        throw Error(given_, 0, std::string("cannot move the output folder into place: ") + std::strerror(err));
     }
     committed_ = true;
     fs::remove_all(old, ec);

@@ -31,7 +31,8 @@ public:
     void commit(const std::string& run);
 
 private:
-    std::string dir_, staging_;
+    std::string given_;         // the folder as the caller spelled it (for messages and file lists)
+    std::string dir_, staging_;  // absolute
     bool committed_ = false;
 };
 
