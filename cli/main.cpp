@@ -1,7 +1,9 @@
-// `ilp`: dispatches to a subcommand. Exit status: 0 success, 1 ilp::Error, 2 usage error.
+// `ilp`: dispatches to a subcommand. Exit status: 0 success, 1 ilp::Error (or out of memory), 2 usage
+// error.
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -76,6 +78,12 @@ int main(int argc, char** argv) {
             return 130;
         } catch (const ilp::Error& e) {
             std::cerr << "ilp " << c.name << ": error: " << e.what() << "\n";
+            return 1;
+        } catch (const std::bad_alloc&) {
+            // Not a bug: the inputs asked for more memory than the machine (or its limits) has.
+            std::cerr << "ilp " << c.name << ": error: out of memory: the scene, goal and options ask for more "
+                                              "than this machine allows (fewer sensors or candidates, a smaller "
+                                              "picture, or a lower --memory-budget help)\n";
             return 1;
         } catch (const std::exception& e) {
             std::cerr << "ilp " << c.name << ": internal error: " << e.what() << "\n";

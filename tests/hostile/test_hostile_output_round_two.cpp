@@ -348,3 +348,21 @@ TEST_CASE("hostile: messages show control bytes instead of being cut, and OpenMe
     CHECK(r.status == 1);
     CHECK(r.err.rfind("ilp sensors: error: range.ply: 1 of 2 faces could not be read", 0) == 0);
 }
+
+TEST_CASE("hostile: running out of memory is an error of the run (exit 1), not an internal error") {
+#if defined(__SANITIZE_ADDRESS__)
+    MESSAGE("AddressSanitizer build: an address-space limit would stop the sanitizer itself; skipped");
+#else
+    Room d;
+    // 10 M sensors need about 0.5 GB; the address space is limited to 400 MB. (--threads -1 used
+    // to end in "internal error: std::bad_alloc", exit 3.)
+    const std::string cmd = "cd '" + d.path + "' && ulimit -v 400000 && " + std::string(ILP_CLI_PATH) +
+                            " sensors " + d.sg() + " --sensors 10000000 > out.txt 2> err.txt";
+    const int rc = std::system(cmd.c_str());
+    REQUIRE(WIFEXITED(rc));
+    CHECK(WEXITSTATUS(rc) == 1);
+    const std::string err = slurp(d.file("err.txt"));
+    CHECK(has(err, "ilp sensors: error: out of memory: the scene, goal and options ask for more than this machine allows"));
+    CHECK(!has(err, "internal error"));
+#endif
+}
