@@ -166,6 +166,13 @@ TEST_CASE("hostile: a render never deletes a folder it did not write, and cleans
     REQUIRE(r.status == 0);
     std::vector<std::string> expected = {"R", "goal.json", "mine", "r.json", "room.mtl", "room.obj"};
     CHECK(d.entries() == expected);
+    // A file added to a previous run's folder is not deleted with it.
+    d.write("R/notes.txt", "added later\n");
+    r = run_cli(d.path, "solve " + d.sg() + kQuick + " --render R");
+    CHECK(r.status == 1);
+    CHECK(has(r.err, "R: holds 'notes.txt', which no ilp run wrote there"));
+    CHECK(slurp(d.file("R/notes.txt")) == "added later\n");
+    fs::remove(d.file("R/notes.txt"));
     // A folder whose parents do not exist yet is created with them, as before.
     r = run_cli(d.path, "render " + d.sg() + " --design r.json --out new/deeper/R --size 32x24 --plan-width 32");
     CHECK(r.status == 0);

@@ -1,16 +1,19 @@
 #include "output/staged_folder.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <set>
+#include <sstream>
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/input_file.hpp"
 #include "ilp/error.hpp"
 #include "ilp/output.hpp"
 
@@ -72,7 +75,27 @@ void check_replaceable_folder(const std::string& dir, const std::vector<std::str
     if (!fs::is_directory(st)) throw Error(dir, 0, "exists and is not a folder");
     if (::access(target.parent_path().c_str(), W_OK | X_OK) != 0)
         throw Error(dir, 0, std::string("cannot replace the output folder (its parent): ") + std::strerror(errno));
-    if (fs::exists(target / kMarkerName, ec)) return;
+    if (fs::exists(target / kMarkerName, ec)) {
+        // A previous run's folder: replaceable when it holds only what that run wrote (a file a
+        // user added since would be lost with it).
+        std::set<std::string> written;
+        const std::string marker = read_input_file((target / kMarkerName).string(), "output folder marker", 1 << 20);
+        const size_t list = marker.find("\nfiles:\n");
+        if (list != std::string::npos) {
+            std::istringstream lines(marker.substr(list + 8));
+            for (std::string line; std::getline(lines, line);)
+                if (!line.empty()) written.insert(line);
+        }
+        for (fs::directory_iterator it(target, ec), end; !ec && it != end; it.increment(ec)) {
+            const std::string name = it->path().filename().string();
+            if (name != kMarkerName && !written.count(name))
+                throw Error(dir, 0, "holds '" + name + "', which no ilp run wrote there (its " + kMarkerName +
+                                        " lists the run's files); an output folder is replaced as a whole, so move "
+                                        "that file out first or give another folder");
+        }
+        if (ec) throw Error(dir, 0, "cannot list the output folder: " + ec.message());
+        return;
+    }
     if (fs::directory_iterator(target, ec) == fs::directory_iterator()) {
         if (ec) throw Error(dir, 0, "cannot list the output folder: " + ec.message());
         return;  // empty
@@ -117,10 +140,16 @@ std::string StagedFolder::staging_path(const std::string& name) const { return (
 std::string StagedFolder::final_path(const std::string& name) const { return (fs::path(given_) / name).string(); }
 
 void StagedFolder::commit(const std::string& run) {
-    write_file_atomic(staging_path(kMarkerName),
-                      "This folder was written as one unit by one ilp run; the next run into it replaces it as a "
-                      "whole.\n" + run + "\n");
+    std::vector<std::string> names;
     std::error_code ec;
+    for (fs::directory_iterator it(staging_, ec), end; !ec && it != end; it.increment(ec))
+        names.push_back(it->path().filename().string());
+    if (ec) throw Error(given_, 0, "cannot list the staging folder: " + ec.message());
+    std::sort(names.begin(), names.end());
+    std::string marker = "This folder was written as one unit by one ilp run; the next run into it replaces it as a "
+                         "whole (it refuses to when the folder holds files other than these).\n" + run + "\nfiles:\n";
+    for (const auto& n : names) marker += n + "\n";
+    write_file_atomic(staging_path(kMarkerName), marker);
     if (!fs::exists(fs::symlink_status(dir_, ec))) {
         if (std::rename(staging_.c_str(), dir_.c_str()) != 0)
             throw Error(given_, 0, std::string("cannot move the output folder into place: ") + std::strerror(errno));

@@ -5,8 +5,8 @@
 // staging folder left by a killed run is removed by the next run into the same place.
 //
 // A folder is only replaced when it is absent, empty, or carries the marker file a previous
-// run left (kMarkerName); a folder holding anything else, or holding an input of this run, is
-// refused, so a render never deletes a user's files.
+// run left (kMarkerName, which lists that run's files) and holds nothing else; a folder holding
+// any other file, or an input of this run, is refused, so a render never deletes a user's files.
 #pragma once
 #include <string>
 #include <vector>
