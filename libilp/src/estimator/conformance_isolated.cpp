@@ -10,9 +10,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <string>
@@ -119,6 +121,8 @@ std::string signal_name(int sig) {
 ConformanceReport check_estimator_isolated(const std::vector<std::string>& plugin_paths, const std::string& name,
                                            const ConformanceOptions& options, double time_limit_seconds,
                                            std::vector<std::string>* notes) {
+    if (!(time_limit_seconds > 0)) throw Error("check-estimator: the time limit must be a positive number of seconds");
+    time_limit_seconds = std::min(time_limit_seconds, 1e7);  // about four months: "no limit"
     constexpr size_t kCallSize = 256;
     void* shared = ::mmap(nullptr, kCallSize, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
     if (shared == MAP_FAILED) throw Error(std::string("check-estimator: mmap failed: ") + std::strerror(errno));
@@ -191,9 +195,9 @@ ConformanceReport check_estimator_isolated(const std::vector<std::string>& plugi
         else if (f[0] == "info" && f.size() >= 6) {
             report.info.name = f[1];
             report.info.version = f[2];
-            report.info.abi_version = uint32_t(std::stoul(f[3]));
+            report.info.abi_version = uint32_t(std::strtoul(f[3].c_str(), nullptr, 10));
             report.info.path = f[4];
-            report.info.capabilities = std::stoull(f[5]);
+            report.info.capabilities = std::strtoull(f[5].c_str(), nullptr, 10);
         } else if (f[0] == "check" && f.size() >= 4) {
             report.checks.push_back({f[1], f[2] == "1", f[3]});
         } else if (f[0] == "shadows" && f.size() >= 2) {
