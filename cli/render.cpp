@@ -1,5 +1,9 @@
 // `ilp render`: pictures, plots, glTF and the illuminance report for a design (result JSON).
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <utility>
+#include <sstream>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -28,6 +32,53 @@ static void parse_size(const std::string& text, int& w, int& h) {
     }
 }
 
+static const std::string* recorded(const LightDesign& d, const std::string& key) {
+    for (const auto& kv : d.options)
+        if (kv.first == key) return &kv.second;
+    return nullptr;
+}
+
+static void adopt_design_options(const LightDesign& d, const std::string& design_path, const po::variables_map& vm,
+                                 SceneArgs& scene, GoalArgs& goal, EstimatorArgs& est) {
+    auto given = [&](const char* option) { return vm.count(option) && !vm[option].defaulted(); };
+    if (const std::string* s = recorded(d, "scale")) {
+        char* end = nullptr;
+        const float v = std::strtof(s->c_str(), &end);
+        if (end == s->c_str() || *end || !(v > 0) || !std::isfinite(v))
+            throw Error(design_path, 0, "options.scale: '" + *s + "' is not a positive number");
+        if (!given("scale")) scene.scale = v;
+        else if (scene.scale != v)
+            throw UsageError("--scale " + option_number(scene.scale) + " differs from the scale " + *s + " the design " +
+                             design_path + " was solved with (its lights would sit elsewhere): leave --scale out or give " + *s);
+    }
+    if (const std::string* s = recorded(d, "up")) {
+        if (!given("up")) scene.up = *s;
+        else if (parse_up_axis(scene.up) != parse_up_axis(*s))
+            throw UsageError("--up " + scene.up + " differs from the up axis '" + *s + "' the design " + design_path +
+                             " was solved with: leave --up out or give " + *s);
+    }
+    // Another scene or goal file than the solve's: allowed (a moved or edited file), but said.
+    for (const auto& [key, given_path] : {std::pair<const char*, std::string>{"scene", scene.path}, {"goal", goal.path}}) {
+        const std::string* s = recorded(d, key);
+        std::error_code ec;
+        if (s && std::filesystem::exists(*s, ec) && std::filesystem::exists(given_path, ec) &&
+            !std::filesystem::equivalent(*s, given_path, ec))
+            std::cerr << "warning: the design " << design_path << " was solved for the " << key << " " << *s
+                      << "; rendering it with " << given_path << "\n";
+    }
+    if (const std::string* s = recorded(d, "sensors"); s && !given("sensors")) goal.sensors = std::atoi(s->c_str());
+    if (const std::string* s = recorded(d, "sensor_seed"); s && !given("sensor-seed")) goal.seed = std::atoll(s->c_str());
+    if (const std::string* s = recorded(d, "estimator"); s && !given("estimator")) {
+        est.name = *s;
+        if (!given("estimator-option"))
+            if (const std::string* eo = recorded(d, "estimator_options")) {
+                est.options.clear();
+                std::istringstream words(*eo);
+                for (std::string w; words >> w;) est.options.push_back(w);
+            }
+    }
+}
+
 static int run_render(const std::vector<std::string>& args) {
     SceneArgs scene_args;
     GoalArgs goal_args;
@@ -44,7 +95,7 @@ static int run_render(const std::vector<std::string>& args) {
     add_candidate_options(desc, cand_args);
     desc.add_options()
         ("design", po::value(&design_path)->required(), "result JSON written by `ilp solve`")
-        ("out", po::value(&out_dir)->required(), "output folder (created when needed)")
+        ("out", po::value(&out_dir)->required(), "output folder, replaced as a whole (new, empty, or an earlier ilp output folder)")
         ("camera", po::value(&camera_text), "px,py,pz,lx,ly,lz,fov (default: a corner view with the ceilings cut away)")
         ("size", po::value(&size_text)->default_value("640x480"), "perspective picture size WxH")
         ("plan-width", po::value(&plan_width)->default_value(800), "plan picture width (height follows the floor plan)")
@@ -58,17 +109,33 @@ static int run_render(const std::vector<std::string>& args) {
     if (!(cut > 0.0f && cut <= 1.0f)) throw UsageError("--cut must be in (0, 1]");
     if (plan_width <= 0 || plan_width > 16384) throw UsageError("--plan-width must be between 1 and 16384");
 
+    // The design first: the options it records (scale, up, sensors, estimator) are what its
+    // lights were placed for. Not given: use them; given differently for the geometry: refuse.
+    const LightDesign design = read_design_json(design_path);
+    adopt_design_options(design, design_path, *vm, scene_args, goal_args, est_args);
+    // The sampling of reachable sensors depends on these: the design's, unless given here.
+    if (const std::string* k = recorded(design, "keep_unreachable"); k && *k == "true") cand_args.keep_unreachable = true;
+    if (const std::string* k = recorded(design, "allow_outside"); k && *k == "true") cand_args.allow_outside = true;
+    if (const std::string* b = recorded(design, "box"); b && cand_args.box.empty()) {
+        std::istringstream words(*b);
+        for (float v; words >> v;) cand_args.box.push_back(v);
+        if (cand_args.box.size() != 6) throw Error(design_path, 0, "options.box: '" + *b + "' is not 6 numbers");
+    }
+    DesignOutputOptions o;
+    o.protected_inputs = {scene_args.path, goal_args.path, design_path};
+    o.run_description = "ilp render --design " + design_path + " --scene " + scene_args.path + " --goal " + goal_args.path;
+    check_design_outputs(out_dir, o);
     const Scene scene = load_scene(scene_args);
     const Goal goal = load_goal(goal_args);
-    const LightDesign design = read_design_json(design_path);
     auto registry = make_registry(est_args);
     auto estimator = make_estimator(est_args, *registry);
+    o.protected_inputs = run_inputs({scene_args.path, goal_args.path, design_path}, &scene, registry.get());
+    check_design_outputs(out_dir, o);
     estimator->set_scene(scene);
     const ReachableSensors reach = make_sensors(scene, goal, estimator.get(), candidate_options(cand_args, *vm, goal),
                                                 keep_unreachable(cand_args, goal));
     const SensorSet& sensors = reach.sensors;
 
-    DesignOutputOptions o;
     parse_size(size_text, o.width, o.height);
     if (!camera_text.empty()) {
         try {
@@ -85,7 +152,6 @@ static int run_render(const std::vector<std::string>& args) {
         o.cut_height = h;
     }
     o.shade_by_albedo = albedo;
-    o.protected_inputs = {scene_args.path, goal_args.path, design_path};
     o.progress = progress_bar();
     if (reach.space.valid()) o.space = &reach.space;
     const DesignOutputs out = write_design_outputs(out_dir, scene, goal, sensors, design, *estimator, o);

@@ -14,6 +14,9 @@
 
 #include <dlfcn.h>
 
+#include "estimator/plugin_call_tracker.hpp"
+#include "estimator/plugin_exit_guard.hpp"
+#include "estimator/plugin_file_check.hpp"
 #include "estimator/plugin_module.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
@@ -95,9 +98,7 @@ void PluginRegistry::Impl::consider_folder(const std::string& folder) {
     for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
         const fs::path& p = it->path();
         if (p.extension() != ".so") continue;
-        std::error_code ec2;
-        if (fs::is_directory(p, ec2)) continue;
-        files.push_back(p.string());
+        files.push_back(p.string());  // folders named *.so too: refused with a reason, not skipped
     }
     if (ec) {
         refuse(folder, "cannot list folder: " + ec.message());
@@ -110,8 +111,16 @@ void PluginRegistry::Impl::consider_folder(const std::string& folder) {
 
 void PluginRegistry::Impl::consider_file(const std::string& path) {
     if (!seen_files.insert(canonical_or_same(path)).second) return;  // same file via two routes
+    const std::string problem = detail::plugin_file_problem(path);
+    if (!problem.empty()) {
+        refuse(path, problem);
+        return;
+    }
+    // Its constructors, entry and describe() run below.
+    const detail::PluginExitGuard exit_guard(path, "while it was being loaded");
 
     dlerror();
+    detail::note_plugin_call("loading (its constructors)");
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
         const char* err = dlerror();
@@ -128,6 +137,7 @@ void PluginRegistry::Impl::consider_file(const std::string& path) {
         return;
     }
     auto entry = reinterpret_cast<ilp_plugin_entry_fn>(sym);
+    detail::note_plugin_call(ILP_PLUGIN_ENTRY_SYMBOL "()");
     const ilp_plugin_table* table = entry(ILP_PLUGIN_ABI_VERSION);
     if (!table) {
         refuse(path, "the plugin declined ABI version " + std::to_string(ILP_PLUGIN_ABI_VERSION) +
@@ -184,6 +194,7 @@ void PluginRegistry::Impl::consider_file(const std::string& path) {
     }
     if (table->describe) {
         char buf[4096] = {0};
+        detail::note_plugin_call("describe()");
         ilp_status st = table->describe(buf, sizeof buf);
         buf[sizeof buf - 1] = '\0';
         info.details = st == ILP_STATUS_OK ? buf : std::string("describe() failed: ") + buf;

@@ -14,12 +14,16 @@
 //     "options": { "name": "value", ... } }
 //
 // Floats are written with enough digits to read back bit-identical.
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "core/input_file.hpp"
+#include "core/json_finite.hpp"
+#include "core/json_guard.hpp"
 #include "ilp/error.hpp"
 #include "ilp/output.hpp"
 
@@ -85,6 +89,7 @@ V triple(const json& j, const std::string& source, const std::string& path) {
 
 std::vector<Light> read_lights(const json& j, const std::string& source, const std::string& path) {
     if (!j.is_array()) fail(source, path, "expected an array of lights");
+    if (j.size() > 100000) fail(source, path, std::to_string(j.size()) + " lights; a design holds at most 100000");
     std::vector<Light> out;
     for (size_t k = 0; k < j.size(); ++k) {
         const std::string p = path + "[" + std::to_string(k) + "]";
@@ -92,6 +97,13 @@ std::vector<Light> read_lights(const json& j, const std::string& source, const s
         l.position = triple<Vec3>(member(j[k], "position", source, p), source, p + ".position");
         l.flux = triple<Rgb>(member(j[k], "flux", source, p), source, p + ".flux");
         l.candidate = number_or<int64_t>(j[k], "candidate", -1, source, p + ".");
+        // A hand-made or edited design must not smuggle in what a solve never writes.
+        for (int c = 0; c < 3; ++c) {
+            if (!std::isfinite(l.position[c]) || std::fabs(l.position[c]) > 1e18f)
+                fail(source, p + ".position", "expected finite coordinates within +-1e18 scene units");
+            if (!std::isfinite(l.flux[c]) || !(l.flux[c] >= 0) || l.flux[c] > 1e15f)
+                fail(source, p + ".flux", "expected fluxes in 0 .. 1e15");
+        }
         out.push_back(l);
     }
     return out;
@@ -186,11 +198,13 @@ std::string design_to_json(const LightDesign& d) {
     ordered_json o = ordered_json::object();
     for (const auto& kv : d.options) o[kv.first] = kv.second;
     j["options"] = std::move(o);
+    detail::require_finite_numbers(j, "design");
     return j.dump(1) + "\n";
 }
 
 LightDesign design_from_json(const std::string& text, const std::string& source) {
     json j;
+    detail::check_json_structure(text, source);
     try {
         j = json::parse(text);
     } catch (const json::parse_error& e) {
@@ -276,11 +290,7 @@ void write_design_json(const std::string& path, const LightDesign& design,
 }
 
 LightDesign read_design_json(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path, 0, "cannot open the design file");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return design_from_json(s.str(), path);
+    return design_from_json(detail::read_input_file(path, "design file", size_t(256) << 20), path);
 }
 
 }  // namespace ilp
