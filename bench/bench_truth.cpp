@@ -67,7 +67,8 @@ int main(int argc, char** argv) {
         goal.sensor_count = spec.sensors;
         auto est = registry.create(spec.estimator, spec.estimator_options);
         est->set_scene(scene);
-        SensorSet sensors = sample_sensors(scene, goal);
+        // As `ilp solve` samples them: goal points no admissible light reaches are drawn again.
+        SensorSet sensors = sample_reachable_sensors(scene, goal, CandidateOptions{}).sensors;
         if (truth) apply_ground_truth(goal, *est, sensors);
         const double c_setup = bench::cpu_seconds_now();
         CandidateSet cand = bench::build_candidates(scene, sensors, spec.cells);

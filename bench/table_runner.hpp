@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ilp/candidates.hpp"
+#include "ilp/reachability.hpp"
 #include "ilp/contribution.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
@@ -188,7 +189,8 @@ inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSp
         r.truth_lights = goal.lights.size();
         auto est = registry.create(spec.estimator, spec.estimator_options);
         est->set_scene(scene);
-        SensorSet sensors = sample_sensors(scene, goal);
+        // As `ilp solve` samples them: goal points no admissible light reaches are drawn again.
+        SensorSet sensors = sample_reachable_sensors(scene, goal, CandidateOptions{}).sensors;
         if (goal.kind == GoalKind::GroundTruth) apply_ground_truth(goal, *est, sensors);
         CandidateSet cand = build_candidates(scene, sensors, spec.cells);
         r.sensors = sensors.size();
