@@ -13,18 +13,10 @@ namespace ilp::detail {
 
 namespace {
 
-std::string kind_of(mode_t mode) {
-    if (S_ISDIR(mode)) return "a folder";
-    if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
-    if (S_ISCHR(mode)) return "a character device";
-    if (S_ISBLK(mode)) return "a block device";
-    if (S_ISSOCK(mode)) return "a socket";
-    return "not a regular file";
-}
 
 void refuse_unless_plain(const struct stat& st, const std::string& path, const std::string& what) {
     if (!S_ISREG(st.st_mode))
-        throw Error(path, 0, "is " + kind_of(st.st_mode) + ", not a " + what + " (give a plain file)");
+        throw Error(path, 0, "is " + file_kind(st.st_mode) + ", not a " + what + " (give a plain file)");
 }
 
 struct Fd {
@@ -35,6 +27,15 @@ struct Fd {
 };
 
 }  // namespace
+
+std::string file_kind(mode_t mode) {
+    if (S_ISDIR(mode)) return "a folder";
+    if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+    if (S_ISCHR(mode)) return "a character device";
+    if (S_ISBLK(mode)) return "a block device";
+    if (S_ISSOCK(mode)) return "a socket";
+    return "not a regular file";
+}
 
 void check_plain_input_file(const std::string& path, const std::string& what) {
     if (path.empty()) throw Error("the " + what + " path is empty");

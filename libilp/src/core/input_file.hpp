@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <string>
 
+#include <sys/types.h>
+
 namespace ilp::detail {
 
 // `what` names the file in messages ("goal file"). Throws ilp::Error naming `path`.
@@ -14,5 +16,8 @@ std::string read_input_file(const std::string& path, const std::string& what, si
 // The same refusals without reading: a plain file that exists (folders, FIFOs, devices and
 // sockets are refused).
 void check_plain_input_file(const std::string& path, const std::string& what);
+
+// What a file that is no plain file is, for messages: "a folder", "a FIFO (named pipe)", ...
+std::string file_kind(mode_t mode);
 
 }  // namespace ilp::detail

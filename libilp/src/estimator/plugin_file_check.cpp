@@ -1,5 +1,7 @@
 #include "estimator/plugin_file_check.hpp"
 
+#include "core/input_file.hpp"
+
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -73,21 +75,13 @@ bool fits(uint64_t a, uint64_t b, uint64_t c, uint64_t limit) {
     return true;
 }
 
-const char* kind_of(mode_t mode) {
-    if (S_ISDIR(mode)) return "a folder";
-    if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
-    if (S_ISCHR(mode)) return "a character device";
-    if (S_ISBLK(mode)) return "a block device";
-    if (S_ISSOCK(mode)) return "a socket";
-    return "not a regular file";
-}
 
 }  // namespace
 
 std::string plugin_file_problem(const std::string& path) {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) return std::string("cannot read: ") + std::strerror(errno);
-    if (!S_ISREG(st.st_mode)) return std::string("is ") + kind_of(st.st_mode) + ", not a plugin file";
+    if (!S_ISREG(st.st_mode)) return std::string("is ") + file_kind(st.st_mode) + ", not a plugin file";
     // (a folder reaches this check only from inside a plugin folder: a named folder is searched)
     Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
     if (f.fd < 0) return std::string("cannot open: ") + std::strerror(errno);

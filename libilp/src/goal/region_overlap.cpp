@@ -1,5 +1,7 @@
 #include "goal/region_overlap.hpp"
 
+#include "goal/region_label.hpp"
+
 #include <map>
 #include <string>
 #include <utility>
@@ -10,12 +12,6 @@ namespace ilp::goal_detail {
 
 namespace {
 
-std::string label(const Goal& goal, size_t r) {
-    std::string s = "regions[" + std::to_string(r) + "]";
-    const std::string& name = goal.regions[r].name;
-    if (!name.empty() && name != s) s += " \"" + name + "\"";
-    return s;
-}
 
 std::string rgb_text(const Rgb& c) {
     if (c.r == c.g && c.g == c.b) return std::to_string(c.r);
@@ -45,7 +41,7 @@ void warn_conflicting_regions(const Goal& goal, const std::vector<std::vector<ui
             detail::warn(goal.source + ": " + std::to_string(shared.size() - 8) + " more pairs of regions share triangles with different targets");
             break;
         }
-        detail::warn(goal.source + ": " + label(goal, pair.second) + " and " + label(goal, pair.first) + " share " +
+        detail::warn(goal.source + ": " + region_label(goal, pair.second) + " and " + region_label(goal, pair.first) + " share " +
                      std::to_string(count) + " triangle(s) but ask for different targets (" +
                      rgb_text(goal.regions[pair.second].target) + " vs " + rgb_text(goal.regions[pair.first].target) +
                      "): the design can meet neither there; narrow one region (box, facing, group)");

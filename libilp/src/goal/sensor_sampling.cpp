@@ -10,6 +10,7 @@
 #include "goal/measured_side.hpp"
 #include "goal/region_overlap.hpp"
 #include "ilp/error.hpp"
+#include "goal/region_label.hpp"
 #include "ilp/goal.hpp"
 #include "ilp/scene.hpp"
 #include "ilp/sensor.hpp"
@@ -18,12 +19,6 @@ namespace ilp {
 
 namespace {
 
-std::string region_label(const Goal& goal, size_t r) {
-    std::string label = "regions[" + std::to_string(r) + "]";
-    const std::string& name = goal.regions[r].name;
-    if (!name.empty() && name != label) label += " \"" + name + "\"";
-    return label;
-}
 
 // Regions without an explicit count share goal.sensor_count by area (largest remainder, so
 // the shares add up exactly), each getting at least one.
@@ -86,7 +81,7 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal, const S
     for (size_t r = 0; r < goal.regions.size(); ++r) {
         std::vector<uint32_t> tris;
         try {
-            tris = goal.regions[r].select.select(scene, region_label(goal, r));
+            tris = goal.regions[r].select.select(scene, goal_detail::region_label(goal, r));
         } catch (const Error& e) {
             throw Error(goal.source, 0, e.what());
         }
@@ -100,7 +95,7 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal, const S
                                                   " (check its material / group / box / facing)"
                               : tris.empty() ? "selects only unpainted triangles"
                                              : "selects only zero-area triangles";
-            throw Error(goal.source, 0, region_label(goal, r) + " " + why);
+            throw Error(goal.source, 0, goal_detail::region_label(goal, r) + " " + why);
         }
     }
     {
