@@ -29,7 +29,8 @@ struct SolveOptions {
                                        // without a new best (it has converged; saves time)
     size_t mutation_candidates = 12;   // m: pick among the m most similar complements
     bool refine = true;                // Nelder-Mead on continuous positions (§3.6)
-    size_t refine_sweeps = 6;          // light-by-light simplex sweeps (each restarts at half the step)
+    size_t refine_sweeps = 10;         // light-by-light simplex sweeps (each restarts at half the step;
+                                       // they stop early once a sweep gains < 0.1 %)
     bool refine_search = true;         // after refinement, prune / grow / relocate lights judged on the
                                        // refined error (the count was chosen on grid errors, which
                                        // quantisation dominates); needs refine
