@@ -15,6 +15,7 @@
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/goal.hpp"
+#include "ilp/ground_truth.hpp"
 #include "ilp/reachability.hpp"
 #include "ilp/scene.hpp"
 #include "ilp/solver.hpp"
@@ -208,5 +209,39 @@ TEST_CASE("every light of every method is admissible, free and on a ceiling moun
                 else CHECK(p.y <= 2.5f - 0.049f);
             }
         }
+    }
+}
+
+TEST_CASE("ground truth on a ceiling mount: the demo's lights at the mount offset come back exactly, furnished or not") {
+    ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
+    for (const char* scene_name : {"apartment.obj", "apartment-furnished.obj"}) {
+        CAPTURE(scene_name);
+        // The demo must load: it ships with the repository.
+        const ilp::Scene s = ilp::Scene::load(std::string(ILP_SOURCE_DIR) + "/demo/" + scene_name);
+        ilp::Goal g = ilp::Goal::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment-ground-truth.json");
+        for (auto& l : g.lights) l.position.y = 2.55f;  // 5 cm under the 2.6 m ceilings
+        g.placement.mount = ilp::Selector{};
+        g.placement.mount->materials = {"ceiling"};
+        g.placement.mount->facing = "down";
+        g.placement.mount_offset = 0.05f;
+        g.sensor_count = 300;
+        auto est = reg.create("direct");
+        est->set_scene(s);
+        ilp::CandidateOptions co = ilp::apply_placement({}, g.placement);
+        ilp::ReachableSensors r = ilp::sample_reachable_sensors(s, g, co);
+        ilp::apply_ground_truth(g, *est, r.sensors);
+        co.space = r.space;
+        const ilp::CandidateSet c = ilp::CandidateSet::build(s, r.sensors, co);
+        for (const auto& l : g.lights) CHECK(c.admissible(l.position));
+        const ilp::ContributionMatrix m = ilp::compute_contributions(*est, c, r.sensors);
+        const ilp::LightDesign d = ilp::solve(r.sensors, c, m, *est);
+        CHECK(d.lights.size() == g.lights.size());
+        CHECK(d.error < 0.1);
+        for (const ilp::GroundTruthLight& t : g.lights) {
+            float nearest = std::numeric_limits<float>::infinity();
+            for (const ilp::Light& l : d.lights) nearest = std::min(nearest, length(l.position - t.position));
+            CHECK(nearest < 0.01f);
+        }
+        for (const ilp::Light& l : d.lights) CHECK(std::fabs(l.position.y - 2.55f) <= 1e-3f);
     }
 }
