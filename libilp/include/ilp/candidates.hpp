@@ -69,7 +69,7 @@ public:
     // Whether a light may be placed at p, the one definition every stage uses: inside the
     // domain, in the admissible space, at least min_distance_geometry from every surface and
     // min_distance_goal from every sensor, within any near-geometry constraint, and for mounted
-    // sets on the mount surface at its offset (within 2 % of the offset).
+    // sets on the mount surface at its offset (within 2 % of the offset, at most 1 mm).
     bool admissible(Vec3 p) const;
 
     // How a light at p moves during continuous refinement: `dims` orthonormal axes from

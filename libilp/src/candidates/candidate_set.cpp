@@ -364,7 +364,9 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         constraint->near_geometry = 0;
         constraint->mounting = std::make_shared<geometry::RayScene>(scene, table.triangles);
         constraint->mounting_offset = o.mounting_offset;
-        constraint->mounting_tolerance = 0.02f * o.mounting_offset;
+        // "On its mount" within 2 % of the offset and never more than 1 mm (scene units taken as
+        // metres); the moves place lights at the offset exactly, so this only absorbs rounding.
+        constraint->mounting_tolerance = std::min(0.02f * o.mounting_offset, 1e-3f);
         out.report_.push_back({"mounting", pts.size()});
         if (pts.empty()) nothing_left(scene, "mounting", o, count, sensors);
     }
