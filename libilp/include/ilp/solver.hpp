@@ -38,8 +38,9 @@ struct SolveOptions {
                                        // percentage points to be added or kept
     double bound_ratio = 1.25;         // ... and while the error is above this times the bound
                                        // (LightDesign::bound_error; and above the bound + 1 point), a
-                                       // light that improves it by 2 % is added (instead of
-                                       // eps_improv); 0 = off
+                                       // light that improves it by bound_eps_improv is added
+                                       // (instead of eps_improv); 0 = off
+    double bound_eps_improv = 0.02;
     uint64_t seed = 1;
     unsigned threads = 0;              // 0 = hardware concurrency; results do not depend on it
 };

@@ -45,6 +45,8 @@ void check_options(const SolveOptions& o) {
     if (o.refine && o.refine_sweeps == 0) throw Error("solve: refine_sweeps must be at least 1 when refining");
     if (!(o.bound_ratio == 0 || (o.bound_ratio >= 1 && std::isfinite(o.bound_ratio))))
         throw Error("solve: bound_ratio must be 0 (off) or >= 1, got " + num(o.bound_ratio));
+    if (!(o.bound_eps_improv > 0 && o.bound_eps_improv < 1))
+        throw Error("solve: bound_eps_improv must be in (0, 1), got " + num(o.bound_eps_improv));
     if (!(o.min_light_gain >= 0 && o.min_light_gain < 100))
         throw Error("solve: min_light_gain must be in [0, 100) percentage points, got " + num(o.min_light_gain));
 }
@@ -196,6 +198,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
                       {"refine_search", options.refine_search ? "true" : "false"},
                       {"min_light_gain", num(options.min_light_gain)},
                       {"bound_ratio", num(options.bound_ratio)},
+                      {"bound_eps_improv", num(options.bound_eps_improv)},
                       {"seed", std::to_string(options.seed)}};
 
     // 1. P_initial.
@@ -272,6 +275,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
             cs.min_gain = options.min_light_gain;
             // Within bound_ratio of the bound, or one percentage point of it where the bound is near
             // zero (more candidates than sensors can fit almost anything; no design needs to).
+            cs.eps_improv_above_target = options.bound_eps_improv;
             cs.target_error = options.bound_ratio > 0
                                   ? std::max(options.bound_ratio * design.bound_error, design.bound_error + 1.0)
                                   : 0.0;
