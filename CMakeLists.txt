@@ -7,6 +7,7 @@ option(ILP_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(ILP_BUILD_BENCH "Build the benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(ILP_BUILD_OPENCL "Build the OpenCL estimator plugin" ON)
 option(ILP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# ILP_BUILD_PYTHON (the `ilp` Python module, python/): on when Python 3 and pybind11 are found.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -46,6 +47,26 @@ if(ILP_BUILD_OPENCL)
   add_subdirectory(plugins/estimator_opencl)
 endif()
 add_subdirectory(cli)
+
+# The Python module. Debian's pybind11, numpy and Blender belong to the system interpreter, so
+# that one is preferred over whatever `python3` comes first on PATH (pyenv, a venv).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  option(ILP_BUILD_PYTHON "Build the ilp Python module (pybind11)" ON)
+else()
+  option(ILP_BUILD_PYTHON "Build the ilp Python module (pybind11)" OFF)
+  message(STATUS "ilp Python module: off (Python 3 found: ${Python3_FOUND}; pybind11 found: ${pybind11_FOUND};"
+                 " Debian: apt-get install python3-dev pybind11-dev python3-pybind11)")
+endif()
+if(ILP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # The CMake package and pkg-config file (see examples/ for consumers of both). Paths inside are
 # relative to the install prefix, so an installation can be moved or unpacked anywhere.

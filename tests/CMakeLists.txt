@@ -35,3 +35,39 @@ foreach(p estimator_direct estimator_pathtrace estimator_opencl)
 endforeach()
 
 doctest_discover_tests(ilp_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The Python module's pytest suite (tests/python). Without the module, numpy or pytest the entry
+# is still there and reports itself skipped, saying what is missing.
+set(ILP_PYTEST_MISSING "")
+if(NOT TARGET ilp_python)
+  set(ILP_PYTEST_MISSING "the ilp Python module is not built (needs Python 3 and pybind11: python3-dev pybind11-dev python3-pybind11)")
+else()
+  execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import numpy, pytest"
+    RESULT_VARIABLE ILP_PYTEST_PROBE OUTPUT_QUIET ERROR_QUIET)
+  if(NOT ILP_PYTEST_PROBE EQUAL 0)
+    set(ILP_PYTEST_MISSING "${Python3_EXECUTABLE} lacks numpy or pytest (python3-numpy python3-pytest)")
+  endif()
+endif()
+if(ILP_PYTEST_MISSING STREQUAL "")
+  add_test(NAME python.pytest
+    COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/python"
+    WORKING_DIRECTORY "${PROJECT_BINARY_DIR}")
+  set_tests_properties(python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ILP_CLI=$<TARGET_FILE:ilp_cli>;PYTHONDONTWRITEBYTECODE=1")
+  add_dependencies(ilp_tests ilp_python)
+else()
+  add_test(NAME python.pytest COMMAND "${CMAKE_COMMAND}" -E echo "python.pytest skipped: ${ILP_PYTEST_MISSING}")
+  set_tests_properties(python.pytest PROPERTIES SKIP_REGULAR_EXPRESSION "python.pytest skipped")
+endif()
+
+# The Blender add-on in a real Blender, headless (tests/blender): only when `blender` is installed
+# (Debian's runs the system Python, which imports the module from the build tree).
+find_program(ILP_BLENDER blender)
+if(ILP_BLENDER AND TARGET ilp_python)
+  add_test(NAME blender.addon_cycles
+    COMMAND "${ILP_BLENDER}" -b --factory-startup --python-exit-code 1
+            --python "${CMAKE_CURRENT_SOURCE_DIR}/blender/test_addon_cycles.py"
+    WORKING_DIRECTORY "${PROJECT_BINARY_DIR}")
+  set_tests_properties(blender.addon_cycles PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -1,0 +1,338 @@
+// ilp._core.solve(): the pipeline `ilp solve` runs (cli/solve.cpp), with the same defaults and
+// the same checks: the goal file's placement, then the options given here; reachable sensors
+// (and the ground truth); candidates; contribution matrix; the solver; the design records every
+// option that shaped it. Optionally the design JSON (out=) and the render folder (render=).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iterator>
+#include <set>
+
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+
+namespace ilp::python {
+
+namespace {
+
+// The options, as the Python wrapper passes them (every key present; None = not given).
+struct Options {
+    py::dict d;
+    std::set<std::string> used;
+    py::object get(const char* key) {
+        used.insert(key);
+        if (!d.contains(key)) throw py::value_error(std::string("solve(): missing option ") + key);
+        return d[key];
+    }
+    bool given(const char* key) { return !get(key).is_none(); }
+    template <class T> T as(const char* key, T fallback) {
+        py::object v = get(key);
+        return v.is_none() ? fallback : v.cast<T>();
+    }
+};
+
+std::string number(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+}
+
+size_t count(Options& o, const char* key, size_t fallback, size_t most) {
+    const long long v = o.as<long long>(key, static_cast<long long>(fallback));
+    if (v < 0 || static_cast<unsigned long long>(v) > most)
+        throw py::value_error(std::string(key) + " must lie in 0 .. " + std::to_string(most));
+    return size_t(v);
+}
+
+std::vector<std::string> names(Options& o, const char* key) {
+    py::object v = o.get(key);
+    if (v.is_none()) return {};
+    if (py::isinstance<py::str>(v)) return {v.cast<std::string>()};
+    return v.cast<std::vector<std::string>>();
+}
+
+std::string joined(const std::vector<std::string>& v) {
+    std::string r;
+    for (const auto& x : v) r += (r.empty() ? "" : " ") + x;
+    return r;
+}
+
+}  // namespace
+
+// As cli/solve.cpp's record_options: every option that changes the design.
+static void record_options(LightDesign& d, const PyScene& scene, int sensors, long long sensor_seed,
+                           const std::string& estimator, const std::vector<std::string>& estimator_options,
+                           size_t candidates, const CandidateOptions& placement, bool keep) {
+    d.options.emplace_back("scale", number(scene.scale));
+    d.options.emplace_back("up", scene.up);
+    if (sensors > 0) d.options.emplace_back("sensors", std::to_string(sensors));
+    if (sensor_seed >= 0) d.options.emplace_back("sensor_seed", std::to_string(sensor_seed));
+    d.options.emplace_back("estimator", estimator);
+    d.options.emplace_back("estimator_options", joined(estimator_options));
+    d.options.emplace_back("candidates", std::to_string(candidates));
+    if (placement.box) {
+        const Bounds& b = *placement.box;
+        d.options.emplace_back("box", number(b.lo.x) + " " + number(b.lo.y) + " " + number(b.lo.z) + " " + number(b.hi.x) +
+                                          " " + number(b.hi.y) + " " + number(b.hi.z));
+    }
+    d.options.emplace_back("min_distance_geometry", number(placement.min_distance_geometry));
+    d.options.emplace_back("min_distance_goal", number(placement.min_distance_goal));
+    d.options.emplace_back("near_geometry", number(placement.near_geometry));
+    if (placement.mounting) {
+        const Selector& m = *placement.mounting;
+        if (!m.materials.empty()) d.options.emplace_back("mount_material", joined(m.materials));
+        if (!m.groups.empty()) d.options.emplace_back("mount_group", joined(m.groups));
+        if (!m.facing.empty()) d.options.emplace_back("mount_facing", m.facing);
+        d.options.emplace_back("mount_offset", number(placement.mounting_offset));
+    }
+    d.options.emplace_back("allow_outside", placement.space_options.outside_allowed ? "true" : "false");
+    d.options.emplace_back("keep_unreachable", keep ? "true" : "false");
+    d.options.emplace_back("admissible_air", placement.admissible_air ? "true" : "false");
+}
+
+// The design's illuminance at each sensor: sum over lights of flux x unit-flux irradiance.
+static std::vector<Rgb> predicted_illuminance(RadianceEstimator& estimator, const SensorSet& sensors,
+                                              const std::vector<Light>& lights) {
+    std::vector<Rgb> out(sensors.size());
+    if (sensors.empty()) return out;
+    estimator.set_sensors(sensor_points(sensors));
+    std::vector<float> e(3 * sensors.size());
+    for (const Light& l : lights) {
+        estimator.estimate(&l.position, 1, 0, sensors.size(), e.data(), nullptr);
+        for (size_t i = 0; i < sensors.size(); ++i)
+            for (int c = 0; c < 3; ++c) out[i][c] += l.flux[c] * e[3 * i + size_t(c)];
+    }
+    return out;
+}
+
+static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goal_in, const py::dict& options,
+                                         const py::object& callback, const py::object& cancel) {
+    Options o{options, {}};
+    auto st = std::make_shared<SolveState>();
+    st->scene = scene.scene;
+    st->goal = goal_in.goal;
+    st->scene_label = scene.path.empty() ? scene.scene->source() : scene.path;
+    st->goal_label = goal_in.path.empty() ? goal_in.goal.source : goal_in.path;
+
+    // Goal overrides (--sensors, --sensor-seed).
+    const int sensors = int(count(o, "sensors", 0, size_t(Goal::kMaxSensors)));
+    const long long sensor_seed = o.as<long long>("sensor_seed", -1);
+    if (sensor_seed < -1) throw py::value_error("sensor_seed must be >= 0 (or -1 / None: as the goal says)");
+    if (sensors > 0) st->goal.sensor_count = sensors;
+    if (sensor_seed >= 0) st->goal.seed = uint64_t(sensor_seed);
+
+    // Estimator.
+    const std::string estimator_name = o.as<std::string>("estimator", "direct");
+    std::vector<std::string> estimator_texts;
+    EstimatorOptions eopts;
+    {
+        py::object v = o.get("estimator_options");
+        if (py::isinstance<py::dict>(v)) {
+            for (auto kv : v.cast<py::dict>()) {
+                const std::string key = py::str(kv.first), value = py::str(kv.second);
+                if (py::isinstance<py::bool_>(kv.second)) eopts.emplace_back(key, kv.second.cast<bool>() ? "true" : "false");
+                else eopts.emplace_back(key, value);
+                estimator_texts.push_back(eopts.back().first + "=" + eopts.back().second);
+            }
+        } else if (!v.is_none()) {
+            for (const auto& text : v.cast<std::vector<std::string>>()) {
+                eopts.push_back(parse_estimator_option(text));
+                estimator_texts.push_back(text);
+            }
+        }
+    }
+    const std::vector<std::string> plugin_path = names(o, "plugin_path");
+
+    // Candidates and placement (cli/common.cpp candidate_options): the goal's placement, then ours.
+    CandidateOptions copts = apply_placement(CandidateOptions{}, st->goal.placement);
+    const double cell = o.as<double>("cell_size", 0.0);
+    if (!(cell >= 0) || !std::isfinite(cell)) throw py::value_error("cell_size must be >= 0");
+    const size_t candidates = count(o, "candidates", 20000, size_t(1) << 40);
+    if (cell == 0 && candidates == 0) throw py::value_error("candidates must be > 0");
+    copts.cell_size = float(cell);
+    copts.target_count = candidates;
+    if (o.given("box")) {
+        std::vector<double> b;
+        py::object box = o.get("box");
+        for (auto item : box) {
+            if (py::isinstance<py::sequence>(item) && !py::isinstance<py::str>(item))
+                for (auto x : item) b.push_back(x.cast<double>());
+            else
+                b.push_back(item.cast<double>());
+        }
+        if (b.size() != 6) throw py::value_error("box needs 6 numbers: (minx, miny, minz, maxx, maxy, maxz) or (min, max)");
+        Bounds bb;
+        bb.extend({float(b[0]), float(b[1]), float(b[2])});
+        bb.extend({float(b[3]), float(b[4]), float(b[5])});
+        copts.box = bb;
+    }
+    auto finite = [&](const char* key) {
+        const double v = o.get(key).cast<double>();
+        if (!std::isfinite(v)) throw py::value_error(std::string(key) + " must be a finite number");
+        return float(v);
+    };
+    if (o.given("min_distance_geometry")) copts.min_distance_geometry = finite("min_distance_geometry");
+    if (o.given("min_distance_goal")) copts.min_distance_goal = finite("min_distance_goal");
+    const bool near_given = o.given("near_geometry");
+    if (near_given) copts.near_geometry = finite("near_geometry");
+    if (o.as<bool>("no_mount", false)) copts.mounting.reset();
+    const std::vector<std::string> mount_materials = names(o, "mount_material"), mount_groups = names(o, "mount_group");
+    const std::string mount_facing = o.as<std::string>("mount_facing", "");
+    if (!mount_materials.empty() || !mount_groups.empty() || !mount_facing.empty()) {
+        Selector s;
+        s.materials = mount_materials;
+        s.groups = mount_groups;
+        s.facing = mount_facing;
+        copts.mounting = s;
+    }
+    if (o.given("mount_offset")) copts.mounting_offset = finite("mount_offset");
+    if (o.as<bool>("allow_outside", false)) copts.space_options.outside_allowed = true;
+    if (copts.near_geometry > 0 && copts.mounting)
+        throw py::value_error(near_given ? "near_geometry and a mount (mount_* or the goal's placement) contradict each "
+                                           "other: choose one (no_mount=True drops the goal's)"
+                                         : "mount_* and the goal's placement.near_geometry contradict each other");
+    const bool keep = o.as<bool>("keep_unreachable", false) || st->goal.placement.keep_unreachable.value_or(false);
+
+    // Solver options, with the command line's bounds.
+    SolveOptions so;
+    so.eps_opt = o.as<double>("eps_opt", so.eps_opt);
+    so.eps_improv = o.as<double>("eps_improv", so.eps_improv);
+    so.max_lights = count(o, "max_lights", 0, size_t(1) << 40);
+    so.exact_lights = count(o, "lights", 0, size_t(1) << 40);
+    so.annealing_iterations = count(o, "iterations", so.annealing_iterations, 1000000);
+    so.annealing_patience = count(o, "patience", so.annealing_patience, size_t(1) << 40);
+    so.mutation_candidates = count(o, "mutation_candidates", so.mutation_candidates, size_t(1) << 40);
+    so.bound_ratio = o.as<double>("bound_ratio", so.bound_ratio);
+    so.refine_sweeps = count(o, "sweeps", so.refine_sweeps, 1000);
+    so.refine = o.as<bool>("refine", true);
+    so.seed = o.as<unsigned long long>("seed", so.seed);
+    so.threads = unsigned(count(o, "threads", 0, 1024));
+    so.method = o.as<std::string>("method", so.method);
+    if (!(so.eps_opt > 0 && so.eps_opt <= 1)) throw py::value_error("eps_opt must be a fraction in (0, 1], e.g. 0.25");
+    if (!(so.eps_improv >= 0 && so.eps_improv < 1)) throw py::value_error("eps_improv must be a fraction in [0, 1)");
+    if (so.exact_lights > 0 && so.max_lights > 0 && so.exact_lights > so.max_lights)
+        throw py::value_error("lights exceeds max_lights");
+    if (so.mutation_candidates == 0) throw py::value_error("mutation_candidates must be at least 1");
+    ContributionOptions cop;
+    {
+        const double gib = o.as<double>("memory_budget", 8.0);
+        if (!(gib > 0) || !std::isfinite(gib)) throw py::value_error("memory_budget must be a positive number of GiB");
+        const double bytes = gib * double(size_t(1) << 30);
+        cop.memory_budget_bytes = bytes >= 1.8e19 ? size_t(-1) : std::max<size_t>(1, size_t(bytes));
+    }
+    const std::string out_path = o.as<std::string>("out", "");
+    const std::string render_dir = o.as<std::string>("render", "");
+    for (auto kv : options)
+        if (!o.used.count(py::str(kv.first))) throw py::value_error("solve(): unknown option " + std::string(py::str(kv.first)));
+
+    // Inputs are never outputs; --out inside the --render folder becomes one of its files.
+    std::vector<std::string> inputs;
+    if (!scene.path.empty()) inputs.push_back(scene.path);
+    if (!goal_in.path.empty()) inputs.push_back(goal_in.path);
+    for (const auto& f : scene.scene->input_files()) inputs.push_back(f);
+    namespace fs = std::filesystem;
+    std::string design_in_render;
+    if (!out_path.empty() && !render_dir.empty()) {
+        std::error_code ec;
+        const fs::path out_abs = fs::weakly_canonical(fs::absolute(out_path, ec), ec);
+        fs::path render_abs = fs::weakly_canonical(fs::absolute(render_dir, ec), ec).lexically_normal();
+        if (!render_abs.has_filename()) render_abs = render_abs.parent_path();
+        if (out_abs == render_abs) {
+            throw py::value_error("out " + out_path + " names the render folder itself: give the design a file name");
+        } else if (out_abs.parent_path() == render_abs) {
+            design_in_render = out_abs.filename().string();
+        } else {
+            auto r = render_abs.begin();
+            auto p = out_abs.begin();
+            for (; r != render_abs.end() && p != out_abs.end() && *r == *p; ++r, ++p) {}
+            if (r == render_abs.end() || (r->empty() && std::next(r) == render_abs.end()))
+                throw py::value_error("out " + out_path + " lies in a subfolder of the render folder " + render_dir +
+                                      ", which a render replaces as a whole");
+        }
+    }
+    DesignOutputOptions render_options;
+    render_options.protected_inputs = inputs;
+    if (!design_in_render.empty()) render_options.extra_files.push_back({design_in_render, ""});
+    if (!render_dir.empty()) check_design_outputs(render_dir, render_options);
+    if (!out_path.empty() && design_in_render.empty()) check_output_path(out_path, inputs);
+
+    auto work = [&, st](const Progress& progress) {
+        const auto t0 = std::chrono::steady_clock::now();
+        st->registry = std::make_unique<PluginRegistry>(plugin_path);
+        for (const auto& r : st->registry->records()) st->inputs.push_back(r.path);
+        st->estimator = st->registry->create(estimator_name, eopts);
+        st->estimator->set_scene(*st->scene);
+        const Scene& sc = *st->scene;
+        const Goal& goal = st->goal;
+        st->reach = sample_reachable_sensors(sc, goal, copts, keep);
+        for (size_t r = 0; r < goal.regions.size() && r < st->reach.sampling.regions.size(); ++r) {
+            const RegionSampling& rs = st->reach.sampling.regions[r];
+            if (rs.unreachable == 0) continue;
+            const bool lit = goal.kind != GoalKind::Regions || goal.regions[r].target.r > 0 ||
+                             goal.regions[r].target.g > 0 || goal.regions[r].target.b > 0;
+            st->messages.push_back(goal.regions[r].name + ": " + number(100.0 * rs.unreachable_fraction()) +
+                                   " % of its area faces no admissible air (inside closed objects)" +
+                                   (st->reach.kept_unreachable ? "; those sensors are kept" : "; sensors drawn elsewhere"));
+            if (rs.sensors == 0 && lit)
+                throw Error(goal.source, 0,
+                            goal.regions[r].name + ": no light can reach any of this region (every point drawn faces "
+                            "the inside of a closed object); fix the region, or pass keep_unreachable=True");
+        }
+        if (goal.kind == GoalKind::GroundTruth) apply_ground_truth(goal, *st->estimator, st->reach.sensors);
+        const SensorSet& sens = st->reach.sensors;
+        if (st->reach.space.valid()) copts.space = st->reach.space;
+        progress.check();
+        const CandidateSet cands = CandidateSet::build(sc, sens, copts);
+        st->messages.push_back(std::to_string(sens.size()) + " sensors, " + std::to_string(cands.size()) +
+                               " candidates (cell " + number(cands.cell_size()) + "), estimator " +
+                               st->estimator->info().name);
+        if (so.exact_lights > cands.size())
+            throw Error("lights=" + std::to_string(so.exact_lights) + " exceeds the " + std::to_string(cands.size()) +
+                        " candidate positions: ask for fewer lights, or more candidates");
+        const auto t_matrix = std::chrono::steady_clock::now();
+        const ContributionMatrix m = compute_contributions(*st->estimator, cands, sens, cop, progress);
+        const double matrix_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_matrix).count();
+        const double setup_s = std::chrono::duration<double>(t_matrix - t0).count();
+        LightDesign d = ilp::solve(sens, cands, m, *st->estimator, so, progress);
+        d.goal_unit = goal.unit;
+        d.flux_unit = flux_unit_for(goal.unit);
+        d.timings.insert(d.timings.begin(), {{"setup", setup_s}, {"contributions", matrix_s}});
+        d.options.emplace_back("scene", st->scene_label);
+        d.options.emplace_back("goal", st->goal_label);
+        d.options.emplace_back("cell_size", std::to_string(cands.cell_size()));
+        {
+            const auto& rs = st->reach.sampling.regions;
+            if (d.regions.size() < rs.size()) d.regions.resize(rs.size());
+            for (size_t r = 0; r < rs.size(); ++r) {
+                d.regions[r].region = uint32_t(r);
+                d.regions[r].unreachable_fraction = rs[r].unreachable_fraction();
+            }
+        }
+        record_options(d, scene, sensors, sensor_seed, estimator_name, estimator_texts, candidates, copts, keep);
+        st->design_json = design_to_json(d);  // refuses a non-finite number, naming it
+        st->design = std::move(d);
+        if (!out_path.empty() && design_in_render.empty()) write_file_atomic(out_path, st->design_json, inputs);
+        if (!render_dir.empty()) {
+            DesignOutputOptions ro = render_options;
+            if (!design_in_render.empty()) ro.extra_files = {{design_in_render, st->design_json}};
+            ro.run_description = "ilp.solve(scene=" + st->scene_label + ", goal=" + st->goal_label + ", render=...)";
+            ro.progress = progress;
+            if (st->reach.space.valid()) ro.space = &st->reach.space;
+            const DesignOutputs outs = write_design_outputs(render_dir, sc, goal, sens, st->design, *st->estimator, ro);
+            st->files = outs.files;
+            st->report_text = report_to_text(outs.report);
+        }
+        st->predicted = predicted_illuminance(*st->estimator, sens, st->design.lights);
+    };
+    run_cancellable(work, callback, cancel);
+    return st;
+}
+
+void bind_solve(py::module_& m) {
+    m.def("solve", &solve, py::arg("scene"), py::arg("goal"), py::arg("options"), py::arg("progress") = py::none(),
+          py::arg("cancel") = py::none(),
+          "The pipeline of `ilp solve`; `options` holds every key of ilp.solve() (None = not given).");
+}
+
+}  // namespace ilp::python

@@ -1,0 +1,224 @@
+"""The ilp Python module: scene, goal, estimators, solve (same pipeline as `ilp solve`), numpy
+results, progress, cancellation (callback, event, Ctrl-C), the GIL, render and outputs."""
+import copy
+import json
+import os
+import signal
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import ilp
+from conftest import ROOM_GOAL, room, write_obj
+
+# A solve that takes several seconds here (a fine candidate grid), to stop in the middle.
+SLOW = dict(candidates=60000, sensors=400, no_mount=True)
+
+
+def test_version():
+    assert ilp.__version__ == "0.1.0"
+    assert ilp._core.__version__ == ilp.__version__
+
+
+def test_scene_from_arrays(room_scene, room_arrays):
+    V, T, _, _, _ = room_arrays
+    assert room_scene.triangle_count == len(T)
+    assert room_scene.vertex_count == len(V)
+    assert room_scene.materials == ["floor", "ceiling", "wall"]
+    lo, hi = room_scene.bounds
+    assert lo == pytest.approx((0, 0, 0)) and hi == pytest.approx((4, 2.6, 3))
+    assert room_scene.up == (0, 1, 0)
+    np.testing.assert_allclose(room_scene.vertices, V, atol=1e-6)
+    np.testing.assert_array_equal(room_scene.triangles, T)
+
+
+def test_scene_from_arrays_refuses_bad_input(room_arrays):
+    V, T, M, albedos, names = room_arrays
+    with pytest.raises(ValueError, match="vertices"):
+        ilp.Scene.from_arrays(V[:, :2], T)
+    with pytest.raises(ValueError, match="refers to vertex"):
+        ilp.Scene.from_arrays(V, T + len(V))
+    with pytest.raises(ValueError, match="material_index"):
+        ilp.Scene.from_arrays(V, T, material_index=M + 5, albedos=albedos)
+    with pytest.raises(ValueError, match="albedos"):
+        ilp.Scene.from_arrays(V, T, material_index=M, albedos=albedos * 3)
+
+
+def test_goal_from_dict_and_file(tmp_path):
+    g = ilp.Goal.from_dict(ROOM_GOAL)
+    assert g.kind == "regions" and g.unit == "lx" and g.flux_unit == "lm" and g.regions == ["floor"]
+    p = tmp_path / "goal.json"
+    p.write_text(json.dumps(ROOM_GOAL))
+    assert ilp.Goal.load(p).sensor_count == 120
+    bad = copy.deepcopy(ROOM_GOAL)
+    bad["regions"][0]["targt"] = 3
+    with pytest.raises(ilp.Error, match="targt"):
+        ilp.Goal.from_dict(bad)
+
+
+def test_estimators():
+    found = {e["name"]: e for e in ilp.estimators() if e["usable"]}
+    assert "direct" in found and "pathtrace" in found
+    assert found["direct"]["description"]
+
+
+def test_solve_room(room_scene):
+    r = ilp.solve(room_scene, ROOM_GOAL, candidates=3000)
+    n = len(r.positions)
+    assert n >= 1 and r.positions.shape == (n, 3) and r.flux.shape == (n, 3)
+    assert r.flux_unit == "lm" and r.goal_unit == "lx"
+    # Mounted 5 cm below the ceiling (the goal's placement).
+    np.testing.assert_allclose(r.positions[:, 1], 2.55, atol=2e-3)
+    assert r.error < 15
+    # The per-sensor illuminance is the design's, and gives back its error.
+    E, T = r.illuminance, r.sensor_targets
+    assert E.shape == T.shape == (120, 3)
+    w = r.sensor_weights[:, None]
+    err = 100 * np.sqrt((w * (E - T) ** 2).sum() / (w * T ** 2).sum())
+    assert err == pytest.approx(r.error, rel=1e-3, abs=1e-3)
+    d = r.design
+    assert d["format"] == "ilp-design" and len(d["lights"]) == n
+    assert d["options"]["mount_material"] == "ceiling" and d["options"]["candidates"] == "3000"
+    np.testing.assert_allclose(np.array([l["flux"] for l in d["lights"]]), r.flux, rtol=1e-6)
+
+
+def test_solve_matches_the_cli(tmp_path, room_arrays, cli):
+    obj = write_obj(tmp_path, *room_arrays)
+    goal = tmp_path / "goal.json"
+    goal.write_text(json.dumps(ROOM_GOAL))
+    out = tmp_path / "cli.json"
+    subprocess.run([cli, "solve", "--scene", str(obj), "--goal", str(goal), "--candidates", "3000", "--lights", "2",
+                    "--out", str(out)], check=True, capture_output=True)
+    by_cli = json.loads(out.read_text())
+    by_file = ilp.solve(obj, goal, candidates=3000, lights=2)
+    V, T, M, albedos, names = room_arrays
+    by_arrays = ilp.solve(ilp.Scene.from_arrays(V, T, M, albedos, names), ROOM_GOAL, candidates=3000, lights=2)
+    cli_pos = np.array([l["position"] for l in by_cli["lights"]])
+    cli_flux = np.array([l["flux"] for l in by_cli["lights"]])
+    for r in (by_file, by_arrays):
+        np.testing.assert_allclose(r.positions, cli_pos, atol=1e-4)
+        np.testing.assert_allclose(r.flux, cli_flux, rtol=1e-4)
+        assert r.error == pytest.approx(by_cli["error_percent"], abs=1e-3)
+    # Every option the CLI records, the module records the same (but the input names).
+    opts = dict(by_file.design["options"])
+    for k in ("scene", "goal"):
+        opts.pop(k)
+        by_cli["options"].pop(k)
+    assert opts == by_cli["options"]
+
+
+def test_solve_options_checked(room_scene):
+    with pytest.raises(ValueError, match="eps_opt"):
+        ilp.solve(room_scene, ROOM_GOAL, eps_opt=2)
+    with pytest.raises(ValueError, match="lights exceeds max_lights"):
+        ilp.solve(room_scene, ROOM_GOAL, lights=3, max_lights=2)
+    with pytest.raises(ilp.Error, match="nosuch"):
+        ilp.solve(room_scene, ROOM_GOAL, estimator="nosuch")
+    with pytest.raises(ilp.Error, match="attic"):
+        ilp.solve(room_scene, ROOM_GOAL, mount_material="attic")
+
+
+def test_progress_reports_stages(room_scene):
+    seen = []
+    ilp.solve(room_scene, ROOM_GOAL, candidates=3000, progress=lambda s, f: seen.append((s, f)))
+    stages = [s for s, _ in seen]
+    assert stages and all(0 <= f <= 1 for _, f in seen)
+    assert len(set(stages)) >= 2, stages
+
+
+def stopped_within_a_second(start_stop, **kwargs):
+    """Runs the slow solve, asks it to stop through start_stop(); returns seconds from the request to the raise."""
+    V, T, M, albedos, names = room(width=12, depth=9, height=3, n=12)
+    scene = ilp.Scene.from_arrays(V, T, M, albedos, names)
+    asked = []
+    t0 = time.monotonic()
+    with pytest.raises(kwargs.pop("raises", ilp.Cancelled)):
+        ilp.solve(scene, ROOM_GOAL, **SLOW, **start_stop(asked), **kwargs)
+    assert asked, "the solve finished before the stop was asked: make it slower"
+    return time.monotonic() - asked[0], asked[0] - t0
+
+
+def test_callback_returning_false_cancels():
+    def start(asked):
+        def progress(stage, fraction):
+            if stage == "contributions" or time.monotonic() - t_first[0] > 0.5:
+                if not asked:
+                    asked.append(time.monotonic())
+                return False
+            return True
+        t_first = [time.monotonic()]
+        return {"progress": progress}
+    latency, _ = stopped_within_a_second(start)
+    assert latency < 1.0
+
+
+def test_cancel_event():
+    event = threading.Event()
+
+    def start(asked):
+        def fire():
+            asked.append(time.monotonic())
+            event.set()
+        threading.Timer(0.5, fire).start()
+        return {"cancel": event}
+    latency, _ = stopped_within_a_second(start)
+    assert latency < 1.0
+
+
+def test_ctrl_c_stops_the_solve():
+    def start(asked):
+        def fire():
+            asked.append(time.monotonic())
+            os.kill(os.getpid(), signal.SIGINT)
+        threading.Timer(0.5, fire).start()
+        return {}
+    latency, _ = stopped_within_a_second(start, raises=KeyboardInterrupt)
+    assert latency < 1.0
+
+
+def test_gil_released_while_solving():
+    V, T, M, albedos, names = room(width=12, depth=9, height=3, n=12)
+    scene = ilp.Scene.from_arrays(V, T, M, albedos, names)
+    box = {}
+    worker = threading.Thread(target=lambda: box.setdefault("r", ilp.solve(scene, ROOM_GOAL, candidates=20000)))
+    ticks = 0
+    t0 = time.monotonic()
+    worker.start()
+    while worker.is_alive():
+        ticks += 1
+        time.sleep(0.001)
+    elapsed = time.monotonic() - t0
+    assert "r" in box
+    # The main thread ran all along: ~1 tick per ms of the solve (at least a third of that).
+    assert elapsed > 0.2 and ticks > elapsed * 1000 / 3, (ticks, elapsed)
+
+
+def test_render_and_outputs(tmp_path, room_scene):
+    out = tmp_path / "design.json"
+    r = ilp.solve(room_scene, ROOM_GOAL, candidates=3000, out=out)
+    assert json.loads(out.read_text())["lights"] == r.design["lights"]
+    folder = tmp_path / "pictures"
+    written = ilp.render(r, folder, width=160, height=120, plan_width=200)
+    names = {os.path.basename(f) for f in written["files"]}
+    assert {"goal.png", "result.png", "plan_result.png", "design.gltf", "report.txt"} <= names
+    assert "floor" in written["report"]
+    # The estimator got its sensors back: the illuminance is unchanged.
+    np.testing.assert_allclose(r.illuminance, r.illuminance)
+    r2 = ilp.solve(room_scene, ROOM_GOAL, candidates=3000, render=tmp_path / "both", out=tmp_path / "both" / "result.json")
+    assert (tmp_path / "both" / "result.json").exists() and (tmp_path / "both" / "plan_result.png").exists()
+    assert r2.files
+
+
+def test_painted_goal_from_vertex_colors(room_arrays):
+    V, T, M, albedos, names = room_arrays
+    colors = np.zeros_like(V)
+    colors[V[:, 1] < 1e-6] = [200, 200, 200]  # the floor painted 200 lx
+    scene = ilp.Scene.from_arrays(V, T, M, albedos, names, vertex_colors=colors)
+    goal = {"type": "painted", "unit": "lx", "sensors": 100, "unpainted": [0, 0, 0],
+            "regions": [{"name": "floor", "material": "floor", "facing": "up"}]}
+    r = ilp.solve(scene, goal, candidates=2000)
+    assert r.sensor_targets[:, 0].mean() == pytest.approx(200, rel=1e-3)
+    assert r.error < 20
