@@ -9,6 +9,7 @@ PACKAGES=(
   opencl-headers ocl-icd-opencl-dev pocl-opencl-icd clinfo
   clang-14 libclang-rt-14-dev doxygen
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest
+  blender
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
