@@ -86,6 +86,41 @@ ilp="$prefix/bin/ilp"
 run version env -u LD_LIBRARY_PATH "$ilp" --version
 pass "installed ilp runs from the moved prefix: $(cat "$log/version.log")"
 
+step "the Python module from the moved prefix"
+pydirs=("$prefix"/lib*/python3*/site-packages "$prefix"/lib/*/python3*/site-packages)
+pydir=""
+for d in "${pydirs[@]}"; do
+  if [[ -e "$d/ilp/__init__.py" ]]; then pydir=$d; break; fi
+done
+if [[ -z "$pydir" ]]; then
+  if grep -q '^ILP_BUILD_PYTHON:BOOL=ON' "$build/CMakeCache.txt"; then
+    fail "ILP_BUILD_PYTHON is on but no ilp package is installed under $prefix"
+  fi
+  echo "skipped: the build has no Python module (ILP_BUILD_PYTHON off: Python 3 or pybind11 missing)"
+else
+  pyexe=$(sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt")
+  pyexe=${pyexe:-python3}
+  for f in "$pydir"/ilp/_core*.so; do
+    if readelf -d "$f" | grep -E 'R(UN)?PATH' | grep -qF "$build"; then
+      fail "$f keeps an RPATH into the build tree"
+    fi
+  done
+  run py-import env -u LD_LIBRARY_PATH -u ILP_PLUGIN_PATH PYTHONPATH="$pydir" "$pyexe" -c \
+    "import ilp; print(ilp.__version__); print(' '.join(e['name'] for e in ilp.estimators() if e['usable']))"
+  grep -qF "$(head -1 "$log/py-import.log")" "$log/version.log" \
+    || { cat "$log/py-import.log" "$log/version.log" >&2; fail "ilp.__version__ differs from ilp --version"; }
+  grep -qw direct <(sed -n 2p "$log/py-import.log") || { cat "$log/py-import.log" >&2; fail "the installed ilp module finds no direct estimator"; }
+  pass "import ilp from $pydir: version $(head -1 "$log/py-import.log"), estimators $(sed -n 2p "$log/py-import.log")"
+  # A copy outside the source tree, laid out as the example expects (../../demo beside it).
+  mkdir -p "$work/py/examples" "$work/py/demo"
+  cp -r "$src/examples/python" "$work/py/examples/"
+  cp "$src/demo/apartment.obj" "$src/demo/apartment.mtl" "$src/demo/apartment-goal.json" "$work/py/demo/"
+  run py-demo env -u LD_LIBRARY_PATH -u ILP_PLUGIN_PATH PYTHONPATH="$pydir" "$pyexe" \
+    "$work/py/examples/python/solve_demo.py" --quick
+  grep -Eq '^[0-9]+ lights, error' <(tr '\r' '\n' <"$log/py-demo.log") || { cat "$log/py-demo.log" >&2; fail "solve_demo.py printed no design"; }
+  pass "examples/python/solve_demo.py --quick with the installed module: $(tr '\r' '\n' <"$log/py-demo.log" | grep -E '^[0-9]+ lights, error')"
+fi
+
 step "a pkg-config consumer, built outside the source tree"
 mkdir -p "$work/probe"
 cat >"$work/probe/probe.cpp" <<'EOF'

@@ -7,7 +7,9 @@ it wrote give the illuminance the design predicts at the sensors.
 Measurement: a 0.1 mm quad at each sensor point, facing the sensor's normal, baked with Cycles'
 diffuse pass (direct + indirect, colour off; 0 bounces, so direct light only like the `direct`
 estimator; light_sampling_threshold 0): irradiance E = pi x baked value. The ilp module must be
-importable (PYTHONPATH=<build>/python); the add-on is imported from <repo>/blender.
+importable (PYTHONPATH=<build>/python). With $BLENDER_USER_SCRIPTS set (CTest sets it inside the
+build tree) the add-on is installed from a zip and enabled as a user would; otherwise it is
+imported from <repo>/blender.
 """
 import json
 import math
@@ -18,10 +20,25 @@ import bpy
 import numpy as np
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-sys.path.insert(0, os.path.join(REPO, "blender"))
-import ilp_blender  # noqa: E402
-
-ilp_blender.register()
+user_scripts = os.environ.get("BLENDER_USER_SCRIPTS")
+if user_scripts:
+    # As a user installs it: a zip of blender/ilp_blender through Preferences > Add-ons > Install
+    # (into $BLENDER_USER_SCRIPTS/addons, which CTest points into the build tree), then enabled.
+    import addon_utils
+    import shutil
+    import tempfile
+    zip_base = os.path.join(tempfile.mkdtemp(), "ilp_blender")
+    archive = shutil.make_archive(zip_base, "zip", os.path.join(REPO, "blender"), "ilp_blender")
+    assert bpy.ops.preferences.addon_install(filepath=archive, overwrite=True) == {"FINISHED"}
+    shutil.rmtree(os.path.dirname(zip_base))
+    addon_utils.enable("ilp_blender", default_set=True, handle_error=None)
+    ilp_blender = sys.modules["ilp_blender"]
+    assert os.path.realpath(ilp_blender.__file__).startswith(os.path.realpath(user_scripts)), ilp_blender.__file__
+    print("add-on installed from", archive, "->", ilp_blender.__file__)
+else:
+    sys.path.insert(0, os.path.join(REPO, "blender"))
+    import ilp_blender  # noqa: E402
+    ilp_blender.register()
 
 # --- the room: 4 x 3 m, 2.6 m high, Z up; every face a 4 x 4 grid -----------------------------
 for o in list(bpy.data.objects):  # the factory startup's cube, lamp and camera
@@ -168,4 +185,23 @@ for o in lamps:
 scene.cycles.max_bounces = 4
 scene.cycles.diffuse_bounces = 4
 bake("radius 0, 4 diffuse bounces (interreflection the direct design does not count)")
+
+# --- the painted goal: a colour attribute on the room (floor 0.6 x 500 lx = 300 lx, rest unpainted)
+for o in list(coll.objects):
+    bpy.data.objects.remove(o, do_unlink=True)
+bpy.data.objects.remove(probes, do_unlink=True)
+attr = mesh.color_attributes.new("goal", "FLOAT_COLOR", "POINT")
+for v, a in zip(mesh.vertices, attr.data):
+    a.color = (0.6, 0.6, 0.6, 1.0) if v.co.z < 1e-6 else (0.0, 0.0, 0.0, 1.0)
+floor.ilp_goal.enabled = False
+s.goal_mode = "PAINTED"
+s.paint_attribute = "goal"
+s.paint_scale = 500.0
+assert bpy.ops.ilp.solve(wait=True) == {"FINISHED"}, s.status
+painted = json.loads(coll["ilp_sensors"])
+targets = np.array(painted["targets"])
+assert json.loads(coll["ilp_goal"])["type"] == "painted"
+assert np.allclose(targets, 300.0, rtol=1e-4), (targets.min(), targets.max())
+assert np.all(np.array(painted["positions"])[:, 2] < 0.01)  # sensors on the painted floor only
+print("painted goal:", s.status)
 print("test_addon_cycles: ok")
