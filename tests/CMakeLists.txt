@@ -40,7 +40,7 @@ doctest_discover_tests(ilp_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 # is still there and reports itself skipped, saying what is missing.
 set(ILP_PYTEST_MISSING "")
 if(NOT TARGET ilp_python)
-  set(ILP_PYTEST_MISSING "the ilp Python module is not built (needs Python 3 and pybind11: python3-dev pybind11-dev python3-pybind11)")
+  set(ILP_PYTEST_MISSING "the ilp Python module is not built (ILP_BUILD_PYTHON off: it needs Python 3 and pybind11, python3-dev pybind11-dev python3-pybind11, and is off under ILP_SANITIZE)")
 else()
   execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import numpy, pytest"
     RESULT_VARIABLE ILP_PYTEST_PROBE OUTPUT_QUIET ERROR_QUIET)

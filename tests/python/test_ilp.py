@@ -189,11 +189,12 @@ def test_gil_released_while_solving():
     worker.start()
     while worker.is_alive():
         ticks += 1
-        time.sleep(0.001)
+        time.sleep(0.005)
     elapsed = time.monotonic() - t0
     assert "r" in box
-    # The main thread ran all along: ~1 tick per ms of the solve (at least a third of that).
-    assert elapsed > 0.2 and ticks > elapsed * 1000 / 3, (ticks, elapsed)
+    # The main thread ran Python all along (with the GIL held by the solve it would tick 0-2
+    # times); a loose bound, as other jobs may share the cores.
+    assert elapsed > 0.5 and ticks >= 20, (ticks, elapsed)
 
 
 def test_render_and_outputs(tmp_path, room_scene):
