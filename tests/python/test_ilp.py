@@ -223,3 +223,19 @@ def test_painted_goal_from_vertex_colors(room_arrays):
     r = ilp.solve(scene, goal, candidates=2000)
     assert r.sensor_targets[:, 0].mean() == pytest.approx(200, rel=1e-3)
     assert r.error < 20
+
+
+def test_estimator_options_and_ground_truth(room_scene):
+    truth = {"type": "ground_truth", "unit": "lx", "sensors": 100,
+             "placement": ROOM_GOAL["placement"],
+             "lights": [{"position": [1.5, 2.55, 1.2], "flux": 2000}],
+             "regions": [{"name": "floor", "material": "floor", "facing": "up"}]}
+    r = ilp.solve(room_scene, truth, candidates=3000)
+    assert len(r.positions) == 1 and r.error < 1
+    np.testing.assert_allclose(r.positions[0], [1.5, 2.55, 1.2], atol=0.05)
+    np.testing.assert_allclose(r.flux[0], 2000, rtol=0.02)
+    p = ilp.solve(room_scene, ROOM_GOAL, estimator="pathtrace", estimator_options={"samples": 4, "bounces": 1},
+                  candidates=1000, lights=1, refine=False)
+    assert p.estimator == "pathtrace" and p.design["options"]["estimator_options"] == "samples=4 bounces=1"
+    with pytest.raises(ilp.Error):
+        ilp.solve(room_scene, ROOM_GOAL, estimator="pathtrace", estimator_options={"no_such_option": 1})
