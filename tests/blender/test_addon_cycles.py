@@ -204,4 +204,14 @@ assert json.loads(coll["ilp_goal"])["type"] == "painted"
 assert np.allclose(targets, 300.0, rtol=1e-4), (targets.min(), targets.max())
 assert np.all(np.array(painted["positions"])[:, 2] < 0.01)  # sensors on the painted floor only
 print("painted goal:", s.status)
+
+# --- the background job the Solve button starts: a set cancel event stops it with ilp.Cancelled
+arrays, goal, mounts = ilp_blender.export.scene_and_goal(bpy.context, s)
+job = ilp_blender._Job(arrays, goal, ilp_blender.solve_options(s, mounts))
+job.cancel.set()
+job.thread.start()
+job.thread.join(timeout=30)
+assert not job.thread.is_alive() and job.result is None
+assert isinstance(job.error, ilp_blender._ilp().Cancelled), repr(job.error)
+print("cancelled job:", repr(job.error))
 print("test_addon_cycles: ok")

@@ -239,3 +239,12 @@ def test_estimator_options_and_ground_truth(room_scene):
     assert p.estimator == "pathtrace" and p.design["options"]["estimator_options"] == "samples=4 bounces=1"
     with pytest.raises(ilp.Error):
         ilp.solve(room_scene, ROOM_GOAL, estimator="pathtrace", estimator_options={"no_such_option": 1})
+
+
+def test_callback_exception_propagates(room_scene):
+    def progress(stage, fraction):
+        raise ValueError("from the callback")
+    with pytest.raises(ValueError, match="from the callback"):
+        ilp.solve(room_scene, ROOM_GOAL, candidates=3000, progress=progress)
+    # The module is usable afterwards.
+    assert len(ilp.solve(room_scene, ROOM_GOAL, candidates=3000).positions) >= 1
