@@ -51,7 +51,7 @@ add_subdirectory(cli)
 # The Python module. Debian's pybind11, numpy and Blender belong to the system interpreter, so
 # that one is preferred over whatever `python3` comes first on PATH (pyenv, a venv).
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python interpreter the ilp module is built for")
 endif()
 find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module)
 if(Python3_FOUND)
