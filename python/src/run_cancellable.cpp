@@ -56,6 +56,7 @@ void run_cancellable(const std::function<void(const Progress&)>& work, const py:
 
     // What stopped the run from this side: a Python exception to re-raise, or a plain cancel.
     std::optional<py::error_already_set> pending;
+    std::exception_ptr own_error;
     bool stop_requested = false;
     auto request_stop = [&] {
         stop_requested = true;
@@ -75,7 +76,9 @@ void run_cancellable(const std::function<void(const Progress&)>& work, const py:
             try {
                 for (const auto& [stage, fraction] : events) {
                     py::object answer = callback(stage, fraction);
-                    if (!answer.is_none() && !answer.cast<bool>()) {
+                    int truth = answer.is_none() ? 1 : PyObject_IsTrue(answer.ptr());
+                    if (truth < 0) throw py::error_already_set();
+                    if (truth == 0) {
                         request_stop();
                         break;
                     }
@@ -87,6 +90,11 @@ void run_cancellable(const std::function<void(const Progress&)>& work, const py:
                 // (error_already_set took the exception out of the interpreter's state.)
                 pending = e;
                 request_stop();
+            } catch (...) {
+                // Anything else from this side (a failed conversion): stop, then raise it. The
+                // worker must be joined before anything leaves this function.
+                own_error = std::current_exception();
+                request_stop();
             }
         }
         if (finished) break;
@@ -96,6 +104,7 @@ void run_cancellable(const std::function<void(const Progress&)>& work, const py:
         worker.join();
     }
     if (pending) throw *pending;
+    if (own_error) std::rethrow_exception(own_error);
     if (shared->error) std::rethrow_exception(shared->error);
     if (stop_requested) throw Cancelled();  // the run finished before it saw the request
 }

@@ -260,7 +260,10 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
     auto work = [&, st](const Progress& progress) {
         const auto t0 = std::chrono::steady_clock::now();
         st->registry = std::make_unique<PluginRegistry>(plugin_path);
+        // Inputs are never outputs: the scene, goal and material files, and the plugin files.
+        st->inputs = inputs;
         for (const auto& r : st->registry->records()) st->inputs.push_back(r.path);
+        render_options.protected_inputs = st->inputs;
         st->estimator = st->registry->create(estimator_name, eopts);
         st->estimator->set_scene(*st->scene);
         const Scene& sc = *st->scene;
@@ -312,7 +315,7 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
         record_options(d, scene, sensors, sensor_seed, estimator_name, estimator_texts, candidates, copts, keep);
         st->design_json = design_to_json(d);  // refuses a non-finite number, naming it
         st->design = std::move(d);
-        if (!out_path.empty() && design_in_render.empty()) write_file_atomic(out_path, st->design_json, inputs);
+        if (!out_path.empty() && design_in_render.empty()) write_file_atomic(out_path, st->design_json, st->inputs);
         if (!render_dir.empty()) {
             DesignOutputOptions ro = render_options;
             if (!design_in_render.empty()) ro.extra_files = {{design_in_render, st->design_json}};
