@@ -56,12 +56,18 @@ class IlpMaterialMount(bpy.types.PropertyGroup):
                                   description="Lights are mounted on surfaces of this material (e.g. ceilings)")
 
 
+_estimator_cache = []  # Blender needs the enum items kept alive; the plugins are looked up once
+
+
 def _estimator_items(self, context):
-    try:
-        names = [e["name"] for e in _ilp().estimators() if e["usable"]]
-    except Exception:  # noqa: BLE001 - the panel says that ilp is missing
-        names = ["direct"]
-    return [(n, n, "libilp estimator " + n) for n in names]
+    if not _estimator_cache:
+        try:
+            found = [(e["name"], e["description"]) for e in _ilp().estimators() if e["usable"]]
+        except Exception:  # noqa: BLE001 - the panel says that ilp is missing
+            found = []
+        found = found or [("direct", "Embree shadow rays")]
+        _estimator_cache.extend((n, n, d or ("libilp estimator " + n)) for n, d in found)
+    return _estimator_cache
 
 
 class IlpSettings(bpy.types.PropertyGroup):
