@@ -199,8 +199,16 @@ class ILP_OT_solve(bpy.types.Operator):
             return {"CANCELLED"}
         r = job.result
         write_lights(context, r, self._goal, settings)
+        names = [g["name"] for g in self._goal.get("regions", [])] or ["painted surfaces"]
+        means = []
+        for k, name in enumerate(names):
+            sel = r.sensor_regions == k
+            if sel.any():
+                means.append(f"{name} {r.illuminance[sel].max(axis=1).mean():.0f} lx")
+        coll = bpy.data.collections[COLLECTION_NAME]
+        coll["ilp_report"] = "; ".join(means)
         settings.status = (f"{len(r.positions)} lights, error {r.error:.2f} % "
-                           f"(bound {r.bound_error:.2f} %), estimator {r.estimator}")
+                           f"(bound {r.bound_error:.2f} %), estimator {r.estimator}; " + ", ".join(means))
         self.report({"INFO"}, "libilp: " + settings.status)
         return {"FINISHED"}
 
