@@ -142,23 +142,26 @@ def design_dict(result: Result) -> Dict[str, Any]:
 
 def solve(scene: Union[Scene, PathLike], goal: Union[Goal, Mapping[str, Any], PathLike], *,
           estimator: str = "direct", estimator_options: Union[Mapping[str, Any], Sequence[str], None] = None,
-          plugin_path: Sequence[PathLike] = (), sensors: int = 0, sensor_seed: int = -1,
-          cell_size: float = 0.0, candidates: int = 20000, box: Optional[Sequence[Any]] = None,
+          plugin_path: Sequence[PathLike] = (), sensors: Optional[int] = None, sensor_seed: Optional[int] = None,
+          cell_size: Optional[float] = None, candidates: Optional[int] = None, box: Optional[Sequence[Any]] = None,
           min_distance_geometry: Optional[float] = None, min_distance_goal: Optional[float] = None,
           near_geometry: Optional[float] = None, mount_material: Union[str, Sequence[str], None] = None,
           mount_group: Union[str, Sequence[str], None] = None, mount_facing: Optional[str] = None,
           mount_offset: Optional[float] = None, no_mount: bool = False, allow_outside: bool = False,
-          keep_unreachable: bool = False, eps_opt: float = 0.25, eps_improv: float = 0.1, max_lights: int = 0,
-          lights: int = 0, iterations: int = 1000, patience: int = 200, mutation_candidates: int = 12,
-          bound_ratio: float = 1.25, sweeps: int = 6, refine: bool = True, seed: int = 1, threads: int = 0,
-          method: str = "coverage", memory_budget: float = 8.0, render: Optional[PathLike] = None,
-          out: Optional[PathLike] = None, progress: Optional[ProgressCallback] = None,
-          cancel: Any = None) -> Result:
+          keep_unreachable: bool = False, eps_opt: Optional[float] = None, eps_improv: Optional[float] = None,
+          max_lights: Optional[int] = None, lights: Optional[int] = None, iterations: Optional[int] = None,
+          patience: Optional[int] = None, mutation_candidates: Optional[int] = None,
+          bound_ratio: Optional[float] = None, bound_eps_improv: Optional[float] = None,
+          sweeps: Optional[int] = None, refine: bool = True, seed: Optional[int] = None,
+          threads: Optional[int] = None, method: Optional[str] = None, memory_budget: Optional[float] = None,
+          render: Optional[PathLike] = None, out: Optional[PathLike] = None,
+          progress: Optional[ProgressCallback] = None, cancel: Any = None) -> Result:
     """Finds the lights (number, position, RGB flux) that best produce the goal: ``ilp solve``.
 
     Every option of ``ilp solve`` (``ilp solve --help``), spelled with underscores; None means
-    "not given", so the goal file's ``placement`` applies (min_distance_*, near_geometry, mount,
-    box; ``no_mount`` drops the goal's mount). ``refine=False`` is ``--no-refine``;
+    "not given": ``ilp solve``'s default (candidates 20000, eps_opt 0.25, eps_improv 0.1, the
+    library's SolveOptions), and the goal file's ``placement`` for min_distance_*, near_geometry,
+    mount and box (``no_mount`` drops the goal's mount); sensors / sensor_seed: as the goal says. ``refine=False`` is ``--no-refine``;
     ``memory_budget`` is in GiB; ``box`` is 6 numbers or (min, max). ``render``: a folder for the
     pictures, plots, glTF and report (``--render``); ``out``: the design JSON (``--out``).
 
@@ -189,7 +192,7 @@ def solve(scene: Union[Scene, PathLike], goal: Union[Goal, Mapping[str, Any], Pa
         mount_facing=mount_facing, mount_offset=mount_offset, no_mount=no_mount, allow_outside=allow_outside,
         keep_unreachable=keep_unreachable, eps_opt=eps_opt, eps_improv=eps_improv, max_lights=max_lights,
         lights=lights, iterations=iterations, patience=patience, mutation_candidates=mutation_candidates,
-        bound_ratio=bound_ratio, sweeps=sweeps, refine=refine, seed=seed, threads=threads, method=method,
+        bound_ratio=bound_ratio, bound_eps_improv=bound_eps_improv, sweeps=sweeps, refine=refine, seed=seed, threads=threads, method=method,
         memory_budget=memory_budget, render=None if render is None else _os.fspath(render),
         out=None if out is None else _os.fspath(out))
     return _core.solve(sc._core, g._core, options, progress, cancel)

@@ -46,18 +46,20 @@ def estimators(plugin_path: Iterable[PathLike] = ...) -> List[Dict[str, Any]]: .
 def design_dict(result: Result) -> Dict[str, Any]: ...
 def solve(scene: Union[Scene, PathLike], goal: Union[Goal, Mapping[str, Any], PathLike], *,
           estimator: str = ..., estimator_options: Union[Mapping[str, Any], Sequence[str], None] = ...,
-          plugin_path: Sequence[PathLike] = ..., sensors: int = ..., sensor_seed: int = ...,
-          cell_size: float = ..., candidates: int = ..., box: Optional[Sequence[Any]] = ...,
+          plugin_path: Sequence[PathLike] = ..., sensors: Optional[int] = ..., sensor_seed: Optional[int] = ...,
+          cell_size: Optional[float] = ..., candidates: Optional[int] = ..., box: Optional[Sequence[Any]] = ...,
           min_distance_geometry: Optional[float] = ..., min_distance_goal: Optional[float] = ...,
           near_geometry: Optional[float] = ..., mount_material: Union[str, Sequence[str], None] = ...,
           mount_group: Union[str, Sequence[str], None] = ..., mount_facing: Optional[str] = ...,
           mount_offset: Optional[float] = ..., no_mount: bool = ..., allow_outside: bool = ...,
-          keep_unreachable: bool = ..., eps_opt: float = ..., eps_improv: float = ..., max_lights: int = ...,
-          lights: int = ..., iterations: int = ..., patience: int = ..., mutation_candidates: int = ...,
-          bound_ratio: float = ..., sweeps: int = ..., refine: bool = ..., seed: int = ..., threads: int = ...,
-          method: str = ..., memory_budget: float = ..., render: Optional[PathLike] = ...,
-          out: Optional[PathLike] = ..., progress: Optional[ProgressCallback] = ...,
-          cancel: Any = ...) -> Result: ...
+          keep_unreachable: bool = ..., eps_opt: Optional[float] = ..., eps_improv: Optional[float] = ...,
+          max_lights: Optional[int] = ..., lights: Optional[int] = ..., iterations: Optional[int] = ...,
+          patience: Optional[int] = ..., mutation_candidates: Optional[int] = ...,
+          bound_ratio: Optional[float] = ..., bound_eps_improv: Optional[float] = ...,
+          sweeps: Optional[int] = ..., refine: bool = ..., seed: Optional[int] = ...,
+          threads: Optional[int] = ..., method: Optional[str] = ..., memory_budget: Optional[float] = ...,
+          render: Optional[PathLike] = ..., out: Optional[PathLike] = ...,
+          progress: Optional[ProgressCallback] = ..., cancel: Any = ...) -> Result: ...
 def render(result: Result, dir: PathLike, *, width: int = ..., height: int = ..., plan_width: int = ...,
            cut: float = ..., cut_height: Optional[float] = ..., camera: Optional[str] = ...,
            albedo: bool = ..., progress: Optional[ProgressCallback] = ..., cancel: Any = ...) -> Dict[str, Any]: ...

@@ -45,6 +45,18 @@ size_t count(Options& o, const char* key, size_t fallback, size_t most) {
     return size_t(v);
 }
 
+// SolveOptions::bound_eps_improv where this libilp has it (set_bound_eps_improv returns false
+// where it does not), so the binding follows the library's options without a version check.
+template <class T>
+auto set_bound_eps_improv(T& o, double v, int) -> decltype(o.bound_eps_improv = v, bool()) {
+    o.bound_eps_improv = v;
+    return true;
+}
+template <class T>
+bool set_bound_eps_improv(T&, double, long) {
+    return false;
+}
+
 std::vector<std::string> names(Options& o, const char* key) {
     py::object v = o.get(key);
     if (v.is_none()) return {};
@@ -204,6 +216,8 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
     so.annealing_patience = count(o, "patience", so.annealing_patience, size_t(1) << 40);
     so.mutation_candidates = count(o, "mutation_candidates", so.mutation_candidates, size_t(1) << 40);
     so.bound_ratio = o.as<double>("bound_ratio", so.bound_ratio);
+    if (o.given("bound_eps_improv") && !set_bound_eps_improv(so, o.get("bound_eps_improv").cast<double>(), 0))
+        throw py::value_error("bound_eps_improv: this libilp has no such solver option");
     so.refine_sweeps = count(o, "sweeps", so.refine_sweeps, 1000);
     so.refine = o.as<bool>("refine", true);
     so.seed = o.as<unsigned long long>("seed", so.seed);

@@ -282,3 +282,20 @@ def test_callback_exception_propagates(room_scene):
     assert ilp.solve(room_scene, ROOM_GOAL, candidates=3000, progress=lambda s, f: "yes").error < 15
     # The module is usable afterwards.
     assert len(ilp.solve(room_scene, ROOM_GOAL, candidates=3000).positions) >= 1
+
+
+def test_bound_eps_improv_follows_the_library(room_scene):
+    # SolveOptions::bound_eps_improv exists from libilp main f18e708 on; before it the option is refused.
+    try:
+        r = ilp.solve(room_scene, ROOM_GOAL, candidates=2000, bound_eps_improv=0.05)
+    except ValueError as e:
+        assert "no such solver option" in str(e)
+    else:
+        assert float(r.design["options"]["bound_eps_improv"]) == pytest.approx(0.05)
+
+
+def test_defaults_are_the_libraries(room_scene):
+    # Options not given take SolveOptions' defaults, recorded by the solver like the CLI's.
+    r = ilp.solve(room_scene, ROOM_GOAL, candidates=2000)
+    assert r.design["options"]["candidates"] == "2000"
+    assert ilp.solve(room_scene, ROOM_GOAL).design["options"]["candidates"] == "20000"
