@@ -1,7 +1,7 @@
 # The Python module `ilp` (pybind11 from Debian: pybind11-dev, python3-pybind11). The package is
 # assembled in ${PROJECT_BINARY_DIR}/python/ilp, so `PYTHONPATH=<build>/python python3 -c "import ilp"`
 # works from the build tree, and installed into ${ILP_INSTALL_PYTHONDIR} under the prefix.
-pybind11_add_module(ilp_python MODULE
+pybind11_add_module(ilp_python MODULE NO_EXTRAS  # no LTO: it links serially and says so on every build
   src/module.cpp src/scene_binding.cpp src/goal_binding.cpp src/estimators_binding.cpp
   src/run_cancellable.cpp src/solve_binding.cpp src/result_binding.cpp)
 set(ILP_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/ilp")
