@@ -81,6 +81,13 @@ class Scene:
         return repr(self._core)
 
 
+def _json_default(value: Any) -> Any:
+    """numpy scalars and arrays in a goal dict (e.g. a target computed with numpy)."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} in a goal is not JSON")
+
+
 class Goal:
     """What illumination is wanted where (README "Goal files"; unknown keys are refused)."""
 
@@ -97,7 +104,7 @@ class Goal:
     def from_dict(data: Mapping[str, Any], source: str = "<dict>") -> "Goal":
         """A goal from a dict with the keys of a goal file, e.g.
         ``{"unit": "lx", "regions": [{"name": "floor", "material": "floor", "target": 300}]}``."""
-        return Goal(_core.Goal.parse(_json.dumps(data), source), dict(data))
+        return Goal(_core.Goal.parse(_json.dumps(data, default=_json_default), source), dict(data))
 
     @staticmethod
     def parse(text: str, source: str = "<text>") -> "Goal":

@@ -53,6 +53,10 @@ def test_goal_from_dict_and_file(tmp_path):
     p = tmp_path / "goal.json"
     p.write_text(json.dumps(ROOM_GOAL))
     assert ilp.Goal.load(p).sensor_count == 120
+    with_numpy = copy.deepcopy(ROOM_GOAL)
+    with_numpy["regions"][0]["target"] = np.array([300.0, 290.0, 280.0])
+    with_numpy["sensors"] = np.int64(50)
+    assert ilp.Goal.from_dict(with_numpy).sensor_count == 50
     bad = copy.deepcopy(ROOM_GOAL)
     bad["regions"][0]["targt"] = 3
     with pytest.raises(ilp.Error, match="targt"):
