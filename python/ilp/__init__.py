@@ -136,10 +136,18 @@ def _as_scene(scene: Union[Scene, PathLike]) -> Scene:
 def estimators(plugin_path: Iterable[PathLike] = ()) -> List[Dict[str, Any]]:
     """Every estimator plugin found (``plugin_path``, then $ILP_PLUGIN_PATH, then the folder
     beside libilp): dicts with name, version, description, details, abi_version, path, usable and
-    reason (why a file was refused). Estimator options are given to :func:`solve` as
-    ``estimator_options={"samples": 64}``; the built-in ones: ``pathtrace``: bounces (2), samples
-    (64), seed, light_radius; ``opencl``: platform, device, type=cpu|gpu; ``direct``: none."""
-    return _core.estimators([_os.fspath(p) for p in plugin_path])
+    reason (why a file was refused), and ``options``: the options the plugin lists in its details
+    ("bounces=0..8 (2), samples=1..65536 (64), ..." for pathtrace; "" when it lists none). They are
+    given to :func:`solve` as ``estimator_options={"samples": 64}``."""
+    found = _core.estimators([_os.fspath(p) for p in plugin_path])
+    for e in found:
+        listed = ""
+        for line in e["details"].splitlines():
+            if "options:" in line:
+                listed = line.split("options:", 1)[1].strip()
+                break
+        e["options"] = listed
+    return found
 
 
 def design_dict(result: Result) -> Dict[str, Any]:

@@ -67,6 +67,7 @@ def test_estimators():
     found = {e["name"]: e for e in ilp.estimators() if e["usable"]}
     assert "direct" in found and "pathtrace" in found
     assert found["direct"]["description"]
+    assert "samples" in found["pathtrace"]["options"] and "bounces" in found["pathtrace"]["options"]
 
 
 def test_solve_room(room_scene):
