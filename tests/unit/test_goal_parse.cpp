@@ -5,6 +5,7 @@
 
 #include "ilp/error.hpp"
 #include "ilp/goal.hpp"
+#include "unit/test_strings.hpp"
 
 using ilp::Goal;
 using ilp::GoalKind;
@@ -21,7 +22,7 @@ std::string parse_error(const std::string& text) {
     return "";
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using ilp_test_strings::contains;
 
 }  // namespace
 

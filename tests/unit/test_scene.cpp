@@ -22,6 +22,7 @@
 
 #include "ilp/error.hpp"
 #include "ilp/scene.hpp"
+#include "unit/test_strings.hpp"
 
 namespace fs = std::filesystem;
 using ilp::Scene;
@@ -79,7 +80,7 @@ std::string load_error(const std::string& path, const ilp::SceneOptions& o = {})
     return {};
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using ilp_test_strings::contains;
 
 }  // namespace
 

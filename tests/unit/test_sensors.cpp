@@ -13,6 +13,7 @@
 #include "ilp/ground_truth.hpp"
 #include "ilp/scene.hpp"
 #include "ilp/sensor.hpp"
+#include "unit/test_strings.hpp"
 
 #include "unit/test_goal_builder.inc"
 
@@ -30,7 +31,7 @@ std::string error_of(const ilp::Scene& scene, const Goal& goal) {
     return "";
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using ilp_test_strings::contains;
 
 }  // namespace
 

@@ -33,7 +33,7 @@ const char* kind_name(GoalKind k) {
     return "?";
 }
 
-float channel_mean(Rgb c) { return (c.r + c.g + c.b) / 3.0f; }
+float grey_of(Rgb c) { return (c.r + c.g + c.b) / 3.0f; }
 
 }  // namespace
 
@@ -60,7 +60,7 @@ DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, c
     if (out.report.estimator.empty()) out.report.estimator = estimator.info().name;
     float white = exposure_white(sensors);
     bool goal_is_dark = true;
-    for (const auto& s : sensors) goal_is_dark = goal_is_dark && channel_mean(s.target) <= 0;
+    for (const auto& s : sensors) goal_is_dark = goal_is_dark && grey_of(s.target) <= 0;
     if (goal_is_dark) {
         SensorSet lit = sensors;
         for (size_t i = 0; i < lit.size(); ++i) lit[i].target = at_sensors[i];
@@ -141,13 +141,13 @@ DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, c
         if (!(s > 0)) {
             std::vector<float> a;
             for (size_t i = 0; i < sensors.size(); ++i)
-                a.push_back(std::fabs(channel_mean(at_sensors[i]) - channel_mean(sensors[i].target)));
+                a.push_back(std::fabs(grey_of(at_sensors[i]) - grey_of(sensors[i].target)));
             std::sort(a.begin(), a.end());
             s = a.empty() ? 1.0f : std::max(a[size_t(0.98 * double(a.size() - 1))], 0.02f * white * 0.7f);
         }
         for (size_t i = 0; i < sensors.size(); ++i) {
             goal_values.push_back(sensors[i].target);
-            error_values.push_back(error_colour((channel_mean(at_sensors[i]) - channel_mean(sensors[i].target)) / s));
+            error_values.push_back(error_colour((grey_of(at_sensors[i]) - grey_of(sensors[i].target)) / s));
         }
         // Goal and result share one scale (the exposure's white), so their colours compare.
         write_sensors_ply(path("sensors_goal.ply"), sensors, goal_values, white);

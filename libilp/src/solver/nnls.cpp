@@ -11,7 +11,10 @@
 
 namespace ilp::solver {
 
-namespace {
+// Not in the anonymous namespace: IncrementalNnls::Factor (declared in nnls.hpp, so it has
+// external linkage) derives from it, and a base with internal linkage is an error under -Werror
+// (-Wsubobject-linkage) whenever this file is not the main file, as in a unity build.
+namespace nnls_detail {
 
 // Lower-triangular L with L L^T = G restricted to the passive set, kept in the order the
 // variables entered. Row-major with a fixed stride so rows can be appended and deleted in place.
@@ -120,6 +123,12 @@ private:
     std::vector<double> l_;
     std::vector<size_t> members_;
 };
+
+}  // namespace nnls_detail
+
+using nnls_detail::ActiveCholesky;
+
+namespace {
 
 // Lawson-Hanson from a state whose passive set is factored in `chol` (x > 0 there, 0 elsewhere):
 // re-solves the passive set, restores feasibility, then lets KKT violators enter one at a time.
