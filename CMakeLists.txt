@@ -28,6 +28,7 @@ set(ILP_PLUGIN_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/lib/${ILP_PLUGIN_SUBDIR}"
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(IlpWarnings)
 include(IlpSanitizers)
+include(IlpUnity)
 
 # Every dependency comes from Debian 12 packages (scripts/install-deps.sh).
 find_package(Threads REQUIRED)
@@ -103,3 +104,7 @@ endif()
 if(ILP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Unity builds (ILP_UNITY_BUILD, cmake/IlpUnity.cmake) for the targets with many sources; each
+# bench program and test-fixture plugin is a single file already.
+ilp_unity_by_folder(ilp ilp_cli ilp_tests estimator_pathtrace estimator_opencl)

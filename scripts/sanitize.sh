@@ -17,15 +17,20 @@ ROOT=$PWD
 BUILD_DIR=${BUILD_DIR:-build-asan}
 JOBS=${JOBS:-$(nproc)}
 
-start=$(date +%s)
+source scripts/cpu_times.sh
+# A unity build, as in scripts/test.sh (cmake/IlpUnity.cmake says why and how).
 # The bench programs are left out (the normal build compiles them with -Werror; no test runs them):
 # they are a third of the compile time.
 # -O1 -g1 (line tables only) as ASan's documentation advises: reports still name file:line, and it
 # compiles in half the time of -O2 -g (measured: refine.cpp 22 s against 52 s CPU).
+# The test driver alone at -O0 (still instrumented, still with line tables): under ASan its -O1
+# compile was the largest part of this build (the unit tests' first unity group: 69 s at -O1,
+# 34 s at -O0), while nearly all of the suite's run time is in libilp and the plugins, which
+# stay at -O1. See tests/CMakeLists.txt, ILP_TESTS_OPTIMIZATION.
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-    -DILP_SANITIZE=ON -DILP_WERROR=ON -DILP_BUILD_BENCH=OFF >/dev/null
+    -DILP_SANITIZE=ON -DILP_WERROR=ON -DILP_BUILD_BENCH=OFF -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-O0 >/dev/null
 cmake --build "$BUILD_DIR" -j"$JOBS"
-built=$(date +%s)
+cpu_phase "sanitizer build"
 
 # detect_leaks=1: libilp's own allocations must all be freed. The CLI runs that the tests spawn
 # inherit these variables, so they are checked too.
@@ -49,8 +54,8 @@ exclude=()
 if [[ "${ILP_SANITIZE_OPENCL:-0}" != 1 ]]; then exclude=(-E 'opencl'); fi
 cd "$BUILD_DIR"
 status=0
-# Only the test run gets the preload: this script's own tools (date) are no ASan programs.
+# Only the test run gets the preload: this script's own tools (awk, mktemp) are no ASan programs.
 LD_PRELOAD="$preload" ctest --output-on-failure -j"$JOBS" --timeout 1800 "${exclude[@]}" "$@" || status=$?
-done_at=$(date +%s)
-echo "sanitize: build $((built - start)) s, tests $((done_at - built)) s (build dir $BUILD_DIR)"
+cpu_phase "sanitizer tests"
+cpu_report "sanitize ($BUILD_DIR)"
 exit $status

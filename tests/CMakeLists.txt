@@ -4,6 +4,10 @@ include(doctest)
 file(GLOB_RECURSE ILP_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp")
 list(FILTER ILP_TEST_SOURCES EXCLUDE REGEX "/fixtures/")
 add_executable(ilp_tests ${ILP_TEST_SOURCES})
+# main.cpp is doctest's implementation: DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN must come before the
+# first #include <doctest/doctest.h> of its translation unit, so it is never merged into a unity
+# build (cmake/IlpUnity.cmake).
+set_source_files_properties(unit/main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(ilp_tests PRIVATE ilp::ilp doctest::doctest nlohmann_json::nlohmann_json
   Eigen3::Eigen embree)
 # bench/ for bench_inputs.hpp (header-only, public API): the conformance tests check estimators on
@@ -18,6 +22,14 @@ target_compile_definitions(ilp_tests PRIVATE
   ILP_PLUGIN_DIR="${ILP_PLUGIN_OUTPUT_DIRECTORY}"
   ILP_TEST_PLUGIN_DIR="${ILP_TEST_PLUGIN_DIR}")
 ilp_set_warnings(ilp_tests)
+# The test driver's own optimisation level, e.g. -O1 (empty: the build type's). The library, CLI
+# and plugins it tests keep the build type's flags; the driver's code (assertions, doctest,
+# reference computations, tinygltf's reader) is where most of the suite's compile time goes and
+# little of its run time. GCC takes the last -O, so this overrides CMAKE_CXX_FLAGS_<CONFIG>.
+set(ILP_TESTS_OPTIMIZATION "" CACHE STRING "Optimisation flag for the test driver only (e.g. -O1); empty: the build type's")
+if(ILP_TESTS_OPTIMIZATION)
+  target_compile_options(ilp_tests PRIVATE ${ILP_TESTS_OPTIMIZATION})
+endif()
 
 # Deliberately broken or foreign plugins for the loader's tests: one module per fixture file.
 file(GLOB ILP_TEST_PLUGINS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/plugin/fixtures/*.cpp")

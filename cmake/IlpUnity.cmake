@@ -1,0 +1,74 @@
+# ilp_unity_by_folder(<target>...): with ILP_UNITY_BUILD on, compiles each target's C++ sources
+# as unity builds, one translation unit per source folder (split into chunks of at most
+# ILP_UNITY_MAX_FILES files). scripts/test.sh and scripts/sanitize.sh turn it on; it stays off by
+# default because an edit then recompiles the file's whole group.
+#
+# Why: most of a file's compile time is the headers (standard library, Eigen, nlohmann/json,
+# doctest, Boost.Program_options): parsing them, then instantiating and optimising the same
+# templates again in every file. A unity TU does that once per group. Measured on the test
+# command (2 cores, GCC 12): see README.md, "Tests".
+#
+# Why by folder rather than CMake's default fixed-size batches over the whole target: a file
+# only ever shares a TU with files of its own folder, so
+#  - a name clash (two anonymous-namespace or static helpers of the same name, or a file-scope
+#    `using namespace` that makes a call ambiguous) can only involve files of one folder, which
+#    usually share one author and one helper header, and
+#  - adding a file elsewhere never moves a file into a new group. (Fixed-size batches follow the
+#    alphabetical order of the whole target, so one new file reshuffles every later batch and can
+#    expose a clash between two files nobody touched.)
+# A clash is a compile error in .../Unity/unity_<folder>_<n>_cxx.cxx naming both files. Fix it by
+# giving the helper a unique name (or moving the shared helper into a header); as a last resort
+# mark the file set_source_files_properties(<file> PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON) with
+# a comment saying why. `cmake -DILP_UNITY_BUILD=ON` reproduces CI's groups locally.
+include_guard(GLOBAL)
+
+option(ILP_UNITY_BUILD "Compile each source folder of a target as one unit (unity build), as scripts/test.sh does" OFF)
+set(ILP_UNITY_MAX_FILES 16 CACHE STRING "Most source files in one unity translation unit")
+
+function(ilp_unity_by_folder)
+  if(NOT ILP_UNITY_BUILD)
+    return()
+  endif()
+  foreach(target IN LISTS ARGN)
+    if(NOT TARGET ${target})
+      continue()
+    endif()
+    get_target_property(sources ${target} SOURCES)
+    get_target_property(source_dir ${target} SOURCE_DIR)
+    # Folder (relative to the project) -> its sources, in sorted order so that groups are stable.
+    set(folders "")
+    foreach(src IN LISTS sources)
+      if(NOT src MATCHES "\\.(cpp|cc|cxx)$")
+        continue()
+      endif()
+      get_filename_component(abs "${src}" ABSOLUTE BASE_DIR "${source_dir}")
+      get_source_file_property(skip "${abs}" TARGET_DIRECTORY ${target} SKIP_UNITY_BUILD_INCLUSION)
+      file(RELATIVE_PATH in_build "${PROJECT_BINARY_DIR}" "${abs}")
+      if(skip OR NOT in_build MATCHES "^\\.\\./")  # skipped, or generated in the build tree
+        continue()
+      endif()
+      file(RELATIVE_PATH rel "${PROJECT_SOURCE_DIR}" "${abs}")
+      get_filename_component(folder "${rel}" DIRECTORY)
+      string(MAKE_C_IDENTIFIER "${folder}" key)
+      list(APPEND folders ${key})
+      list(APPEND files_${key} "${abs}")
+    endforeach()
+    list(REMOVE_DUPLICATES folders)
+    foreach(key IN LISTS folders)
+      list(SORT files_${key})
+      list(LENGTH files_${key} n)
+      # Even chunks: ceil(n / max) groups, file i into group i * groups / n.
+      math(EXPR groups "(${n} + ${ILP_UNITY_MAX_FILES} - 1) / ${ILP_UNITY_MAX_FILES}")
+      set(i 0)
+      foreach(abs IN LISTS files_${key})
+        math(EXPR chunk "${i} * ${groups} / ${n}")
+        set_source_files_properties("${abs}" TARGET_DIRECTORY ${target} PROPERTIES UNITY_GROUP "${key}_${chunk}")
+        math(EXPR i "${i} + 1")
+      endforeach()
+      unset(files_${key})
+    endforeach()
+    # GROUP mode: only sources with a UNITY_GROUP are merged; the rest (generated sources,
+    # skipped files) compile on their own.
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  endforeach()
+endfunction()
