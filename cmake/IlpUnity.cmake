@@ -3,10 +3,13 @@
 # ILP_UNITY_MAX_FILES files). scripts/test.sh and scripts/sanitize.sh turn it on; it stays off by
 # default because an edit then recompiles the file's whole group.
 #
-# Why: most of a file's compile time is the headers (standard library, Eigen, nlohmann/json,
+# Why: much of a file's compile time is the headers (standard library, Eigen, nlohmann/json,
 # doctest, Boost.Program_options): parsing them, then instantiating and optimising the same
 # templates again in every file. A unity TU does that once per group. Measured on the test
-# command (2 cores, GCC 12): see README.md, "Tests".
+# command (2 cores, GCC 12): the figures are in README.md, under the quick start.
+# Precompiled headers do not pay on top of this, so there are none: on the unit tests' second
+# group a PCH of doctest, nlohmann/json, Eigen and the common standard headers left the compile
+# at 14.4 s CPU (14.2 s without) and itself took 6.5 s to build, once per target.
 #
 # Why by folder rather than CMake's default fixed-size batches over the whole target: a file
 # only ever shares a TU with files of its own folder, so

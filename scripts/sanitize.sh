@@ -23,13 +23,15 @@ source scripts/cpu_times.sh
 # they are a third of the compile time.
 # -O1 -g1 (line tables only) as ASan's documentation advises: reports still name file:line, and it
 # compiles in half the time of -O2 -g (measured: refine.cpp 22 s against 52 s CPU).
-# The test driver stays at -O1 too. -O0 for it alone (ILP_TESTS_OPTIMIZATION=-O0) was measured:
-# the build took 100 s CPU less but the tests 110 s more, because libilp.so binds to the
-# driver's copies of inline functions both define (ELF interposition: copy constructors and
-# destructors of ilp types, std::vector members), so unoptimised, instrumented code ran in the
-# solver's inner loops ("continuous search" 3 -> 36 s).
+# The test driver alone at -O0 (ILP_TESTS_OPTIMIZATION; still instrumented, still with line
+# tables): under ASan at -O1 it was most of this build. Measured on fresh clones (CPU s):
+# driver at -O1: build 500, tests 248; at -O0: build 282, tests 345. The tests get slower because
+# libilp.so binds to the driver's copies of the inline functions both define (ELF interposition:
+# copy constructors and destructors of ilp types, std::vector members), so some unoptimised code
+# runs in the solver's loops; the compile saving is twice that. libilp, the CLI and the plugins
+# stay at -O1.
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-    -DILP_SANITIZE=ON -DILP_WERROR=ON -DILP_BUILD_BENCH=OFF -DILP_UNITY_BUILD=ON >/dev/null
+    -DILP_SANITIZE=ON -DILP_WERROR=ON -DILP_BUILD_BENCH=OFF -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-O0 >/dev/null
 cmake --build "$BUILD_DIR" -j"$JOBS"
 cpu_phase "sanitizer build"
 
