@@ -26,10 +26,12 @@ source scripts/cpu_times.sh
 # The test driver alone at -O0 (ILP_TESTS_OPTIMIZATION; still instrumented, still with line
 # tables): under ASan at -O1 it was most of this build. Measured on fresh clones (CPU s):
 # driver at -O1: build 500, tests 248; at -O0: build 282, tests 345. The tests get slower because
-# libilp.so binds to the driver's copies of the inline functions both define (ELF interposition:
-# copy constructors and destructors of ilp types, std::vector members), so some unoptimised code
-# runs in the solver's loops; the compile saving is twice that. libilp, the CLI and the plugins
-# stay at -O1.
+# libilp.so binds to the driver's copies of the template and inline functions both define (ELF
+# interposition; the driver exports them because libilp.so references them): Eigen's matrix
+# product kernels (gebp_kernel, gemm_pack_*, general_matrix_vector_product) among them, so
+# unoptimised code runs in the solver's loops ("continuous search": 15 s CPU; 8 s with the
+# driver built -fvisibility=hidden, not adopted yet, not run through the whole suite). The
+# compile saving is still twice the loss. libilp, the CLI and the plugins stay at -O1.
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
     -DILP_SANITIZE=ON -DILP_WERROR=ON -DILP_BUILD_BENCH=OFF -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-O0 >/dev/null
 cmake --build "$BUILD_DIR" -j"$JOBS"

@@ -26,8 +26,9 @@ ilp_set_warnings(ilp_tests)
 # and plugins it tests keep the build type's flags; the driver's code (assertions, doctest,
 # reference computations, tinygltf's reader) is a third of the build's compile time and little of
 # the suite's run time. GCC takes the last -O, so this overrides CMAKE_CXX_FLAGS_<CONFIG>.
-# Mind that libilp.so binds to the driver's copies of the inline functions both define (ELF
-# interposition), so at -O0 some unoptimised code runs inside the solver: scripts/sanitize.sh
+# Mind that libilp.so binds to the driver's copies of the template and inline functions both
+# define (ELF interposition; Eigen's product kernels among them), so at -O0 some unoptimised code
+# runs inside the solver: scripts/sanitize.sh
 # measured that trade (-O0 there), scripts/test.sh uses -O1.
 set(ILP_TESTS_OPTIMIZATION "" CACHE STRING "Optimisation flag for the test driver only (e.g. -O1); empty: the build type's")
 if(ILP_TESTS_OPTIMIZATION)
