@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "ilp/error.hpp"
+#include "ilp/goal.hpp"
 
 namespace ilp::hostile {
 
@@ -114,6 +115,17 @@ inline void write_room(const TempDir& d) {
             "g walls\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
     d.write("goal.json", R"({"type": "regions", "unit": "lx", "sensors": 40, "seed": 3,
         "regions": [{"name": "floor", "group": "floor", "facing": "up", "target": 100}]})");
+}
+
+// A fresh temporary folder holding the small room of write_room(); sg() names its files.
+struct Room : TempDir {
+    Room() { write_room(*this); }
+    std::string sg() const { return "--scene room.obj --goal goal.json"; }
+};
+
+// The message of Goal::parse on `text` (as file g.json), or "" when it parses.
+inline std::string parse_error(const std::string& text) {
+    return error_of([&] { ilp::Goal::parse(text, "g.json"); });
 }
 
 }  // namespace ilp::hostile

@@ -11,15 +11,6 @@
 
 using namespace ilp::hostile;
 
-namespace {
-
-struct Room : TempDir {
-    Room() { write_room(*this); }
-    std::string sg() const { return "--scene room.obj --goal goal.json"; }
-};
-
-}  // namespace
-
 TEST_CASE("hostile: bad scene and goal files exit 1 with file:line on stderr and write nothing") {
     Room d;
     d.write("cut.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2");

@@ -16,10 +16,6 @@ using namespace ilp::hostile;
 
 namespace {
 
-std::string parse_error(const std::string& text) {
-    return error_of([&] { Goal::parse(text, "g.json"); });
-}
-
 ilp::Scene room() {
     // Floor (material "floor", group "floor") and a ceiling (material "white", group "ceiling").
     return ilp::Scene::from_triangles({{0, 0, 0}, {4, 0, 0}, {4, 0, 4}, {0, 0, 4}, {0, 3, 0}, {4, 3, 0}, {4, 3, 4}, {0, 3, 4}},

@@ -17,17 +17,9 @@ using namespace ilp::hostile;
 
 namespace {
 
-std::string parse_error(const std::string& text) {
-    return error_of([&] { Goal::parse(text, "g.json"); });
-}
-
 std::string nest(size_t depth) {
     return "{\"type\":\"regions\",\"regions\":" + std::string(depth, '[') + std::string(depth, ']') + "}";
 }
-
-struct Room : TempDir {
-    Room() { write_room(*this); }
-};
 
 }  // namespace
 

@@ -19,11 +19,6 @@ using namespace ilp::hostile;
 
 namespace {
 
-struct Room : TempDir {
-    Room() { write_room(*this); }
-    std::string sg() const { return "--scene room.obj --goal goal.json"; }
-};
-
 const std::string kQuick = " --candidates 300 --sensors 20 --min-distance-goal 0.3 --sweeps 1";
 const std::string kFixtures = std::string(" --plugin-path ") + ILP_TEST_PLUGIN_DIR;
 

@@ -16,28 +16,10 @@
 #include "ilp/reachability.hpp"
 #include "ilp/scene.hpp"
 #include "ilp/solver.hpp"
+#include "unit/test_distance.hpp"
 
 using ilp::Vec3;
 
-namespace {
-
-float segment_distance(Vec3 p, Vec3 a, Vec3 b) {
-    Vec3 ab = b - a;
-    float t = std::fmin(1.0f, std::fmax(0.0f, dot(p - a, ab) / dot(ab, ab)));
-    return length(p - (a + ab * t));
-}
-
-float triangle_distance(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
-    Vec3 n = cross(b - a, c - a);
-    float nn = dot(n, n);
-    if (!(nn > 0)) return std::fmin(segment_distance(p, a, b), segment_distance(p, b, c));
-    Vec3 q = p - n * (dot(p - a, n) / nn);
-    float u = dot(cross(c - b, q - b), n) / nn, v = dot(cross(a - c, q - c), n) / nn, w = 1 - u - v;
-    if (u >= 0 && v >= 0 && w >= 0) return length(p - q);
-    return std::fmin(segment_distance(p, a, b), std::fmin(segment_distance(p, b, c), segment_distance(p, c, a)));
-}
-
-}  // namespace
 
 TEST_CASE("shared scenes: every light of every method is admissible") {
     namespace fs = std::filesystem;
@@ -85,7 +67,7 @@ TEST_CASE("shared scenes: every light of every method is admissible") {
                 CHECK(c.admissible(p));
                 float nearest = std::numeric_limits<float>::infinity();
                 for (const ilp::Triangle& t : s.triangles())
-                    nearest = std::fmin(nearest, triangle_distance(p, s.positions()[t.v[0]], s.positions()[t.v[1]],
+                    nearest = std::fmin(nearest, ilp_test::triangle_distance(p, s.positions()[t.v[0]], s.positions()[t.v[1]],
                                                                    s.positions()[t.v[2]]));
                 CHECK(nearest >= co.min_distance_geometry * 0.999f);
                 float goal_d = std::numeric_limits<float>::infinity();

@@ -13,34 +13,14 @@
 #include "ilp/error.hpp"
 #include "ilp/goal.hpp"
 #include "ilp/scene.hpp"
+#include "unit/test_distance.hpp"
 #include "unit/test_goal_builder.inc"
 
 using ilp::Vec3;
 
 namespace {
 
-float segment_distance(Vec3 p, Vec3 a, Vec3 b) {
-    Vec3 ab = b - a;
-    float t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0f, 1.0f);
-    return length(p - (a + ab * t));
-}
-
-// Reference point-triangle distance (plane projection + edges), independent of the library's.
-float triangle_distance(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
-    Vec3 n = cross(b - a, c - a);
-    float nn = dot(n, n);
-    Vec3 q = p - n * (dot(p - a, n) / nn);
-    float u = dot(cross(c - b, q - b), n) / nn, v = dot(cross(a - c, q - c), n) / nn, w = 1 - u - v;
-    if (u >= 0 && v >= 0 && w >= 0) return length(p - q);
-    return std::min({segment_distance(p, a, b), segment_distance(p, b, c), segment_distance(p, c, a)});
-}
-
-float scene_distance(const ilp::Scene& s, Vec3 p) {
-    float best = std::numeric_limits<float>::infinity();
-    for (const auto& t : s.triangles())
-        best = std::min(best, triangle_distance(p, s.positions()[t.v[0]], s.positions()[t.v[1]], s.positions()[t.v[2]]));
-    return best;
-}
+using ilp_test::scene_distance;
 
 // The 4 x 2.5 x 3 room with a closed, floating solid cube (1..2, 0.3..1.3, 1..2), so the floor
 // sensors under it are outside it.

@@ -16,7 +16,7 @@ namespace ilp {
 
 namespace {
 
-std::string fmt(double v) {
+std::string number_text(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", v);
     return buf;
@@ -116,8 +116,8 @@ AdmissibleSpace AdmissibleSpace::build(const Scene& scene, const SensorSet& seed
         h = std::cbrt(vol / double(o.voxel_budget));
         while (count_for(h) > double(o.voxel_budget)) h *= 1.05;
     } else if (count_for(h) > 4.0 * double(o.voxel_budget)) {
-        bad("a voxel size of " + fmt(h) + " gives " + fmt(count_for(h)) + " voxels (budget " +
-            fmt(double(o.voxel_budget)) + "); use a larger voxel size");
+        bad("a voxel size of " + number_text(h) + " gives " + number_text(count_for(h)) + " voxels (budget " +
+            number_text(double(o.voxel_budget)) + "); use a larger voxel size");
     }
     impl->h = float(h);
     for (int a = 0; a < 3; ++a) {
