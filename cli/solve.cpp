@@ -32,30 +32,7 @@ static void record_options(LightDesign& d, const SceneArgs& scene, const GoalArg
     d.options.emplace_back("estimator_options", eopts);
     d.options.emplace_back("candidates", std::to_string(cand.count.value));
     // The placement in force (the goal file's, then the command line's), not only the flags given.
-    if (placement.box) {
-        const Bounds& b = *placement.box;
-        d.options.emplace_back("box", option_number(b.lo.x) + " " + option_number(b.lo.y) + " " + option_number(b.lo.z) +
-                                          " " + option_number(b.hi.x) + " " + option_number(b.hi.y) + " " +
-                                          option_number(b.hi.z));
-    }
-    d.options.emplace_back("min_distance_geometry", option_number(placement.min_distance_geometry));
-    d.options.emplace_back("min_distance_goal", option_number(placement.min_distance_goal));
-    d.options.emplace_back("near_geometry", option_number(placement.near_geometry));
-    auto joined = [](const std::vector<std::string>& v) {
-        std::string r;
-        for (const auto& x : v) r += (r.empty() ? "" : " ") + x;
-        return r;
-    };
-    if (placement.mounting) {
-        const Selector& m = *placement.mounting;
-        if (!m.materials.empty()) d.options.emplace_back("mount_material", joined(m.materials));
-        if (!m.groups.empty()) d.options.emplace_back("mount_group", joined(m.groups));
-        if (!m.facing.empty()) d.options.emplace_back("mount_facing", m.facing);
-        d.options.emplace_back("mount_offset", option_number(placement.mounting_offset));
-    }
-    d.options.emplace_back("allow_outside", placement.space_options.outside_allowed ? "true" : "false");
-    d.options.emplace_back("keep_unreachable", keep ? "true" : "false");
-    d.options.emplace_back("admissible_air", placement.admissible_air ? "true" : "false");
+    for (auto& kv : placement_record(placement, keep)) d.options.push_back(std::move(kv));
 }
 
 static int run_solve(const std::vector<std::string>& args) {

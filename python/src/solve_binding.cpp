@@ -83,24 +83,7 @@ static void record_options(LightDesign& d, const PyScene& scene, int sensors, lo
     d.options.emplace_back("estimator", estimator);
     d.options.emplace_back("estimator_options", joined(estimator_options));
     d.options.emplace_back("candidates", std::to_string(candidates));
-    if (placement.box) {
-        const Bounds& b = *placement.box;
-        d.options.emplace_back("box", number(b.lo.x) + " " + number(b.lo.y) + " " + number(b.lo.z) + " " + number(b.hi.x) +
-                                          " " + number(b.hi.y) + " " + number(b.hi.z));
-    }
-    d.options.emplace_back("min_distance_geometry", number(placement.min_distance_geometry));
-    d.options.emplace_back("min_distance_goal", number(placement.min_distance_goal));
-    d.options.emplace_back("near_geometry", number(placement.near_geometry));
-    if (placement.mounting) {
-        const Selector& m = *placement.mounting;
-        if (!m.materials.empty()) d.options.emplace_back("mount_material", joined(m.materials));
-        if (!m.groups.empty()) d.options.emplace_back("mount_group", joined(m.groups));
-        if (!m.facing.empty()) d.options.emplace_back("mount_facing", m.facing);
-        d.options.emplace_back("mount_offset", number(placement.mounting_offset));
-    }
-    d.options.emplace_back("allow_outside", placement.space_options.outside_allowed ? "true" : "false");
-    d.options.emplace_back("keep_unreachable", keep ? "true" : "false");
-    d.options.emplace_back("admissible_air", placement.admissible_air ? "true" : "false");
+    for (auto& kv : placement_record(placement, keep)) d.options.push_back(std::move(kv));
 }
 
 // The design's illuminance at each sensor: sum over lights of flux x unit-flux irradiance.

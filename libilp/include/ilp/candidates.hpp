@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ilp/admissible_space.hpp"
@@ -38,6 +39,11 @@ struct CandidateOptions {
 // The goal file's placement rules over `options` (each value the placement states replaces the
 // option's; keep_unreachable is the sampler's, see reachability.hpp).
 CandidateOptions apply_placement(CandidateOptions options, const Placement& placement);
+
+// The placement in force as (name, value) pairs for LightDesign::options: box, distances, mount,
+// allow_outside, keep_unreachable, admissible_air (what `ilp render` reads back).
+std::vector<std::pair<std::string, std::string>> placement_record(const CandidateOptions& options,
+                                                                  bool keep_unreachable);
 
 // The admissible space for these candidate options: the options' own space, or one built from
 // the sensors (air outside the building is allowed when the box holds none of the inside).
