@@ -22,7 +22,7 @@ struct CandidateOptions {
     size_t target_count = 20000;     // wanted number of grid cells before filtering
     std::optional<Bounds> box;       // candidate domain; default: scene bounds
     float min_distance_geometry = 0.05f;  // drop cells closer than this to any surface
-    float min_distance_goal = 0.5f;       // drop cells closer than this to any sensor (DESIGN §8)
+    float min_distance_goal = 0.5f;       // drop cells closer than this to any sensor (docs/method-findings.md)
     bool require_visible = true;          // drop cells that see no sensor
     float near_geometry = 0.0f;      // > 0: keep only cells within this distance of geometry
     std::optional<Selector> mounting;     // when set: candidates sit on these surfaces instead

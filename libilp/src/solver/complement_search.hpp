@@ -29,7 +29,7 @@ public:
 
     // The `m` best candidates (best first; ties by index) for `residual` (interleaved
     // I_goal - I_res), skipping the sorted indices in `exclude`. Only the positive part of the
-    // residual counts: a light can only add light (DESIGN §8: 6.4 % vs 11.2 % with the raw
+    // residual counts: a light can only add light (docs/method-findings.md: 6.4 % vs 11.2 % with the raw
     // residual). When nothing is missing anywhere, the goal itself is the query.
     std::vector<uint32_t> query(const std::vector<float>& residual, size_t m,
                                 const std::vector<uint32_t>& exclude) const;

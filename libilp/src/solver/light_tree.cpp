@@ -70,7 +70,7 @@ std::vector<LightConfiguration> build_light_tree(LeastSquaresSystem& system,
         const size_t k = members.size();
         // The closest pair by actual contributions: |a_s c_s - a_t c_t|^2 = sum_c a_sc^2 G_ss +
         // a_tc^2 G_tt - 2 a_sc a_tc G_st. Merging by actual (not unit-flux) contributions keeps
-        // the strong distant lights apart (DESIGN §8: 21 % vs 74 % at the true light count).
+        // the strong distant lights apart (docs/method-findings.md: 21 % vs 74 % at the true light count).
         // Ties go to the lowest candidate pair, whatever the members' order.
         size_t bs = 0, bt = 1;
         double best = std::numeric_limits<double>::infinity();

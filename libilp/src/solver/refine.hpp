@@ -1,7 +1,7 @@
 // The final refinement (paper §3.6): the cut's lights leave the grid. Light by light, a 3-D
 // Nelder-Mead simplex moves one light while the others stay put; the objective is the error
 // of the whole configuration after a nested NNLS on the emittance, with the moving light's
-// contribution re-evaluated through the estimator (exact shadow rays) at every step. DESIGN §8
+// contribution re-evaluated through the estimator (exact shadow rays) at every step. docs/method-findings.md:
 // measured that this carries a 10-light answer from ~6 % to ~1 % in three sweeps. A joint
 // Levenberg-Marquardt polish on all positions and fluxes follows, for lights that compensate
 // each other (where one-light-at-a-time moves crawl).

@@ -1,7 +1,7 @@
 // greedy: forward selection in the spirit of orthogonal matching pursuit, with the non-negative
 // twist the problem needs. Each step adds the candidate whose per-channel-normalised contribution
 // best matches the positive part of the residual (the same findSimilarContribution query the
-// coverage tree uses), then re-fits every presence factor by NNLS. DESIGN §8 measured this at
+// coverage tree uses), then re-fits every presence factor by NNLS. docs/method-findings.md: measured at
 // 20.5 % with 10 lights on an apartment where the coverage tree reached 6.4 %: a greedy choice is
 // never revisited, so an early light placed to serve two rooms through a door stays.
 #include <algorithm>
