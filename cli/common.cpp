@@ -273,4 +273,18 @@ void record_reachability(LightDesign& design, const ReachableSensors& reach) {
     }
 }
 
+void parse_picture_size(const std::string& text, const std::string& option, int& w, int& h) {
+    const size_t x = text.find_first_of("xX");
+    try {
+        if (x == std::string::npos) throw std::invalid_argument(text);
+        size_t a = 0, b = 0;
+        w = std::stoi(text.substr(0, x), &a);
+        h = std::stoi(text.substr(x + 1), &b);
+        if (a != x || b != text.size() - x - 1 || w <= 0 || h <= 0 || w > 16384 || h > 16384)
+            throw std::invalid_argument(text);
+    } catch (const std::exception&) {
+        throw UsageError(option + " must be WIDTHxHEIGHT with each between 1 and 16384, e.g. 640x480 (got '" + text + "')");
+    }
+}
+
 }  // namespace ilp::cli

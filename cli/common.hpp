@@ -92,6 +92,9 @@ size_t memory_budget_bytes(double gib);
 // A number as the design's options record it: enough digits to read back the same float.
 std::string option_number(double v);
 
+// "WIDTHxHEIGHT" (each 1..16384) into w and h; a UsageError naming `option` otherwise.
+void parse_picture_size(const std::string& text, const std::string& option, int& w, int& h);
+
 // A progress bar on stderr (redrawn in place on a terminal, a line per 10% otherwise).
 Progress progress_bar();
 

@@ -18,20 +18,6 @@
 
 namespace ilp::cli {
 
-static void parse_size(const std::string& text, int& w, int& h) {
-    const size_t x = text.find_first_of("xX");
-    try {
-        if (x == std::string::npos) throw std::invalid_argument(text);
-        size_t a = 0, b = 0;
-        w = std::stoi(text.substr(0, x), &a);
-        h = std::stoi(text.substr(x + 1), &b);
-        if (a != x || b != text.size() - x - 1 || w <= 0 || h <= 0 || w > 16384 || h > 16384)
-            throw std::invalid_argument(text);
-    } catch (const std::exception&) {
-        throw UsageError("--size must be WIDTHxHEIGHT with each between 1 and 16384, e.g. 640x480 (got '" + text + "')");
-    }
-}
-
 static const std::string* recorded(const LightDesign& d, const std::string& key) {
     for (const auto& kv : d.options)
         if (kv.first == key) return &kv.second;
@@ -144,7 +130,7 @@ static int run_render(const std::vector<std::string>& args) {
                                                 keep_unreachable(cand_args, goal));
     const SensorSet& sensors = reach.sensors;
 
-    parse_size(size_text, o.width, o.height);
+    parse_picture_size(size_text, "--size", o.width, o.height);
     if (!camera_text.empty()) {
         try {
             o.camera = parse_camera(camera_text, scene, o.width, o.height, "--camera");

@@ -14,6 +14,7 @@
 #include "common.hpp"
 #include "ilp/contribution.hpp"
 #include "ilp/design_outputs.hpp"
+#include "ilp/error.hpp"
 #include "ilp/gi_stage.hpp"
 #include "ilp/report.hpp"
 #include "ilp/output.hpp"
@@ -54,7 +55,8 @@ static int run_solve(const std::vector<std::string>& args) {
     CandidateArgs cand_args;
     SolveOptions o;
     std::string out_path;
-    std::string render_dir;
+    std::string render_dir, render_size = "640x480";
+    int render_plan_width = 800;
     double memory_budget_gib = 8.0;
     bool no_refine = false;
     std::string gi_mode = "auto";
@@ -98,6 +100,8 @@ static int run_solve(const std::vector<std::string>& args) {
         ("hld-weak-threshold", po::value(&o.hld_weak_threshold)->default_value(o.hld_weak_threshold, "0.05"), "hld: prune a sampled light delivering less than this fraction of its level's total (Lin et al.: 0.01-0.05)")
         ("memory-budget", po::value(&memory_budget_gib)->default_value(8.0, "8"), "refuse a contribution matrix larger than this many GiB")
         ("render", po::value(&render_dir), "also write pictures, plots, glTF, report and sensor clouds into this folder (replaced as a whole)")
+        ("render-size", po::value(&render_size)->default_value(render_size), "--render: perspective picture size WxH")
+        ("render-plan-width", po::value(&render_plan_width)->default_value(render_plan_width), "--render: plan picture width (height follows the floor plan)")
         ("record-cuts", po::bool_switch(&record_cuts), "also write every cut's lights into the result (large: grows with the square of the light count)")
         ("out", po::value(&out_path), "write the design as JSON here (atomically; never over an input)");
     auto vm = parse_command_line(args, desc,
@@ -145,28 +149,18 @@ static int run_solve(const std::vector<std::string>& args) {
     // --out inside the --render folder: the design becomes one of the folder's files, written
     // with the rest of the run (the folder is replaced as a whole, so a design written beside
     // it first would be lost).
-    namespace fs = std::filesystem;
     std::string design_in_render;  // file name inside render_dir, or empty
     if (!out_path.empty() && !render_dir.empty()) {
-        std::error_code ec;
-        const fs::path out_abs = fs::weakly_canonical(fs::absolute(out_path, ec), ec);
-        fs::path render_abs = fs::weakly_canonical(fs::absolute(render_dir, ec), ec).lexically_normal();
-        if (!render_abs.has_filename()) render_abs = render_abs.parent_path();
-        if (out_abs == render_abs) {
-            throw UsageError("--out " + out_path + " names the --render folder itself: give the design a file name, e.g. " +
-                             (fs::path(render_dir) / "result.json").string());
-        } else if (out_abs.parent_path() == render_abs) {
-            design_in_render = out_abs.filename().string();
-        } else {
-            auto r = render_abs.begin();
-            auto p = out_abs.begin();
-            for (; r != render_abs.end() && p != out_abs.end() && *r == *p; ++r, ++p) {}
-            if (r == render_abs.end() || (r->empty() && std::next(r) == render_abs.end()))
-                throw UsageError("--out " + out_path + " lies in a subfolder of the --render folder " + render_dir +
-                                 ", which a render replaces as a whole: write the design beside it or directly in it");
+        try {
+            design_in_render = design_file_in_outputs(out_path, render_dir, "--out", "--render folder");
+        } catch (const Error& e) {
+            throw UsageError(e.what());
         }
     }
     DesignOutputOptions render_options;
+    parse_picture_size(render_size, "--render-size", render_options.width, render_options.height);
+    if (render_plan_width <= 0 || render_plan_width > 16384) throw UsageError("--render-plan-width must be between 1 and 16384");
+    render_options.plan_width = render_plan_width;
     if (!render_dir.empty()) {
         render_options.protected_inputs = inputs;
         if (!design_in_render.empty()) render_options.extra_files.push_back({design_in_render, ""});

@@ -19,12 +19,8 @@
 # run inside it. Measured on a fresh clone (CPU s): the earlier instrumented driver cost 110 s of
 # compile and made the suite's run slower.
 #
-# Tests whose name mentions OpenCL are excluded: PoCL compiles kernels with its bundled LLVM at
-# run time, which under ASan costs minutes per kernel build and reports allocations inside
-# libLLVM/libpocl that we cannot fix; the OpenCL plugin's host code is still built with the
-# sanitizers, and its own conformance job runs without them. Set ILP_SANITIZE_OPENCL=1 to
-# include them anyway. The Python and Blender tests are excluded too: an instrumented extension
-# cannot load into the uninstrumented interpreters (they run in the normal build).
+# The tests that cannot run instrumented (Python, Blender, OpenCL) are left out here; the list and
+# why is in scripts/test_split.sh, and scripts/test.sh runs them against the Release build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -33,6 +29,7 @@ DRIVER_BUILD=${DRIVER_BUILD:-build-test}
 JOBS=${JOBS:-$(nproc)}
 
 source scripts/cpu_times.sh
+source scripts/test_split.sh
 if [[ ! -x "$DRIVER_BUILD/bin/ilp_tests" ]]; then
     BUILD_DIR="$DRIVER_BUILD" bash scripts/build.sh -DILP_WERROR=ON -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-O1
 fi
@@ -68,14 +65,12 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:dete
 export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 
-exclude='python\.pytest|blender\.'
-if [[ "${ILP_SANITIZE_OPENCL:-0}" != 1 ]]; then exclude="$exclude|opencl"; fi
 cd "$DRIVER_BUILD"
 status=0
 # Only the test run gets the preload: this script's own tools (awk, mktemp) are no ASan programs.
 LD_PRELOAD="$preload" LD_LIBRARY_PATH="$BUILD_DIR/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" \
     ILP_TEST_CLI="$BUILD_DIR/bin/ilp" ILP_TEST_PLUGINS="$BUILD_DIR/lib/ilp/plugins" ILP_TEST_SANITIZED=1 \
-    ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$exclude" "$@" || status=$?
+    ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_uninstrumented_tests" "$@" || status=$?
 cpu_phase "sanitizer tests"
 cpu_report "sanitize ($BUILD_DIR)"
 exit $status

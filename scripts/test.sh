@@ -1,8 +1,17 @@
 #!/usr/bin/env bash
-# Quick start, command 2 (and CI): install dependencies, build with warnings as errors, run
-# every test, check the installed SDK, then run the whole suite again against libilp, the CLI and
-# the plugins built with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh: the
-# same test driver, so the suite compiles once; ILP_SKIP_SANITIZE=1 skips that part locally).
+# Quick start, command 2 (and CI): install dependencies, build with warnings as errors, check the
+# installed SDK, and run every test once:
+#  - the C++ suite against libilp, the CLI and the plugins built with AddressSanitizer +
+#    UndefinedBehaviorSanitizer (scripts/sanitize.sh: the Release build's test driver, pointed at
+#    the instrumented binaries, so the suite compiles once);
+#  - the tests that cannot run instrumented (Python, Blender, OpenCL; scripts/test_split.sh says
+#    why) against the Release build, which is also what check-install installs.
+# ILP_SKIP_SANITIZE=1 runs the whole suite against the Release build instead (quicker locally).
+#
+# Why each test once, not the whole suite twice: the two runs found the same failures, and the
+# instrumented one finds more (memory and undefined-behaviour errors), while the second run
+# doubled the command's cost. The Release build is still compiled with -Werror and is what the
+# quick start, the Python and Blender tests, the OpenCL conformance and check-install use.
 #
 # Both builds are unity builds (ILP_UNITY_BUILD, see cmake/IlpUnity.cmake): compiling is most of
 # this script's CPU time, and most of a file's compile time is the headers it shares with its
@@ -12,22 +21,28 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 source scripts/cpu_times.sh
+source scripts/test_split.sh
 
 bash scripts/install-deps.sh
 # The test driver at -O1: it is a third of the compile and little of the run time; libilp, the
 # CLI and the plugins stay Release (-O3), as users build them. See tests/CMakeLists.txt.
-BUILD_DIR=${BUILD_DIR:-build-test} bash scripts/build.sh -DILP_WERROR=ON -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-O1
+build_dir="${BUILD_DIR:-build-test}"
+BUILD_DIR="$build_dir" bash scripts/build.sh -DILP_WERROR=ON -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-O1
 cpu_phase "build (Release)"
-cd "${BUILD_DIR:-build-test}"
-ctest --output-on-failure -j"$(nproc)" --timeout 600
-cpu_phase "tests"
-bash "$OLDPWD/scripts/check-install.sh" "$PWD"  # install, build examples/ from the prefix, run them
+status=0
+if [[ "${ILP_SKIP_SANITIZE:-0}" == 1 ]]; then
+    (cd "$build_dir" && ctest --output-on-failure -j"$(nproc)" --timeout 600) || status=$?
+    cpu_phase "tests (Release, all)"
+else
+    (cd "$build_dir" && ctest --output-on-failure -j"$(nproc)" --timeout 600 -R "$ilp_uninstrumented_tests") || status=$?
+    cpu_phase "tests (Release: Python, Blender, OpenCL)"
+fi
+bash scripts/check-install.sh "$(cd "$build_dir" && pwd)"  # install, build examples/ from the prefix, run them
 cpu_phase "check-install"
-cd "$OLDPWD"
 if [[ "${ILP_SKIP_SANITIZE:-0}" != 1 ]]; then
     # The driver's folder first: in `A=x B="${A}" cmd` bash already expands B with A=x.
-    driver_build="${BUILD_DIR:-build-test}"
-    BUILD_DIR=build-asan DRIVER_BUILD="$driver_build" bash scripts/sanitize.sh
+    BUILD_DIR=build-asan DRIVER_BUILD="$build_dir" bash scripts/sanitize.sh || status=$?
     cpu_phase "sanitizer build + tests"
 fi
 cpu_report test.sh
+exit $status

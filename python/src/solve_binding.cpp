@@ -228,24 +228,12 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
     if (!scene.path.empty()) inputs.push_back(scene.path);
     if (!goal_in.path.empty()) inputs.push_back(goal_in.path);
     for (const auto& f : scene.scene->input_files()) inputs.push_back(f);
-    namespace fs = std::filesystem;
-    std::string design_in_render;
+    std::string design_in_render;  // file name inside render_dir, or empty
     if (!out_path.empty() && !render_dir.empty()) {
-        std::error_code ec;
-        const fs::path out_abs = fs::weakly_canonical(fs::absolute(out_path, ec), ec);
-        fs::path render_abs = fs::weakly_canonical(fs::absolute(render_dir, ec), ec).lexically_normal();
-        if (!render_abs.has_filename()) render_abs = render_abs.parent_path();
-        if (out_abs == render_abs) {
-            throw py::value_error("out " + out_path + " names the render folder itself: give the design a file name");
-        } else if (out_abs.parent_path() == render_abs) {
-            design_in_render = out_abs.filename().string();
-        } else {
-            auto r = render_abs.begin();
-            auto p = out_abs.begin();
-            for (; r != render_abs.end() && p != out_abs.end() && *r == *p; ++r, ++p) {}
-            if (r == render_abs.end() || (r->empty() && std::next(r) == render_abs.end()))
-                throw py::value_error("out " + out_path + " lies in a subfolder of the render folder " + render_dir +
-                                      ", which a render replaces as a whole");
+        try {
+            design_in_render = design_file_in_outputs(out_path, render_dir, "out", "render folder");
+        } catch (const Error& e) {
+            throw py::value_error(e.what());
         }
     }
     DesignOutputOptions render_options;

@@ -118,7 +118,9 @@ TEST_CASE("cli: the demo brief puts every light on a ceiling and furniture cavit
     // The furnished flat (floors under open-bottomed furniture): the cavities' share is reported
     // per region and drawn; the lights still all on the ceilings.
     const std::string render = dir + "/furnished";
-    REQUIRE(run("apartment-furnished.obj", dir + "/furnished.json", "--candidates 3000 --render " + render) == 0);
+    // No refinement here and below (the first run refined on the mount); thumbnail pictures.
+    REQUIRE(run("apartment-furnished.obj", dir + "/furnished.json",
+                "--candidates 3000 --no-refine --render-size 80x60 --render-plan-width 96 --render " + render) == 0);
     const auto f = read_json(dir + "/furnished.json");
     for (const auto& l : f["lights"]) CHECK(std::fabs(l["position"][1].get<double>() - 2.55) <= 1e-3);
     // The bedroom (regions[2]): bed 2.0 x 2.25 m and wardrobe 0.8 x 1.55 m of a 4.35 x 3.35 m floor.
@@ -133,7 +135,7 @@ TEST_CASE("cli: the demo brief puts every light on a ceiling and furniture cavit
     CHECK(fs::exists(render + "/plan_reachable.png"));
 
     // --no-mount frees the lights: then they are no longer all on the ceiling.
-    REQUIRE(run("apartment.obj", dir + "/free.json", "--no-mount --candidates 3000") == 0);
+    REQUIRE(run("apartment.obj", dir + "/free.json", "--no-mount --candidates 3000 --no-refine") == 0);
     const auto g = read_json(dir + "/free.json");
     size_t off_ceiling = 0;
     for (const auto& l : g["lights"]) off_ceiling += std::fabs(l["position"][1].get<double>() - 2.55) > 1e-3;
@@ -157,7 +159,7 @@ TEST_CASE("cli: a luminaire brief gives rated lights with watts, a schedule, spo
     const std::string out = dir + "/render/result.json";
     const std::string cmd = std::string(ILP_CLI_PATH) + " solve --scene " + demo("apartment.obj") + " --goal " + goal +
                             " --candidates 2000 --gi-samples 256 --gi-light-paths 256 --out " + out + " --render " + dir +
-                            "/render > " + dir +
+                            "/render --render-size 80x60 --render-plan-width 96 > " + dir +
                             "/solve.out 2> " + dir + "/solve.err";
     int rc = std::system(cmd.c_str());
     REQUIRE(WIFEXITED(rc));
@@ -203,7 +205,7 @@ TEST_CASE("cli: a luminaire brief gives rated lights with watts, a schedule, spo
     }
     // ilp render --design re-evaluates the lights through their profiles: the same error.
     const std::string render = std::string(ILP_CLI_PATH) + " render --scene " + demo("apartment.obj") + " --goal " +
-                               goal + " --design " + out + " --out " + dir + "/again > " + dir + "/render.out 2> " +
+                               goal + " --design " + out + " --size 80x60 --plan-width 96 --out " + dir + "/again > " + dir + "/render.out 2> " +
                                dir + "/render.err";
     rc = std::system(render.c_str());
     REQUIRE(WIFEXITED(rc));

@@ -20,6 +20,8 @@ using namespace ilp::hostile;
 namespace {
 
 const std::string kQuick = " --candidates 300 --sensors 20 --min-distance-goal 0.3 --sweeps 1";
+// Pictures of a solve --render at thumbnail size: these tests check the folder, not the pictures.
+const std::string kThumbs = " --render-size 32x24 --render-plan-width 32";
 const std::string kFixtures = std::string(" --plugin-path ") + ILP_TEST_PLUGIN_DIR;
 
 }  // namespace
@@ -94,7 +96,7 @@ TEST_CASE("hostile: an unwritable output folder is found before the solve") {
 TEST_CASE("hostile: a render folder is written as one unit and never mixes two runs") {
     Room d;
     // --out inside the render folder: the design is one of the run's files, kept by the render.
-    CliResult r = run_cli(d.path, "solve " + d.sg() + kQuick + " --out R/result.json --render R");
+    CliResult r = run_cli(d.path, "solve " + d.sg() + kQuick + kThumbs + " --out R/result.json --render R");
     REQUIRE(r.status == 0);
     CHECK(fs::exists(d.file("R/result.json")));
     CHECK(fs::exists(d.file("R/report.json")));
@@ -139,31 +141,31 @@ TEST_CASE("hostile: a render never deletes a folder it did not write, and cleans
     Room d;
     fs::create_directories(d.file("mine"));
     d.write("mine/notes.txt", "my notes\n");
-    CliResult r = run_cli(d.path, "solve " + d.sg() + kQuick + " --render mine");
+    CliResult r = run_cli(d.path, "solve " + d.sg() + kQuick + kThumbs + " --render mine");
     CHECK(r.status == 1);
     CHECK(has(r.err, "mine: the folder holds files that no ilp run wrote (it has no .ilp-output marker)"));
     CHECK(!has(r.err, "candidates (cell"));
     CHECK(slurp(d.file("mine/notes.txt")) == "my notes\n");
     // A folder holding an input is refused too (replacing it would delete the scene).
-    r = run_cli(d.path, "solve " + d.sg() + kQuick + " --render .");
+    r = run_cli(d.path, "solve " + d.sg() + kQuick + kThumbs + " --render .");
     CHECK(r.status == 1);
     CHECK(has(r.err, "an input of this run; the output folder is replaced as a whole"));
     // The current folder itself (empty or not) is never replaced under the user's shell.
     fs::create_directories(d.file("empty"));
-    r = run_cli(d.file("empty"), "solve --scene ../room.obj --goal ../goal.json" + kQuick + " --render .");
+    r = run_cli(d.file("empty"), "solve --scene ../room.obj --goal ../goal.json" + kQuick + kThumbs + " --render .");
     CHECK(r.status == 1);
     CHECK(has(r.err, ".: is the current folder or holds it"));
     fs::remove(d.file("empty"));
     // Leftovers of a killed run (a process id that no longer runs) are removed by the next run.
     fs::create_directories(d.file(".R.ilp-staging.999999999.abcdef"));
     d.write(".r.json.tmp.999999999.abcdef", "half a design");
-    r = run_cli(d.path, "solve " + d.sg() + kQuick + " --render R --out r.json");
+    r = run_cli(d.path, "solve " + d.sg() + kQuick + kThumbs + " --render R --out r.json");
     REQUIRE(r.status == 0);
     std::vector<std::string> expected = {"R", "goal.json", "mine", "r.json", "room.mtl", "room.obj"};
     CHECK(d.entries() == expected);
     // A file added to a previous run's folder is not deleted with it.
     d.write("R/notes.txt", "added later\n");
-    r = run_cli(d.path, "solve " + d.sg() + kQuick + " --render R");
+    r = run_cli(d.path, "solve " + d.sg() + kQuick + kThumbs + " --render R");
     CHECK(r.status == 1);
     CHECK(has(r.err, "R: holds 'notes.txt', which no ilp run wrote there"));
     CHECK(slurp(d.file("R/notes.txt")) == "added later\n");

@@ -217,7 +217,7 @@ def test_gil_released_while_solving():
     V, T, M, albedos, names = room(width=12, depth=9, height=3, n=12)
     scene = ilp.Scene.from_arrays(V, T, M, albedos, names)
     box = {}
-    worker = threading.Thread(target=lambda: box.setdefault("r", ilp.solve(scene, ROOM_GOAL, candidates=20000)))
+    worker = threading.Thread(target=lambda: box.setdefault("r", ilp.solve(scene, ROOM_GOAL, candidates=6000)))
     ticks = 0
     t0 = time.monotonic()
     worker.start()
@@ -287,9 +287,9 @@ def test_callback_exception_propagates(room_scene):
     with pytest.raises(ZeroDivisionError):
         ilp.solve(room_scene, ROOM_GOAL, candidates=3000, progress=lambda s, f: Undecided())
     # Any truthy answer goes on.
-    assert ilp.solve(room_scene, ROOM_GOAL, candidates=3000, progress=lambda s, f: "yes").error < 15
+    assert ilp.solve(room_scene, ROOM_GOAL, candidates=1000, progress=lambda s, f: "yes").error < 15
     # The module is usable afterwards.
-    assert len(ilp.solve(room_scene, ROOM_GOAL, candidates=3000).positions) >= 1
+    assert len(ilp.solve(room_scene, ROOM_GOAL, candidates=1000).positions) >= 1
 
 
 def test_bound_eps_improv_follows_the_library(room_scene):
@@ -306,4 +306,5 @@ def test_defaults_are_the_libraries(room_scene):
     # Options not given take SolveOptions' defaults, recorded by the solver like the CLI's.
     r = ilp.solve(room_scene, ROOM_GOAL, candidates=2000)
     assert r.design["options"]["candidates"] == "2000"
-    assert ilp.solve(room_scene, ROOM_GOAL).design["options"]["candidates"] == "20000"
+    # (without refinement, which the default grid's size does not change)
+    assert ilp.solve(room_scene, ROOM_GOAL, refine=False).design["options"]["candidates"] == "20000"

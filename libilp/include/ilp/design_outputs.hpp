@@ -67,4 +67,13 @@ DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, c
 // extra file names), so that a caller can make them before a long solve.
 void check_design_outputs(const std::string& dir, const DesignOutputOptions& options = {});
 
+// Where a design file `out` lies relative to the output folder `dir`: its file name when it lies
+// directly in the folder (the caller then writes it as one of the folder's extra_files, with the
+// rest of the run, since the folder is replaced as a whole), empty when it lies outside. Throws
+// ilp::Error when `out` names the folder itself or lies in one of its subfolders. The labels name
+// the two paths in the message as the caller's user knows them (e.g. "--out", "--render folder").
+std::string design_file_in_outputs(const std::string& out, const std::string& dir,
+                                   const std::string& out_label = "design file",
+                                   const std::string& dir_label = "output folder");
+
 }  // namespace ilp

@@ -58,6 +58,26 @@ void check_design_outputs(const std::string& dir, const DesignOutputOptions& o) 
     }
 }
 
+std::string design_file_in_outputs(const std::string& out, const std::string& dir, const std::string& out_label,
+                                   const std::string& dir_label) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path out_abs = fs::weakly_canonical(fs::absolute(out, ec), ec);
+    fs::path dir_abs = fs::weakly_canonical(fs::absolute(dir, ec), ec).lexically_normal();
+    if (!dir_abs.has_filename()) dir_abs = dir_abs.parent_path();
+    if (out_abs == dir_abs)
+        throw Error(out_label + " " + out + " names the " + dir_label + " itself: give the design a file name, e.g. " +
+                    (fs::path(dir) / "result.json").string());
+    if (out_abs.parent_path() == dir_abs) return out_abs.filename().string();
+    auto d = dir_abs.begin();
+    auto p = out_abs.begin();
+    for (; d != dir_abs.end() && p != out_abs.end() && *d == *p; ++d, ++p) {}
+    if (d == dir_abs.end() || (d->empty() && std::next(d) == dir_abs.end()))
+        throw Error(out_label + " " + out + " lies in a subfolder of the " + dir_label + " " + dir +
+                    ", which a render replaces as a whole: write the design beside it or directly in it");
+    return {};
+}
+
 DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, const Goal& goal,
                                    const SensorSet& sensors, const LightDesign& design_in,
                                    RadianceEstimator& estimator, const DesignOutputOptions& o) {
