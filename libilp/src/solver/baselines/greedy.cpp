@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "ilp/error.hpp"
 #include "solver/baselines/baselines.hpp"
@@ -32,6 +33,29 @@ double greedy_bound_error(LeastSquaresSystem& system, const Progress& progress) 
         wy += double(w[k]) * double(y[k]) * double(y[k]);
     }
     return wy > 0 ? 100.0 * std::sqrt(wd / wy) : 0.0;
+}
+
+// One forward step: the candidate outside `exclude` (sorted) whose contribution best matches the
+// positive part of the residual, added to `current`'s lights and every presence factor re-fitted.
+// `lights` gets the lights tried (current's and the pick). Nothing when no candidate is left.
+std::optional<LightConfiguration> greedy_step(LeastSquaresSystem& system, ComplementSearch& search,
+                                              const LightConfiguration& current, const std::vector<uint32_t>& exclude,
+                                              std::vector<uint32_t>& lights) {
+    const std::vector<float> residual =
+        current.lights.empty() ? system.target() : system.residual(current.lights, current.a);
+    const std::vector<uint32_t> pick = search.query(residual, 1, exclude);
+    if (pick.empty()) return std::nullopt;
+    lights = current.lights;
+    lights.push_back(pick[0]);
+    return fit_configuration(system, lights, &current);
+}
+
+void record_greedy_cut(LightDesign& design, const CandidateSet& candidates, const LightConfiguration& c) {
+    CutRecord record;
+    record.light_count = c.lights.size();
+    record.tree_error = c.error;
+    record.lights = lights_of(candidates, c);
+    design.cuts.push_back(std::move(record));
 }
 
 LightDesign greedy_design(const std::string& method, bool refine, const SensorSet& sensors,
@@ -68,13 +92,10 @@ LightDesign greedy_design(const std::string& method, bool refine, const SensorSe
             exclude.insert(exclude.end(), rejected.begin(), rejected.end());
             std::sort(exclude.begin(), exclude.end());
             if (exclude.size() >= candidates.size()) break;
-            const std::vector<float> residual =
-                current.lights.empty() ? system.target() : system.residual(current.lights, current.a);
-            const std::vector<uint32_t> pick = search.query(residual, 1, exclude);
-            if (pick.empty()) break;
-            std::vector<uint32_t> lights = current.lights;
-            lights.push_back(pick[0]);
-            LightConfiguration next = fit_configuration(system, lights, &current);
+            std::vector<uint32_t> lights;
+            std::optional<LightConfiguration> step = greedy_step(system, search, current, exclude, lights);
+            if (!step) break;
+            LightConfiguration next = std::move(*step);
             for (size_t n = next.lights.size(); !next.lights.empty();) {  // re-fits can zero another light
                 next = drop_negligible(system, next);
                 if (next.lights.size() == n) break;
@@ -86,11 +107,7 @@ LightDesign greedy_design(const std::string& method, bool refine, const SensorSe
             for (uint32_t j : lights)
                 if (std::find(next.lights.begin(), next.lights.end(), j) == next.lights.end()) rejected.push_back(j);
             if (next.lights == current.lights) continue;
-            CutRecord record;
-            record.light_count = next.lights.size();
-            record.tree_error = next.error;
-            record.lights = lights_of(candidates, next);
-            design.cuts.push_back(std::move(record));
+            record_greedy_cut(design, candidates, next);
             current = std::move(next);
             progress.report("greedy", double(current.lights.size()) / double(k));
         }
@@ -110,21 +127,11 @@ LightDesign greedy_design(const std::string& method, bool refine, const SensorSe
             progress.check();
             std::vector<uint32_t> exclude = current.lights;
             std::sort(exclude.begin(), exclude.end());
-            const std::vector<float> residual =
-                current.lights.empty() ? system.target() : system.residual(current.lights, current.a);
-            const std::vector<uint32_t> pick = search.query(residual, 1, exclude);
-            if (pick.empty()) break;
-            std::vector<uint32_t> lights = current.lights;
-            lights.push_back(pick[0]);
-            LightConfiguration next = fit_configuration(system, lights, &current);
-
-            CutRecord record;
-            record.light_count = next.lights.size();
-            record.tree_error = next.error;
-            record.lights = lights_of(candidates, next);
-            design.cuts.push_back(std::move(record));
-
-            current = std::move(next);
+            std::vector<uint32_t> lights;
+            std::optional<LightConfiguration> step = greedy_step(system, search, current, exclude, lights);
+            if (!step) break;
+            record_greedy_cut(design, candidates, *step);
+            current = std::move(*step);
             progress.report("greedy", double(current.lights.size()) / double(cap));
             // k = 1 is always taken (like the coverage solver's first optimised cut).
             if (best.lights.empty() || improves_enough(best.error, current.error, options.eps_improv)) {
