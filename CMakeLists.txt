@@ -135,7 +135,7 @@ endif()
 
 # Unity builds (ILP_UNITY_BUILD, cmake/IlpUnity.cmake) for the targets with many sources; each
 # bench program and test-fixture plugin is a single file already.
-ilp_unity_by_folder(ilp ilp_cli ilp_tests estimator_pathtrace estimator_opencl)
+ilp_unity_by_folder(ilp_objects ilp_cli ilp_tests ilp_tests_internal estimator_pathtrace estimator_opencl)
 # The Python module: seven binding files that each parse pybind11's headers (12 s CPU apiece).
 if(TARGET ilp_python)
   ilp_unity_by_folder(ilp_python)

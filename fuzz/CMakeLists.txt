@@ -29,7 +29,14 @@ add_library(ilp_fuzz_readers STATIC ${ILP_FUZZ_SCENE_SOURCES} ${ILP_FUZZ_PHOTOME
   "${ILP_ROOT}/libilp/src/core/input_file.cpp"
   "${ILP_ROOT}/libilp/src/output/design_json.cpp"
   "${ILP_ROOT}/libilp/src/output/atomic_file.cpp")
-target_include_directories(ilp_fuzz_readers PUBLIC "${ILP_ROOT}/libilp/include" "${ILP_ROOT}/libilp/src")
+# The public headers include the generated ilp/export.hpp (libilp/CMakeLists.txt): here the
+# readers are a static library, so ILP_API is empty (ILP_STATIC_DEFINE).
+include(GenerateExportHeader)
+generate_export_header(ilp_fuzz_readers BASE_NAME ILP EXPORT_MACRO_NAME ILP_API
+  EXPORT_FILE_NAME "${CMAKE_CURRENT_BINARY_DIR}/include/ilp/export.hpp")
+target_compile_definitions(ilp_fuzz_readers PUBLIC ILP_STATIC_DEFINE)
+target_include_directories(ilp_fuzz_readers PUBLIC "${ILP_ROOT}/libilp/include" "${ILP_ROOT}/libilp/src"
+  "${CMAKE_CURRENT_BINARY_DIR}/include")
 target_link_libraries(ilp_fuzz_readers PUBLIC OpenMeshCore nlohmann_json::nlohmann_json)
 
 foreach(target fuzz_goal fuzz_obj fuzz_ply fuzz_nesting fuzz_photometry)

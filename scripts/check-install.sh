@@ -52,7 +52,8 @@ for d in lib lib64 "lib/$(gcc -print-multiarch 2>/dev/null || true)"; do
 done
 [[ -n "$libdir" ]] || fail "no libilp.so under $prefix"
 for f in bin/ilp "$libdir/libilp.so" include/ilp/ilp.hpp include/ilp/plugin.hpp \
-         include/ilp/plugin_abi.h include/ilp/conformance.hpp \
+         include/ilp/plugin_abi.h include/ilp/conformance.hpp include/ilp/export.hpp \
+         include/ilp/version.hpp \
          "$libdir/cmake/ilp/ilpConfig.cmake" "$libdir/cmake/ilp/ilpConfigVersion.cmake" \
          "$libdir/cmake/ilp/ilpTargets.cmake" "$libdir/cmake/ilp/IlpPlugin.cmake" \
          "$libdir/pkgconfig/ilp.pc"; do
@@ -61,6 +62,13 @@ done
 soname=$(readelf -d "$prefix/$libdir/libilp.so" | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/p')
 [[ -n "$soname" && -e "$prefix/$libdir/$soname" ]] || fail "libilp.so has no soname file ($soname)"
 pass "layout: $libdir/libilp.so -> $soname, headers, CMake package, ilp.pc"
+# The generated headers: the version is project()'s, the same the CLI prints below.
+grep -q "^#define ILP_VERSION_STRING \"[0-9][0-9.]*\"" "$prefix/include/ilp/version.hpp" \
+  || fail "include/ilp/version.hpp has no generated ILP_VERSION_STRING"
+grep -q "define ILP_API __attribute__((visibility(\"default\")))" "$prefix/include/ilp/export.hpp" \
+  || fail "include/ilp/export.hpp does not define ILP_API as an export"
+run exports bash "$src/tests/package/check_exports.sh" "$prefix/$libdir/$soname" "$prefix/include/ilp"
+pass "generated ilp/version.hpp and ilp/export.hpp installed; $(tail -1 "$log/exports.log" | sed 's#.*: ##')"
 plugins=("$prefix/$libdir/ilp/plugins/"*.so)
 [[ -e "${plugins[0]}" ]] || fail "no plugins installed in $libdir/ilp/plugins"
 pass "plugins installed: $(cd "$prefix/$libdir/ilp/plugins" && echo *.so)"

@@ -3,29 +3,45 @@ find_package(doctest REQUIRED)
 include(doctest)
 file(GLOB_RECURSE ILP_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp")
 list(FILTER ILP_TEST_SOURCES EXCLUDE REGEX "/fixtures/")
-add_executable(ilp_tests ${ILP_TEST_SOURCES})
+list(FILTER ILP_TEST_SOURCES EXCLUDE REGEX "/unit/main\\.cpp$")
+
+# Two drivers. ilp_tests links libilp.so and sees its public headers only, as a host does, so
+# every test in it also proves that what it uses is exported. ilp_tests_internal holds the tests
+# of internals (they include headers from libilp/src: the solver's stages, RayScene, ...) and
+# links the library's objects (ilp_objects) instead of libilp.so, never both: one copy of the
+# library's state (the plugin loader's) per process. Plugins link no libilp (the SDK is headers
+# only), so loading them into either driver adds no copy. A source goes to the internal driver
+# when it, or a header of tests/ it includes, includes a header of libilp/src (IlpUsesInternals).
+include(IlpUsesInternals)
+set(ILP_TEST_PUBLIC_SOURCES "")
+set(ILP_TEST_INTERNAL_SOURCES "")
+foreach(src IN LISTS ILP_TEST_SOURCES)
+  ilp_uses_internals("${src}" "${CMAKE_CURRENT_SOURCE_DIR}" internal)
+  if(internal)
+    list(APPEND ILP_TEST_INTERNAL_SOURCES "${src}")
+  else()
+    list(APPEND ILP_TEST_PUBLIC_SOURCES "${src}")
+  endif()
+endforeach()
+
+add_executable(ilp_tests unit/main.cpp ${ILP_TEST_PUBLIC_SOURCES})
+target_link_libraries(ilp_tests PRIVATE ilp::ilp doctest::doctest nlohmann_json::nlohmann_json
+  Eigen3::Eigen embree)
+add_executable(ilp_tests_internal unit/main.cpp ${ILP_TEST_INTERNAL_SOURCES})
+target_link_libraries(ilp_tests_internal PRIVATE ilp_objects doctest::doctest)
+target_include_directories(ilp_tests_internal PRIVATE ${PROJECT_SOURCE_DIR}/libilp/src)
+
 # main.cpp is doctest's implementation: DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN must come before the
 # first #include <doctest/doctest.h> of its translation unit, so it is never merged into a unity
 # build (cmake/IlpUnity.cmake).
-set_source_files_properties(unit/main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-target_link_libraries(ilp_tests PRIVATE ilp::ilp doctest::doctest nlohmann_json::nlohmann_json
-  Eigen3::Eigen embree)
-# bench/ for bench_inputs.hpp (header-only, public API): the conformance tests check estimators on
-# the same synthetic inputs the benchmarks time. Only the header is used; bench/ need not be built.
-target_include_directories(ilp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/libilp/src
-  ${PROJECT_SOURCE_DIR}/bench)
+set_source_files_properties(unit/main.cpp TARGET_DIRECTORY ilp_tests ilp_tests_internal
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 set(ILP_TEST_PLUGIN_DIR "${PROJECT_BINARY_DIR}/tests/plugins")
-target_compile_definitions(ilp_tests PRIVATE
-  ILP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  ILP_SHARED_SCENES="${PROJECT_SOURCE_DIR}/../shared/scenes"
-  ILP_TEST_PLUGIN_DIR="${ILP_TEST_PLUGIN_DIR}")
 # ILP_CLI_PATH and ILP_PLUGIN_DIR: build-time paths with environment overrides (the sanitizer
 # pass points them at the instrumented CLI and plugins), from a generated, force-included header.
 get_target_property(ILP_CLI_OUTPUT_NAME ilp_cli OUTPUT_NAME)
 set(ILP_TEST_CLI_DEFAULT "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${ILP_CLI_OUTPUT_NAME}")
 configure_file(support/test_paths.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/ilp_test_paths.hpp" @ONLY)
-target_compile_options(ilp_tests PRIVATE -include "${CMAKE_CURRENT_BINARY_DIR}/generated/ilp_test_paths.hpp")
-ilp_set_warnings(ilp_tests)
 # The test driver's own optimisation level, e.g. -O1 (empty: the build type's). The library, CLI
 # and plugins it tests keep the build type's flags; the driver's code (assertions, doctest,
 # reference computations, tinygltf's reader) is a third of the build's compile time and little of
@@ -35,9 +51,21 @@ ilp_set_warnings(ilp_tests)
 # runs inside the solver: scripts/sanitize.sh
 # measured that trade (-O0 there), scripts/test.sh uses -O1.
 set(ILP_TESTS_OPTIMIZATION "" CACHE STRING "Optimisation flag for the test driver only (e.g. -O1); empty: the build type's")
-if(ILP_TESTS_OPTIMIZATION)
-  target_compile_options(ilp_tests PRIVATE ${ILP_TESTS_OPTIMIZATION})
-endif()
+foreach(driver ilp_tests ilp_tests_internal)
+  # tests/ for the shared test headers; bench/ for bench_inputs.hpp (header-only, public API):
+  # the conformance tests check estimators on the same synthetic inputs the benchmarks time.
+  # Only the header is used; bench/ need not be built.
+  target_include_directories(${driver} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/bench)
+  target_compile_definitions(${driver} PRIVATE
+    ILP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ILP_SHARED_SCENES="${PROJECT_SOURCE_DIR}/../shared/scenes"
+    ILP_TEST_PLUGIN_DIR="${ILP_TEST_PLUGIN_DIR}")
+  target_compile_options(${driver} PRIVATE -include "${CMAKE_CURRENT_BINARY_DIR}/generated/ilp_test_paths.hpp")
+  ilp_set_warnings(${driver})
+  if(ILP_TESTS_OPTIMIZATION)
+    target_compile_options(${driver} PRIVATE ${ILP_TESTS_OPTIMIZATION})
+  endif()
+endforeach()
 
 # Deliberately broken or foreign plugins for the loader's tests: one module per fixture file.
 file(GLOB ILP_TEST_PLUGINS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/plugin/fixtures/*.cpp")
@@ -47,7 +75,7 @@ foreach(src ${ILP_TEST_PLUGINS})
   set_target_properties(test_plugin_${stem} PROPERTIES OUTPUT_NAME ${stem})
   add_dependencies(ilp_tests test_plugin_${stem})
 endforeach()
-add_dependencies(ilp_tests ilp_cli)
+add_dependencies(ilp_tests ilp_cli ilp_tests_internal)
 foreach(p estimator_direct estimator_pathtrace estimator_opencl)
   if(TARGET ${p})
     add_dependencies(ilp_tests ${p})
@@ -63,6 +91,27 @@ foreach(src ${ILP_TEST_SOURCES})
   endif()
 endforeach()
 doctest_discover_tests(ilp_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+doctest_discover_tests(ilp_tests_internal WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# libilp.so exports only its public API (tests/package/check_exports.sh says what passes); the
+# second test proves the check can fail: a fixture library that exports internals, a foreign
+# name and a standard-library instantiation must be refused, each of those by name.
+add_library(test_export_planted SHARED package/fixtures/export_planted.cpp)
+set_target_properties(test_export_planted PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${ILP_TEST_PLUGIN_DIR}")
+target_include_directories(test_export_planted PRIVATE ${PROJECT_SOURCE_DIR}/libilp/include
+  "${PROJECT_BINARY_DIR}/libilp/include")
+add_dependencies(ilp_tests test_export_planted)
+add_test(NAME export.libilp_symbols
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/package/check_exports.sh" "$<TARGET_FILE:ilp>"
+          "${PROJECT_SOURCE_DIR}/libilp/include/ilp")
+add_test(NAME export.check_refuses_planted_internals
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/package/check_exports_refuses.sh"
+          "$<TARGET_FILE:test_export_planted>" "${PROJECT_SOURCE_DIR}/libilp/include/ilp"
+          "${CMAKE_CURRENT_SOURCE_DIR}/package/check_exports.sh")
+add_test(NAME export.one_copy_of_libilp
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/package/check_one_libilp.sh"
+          "$<TARGET_FILE:ilp_tests>" "$<TARGET_FILE:ilp_tests_internal>" "$<TARGET_FILE:ilp_cli>"
+          "${ILP_PLUGIN_OUTPUT_DIRECTORY}")
 
 # The Python module's pytest suite (tests/python). Without the module, numpy or pytest the entry
 # is still there and reports itself skipped, saying what is missing.

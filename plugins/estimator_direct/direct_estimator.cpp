@@ -259,7 +259,16 @@ public:
         const size_t packets = args.light_count * per_light;
         RTCScene scene = scene_;
         const ilp_sensor_desc* sensors = sensors_.data();
+        // The host may cancel a long call (ilp_host_callbacks): every task first asks, and once
+        // it has said stop, the remaining tasks return at once.
+        const ilp::plugin::Host host(args);
+        std::atomic<bool> stop{false};
         auto task = [&](size_t t) {
+            if (stop.load(std::memory_order_relaxed)) return;
+            if (host.cancelled()) {
+                stop.store(true, std::memory_order_relaxed);
+                return;
+            }
             const size_t q0 = t * kPacketsPerTask, q1 = std::min(packets, q0 + kPacketsPerTask);
             RTCIntersectContext ctx;
             rtcInitIntersectContext(&ctx);
@@ -327,6 +336,7 @@ public:
         } else {
             pool_->run(tasks, task);
         }
+        if (stop.load()) throw Failure(ILP_STATUS_CANCELLED, "cancelled by the host");
     }
 
     void set_profiles(const ilp_emission_profile* profiles, size_t count) override {

@@ -213,6 +213,8 @@ public:
         const size_t lights_per_launch = std::max<size_t>(1, max_pairs / sensors_per_launch);
         ensure_capacity(std::min(lights_per_launch, args.light_count), sensors_per_launch);
 
+        // The host may cancel a long call (ilp_host_callbacks): asked before every launch.
+        const ilp::plugin::Host host(args);
         std::vector<float> packed, frames;
         for (size_t l0 = 0; l0 < args.light_count; l0 += lights_per_launch) {
             const size_t nl = std::min(lights_per_launch, args.light_count - l0);
@@ -237,6 +239,7 @@ public:
             }
             for (size_t s0 = 0; s0 < ns; s0 += sensors_per_launch) {
                 const size_t nsl = std::min(sensors_per_launch, ns - s0);
+                host.check_cancelled();
                 launch(args.sensor_begin + s0, nsl, nl, emission != nullptr);
                 float* dst = args.irradiance + 3 * (l0 * ns + s0);
                 if (nsl == ns) {

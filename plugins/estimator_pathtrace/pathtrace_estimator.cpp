@@ -155,6 +155,9 @@ public:
         if (emission)
             for (size_t l = 0; l < args.light_count; ++l) profiles_.check(emission[l], l);
         const size_t block_sensors = args.sensor_end - args.sensor_begin;
+        // The host may cancel a long call (ilp_host_callbacks): every light's paths and every
+        // sensor's connections first ask; the pool stops at the first Failure and rethrows it.
+        const plugin::Host host(args);
         const std::vector<uint32_t> order = spatial_order(args.lights, args.light_count);
         std::vector<uint64_t> rays(threads_, 0);
         std::vector<std::vector<PathVertex>> scratch(cached_ ? 0 : threads_);
@@ -162,11 +165,13 @@ public:
         std::vector<std::vector<LightSample>> light_samples(light_paths_ > 0 && settings_.bounces > 0 ? args.light_count : 0);
         if (!light_samples.empty())
             pool_->run(args.light_count, [&](size_t l, unsigned) {
+                host.check_cancelled();
                 // A light with an emission profile has no light-side strategy (light_connection.cpp).
                 if (emission && emission[l].profile != ILP_ISOTROPIC) return;
                 trace_light_paths(*scene_, args.lights + 3 * l, settings_.seed, light_paths_, light_samples[l]);
             });
         pool_->run(block_sensors, [&](size_t k, unsigned worker) {
+            host.check_cancelled();
             const size_t s = args.sensor_begin + k;
             const std::vector<PathVertex>* vertices;
             if (cached_) {

@@ -9,6 +9,7 @@
 // without bottom standing on the floor, a counter, a wall slab) are separate, small components:
 // the sensors under them face a cavity no light can be installed in.
 #pragma once
+#include "ilp/export.hpp"
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -46,7 +47,7 @@ struct AirComponent {
     bool admissible = false;
 };
 
-class AdmissibleSpace {
+class ILP_API AdmissibleSpace {
 public:
     AdmissibleSpace() = default;
     // `seeds`: the sensors whose measured sides define which air counts (normally the goal's

@@ -1,6 +1,7 @@
 // Candidate lights: unit-flux isotropic point lights at the centres of a fine grid over the
 // free space of the scene, thinned by filters (paper §3.3 and §4 "near geometry").
 #pragma once
+#include "ilp/export.hpp"
 #include <memory>
 #include <optional>
 #include <string>
@@ -38,16 +39,16 @@ struct CandidateOptions {
 
 // The goal file's placement rules over `options` (each value the placement states replaces the
 // option's; keep_unreachable is the sampler's, see reachability.hpp).
-CandidateOptions apply_placement(CandidateOptions options, const Placement& placement);
+ILP_API CandidateOptions apply_placement(CandidateOptions options, const Placement& placement);
 
 // The placement in force as (name, value) pairs for LightDesign::options: box, distances, mount,
 // allow_outside, keep_unreachable, admissible_air (what `ilp render` reads back).
-std::vector<std::pair<std::string, std::string>> placement_record(const CandidateOptions& options,
+ILP_API std::vector<std::pair<std::string, std::string>> placement_record(const CandidateOptions& options,
                                                                   bool keep_unreachable);
 
 // The admissible space for these candidate options: the options' own space, or one built from
 // the sensors (air outside the building is allowed when the box holds none of the inside).
-AdmissibleSpace build_admissible_space(const Scene& scene, const SensorSet& sensors,
+ILP_API AdmissibleSpace build_admissible_space(const Scene& scene, const SensorSet& sensors,
                                        const CandidateOptions& options);
 
 struct FilterReport {
@@ -55,7 +56,7 @@ struct FilterReport {
     size_t remaining;     // candidates left after this filter
 };
 
-class CandidateSet {
+class ILP_API CandidateSet {
 public:
     CandidateSet() = default;
 

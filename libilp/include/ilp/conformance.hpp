@@ -18,6 +18,7 @@
 // Every surface of the test scene is black (albedo 0), so an estimator with global
 // illumination must return exactly the direct light too.
 #pragma once
+#include "ilp/export.hpp"
 #include <functional>
 #include <memory>
 #include <string>
@@ -33,7 +34,7 @@ struct ConformanceCheck {
     std::string detail;    // what was compared and the worst number found
 };
 
-struct ConformanceReport {
+struct ILP_API ConformanceReport {
     EstimatorInfo info;                 // of the estimator checked (empty name if none was created)
     std::vector<ConformanceCheck> checks;
     bool shadows = false;               // the occluder case found visibility handled
@@ -49,12 +50,12 @@ struct ConformanceOptions {
 using EstimatorFactory = std::function<std::unique_ptr<RadianceEstimator>(const EstimatorOptions&)>;
 
 // Runs every check. Never throws for a misbehaving estimator: each failure is a failed check.
-ConformanceReport check_estimator(const EstimatorFactory& factory,
+ILP_API ConformanceReport check_estimator(const EstimatorFactory& factory,
                                   const ConformanceOptions& options = {});
 
 // The same for a plugin found by `registry`. Throws ilp::Error (the registry's message, listing
 // what was found and refused) when no usable plugin has that name.
-ConformanceReport check_estimator(const PluginRegistry& registry, const std::string& name,
+ILP_API ConformanceReport check_estimator(const PluginRegistry& registry, const std::string& name,
                                   const ConformanceOptions& options = {});
 
 // The same in a child process (what `ilp check-estimator` runs): plugins are in-process, trusted
@@ -64,7 +65,7 @@ ConformanceReport check_estimator(const PluginRegistry& registry, const std::str
 // with SIGSEGV in estimate()"), ended the process, gave no answer within `time_limit_seconds`
 // ("answers": the child is killed), or wrote to standard output ("quiet"). The registry's
 // refusals go to `notes`. Throws ilp::Error as check_estimator does.
-ConformanceReport check_estimator_isolated(const std::vector<std::string>& plugin_paths, const std::string& name,
+ILP_API ConformanceReport check_estimator_isolated(const std::vector<std::string>& plugin_paths, const std::string& name,
                                            const ConformanceOptions& options = {}, double time_limit_seconds = 60,
                                            std::vector<std::string>* notes = nullptr);
 

@@ -1,6 +1,7 @@
 // The contribution matrix: irradiance of every unit-flux candidate at every sensor, per channel.
 // Stored candidate-major (one contiguous 3·N_s column per candidate), float32.
 #pragma once
+#include "ilp/export.hpp"
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -15,7 +16,7 @@ namespace ilp {
 class RadianceEstimator;
 class CandidateSet;
 
-class ContributionMatrix {
+class ILP_API ContributionMatrix {
 public:
     ContributionMatrix() = default;
     ContributionMatrix(size_t candidates, size_t sensors, bool with_std_error = false);
@@ -51,14 +52,14 @@ struct ContributionOptions {
 };
 
 // Bytes a matrix of this size needs (to check before computing it).
-size_t contribution_memory_bytes(size_t candidates, size_t sensors, bool with_std_error);
+ILP_API size_t contribution_memory_bytes(size_t candidates, size_t sensors, bool with_std_error);
 
-std::vector<SensorPoint> sensor_points(const SensorSet& sensors);
+ILP_API std::vector<SensorPoint> sensor_points(const SensorSet& sensors);
 
 // Hands the sensors to the estimator and fills the matrix block by block, reporting progress
 // and honouring cancellation between blocks. Throws ilp::Error when the estimate exceeds the
 // memory budget (the message gives the estimate and how to lower it).
-ContributionMatrix compute_contributions(RadianceEstimator& estimator,
+ILP_API ContributionMatrix compute_contributions(RadianceEstimator& estimator,
                                          const CandidateSet& candidates, const SensorSet& sensors,
                                          const ContributionOptions& options = {},
                                          const Progress& progress = {});

@@ -8,6 +8,7 @@
 //   sensors_goal.ply sensors_result.ply sensors_error.ply   coloured sensor clouds
 //   sensors.csv                            per sensor: position, normal, region, target, result
 #pragma once
+#include "ilp/export.hpp"
 #include <optional>
 #include <utility>
 #include <string>
@@ -59,12 +60,12 @@ struct DesignOutputs {
 // and must hold none of options.protected_inputs; a failure leaves the previous folder as it
 // was. The estimator must already know the scene; its sensors are replaced (pixels, then the
 // sensors). Throws ilp::Error naming the file that failed.
-DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, const Goal& goal,
+ILP_API DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, const Goal& goal,
                                    const SensorSet& sensors, const LightDesign& design,
                                    RadianceEstimator& estimator, const DesignOutputOptions& options = {});
 
 // The refusals of write_design_outputs that need no computation (the folder, the inputs, the
 // extra file names), so that a caller can make them before a long solve.
-void check_design_outputs(const std::string& dir, const DesignOutputOptions& options = {});
+ILP_API void check_design_outputs(const std::string& dir, const DesignOutputOptions& options = {});
 
 }  // namespace ilp

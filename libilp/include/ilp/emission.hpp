@@ -10,6 +10,7 @@
 // down. The emitted direction for (gamma, C) is
 //     sin(gamma) * (cos(C) * c0 + sin(C) * cross(c0, nadir)) + cos(gamma) * nadir.
 #pragma once
+#include "ilp/export.hpp"
 #include <cstdint>
 #include <vector>
 
@@ -23,7 +24,7 @@ namespace ilp {
 // repeating the 0 row (any symmetry of the source file is already unfolded). Values between
 // samples are bilinear in (gamma, C); a light's irradiance then scales with its flux exactly as
 // an isotropic light's does.
-struct EmissionProfile {
+struct ILP_API EmissionProfile {
     std::vector<float> gamma;      // degrees, strictly ascending, front() == 0, back() == 180
     std::vector<float> c_planes;   // degrees, strictly ascending, front() == 0, back() == 360
     std::vector<float> intensity;  // [c * gamma.size() + g], finite, >= 0
@@ -51,6 +52,6 @@ struct LightEmission {
 // The (nadir, c0) frame for an aim direction: c0 is the projection of the scene's reference
 // axis (x, or y when the aim is along x) onto the plane orthogonal to the aim, so a luminaire
 // aimed down in a z-up scene has C = 0 along +x and C = 90 along +y.
-LightEmission aimed_emission(uint32_t profile, Vec3 aim);
+ILP_API LightEmission aimed_emission(uint32_t profile, Vec3 aim);
 
 }  // namespace ilp

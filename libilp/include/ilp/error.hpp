@@ -1,12 +1,13 @@
 // The one exception type libilp throws. It carries where the problem is (file, line, field)
 // so that a user can fix the input without reading our code.
 #pragma once
+#include "ilp/export.hpp"
 #include <stdexcept>
 #include <string>
 
 namespace ilp {
 
-class Error : public std::runtime_error {
+class ILP_API Error : public std::runtime_error {
 public:
     explicit Error(const std::string& message) : std::runtime_error(printable(message)) {}
     // Formats "file:line: message" (line omitted when 0, file omitted when empty).
@@ -48,7 +49,7 @@ private:
 };
 
 // Thrown when a cooperative cancellation request (see progress.hpp) stops a long stage.
-class Cancelled : public Error {
+class ILP_API Cancelled : public Error {
 public:
     Cancelled() : Error("cancelled") {}
 };

@@ -2,6 +2,7 @@
 // plugins (shared libraries speaking plugin_abi.h). A host application may also implement
 // RadianceEstimator in-process and hand it to the solver directly.
 #pragma once
+#include "ilp/export.hpp"
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -14,6 +15,7 @@
 namespace ilp {
 
 class Scene;
+struct Progress;
 
 struct SensorPoint {
     Vec3 position;
@@ -33,11 +35,11 @@ struct EstimatorInfo {
 using EstimatorOptions = std::vector<std::pair<std::string, std::string>>;
 
 // Parses "key=value" (as given to --estimator-option). Throws ilp::Error on a missing '='.
-std::pair<std::string, std::string> parse_estimator_option(const std::string& text);
+ILP_API std::pair<std::string, std::string> parse_estimator_option(const std::string& text);
 
 // Thread-safety: one instance is used from one thread at a time (the caller serialises calls);
 // implementations parallelise inside estimate(). Distinct instances may run concurrently.
-class RadianceEstimator {
+class ILP_API RadianceEstimator {
 public:
     virtual ~RadianceEstimator() = default;
     virtual const EstimatorInfo& info() const = 0;
@@ -63,6 +65,14 @@ public:
     virtual void estimate_emission(const Vec3* lights, const LightEmission* emission,
                                    size_t light_count, size_t sensor_begin, size_t sensor_end,
                                    float* irradiance, float* std_error);
+
+    // Cancellation and log for the estimate calls that follow, until the next set_progress
+    // (nullptr: none); the caller keeps *progress alive meanwhile. A plugin estimator hands the
+    // plugin progress->cancel and progress->log (ilp_host_callbacks), so that one long
+    // estimate() call stops soon after a cancel request and throws ilp::Cancelled; the progress
+    // callback itself is not called from there (plugins call back from their own threads). The
+    // default ignores it: an in-process estimator is cancelled between calls only.
+    virtual void set_progress(const Progress* progress);
 };
 
 // What discovery found: a usable plugin, or a file refused with its reason.
@@ -73,7 +83,7 @@ struct PluginRecord {
     EstimatorInfo info;          // filled when the entry table could be read
 };
 
-class PluginRegistry {
+class ILP_API PluginRegistry {
 public:
     // Search order: explicit paths (files or folders), then $ILP_PLUGIN_PATH (':'-separated),
     // then the plugin folder installed beside libilp. A later plugin with an already-seen name is

@@ -5,6 +5,7 @@
 // light's measured indirect part held fixed (indirect light varies slowly with position), then
 // traced again; rounds repeat while the GI error improves.
 #pragma once
+#include "ilp/export.hpp"
 #include <cstddef>
 #include <vector>
 
@@ -39,7 +40,7 @@ struct GiStageReport {
 // The columns of the chosen lights: irradiance per unit flux at every sensor (3 N_s values per
 // light, interleaved like a matrix column), through `estimator`, which must already hold the
 // sensors. The one place the stage evaluates lights (a luminaire's emission would enter here).
-std::vector<std::vector<float>> light_columns(RadianceEstimator& estimator, const std::vector<Vec3>& positions,
+ILP_API std::vector<std::vector<float>> light_columns(RadianceEstimator& estimator, const std::vector<Vec3>& positions,
                                               size_t sensor_count);
 
 // Runs the stage on `design` (replacing its lights and error; appending the
@@ -49,7 +50,7 @@ std::vector<std::vector<float>> light_columns(RadianceEstimator& estimator, cons
 // estimator at fewer paths, sharing its first paths) when given, else with `direct`; either way
 // plus, held fixed per light, the difference of `gi` to it at the round's start positions.
 // Throws ilp::Error on bad options or sizes.
-GiStageReport interreflection_stage(const SensorSet& sensors, const CandidateSet& candidates,
+ILP_API GiStageReport interreflection_stage(const SensorSet& sensors, const CandidateSet& candidates,
                                     const ContributionMatrix& direct_contributions, RadianceEstimator& direct,
                                     RadianceEstimator& gi, const GiStageOptions& options, LightDesign& design,
                                     const Progress& progress = {}, RadianceEstimator* gi_refine = nullptr);
@@ -62,7 +63,7 @@ GiStageReport interreflection_stage(const SensorSet& sensors, const CandidateSet
 // direct error and GI/direct ratio). Updates the lights' flux, dimming and watts, the schedule,
 // installed_watts and watts_per_m2 (rescaled), and the design's error (GI). One round:
 // report.rounds == 1.
-GiStageReport interreflection_stage_luminaires(const SensorSet& sensors, const std::vector<struct Luminaire>& luminaires,
+ILP_API GiStageReport interreflection_stage_luminaires(const SensorSet& sensors, const std::vector<struct Luminaire>& luminaires,
                                                RadianceEstimator& direct, RadianceEstimator& gi, LightDesign& design,
                                                const Progress& progress = {});
 

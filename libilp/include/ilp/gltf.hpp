@@ -19,6 +19,7 @@
 // glTF is +Y up: when the scene's up is not +Y the scene sits under a root node whose rotation
 // takes the scene's up to +Y; coordinates inside stay the scene's own.
 #pragma once
+#include "ilp/export.hpp"
 #include <string>
 #include <vector>
 
@@ -36,11 +37,11 @@ struct GltfOptions {
 };
 
 // .gltf JSON with the buffer embedded as a base64 data URI.
-std::string design_to_gltf(const Scene& scene, const LightDesign& design, const GltfOptions& options = {});
+ILP_API std::string design_to_gltf(const Scene& scene, const LightDesign& design, const GltfOptions& options = {});
 // Binary .glb (JSON chunk + BIN chunk).
-std::string design_to_glb(const Scene& scene, const LightDesign& design, const GltfOptions& options = {});
+ILP_API std::string design_to_glb(const Scene& scene, const LightDesign& design, const GltfOptions& options = {});
 // Chooses .glb (binary) or JSON by the path's extension; written with write_file_atomic.
-void write_design_gltf(const std::string& path, const Scene& scene, const LightDesign& design,
+ILP_API void write_design_gltf(const std::string& path, const Scene& scene, const LightDesign& design,
                        const GltfOptions& options = {}, const std::vector<std::string>& protected_inputs = {});
 
 }  // namespace ilp

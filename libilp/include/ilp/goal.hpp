@@ -4,6 +4,7 @@
 //  - ground_truth: known lights whose irradiance (through the chosen estimator) is the target.
 // See README "Goal files" for the JSON format.
 #pragma once
+#include "ilp/export.hpp"
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -47,7 +48,7 @@ struct Placement {
     std::optional<bool> keep_unreachable;   // keep sensors that no light can reach
 };
 
-struct Goal {
+struct ILP_API Goal {
     // The most sensors a goal may ask for (in all, and per region): 10 M sensors already make a
     // 400 MB sensor set and a contribution matrix no budget holds.
     static constexpr int kMaxSensors = 10000000;
@@ -75,7 +76,7 @@ struct Goal {
 // Distributes sensors uniformly by area over the selected surfaces (stratified, seeded,
 // deterministic). Targets of ground-truth goals are left at 0 (see ground_truth.hpp).
 // Throws ilp::Error for unknown names (listing those that exist) or a region selecting nothing.
-std::vector<struct Sensor> sample_sensors(const class Scene& scene, const Goal& goal);
+ILP_API std::vector<struct Sensor> sample_sensors(const class Scene& scene, const Goal& goal);
 
 // What sampling found, per region (same order as Goal::regions).
 struct RegionSampling {
@@ -94,13 +95,13 @@ struct SensorSamplingReport {
 // count wherever it has reachable area. The first draw of each region is the unfiltered one, so
 // a filter that refuses nothing gives exactly the sensors above.
 using SensorFilter = std::function<bool(const struct Sensor&)>;
-std::vector<struct Sensor> sample_sensors(const class Scene& scene, const Goal& goal, const SensorFilter& keep,
+ILP_API std::vector<struct Sensor> sample_sensors(const class Scene& scene, const Goal& goal, const SensorFilter& keep,
                                           SensorSamplingReport* report = nullptr);
 
 // The area of the goal's surfaces (every triangle some region selects, counted once), in scene
 // units squared: what a design's installed W/m^2 is quoted over.
-double goal_area(const class Scene& scene, const Goal& goal);
+ILP_API double goal_area(const class Scene& scene, const Goal& goal);
 
-std::string flux_unit_for(const std::string& goal_unit);  // "lx" -> "lm", "W/m^2" -> "W"
+ILP_API std::string flux_unit_for(const std::string& goal_unit);  // "lx" -> "lm", "W/m^2" -> "W"
 
 }  // namespace ilp

@@ -3,6 +3,7 @@
 // within, its power draw, how it is aimed and where it is mounted. How an estimator sees one
 // (a profile and an orientation frame) is emission.hpp.
 #pragma once
+#include "ilp/export.hpp"
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -39,20 +40,20 @@ struct Luminaire {
 
 // The direction a light of this type points for a scene whose up is `up` (unit): -up, or the
 // fixed vector. Throws ilp::Error for AimRule::Free (it has no single aim).
-Vec3 luminaire_aim(const Luminaire& luminaire, Vec3 up);
+ILP_API Vec3 luminaire_aim(const Luminaire& luminaire, Vec3 up);
 
 // The per-unit-flux profiles of the luminaires, in order (what RadianceEstimator::set_profiles
 // takes; profile index = luminaire index).
-std::vector<EmissionProfile> luminaire_profiles(const std::vector<Luminaire>& luminaires);
+ILP_API std::vector<EmissionProfile> luminaire_profiles(const std::vector<Luminaire>& luminaires);
 
 // Index of the luminaire called `name`, or -1.
-int find_luminaire(const std::vector<Luminaire>& luminaires, const std::string& name);
+ILP_API int find_luminaire(const std::vector<Luminaire>& luminaires, const std::string& name);
 
 // Per light of a design, how it emits: isotropic for a light without a luminaire name, else the
 // profile of that luminaire (its index in `luminaires`) in the frame of the light's aim. Throws
 // ilp::Error for a name `luminaires` lacks or a light without a unit aim.
-std::vector<LightEmission> design_emission(const std::vector<Light>& lights, const std::vector<Luminaire>& luminaires);
+ILP_API std::vector<LightEmission> design_emission(const std::vector<Light>& lights, const std::vector<Luminaire>& luminaires);
 // Whether any light of a design is a luminaire.
-bool uses_luminaires(const std::vector<Light>& lights);
+ILP_API bool uses_luminaires(const std::vector<Light>& lights);
 
 }  // namespace ilp

@@ -2,6 +2,7 @@
 // (.ies: 1995, 2002 and 2019 headers) or EULUMDAT (.ldt), with any symmetry of the file
 // unfolded into a full table in the C-gamma system of emission.hpp.
 #pragma once
+#include "ilp/export.hpp"
 #include <string>
 #include <vector>
 
@@ -9,7 +10,7 @@
 
 namespace ilp {
 
-struct Photometry {
+struct ILP_API Photometry {
     std::string source;            // the file it was read from
     std::string format;            // e.g. "IES LM-63-2002", "EULUMDAT"
     std::string description;       // luminaire / catalogue text from the header (may be empty)
@@ -40,8 +41,8 @@ struct Photometry {
 // Reads a .ies or .ldt file (by extension, case-insensitive). Throws ilp::Error naming the file
 // and line on anything malformed or unsupported (with the reason, e.g. "photometric type B is
 // not supported").
-Photometry load_photometry(const std::string& path);
-Photometry parse_ies(const std::string& text, const std::string& source_name);
-Photometry parse_ldt(const std::string& text, const std::string& source_name);
+ILP_API Photometry load_photometry(const std::string& path);
+ILP_API Photometry parse_ies(const std::string& text, const std::string& source_name);
+ILP_API Photometry parse_ldt(const std::string& text, const std::string& source_name);
 
 }  // namespace ilp

@@ -123,6 +123,32 @@ public:
 // read only where struct_size covers them.
 constexpr size_t kEstimateArgsAbi1Size = offsetof(ilp_estimate_args, std_error) + sizeof(float*);
 
+// The host's callbacks for one estimate() call (ilp_estimate_args.host), or none when the host
+// is older or passed none: then cancelled() is always false and log() does nothing. Cheap to
+// copy; usable from any thread while that call runs.
+class Host {
+public:
+    Host() = default;
+    explicit Host(const ilp_estimate_args& args) {
+        if (args.struct_size >= offsetof(ilp_estimate_args, host) + sizeof args.host && args.host &&
+            args.host->struct_size >= offsetof(ilp_host_callbacks, log) + sizeof args.host->log)
+            callbacks_ = args.host;
+    }
+    bool cancelled() const {
+        return callbacks_ && callbacks_->cancelled && callbacks_->cancelled(callbacks_->context) != 0;
+    }
+    // Throws the Failure that makes the call return ILP_STATUS_CANCELLED, when the host asks.
+    void check_cancelled() const {
+        if (cancelled()) throw Failure(ILP_STATUS_CANCELLED, "cancelled by the host");
+    }
+    void log(ilp_log_level level, const std::string& line) const {
+        if (callbacks_ && callbacks_->log) callbacks_->log(callbacks_->context, level, line.c_str());
+    }
+
+private:
+    const ilp_host_callbacks* callbacks_ = nullptr;
+};
+
 namespace detail {
 
 inline void write_message(char* buf, size_t size, const char* text) {

@@ -42,7 +42,9 @@ typedef enum ilp_status {
     ILP_STATUS_UNSUPPORTED = 2,      /* e.g. no OpenCL device matches the option */
     ILP_STATUS_OUT_OF_MEMORY = 3,
     ILP_STATUS_DEVICE_ERROR = 4,     /* a backend (Embree, OpenCL) reported a failure */
-    ILP_STATUS_INTERNAL = 5          /* anything else, including exceptions caught at the boundary */
+    ILP_STATUS_INTERNAL = 5,         /* anything else, including exceptions caught at the boundary */
+    ILP_STATUS_CANCELLED = 6         /* the host's cancelled() callback asked the call to stop
+                                      * (only ever returned when the host passed callbacks) */
 } ilp_status;
 
 /* Capability bits in ilp_plugin_table.capabilities. */
@@ -94,6 +96,26 @@ typedef struct ilp_light_emission {
     float c0[3];               /* unit, orthogonal to nadir: the direction of C = 0 */
 } ilp_light_emission;
 
+/* Severity of a line a plugin writes to the host's log (ilp_host_callbacks.log). */
+typedef enum ilp_log_level {
+    ILP_LOG_INFO = 0,
+    ILP_LOG_WARNING = 1
+} ilp_log_level;
+
+/* What the host offers a plugin during one call (ilp_estimate_args.host). Any callback may be
+ * NULL; context is the host's, passed back unchanged. Both callbacks may be called from any of
+ * the plugin's threads, concurrently, and only while the call they were passed to runs. */
+typedef struct ilp_host_callbacks {
+    size_t struct_size;        /* sizeof(ilp_host_callbacks); fields are only ever appended */
+    void* context;
+    /* Non-zero when the host asks the call in progress to stop. Cheap: a long call polls it
+     * (at least every ~100 ms of work) and then returns ILP_STATUS_CANCELLED; its outputs are
+     * then discarded, so they need not be complete. */
+    int (*cancelled)(void* context);
+    /* One line (NUL-terminated, no newline needed) for the host's log. */
+    void (*log)(void* context, ilp_log_level level, const char* message);
+} ilp_host_callbacks;
+
 typedef struct ilp_estimate_args {
     size_t struct_size;        /* sizeof(ilp_estimate_args) */
     const float* lights;       /* 3 floats per light position */
@@ -108,6 +130,8 @@ typedef struct ilp_estimate_args {
      * isotropic. The host sends non-NULL only to plugins with ILP_CAP_EMISSION_PROFILES, and
      * only indices below the count of its last set_profiles call. */
     const ilp_light_emission* emission;
+    /* Appended (ABI 1, struct_size-gated): the host's callbacks for this call, or NULL. */
+    const ilp_host_callbacks* host;
 } ilp_estimate_args;
 
 typedef struct ilp_instance ilp_instance; /* opaque, owned by the plugin */

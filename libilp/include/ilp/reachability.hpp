@@ -3,6 +3,7 @@
 // cannot be lit by any light that can be installed, so it is dropped at sampling and another
 // point drawn in its place; the report says how much of each region was unreachable.
 #pragma once
+#include "ilp/export.hpp"
 #include "ilp/admissible_space.hpp"
 #include "ilp/candidates.hpp"
 #include "ilp/goal.hpp"
@@ -23,7 +24,7 @@ struct ReachableSensors {
 // without the unreachable points (or keeps them, counted, when `keep_unreachable`). Ground-truth
 // targets are not evaluated here (see apply_ground_truth). With options.admissible_air off,
 // every point is kept and counted reachable.
-ReachableSensors sample_reachable_sensors(const Scene& scene, const Goal& goal, const CandidateOptions& options,
+ILP_API ReachableSensors sample_reachable_sensors(const Scene& scene, const Goal& goal, const CandidateOptions& options,
                                           bool keep_unreachable = false);
 
 }  // namespace ilp

@@ -4,6 +4,7 @@
 // itself. Images stay linear (in the goal's unit) until tone_map / error_map turn them into
 // 8-bit sRGB pictures with a legend, so tests and hosts can read the physics before display.
 #pragma once
+#include "ilp/export.hpp"
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -37,13 +38,13 @@ struct Camera {
 
 // A perspective "dollhouse" view: from above one corner of the bounds, looking at the centre,
 // ceilings cut away at `cut_fraction` of the height, the whole scene in frame.
-Camera auto_camera(const Scene& scene, int width = 640, int height = 480, float cut_fraction = 0.9f);
+ILP_API Camera auto_camera(const Scene& scene, int width = 640, int height = 480, float cut_fraction = 0.9f);
 // The architect's plan: orthographic along −up, geometry above `cut_fraction` of the way from
 // the floor to the top of the bounds ignored. height = 0 follows the footprint's aspect ratio.
-Camera plan_camera(const Scene& scene, int width = 800, int height = 0, float cut_fraction = 0.9f);
+ILP_API Camera plan_camera(const Scene& scene, int width = 800, int height = 0, float cut_fraction = 0.9f);
 // "px,py,pz,lx,ly,lz,fov" (fov in degrees, vertical) with the scene's up as the image up.
 // Throws ilp::Error naming `context` and the field on malformed text.
-Camera parse_camera(const std::string& text, const Scene& scene, int width, int height,
+ILP_API Camera parse_camera(const std::string& text, const Scene& scene, int width, int height,
                     const std::string& context = "--camera");
 
 struct ProjectedPoint {
@@ -51,7 +52,7 @@ struct ProjectedPoint {
     float depth = 0;       // distance along the view direction
     bool in_front = false; // false when behind a perspective camera
 };
-ProjectedPoint project(const Camera& camera, Vec3 point);
+ILP_API ProjectedPoint project(const Camera& camera, Vec3 point);
 
 // What each pixel sees (pixel index = y * width + x).
 struct SurfaceBuffer {
@@ -76,7 +77,7 @@ struct LinearImage {
 };
 
 // An 8-bit sRGB picture (rgb: 3 bytes per pixel, rows top to bottom).
-struct Image {
+struct ILP_API Image {
     int width = 0, height = 0;
     std::vector<uint8_t> rgb;
     Image() = default;
@@ -86,13 +87,13 @@ struct Image {
 };
 
 // PNG through libpng, written with write_file_atomic.
-std::string encode_png(const Image& image);
-void write_png(const std::string& path, const Image& image,
+ILP_API std::string encode_png(const Image& image);
+ILP_API void write_png(const std::string& path, const Image& image,
                const std::vector<std::string>& protected_inputs = {});
-Image decode_png(const std::string& path);  // 8-bit RGB/RGBA/grey; for tests and tools
+ILP_API Image decode_png(const std::string& path);  // 8-bit RGB/RGBA/grey; for tests and tools
 
 // Owns the ray-casting structure for one scene; const queries are thread-safe.
-class Renderer {
+class ILP_API Renderer {
 public:
     explicit Renderer(const Scene& scene);
     ~Renderer();
@@ -119,7 +120,7 @@ private:
 // facing the camera), then estimate() in blocks of lights, scaled by each light's flux per
 // channel. Replaces the estimator's sensors; the estimator must already know the scene. Lights
 // that name a luminaire emit through its profile in `luminaires` (the goal's).
-LinearImage render_irradiance(const Renderer& renderer, const SurfaceBuffer& surfaces,
+ILP_API LinearImage render_irradiance(const Renderer& renderer, const SurfaceBuffer& surfaces,
                               const std::vector<Light>& lights, RadianceEstimator& estimator,
                               const Progress& progress = {}, const std::vector<Luminaire>& luminaires = {});
 
@@ -127,7 +128,7 @@ LinearImage render_irradiance(const Renderer& renderer, const SurfaceBuffer& sur
 // them), seen from their measured side. Region goals give the region's target, painted goals
 // the interpolated vertex colour × paint_scale, ground-truth goals the irradiance of the known
 // lights through `estimator` (required then; its sensors are replaced).
-LinearImage render_goal(const Renderer& renderer, const SurfaceBuffer& surfaces, const Goal& goal,
+ILP_API LinearImage render_goal(const Renderer& renderer, const SurfaceBuffer& surfaces, const Goal& goal,
                         RadianceEstimator* estimator, const Progress& progress = {});
 
 struct ToneMapOptions {
@@ -139,9 +140,9 @@ struct ToneMapOptions {
 };
 // The exposure a designer expects: the goal's `percentile` value (channel mean over sensors)
 // lands at 70 % of full white. Falls back to 1 when every target is zero.
-float exposure_white(const SensorSet& sensors, float percentile = 0.9f);
+ILP_API float exposure_white(const SensorSet& sensors, float percentile = 0.9f);
 // Pixels without a value are drawn in neutral grey shades so the geometry stays readable.
-Image tone_map(const Scene& scene, const SurfaceBuffer& surfaces, const LinearImage& image,
+ILP_API Image tone_map(const Scene& scene, const SurfaceBuffer& surfaces, const LinearImage& image,
                const ToneMapOptions& options);
 
 struct ErrorMapOptions {
@@ -152,15 +153,15 @@ struct ErrorMapOptions {
 };
 // result − goal (channel mean) on goal pixels in a diverging map: blue too dark, white exactly
 // right (error_zero_colour()), red too bright. Other surfaces in dark grey shades.
-Image error_map(const SurfaceBuffer& surfaces, const LinearImage& result, const LinearImage& goal,
+ILP_API Image error_map(const SurfaceBuffer& surfaces, const LinearImage& result, const LinearImage& goal,
                 const ErrorMapOptions& options, float* used_scale = nullptr);
-Rgb error_colour(float t);          // t in [-1, 1] -> display sRGB in [0, 1]
-Rgb error_zero_colour();
+ILP_API Rgb error_colour(float t);          // t in [-1, 1] -> display sRGB in [0, 1]
+ILP_API Rgb error_zero_colour();
 
 // Where light can arrive: goal pixels (those `goal` has a value for, i.e. seen from their
 // measured side) whose side faces the admissible space in green, those facing no admissible air
 // (the floor inside a closed sofa, under a wall slab) in magenta, other surfaces grey.
-Image render_reachability(const Renderer& renderer, const SurfaceBuffer& surfaces, const LinearImage& goal,
+ILP_API Image render_reachability(const Renderer& renderer, const SurfaceBuffer& surfaces, const LinearImage& goal,
                           const class AdmissibleSpace& space);
 
 // Markers at the lights' projected positions: a filled disc (colour of the light) with a dark
@@ -168,7 +169,7 @@ Image render_reachability(const Renderer& renderer, const SurfaceBuffer& surface
 // Markers outside the picture are skipped. Only the picture area (not the legend) is drawn on.
 // A luminaire's aim is drawn as an arrow from its marker (1/25 of the scene's size long), or as a
 // dark dot at the marker's centre when it points along the view (a downlight in the plan).
-void draw_light_markers(Image& image, const Renderer& renderer, const Camera& camera,
+ILP_API void draw_light_markers(Image& image, const Renderer& renderer, const Camera& camera,
                         const std::vector<Light>& lights);
 
 }  // namespace ilp

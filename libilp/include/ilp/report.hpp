@@ -7,6 +7,7 @@
 // over channels, in the goal's unit. The relative error keeps all three channels (like the
 // solver's): ‖E_res − E_goal‖₂ / ‖E_goal‖₂ over the region's sensors, in %.
 #pragma once
+#include "ilp/export.hpp"
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -53,23 +54,23 @@ struct IlluminanceReport {
 // Irradiance of the design's lights at the sensors, in the goal's unit (replaces the
 // estimator's sensors; the estimator must already know the scene). Lights that name a
 // luminaire emit through its profile in `luminaires` (the goal's).
-std::vector<Rgb> sensor_irradiance(const SensorSet& sensors, const std::vector<Light>& lights,
+ILP_API std::vector<Rgb> sensor_irradiance(const SensorSet& sensors, const std::vector<Light>& lights,
                                    RadianceEstimator& estimator, const std::vector<Luminaire>& luminaires = {});
 
-IlluminanceReport make_illuminance_report(const Goal& goal, const SensorSet& sensors,
+ILP_API IlluminanceReport make_illuminance_report(const Goal& goal, const SensorSet& sensors,
                                           const LightDesign& design, RadianceEstimator& estimator);
 // From already computed irradiance (result[i] at sensors[i]). Throws ilp::Error on a size mismatch.
-IlluminanceReport make_illuminance_report(const Goal& goal, const SensorSet& sensors,
+ILP_API IlluminanceReport make_illuminance_report(const Goal& goal, const SensorSet& sensors,
                                           const LightDesign& design, const std::vector<Rgb>& result);
 
-std::string report_to_text(const IlluminanceReport& report);  // aligned tables for a terminal
-std::string report_to_json(const IlluminanceReport& report);  // an object; see README "What a solve writes"
+ILP_API std::string report_to_text(const IlluminanceReport& report);  // aligned tables for a terminal
+ILP_API std::string report_to_json(const IlluminanceReport& report);  // an object; see README "What a solve writes"
 
 // Error (%) against the number of lights over the tree cuts: tree error and annealed error
 // (paper Fig. 8), with the final design marked. A design without cut history gives a plot that
 // says so.
-std::string plot_cuts_svg(const LightDesign& design);
+ILP_API std::string plot_cuts_svg(const LightDesign& design);
 // Annealing convergence (paper Fig. 5): best error (%) against iteration, one line per annealed cut.
-std::string plot_annealing_svg(const LightDesign& design);
+ILP_API std::string plot_annealing_svg(const LightDesign& design);
 
 }  // namespace ilp

@@ -2,6 +2,7 @@
 // per-vertex colours (the carrier of a painted goal). Coordinates stay in the file's frame
 // (times `scale`); `up()` says which way is up so nothing downstream assumes +Y.
 #pragma once
+#include "ilp/export.hpp"
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,7 +29,7 @@ struct Triangle {
     uint32_t group = 0;      // index into Scene::groups() (OBJ g / o name, "default" otherwise)
 };
 
-class Scene {
+class ILP_API Scene {
 public:
     Scene() = default;
 
@@ -80,7 +81,7 @@ private:
     std::vector<std::string> input_files_;
 };
 
-Vec3 up_vector(UpAxis axis);
-UpAxis parse_up_axis(const std::string& text);  // "x", "y", "z", "-x", "+y", ...
+ILP_API Vec3 up_vector(UpAxis axis);
+ILP_API UpAxis parse_up_axis(const std::string& text);  // "x", "y", "z", "-x", "+y", ...
 
 }  // namespace ilp

@@ -1,5 +1,6 @@
 // Which surfaces a goal region (or a mounting constraint) refers to.
 #pragma once
+#include "ilp/export.hpp"
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,7 +19,7 @@ enum class SideRule {
     Back,    // the opposite of the winding's normal
 };
 
-struct Selector {
+struct ILP_API Selector {
     std::vector<std::string> materials;  // OR over names; empty = any
     std::vector<std::string> groups;     // OR over names; empty = any
     std::optional<Bounds> box;           // triangle centroid must lie inside
@@ -36,6 +37,6 @@ struct Selector {
 
 // Resolves a direction name ("up", "down", "+x", "-y", "x,y,z") against a scene's up vector.
 // Throws ilp::Error for anything else.
-Vec3 resolve_direction(const std::string& text, const Scene& scene);
+ILP_API Vec3 resolve_direction(const std::string& text, const Scene& scene);
 
 }  // namespace ilp

@@ -2,6 +2,7 @@
 //   NNLS over all candidates -> light tree by coverage -> top-down cut search with simulated
 //   annealing -> Nelder-Mead refinement of the continuous positions with nested NNLS.
 #pragma once
+#include "ilp/export.hpp"
 #include <cstdint>
 #include <string>
 
@@ -50,13 +51,13 @@ struct SolveOptions {
 
 // Throws ilp::Error on contradictory options, an empty goal, all-zero targets, or a goal no
 // candidate reaches (naming the regions). `goal_unit` and `flux_unit` label the result.
-LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
+ILP_API LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
                   const ContributionMatrix& contributions, RadianceEstimator& estimator,
                   const SolveOptions& options = {}, const Progress& progress = {});
 
 // Relative L2 error (%) of a set of lights at the sensors, evaluated through the estimator:
 // the number every method reports, recomputed independently of how the lights were found.
-double design_error(const SensorSet& sensors, const std::vector<struct Light>& lights,
+ILP_API double design_error(const SensorSet& sensors, const std::vector<struct Light>& lights,
                     RadianceEstimator& estimator);
 
 // Luminaire designs (a goal with "luminaires"): candidates are, per luminaire type, its
@@ -68,13 +69,13 @@ double design_error(const SensorSet& sensors, const std::vector<struct Light>& l
 // Fluxes are in the goal's flux unit (flux_max too). Fills the lights' luminaire, aim, dimming
 // and watts, the schedule and installed_watts (watts_per_m2 is the caller's: it needs the goal's
 // area). Throws ilp::Error for aim "free" (not supported yet) and as solve() does.
-LightDesign solve_luminaires(const class Scene& scene, const SensorSet& sensors, const std::vector<Luminaire>& luminaires,
+ILP_API LightDesign solve_luminaires(const class Scene& scene, const SensorSet& sensors, const std::vector<Luminaire>& luminaires,
                              const CandidateOptions& placement, RadianceEstimator& estimator,
                              const SolveOptions& options = {}, const ContributionOptions& contribution = {},
                              const Progress& progress = {});
 
 // design_error for a design that may hold luminaires (evaluated through their profiles).
-double design_error(const SensorSet& sensors, const std::vector<struct Light>& lights,
+ILP_API double design_error(const SensorSet& sensors, const std::vector<struct Light>& lights,
                     const std::vector<Luminaire>& luminaires, RadianceEstimator& estimator);
 
 }  // namespace ilp

@@ -11,7 +11,9 @@
 
 namespace ilp {
 
-struct AdmissibleSpace::Impl {
+// ILP_NO_EXPORT: a nested type takes the visibility of its exported class; its members are
+// internals, not API.
+struct ILP_NO_EXPORT AdmissibleSpace::Impl {
     std::shared_ptr<const geometry::RayScene> rays;  // the whole scene
     Vec3 origin;                 // corner of voxel (0, 0, 0)
     float h = 1;                 // voxel edge

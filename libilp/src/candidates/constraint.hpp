@@ -52,7 +52,9 @@ private:
     std::unordered_map<uint64_t, std::vector<uint32_t>> buckets_;
 };
 
-struct CandidateSet::Constraint {
+// ILP_NO_EXPORT: a nested type takes the visibility of its exported class; its members are
+// internals, not API.
+struct ILP_NO_EXPORT CandidateSet::Constraint {
     Bounds domain;
     AdmissibleSpace space;        // valid() when lights must stay in the admissible air
     SensorHash goal;              // min_distance_goal (empty hash: no constraint)

@@ -9,6 +9,7 @@
 #include "ilp/contribution.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
+#include "ilp/progress.hpp"
 
 namespace ilp {
 
@@ -18,6 +19,26 @@ std::vector<SensorPoint> sensor_points(const SensorSet& sensors) {
     for (const Sensor& s : sensors) points.push_back({s.position, s.normal});
     return points;
 }
+
+namespace {
+
+// Gives the estimator the matrix's progress for the length of the computation, so that one long
+// estimate() call can be cancelled inside (RadianceEstimator::set_progress), and takes it back
+// on every way out.
+class EstimatorProgressScope {
+public:
+    EstimatorProgressScope(RadianceEstimator& estimator, const Progress& progress) : estimator_(estimator) {
+        estimator_.set_progress(&progress);
+    }
+    ~EstimatorProgressScope() { estimator_.set_progress(nullptr); }
+    EstimatorProgressScope(const EstimatorProgressScope&) = delete;
+    EstimatorProgressScope& operator=(const EstimatorProgressScope&) = delete;
+
+private:
+    RadianceEstimator& estimator_;
+};
+
+}  // namespace
 
 static std::string gib(size_t bytes) {
     char buf[64];
@@ -48,6 +69,7 @@ ContributionMatrix compute_contributions(RadianceEstimator& estimator,
         return m;
     }
     estimator.set_sensors(sensor_points(sensors));
+    const EstimatorProgressScope progress_scope(estimator, progress);
 
     const size_t bl = std::min(options.block_lights, nl);
     const size_t bs = std::min(options.block_sensors, ns);

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "estimator/plugin_module.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
+#include "ilp/progress.hpp"
 #include "ilp/scene.hpp"
 
 namespace ilp::detail {
@@ -30,6 +32,7 @@ const char* status_name(ilp_status s) {
         case ILP_STATUS_OUT_OF_MEMORY: return "out of memory";
         case ILP_STATUS_DEVICE_ERROR: return "device error";
         case ILP_STATUS_INTERNAL: return "internal error";
+        case ILP_STATUS_CANCELLED: return "cancelled";
     }
     return "unknown status";
 }
@@ -166,7 +169,29 @@ public:
         run(lights, records.data(), light_count, sensor_begin, sensor_end, irradiance, std_error);
     }
 
+    void set_progress(const Progress* progress) override { progress_ = progress; }
+
 private:
+    // The host callbacks (plugin_abi.h) of an estimate() call: called from the plugin's threads,
+    // so they read only the thread-safe CancelToken, and serialise the log; nothing may throw
+    // back into the plugin.
+    static int host_cancelled(void* context) noexcept {
+        const Progress* p = static_cast<PluginEstimator*>(context)->progress_;
+        return p && p->cancel && p->cancel->cancelled() ? 1 : 0;
+    }
+    static void host_log(void* context, ilp_log_level level, const char* message) noexcept {
+        auto* self = static_cast<PluginEstimator*>(context);
+        const Progress* p = self->progress_;
+        if (!p || !p->log || !message) return;
+        try {
+            std::lock_guard<std::mutex> lock(self->log_mutex_);
+            p->log("estimator " + self->info_.name + (level == ILP_LOG_WARNING ? " (warning): " : ": ") +
+                   message);
+        } catch (...) {
+            // A failing log sink loses the line, never the estimate.
+        }
+    }
+
     // Refuses, saying so, a plugin that does not declare emission profiles or whose table
     // predates set_profiles.
     void require_profiles() const {
@@ -198,6 +223,12 @@ private:
         args.irradiance = irradiance;
         args.std_error = std_error;
         args.emission = emission;
+        ilp_host_callbacks host{};
+        host.struct_size = sizeof host;
+        host.context = this;
+        host.cancelled = &PluginEstimator::host_cancelled;
+        host.log = &PluginEstimator::host_log;
+        args.host = progress_ ? &host : nullptr;
         // NaN-filled first: an entry the plugin forgets to write is then caught like a NaN it
         // writes, instead of passing stale memory to the solver.
         const size_t n = light_count * ns * 3;
@@ -207,6 +238,8 @@ private:
         note_plugin_call("estimate()");
         const PluginExitGuard exit_guard_estimate(info_.path, "in estimate()");
         ilp_status st = table_->estimate(instance_, &args, msg.text, sizeof msg.text);
+        // Cancelled is an answer only to a request; unasked, it is a failure like any other.
+        if (st == ILP_STATUS_CANCELLED && host_cancelled(this)) throw Cancelled();
         if (st != ILP_STATUS_OK) fail(msg.str(st));
         check_output(irradiance, n, "irradiance", ns);
         if (std_error) check_output(std_error, n, "standard error", ns);
@@ -236,6 +269,8 @@ private:
     size_t sensor_count_ = 0;
     size_t profile_count_ = 0;  // profiles the plugin holds (last successful set_profiles)
     bool has_scene_ = false;
+    const Progress* progress_ = nullptr;  // set_progress(): cancellation and log for estimate()
+    std::mutex log_mutex_;
 };
 
 }  // namespace

@@ -47,7 +47,9 @@ PluginModule::~PluginModule() {
 
 }  // namespace detail
 
-struct PluginRegistry::Impl {
+// ILP_NO_EXPORT: a nested type takes the visibility of its exported class; its members are
+// internals, not API.
+struct ILP_NO_EXPORT PluginRegistry::Impl {
     std::vector<PluginRecord> records;
     std::vector<std::string> folders;
     std::vector<std::shared_ptr<const detail::PluginModule>> modules;  // usable ones, by name order of discovery

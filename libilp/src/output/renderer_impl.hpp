@@ -14,7 +14,9 @@
 
 namespace ilp {
 
-struct Renderer::Impl {
+// ILP_NO_EXPORT: a nested type takes the visibility of its exported class; its members are
+// internals, not API.
+struct ILP_NO_EXPORT Renderer::Impl {
     explicit Impl(const Scene& scene) : rays(scene) {}
     geometry::RayScene rays;
 };

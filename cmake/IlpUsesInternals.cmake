@@ -1,0 +1,32 @@
+# ilp_uses_internals(<file> <local_dir> <out>): sets <out> to TRUE when <file>, or a header it
+# includes from its own folder or from <local_dir> (followed recursively), includes a header
+# that exists under libilp/src, i.e. uses libilp's internals rather than its public headers.
+# tests/ and bench/ use it to decide which programs link the library's objects (ilp_objects)
+# instead of libilp.so.
+include_guard(GLOBAL)
+
+function(ilp_uses_internals file local_dir out)
+  set(found FALSE)
+  file(STRINGS "${file}" includes REGEX "^[ \t]*#[ \t]*include[ \t]*\"[^\"]+\"")
+  get_filename_component(dir "${file}" DIRECTORY)
+  foreach(line IN LISTS includes)
+    string(REGEX REPLACE ".*\"([^\"]+)\".*" "\\1" header "${line}")
+    if(EXISTS "${PROJECT_SOURCE_DIR}/libilp/src/${header}")
+      set(found TRUE)
+    else()
+      foreach(local "${dir}/${header}" "${local_dir}/${header}")
+        if(EXISTS "${local}" AND NOT IS_DIRECTORY "${local}" AND NOT local STREQUAL file)
+          ilp_uses_internals("${local}" "${local_dir}" nested)
+          if(nested)
+            set(found TRUE)
+          endif()
+          break()
+        endif()
+      endforeach()
+    endif()
+    if(found)
+      break()
+    endif()
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()

@@ -1,5 +1,0 @@
-#pragma once
-#define ILP_VERSION_MAJOR 0
-#define ILP_VERSION_MINOR 1
-#define ILP_VERSION_PATCH 0
-#define ILP_VERSION_STRING "0.1.0"
