@@ -97,7 +97,8 @@ doctest_discover_tests(ilp_tests_internal WORKING_DIRECTORY ${PROJECT_BINARY_DIR
 # second test proves the check can fail: a fixture library that exports internals, a foreign
 # name and a standard-library instantiation must be refused, each of those by name.
 add_library(test_export_planted SHARED package/fixtures/export_planted.cpp)
-set_target_properties(test_export_planted PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${ILP_TEST_PLUGIN_DIR}")
+# Not in the fixture plugin folder: the loader tests count the files refused there.
+set_target_properties(test_export_planted PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/export_fixture")
 target_include_directories(test_export_planted PRIVATE ${PROJECT_SOURCE_DIR}/libilp/include
   "${PROJECT_BINARY_DIR}/libilp/include")
 add_dependencies(ilp_tests test_export_planted)

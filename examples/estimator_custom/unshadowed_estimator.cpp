@@ -6,6 +6,7 @@
 // "shadows: no" and otherwise passes, luminaire checks included. A starting point for a plugin
 // of your own.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <thread>
@@ -51,10 +52,18 @@ public:
         const ilp_light_emission* emission = ilp::plugin::emission_of(args);
         if (emission)
             for (size_t l = 0; l < args.light_count; ++l) profiles_.check(emission[l], l);
+        // The host may cancel a long call (a large block): ask before every light, from any
+        // thread; on an older host, or when the host passed no callbacks, it never says stop.
+        const ilp::plugin::Host host(args);
+        std::atomic<bool> stop{false};
         // Each output entry depends only on (light position, sensor): block tiling and thread
         // count cannot change a single bit, which `ilp check-estimator` verifies.
         auto work = [&](size_t l0, size_t l1) {
             for (size_t l = l0; l < l1; ++l) {
+                if (stop.load(std::memory_order_relaxed) || host.cancelled()) {
+                    stop.store(true, std::memory_order_relaxed);
+                    return;
+                }
                 const float* p = args.lights + 3 * l;
                 for (size_t s = 0; s < ns; ++s) {
                     const ilp_sensor_desc& sensor = sensors_[args.sensor_begin + s];
@@ -82,10 +91,15 @@ public:
         };
         const size_t n = args.light_count;
         const size_t t = std::min<size_t>(threads_, std::max<size_t>(1, n / 16));
-        if (t <= 1) return work(0, n);
-        std::vector<std::thread> pool;
-        for (size_t i = 0; i < t; ++i) pool.emplace_back(work, n * i / t, n * (i + 1) / t);
-        for (auto& th : pool) th.join();
+        if (t <= 1) {
+            work(0, n);
+        } else {
+            std::vector<std::thread> pool;
+            for (size_t i = 0; i < t; ++i) pool.emplace_back(work, n * i / t, n * (i + 1) / t);
+            for (auto& th : pool) th.join();
+        }
+        // Outputs of a cancelled call are discarded by the host: returning early is enough.
+        if (stop.load()) throw ilp::plugin::Failure(ILP_STATUS_CANCELLED, "cancelled by the host");
     }
 
 private:

@@ -6,8 +6,9 @@
 # "ilp::" is a type or function the public headers declare (Scene, solve, Scene::load, ...), or
 # the typeinfo, typeinfo name, vtable or VTT of such a type; never a name inside a detail
 # namespace, an anonymous namespace or a type the public headers only forward-declare (a pimpl's
-# Impl, CandidateSet::Constraint: their members are internals). The plugin SDK's headers (plugin.hpp,
-# plugin_emission.hpp) are compiled into plugins, not libilp, so their names do not count.
+# Impl, CandidateSet::Constraint: their members are internals). The plugin SDK's headers
+# (plugin.hpp, plugin_emission.hpp) are compiled into plugins, not libilp, so their names do not
+# count.
 set -euo pipefail
 lib=$1
 headers=$2
@@ -48,7 +49,8 @@ while IFS= read -r sym; do
     if grep -qxF -- "$first" <<<"$declared"; then ok=true; fi
     # The qualified name's parts (before the parameter list): none may be an opaque type.
     scope=${name%%(*}
-    for part in ${scope//::/ }; do
+    read -ra parts <<<"${scope//::/ }"  # read, not an unquoted expansion: no globbing of operator*
+    for part in "${parts[@]}"; do
       if grep -qxF -- "$part" <<<"$opaque"; then ok=false; fi
     done
   fi

@@ -3,7 +3,6 @@
 // log lines reach Progress::log, and a plugin cannot pass off a failure as a cancellation.
 #include <doctest/doctest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <memory>
@@ -19,12 +18,6 @@
 #include "ilp/scene.hpp"
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 // A closed box (10 units a side) with a dividing wall: lights and sensors inside, so that shadow
 // rays and paths really are traced.
@@ -123,13 +116,51 @@ TEST_CASE("host callbacks: a cancel request stops one estimate() call of each in
     }
 }
 
+namespace {
+
+// Forwards to a plugin estimator and, when a call ends in ilp::Cancelled, counts the output
+// entries the plugin wrote (the adapter fills the output with NaN before the call).
+class WatchingEstimator : public ilp::RadianceEstimator {
+public:
+    explicit WatchingEstimator(std::unique_ptr<ilp::RadianceEstimator> inner) : inner_(std::move(inner)) {}
+    const ilp::EstimatorInfo& info() const override { return inner_->info(); }
+    void set_scene(const ilp::Scene& scene) override { inner_->set_scene(scene); }
+    void set_sensors(const std::vector<ilp::SensorPoint>& sensors) override { inner_->set_sensors(sensors); }
+    size_t sensor_count() const override { return inner_->sensor_count(); }
+    void set_progress(const ilp::Progress* progress) override {
+        progress_calls.push_back(progress);
+        inner_->set_progress(progress);
+    }
+    void estimate(const ilp::Vec3* lights, size_t light_count, size_t sensor_begin, size_t sensor_end,
+                  float* irradiance, float* std_error) override {
+        ++calls;
+        try {
+            inner_->estimate(lights, light_count, sensor_begin, sensor_end, irradiance, std_error);
+        } catch (const ilp::Cancelled&) {
+            const size_t n = light_count * (sensor_end - sensor_begin) * 3;
+            written_when_cancelled = 0;
+            for (size_t k = 0; k < n; ++k) written_when_cancelled += !std::isnan(irradiance[k]);
+            throw;
+        }
+    }
+
+    std::vector<const ilp::Progress*> progress_calls;
+    size_t calls = 0;
+    size_t written_when_cancelled = size_t(-1);
+
+private:
+    std::unique_ptr<ilp::RadianceEstimator> inner_;
+};
+
+}  // namespace
+
 TEST_CASE("host callbacks: cancelling the matrix stops the one long direct call inside it, and takes the progress back") {
     Fixture f;
     REQUIRE(f.usable("direct"));
-    // One tile (the whole matrix in one estimate() call) of 1,000 lights x 5,000 sensors: 5M
-    // shadow rays, which compute_contributions cannot interrupt between tiles (there is one).
-    const size_t nl = 1000, ns = 5000;
-    auto est = f.make("direct", {}, ns);
+    // One tile (the whole matrix in one estimate() call, 400,000 light-sensor pairs over the
+    // plugin's thread pool), which compute_contributions cannot interrupt between tiles.
+    const size_t nl = 200, ns = 2000;
+    WatchingEstimator est(f.make("direct", {}, ns));
     ilp::SensorSet sensors;
     for (const auto& p : floor_sensors(ns)) {
         ilp::Sensor s;
@@ -145,15 +176,9 @@ TEST_CASE("host callbacks: cancelling the matrix stops the one long direct call 
     options.block_lights = nl;
     options.block_sensors = ns;
 
-    // The same tile without cancellation, timed.
-    std::vector<float> full(nl * ns * 3);
-    const auto t_full = Clock::now();
-    est->estimate(lights.data(), nl, 0, ns, full.data(), nullptr);
-    const double full_s = seconds_since(t_full);
-
     // The request comes from the progress callback at fraction 0, after the last poll before the
     // tile: only the plugin, inside its one estimate() call, can see it in time. Without that, the
-    // tile would run to its end and the poll after it would throw.
+    // tile would run to its end (every entry written) and the poll after it would throw.
     ilp::CancelToken token;
     ilp::Progress progress;
     progress.cancel = &token;
@@ -161,25 +186,26 @@ TEST_CASE("host callbacks: cancelling the matrix stops the one long direct call 
         if (fraction == 0.0) token.cancel();
         return true;
     };
-    const auto t0 = Clock::now();
     bool cancelled = false;
     try {
-        (void)ilp::compute_contributions(*est, candidates, sensors, options, progress);
+        (void)ilp::compute_contributions(est, candidates, sensors, options, progress);
     } catch (const ilp::Cancelled&) {
         cancelled = true;
     }
-    const double cancelled_s = seconds_since(t0);
     CHECK(cancelled);
-    // Stopped at its first task, the call takes a part of the whole tile's time: what is left is
-    // the matrix's allocation and the adapter's NaN fill of the output (measured on two busy
-    // cores: 0.07 s against 0.26 s).
-    INFO("whole tile " << full_s << " s, cancelled tile " << cancelled_s << " s");
-    CHECK(cancelled_s < 0.6 * full_s);
+    CHECK(est.calls == 1);
+    CHECK(est.written_when_cancelled == 0);
+    // compute_contributions gave the estimator its progress for the matrix and took it back.
+    REQUIRE(est.progress_calls.size() == 2);
+    CHECK(est.progress_calls[0] == &progress);
+    CHECK(est.progress_calls[1] == nullptr);
 
-    // compute_contributions took its progress back: the token, still set, no longer stops calls.
-    std::vector<float> again(nl * ns * 3);
-    est->estimate(lights.data(), nl, 0, ns, again.data(), nullptr);
-    CHECK(again == full);
+    // The token, still set, no longer stops calls; the matrix is whole and lit.
+    const ilp::ContributionMatrix m = ilp::compute_contributions(est, candidates, sensors, options, {});
+    double lit = 0;
+    for (size_t j = 0; j < nl; ++j)
+        for (size_t k = 0; k < 3 * ns; ++k) lit += m.column(j)[k];
+    CHECK(lit > 0);
 }
 
 TEST_CASE("host callbacks: a plugin's log lines reach Progress::log, and an unasked cancellation is a failure") {
