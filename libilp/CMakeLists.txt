@@ -17,8 +17,11 @@ target_link_libraries(ilp_objects
   PUBLIC Threads::Threads embree Eigen3::Eigen OpenMeshCore nlohmann_json::nlohmann_json PNG::PNG
          ${CMAKE_DL_LIBS})
 # ILP_BUILDING_LIBRARY: ILP_API means "export" (it means "import" elsewhere; the same on ELF).
+# ILP_PLUGIN_DIR_FROM_PROGRAM: where a program that links these objects itself (bin/) finds the
+# build tree's plugins (PluginRegistry::default_plugin_folder).
+file(RELATIVE_PATH ILP_PLUGIN_DIR_FROM_PROGRAM "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" "${ILP_PLUGIN_OUTPUT_DIRECTORY}")
 target_compile_definitions(ilp_objects PRIVATE ILP_PLUGIN_SUBDIR="${ILP_PLUGIN_SUBDIR}"
-  ILP_BUILDING_LIBRARY)
+  ILP_PLUGIN_DIR_FROM_PROGRAM="${ILP_PLUGIN_DIR_FROM_PROGRAM}" ILP_BUILDING_LIBRARY)
 target_compile_features(ilp_objects PUBLIC cxx_std_17)
 set_target_properties(ilp_objects PROPERTIES
   CXX_VISIBILITY_PRESET hidden C_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON

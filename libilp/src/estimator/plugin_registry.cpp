@@ -257,7 +257,10 @@ std::unique_ptr<RadianceEstimator> PluginRegistry::create(const std::string& nam
     throw Error(msg);
 }
 
-// Any function of libilp gives dladdr the file libilp was loaded from.
+// Any function of libilp gives dladdr the file libilp was loaded from. A program that carries
+// libilp's objects itself (ilp_tests_internal, the benchmarks of internal stages: built in the
+// build tree's bin folder, never installed) gets its own file instead, and looks in the build
+// tree's plugin folder relative to it (ILP_PLUGIN_DIR_FROM_PROGRAM, e.g. ../lib/ilp/plugins).
 std::string PluginRegistry::default_plugin_folder() {
     Dl_info dl{};
     if (!dladdr(reinterpret_cast<void*>(&PluginRegistry::default_plugin_folder), &dl) ||
@@ -267,6 +270,8 @@ std::string PluginRegistry::default_plugin_folder() {
     std::error_code ec;
     fs::path abs = fs::absolute(lib, ec);
     if (!ec) lib = abs;
+    if (fs::equivalent(lib, "/proc/self/exe", ec))
+        return (lib.parent_path() / ILP_PLUGIN_DIR_FROM_PROGRAM).lexically_normal().string();
     return (lib.parent_path() / ILP_PLUGIN_SUBDIR).string();
 }
 
