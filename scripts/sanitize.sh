@@ -35,13 +35,20 @@ if [[ ! -x "$DRIVER_BUILD/bin/ilp_tests" ]]; then
 fi
 DRIVER_BUILD=$(cd "$DRIVER_BUILD" && pwd)
 # A unity build, as in scripts/test.sh (cmake/IlpUnity.cmake says why and how), of the library,
-# the CLI and the plugins only. -O1 -g1 (line tables only) as ASan's documentation advises:
-# reports still name file:line, and it compiles in half the time of -O2 -g (measured: refine.cpp
-# 22 s against 52 s CPU).
+# the CLI, the plugins and the driver of the tests of internals (ilp_tests_internal links the
+# library's objects, so it must be instrumented itself; tests/CMakeLists.txt labels its tests
+# "internal"), with the fixture plugins the tests load. -O1 -g1 (line tables only) as ASan's
+# documentation advises: reports still name file:line, and it compiles in half the time of -O2 -g
+# (measured: refine.cpp 22 s against 52 s CPU).
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-    -DILP_SANITIZE=ON -DILP_WERROR=ON -DILP_BUILD_TESTS=OFF -DILP_BUILD_BENCH=OFF -DILP_UNITY_BUILD=ON >/dev/null
-targets=(ilp ilp_cli estimator_direct estimator_pathtrace)
+    -DILP_SANITIZE=ON -DILP_WERROR=ON -DILP_BUILD_TESTS=ON -DILP_BUILD_BENCH=OFF -DILP_UNITY_BUILD=ON \
+    "-DILP_TESTS_OPTIMIZATION=-O1" >/dev/null
+targets=(ilp ilp_cli estimator_direct estimator_pathtrace ilp_tests_internal)
 if grep -q '^ILP_BUILD_OPENCL:BOOL=ON' "$BUILD_DIR/CMakeCache.txt"; then targets+=(estimator_opencl); fi
+for f in tests/plugin/fixtures/*.cpp; do
+    stem=$(basename "$f" .cpp)
+    targets+=("test_plugin_$stem")
+done
 cmake --build "$BUILD_DIR" -j"$JOBS" --target "${targets[@]}"
 BUILD_DIR=$(cd "$BUILD_DIR" && pwd)
 cpu_phase "sanitizer build"
@@ -65,12 +72,17 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:dete
 export LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 
-cd "$DRIVER_BUILD"
 status=0
-# Only the test run gets the preload: this script's own tools (awk, mktemp) are no ASan programs.
-LD_PRELOAD="$preload" LD_LIBRARY_PATH="$BUILD_DIR/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" \
+# Only the test runs get the preload: this script's own tools (awk, mktemp) are no ASan programs.
+# The tests of the public API run from the normal build's driver, against the instrumented
+# libilp, CLI and plugins; the tests of internals from this build's own instrumented driver.
+(cd "$DRIVER_BUILD" &&
+ LD_PRELOAD="$preload" LD_LIBRARY_PATH="$BUILD_DIR/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" \
     ILP_TEST_CLI="$BUILD_DIR/bin/ilp" ILP_TEST_PLUGINS="$BUILD_DIR/lib/ilp/plugins" ILP_TEST_SANITIZED=1 \
-    ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_uninstrumented_tests" "$@" || status=$?
+    ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_uninstrumented_tests" -LE internal "$@") || status=$?
+(cd "$BUILD_DIR" &&
+ LD_PRELOAD="$preload" ILP_TEST_SANITIZED=1 \
+    ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_uninstrumented_tests" -L internal "$@") || status=$?
 cpu_phase "sanitizer tests"
 cpu_report "sanitize ($BUILD_DIR)"
 exit $status

@@ -91,7 +91,15 @@ foreach(src ${ILP_TEST_SOURCES})
   endif()
 endforeach()
 doctest_discover_tests(ilp_tests WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-doctest_discover_tests(ilp_tests_internal WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+# Label "internal": the sanitizer pass (scripts/sanitize.sh) runs these from its own, instrumented
+# build of ilp_tests_internal (the library's code is linked into it, so swapping libilp.so under
+# it would change nothing), and the others from this build's driver.
+# (A LABELS entry in doctest_discover_tests' PROPERTIES would be overwritten by its own empty
+# LABELS, so the label is set by a CTest script run after the discovered tests are added.)
+doctest_discover_tests(ilp_tests_internal WORKING_DIRECTORY ${PROJECT_BINARY_DIR} TEST_LIST ilp_tests_internal_TESTS)
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/label_internal_tests.cmake"
+  "if(ilp_tests_internal_TESTS)\n  set_tests_properties(\${ilp_tests_internal_TESTS} PROPERTIES LABELS internal)\nendif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_BINARY_DIR}/label_internal_tests.cmake")
 
 # libilp.so exports only its public API (tests/package/check_exports.sh says what passes); the
 # second test proves the check can fail: a fixture library that exports internals, a foreign
