@@ -39,6 +39,9 @@ find_package(OpenMesh REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
+# COIN-OR CLP (coinor-libclp-dev): the linear programs of requirements goals.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 
 add_subdirectory(libilp)
 include(IlpPlugin)

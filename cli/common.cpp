@@ -246,7 +246,7 @@ ReachableSensors make_sensors(const Scene& scene, const Goal& goal, RadianceEsti
     for (size_t r = 0; r < goal.regions.size() && r < reach.sampling.regions.size(); ++r) {
         const RegionSampling& rs = reach.sampling.regions[r];
         if (rs.unreachable == 0) continue;
-        const bool lit = goal.kind != GoalKind::Regions || goal.regions[r].target.r > 0 ||
+        const bool lit = (goal.kind != GoalKind::Regions && goal.kind != GoalKind::Requirements) || goal.regions[r].target.r > 0 ||
                          goal.regions[r].target.g > 0 || goal.regions[r].target.b > 0;
         std::fprintf(stderr, "%s: %.1f %% of its area faces no admissible air (inside closed objects)%s\n",
                      goal.regions[r].name.c_str(), 100.0 * rs.unreachable_fraction(),

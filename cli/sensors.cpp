@@ -18,6 +18,7 @@ static const char* kind_name(GoalKind k) {
         case GoalKind::Regions: return "regions";
         case GoalKind::Painted: return "painted";
         case GoalKind::GroundTruth: return "ground_truth";
+        case GoalKind::Requirements: return "requirements";
     }
     return "?";
 }

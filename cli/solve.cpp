@@ -18,6 +18,7 @@
 #include "ilp/report.hpp"
 #include "ilp/output.hpp"
 #include "ilp/plugin_abi.h"
+#include "ilp/requirements.hpp"
 #include "ilp/solver.hpp"
 
 namespace ilp::cli {
@@ -94,7 +95,7 @@ static int run_solve(const std::vector<std::string>& args) {
         ("gi-light-paths", po::value(&gi_light_paths)->default_value(gi_light_paths, "4096"), "rays from each chosen light whose hits the sensors connect to (the GI estimator's light-side first bounce; 0: off)")
         ("gi-refine-samples", po::value(&gi_refine_samples)->default_value(gi_refine_samples, "0"), "refinement moves lights with direct light plus each light's measured indirect part (0), or with a GI estimate at this many paths, corrected to the full evaluation at each round's start")
         ("gi-rounds", po::value(&gi_rounds)->default_value(gi_rounds, shown(gi_rounds.value)), "at most this many GI evaluations (re-fit, refine, trace again) while the GI error improves")
-        ("method", po::value(&o.method)->default_value(o.method), "coverage (the paper's method) or a baseline: hld, nnls-threshold, greedy, greedy+refine (greedy, then coverage's refinement)")
+        ("method", po::value(&o.method)->default_value(o.method), "coverage (the paper's method) or a baseline: hld, nnls-threshold, greedy, greedy+refine (greedy, then coverage's refinement); requirements goals: the LP search (default) or lumen-grid")
         ("hld-weak-threshold", po::value(&o.hld_weak_threshold)->default_value(o.hld_weak_threshold, "0.05"), "hld: prune a sampled light delivering less than this fraction of its level's total (Lin et al.: 0.01-0.05)")
         ("memory-budget", po::value(&memory_budget_gib)->default_value(8.0, "8"), "refuse a contribution matrix larger than this many GiB")
         ("render", po::value(&render_dir), "also write pictures, plots, glTF, report and sensor clouds into this folder (replaced as a whole)")
@@ -196,10 +197,19 @@ static int run_solve(const std::vector<std::string>& args) {
     // The interreflection stage: on by default where the scene has albedo and the search ran on
     // the default (direct) estimator; `--estimator X` given explicitly keeps X's own light.
     const bool has_albedo = scene_has_albedo(scene);
-    const bool run_gi = o.method == "coverage" &&
+    const bool requirements = goal.kind == GoalKind::Requirements;
+    const bool run_gi = o.method == "coverage" && !requirements &&
                         (gi_mode == "on" || (gi_mode == "auto" && !estimator_given && has_albedo));
+    if (gi_mode == "on" && requirements)
+        throw UsageError("--gi on: a requirements goal is designed and checked on the estimator's light only (pass "
+                         "--estimator pathtrace to design with interreflection)");
     if (gi_mode == "on" && o.method != "coverage")
         throw UsageError("--gi on needs --method coverage (the baselines have no GI stage)");
+    if (requirements && o.method != "coverage" && o.method != "lumen-grid")
+        throw UsageError("a requirements goal is solved by the LP search (the default) or --method lumen-grid (got --method " +
+                         o.method + ")");
+    if (!requirements && o.method == "lumen-grid")
+        throw UsageError("--method lumen-grid needs a requirements goal");
     std::unique_ptr<RadianceEstimator> gi_estimator;
     GiStageReport gi_report;
     std::string gi_options_note = "refine_samples=0";
@@ -220,7 +230,29 @@ static int run_solve(const std::vector<std::string>& args) {
     if (reach.space.valid()) copts.space = reach.space;
     Progress progress = progress_bar();
     LightDesign d;
-    if (!goal.luminaires.empty()) {
+    SensorSet check_sensors;
+    RequirementDesign rd;
+    if (requirements) {
+        // The independent check: another seed and four times the sensors, drawn as the search's.
+        Goal check_goal = goal;
+        check_goal.seed = goal.seed + 1000003;
+        check_goal.sensor_count = int(std::min<long long>(4LL * goal.sensor_count, Goal::kMaxSensors));
+        for (GoalRegion& r : check_goal.regions)
+            if (r.sensors > 0) r.sensors = int(std::min<long long>(4LL * r.sensors, Goal::kMaxSensors));
+        check_sensors = make_sensors(scene, check_goal, estimator.get(), copts, keep_unreachable(cand_args, goal)).sensors;
+        std::fprintf(stderr, "%zu sensors (%zu more to check compliance), %zu luminaire type(s), estimator %s\n",
+                     sensors.size(), check_sensors.size(), goal.luminaires.size(), estimator->info().name.c_str());
+        RequirementOptions ro;
+        ro.method = o.method == "lumen-grid" ? "lumen-grid" : "lp";
+        const auto t_solve = std::chrono::steady_clock::now();
+        rd = solve_requirements(scene, goal, sensors, check_sensors, copts, *estimator, ro, copt, progress);
+        d = rd.design;
+        const double area = goal_area(scene, goal);
+        d.watts_per_m2 = area > 0 ? d.installed_watts / area : 0.0;
+        d.timings.insert(d.timings.begin(), {"setup", std::chrono::duration<double>(t_solve - t0).count()});
+        d.options.emplace_back("scene", scene_args.path);
+        d.options.emplace_back("goal", goal_args.path);
+    } else if (!goal.luminaires.empty()) {
         // Luminaires: candidates per type (on its mount), columns through its profile and aim.
         std::fprintf(stderr, "%zu sensors, %zu luminaire type(s), estimator %s\n", sensors.size(),
                      goal.luminaires.size(), estimator->info().name.c_str());
@@ -314,6 +346,29 @@ static int run_solve(const std::vector<std::string>& args) {
         std::string rounds;
         for (double e : gi_report.round_errors) rounds += (rounds.empty() ? "" : ", ") + std::to_string(e).substr(0, 5) + " %";
         std::printf("GI error after each round's flux re-fit: %s\n", rounds.c_str());
+    } else if (requirements) {
+        const ComplianceReport& c = rd.check;
+        std::printf("\n%zu lights, %s %.1f %s (LP over all %zu candidates: %.1f), %s at %zu independent sensors "
+                    "(%zu solve round(s)); %s\n",
+                    d.lights.size(), goal.luminaires.empty() ? "total flux" : "installed", rd.power,
+                    goal.luminaires.empty() ? d.flux_unit.c_str() : "W", d.candidate_count, rd.relaxation_power,
+                    c.compliant ? "compliant" : "NOT compliant", c.sensors, rd.rounds,
+                    (estimator->info().capabilities & ILP_CAP_GLOBAL_ILLUMINATION) != 0
+                        ? "illuminance with interreflection"
+                        : "direct light only (no interreflection): the built room is brighter");
+        std::printf("  %-16s %9s %9s %9s %7s %7s %9s %9s  %s\n", "region", "Em req", "Em", "Emin", "U0 req", "U0",
+                    "max req", "max", "result");
+        for (const RegionCompliance& g : c.regions) {
+            char em[32], u0[32], mx[32];
+            std::snprintf(em, sizeof em, g.required.dark ? "dark" : "%.1f", g.required.maintained);
+            std::snprintf(u0, sizeof u0, g.required.uniformity > 0 ? "%.2f" : "-", g.required.uniformity);
+            if (g.required.dark) std::snprintf(mx, sizeof mx, "%.1f", c.dark_level);
+            else if (g.required.max) std::snprintf(mx, sizeof mx, "%.1f", *g.required.max);
+            else std::snprintf(mx, sizeof mx, "-");
+            std::printf("  %-16s %9s %9.1f %9.1f %7s %7.2f %9s %9.1f  %s\n", g.name.c_str(), em, g.maintained, g.min, u0,
+                        g.uniformity, mx, g.max, g.compliant ? "pass" : ("FAIL: " + g.failure).c_str());
+        }
+        for (const std::string& n : rd.notes) std::printf("  %s\n", n.c_str());
     } else {
         const bool gi_estimator_used =
             (estimator->info().capabilities & ILP_CAP_GLOBAL_ILLUMINATION) != 0;
@@ -384,8 +439,9 @@ static int run_solve(const std::vector<std::string>& args) {
             picture_estimator->set_scene(scene);
             render_options.picture_estimator = picture_estimator.get();
         }
-        const DesignOutputs outputs =
-            write_design_outputs(render_dir, scene, goal, sensors, d, evaluator, render_options);
+        // A requirements goal's report is its compliance at the independent check sensors.
+        const DesignOutputs outputs = write_design_outputs(render_dir, scene, goal, requirements ? check_sensors : sensors,
+                                                           d, evaluator, render_options);
         std::printf("\n%s", report_to_text(outputs.report).c_str());
         std::printf("\nwrote %zu files into %s (%.1f s)\n", outputs.files.size(), render_dir.c_str(),
                     outputs.seconds);

@@ -8,7 +8,7 @@ target_include_directories(ilp PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ilp
   PUBLIC Threads::Threads
-  PRIVATE embree Eigen3::Eigen OpenMeshCore nlohmann_json::nlohmann_json PNG::PNG ${CMAKE_DL_LIBS})
+  PRIVATE embree Eigen3::Eigen OpenMeshCore nlohmann_json::nlohmann_json PNG::PNG PkgConfig::CLP ${CMAKE_DL_LIBS})
 target_compile_definitions(ilp PRIVATE ILP_PLUGIN_SUBDIR="${ILP_PLUGIN_SUBDIR}")
 # Before 1.0 every minor release may change the C++ ABI, so the soname carries major.minor
 # (libilp.so.0.1); from 1.0 on it is the major version alone. ilpConfigVersion.cmake agrees.

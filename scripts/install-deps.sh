@@ -5,7 +5,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config git
   libembree-dev libeigen3-dev libopenmesh-dev libboost-program-options-dev
-  nlohmann-json3-dev libpng-dev libtinygltf-dev doctest-dev
+  nlohmann-json3-dev libpng-dev libtinygltf-dev doctest-dev coinor-libclp-dev
   opencl-headers ocl-icd-opencl-dev pocl-opencl-icd clinfo
   clang-14 libclang-rt-14-dev doxygen
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest

@@ -15,6 +15,7 @@ void bind_goal(py::module_& m) {
             switch (g.goal.kind) {
                 case GoalKind::Painted: return "painted";
                 case GoalKind::GroundTruth: return "ground_truth";
+                case GoalKind::Requirements: return "requirements";
                 default: return "regions";
             }
         })

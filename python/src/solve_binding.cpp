@@ -269,7 +269,7 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
         for (size_t r = 0; r < goal.regions.size() && r < st->reach.sampling.regions.size(); ++r) {
             const RegionSampling& rs = st->reach.sampling.regions[r];
             if (rs.unreachable == 0) continue;
-            const bool lit = goal.kind != GoalKind::Regions || goal.regions[r].target.r > 0 ||
+            const bool lit = (goal.kind != GoalKind::Regions && goal.kind != GoalKind::Requirements) || goal.regions[r].target.r > 0 ||
                              goal.regions[r].target.g > 0 || goal.regions[r].target.b > 0;
             st->messages.push_back(goal.regions[r].name + ": " + number(100.0 * rs.unreachable_fraction()) +
                                    " % of its area faces no admissible air (inside closed objects)" +

@@ -1,7 +1,10 @@
 // The goal: what illumination the designer wants, and where. Three kinds:
 //  - regions:      surfaces selected by name/box/facing, each with an RGB target and weight;
 //  - painted:      the target is the mesh's per-vertex colour (times `paint_scale`);
-//  - ground_truth: known lights whose irradiance (through the chosen estimator) is the target.
+//  - ground_truth: known lights whose irradiance (through the chosen estimator) is the target;
+//  - requirements: a lighting standard's numbers per region (maintained illuminance, uniformity,
+//                  a maximum, or "keep dark"), met with the least installed power
+//                  (docs/requirements.md).
 // See README "Goal files" for the JSON format.
 #pragma once
 #include <cstdint>
@@ -16,7 +19,20 @@
 
 namespace ilp {
 
-enum class GoalKind { Regions, Painted, GroundTruth };
+enum class GoalKind { Regions, Painted, GroundTruth, Requirements };
+
+// What a requirements goal asks of one region, in lx (EN 12464-1's quantities). The maintained
+// illuminance is the region's MEAN after maintenance: maintenance_factor * mean(E) >= maintained,
+// with E the new installation's illuminance. Uniformity U0 = min(E) / mean(E) >= uniformity.
+// `max` bounds every sensor's new-installation illuminance; a dark region keeps every sensor at
+// or below Goal::dark_level.
+struct Requirement {
+    double maintained = 0;          // Em, lx (0 for a dark region)
+    double uniformity = 0;          // U0 minimum, 0 .. 1 (0: none)
+    std::optional<double> max;      // lx, at every sensor (new installation)
+    bool dark = false;
+    std::string activity;           // the preset named, if any (its values fill what the user left out)
+};
 
 struct GoalRegion {
     std::string name;
@@ -24,6 +40,7 @@ struct GoalRegion {
     Rgb target;            // 0 is legal: "keep this dark"
     float weight = 1.0f;
     int sensors = -1;      // explicit sensor count, or -1: share of Goal::sensor_count by area
+    std::optional<Requirement> requirement;  // requirements goals only (target = maintained / MF)
 };
 
 struct GroundTruthLight {
@@ -65,6 +82,10 @@ struct Goal {
     // Light fixtures the design is made of ("luminaires"); empty: isotropic points of unbounded
     // flux, the paper's lights. Photometric files are loaded when the goal is parsed.
     std::vector<Luminaire> luminaires;
+    // Requirements goals: the maintenance factor MF (the design's new-installation mean times MF
+    // must reach each region's maintained illuminance) and the level a dark region stays under.
+    double maintenance_factor = 0.8;
+    double dark_level = 5.0;  // lx
     std::string source = "<memory>";
 
     // Parses a goal JSON file. Throws ilp::Error with file, line and field on any problem.
@@ -101,6 +122,11 @@ std::vector<struct Sensor> sample_sensors(const class Scene& scene, const Goal& 
 // units squared: what a design's installed W/m^2 is quoted over.
 double goal_area(const class Scene& scene, const Goal& goal);
 
-std::string flux_unit_for(const std::string& goal_unit);  // "lx" -> "lm", "W/m^2" -> "W"
+std::string flux_unit_for(const std::string& goal_unit);
+
+// The activity presets of a requirements goal ("activity": name), EN 12464-1:2021 values
+// (docs/requirements.md cites the table entries). Empty optional for an unknown name.
+std::optional<Requirement> activity_preset(const std::string& name);
+std::vector<std::string> activity_names();  // "lx" -> "lm", "W/m^2" -> "W"
 
 }  // namespace ilp

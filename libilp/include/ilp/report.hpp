@@ -14,6 +14,7 @@
 #include "ilp/design.hpp"
 #include "ilp/goal.hpp"
 #include "ilp/math.hpp"
+#include "ilp/requirements.hpp"
 #include "ilp/sensor.hpp"
 
 namespace ilp {
@@ -48,6 +49,9 @@ struct IlluminanceReport {
     // Luminaire designs: the schedule (type, count, total W), installed watts and W/m^2.
     std::vector<ScheduleRow> schedule;
     double installed_watts = 0, watts_per_m2 = 0;
+    // Requirements goals: each region's requirement checked at these sensors (requirements.hpp).
+    bool has_compliance = false;
+    ComplianceReport compliance;
 };
 
 // Irradiance of the design's lights at the sensors, in the goal's unit (replaces the

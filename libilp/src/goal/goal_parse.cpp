@@ -1,7 +1,7 @@
 // Goal files. The format, every key of it (the README copies this block):
 //
 // {
-//   "type":        "regions" | "painted" | "ground_truth"      (default "regions")
+//   "type":        "regions" | "painted" | "ground_truth" | "requirements"  (default "regions")
 //   "unit":        unit of every target, e.g. "lx", "fc", "W/m^2" (default "W/m^2"); lights come
 //                  out in the matching flux unit (lx -> lm, W/m^2 -> W, fc -> lm, else unit·m^2)
 //   "sensors":     total number of measurement points, 1 .. 10,000,000 (default 500); regions
@@ -57,7 +57,16 @@
 //                           or [r,g,b], in "unit"
 //       "weight":           relative importance, > 0 (default 1)
 //       "sensors":          explicit sensor count for this region, 1 .. 10,000,000
+//     requirements goals only (instead of "target" and "weight"; docs/requirements.md):
+//       "activity":         a preset: "office", "corridor", "kitchen", "bathroom", "stairs",
+//                           "meeting_room" (EN 12464-1 values; the keys below override it)
+//       "maintained":       Em, lx > 0: maintenance_factor * mean illuminance must reach it
+//       "uniformity":       U0 minimum in [0, 1]: Emin / mean
+//       "max":              lx > 0: no sensor brighter (new installation)
+//       "dark":             true: every sensor at or below dark_level (no other requirement)
 //   }]
+//   "maintenance_factor": requirements only, in (0, 1] (default 0.8)
+//   "dark_level":         requirements only, lx > 0 (default 5)
 // }
 //
 // All criteria of a region are ANDed. Unknown keys are errors (a typo must not silently change a
@@ -132,22 +141,40 @@ public:
         Goal g;
         g.source = source_;
         check_keys(root, "", {"type", "unit", "sensors", "seed", "offset", "paint_scale", "unpainted",
-                              "lights", "regions", "placement", "luminaires"});
+                              "lights", "regions", "placement", "luminaires", "maintenance_factor", "dark_level"});
         if (root.contains("type")) {
             std::string t = string(root["type"], "type");
             if (t == "regions") g.kind = GoalKind::Regions;
             else if (t == "painted") g.kind = GoalKind::Painted;
             else if (t == "ground_truth") g.kind = GoalKind::GroundTruth;
-            else fail("type", "unknown goal type '" + t + "' (expected regions, painted or ground_truth)");
+            else if (t == "requirements") g.kind = GoalKind::Requirements;
+            else fail("type", "unknown goal type '" + t + "' (expected regions, painted, ground_truth or requirements)");
         }
         const char* type_name = g.kind == GoalKind::Regions ? "regions"
-                                : g.kind == GoalKind::Painted ? "painted" : "ground_truth";
+                                : g.kind == GoalKind::Painted ? "painted"
+                                : g.kind == GoalKind::GroundTruth ? "ground_truth" : "requirements";
+        const bool requirements = g.kind == GoalKind::Requirements;
+        if (requirements) g.unit = "lx";  // a standard's numbers are illuminances in lux
         if (root.contains("unit")) {
             g.unit = string(root["unit"], "unit");
             if (g.unit.empty()) fail("unit", "must not be empty");
             bool known = false;
             for (const char* u : kUnits) known = known || g.unit == u;
             if (!known) fail("unit", "unknown unit '" + g.unit + "' (expected lx, fc or W/m^2)");
+            if (requirements && g.unit != "lx")
+                fail("unit", "a requirements goal is in lx (got '" + g.unit + "'); leave \"unit\" out or give \"lx\"");
+        }
+        if (root.contains("maintenance_factor")) {
+            if (!requirements) fail("maintenance_factor", only_for("requirements", type_name));
+            const double mf = number(root["maintenance_factor"], "maintenance_factor");
+            if (!(mf > 0 && mf <= 1)) fail("maintenance_factor", "must lie in (0, 1] (got " + json(mf).dump() + ")");
+            g.maintenance_factor = mf;
+        }
+        if (root.contains("dark_level")) {
+            if (!requirements) fail("dark_level", only_for("requirements", type_name));
+            const double d = number(root["dark_level"], "dark_level");
+            if (!(d > 0 && d <= kMaxTarget)) fail("dark_level", "must be > 0 lx and at most 1e9");
+            g.dark_level = d;
         }
         if (root.contains("sensors")) g.sensor_count = int(count(root["sensors"], "sensors"));
         if (root.contains("seed")) {
@@ -228,7 +255,7 @@ public:
             std::map<std::string, size_t> named;
             for (size_t i = 0; i < rs.size(); ++i) {
                 const std::string p = "regions[" + std::to_string(i) + "]";
-                g.regions.push_back(region(rs[i], p, g.kind));
+                g.regions.push_back(requirements ? requirement_region(rs[i], p, g) : region(rs[i], p, g.kind));
                 if (g.regions.back().sensors > 0) explicit_total += g.regions.back().sensors;
                 else ++shared;
                 if (rs[i].is_object() && rs[i].contains("name")) {
@@ -249,9 +276,9 @@ public:
                          "give regions their own");
         }
         if (g.regions.empty()) {
-            if (g.kind == GoalKind::Regions)
+            if (g.kind == GoalKind::Regions || requirements)
                 fail(root.contains("regions") ? "regions" : "",
-                     "a regions goal needs at least one region in \"regions\"");
+                     std::string("a ") + type_name + " goal needs at least one region in \"regions\"");
             GoalRegion all;  // an empty selector takes every triangle, side auto
             all.name = "all surfaces";
             g.regions.push_back(all);
@@ -573,6 +600,64 @@ private:
         return out;
     }
 
+    // A region of a requirements goal: where (as any region), and what the standard asks there.
+    GoalRegion requirement_region(const json& r, const std::string& path, const Goal& g) const {
+        if (!r.is_object()) fail(path, "expected a region object {...}");
+        check_keys(r, path, {"name", "material", "group", "box", "facing", "facing_tolerance", "side", "sensors",
+                             "activity", "maintained", "uniformity", "max", "dark"});
+        GoalRegion out;
+        out.name = r.contains("name") ? string(r["name"], path + ".name") : path;
+        out.select = selector(r, path);
+        if (r.contains("sensors")) out.sensors = int(count(r["sensors"], path + ".sensors"));
+        Requirement q;
+        if (r.contains("activity")) {
+            const std::string a = string(r["activity"], path + ".activity");
+            const std::optional<Requirement> preset = activity_preset(a);
+            if (!preset) {
+                std::string list;
+                for (const std::string& n : activity_names()) list += (list.empty() ? "" : ", ") + n;
+                fail(path + ".activity", "unknown activity '" + a + "' (expected one of: " + list + ")");
+            }
+            q = *preset;
+        }
+        bool has_level = r.contains("activity");
+        if (r.contains("maintained")) {  // the user's numbers win over the preset's
+            q.maintained = number(r["maintained"], path + ".maintained");
+            if (!(q.maintained > 0 && q.maintained <= kMaxTarget))
+                fail(path + ".maintained", "must be > 0 lx and at most 1e9 (a dark region says \"dark\": true)");
+            has_level = true;
+        }
+        if (r.contains("uniformity")) {
+            q.uniformity = number(r["uniformity"], path + ".uniformity");
+            if (!(q.uniformity >= 0 && q.uniformity <= 1))
+                fail(path + ".uniformity", "must lie in [0, 1] (U0 = Emin / mean)");
+        }
+        if (r.contains("max")) {
+            q.max = number(r["max"], path + ".max");
+            if (!(*q.max > 0 && *q.max <= kMaxTarget)) fail(path + ".max", "must be > 0 lx and at most 1e9");
+        }
+        if (r.contains("dark")) q.dark = boolean(r["dark"], path + ".dark");
+        if (q.dark) {
+            if (has_level)
+                fail(path + ".dark", "a dark region asks for no illuminance: remove \"maintained\" / \"activity\"");
+            if (r.contains("uniformity") || r.contains("max"))
+                fail(path + (r.contains("max") ? ".max" : ".uniformity"),
+                     "a dark region keeps every sensor at or below dark_level; it takes no " +
+                         std::string(r.contains("max") ? "max" : "uniformity"));
+            q.uniformity = 0;
+        } else if (!has_level) {
+            fail(path, "missing \"maintained\" (lx), \"activity\" or \"dark\": true");
+        } else if (q.max && *q.max < q.maintained / g.maintenance_factor) {
+            fail(path + ".max", "max " + json(*q.max).dump() + " lx is below the new-installation mean the region needs (" +
+                                    json(q.maintained).dump() + " / maintenance_factor " +
+                                    json(g.maintenance_factor).dump() + " = " +
+                                    json(q.maintained / g.maintenance_factor).dump() + " lx)");
+        }
+        out.target = Rgb(float(q.dark ? 0.0 : q.maintained / g.maintenance_factor));
+        out.requirement = q;
+        return out;
+    }
+
     const std::string& text_;
     std::string source_;
     std::map<std::string, int> lines_;
@@ -586,6 +671,31 @@ Goal Goal::parse(const std::string& json_text, const std::string& source_name) {
 
 Goal Goal::load(const std::string& path) {
     return parse(detail::read_input_file(path, "goal file", kMaxGoalBytes), path);
+}
+
+std::optional<Requirement> activity_preset(const std::string& name) {
+    // EN 12464-1:2021, schedule of lighting requirements (docs/requirements.md gives each entry).
+    struct Preset {
+        const char* name;
+        double maintained, uniformity;
+    };
+    static const Preset presets[] = {
+        {"office", 500, 0.6},  {"corridor", 100, 0.4}, {"kitchen", 500, 0.6},
+        {"bathroom", 200, 0.4}, {"stairs", 100, 0.4},  {"meeting_room", 500, 0.6},
+    };
+    for (const Preset& p : presets)
+        if (name == p.name) {
+            Requirement q;
+            q.maintained = p.maintained;
+            q.uniformity = p.uniformity;
+            q.activity = p.name;
+            return q;
+        }
+    return std::nullopt;
+}
+
+std::vector<std::string> activity_names() {
+    return {"office", "corridor", "kitchen", "bathroom", "stairs", "meeting_room"};
 }
 
 std::string flux_unit_for(const std::string& goal_unit) {

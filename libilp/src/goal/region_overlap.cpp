@@ -22,7 +22,7 @@ std::string rgb_text(const Rgb& c) {
 
 void warn_conflicting_regions(const Goal& goal, const std::vector<std::vector<uint32_t>>& selections,
                               size_t triangle_count) {
-    if (goal.kind != GoalKind::Regions) return;
+    if (goal.kind != GoalKind::Regions && goal.kind != GoalKind::Requirements) return;
     std::vector<int32_t> owner(triangle_count, -1);  // the first region selecting each triangle
     std::map<std::pair<size_t, size_t>, size_t> shared;  // (earlier, later) -> triangles in common
     for (size_t r = 0; r < selections.size() && r < goal.regions.size(); ++r)

@@ -144,7 +144,7 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal, const S
                     const Rgb &c0 = colors[t.v[0]], &c1 = colors[t.v[1]], &c2 = colors[t.v[2]];
                     for (int k = 0; k < 3; ++k)
                         sensor.target[k] = (c0[k] * s.b0 + c1[k] * s.b1 + c2[k] * s.b2) * goal.paint_scale;
-                } else if (goal.kind == GoalKind::Regions) {
+                } else if (goal.kind == GoalKind::Regions || goal.kind == GoalKind::Requirements) {
                     sensor.target = region.target;
                 }
                 if (keep && !keep(sensor)) {

@@ -32,6 +32,7 @@ const char* kind_name(GoalKind k) {
         case GoalKind::Regions: return "regions";
         case GoalKind::Painted: return "painted";
         case GoalKind::GroundTruth: return "ground truth";
+        case GoalKind::Requirements: return "requirements";
     }
     return "?";
 }

@@ -98,6 +98,10 @@ IlluminanceReport make_illuminance_report(const Goal& goal, const SensorSet& sen
     }
     rep.error_percent = goal2 > 0 ? 100.0 * std::sqrt(diff2 / goal2) : 0.0;
     rep.bound_percent = design.bound_error;
+    if (goal.kind == GoalKind::Requirements) {
+        rep.has_compliance = true;
+        rep.compliance = check_compliance(goal, sensors, result);
+    }
     return rep;
 }
 
@@ -161,6 +165,28 @@ std::string report_to_text(const IlluminanceReport& r) {
                "\n";
     }
     out += "flux in " + r.flux_unit + " per channel; positions in scene units\n";
+    if (r.has_compliance) {
+        const ComplianceReport& c = r.compliance;
+        size_t w = 6;
+        for (const auto& g : c.regions) w = std::max(w, g.name.size());
+        out += "\nRequirements (maintenance factor " + fmt("%.2f", c.maintenance_factor) + ", at these " +
+               std::to_string(c.sensors) + " sensors): " + (c.compliant ? "COMPLIANT" : "NOT COMPLIANT") + "\n";
+        out += pad("region", w, false) + pad("Em req", 9) + pad("Em", 9) + pad("Emin", 9) + pad("U0 req", 8) +
+               pad("U0", 7) + pad("max req", 9) + pad("max", 9) + pad("result", 8) + "\n";
+        for (const auto& g : c.regions) {
+            const Requirement& q = g.required;
+            out += pad(g.name, w, false) +
+                   pad(q.dark ? std::string("dark") : fmt("%.1f", q.maintained), 9) + pad(fmt("%.1f", g.maintained), 9) +
+                   pad(fmt("%.1f", g.min), 9) + pad(q.uniformity > 0 ? fmt("%.2f", q.uniformity) : "-", 8) +
+                   pad(fmt("%.2f", g.uniformity), 7) +
+                   pad(q.dark ? fmt("%.1f", c.dark_level) : (q.max ? fmt("%.1f", *q.max) : "-"), 9) +
+                   pad(fmt("%.1f", g.max), 9) + pad(g.compliant ? "pass" : "FAIL", 8) + "\n";
+        }
+        for (const auto& g : c.regions)
+            if (!g.compliant) out += "  " + g.name + ": " + g.failure + "\n";
+        out += "Em = maintenance factor x mean (new installation); Emin, U0 = Emin / mean and max are the new\n"
+               "installation's; a dark region keeps every sensor at or below the dark level\n";
+    }
     if (!r.schedule.empty()) {
         size_t lw = 9;
         for (const auto& s : r.schedule) lw = std::max(lw, s.luminaire.size() + 2);
@@ -175,7 +201,9 @@ std::string report_to_text(const IlluminanceReport& r) {
         out += pad("total", lw, false) + pad(std::to_string(total), 7) + pad("", 11) +
                pad(fmt("%.1f", r.installed_watts), 10) + "\n";
         out += "installed " + fmt("%.1f", r.installed_watts) + " W, " + fmt("%.2f", r.watts_per_m2) +
-               " W/m^2 of the goal's area; per light:\n";
+               " W/m^2 of the goal's area" +
+               (r.installed_watts > 0 ? ", " + fmt("%.1f", r.total_flux / r.installed_watts) + " lm/W" : std::string()) +
+               "; per light:\n";
         out += pad("#", 4) + "  " + pad("luminaire", lw, false) + pad("dimming", 9) + pad("watts", 9) +
                "  aim\n";
         for (size_t i = 0; i < r.lights.size(); ++i) {
@@ -219,6 +247,25 @@ std::string report_to_json(const IlluminanceReport& r) {
         if (g.bound_percent >= 0) e["bound_percent"] = g.bound_percent;
         else e["bound_percent"] = nullptr;
         e["unreachable_percent"] = g.unreachable_percent;
+        if (r.has_compliance)
+            for (const RegionCompliance& c : r.compliance.regions)
+                if (c.name == g.name) {
+                    nlohmann::ordered_json q;
+                    if (c.required.dark) {
+                        q["dark"] = true;
+                        q["dark_level"] = r.compliance.dark_level;
+                    } else {
+                        q["maintained"] = c.required.maintained;
+                        q["uniformity"] = c.required.uniformity;
+                        if (c.required.max) q["max"] = *c.required.max;
+                        else q["max"] = nullptr;
+                    }
+                    if (!c.required.activity.empty()) q["activity"] = c.required.activity;
+                    e["required"] = q;
+                    e["maintained"] = c.maintained;
+                    e["compliant"] = c.compliant;
+                    if (!c.compliant) e["failure"] = c.failure;
+                }
         regions.push_back(e);
     }
     auto& lights = j["lights"] = nlohmann::ordered_json::array();
@@ -243,6 +290,11 @@ std::string report_to_json(const IlluminanceReport& r) {
                             {"watts", s.watts}});
         j["installed_watts"] = r.installed_watts;
         j["watts_per_m2"] = r.watts_per_m2;
+        if (r.installed_watts > 0) j["lm_per_w"] = r.total_flux / r.installed_watts;
+    }
+    if (r.has_compliance) {
+        j["maintenance_factor"] = r.compliance.maintenance_factor;
+        j["compliant"] = r.compliance.compliant;
     }
     detail::require_finite_numbers(j, "report");
     return j.dump(2) + "\n";

@@ -171,7 +171,7 @@ LinearImage render_goal(const Renderer& renderer, const SurfaceBuffer& surfaces,
         const int32_t r = region_of[t];
         if (r < 0 || dot(measured[t], surfaces.normal[i]) <= 0) continue;  // not the measured side
         img.valid[i] = 1;
-        if (goal.kind == GoalKind::Regions) {
+        if (goal.kind == GoalKind::Regions || goal.kind == GoalKind::Requirements) {
             img.pixels[i] = goal.regions[size_t(r)].target;
         } else if (painted) {
             const Triangle& tri = scene.triangles()[t];

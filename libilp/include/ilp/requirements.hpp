@@ -1,0 +1,77 @@
+// Requirements goals (goal.hpp, GoalKind::Requirements): a design that meets a lighting
+// standard's numbers in every region with the least installed power, and the compliance check
+// that says whether a design does. Illuminance is the scalar lux of the report: the mean of a
+// sensor's three channels (report.hpp). See docs/requirements.md.
+#pragma once
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "ilp/candidates.hpp"
+#include "ilp/contribution.hpp"
+#include "ilp/design.hpp"
+#include "ilp/goal.hpp"
+#include "ilp/progress.hpp"
+#include "ilp/sensor.hpp"
+
+namespace ilp {
+
+class RadianceEstimator;
+class Scene;
+
+// One region of a requirements goal: what it asks, and what a design gives at a sensor set.
+struct RegionCompliance {
+    std::string name;
+    Requirement required;
+    size_t sensors = 0;
+    double mean = 0, min = 0, max = 0;  // new-installation illuminance, lx
+    double maintained = 0;              // maintenance_factor * mean: what is compared with Em
+    double uniformity = 0;              // U0 = min / mean (0 when mean = 0)
+    bool compliant = false;
+    std::string failure;                // empty when compliant, else which requirement fails by how much
+};
+
+struct ComplianceReport {
+    double maintenance_factor = 0.8, dark_level = 5;
+    size_t sensors = 0;
+    std::vector<RegionCompliance> regions;  // in Goal::regions order
+    bool compliant = false;                 // every region
+};
+
+// The requirements of `goal` checked at `sensors` with `illuminance` there (result[i] at
+// sensors[i], any unit the goal's numbers are in: lx). A region without sensors is reported
+// non-compliant. Throws ilp::Error for a goal that is not a requirements goal or a size mismatch.
+ComplianceReport check_compliance(const Goal& goal, const SensorSet& sensors, const std::vector<Rgb>& illuminance);
+
+struct RequirementOptions {
+    std::string method = "lp";       // "lp": the LP-driven search; "lumen-grid": the baseline
+    // The count reduction drops a light while the power stays within this fraction of the
+    // relaxation's (the LP over every admissible candidate, a lower bound on any design's power).
+    double count_tolerance = 0.02;
+    size_t compliance_rounds = 4;    // at most this many re-solves with tightened requirements
+    double tighten_margin = 0.02;    // each re-solve asks this much more than the shortfall seen
+};
+
+struct RequirementDesign {
+    LightDesign design;              // lights (flux, luminaire, dimming, watts), schedule, installed W
+    ComplianceReport search;         // at the sensors the LP was solved on
+    ComplianceReport check;          // at the independent check sensors
+    double relaxation_power = 0;     // the LP over all candidates: W with luminaires, else flux
+    double power = 0;                // the design's: installed W with luminaires, else sum of flux
+    size_t rounds = 0;               // solves (1 + the tightening rounds used)
+    std::vector<std::string> notes;  // what the search did, for the summary
+};
+
+// Lights that meet every requirement of `goal` at `sensors` with the least power, checked at
+// `check_sensors` (an independent, denser set: another seed, more sensors) and re-solved with
+// tightened requirements where the check fails (at most options.compliance_rounds times; a design
+// still failing is returned with check.compliant = false). With luminaires, candidates are each
+// type's admissible positions (its mount) and power is sum watts * dimming; without, isotropic
+// lights of unbounded flux and power = sum flux. Throws ilp::Error when the goal cannot be met
+// even with every candidate at full output, naming the region and by how much.
+RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const SensorSet& sensors,
+                                     const SensorSet& check_sensors, const CandidateOptions& placement,
+                                     RadianceEstimator& estimator, const RequirementOptions& options = {},
+                                     const ContributionOptions& contribution = {}, const Progress& progress = {});
+
+}  // namespace ilp

@@ -1,0 +1,159 @@
+// The candidate pool of a requirements solve, and designs made from it (requirement_search.hpp).
+#include <algorithm>
+#include <cmath>
+
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/luminaire.hpp"
+#include "ilp/scene.hpp"
+#include "requirements/requirement_search.hpp"
+#include "solver/type_emission_view.hpp"
+
+namespace ilp::requirements_detail {
+
+namespace {
+
+std::vector<SensorPoint> points_of(const SensorSet& sensors) {
+    std::vector<SensorPoint> p;
+    p.reserve(sensors.size());
+    for (const Sensor& s : sensors) p.push_back({s.position, s.normal});
+    return p;
+}
+
+}  // namespace
+
+CandidatePool build_pool(const Scene& scene, const Goal& goal, const SensorSet& sensors,
+                         const CandidateOptions& placement, RadianceEstimator& estimator,
+                         const ContributionOptions& contribution, const Progress& progress) {
+    CandidatePool pool;
+    pool.sensors = sensors.size();
+    const size_t ns = sensors.size();
+    if (goal.luminaires.empty()) {
+        LightKind k;
+        k.name = "isotropic";
+        pool.kinds.push_back(k);
+        pool.sets.push_back(CandidateSet::build_admissible(scene, sensors, placement, placement.target_count));
+    } else {
+        estimator.set_profiles(luminaire_profiles(goal.luminaires));
+        pool.watts_known = true;
+        for (const Luminaire& l : goal.luminaires) pool.watts_known = pool.watts_known && l.watts > 0;
+        for (size_t t = 0; t < goal.luminaires.size(); ++t) {
+            const Luminaire& l = goal.luminaires[t];
+            LightKind k;
+            k.name = l.name;
+            k.luminaire = int(t);
+            k.flux_max = l.flux_max;
+            k.flux_min = l.flux_min;
+            k.watts = l.watts;
+            k.cost_per_flux = pool.watts_known ? l.watts / l.flux_max : 1.0;
+            k.max_count = l.max_count;
+            k.aim = luminaire_aim(l, scene.up());  // refuses "free"
+            pool.kinds.push_back(k);
+            CandidateOptions o = placement;
+            if (l.mount) {
+                o.mounting = l.mount;
+                o.mounting_offset = l.mount_offset;
+                o.near_geometry = 0;
+            }
+            try {
+                pool.sets.push_back(CandidateSet::build(scene, sensors, o));
+            } catch (const Error& e) {
+                throw Error("luminaire '" + l.name + "': " + e.what());
+            }
+        }
+    }
+    size_t total = 0;
+    for (const CandidateSet& s : pool.sets) total += s.size();
+    pool.lux.reserve(total * ns);
+    for (size_t t = 0; t < pool.kinds.size(); ++t) {
+        ContributionMatrix m;
+        if (pool.kinds[t].luminaire < 0) {
+            m = compute_contributions(estimator, pool.sets[t], sensors, contribution, progress);
+        } else {
+            solver::TypeEmissionView view(estimator, uint32_t(pool.kinds[t].luminaire), pool.kinds[t].aim);
+            m = compute_contributions(view, pool.sets[t], sensors, contribution, progress);
+        }
+        for (size_t j = 0; j < pool.sets[t].size(); ++j) {
+            pool.kind.push_back(uint32_t(t));
+            pool.candidate.push_back(int64_t(j));
+            pool.position.push_back(pool.sets[t].positions()[j]);
+            const float* c = m.column(j);
+            for (size_t i = 0; i < ns; ++i) pool.lux.push_back((c[3 * i] + c[3 * i + 1] + c[3 * i + 2]) / 3.0f);
+        }
+    }
+    if (pool.size() == 0) throw Error("requirements: no admissible light position (check the placement / mounts)");
+    return pool;
+}
+
+std::vector<Rgb> pool_illuminance(const CandidatePool& pool, const std::vector<PlacedLight>& lights) {
+    std::vector<double> e(pool.sensors, 0.0);
+    for (const PlacedLight& l : lights) {
+        const float* c = pool.column(l.index);
+        for (size_t i = 0; i < pool.sensors; ++i) e[i] += l.flux * double(c[i]);
+    }
+    std::vector<Rgb> out(pool.sensors);
+    for (size_t i = 0; i < pool.sensors; ++i) out[i] = Rgb(float(e[i]));
+    return out;
+}
+
+std::vector<Rgb> check_illuminance(const CandidatePool& pool, const std::vector<PlacedLight>& lights,
+                                   const SensorSet& sensors, RadianceEstimator& estimator) {
+    const size_t ns = sensors.size();
+    estimator.set_sensors(points_of(sensors));
+    std::vector<double> e(3 * ns, 0.0);
+    std::vector<float> col(3 * ns);
+    for (const PlacedLight& l : lights) {
+        const LightKind& k = pool.kinds[pool.kind[l.index]];
+        const Vec3 p = pool.position[l.index];
+        if (k.luminaire < 0) {
+            estimator.estimate(&p, 1, 0, ns, col.data(), nullptr);
+        } else {
+            const LightEmission em = aimed_emission(uint32_t(k.luminaire), k.aim);
+            estimator.estimate_emission(&p, &em, 1, 0, ns, col.data(), nullptr);
+        }
+        for (size_t i = 0; i < 3 * ns; ++i) e[i] += l.flux * double(col[i]);
+    }
+    std::vector<Rgb> out(ns);
+    for (size_t i = 0; i < ns; ++i) out[i] = Rgb(float(e[3 * i]), float(e[3 * i + 1]), float(e[3 * i + 2]));
+    return out;
+}
+
+double pool_power(const CandidatePool& pool, const std::vector<PlacedLight>& lights) {
+    double p = 0;
+    for (const PlacedLight& l : lights) {
+        const LightKind& k = pool.kinds[pool.kind[l.index]];
+        p += pool.watts_known ? k.watts * l.flux / k.flux_max : l.flux;
+    }
+    return p;
+}
+
+LightDesign pool_design(const Goal& goal, const CandidatePool& pool, const std::vector<PlacedLight>& lights) {
+    LightDesign d;
+    d.goal_unit = goal.unit;
+    d.flux_unit = flux_unit_for(goal.unit);
+    if (!goal.luminaires.empty())
+        for (const Luminaire& l : goal.luminaires) {
+            ScheduleRow row;
+            row.luminaire = l.name;
+            row.photometry = l.photometry_path;
+            row.flux_max = l.flux_max;
+            d.schedule.push_back(row);
+        }
+    for (const PlacedLight& l : lights) {
+        const LightKind& k = pool.kinds[pool.kind[l.index]];
+        Light out(pool.position[l.index], Rgb(float(l.flux)), pool.candidate[l.index]);
+        if (k.luminaire >= 0) {
+            out.luminaire = k.name;
+            out.aim = k.aim;
+            out.dimming = std::clamp(l.flux / k.flux_max, 0.0, 1.0);
+            out.watts = k.watts * out.dimming;
+            d.installed_watts += out.watts;
+            d.schedule[size_t(k.luminaire)].count += 1;
+            d.schedule[size_t(k.luminaire)].watts += out.watts;
+        }
+        d.lights.push_back(out);
+    }
+    return d;
+}
+
+}  // namespace ilp::requirements_detail

@@ -1,0 +1,84 @@
+// The pieces of solve_requirements() (requirements_solve.cpp): the candidate pool and its
+// scalar-lux columns, the requirements as LP limits, and a design from chosen pool lights.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "ilp/candidates.hpp"
+#include "ilp/contribution.hpp"
+#include "ilp/design.hpp"
+#include "ilp/goal.hpp"
+#include "ilp/progress.hpp"
+#include "ilp/requirements.hpp"
+#include "ilp/sensor.hpp"
+#include "requirements/flux_lp.hpp"
+
+namespace ilp {
+class RadianceEstimator;
+class Scene;
+}  // namespace ilp
+
+namespace ilp::requirements_detail {
+
+// A kind of light: a luminaire type of the goal, or (luminaire = -1) an isotropic point.
+struct LightKind {
+    std::string name;
+    int luminaire = -1;
+    double flux_max = std::numeric_limits<double>::infinity();
+    double flux_min = 0;
+    double watts = 0;           // at flux_max
+    double cost_per_flux = 1;   // watts / flux_max, or 1 (power = flux) when a kind states no watts
+    size_t max_count = 0;
+    Vec3 aim{0, 0, 0};
+};
+
+struct CandidatePool {
+    std::vector<LightKind> kinds;
+    std::vector<CandidateSet> sets;   // per kind
+    std::vector<uint32_t> kind;       // per candidate
+    std::vector<int64_t> candidate;   // per candidate, its index in sets[kind]
+    std::vector<Vec3> position;
+    size_t sensors = 0;
+    std::vector<float> lux;           // candidate j's lx per unit flux at sensor i: [j * sensors + i]
+    bool watts_known = false;         // every luminaire states watts: the objective is W
+
+    size_t size() const { return position.size(); }
+    const float* column(size_t j) const { return lux.data() + j * sensors; }
+};
+
+// Per region, how much harder than asked the LP is told to work (after a failed check).
+struct Tightening {
+    double mean = 1;        // times the maintained mean
+    double uniformity = 0;  // added to U0
+    double max = 1;         // times the max (or the dark level)
+};
+
+struct PlacedLight {
+    size_t index;   // into the pool
+    double flux;
+};
+
+CandidatePool build_pool(const Scene& scene, const Goal& goal, const SensorSet& sensors,
+                         const CandidateOptions& placement, RadianceEstimator& estimator,
+                         const ContributionOptions& contribution, const Progress& progress);
+std::vector<RegionLimits> region_limits(const Goal& goal, const SensorSet& sensors, const std::vector<Tightening>& tight);
+
+// Illuminance (grey, lx) of placed lights at the pool's sensors, and at another sensor set
+// through the estimator (the profiles must be set: build_pool sets them).
+std::vector<Rgb> pool_illuminance(const CandidatePool& pool, const std::vector<PlacedLight>& lights);
+std::vector<Rgb> check_illuminance(const CandidatePool& pool, const std::vector<PlacedLight>& lights,
+                                   const SensorSet& sensors, RadianceEstimator& estimator);
+LightDesign pool_design(const Goal& goal, const CandidatePool& pool, const std::vector<PlacedLight>& lights);
+double pool_power(const CandidatePool& pool, const std::vector<PlacedLight>& lights);  // W, or flux
+
+// The lumen-method baseline: per lit region a regular grid on the first kind's candidates, every
+// light at full output, N from the lumen method with the utilisation measured at the sensors,
+// grown until the check sensors comply (or max_rounds).
+std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool, const SensorSet& sensors,
+                                    const SensorSet& check_sensors, RadianceEstimator& estimator, size_t max_rounds,
+                                    std::vector<std::string>& notes, size_t& rounds);
+
+}  // namespace ilp::requirements_detail

@@ -1,0 +1,385 @@
+// solve_requirements(): the least-power design that meets a requirements goal.
+//
+//  1. Candidates: per luminaire type its admissible positions (on its mount), or, without
+//     luminaires, the admissible grid of isotropic lights; their columns at the search sensors
+//     through the estimator, reduced to scalar lux (the mean of the three channels).
+//  2. The relaxation: the flux LP (flux_lp.hpp) over every candidate at once. It is feasible
+//     iff any design on these candidates is, and its power is a lower bound on theirs; when it
+//     is infeasible, each region is tried alone to say which requirement fails and by how much.
+//  3. The count: the LP's basic solution already lights few candidates; from those, the light
+//     with the least power is dropped and the LP re-solved while the power stays within
+//     count_tolerance of the relaxation's (and while max_count demands it). A light left below
+//     its type's flux_min is switched off when the rest can still meet the goal, else held at
+//     flux_min (both re-solved).
+//  4. Compliance at the independent check sensors; a failing region's requirement is tightened
+//     by its shortfall (plus a margin) and steps 2-3 run again, a bounded number of rounds.
+// This is an LP-driven elimination, not the coverage method's light tree and cut search.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numeric>
+
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/luminaire.hpp"
+#include "ilp/requirements.hpp"
+#include "ilp/scene.hpp"
+#include "requirements/flux_lp.hpp"
+#include "requirements/requirement_search.hpp"
+#include "solver/type_emission_view.hpp"
+
+namespace ilp {
+
+namespace requirements_detail {
+
+std::vector<RegionLimits> region_limits(const Goal& goal, const SensorSet& sensors, const std::vector<Tightening>& tight) {
+    std::vector<RegionLimits> out(goal.regions.size());
+    for (size_t i = 0; i < sensors.size(); ++i)
+        if (sensors[i].region < out.size()) out[sensors[i].region].sensors.push_back(uint32_t(i));
+    for (size_t r = 0; r < out.size(); ++r) {
+        if (!goal.regions[r].requirement) continue;
+        const Requirement& q = *goal.regions[r].requirement;
+        const Tightening t = r < tight.size() ? tight[r] : Tightening{};
+        if (q.dark) {
+            out[r].max = goal.dark_level * t.max;
+        } else {
+            // 1e-6 above the bound: the check's slack then never fails a binding LP row.
+            out[r].mean_min = q.maintained / goal.maintenance_factor * t.mean * (1 + 1e-6);
+            if (q.uniformity > 0) out[r].uniformity = std::min(1.0, q.uniformity + t.uniformity + 1e-6);
+            if (q.max) out[r].max = *q.max * t.max;
+        }
+    }
+    return out;
+}
+
+FluxProblem subproblem(const CandidatePool& pool, const std::vector<size_t>& lights, const std::vector<RegionLimits>& limits) {
+    FluxProblem p;
+    p.sensors = pool.sensors;
+    p.regions = limits;
+    for (size_t j : lights) {
+        const LightKind& k = pool.kinds[pool.kind[j]];
+        p.columns.push_back(pool.column(j));
+        p.cost.push_back(k.cost_per_flux);
+        p.lower.push_back(0.0);
+        p.upper.push_back(k.flux_max);
+    }
+    return p;
+}
+
+std::string percent_text(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f %%", v);
+    return buf;
+}
+
+std::string lux(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g lx", v);
+    return buf;
+}
+
+std::string why_infeasible(const Goal& goal, const CandidatePool& pool, const std::vector<RegionLimits>& limits) {
+    std::vector<size_t> all(pool.size());
+    std::iota(all.begin(), all.end(), size_t(0));
+    const FluxProblem whole = subproblem(pool, all, limits);
+    const double mf = goal.maintenance_factor;
+    std::string out;
+    auto add = [&](const std::string& s) { out += (out.empty() ? "" : "; ") + s; };
+    for (size_t r = 0; r < limits.size(); ++r) {
+        if (!goal.regions[r].requirement) continue;
+        const std::string name = "region '" + goal.regions[r].name + "'";
+        if (limits[r].sensors.empty()) {
+            add(name + " has no sensors");
+            continue;
+        }
+        FluxProblem alone = whole;
+        for (size_t s = 0; s < alone.regions.size(); ++s)
+            if (s != r) alone.regions[s] = RegionLimits{};
+        if (solve_flux_lp(alone).feasible) continue;
+        // The mean first (within the region's own max), then the uniformity with the mean met.
+        FluxProblem mean_only = alone;
+        mean_only.regions[r].uniformity = 0;
+        const double best = max_region_mean(mean_only, r);
+        if (best < limits[r].mean_min * (1 - 1e-9)) {
+            add(name + ": the maintained illuminance reaches at most " + lux(mf * best) + " (Em asks " +
+                lux(mf * limits[r].mean_min) + ", " + percent_text(100.0 * (1 - best / limits[r].mean_min)) +
+                " short) with every admissible light at full output" +
+                (std::isfinite(limits[r].max) ? " and within its max" : ""));
+            continue;
+        }
+        double lo = 0, hi = limits[r].uniformity;
+        for (int it = 0; it < 20; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            FluxProblem u = alone;
+            u.regions[r].uniformity = mid;
+            (solve_flux_lp(u).feasible ? lo : hi) = mid;
+        }
+        char buf[160];
+        std::snprintf(buf, sizeof buf, ": uniformity U0 reaches at most %.3f with Em met (asked %.3f)", lo,
+                      limits[r].uniformity);
+        add(name + buf);
+    }
+    if (!out.empty()) return out;
+    // Each region can be met alone: a bound of one conflicts with another's light.
+    for (size_t r = 0; r < limits.size(); ++r) {
+        if (!std::isfinite(limits[r].max)) continue;
+        FluxProblem relaxed = whole;
+        relaxed.regions[r].max = std::numeric_limits<double>::infinity();
+        if (solve_flux_lp(relaxed).feasible)
+            add("region '" + goal.regions[r].name + "' cannot stay at or below " + lux(limits[r].max) +
+                " while the other regions get their light");
+    }
+    if (out.empty()) out = "the regions' requirements cannot be met together by the admissible lights";
+    return out;
+}
+
+// Steps 2 and 3: a least-power set of lights from the pool, or infeasible.
+struct SearchResult {
+    bool feasible = false;
+    double relaxation = 0, power = 0;
+    std::vector<size_t> lights;
+    std::vector<double> flux;
+    std::vector<std::string> notes;
+};
+
+SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& limits, const RequirementOptions& options,
+                    const std::vector<size_t>& max_count) {
+    SearchResult out;
+    std::vector<size_t> all(pool.size());
+    std::iota(all.begin(), all.end(), size_t(0));
+    const FluxSolution relax = solve_flux_lp(subproblem(pool, all, limits));
+    if (!relax.feasible) return out;
+    out.relaxation = relax.objective;
+    double peak = 0;
+    for (double f : relax.flux) peak = std::max(peak, f);
+    std::vector<size_t> lights;
+    std::vector<double> flux;
+    for (size_t j = 0; j < all.size(); ++j)
+        if (relax.flux[j] > 1e-9 * peak) {
+            lights.push_back(j);
+            flux.push_back(relax.flux[j]);
+        }
+    out.notes.push_back("relaxation: " + std::to_string(lights.size()) + " of " + std::to_string(pool.size()) +
+                        " candidates lit");
+    std::vector<double> lower(lights.size(), 0.0);
+    // Solve over `ls` with lower bounds `lo`; lights left dark are dropped.
+    auto resolve = [&](std::vector<size_t>& ls, std::vector<double>& lo, std::vector<double>& fx, double& power) {
+        FluxProblem p = subproblem(pool, ls, limits);
+        p.lower = lo;
+        const FluxSolution s = solve_flux_lp(p);
+        if (!s.feasible) return false;
+        double top = 0;
+        for (double f : s.flux) top = std::max(top, f);
+        std::vector<size_t> keep;
+        std::vector<double> keep_lo, keep_fx;
+        for (size_t k = 0; k < ls.size(); ++k)
+            if (s.flux[k] > 1e-9 * top || lo[k] > 0) {
+                keep.push_back(ls[k]);
+                keep_lo.push_back(lo[k]);
+                keep_fx.push_back(s.flux[k]);
+            }
+        ls = std::move(keep);
+        lo = std::move(keep_lo);
+        fx = std::move(keep_fx);
+        power = s.objective;
+        return true;
+    };
+    double power = relax.objective;
+    if (!resolve(lights, lower, flux, power)) return out;
+    const double allowed = relax.objective * (1 + options.count_tolerance);
+    auto light_power = [&](size_t k) { return pool.kinds[pool.kind[lights[k]]].cost_per_flux * flux[k]; };
+    // max_count: the weakest light of an over-full kind goes, whatever it costs.
+    for (size_t t = 0; t < max_count.size(); ++t) {
+        while (max_count[t] > 0) {
+            size_t n = 0, weakest = lights.size();
+            for (size_t k = 0; k < lights.size(); ++k)
+                if (pool.kind[lights[k]] == t) {
+                    ++n;
+                    if (weakest == lights.size() || flux[k] < flux[weakest]) weakest = k;
+                }
+            if (n <= max_count[t]) break;
+            std::vector<size_t> ls = lights;
+            std::vector<double> lo = lower, fx;
+            ls.erase(ls.begin() + std::ptrdiff_t(weakest));
+            lo.erase(lo.begin() + std::ptrdiff_t(weakest));
+            double pw = 0;
+            if (!resolve(ls, lo, fx, pw)) {
+                out.notes.push_back("max_count of '" + pool.kinds[t].name + "' (" + std::to_string(max_count[t]) +
+                                    ") leaves the requirements unmet on these candidates");
+                return out;
+            }
+            lights = std::move(ls);
+            lower = std::move(lo);
+            flux = std::move(fx);
+            power = pw;
+        }
+    }
+    // Fewer lights while the power allows: the cheapest light first, a few tries per round.
+    for (bool dropped = true; dropped && lights.size() > 1;) {
+        dropped = false;
+        std::vector<size_t> order(lights.size());
+        std::iota(order.begin(), order.end(), size_t(0));
+        std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+            return light_power(a) < light_power(b) || (light_power(a) == light_power(b) && lights[a] < lights[b]);
+        });
+        for (size_t t = 0; t < std::min<size_t>(8, order.size()) && !dropped; ++t) {
+            std::vector<size_t> ls = lights;
+            std::vector<double> lo = lower, fx;
+            ls.erase(ls.begin() + std::ptrdiff_t(order[t]));
+            lo.erase(lo.begin() + std::ptrdiff_t(order[t]));
+            double pw = 0;
+            if (resolve(ls, lo, fx, pw) && pw <= allowed) {
+                lights = std::move(ls);
+                lower = std::move(lo);
+                flux = std::move(fx);
+                power = pw;
+                dropped = true;
+            }
+        }
+    }
+    // flux_min: a light below it goes off when the rest can do without it, else is held at it.
+    for (;;) {
+        size_t low = lights.size();
+        for (size_t k = 0; k < lights.size(); ++k) {
+            const double fmin = pool.kinds[pool.kind[lights[k]]].flux_min;
+            if (fmin > 0 && lower[k] == 0 && flux[k] < fmin * (1 - 1e-9) && (low == lights.size() || flux[k] < flux[low]))
+                low = k;
+        }
+        if (low == lights.size()) break;
+        std::vector<size_t> ls = lights;
+        std::vector<double> lo = lower, fx;
+        ls.erase(ls.begin() + std::ptrdiff_t(low));
+        lo.erase(lo.begin() + std::ptrdiff_t(low));
+        double pw = 0;
+        if (resolve(ls, lo, fx, pw)) {
+            lights = std::move(ls);
+            lower = std::move(lo);
+            flux = std::move(fx);
+            power = pw;
+            continue;
+        }
+        ls = lights;
+        lo = lower;
+        lo[low] = pool.kinds[pool.kind[lights[low]]].flux_min;
+        if (!resolve(ls, lo, fx, pw)) {
+            out.notes.push_back("flux_min: a light can be neither switched off nor held at its flux_min");
+            return out;
+        }
+        lights = std::move(ls);
+        lower = std::move(lo);
+        flux = std::move(fx);
+        power = pw;
+    }
+    out.feasible = true;
+    out.power = power;
+    out.lights = std::move(lights);
+    out.flux = std::move(flux);
+    return out;
+}
+
+}  // namespace requirements_detail
+
+RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const SensorSet& sensors,
+                                     const SensorSet& check_sensors, const CandidateOptions& placement,
+                                     RadianceEstimator& estimator, const RequirementOptions& options,
+                                     const ContributionOptions& contribution, const Progress& progress) {
+    using namespace requirements_detail;
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    if (goal.kind != GoalKind::Requirements) throw Error("solve_requirements: the goal is not a requirements goal");
+    if (sensors.empty()) throw Error("solve_requirements: the goal has no sensors");
+    if (check_sensors.empty()) throw Error("solve_requirements: the check sensor set is empty");
+    if (!(options.count_tolerance >= 0)) throw Error("solve_requirements: count_tolerance must be >= 0");
+    CandidatePool pool = build_pool(scene, goal, sensors, placement, estimator, contribution, progress);
+    const double pool_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::vector<size_t> max_count;
+    for (const LightKind& k : pool.kinds) max_count.push_back(k.max_count);
+
+    RequirementDesign out;
+    std::vector<Tightening> tight(goal.regions.size());
+    std::vector<PlacedLight> best;
+    bool have = false;
+    const size_t rounds = std::max<size_t>(1, options.compliance_rounds + 1);
+    for (size_t round = 0; round < rounds; ++round) {
+        const std::vector<RegionLimits> limits = region_limits(goal, sensors, tight);
+        std::vector<PlacedLight> placed;
+        if (options.method == "lumen-grid") {
+            placed = lumen_grid(goal, pool, sensors, check_sensors, estimator, rounds, out.notes, out.rounds);
+            best = placed;
+            have = true;
+            out.search = check_compliance(goal, sensors, pool_illuminance(pool, placed));
+            out.check = check_compliance(goal, check_sensors, check_illuminance(pool, placed, check_sensors, estimator));
+            break;
+        } else if (options.method == "lp") {
+            SearchResult s = search(pool, limits, options, max_count);
+            if (!s.feasible) {
+                if (round == 0) {
+                    std::string why = why_infeasible(goal, pool, limits);
+                    for (const std::string& n : s.notes) why += "; " + n;
+                    throw Error(goal.source, 0, "the requirements cannot be met: " + why);
+                }
+                out.notes.push_back("round " + std::to_string(round + 1) +
+                                    ": the tightened requirements are infeasible; the previous design is kept");
+                break;
+            }
+            if (round == 0) out.relaxation_power = s.relaxation;
+            for (const std::string& n : s.notes) out.notes.push_back("round " + std::to_string(round + 1) + ": " + n);
+            for (size_t k = 0; k < s.lights.size(); ++k) placed.push_back({s.lights[k], s.flux[k]});
+        } else {
+            throw Error("solve_requirements: unknown method '" + options.method + "' (expected lp or lumen-grid)");
+        }
+        best = placed;
+        have = true;
+        out.rounds = round + 1;
+        out.search = check_compliance(goal, sensors, pool_illuminance(pool, placed));
+        out.check = check_compliance(goal, check_sensors, check_illuminance(pool, placed, check_sensors, estimator));
+        if (out.check.compliant) break;
+        bool tightened = false;
+        for (size_t r = 0; r < out.check.regions.size(); ++r) {
+            const RegionCompliance& c = out.check.regions[r];
+            if (c.compliant || !goal.regions[r].requirement || c.sensors == 0) continue;
+            const Requirement& q = c.required;
+            const double m = options.tighten_margin;
+            if (q.dark) {
+                if (c.max > 0) tight[r].max *= goal.dark_level / c.max * (1 - m);
+            } else {
+                if (c.maintained > 0 && c.maintained < q.maintained) tight[r].mean *= q.maintained / c.maintained * (1 + m);
+                if (q.uniformity > 0 && c.uniformity < q.uniformity) tight[r].uniformity += q.uniformity - c.uniformity + m;
+                if (q.max && c.max > *q.max) tight[r].max *= *q.max / c.max * (1 - m);
+            }
+            tightened = true;
+        }
+        if (!tightened) break;
+    }
+    if (!have) throw Error("solve_requirements: no design was found");
+    out.design = pool_design(goal, pool, best);
+    {
+        // The relative L2 error against the sensors' targets (Em / MF; 0 in dark regions), the
+        // number every design quotes; a requirements design is judged by its compliance instead.
+        const std::vector<Rgb> e = pool_illuminance(pool, best);
+        double num = 0, den = 0;
+        for (size_t i = 0; i < sensors.size(); ++i) {
+            const double y = sensors[i].target.r, d = double(e[i].r) - y;
+            num += d * d;
+            den += y * y;
+        }
+        out.design.error = den > 0 ? 100.0 * std::sqrt(num / den) : 0.0;
+    }
+    out.power = pool_power(pool, best);
+    if (options.method == "lumen-grid") out.relaxation_power = 0;
+    out.design.sensor_count = sensors.size();
+    out.design.candidate_count = pool.size();
+    out.design.estimator = estimator.info().name;
+    out.design.options.emplace_back("method", options.method);
+    out.design.options.emplace_back("requirements_rounds", std::to_string(out.rounds));
+    out.design.options.emplace_back("check_sensors", std::to_string(check_sensors.size()));
+    const double total_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    out.design.timings.push_back({"candidate columns", pool_s});
+    out.design.timings.push_back({"requirements search", total_s - pool_s});
+    out.design.timings.push_back({"total", total_s});
+    return out;
+}
+
+}  // namespace ilp

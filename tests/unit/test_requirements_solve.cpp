@@ -1,0 +1,304 @@
+// Requirements goals solved: the flux LP against hand-checked optima, the search on a closed
+// box room (an in-process analytic estimator is exact there: E = Phi I(gamma) cos(theta) / d^2),
+// infeasible briefs named, compliance at independent sensors, and the lumen-method baseline.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "ilp/candidates.hpp"
+#include "ilp/error.hpp"
+#include "ilp/estimator.hpp"
+#include "ilp/goal.hpp"
+#include "ilp/luminaire.hpp"
+#include "ilp/plugin_abi.h"
+#include "ilp/requirements.hpp"
+#include "ilp/scene.hpp"
+#include "ilp/sensor.hpp"
+#include "requirements/flux_lp.hpp"
+#include "unit/test_strings.hpp"
+
+using namespace ilp;
+using ilp::requirements_detail::FluxProblem;
+using ilp::requirements_detail::RegionLimits;
+
+namespace {
+
+constexpr double kReqPi = 3.14159265358979323846;
+
+class ReqRoomEstimator : public RadianceEstimator {
+public:
+    ReqRoomEstimator() {
+        info_.name = "req-room";
+        info_.capabilities = ILP_CAP_EMISSION_PROFILES;
+    }
+    const EstimatorInfo& info() const override { return info_; }
+    void set_scene(const Scene&) override {}
+    void set_sensors(const std::vector<SensorPoint>& s) override { sensors_ = s; }
+    size_t sensor_count() const override { return sensors_.size(); }
+    void set_profiles(const std::vector<EmissionProfile>& p) override { profiles_ = p; }
+    void estimate(const Vec3* lights, size_t light_count, size_t b, size_t e, float* out, float* err) override {
+        std::vector<LightEmission> iso(light_count);
+        estimate_emission(lights, iso.data(), light_count, b, e, out, err);
+    }
+    void estimate_emission(const Vec3* lights, const LightEmission* emission, size_t light_count, size_t b,
+                           size_t e, float* out, float* err) override {
+        const size_t n = e - b;
+        for (size_t l = 0; l < light_count; ++l)
+            for (size_t s = 0; s < n; ++s) {
+                const SensorPoint& p = sensors_[b + s];
+                const Vec3 d = p.position - lights[l];
+                const float d2 = dot(d, d), dist = std::sqrt(d2);
+                const Vec3 dir = d * (1.0f / dist);
+                const float cosine = -dot(dir, p.normal);
+                float v = 0;
+                if (cosine > 0) {
+                    const LightEmission& em = emission[l];
+                    const float intensity = em.profile == LightEmission::kIsotropic
+                                                ? float(1.0 / (4 * kReqPi))
+                                                : profiles_.at(em.profile).toward(dir, em.nadir, em.c0);
+                    v = intensity * cosine / d2;
+                }
+                for (int c = 0; c < 3; ++c) {
+                    out[(l * n + s) * 3 + size_t(c)] = v;
+                    if (err) err[(l * n + s) * 3 + size_t(c)] = 0;
+                }
+            }
+    }
+
+private:
+    EstimatorInfo info_;
+    std::vector<SensorPoint> sensors_;
+    std::vector<EmissionProfile> profiles_;
+};
+
+// A 6 x 4 m room, 2.5 m high (y up).
+Scene req_room() {
+    const float X = 6, Y = 2.5f, Z = 4;
+    std::vector<Vec3> v = {{0, 0, 0}, {X, 0, 0}, {X, 0, Z}, {0, 0, Z}, {0, Y, 0}, {X, Y, 0}, {X, Y, Z}, {0, Y, Z}};
+    std::vector<Triangle> t;
+    auto quad = [&](uint32_t a, uint32_t b, uint32_t c, uint32_t d, uint32_t m) {
+        t.push_back({{a, b, c}, m, 0});
+        t.push_back({{a, c, d}, m, 0});
+    };
+    quad(0, 3, 2, 1, 0);
+    quad(4, 5, 6, 7, 1);
+    quad(0, 1, 5, 4, 2);
+    quad(1, 2, 6, 5, 2);
+    quad(2, 3, 7, 6, 2);
+    quad(3, 0, 4, 7, 2);
+    return Scene::from_triangles(v, t, {{"floor", {0.5f, 0.5f, 0.5f}}, {"ceiling", {0.8f, 0.8f, 0.8f}},
+                                        {"wall", {0.6f, 0.6f, 0.6f}}},
+                                 {"room"});
+}
+
+// A Lambertian downlight (I = flux / pi cos(gamma)) on the ceiling.
+Luminaire req_downlight(double flux_max, double watts) {
+    Luminaire l;
+    l.name = "downlight";
+    l.photometry_path = "downlight.ies";
+    Photometry& p = l.photometry;
+    p.source = l.photometry_path;
+    p.flux = flux_max;
+    p.lamp_flux = flux_max;
+    for (int g = 0; g <= 72; ++g) p.gamma.push_back(2.5 * g);
+    p.c_planes = {0.0, 360.0};
+    for (size_t c = 0; c < 2; ++c)
+        for (double g : p.gamma) p.candela.push_back(g < 90 ? flux_max / kReqPi * std::cos(g * kReqPi / 180) : 0.0);
+    l.flux_max = flux_max;
+    l.watts = watts;
+    Selector ceiling;
+    ceiling.materials = {"ceiling"};
+    ceiling.facing = "down";
+    l.mount = ceiling;
+    l.mount_offset = 0.02f;
+    return l;
+}
+
+Goal req_goal(const std::string& regions, int sensors, uint64_t seed = 1) {
+    Goal g = Goal::parse(R"({"type": "requirements", "sensors": )" + std::to_string(sensors) + R"(, "seed": )" +
+                         std::to_string(seed) + R"(, "regions": )" + regions + "}");
+    g.luminaires = {req_downlight(1000, 10)};
+    return g;
+}
+
+// The check set: another seed and 4x the sensors.
+SensorSet req_check_sensors(const Scene& scene, Goal goal) {
+    goal.seed += 1000;
+    goal.sensor_count *= 4;
+    for (GoalRegion& r : goal.regions)
+        if (r.sensors > 0) r.sensors *= 4;
+    return sample_sensors(scene, goal);
+}
+
+}  // namespace
+
+TEST_CASE("requirements LP: one light over a plane needs exactly the flux that gives Em / MF") {
+    // Isotropic light 2 m above five floor points: E_i = Phi h / (4 pi d_i^3).
+    const double h = 2.0;
+    const std::vector<double> xs = {0.0, 0.5, 1.0, 1.5, 2.0};
+    std::vector<float> a;
+    for (double x : xs) {
+        const double d = std::sqrt(x * x + h * h);
+        a.push_back(float(h / (4 * kReqPi * d * d * d)));
+    }
+    double mean = 0;
+    for (float v : a) mean += v / double(a.size());
+    const double em = 100, mf = 0.8;
+    FluxProblem p;
+    p.sensors = a.size();
+    p.columns = {a.data()};
+    p.cost = {1.0};
+    p.lower = {0.0};
+    p.upper = {std::numeric_limits<double>::infinity()};
+    RegionLimits r;
+    r.sensors = {0, 1, 2, 3, 4};
+    r.mean_min = em / mf;
+    p.regions = {r};
+    const auto s = requirements_detail::solve_flux_lp(p);
+    REQUIRE(s.feasible);
+    CHECK(s.flux[0] == doctest::Approx(em / mf / mean).epsilon(1e-6));
+    CHECK(s.objective == doctest::Approx(em / mf / mean).epsilon(1e-6));
+    // A rated flux below that is infeasible, and the best mean it reaches is its full output's.
+    p.upper = {0.5 * em / mf / mean};
+    CHECK(!requirements_detail::solve_flux_lp(p).feasible);
+    CHECK(requirements_detail::max_region_mean(p, 0) == doctest::Approx(0.5 * em / mf).epsilon(1e-6));
+}
+
+TEST_CASE("requirements LP: the uniformity constraint binds where the cheap light alone is too uneven") {
+    // Two sensors, two lights: E0 = x1 + 0.2 x2, E1 = 0.2 x1 + x2; light 2 costs 3x.
+    const std::vector<float> c1 = {1.0f, 0.2f}, c2 = {0.2f, 1.0f};
+    FluxProblem p;
+    p.sensors = 2;
+    p.columns = {c1.data(), c2.data()};
+    p.cost = {1.0, 3.0};
+    p.lower = {0.0, 0.0};
+    p.upper = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    RegionLimits r;
+    r.sensors = {0, 1};
+    r.mean_min = 1.0;
+    p.regions = {r};
+    auto s = requirements_detail::solve_flux_lp(p);
+    REQUIRE(s.feasible);
+    CHECK(s.flux[0] == doctest::Approx(1 / 0.6).epsilon(1e-6));  // mean 0.6 (x1 + x2) = 1, x2 = 0
+    CHECK(s.flux[1] == doctest::Approx(0.0));
+    // U0 >= 0.9: E1 = 0.9 mean binds, x2 = (0.34 / 0.46) x1, 0.6 (x1 + x2) = 1.
+    p.regions[0].uniformity = 0.9;
+    s = requirements_detail::solve_flux_lp(p);
+    REQUIRE(s.feasible);
+    const double x1 = 1 / (0.6 * (1 + 0.34 / 0.46)), x2 = x1 * 0.34 / 0.46;
+    CHECK(s.flux[0] == doctest::Approx(x1).epsilon(1e-6));
+    CHECK(s.flux[1] == doctest::Approx(x2).epsilon(1e-6));
+    CHECK(s.objective == doctest::Approx(x1 + 3 * x2).epsilon(1e-6));
+    const double e0 = s.flux[0] + 0.2 * s.flux[1], e1 = 0.2 * s.flux[0] + s.flux[1];
+    CHECK(e1 / (0.5 * (e0 + e1)) == doctest::Approx(0.9).epsilon(1e-6));
+    // A max of 1.05 at every sensor with the mean at 1 and U0 0.9: E0 = 1.05 binds now.
+    p.regions[0].max = 1.05;
+    s = requirements_detail::solve_flux_lp(p);
+    REQUIRE(s.feasible);
+    CHECK(s.flux[0] + 0.2 * s.flux[1] <= 1.05 + 1e-6);
+    CHECK(s.flux[0] + 0.2 * s.flux[1] == doctest::Approx(1.05).epsilon(1e-6));
+}
+
+TEST_CASE("requirements: compliance of given illuminance, region by region") {
+    Goal g = Goal::parse(R"({"type": "requirements", "regions": [
+        {"name": "a", "maintained": 80, "uniformity": 0.5, "max": 200}, {"name": "b", "dark": true}]})");
+    SensorSet s(5);
+    for (size_t i = 0; i < 5; ++i) s[i].region = i < 3 ? 0 : 1;
+    // a: 60, 100, 140 -> mean 100, maintained 80, U0 0.6; b: 1, 4 (dark level 5).
+    std::vector<Rgb> e = {Rgb(60), Rgb(100), Rgb(140), Rgb(1), Rgb(4)};
+    ComplianceReport c = check_compliance(g, s, e);
+    CHECK(c.compliant);
+    CHECK(c.regions[0].mean == doctest::Approx(100));
+    CHECK(c.regions[0].maintained == doctest::Approx(80));
+    CHECK(c.regions[0].uniformity == doctest::Approx(0.6));
+    e[0] = Rgb(40);  // mean 93.3, maintained 74.7 < 80, U0 0.43 < 0.5
+    e[4] = Rgb(6);
+    c = check_compliance(g, s, e);
+    CHECK(!c.compliant);
+    CHECK(!c.regions[0].compliant);
+    CHECK(ilp_test_strings::contains(c.regions[0].failure, "maintained"));
+    CHECK(ilp_test_strings::contains(c.regions[0].failure, "U0"));
+    CHECK(!c.regions[1].compliant);
+    CHECK(ilp_test_strings::contains(c.regions[1].failure, "dark"));
+}
+
+TEST_CASE("requirements: a box room designed, checked at independent sensors, against the lumen grid") {
+    const Scene scene = req_room();
+    const Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 300, "uniformity": 0.4}])", 150);
+    const SensorSet sensors = sample_sensors(scene, goal);
+    const SensorSet check = req_check_sensors(scene, goal);
+    REQUIRE(check.size() == 4 * sensors.size());
+    CandidateOptions co;
+    co.target_count = 600;
+    ReqRoomEstimator est;
+    const RequirementDesign d = solve_requirements(scene, goal, sensors, check, co, est);
+    MESSAGE(d.design.lights.size() << " lights, " << d.power << " W (relaxation " << d.relaxation_power << " W), "
+                                   << d.rounds << " round(s), check mean " << d.check.regions[0].maintained
+                                   << " lx maintained, U0 " << d.check.regions[0].uniformity);
+    CHECK(d.check.compliant);
+    CHECK(d.search.compliant);
+    CHECK(d.check.sensors == check.size());
+    CHECK(d.check.regions[0].maintained >= 300 * (1 - 1e-6));
+    CHECK(d.check.regions[0].uniformity >= 0.4 - 1e-6);
+    // The power is the LP's and no less than the relaxation's lower bound (within the tolerance).
+    CHECK(d.power >= d.relaxation_power * (1 - 1e-9));
+    CHECK(d.power <= d.relaxation_power * 1.3);
+    CHECK(d.design.installed_watts == doctest::Approx(d.power));
+    // The room's floor is 24 m^2: 300 / 0.8 lx there is at least 9000 lm reaching it, 90 W at 100 lm/W.
+    CHECK(d.power >= 90.0);
+    // Every light sits on an admissible position of its mount, within its rating.
+    CandidateOptions mounted = co;
+    mounted.mounting = goal.luminaires[0].mount;
+    mounted.mounting_offset = goal.luminaires[0].mount_offset;
+    mounted.near_geometry = 0;
+    const CandidateSet set = CandidateSet::build(scene, sensors, mounted);
+    for (const Light& l : d.design.lights) {
+        CHECK(set.admissible(l.position));
+        CHECK(l.flux.g <= 1000 * (1 + 1e-9));
+        CHECK(l.luminaire == "downlight");
+    }
+    // The lumen-method grid complies too, with more watts.
+    RequirementOptions grid;
+    grid.method = "lumen-grid";
+    const RequirementDesign g = solve_requirements(scene, goal, sensors, check, co, est, grid);
+    MESSAGE("lumen grid: " << g.design.lights.size() << " lights, " << g.power << " W, compliant " << g.check.compliant
+                           << " " << g.check.regions[0].failure << ", " << g.rounds << " rounds");
+    CHECK(g.check.compliant);
+    CHECK(g.power >= d.power);
+    for (const Light& l : g.design.lights) CHECK(l.dimming == doctest::Approx(1.0));
+}
+
+TEST_CASE("requirements: an infeasible brief names the region and the shortfall") {
+    const Scene scene = req_room();
+    // 1e6 lx from 1000 lm downlights on a 24 m^2 ceiling: out of reach.
+    const Goal goal = req_goal(R"([{"name": "walls", "material": "wall", "facing": "horizontal", "maintained": 100},
+                                  {"name": "floor", "material": "floor", "facing": "up", "maintained": 1000000}])", 80);
+    const SensorSet sensors = sample_sensors(scene, goal);
+    const SensorSet check = req_check_sensors(scene, goal);
+    CandidateOptions co;
+    co.target_count = 300;
+    ReqRoomEstimator est;
+    std::string message;
+    try {
+        solve_requirements(scene, goal, sensors, check, co, est);
+    } catch (const Error& e) {
+        message = e.what();
+    }
+    MESSAGE(message);
+    CHECK(ilp_test_strings::contains(message, "region 'floor'"));
+    CHECK(!ilp_test_strings::contains(message, "region 'walls'"));
+    CHECK(ilp_test_strings::contains(message, "short"));
+    // A dark floor beside a lit wall: each alone is possible, together not.
+    const Goal conflict = req_goal(R"([{"name": "walls", "material": "wall", "facing": "horizontal", "maintained": 200},
+                                      {"name": "floor", "material": "floor", "facing": "up", "dark": true}])", 80);
+    message.clear();
+    try {
+        solve_requirements(scene, conflict, sample_sensors(scene, conflict), req_check_sensors(scene, conflict), co, est);
+    } catch (const Error& e) {
+        message = e.what();
+    }
+    MESSAGE(message);
+    CHECK(ilp_test_strings::contains(message, "region 'floor' cannot stay at or below"));
+}
