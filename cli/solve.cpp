@@ -233,19 +233,23 @@ static int run_solve(const std::vector<std::string>& args) {
     SensorSet check_sensors;
     RequirementDesign rd;
     if (requirements) {
-        // The independent check: another seed and four times the sensors, drawn as the search's.
-        Goal check_goal = goal;
-        check_goal.seed = goal.seed + 1000003;
-        check_goal.sensor_count = int(std::min<long long>(4LL * goal.sensor_count, Goal::kMaxSensors));
-        for (GoalRegion& r : check_goal.regions)
-            if (r.sensors > 0) r.sensors = int(std::min<long long>(4LL * r.sensors, Goal::kMaxSensors));
-        check_sensors = make_sensors(scene, check_goal, estimator.get(), copts, keep_unreachable(cand_args, goal)).sensors;
-        std::fprintf(stderr, "%zu sensors (%zu more to check compliance), %zu luminaire type(s), estimator %s\n",
-                     sensors.size(), check_sensors.size(), goal.luminaires.size(), estimator->info().name.c_str());
+        // The independent checks: per round another seed and four times the sensors, drawn as the search's.
+        const bool keep = keep_unreachable(cand_args, goal);
+        auto sampler = [&](size_t round) {
+            Goal check_goal = goal;
+            check_goal.seed = goal.seed + 1000003 * (round + 1);
+            check_goal.sensor_count = int(std::min<long long>(4LL * goal.sensor_count, Goal::kMaxSensors));
+            for (GoalRegion& r : check_goal.regions)
+                if (r.sensors > 0) r.sensors = int(std::min<long long>(4LL * r.sensors, Goal::kMaxSensors));
+            check_sensors = sample_reachable_sensors(scene, check_goal, copts, keep).sensors;
+            return check_sensors;
+        };
+        std::fprintf(stderr, "%zu sensors (4x more, freshly drawn each round, check compliance), %zu luminaire type(s), estimator %s\n",
+                     sensors.size(), goal.luminaires.size(), estimator->info().name.c_str());
         RequirementOptions ro;
         ro.method = o.method == "lumen-grid" ? "lumen-grid" : "lp";
         const auto t_solve = std::chrono::steady_clock::now();
-        rd = solve_requirements(scene, goal, sensors, check_sensors, copts, *estimator, ro, copt, progress);
+        rd = solve_requirements(scene, goal, sensors, sampler, copts, *estimator, ro, copt, progress);
         d = rd.design;
         const double area = goal_area(scene, goal);
         d.watts_per_m2 = area > 0 ? d.installed_watts / area : 0.0;

@@ -123,9 +123,9 @@ Goal req_goal(const std::string& regions, int sensors, uint64_t seed = 1) {
     return g;
 }
 
-// The check set: another seed and 4x the sensors.
-SensorSet req_check_sensors(const Scene& scene, Goal goal) {
-    goal.seed += 1000;
+// The check set of a round: another seed and 4x the sensors.
+SensorSet req_check_sensors(const Scene& scene, Goal goal, size_t round = 0) {
+    goal.seed += 1000 + round;
     goal.sensor_count *= 4;
     for (GoalRegion& r : goal.regions)
         if (r.sensors > 0) r.sensors *= 4;
@@ -233,7 +233,8 @@ TEST_CASE("requirements: a box room designed, checked at independent sensors, ag
     CandidateOptions co;
     co.target_count = 600;
     ReqRoomEstimator est;
-    const RequirementDesign d = solve_requirements(scene, goal, sensors, check, co, est);
+    auto sampler = [&](size_t round) { return req_check_sensors(scene, goal, round); };
+    const RequirementDesign d = solve_requirements(scene, goal, sensors, sampler, co, est);
     MESSAGE(d.design.lights.size() << " lights, " << d.power << " W (relaxation " << d.relaxation_power << " W), "
                                    << d.rounds << " round(s), check mean " << d.check.regions[0].maintained
                                    << " lx maintained, U0 " << d.check.regions[0].uniformity);
@@ -262,7 +263,7 @@ TEST_CASE("requirements: a box room designed, checked at independent sensors, ag
     // The lumen-method grid complies too, with more watts.
     RequirementOptions grid;
     grid.method = "lumen-grid";
-    const RequirementDesign g = solve_requirements(scene, goal, sensors, check, co, est, grid);
+    const RequirementDesign g = solve_requirements(scene, goal, sensors, sampler, co, est, grid);
     MESSAGE("lumen grid: " << g.design.lights.size() << " lights, " << g.power << " W, compliant " << g.check.compliant
                            << " " << g.check.regions[0].failure << ", " << g.rounds << " rounds");
     CHECK(g.check.compliant);
@@ -276,13 +277,12 @@ TEST_CASE("requirements: an infeasible brief names the region and the shortfall"
     const Goal goal = req_goal(R"([{"name": "walls", "material": "wall", "facing": "horizontal", "maintained": 100},
                                   {"name": "floor", "material": "floor", "facing": "up", "maintained": 1000000}])", 80);
     const SensorSet sensors = sample_sensors(scene, goal);
-    const SensorSet check = req_check_sensors(scene, goal);
     CandidateOptions co;
     co.target_count = 300;
     ReqRoomEstimator est;
     std::string message;
     try {
-        solve_requirements(scene, goal, sensors, check, co, est);
+        solve_requirements(scene, goal, sensors, [&](size_t r) { return req_check_sensors(scene, goal, r); }, co, est);
     } catch (const Error& e) {
         message = e.what();
     }
@@ -295,7 +295,8 @@ TEST_CASE("requirements: an infeasible brief names the region and the shortfall"
                                       {"name": "floor", "material": "floor", "facing": "up", "dark": true}])", 80);
     message.clear();
     try {
-        solve_requirements(scene, conflict, sample_sensors(scene, conflict), req_check_sensors(scene, conflict), co, est);
+        solve_requirements(scene, conflict, sample_sensors(scene, conflict),
+                           [&](size_t r) { return req_check_sensors(scene, conflict, r); }, co, est);
     } catch (const Error& e) {
         message = e.what();
     }

@@ -4,6 +4,7 @@
 // sensor's three channels (report.hpp). See docs/requirements.md.
 #pragma once
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -62,15 +63,20 @@ struct RequirementDesign {
     std::vector<std::string> notes;  // what the search did, for the summary
 };
 
+// The check sensors of a round (0, 1, ...): an independent, denser set each time (another seed,
+// more sensors), drawn as the goal's are.
+using CheckSampler = std::function<SensorSet(size_t round)>;
+
 // Lights that meet every requirement of `goal` at `sensors` with the least power, checked at
-// `check_sensors` (an independent, denser set: another seed, more sensors) and re-solved with
-// tightened requirements where the check fails (at most options.compliance_rounds times; a design
-// still failing is returned with check.compliant = false). With luminaires, candidates are each
-// type's admissible positions (its mount) and power is sum watts * dimming; without, isotropic
-// lights of unbounded flux and power = sum flux. Throws ilp::Error when the goal cannot be met
-// even with every candidate at full output, naming the region and by how much.
+// the sampler's sensors and re-solved where the check fails (at most options.compliance_rounds
+// times: a short mean is raised by its shortfall, and the check sensors that broke a U0 or max
+// join the search; a design still failing is returned with check.compliant = false). With
+// luminaires, candidates are each type's admissible positions (its mount) and power is
+// sum watts * dimming; without, isotropic lights of unbounded flux and power = sum flux. Throws
+// ilp::Error when the goal cannot be met even with every candidate at full output, naming the
+// region and by how much.
 RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const SensorSet& sensors,
-                                     const SensorSet& check_sensors, const CandidateOptions& placement,
+                                     const CheckSampler& check, const CandidateOptions& placement,
                                      RadianceEstimator& estimator, const RequirementOptions& options = {},
                                      const ContributionOptions& contribution = {}, const Progress& progress = {});
 

@@ -26,8 +26,6 @@ CandidatePool build_pool(const Scene& scene, const Goal& goal, const SensorSet& 
                          const CandidateOptions& placement, RadianceEstimator& estimator,
                          const ContributionOptions& contribution, const Progress& progress) {
     CandidatePool pool;
-    pool.sensors = sensors.size();
-    const size_t ns = sensors.size();
     if (goal.luminaires.empty()) {
         LightKind k;
         k.name = "isotropic";
@@ -62,6 +60,19 @@ CandidatePool build_pool(const Scene& scene, const Goal& goal, const SensorSet& 
             }
         }
     }
+    pool_columns(pool, sensors, estimator, contribution, progress);
+    if (pool.size() == 0) throw Error("requirements: no admissible light position (check the placement / mounts)");
+    return pool;
+}
+
+void pool_columns(CandidatePool& pool, const SensorSet& sensors, RadianceEstimator& estimator,
+                  const ContributionOptions& contribution, const Progress& progress) {
+    const size_t ns = sensors.size();
+    pool.sensors = ns;
+    pool.kind.clear();
+    pool.candidate.clear();
+    pool.position.clear();
+    pool.lux.clear();
     size_t total = 0;
     for (const CandidateSet& s : pool.sets) total += s.size();
     pool.lux.reserve(total * ns);
@@ -81,8 +92,6 @@ CandidatePool build_pool(const Scene& scene, const Goal& goal, const SensorSet& 
             for (size_t i = 0; i < ns; ++i) pool.lux.push_back((c[3 * i] + c[3 * i + 1] + c[3 * i + 2]) / 3.0f);
         }
     }
-    if (pool.size() == 0) throw Error("requirements: no admissible light position (check the placement / mounts)");
-    return pool;
 }
 
 std::vector<Rgb> pool_illuminance(const CandidatePool& pool, const std::vector<PlacedLight>& lights) {

@@ -76,9 +76,11 @@ LpMatrix build(const FluxProblem& p, long only, bool with_mean_bound) {
         const float* a = p.columns[j];
         const double s = m.scale[j];
         for (size_t r = 0; r < p.regions.size(); ++r) {
+            const std::vector<uint32_t>& over =
+                p.regions[r].mean_sensors.empty() ? p.regions[r].sensors : p.regions[r].mean_sensors;
             double sum = 0;
-            for (uint32_t i : p.regions[r].sensors) sum += a[i];
-            mean[r] = p.regions[r].sensors.empty() ? 0.0 : sum / double(p.regions[r].sensors.size());
+            for (uint32_t i : over) sum += a[i];
+            mean[r] = over.empty() ? 0.0 : sum / double(over.size());
         }
         for (size_t k = 0; k < rows.size(); ++k) {
             const Row& w = rows[k];

@@ -15,7 +15,8 @@
 namespace ilp::requirements_detail {
 
 struct RegionLimits {
-    std::vector<uint32_t> sensors;  // indices into the columns' sensor axis
+    std::vector<uint32_t> sensors;  // indices into the columns' sensor axis: the per-sensor rows
+    std::vector<uint32_t> mean_sensors;  // the sensors the mean is taken over (empty: `sensors`)
     double mean_min = 0;            // 0: no mean requirement
     double uniformity = 0;          // 0: none
     double max = std::numeric_limits<double>::infinity();  // per sensor; infinity: none

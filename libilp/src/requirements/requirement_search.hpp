@@ -64,6 +64,9 @@ struct PlacedLight {
 CandidatePool build_pool(const Scene& scene, const Goal& goal, const SensorSet& sensors,
                          const CandidateOptions& placement, RadianceEstimator& estimator,
                          const ContributionOptions& contribution, const Progress& progress);
+// The pool's columns (again) at `sensors`: the same candidates, in the same order.
+void pool_columns(CandidatePool& pool, const SensorSet& sensors, RadianceEstimator& estimator,
+                  const ContributionOptions& contribution, const Progress& progress);
 std::vector<RegionLimits> region_limits(const Goal& goal, const SensorSet& sensors, const std::vector<Tightening>& tight);
 
 // Illuminance (grey, lx) of placed lights at the pool's sensors, and at another sensor set

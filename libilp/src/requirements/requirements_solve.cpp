@@ -11,8 +11,10 @@
 //     count_tolerance of the relaxation's (and while max_count demands it). A light left below
 //     its type's flux_min is switched off when the rest can still meet the goal, else held at
 //     flux_min (both re-solved).
-//  4. Compliance at the independent check sensors; a failing region's requirement is tightened
-//     by its shortfall (plus a margin) and steps 2-3 run again, a bounded number of rounds.
+//  4. Compliance at independent check sensors (a fresh set each round). Where a region fails,
+//     its mean requirement is raised by the shortfall (plus a margin), and the check sensors
+//     that broke its U0 or max join the search sensors as bound rows (not as samples of its
+//     mean); steps 1-3 run again, a bounded number of rounds.
 // This is an LP-driven elimination, not the coverage method's light tree and cut search.
 #include <algorithm>
 #include <chrono>
@@ -36,8 +38,13 @@ namespace requirements_detail {
 
 std::vector<RegionLimits> region_limits(const Goal& goal, const SensorSet& sensors, const std::vector<Tightening>& tight) {
     std::vector<RegionLimits> out(goal.regions.size());
+    // A sensor of weight 0 was added from a failed check: it bounds (U0, max) but is no sample of
+    // the region's mean, which stays the uniform sampling's.
     for (size_t i = 0; i < sensors.size(); ++i)
-        if (sensors[i].region < out.size()) out[sensors[i].region].sensors.push_back(uint32_t(i));
+        if (sensors[i].region < out.size()) {
+            out[sensors[i].region].sensors.push_back(uint32_t(i));
+            if (sensors[i].weight > 0) out[sensors[i].region].mean_sensors.push_back(uint32_t(i));
+        }
     for (size_t r = 0; r < out.size(); ++r) {
         if (!goal.regions[r].requirement) continue;
         const Requirement& q = *goal.regions[r].requirement;
@@ -282,7 +289,7 @@ SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& 
 }  // namespace requirements_detail
 
 RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const SensorSet& sensors,
-                                     const SensorSet& check_sensors, const CandidateOptions& placement,
+                                     const CheckSampler& check_sampler, const CandidateOptions& placement,
                                      RadianceEstimator& estimator, const RequirementOptions& options,
                                      const ContributionOptions& contribution, const Progress& progress) {
     using namespace requirements_detail;
@@ -290,10 +297,10 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
     const auto t0 = Clock::now();
     if (goal.kind != GoalKind::Requirements) throw Error("solve_requirements: the goal is not a requirements goal");
     if (sensors.empty()) throw Error("solve_requirements: the goal has no sensors");
-    if (check_sensors.empty()) throw Error("solve_requirements: the check sensor set is empty");
+    if (!check_sampler) throw Error("solve_requirements: no check sensor sampler");
     if (!(options.count_tolerance >= 0)) throw Error("solve_requirements: count_tolerance must be >= 0");
     CandidatePool pool = build_pool(scene, goal, sensors, placement, estimator, contribution, progress);
-    const double pool_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    double pool_s = std::chrono::duration<double>(Clock::now() - t0).count();
     std::vector<size_t> max_count;
     for (const LightKind& k : pool.kinds) max_count.push_back(k.max_count);
 
@@ -301,64 +308,94 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
     std::vector<Tightening> tight(goal.regions.size());
     std::vector<PlacedLight> best;
     bool have = false;
+    SensorSet search_sensors = sensors;  // grows by the check sensors a round's design failed at
+    size_t check_count = 0;
     const size_t rounds = std::max<size_t>(1, options.compliance_rounds + 1);
-    for (size_t round = 0; round < rounds; ++round) {
-        const std::vector<RegionLimits> limits = region_limits(goal, sensors, tight);
-        std::vector<PlacedLight> placed;
-        if (options.method == "lumen-grid") {
-            placed = lumen_grid(goal, pool, sensors, check_sensors, estimator, rounds, out.notes, out.rounds);
-            best = placed;
-            have = true;
-            out.search = check_compliance(goal, sensors, pool_illuminance(pool, placed));
-            out.check = check_compliance(goal, check_sensors, check_illuminance(pool, placed, check_sensors, estimator));
-            break;
-        } else if (options.method == "lp") {
-            SearchResult s = search(pool, limits, options, max_count);
-            if (!s.feasible) {
-                if (round == 0) {
-                    std::string why = why_infeasible(goal, pool, limits);
-                    for (const std::string& n : s.notes) why += "; " + n;
-                    throw Error(goal.source, 0, "the requirements cannot be met: " + why);
-                }
-                out.notes.push_back("round " + std::to_string(round + 1) +
-                                    ": the tightened requirements are infeasible; the previous design is kept");
-                break;
+    if (options.method == "lumen-grid") {
+        const SensorSet check = check_sampler(0);
+        if (check.empty()) throw Error("solve_requirements: the check sensor set is empty");
+        best = lumen_grid(goal, pool, sensors, check, estimator, rounds, out.notes, out.rounds);
+        have = true;
+        check_count = check.size();
+        out.search = check_compliance(goal, sensors, pool_illuminance(pool, best));
+        out.check = check_compliance(goal, check, check_illuminance(pool, best, check, estimator));
+    } else if (options.method != "lp") {
+        throw Error("solve_requirements: unknown method '" + options.method + "' (expected lp or lumen-grid)");
+    }
+    for (size_t round = 0; round < rounds && options.method == "lp"; ++round) {
+        const std::vector<RegionLimits> limits = region_limits(goal, search_sensors, tight);
+        SearchResult s = search(pool, limits, options, max_count);
+        if (!s.feasible) {
+            if (round == 0) {
+                std::string why = why_infeasible(goal, pool, limits);
+                for (const std::string& n : s.notes) why += "; " + n;
+                throw Error(goal.source, 0, "the requirements cannot be met: " + why);
             }
-            if (round == 0) out.relaxation_power = s.relaxation;
-            for (const std::string& n : s.notes) out.notes.push_back("round " + std::to_string(round + 1) + ": " + n);
-            for (size_t k = 0; k < s.lights.size(); ++k) placed.push_back({s.lights[k], s.flux[k]});
-        } else {
-            throw Error("solve_requirements: unknown method '" + options.method + "' (expected lp or lumen-grid)");
+            out.notes.push_back("round " + std::to_string(round + 1) + ": " +
+                                why_infeasible(goal, pool, limits) +
+                                " (with the tightened requirements); the previous round's design is kept");
+            break;
         }
+        if (round == 0) out.relaxation_power = s.relaxation;
+        for (const std::string& n : s.notes) out.notes.push_back("round " + std::to_string(round + 1) + ": " + n);
+        std::vector<PlacedLight> placed;
+        for (size_t k = 0; k < s.lights.size(); ++k) placed.push_back({s.lights[k], s.flux[k]});
+        // A fresh check set every round: the one that judges a design never shaped it.
+        const SensorSet check = check_sampler(round);
+        if (check.empty()) throw Error("solve_requirements: the check sensor set is empty");
         best = placed;
         have = true;
         out.rounds = round + 1;
-        out.search = check_compliance(goal, sensors, pool_illuminance(pool, placed));
-        out.check = check_compliance(goal, check_sensors, check_illuminance(pool, placed, check_sensors, estimator));
-        if (out.check.compliant) break;
-        bool tightened = false;
+        check_count = check.size();
+        const std::vector<Rgb> at_check = check_illuminance(pool, placed, check, estimator);
+        std::vector<Rgb> at_search = pool_illuminance(pool, placed);
+        at_search.resize(sensors.size());  // the goal's own sensors come first; the added ones are the checks'
+        out.search = check_compliance(goal, sensors, at_search);
+        out.check = check_compliance(goal, check, at_check);
+        if (out.check.compliant || round + 1 == rounds) break;
+        // Tighten: a short mean by its shortfall (plus the margin); U0 and max by the check
+        // sensors that broke them (the worst 32 per region join the search as bound rows only).
+        const double m = options.tighten_margin;
+        size_t added = 0;
         for (size_t r = 0; r < out.check.regions.size(); ++r) {
             const RegionCompliance& c = out.check.regions[r];
             if (c.compliant || !goal.regions[r].requirement || c.sensors == 0) continue;
             const Requirement& q = c.required;
-            const double m = options.tighten_margin;
-            if (q.dark) {
-                if (c.max > 0) tight[r].max *= goal.dark_level / c.max * (1 - m);
-            } else {
-                if (c.maintained > 0 && c.maintained < q.maintained) tight[r].mean *= q.maintained / c.maintained * (1 + m);
-                if (q.uniformity > 0 && c.uniformity < q.uniformity) tight[r].uniformity += q.uniformity - c.uniformity + m;
-                if (q.max && c.max > *q.max) tight[r].max *= *q.max / c.max * (1 - m);
+            if (!q.dark && c.maintained > 0 && c.maintained < q.maintained) tight[r].mean *= q.maintained / c.maintained * (1 + m);
+            const double hi = q.dark ? goal.dark_level : (q.max ? *q.max : std::numeric_limits<double>::infinity());
+            const double lo = q.dark ? 0.0 : q.uniformity * c.mean;
+            std::vector<std::pair<double, size_t>> bad;  // (how far out, sensor)
+            for (size_t i = 0; i < check.size(); ++i) {
+                if (check[i].region != r) continue;
+                const double e = (double(at_check[i].r) + at_check[i].g + at_check[i].b) / 3.0;
+                if (e < lo) bad.emplace_back((lo - e) / std::max(lo, 1e-12), i);
+                else if (e > hi) bad.emplace_back((e - hi) / hi, i);
             }
-            tightened = true;
+            std::sort(bad.begin(), bad.end(), [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+            for (size_t k = 0; k < std::min<size_t>(32, bad.size()); ++k) {
+                Sensor extra = check[bad[k].second];
+                extra.weight = 0;  // a bound row, not a sample of the mean
+                search_sensors.push_back(extra);
+                ++added;
+            }
+            if (q.uniformity > 0 && c.uniformity < q.uniformity) tight[r].uniformity += m * q.uniformity;
+            if (!q.dark && q.max && c.max > *q.max) tight[r].max *= 1 - m;
+            if (q.dark && c.max > goal.dark_level) tight[r].max *= 1 - m;
         }
-        if (!tightened) break;
+        out.notes.push_back("round " + std::to_string(round + 1) + ": not compliant at " + std::to_string(check.size()) +
+                            " check sensors; " + std::to_string(added) + " of them join the search");
+        if (added > 0) {
+            const auto tp = Clock::now();
+            pool_columns(pool, search_sensors, estimator, contribution, progress);
+            pool_s += std::chrono::duration<double>(Clock::now() - tp).count();
+        }
     }
     if (!have) throw Error("solve_requirements: no design was found");
     out.design = pool_design(goal, pool, best);
     {
         // The relative L2 error against the sensors' targets (Em / MF; 0 in dark regions), the
         // number every design quotes; a requirements design is judged by its compliance instead.
-        const std::vector<Rgb> e = pool_illuminance(pool, best);
+        const std::vector<Rgb> e = pool_illuminance(pool, best);  // the first sensors are `sensors`
         double num = 0, den = 0;
         for (size_t i = 0; i < sensors.size(); ++i) {
             const double y = sensors[i].target.r, d = double(e[i].r) - y;
@@ -374,7 +411,7 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
     out.design.estimator = estimator.info().name;
     out.design.options.emplace_back("method", options.method);
     out.design.options.emplace_back("requirements_rounds", std::to_string(out.rounds));
-    out.design.options.emplace_back("check_sensors", std::to_string(check_sensors.size()));
+    out.design.options.emplace_back("check_sensors", std::to_string(check_count));
     const double total_s = std::chrono::duration<double>(Clock::now() - t0).count();
     out.design.timings.push_back({"candidate columns", pool_s});
     out.design.timings.push_back({"requirements search", total_s - pool_s});
