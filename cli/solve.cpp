@@ -352,10 +352,13 @@ static int run_solve(const std::vector<std::string>& args) {
         std::printf("GI error after each round's flux re-fit: %s\n", rounds.c_str());
     } else if (requirements) {
         const ComplianceReport& c = rd.check;
-        std::printf("\n%zu lights, %s %.1f %s (LP over all %zu candidates: %.1f), %s at %zu independent sensors "
-                    "(%zu solve round(s)); %s\n",
+        char relaxation[96] = "the lumen-method grid";
+        if (o.method != "lumen-grid")
+            std::snprintf(relaxation, sizeof relaxation, "LP over all %zu candidates: %.1f", d.candidate_count,
+                          rd.relaxation_power);
+        std::printf("\n%zu lights, %s %.1f %s (%s), %s at %zu independent sensors (%zu round(s)); %s\n",
                     d.lights.size(), goal.luminaires.empty() ? "total flux" : "installed", rd.power,
-                    goal.luminaires.empty() ? d.flux_unit.c_str() : "W", d.candidate_count, rd.relaxation_power,
+                    goal.luminaires.empty() ? d.flux_unit.c_str() : "W", relaxation,
                     c.compliant ? "compliant" : "NOT compliant", c.sensors, rd.rounds,
                     (estimator->info().capabilities & ILP_CAP_GLOBAL_ILLUMINATION) != 0
                         ? "illuminance with interreflection"

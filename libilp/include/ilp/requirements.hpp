@@ -49,7 +49,7 @@ struct RequirementOptions {
     // The count reduction drops a light while the power stays within this fraction of the
     // relaxation's (the LP over every admissible candidate, a lower bound on any design's power).
     double count_tolerance = 0.02;
-    size_t compliance_rounds = 4;    // at most this many re-solves with tightened requirements
+    size_t compliance_rounds = 6;    // at most this many re-solves with tightened requirements
     double tighten_margin = 0.02;    // each re-solve asks this much more than the shortfall seen
 };
 

@@ -353,8 +353,9 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
         out.search = check_compliance(goal, sensors, at_search);
         out.check = check_compliance(goal, check, at_check);
         if (out.check.compliant || round + 1 == rounds) break;
-        // Tighten: a short mean by its shortfall (plus the margin); U0 and max by the check
-        // sensors that broke them (the worst 32 per region join the search as bound rows only).
+        // Tighten: a short mean by its shortfall (plus the margin); U0 by its shortfall (at most
+        // 0.1) plus the margin, and max by the margin; and the check sensors that broke U0 or max
+        // (the worst 32 per region) join the search as bound rows only.
         const double m = options.tighten_margin;
         size_t added = 0;
         for (size_t r = 0; r < out.check.regions.size(); ++r) {
@@ -378,7 +379,8 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
                 search_sensors.push_back(extra);
                 ++added;
             }
-            if (q.uniformity > 0 && c.uniformity < q.uniformity) tight[r].uniformity += m * q.uniformity;
+            if (q.uniformity > 0 && c.uniformity < q.uniformity)
+                tight[r].uniformity += std::min(q.uniformity - c.uniformity, 0.1) + m * q.uniformity;
             if (!q.dark && q.max && c.max > *q.max) tight[r].max *= 1 - m;
             if (q.dark && c.max > goal.dark_level) tight[r].max *= 1 - m;
         }
