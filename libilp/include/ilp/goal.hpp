@@ -124,7 +124,7 @@ double goal_area(const class Scene& scene, const Goal& goal);
 
 std::string flux_unit_for(const std::string& goal_unit);
 
-// The activity presets of a requirements goal ("activity": name), EN 12464-1:2021 values
+// The activity presets of a requirements goal ("activity": name), EN 12464-1 values
 // (docs/requirements.md cites the table entries). Empty optional for an unknown name.
 std::optional<Requirement> activity_preset(const std::string& name);
 std::vector<std::string> activity_names();  // "lx" -> "lm", "W/m^2" -> "W"

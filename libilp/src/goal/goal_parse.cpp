@@ -674,7 +674,7 @@ Goal Goal::load(const std::string& path) {
 }
 
 std::optional<Requirement> activity_preset(const std::string& name) {
-    // EN 12464-1:2021, schedule of lighting requirements (docs/requirements.md gives each entry).
+    // EN 12464-1 schedule of lighting requirements (docs/requirements.md gives each entry).
     struct Preset {
         const char* name;
         double maintained, uniformity;

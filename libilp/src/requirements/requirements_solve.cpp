@@ -411,7 +411,7 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
     out.design.sensor_count = sensors.size();
     out.design.candidate_count = pool.size();
     out.design.estimator = estimator.info().name;
-    out.design.options.emplace_back("method", options.method);
+    out.design.method = options.method == "lp" ? "requirements-lp" : "lumen-grid";
     out.design.options.emplace_back("requirements_rounds", std::to_string(out.rounds));
     out.design.options.emplace_back("check_sensors", std::to_string(check_count));
     const double total_s = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -1,0 +1,103 @@
+// `ilp solve` and `ilp render` with a requirements goal on the demo apartment: a compliant
+// design with watts, the compliance keys of report.json, and an infeasible brief refused with
+// its region named.
+#include <doctest/doctest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string req_demo(const char* name) { return std::string(ILP_SOURCE_DIR) + "/demo/" + name; }
+
+int req_run(const std::string& args, const std::string& log) {
+    const std::string cmd = std::string(ILP_CLI_PATH) + " " + args + " > " + log + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string req_text(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+std::string req_temp_dir() {
+    const fs::path dir = fs::temp_directory_path() / ("ilp_cli_req_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    return dir.string();
+}
+
+}  // namespace
+
+TEST_CASE("cli: a requirements brief is met with watts per light, and render reports its compliance") {
+    const std::string dir = req_temp_dir();
+    const std::string scene = req_demo("apartment.obj"), goal = req_demo("apartment-requirements.json");
+    REQUIRE(req_run("solve --scene " + scene + " --goal " + goal + " --sensors 240 --candidates 4000 --out " + dir +
+                        "/result.json",
+                    dir + "/solve.log") == 0);
+    const std::string log = req_text(dir + "/solve.log");
+    MESSAGE(log.substr(log.find("lights, installed") == std::string::npos ? 0 : log.find("lights, installed") - 4, 400));
+    CHECK(log.find("compliant at 960 independent sensors") != std::string::npos);
+    const auto d = nlohmann::json::parse(req_text(dir + "/result.json"));
+    CHECK(d["method"] == "requirements-lp");
+    double watts = 0;
+    for (const auto& l : d["lights"]) {
+        REQUIRE(l.contains("watts"));
+        watts += l["watts"].get<double>();
+    }
+    CHECK(watts == doctest::Approx(d["installed_watts"].get<double>()).epsilon(1e-6));
+    CHECK(watts > 0);
+    // The design evaluated against the goal by `ilp render`: every region's numbers and verdict.
+    REQUIRE(req_run("render --scene " + scene + " --goal " + goal + " --design " + dir + "/result.json --size 48x36 --out " +
+                        dir + "/render",
+                    dir + "/render.log") == 0);
+    const auto r = nlohmann::json::parse(req_text(dir + "/render/report.json"));
+    REQUIRE(r.contains("compliant"));
+    CHECK(r["maintenance_factor"].get<double>() == doctest::Approx(0.8));
+    REQUIRE(r["regions"].size() == 6);
+    for (const auto& g : r["regions"]) {
+        CHECK(g.contains("mean"));
+        CHECK(g.contains("min"));
+        CHECK(g.contains("uniformity_u0"));
+        REQUIRE(g.contains("compliant"));
+        CHECK(g["maintained"].get<double>() == doctest::Approx(0.8 * g["mean"].get<double>()));
+        if (g["compliant"].get<bool>())
+            CHECK(g["maintained"].get<double>() >= g["required"]["maintained"].get<double>() * (1 - 1e-6));
+    }
+    CHECK(req_text(dir + "/render/report.txt").find("Requirements (maintenance factor 0.80") != std::string::npos);
+    fs::remove_all(dir);
+}
+
+TEST_CASE("cli: an infeasible requirements brief is refused naming the region, nothing written") {
+    const std::string dir = req_temp_dir();
+    nlohmann::json g = nlohmann::json::parse(req_text(req_demo("apartment-requirements.json")));
+    for (auto& l : g["luminaires"]) l["photometry"] = req_demo(l["photometry"].get<std::string>().c_str());
+    g["regions"][1]["maintained"] = 200000;  // the kitchen at 200 klx
+    {
+        std::ofstream out(dir + "/infeasible.json");
+        out << g.dump(2);
+    }
+    const int rc = req_run("solve --scene " + req_demo("apartment.obj") + " --goal " + dir +
+                               "/infeasible.json --sensors 120 --candidates 2000 --out " + dir + "/result.json",
+                           dir + "/solve.log");
+    const std::string log = req_text(dir + "/solve.log");
+    MESSAGE(log);
+    CHECK(rc != 0);
+    CHECK(log.find("region 'kitchen'") != std::string::npos);
+    CHECK(log.find("short") != std::string::npos);
+    CHECK(log.find("region 'living area'") == std::string::npos);
+    CHECK(!fs::exists(dir + "/result.json"));
+    fs::remove_all(dir);
+}
