@@ -200,10 +200,11 @@ static int run_solve(const std::vector<std::string>& args) {
     const bool requirements = goal.kind == GoalKind::Requirements;
     const bool run_gi = o.method == "coverage" && !requirements &&
                         (gi_mode == "on" || (gi_mode == "auto" && !estimator_given && has_albedo));
-    if (gi_mode == "on" && requirements)
-        throw UsageError("--gi on: a requirements goal is designed and checked on the estimator's light only (pass "
-                         "--estimator pathtrace to design with interreflection)");
-    if (gi_mode == "on" && o.method != "coverage")
+    // A requirements goal is designed on the estimator's light; --gi on re-checks its compliance
+    // with interreflection at the same independent sensors (no re-solve).
+    const bool gi_check = requirements && gi_mode == "on";
+    const bool use_gi = run_gi || gi_check;
+    if (gi_mode == "on" && o.method != "coverage" && !requirements)
         throw UsageError("--gi on needs --method coverage (the baselines have no GI stage)");
     if (requirements && o.method != "coverage" && o.method != "lumen-grid")
         throw UsageError("a requirements goal is solved by the LP search (the default) or --method lumen-grid (got --method " +
@@ -213,7 +214,7 @@ static int run_solve(const std::vector<std::string>& args) {
     std::unique_ptr<RadianceEstimator> gi_estimator;
     GiStageReport gi_report;
     std::string gi_options_note = "refine_samples=0";
-    if (run_gi) {
+    if (use_gi) {
         gi_args.plugin_paths = est_args.plugin_paths;
         gi_args.options = {"samples=" + std::to_string(gi_samples.value), "bounces=" + std::to_string(gi_bounces.value),
                            "seed=" + std::to_string(o.seed)};
@@ -311,11 +312,21 @@ static int run_solve(const std::vector<std::string>& args) {
             if (t.stage == "total") t.seconds += gi_report.seconds;
         std::stable_partition(d.timings.begin(), d.timings.end(), [](const StageTiming& t) { return t.stage != "total"; });
     }
-    RadianceEstimator& evaluator = run_gi ? *gi_estimator : *estimator;
+    ComplianceReport gi_compliance;
+    if (gi_check) {
+        const auto t_gi = std::chrono::steady_clock::now();
+        gi_compliance = check_compliance(goal, check_sensors,
+                                         sensor_irradiance(check_sensors, d.lights, *gi_estimator, goal.luminaires));
+        const double gi_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_gi).count();
+        for (StageTiming& t : d.timings)
+            if (t.stage == "total") t.seconds += gi_s;
+        d.timings.insert(d.timings.end() - 1, {"gi check", gi_s});
+    }
+    RadianceEstimator& evaluator = use_gi ? *gi_estimator : *estimator;
     record_reachability(d, reach);
     record_options(d, scene_args, goal_args, est_args, cand_args, copts, keep_unreachable(cand_args, goal));
-    d.options.emplace_back("gi", run_gi ? "true" : "false");
-    if (run_gi) {
+    d.options.emplace_back("gi", use_gi ? "true" : "false");
+    if (use_gi) {
         // `ilp render` evaluates the design with this estimator (what the error was measured with).
         std::string gopts;
         for (const auto& e : gi_args.options) gopts += (gopts.empty() ? "" : " ") + e;
@@ -363,19 +374,28 @@ static int run_solve(const std::vector<std::string>& args) {
                     (estimator->info().capabilities & ILP_CAP_GLOBAL_ILLUMINATION) != 0
                         ? "illuminance with interreflection"
                         : "direct light only (no interreflection): the built room is brighter");
+        auto table = [](const ComplianceReport& cr) {
         std::printf("  %-16s %9s %9s %9s %7s %7s %9s %9s  %s\n", "region", "Em req", "Em", "Emin", "U0 req", "U0",
                     "max req", "max", "result");
-        for (const RegionCompliance& g : c.regions) {
+        for (const RegionCompliance& g : cr.regions) {
             char em[32], u0[32], mx[32];
             std::snprintf(em, sizeof em, g.required.dark ? "dark" : "%.1f", g.required.maintained);
             std::snprintf(u0, sizeof u0, g.required.uniformity > 0 ? "%.2f" : "-", g.required.uniformity);
-            if (g.required.dark) std::snprintf(mx, sizeof mx, "%.1f", c.dark_level);
+            if (g.required.dark) std::snprintf(mx, sizeof mx, "%.1f", cr.dark_level);
             else if (g.required.max) std::snprintf(mx, sizeof mx, "%.1f", *g.required.max);
             else std::snprintf(mx, sizeof mx, "-");
             std::printf("  %-16s %9s %9.1f %9.1f %7s %7.2f %9s %9.1f  %s\n", g.name.c_str(), em, g.maintained, g.min, u0,
                         g.uniformity, mx, g.max, g.compliant ? "pass" : ("FAIL: " + g.failure).c_str());
         }
+        };
+        table(c);
         for (const std::string& n : rd.notes) std::printf("  %s\n", n.c_str());
+        if (gi_check) {
+            std::printf("\nwith interreflection (%s, %zu paths per sensor, %zu bounces), the same %zu sensors: %s\n",
+                        gi_args.name.c_str(), gi_samples.value, gi_bounces.value, gi_compliance.sensors,
+                        gi_compliance.compliant ? "compliant" : "NOT compliant");
+            table(gi_compliance);
+        }
     } else {
         const bool gi_estimator_used =
             (estimator->info().capabilities & ILP_CAP_GLOBAL_ILLUMINATION) != 0;
@@ -441,7 +461,7 @@ static int run_solve(const std::vector<std::string>& args) {
         if (reach.space.valid()) render_options.space = &reach.space;
         // GI pictures at a few paths per pixel (the report's sensors get the stage's paths).
         std::unique_ptr<RadianceEstimator> picture_estimator;
-        if (run_gi) {
+        if (use_gi) {
             picture_estimator = make_estimator(gi_picture_args(gi_args), *registry);
             picture_estimator->set_scene(scene);
             render_options.picture_estimator = picture_estimator.get();
