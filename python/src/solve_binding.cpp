@@ -284,6 +284,9 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
         if (!goal.luminaires.empty())
             throw Error(goal.source, 0,
                         "luminaires: ilp.solve() does not take goals with \"luminaires\" yet; use `ilp solve`");
+        if (goal.kind == GoalKind::Requirements)
+            throw Error(goal.source, 0,
+                        "type: ilp.solve() does not take requirements goals yet (ilp::solve_requirements); use `ilp solve`");
         if (goal.kind == GoalKind::GroundTruth) apply_ground_truth(goal, *st->estimator, st->reach.sensors);
         const SensorSet& sens = st->reach.sensors;
         if (st->reach.space.valid()) copts.space = st->reach.space;
