@@ -303,3 +303,66 @@ TEST_CASE("requirements: an infeasible brief names the region and the shortfall"
     MESSAGE(message);
     CHECK(ilp_test_strings::contains(message, "region 'floor' cannot stay at or below"));
 }
+
+TEST_CASE("requirements: isotropic lights without luminaires, power is the total flux") {
+    const Scene scene = req_room();
+    Goal goal = Goal::parse(R"({"type": "requirements", "sensors": 120, "regions": [
+        {"name": "floor", "material": "floor", "facing": "up", "maintained": 200, "uniformity": 0.5}]})");
+    const SensorSet sensors = sample_sensors(scene, goal);
+    CandidateOptions co;
+    co.target_count = 400;
+    ReqRoomEstimator est;
+    const RequirementDesign d =
+        solve_requirements(scene, goal, sensors, [&](size_t r) { return req_check_sensors(scene, goal, r); }, co, est);
+    MESSAGE(d.design.lights.size() << " isotropic lights, " << d.power << " lm (relaxation " << d.relaxation_power << ")");
+    CHECK(d.check.compliant);
+    double flux = 0;
+    for (const Light& l : d.design.lights) {
+        CHECK(l.luminaire.empty());
+        flux += l.flux.g;
+    }
+    CHECK(d.power == doctest::Approx(flux));
+    CHECK(d.design.installed_watts == 0.0);
+    // An isotropic light sends at most half its flux down: the floor's 24 m^2 at 250 lx need
+    // more than 6,000 lm reaching it, so more than 12,000 lm in all.
+    CHECK(flux > 2 * 24 * 200 / 0.8);
+}
+
+TEST_CASE("requirements: flux_min switches lights off or holds them, max_count is obeyed") {
+    const Scene scene = req_room();
+    Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 200, "uniformity": 0.4}])", 120);
+    goal.luminaires[0].flux_min = 300;  // dimmable to 30 %, not below: off, or 300 .. 1000 lm
+    const SensorSet sensors = sample_sensors(scene, goal);
+    auto sampler = [&](size_t r) { return req_check_sensors(scene, goal, r); };
+    CandidateOptions co;
+    co.target_count = 400;
+    ReqRoomEstimator est;
+    const RequirementDesign d = solve_requirements(scene, goal, sensors, sampler, co, est);
+    MESSAGE(d.design.lights.size() << " lights at >= 300 lm, " << d.power << " W, " << d.rounds << " rounds, "
+                                   << d.check.regions[0].failure);
+    for (const std::string& n : d.notes) MESSAGE(n);
+    CHECK(d.check.compliant);
+    for (const Light& l : d.design.lights) {
+        CHECK(l.flux.g >= 300 * (1 - 1e-6));
+        CHECK(l.flux.g <= 1000 * (1 + 1e-6));
+    }
+    // At most 14 downlights (the relaxation lights 15 or more): fewer lights, each brighter; at most 2: the floor cannot be lit.
+    goal.luminaires[0].flux_min = 0;
+    goal.luminaires[0].max_count = 14;
+    const RequirementDesign fourteen = solve_requirements(scene, goal, sensors, sampler, co, est);
+    MESSAGE(fourteen.design.lights.size() << " lights with max_count 14, " << fourteen.power << " W");
+    CHECK(fourteen.design.lights.size() <= 14);
+    // It meets the requirements where it was solved; at the check sensors it may fall short (the
+    // tightened re-solves need more than 14 lights), and then it says so.
+    CHECK(fourteen.search.compliant);
+    CHECK((fourteen.check.compliant || !fourteen.check.regions[0].failure.empty()));
+    goal.luminaires[0].max_count = 2;
+    std::string message;
+    try {
+        solve_requirements(scene, goal, sensors, sampler, co, est);
+    } catch (const Error& e) {
+        message = e.what();
+    }
+    MESSAGE(message);
+    CHECK(ilp_test_strings::contains(message, "max_count"));
+}

@@ -145,6 +145,7 @@ std::string why_infeasible(const Goal& goal, const CandidatePool& pool, const st
 // Steps 2 and 3: a least-power set of lights from the pool, or infeasible.
 struct SearchResult {
     bool feasible = false;
+    bool relaxation_feasible = false;  // false: no design on these candidates meets the requirements
     double relaxation = 0, power = 0;
     std::vector<size_t> lights;
     std::vector<double> flux;
@@ -158,6 +159,7 @@ SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& 
     std::iota(all.begin(), all.end(), size_t(0));
     const FluxSolution relax = solve_flux_lp(subproblem(pool, all, limits));
     if (!relax.feasible) return out;
+    out.relaxation_feasible = true;
     out.relaxation = relax.objective;
     double peak = 0;
     for (double f : relax.flux) peak = std::max(peak, f);
@@ -197,6 +199,25 @@ SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& 
     if (!resolve(lights, lower, flux, power)) return out;
     const double allowed = relax.objective * (1 + options.count_tolerance);
     auto light_power = [&](size_t k) { return pool.kinds[pool.kind[lights[k]]].cost_per_flux * flux[k]; };
+    // Lights switched off for max_count or flux_min stay off; lights held at flux_min stay on.
+    // Where the working set alone cannot close the gap a removal leaves, the LP runs again over
+    // every candidate not switched off (it may light new ones).
+    std::vector<char> banned(pool.size(), 0);
+    std::vector<double> held(pool.size(), 0.0);
+    auto attempt = [&](std::vector<size_t>& ls, std::vector<double>& lo, std::vector<double>& fx, double& pw) {
+        if (resolve(ls, lo, fx, pw)) return true;
+        std::vector<size_t> all_ls;
+        std::vector<double> all_lo;
+        for (size_t j = 0; j < pool.size(); ++j)
+            if (!banned[j]) {
+                all_ls.push_back(j);
+                all_lo.push_back(held[j]);
+            }
+        if (!resolve(all_ls, all_lo, fx, pw)) return false;
+        ls = std::move(all_ls);
+        lo = std::move(all_lo);
+        return true;
+    };
     // max_count: the weakest light of an over-full kind goes, whatever it costs.
     for (size_t t = 0; t < max_count.size(); ++t) {
         while (max_count[t] > 0) {
@@ -209,10 +230,11 @@ SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& 
             if (n <= max_count[t]) break;
             std::vector<size_t> ls = lights;
             std::vector<double> lo = lower, fx;
+            banned[lights[weakest]] = 1;
             ls.erase(ls.begin() + std::ptrdiff_t(weakest));
             lo.erase(lo.begin() + std::ptrdiff_t(weakest));
             double pw = 0;
-            if (!resolve(ls, lo, fx, pw)) {
+            if (!attempt(ls, lo, fx, pw)) {
                 out.notes.push_back("max_count of '" + pool.kinds[t].name + "' (" + std::to_string(max_count[t]) +
                                     ") leaves the requirements unmet on these candidates");
                 return out;
@@ -260,17 +282,19 @@ SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& 
         ls.erase(ls.begin() + std::ptrdiff_t(low));
         lo.erase(lo.begin() + std::ptrdiff_t(low));
         double pw = 0;
-        if (resolve(ls, lo, fx, pw)) {
+        banned[lights[low]] = 1;
+        if (attempt(ls, lo, fx, pw)) {
             lights = std::move(ls);
             lower = std::move(lo);
             flux = std::move(fx);
             power = pw;
             continue;
         }
+        banned[lights[low]] = 0;
         ls = lights;
         lo = lower;
-        lo[low] = pool.kinds[pool.kind[lights[low]]].flux_min;
-        if (!resolve(ls, lo, fx, pw)) {
+        lo[low] = held[lights[low]] = pool.kinds[pool.kind[lights[low]]].flux_min;
+        if (!attempt(ls, lo, fx, pw)) {
             out.notes.push_back("flux_min: a light can be neither switched off nor held at its flux_min");
             return out;
         }
@@ -278,6 +302,15 @@ SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& 
         lower = std::move(lo);
         flux = std::move(fx);
         power = pw;
+    }
+    for (size_t t = 0; t < max_count.size(); ++t) {
+        size_t n = 0;
+        for (size_t j : lights) n += pool.kind[j] == t;
+        if (max_count[t] > 0 && n > max_count[t]) {
+            out.notes.push_back("flux_min and max_count of '" + pool.kinds[t].name +
+                                "' together leave the requirements unmet (the greedy search found no design)");
+            return out;
+        }
     }
     out.feasible = true;
     out.power = power;
@@ -326,13 +359,11 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
         const std::vector<RegionLimits> limits = region_limits(goal, search_sensors, tight);
         SearchResult s = search(pool, limits, options, max_count);
         if (!s.feasible) {
-            if (round == 0) {
-                std::string why = why_infeasible(goal, pool, limits);
-                for (const std::string& n : s.notes) why += "; " + n;
-                throw Error(goal.source, 0, "the requirements cannot be met: " + why);
-            }
-            out.notes.push_back("round " + std::to_string(round + 1) + ": " +
-                                why_infeasible(goal, pool, limits) +
+            std::string why = s.relaxation_feasible ? std::string() : why_infeasible(goal, pool, limits);
+            for (const std::string& n : s.notes)
+                if (n.rfind("relaxation:", 0) != 0) why += (why.empty() ? "" : "; ") + n;
+            if (round == 0) throw Error(goal.source, 0, "the requirements cannot be met: " + why);
+            out.notes.push_back("round " + std::to_string(round + 1) + ": " + why +
                                 " (with the tightened requirements); the previous round's design is kept");
             break;
         }
