@@ -57,6 +57,7 @@ static int run_solve(const std::vector<std::string>& args) {
     std::string out_path;
     std::string render_dir;
     double memory_budget_gib = 8.0;
+    RequirementOptions req_options;
     bool no_refine = false;
     std::string gi_mode = "auto";
     EstimatorArgs gi_args;
@@ -97,6 +98,7 @@ static int run_solve(const std::vector<std::string>& args) {
         ("gi-rounds", po::value(&gi_rounds)->default_value(gi_rounds, shown(gi_rounds.value)), "at most this many GI evaluations (re-fit, refine, trace again) while the GI error improves")
         ("method", po::value(&o.method)->default_value(o.method), "coverage (the paper's method) or a baseline: hld, nnls-threshold, greedy, greedy+refine (greedy, then coverage's refinement); requirements goals: the LP search (default) or lumen-grid")
         ("hld-weak-threshold", po::value(&o.hld_weak_threshold)->default_value(o.hld_weak_threshold, "0.05"), "hld: prune a sampled light delivering less than this fraction of its level's total (Lin et al.: 0.01-0.05)")
+        ("count-tolerance", po::value(&req_options.count_tolerance)->default_value(req_options.count_tolerance, "0.02"), "requirements goals: drop a light while the installed power stays within this fraction above the LP over all candidates (more: fewer lights, more watts)")
         ("memory-budget", po::value(&memory_budget_gib)->default_value(8.0, "8"), "refuse a contribution matrix larger than this many GiB")
         ("render", po::value(&render_dir), "also write pictures, plots, glTF, report and sensor clouds into this folder (replaced as a whole)")
         ("record-cuts", po::bool_switch(&record_cuts), "also write every cut's lights into the result (large: grows with the square of the light count)")
@@ -136,6 +138,8 @@ static int run_solve(const std::vector<std::string>& args) {
     gi_options.threads = o.threads;
     gi_options.refine = o.refine;
     const bool estimator_given = vm->count("estimator") && !(*vm)["estimator"].defaulted();
+    if (!(req_options.count_tolerance >= 0 && req_options.count_tolerance <= 10))
+        throw UsageError("--count-tolerance must be a fraction in [0, 10], e.g. 0.02");
     if (!(o.hld_weak_threshold >= 0 && o.hld_weak_threshold < 1))
         throw UsageError("--hld-weak-threshold must be a fraction in [0, 1)");
     ContributionOptions copt;
@@ -247,7 +251,7 @@ static int run_solve(const std::vector<std::string>& args) {
         };
         std::fprintf(stderr, "%zu sensors (4x more, freshly drawn each round, check compliance), %zu luminaire type(s), estimator %s\n",
                      sensors.size(), goal.luminaires.size(), estimator->info().name.c_str());
-        RequirementOptions ro;
+        RequirementOptions ro = req_options;
         ro.method = o.method == "lumen-grid" ? "lumen-grid" : "lp";
         const auto t_solve = std::chrono::steady_clock::now();
         rd = solve_requirements(scene, goal, sensors, sampler, copts, *estimator, ro, copt, progress);

@@ -253,7 +253,7 @@ SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& 
         std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
             return light_power(a) < light_power(b) || (light_power(a) == light_power(b) && lights[a] < lights[b]);
         });
-        for (size_t t = 0; t < std::min<size_t>(8, order.size()) && !dropped; ++t) {
+        for (size_t t = 0; t < std::min<size_t>(64, order.size()) && !dropped; ++t) {
             std::vector<size_t> ls = lights;
             std::vector<double> lo = lower, fx;
             ls.erase(ls.begin() + std::ptrdiff_t(order[t]));
