@@ -15,7 +15,7 @@ target_include_directories(ilp_objects
 # PUBLIC: a program that links the objects themselves links their dependencies too.
 target_link_libraries(ilp_objects
   PUBLIC Threads::Threads embree Eigen3::Eigen OpenMeshCore nlohmann_json::nlohmann_json PNG::PNG
-         ${CMAKE_DL_LIBS})
+         PkgConfig::CLP ${CMAKE_DL_LIBS})
 # ILP_BUILDING_LIBRARY: ILP_API means "export" (it means "import" elsewhere; the same on ELF).
 # ILP_PLUGIN_DIR_FROM_PROGRAM: where a program that links these objects itself (bin/) finds the
 # build tree's plugins (PluginRegistry::default_plugin_folder).
@@ -44,7 +44,7 @@ target_include_directories(ilp PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ilp
   PUBLIC Threads::Threads
-  PRIVATE embree OpenMeshCore PNG::PNG ${CMAKE_DL_LIBS})
+  PRIVATE embree OpenMeshCore PNG::PNG PkgConfig::CLP ${CMAKE_DL_LIBS})
 # Before 1.0 every minor release may change the C++ ABI, so the soname carries major.minor
 # (libilp.so.0.1); from 1.0 on it is the major version alone. ilpConfigVersion.cmake agrees.
 if(PROJECT_VERSION_MAJOR EQUAL 0)

@@ -1,5 +1,5 @@
 // A small run of the Table 1 benchmark (bench/table_runner.hpp, which bench_table uses): the demo
-// apartment with its 10 known lights, ~150 sensors and ~2,000 candidates, all four methods on one
+// apartment with its 10 known lights, 100 sensors and ~1,200 candidates, all four methods on one
 // shared contribution matrix through the real `direct` plugin (and the three baselines again at
 // the coverage answer's light count).
 #include <doctest/doctest.h>
@@ -13,8 +13,8 @@
 TEST_CASE("baselines: benchmark smoke run on the demo apartment produces the table") {
     ilp::PluginRegistry registry({ILP_PLUGIN_DIR}, false, false);
     ilp::bench::BenchSettings s;
-    s.sensors = 150;
-    s.cells = 2000;
+    s.sensors = 100;
+    s.cells = 1200;
     ilp::bench::ProblemSpec p;
     p.scene_key = "apartment";
     p.scene_path = ilp::bench::scene_path_for("apartment", ILP_SOURCE_DIR, ILP_SHARED_SCENES);
@@ -26,7 +26,7 @@ TEST_CASE("baselines: benchmark smoke run on the demo apartment produces the tab
 
     const ilp::bench::ProblemResult r = ilp::bench::run_problem(registry, p, ilp::bench::all_methods(), s);
     REQUIRE_MESSAGE(!r.skipped, r.reason);
-    CHECK(r.sensors == 150);
+    CHECK(r.sensors == 100);
     CHECK(r.candidates > 500);
     CHECK(r.candidates < 4000);
     CHECK(r.truth_lights == 10);

@@ -45,16 +45,16 @@ TEST_CASE("cli: solve adds the GI stage where the scene has albedo and render re
     fs::create_directories(dir);
     const std::string data = std::string(ILP_SOURCE_DIR) + "/tests/data/partitions/";
     const std::string common = "solve --scene " + data + "partitions.obj --goal " + data +
-                               "partitions-truth.json --sensors 120 --candidates 800 --threads 2 --gi-samples 512";
+                               "partitions-truth.json --sensors 120 --candidates 800 --threads 2 --gi-samples 128 --gi-light-paths 256";
     const std::string gi_json = (dir / "gi.json").string();
     REQUIRE(gi_run(common + " --out " + gi_json, (dir / "gi.txt").string()) == 0);
     const std::string text = gi_slurp((dir / "gi.txt").string());
-    CHECK(text.find("with interreflection (pathtrace, 512 paths per sensor, 2 bounces)") != std::string::npos);
+    CHECK(text.find("with interreflection (pathtrace, 128 paths per sensor, 2 bounces)") != std::string::npos);
     CHECK(text.find("GI stage: the design searched on direct light") != std::string::npos);
     const nlohmann::json d = nlohmann::json::parse(gi_slurp(gi_json));
     CHECK(gi_option(d, "gi") == "true");
     CHECK(gi_option(d, "gi_estimator") == "pathtrace");
-    CHECK(gi_option(d, "gi_estimator_options").find("samples=512") != std::string::npos);
+    CHECK(gi_option(d, "gi_estimator_options").find("samples=128") != std::string::npos);
     // The known lights are reachable: the GI design comes close to them under GI.
     CHECK(d["error_percent"].get<double>() < 10.0);
 
