@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "ilp/plugin.hpp"
+#include "low_discrepancy.hpp"
 #include "sampling.hpp"
 
 namespace ilp::pathtrace {
@@ -18,6 +19,7 @@ void trace_gather_paths(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
     rtcInitIntersectContext(&context);
     const float offset = scene.surface_offset();
     Float3 sensor_normal{sensor.normal[0], sensor.normal[1], sensor.normal[2]};
+    const uint64_t scramble = splitmix64(settings.seed) ^ splitmix64(0x5343u + uint64_t(index));
 
     for (uint32_t p = 0; p < settings.samples; ++p) {
         Float3 origin{sensor.position[0], sensor.position[1], sensor.position[2]};
@@ -27,6 +29,7 @@ void trace_gather_paths(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
         // stream seen by later paths.
         float u[2 * kMaxBounces];
         for (uint32_t k = 0; k < 2 * settings.bounces; ++k) u[k] = rng.uniform();
+        if (settings.low_discrepancy) scrambled_sobol_2d(p, scramble, u[0], u[1]);
         for (uint32_t k = 0; k < settings.bounces; ++k) {
             Float3 dir = sample_cosine_hemisphere(normal, u[2 * k], u[2 * k + 1]);
             RTCRayHit rh;

@@ -31,6 +31,9 @@ struct GatherSettings {
     uint64_t seed = 1;
     uint32_t samples = 64;
     uint32_t bounces = 2;
+    // First-bounce directions from a scrambled Sobol sequence (low_discrepancy.hpp) instead of
+    // independent uniforms; later bounces stay independent.
+    bool low_discrepancy = true;
 };
 
 // Appends sensor `index`'s path vertices to `out`, path after path, in vertex order.

@@ -132,38 +132,32 @@ bool set_lane(RTCRay8& packet, int valid[kLanes], float weight[kLanes], int j, c
     return true;
 }
 
-// Per-entry running sums over the N paths: the current path's value, and the sums of path values
-// and their squares. Vertices arrive in path order, so every entry adds the same numbers in the
-// same order whichever packet layout computed them.
+// Per-entry sums over the N path indices of the (shared) path values and their squares.
 struct PathSums {
     double sum[3] = {}, sum2[3] = {};
-    float path_value[3] = {};
-    void end_path() {
+    void add(const double x[3]) {
         for (int c = 0; c < 3; ++c) {
-            const double v = path_value[c];
-            sum[c] += v;
-            sum2[c] += v * v;
-            path_value[c] = 0.0f;
+            sum[c] += x[c];
+            sum2[c] += x[c] * x[c];
         }
-    }
-    void add(const PathVertex& v, float weight) {
-        for (int c = 0; c < 3; ++c) path_value[c] += v.throughput[c] * weight;
     }
 };
 
-void write_entry(const ConnectionTask& task, size_t l, float direct, const PathSums& s) {
+// Entry (sensor s, light l) of the block.
+void write_entry(const ConnectionTask& task, size_t s, size_t l, float direct, const PathSums& sums) {
     const double n = task.samples;
-    float* out = task.irradiance + l * task.stride;
-    float* err = task.std_error ? task.std_error + l * task.stride : nullptr;
+    float* out = task.irradiance + 3 * (s - task.sensor_begin) + l * task.stride;
+    float* err = task.std_error ? task.std_error + 3 * (s - task.sensor_begin) + l * task.stride : nullptr;
     for (int c = 0; c < 3; ++c) {
-        const double mean = s.sum[c] / n;
+        const double mean = sums.sum[c] / n;
         out[c] = direct + static_cast<float>(mean);
         if (!err) continue;
-        // Standard error of the mean over the N paths; the direct term is exact. With one path
-        // the spread cannot be estimated, so the estimate itself is reported (a 100 % relative
-        // error) rather than a false zero.
+        // Standard error of the mean over the N path indices, as if they were independent (with
+        // the first bounce's scrambled Sobol points they are stratified, so this overstates the
+        // error); the direct term is exact. With one path the spread cannot be estimated, so the
+        // estimate itself is reported (a 100 % relative error) rather than a false zero.
         if (task.samples > 1) {
-            const double var = (s.sum2[c] - s.sum[c] * mean) / (n - 1.0);
+            const double var = (sums.sum2[c] - sums.sum[c] * mean) / (n - 1.0);
             err[c] = static_cast<float>(std::sqrt(std::fmax(var, 0.0) / n));
         } else {
             err[c] = static_cast<float>(std::fabs(mean));
@@ -171,11 +165,11 @@ void write_entry(const ConnectionTask& task, size_t l, float direct, const PathS
     }
 }
 
-// write_entry with a per-channel addition (the light-side first bounce).
-void write_entry_split(const ConnectionTask& task, size_t l, float direct, const double side[3], const PathSums& s) {
-    write_entry(task, l, direct, s);
-    float* out = task.irradiance + l * task.stride;
-    for (int c = 0; c < 3; ++c) out[c] += static_cast<float>(side[c]);
+// Path values of one member's paths: values[(path * kLanes + lane) * 3 + c], summed in vertex
+// order whichever packet layout computed them, so every entry is bit-identical across layouts.
+inline void add_value(float* values, const PathVertex& v, int lane, float weight) {
+    float* out = values + (size_t(v.path) * kLanes + size_t(lane)) * 3;
+    for (int c = 0; c < 3; ++c) out[c] += v.throughput[c] * weight;
 }
 
 // Eight lights at once: one packet per vertex, a ray to each light. With the lights spatially
@@ -183,17 +177,12 @@ void write_entry_split(const ConnectionTask& task, size_t l, float direct, const
 // below for whole matrices.
 void connect_eight_lights(const EmbreeScene& scene, RTCIntersectContext& context,
                           const PathVertex* vertices, size_t vertex_count, const ConnectionTask& task,
-                          const uint32_t* lights, PathSums sums[kLanes], uint64_t& rays) {
-    uint32_t current_path = vertex_count ? vertices[0].path : 0;
+                          const uint32_t* lights, float* values, uint64_t& rays) {
     alignas(32) RTCRay8 packet;
     alignas(32) int valid[kLanes];
     float weight[kLanes];
     for (size_t i = 0; i < vertex_count; ++i) {
         const PathVertex& v = vertices[i];
-        if (v.path != current_path) {
-            for (int j = 0; j < kLanes; ++j) sums[j].end_path();
-            current_path = v.path;
-        }
         clear_packet(packet, valid, weight);
         bool any = false;
         for (int j = 0; j < kLanes; ++j)
@@ -205,19 +194,17 @@ void connect_eight_lights(const EmbreeScene& scene, RTCIntersectContext& context
         for (int j = 0; j < kLanes; ++j) {
             if (!valid[j]) continue;
             ++rays;
-            if (packet.tfar[j] >= 0.0f) sums[j].add(v, weight[j] * intensity_of(task, lights[j]).owed(packet, j));
+            if (packet.tfar[j] >= 0.0f) add_value(values, v, j, weight[j] * intensity_of(task, lights[j]).owed(packet, j));
         }
     }
-    for (int j = 0; j < kLanes; ++j) sums[j].end_path();
 }
 
 // One light: packets of 8 consecutive vertices. This keeps every lane busy when a block has
 // fewer than 8 lights, as in refinement's one-light calls (measured 1.3-2.2x faster there).
 void connect_one_light(const EmbreeScene& scene, RTCIntersectContext& context,
                        const PathVertex* vertices, size_t vertex_count, const ConnectionTask& task,
-                       const float* light, const LightIntensity& li, uint32_t side_paths, PathSums& sums,
-                       uint64_t& rays) {
-    uint32_t current_path = vertex_count ? vertices[0].path : 0;
+                       const float* light, const LightIntensity& li, uint32_t side_paths, float* values,
+                       int lane, uint64_t& rays) {
     alignas(32) RTCRay8 packet;
     alignas(32) int valid[kLanes];
     float weight[kLanes];
@@ -231,54 +218,90 @@ void connect_one_light(const EmbreeScene& scene, RTCIntersectContext& context,
         if (any) rtcOccluded8(valid, scene.handle(), &context, &packet);
         for (int j = 0; j < lanes; ++j) {
             const PathVertex& v = vertices[i0 + j];
-            if (v.path != current_path) {
-                sums.end_path();
-                current_path = v.path;
-            }
             if (!valid[j]) continue;
             ++rays;
-            if (packet.tfar[j] >= 0.0f) sums.add(v, weight[j] * li.owed(packet, j));
+            if (packet.tfar[j] >= 0.0f) add_value(values, v, lane, weight[j] * li.owed(packet, j));
         }
     }
-    sums.end_path();
+}
+
+// Member i's sums over the path indices: its own path values (one member), or, with a tile of G
+// members, x_p = sum_m w_i(m, p) value(m, p) (path_sharing.hpp), in a fixed order.
+void sum_paths(const TileInput& tile, size_t i, size_t samples, int count, const float* values,
+               std::vector<double>& x, PathSums sums[kLanes]) {
+    const size_t g = tile.member_count, n = samples, row = n * kLanes * 3;
+    if (g == 1) {
+        for (size_t p = 0; p < n; ++p)
+            for (int j = 0; j < count; ++j) {
+                const float* v = values + (p * kLanes + size_t(j)) * 3;
+                const double d[3] = {v[0], v[1], v[2]};
+                sums[j].add(d);
+            }
+        return;
+    }
+    x.assign(row, 0.0);
+    const float* w = tile.weights + i * g * n;
+    for (size_t m = 0; m < g; ++m)
+        for (size_t p = 0; p < n; ++p) {
+            const double wp = w[m * n + p];
+            if (wp == 0.0) continue;
+            const float* v = values + m * row + p * kLanes * 3;
+            double* out = x.data() + p * kLanes * 3;
+            for (int e = 0; e < 3 * count; ++e) out[e] += wp * double(v[e]);
+        }
+    for (size_t p = 0; p < n; ++p)
+        for (int j = 0; j < count; ++j) sums[j].add(x.data() + (p * kLanes + size_t(j)) * 3);
 }
 
 }  // namespace
 
-uint64_t connect_sensor(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
-                        const PathVertex* vertices, size_t vertex_count, const ConnectionTask& task) {
+uint64_t connect_tile(const EmbreeScene& scene, const TileInput& tile, const ConnectionTask& task,
+                      ConnectionScratch& scratch) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     // Left incoherent: RTC_INTERSECT_CONTEXT_FLAG_COHERENT measured 15-20 % slower here.
     uint64_t rays = 0;
+    const size_t g = tile.member_count, n = task.samples, row = n * kLanes * 3;
     const size_t full = task.light_count / kLanes * kLanes;
     for (size_t l0 = 0; l0 < task.light_count; l0 += kLanes) {
         const uint32_t* lights = task.order + l0;
         const int count = l0 < full ? kLanes : static_cast<int>(task.light_count - l0);
-        PathSums sums[kLanes];
-        if (count == kLanes) {
-            connect_eight_lights(scene, context, vertices, vertex_count, task, lights, sums, rays);
-        } else {
-            for (int j = 0; j < count; ++j)
-                connect_one_light(scene, context, vertices, vertex_count, task,
-                                  task.lights + 3 * size_t(lights[j]), intensity_of(task, lights[j]),
-                                  light_side_paths(task, lights[j]), sums[j], rays);
-        }
-        for (int j = 0; j < count; ++j) {
-            const float* light = task.lights + 3 * size_t(lights[j]);
-            const float direct =
-                direct_irradiance(scene.handle(), context, sensor.position, sensor.normal, light,
-                                  intensity_of(task, lights[j]), rays);
-            if (light_side_paths(task, lights[j]) > 0) {
-                // The light-side share of the first bounce: added like the exact direct term
-                // (the reported standard error covers the gather paths only).
-                double side[3] = {0, 0, 0};
-                rays += connect_light_samples(scene, sensor.position, sensor.normal, task.light_samples[lights[j]],
-                                              task.samples, task.light_paths, side);
-                write_entry_split(task, lights[j], direct, side, sums[j]);
-                continue;
+        scratch.values.assign(g * row, 0.0f);
+        for (size_t m = 0; m < g; ++m) {
+            const std::vector<PathVertex>& list = *tile.vertices[m];
+            float* values = scratch.values.data() + m * row;
+            if (count == kLanes) {
+                connect_eight_lights(scene, context, list.data(), list.size(), task, lights, values, rays);
+            } else {
+                for (int j = 0; j < count; ++j)
+                    connect_one_light(scene, context, list.data(), list.size(), task,
+                                      task.lights + 3 * size_t(lights[j]), intensity_of(task, lights[j]),
+                                      light_side_paths(task, lights[j]), values, j, rays);
             }
-            write_entry(task, lights[j], direct, sums[j]);
+        }
+        for (size_t i = 0; i < g; ++i) {
+            const size_t s = tile.members[i];
+            if (s < task.sensor_begin || s >= task.sensor_end) continue;
+            const ilp_sensor_desc& sensor = tile.sensors[s];
+            PathSums sums[kLanes];
+            sum_paths(tile, i, n, count, scratch.values.data(), scratch.shared, sums);
+            for (int j = 0; j < count; ++j) {
+                const float* light = task.lights + 3 * size_t(lights[j]);
+                const float direct = direct_irradiance(scene.handle(), context, sensor.position, sensor.normal,
+                                                       light, intensity_of(task, lights[j]), rays);
+                write_entry(task, s, lights[j], direct, sums[j]);
+                if (light_side_paths(task, lights[j]) > 0) {
+                    // The light-side share of the first bounce (one-member tiles only): added
+                    // like the exact direct term (the reported standard error covers the gather
+                    // paths only).
+                    double side[3] = {0, 0, 0};
+                    rays += connect_light_samples(scene, sensor.position, sensor.normal,
+                                                  task.light_samples[lights[j]], task.samples, task.light_paths,
+                                                  side);
+                    float* out = task.irradiance + 3 * (s - task.sensor_begin) + lights[j] * task.stride;
+                    for (int c = 0; c < 3; ++c) out[c] += static_cast<float>(side[c]);
+                }
+            }
         }
     }
     return rays;

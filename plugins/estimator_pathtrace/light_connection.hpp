@@ -29,15 +29,33 @@ struct ConnectionTask {
     // in host order (null when M = 0).
     uint32_t light_paths = 0;
     const std::vector<LightSample>* light_samples = nullptr;
-    float* irradiance = nullptr;    // entry (l, c) at irradiance[l * stride + c]
+    // The block's sensors [sensor_begin, sensor_end): entry (sensor s, light l, channel c) at
+    // irradiance[3 * (s - sensor_begin) + l * stride + c].
+    size_t sensor_begin = 0, sensor_end = 0;
+    float* irradiance = nullptr;
     float* std_error = nullptr;     // same layout, may be NULL
     size_t stride = 3;
 };
 
-// Irradiance of each light at the sensor: the exact direct term plus the mean over the N paths of
-// the vertices' weighted direct terms; std_error is the standard error of that mean per channel.
-// Returns the number of shadow rays traced.
-uint64_t connect_sensor(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
-                        const PathVertex* vertices, size_t vertex_count, const ConnectionTask& task);
+// One path-sharing tile (path_sharing.hpp): its members, their path vertices and the weights.
+struct TileInput {
+    const ilp_sensor_desc* sensors = nullptr;  // every sensor; members index into it
+    const uint32_t* members = nullptr;
+    size_t member_count = 0;
+    const std::vector<PathVertex>* const* vertices = nullptr;  // per member
+    const float* weights = nullptr;  // share_weights(); unused (may be NULL) for one member
+};
+
+// Per-thread buffers of connect_tile.
+struct ConnectionScratch {
+    std::vector<float> values;
+    std::vector<double> shared;
+};
+
+// Irradiance of each light at each member of the tile inside the block's sensor range: the exact
+// direct term plus the mean over the N path indices of the (shared) path values; std_error is the
+// standard error of that mean per channel. Returns the number of shadow rays traced.
+uint64_t connect_tile(const EmbreeScene& scene, const TileInput& tile, const ConnectionTask& task,
+                      ConnectionScratch& scratch);
 
 }  // namespace ilp::pathtrace

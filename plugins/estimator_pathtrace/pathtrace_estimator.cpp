@@ -8,7 +8,15 @@
 // Options:
 //   bounces=B       path vertices per path, 0..8 (default 2); 0 reproduces estimator_direct
 //   samples=N       gather paths per sensor, 1..65536 (default 64)
-//   seed=S          sensor i's paths depend on (S, i) only (default 1)
+//   seed=S          sensor i's paths depend on (S, i) only (default 1); what sensor i reports
+//                   also depends on the other sensors of its tile (share)
+//   low_discrepancy=0|1  first-bounce directions from a scrambled Sobol sequence (default 1;
+//                   low_discrepancy.hpp), or independent uniforms (0)
+//   share=G         sensors per path-sharing tile, 1..64 (default 16): each sensor gathers the
+//                   paths of up to G spatial neighbours through a balance heuristic
+//                   (path_sharing.hpp). Unbiased; costs one visibility ray per member and path,
+//                   once per sensor set. Fewer members where G x samples would pass 8192; 1 with
+//                   light_paths or bounces=0. share=1 low_discrepancy=0 is the plain estimator.
 //   threads=T       worker threads, 0 = all hardware threads (default 0); never changes results
 //   max_cache_mb=M  bound on the cached path vertices (default 1024); above it the same paths
 //                   are re-traced for every block instead (identical results, slower)
@@ -42,6 +50,8 @@
 #include "gather_paths.hpp"
 #include "ilp/plugin.hpp"
 #include "light_connection.hpp"
+#include "morton_order.hpp"
+#include "path_sharing.hpp"
 #include "thread_pool.hpp"
 
 namespace ilp::pathtrace {
@@ -50,42 +60,6 @@ namespace {
 bool stats_enabled() {
     const char* v = std::getenv("ILP_PATHTRACE_STATS");
     return v && *v && std::string(v) != "0";
-}
-
-// Lights sorted along a Morton curve over their bounding box, so that the lights sharing a ray
-// packet are near each other (measured 1.2-1.3x faster than the host's order).
-std::vector<uint32_t> spatial_order(const float* lights, size_t count) {
-    std::vector<uint32_t> order(count);
-    for (size_t i = 0; i < count; ++i) order[i] = static_cast<uint32_t>(i);
-    if (count <= 8) return order;
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (size_t i = 0; i < count; ++i)
-        for (int c = 0; c < 3; ++c) {
-            lo[c] = std::min(lo[c], lights[3 * i + c]);
-            hi[c] = std::max(hi[c], lights[3 * i + c]);
-        }
-    auto spread = [](uint64_t x) {  // 21 bits -> every third bit of 63
-        x &= 0x1FFFFF;
-        x = (x | x << 32) & 0x1F00000000FFFFull;
-        x = (x | x << 16) & 0x1F0000FF0000FFull;
-        x = (x | x << 8) & 0x100F00F00F00F00Full;
-        x = (x | x << 4) & 0x10C30C30C30C30C3ull;
-        x = (x | x << 2) & 0x1249249249249249ull;
-        return x;
-    };
-    std::vector<uint64_t> code(count);
-    for (size_t i = 0; i < count; ++i) {
-        uint64_t m = 0;
-        for (int c = 0; c < 3; ++c) {
-            float extent = hi[c] - lo[c];
-            float t = extent > 0 ? (lights[3 * i + c] - lo[c]) / extent : 0.0f;
-            m |= spread(static_cast<uint64_t>(t * 2097151.0f)) << c;
-        }
-        code[i] = m;
-    }
-    // Ties keep the host's order, so the permutation is a function of the block alone.
-    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return code[a] < code[b]; });
-    return order;
 }
 
 }  // namespace
@@ -104,6 +78,8 @@ public:
         max_cache_bytes_ =
             static_cast<size_t>(options.get_int("max_cache_mb", 1024, 0, 1 << 24)) << 20;
         light_paths_ = static_cast<uint32_t>(options.get_int("light_paths", 0, 0, 1 << 20));
+        settings_.low_discrepancy = options.get_int("low_discrepancy", 1, 0, 1) != 0;
+        share_ = static_cast<uint32_t>(options.get_int("share", kDefaultShare, 1, 64));
         double radius = options.get_double("light_radius", 0.0, 0.0, 1e18);
         min_distance2_ = static_cast<float>(radius * radius);
         stats_ = stats_enabled();
@@ -113,7 +89,8 @@ public:
     static std::string describe() {
         return "Embree " RTC_VERSION_STRING " (rtcIntersect1 gather paths, rtcOccluded8 connections); "
                "options: bounces=0..8 (2), samples=1..65536 (64), seed (1), threads (0 = all), "
-               "max_cache_mb (1024), light_radius (0 = unbiased), light_paths (0 = off)";
+               "max_cache_mb (1024), light_radius (0 = unbiased), light_paths (0 = off), "
+               "low_discrepancy=0|1 (1), share=1..64 (16)";
     }
 
     void set_scene(const ilp_scene_desc& desc) override {
@@ -135,6 +112,7 @@ public:
                                           " has a non-finite position or a non-unit normal");
         }
         sensors_.assign(sensors, sensors + count);
+        tiles_ = group_sensors(sensors_.data(), sensors_.size(), tile_size());
         if (scene_) build_cache();
     }
 
@@ -157,7 +135,8 @@ public:
         const size_t block_sensors = args.sensor_end - args.sensor_begin;
         const std::vector<uint32_t> order = spatial_order(args.lights, args.light_count);
         std::vector<uint64_t> rays(threads_, 0);
-        std::vector<std::vector<PathVertex>> scratch(cached_ ? 0 : threads_);
+        std::vector<std::vector<std::vector<PathVertex>>> scratch(cached_ ? 0 : threads_);
+        std::vector<std::vector<float>> weight_scratch(cached_ ? 0 : threads_);
         // The light-side first bounce: M paths from every light of the block.
         std::vector<std::vector<LightSample>> light_samples(light_paths_ > 0 && settings_.bounces > 0 ? args.light_count : 0);
         if (!light_samples.empty())
@@ -166,15 +145,39 @@ public:
                 if (emission && emission[l].profile != ILP_ISOTROPIC) return;
                 trace_light_paths(*scene_, args.lights + 3 * l, settings_.seed, light_paths_, light_samples[l]);
             });
-        pool_->run(block_sensors, [&](size_t k, unsigned worker) {
-            const size_t s = args.sensor_begin + k;
-            const std::vector<PathVertex>* vertices;
+        // The tiles with a member in the block; each is connected whole (its members share
+        // paths), and only its members inside the block are written.
+        std::vector<size_t> tiles;
+        for (size_t t = 0; t < tiles_.tile_count(); ++t)
+            for (size_t i = 0; i < tiles_.size(t); ++i) {
+                const size_t s = tiles_.of(t)[i];
+                if (s >= args.sensor_begin && s < args.sensor_end) {
+                    tiles.push_back(t);
+                    break;
+                }
+            }
+        std::vector<ConnectionScratch> connection_scratch(threads_);
+        pool_->run(tiles.size(), [&](size_t k, unsigned worker) {
+            const size_t t = tiles[k], g = tiles_.size(t);
+            const uint32_t* members = tiles_.of(t);
+            std::vector<const std::vector<PathVertex>*> vertices(g);
+            const float* weights = nullptr;
             if (cached_) {
-                vertices = &cache_[s];
+                for (size_t i = 0; i < g; ++i) vertices[i] = &cache_[members[i]];
+                weights = weights_[t].data();
             } else {
-                scratch[worker].clear();
-                trace_gather_paths(*scene_, sensors_[s], s, settings_, scratch[worker]);
-                vertices = &scratch[worker];
+                std::vector<std::vector<PathVertex>>& traced = scratch[worker];
+                traced.resize(g);
+                for (size_t i = 0; i < g; ++i) {
+                    traced[i].clear();
+                    trace_gather_paths(*scene_, sensors_[members[i]], members[i], settings_, traced[i]);
+                    vertices[i] = &traced[i];
+                }
+                if (g > 1) {
+                    rays[worker] += share_weights(*scene_, sensors_.data(), members, g, vertices.data(),
+                                                  settings_.samples, weight_scratch[worker]);
+                    weights = weight_scratch[worker].data();
+                }
             }
             ConnectionTask task;
             task.lights = args.lights;
@@ -186,11 +189,18 @@ public:
             task.min_distance2 = min_distance2_;
             task.light_paths = light_samples.empty() ? 0 : light_paths_;
             task.light_samples = light_samples.empty() ? nullptr : light_samples.data();
-            task.irradiance = args.irradiance + 3 * k;
-            task.std_error = args.std_error ? args.std_error + 3 * k : nullptr;
+            task.sensor_begin = args.sensor_begin;
+            task.sensor_end = args.sensor_end;
+            task.irradiance = args.irradiance;
+            task.std_error = args.std_error;
             task.stride = 3 * block_sensors;
-            rays[worker] += connect_sensor(*scene_, sensors_[s], vertices->data(),
-                                           vertices->size(), task);
+            TileInput tile;
+            tile.sensors = sensors_.data();
+            tile.members = members;
+            tile.member_count = g;
+            tile.vertices = vertices.data();
+            tile.weights = weights;
+            rays[worker] += connect_tile(*scene_, tile, task, connection_scratch[worker]);
         });
         if (stats_) {
             uint64_t total = 0;
@@ -209,9 +219,11 @@ private:
     // vertices would exceed max_cache_mb.
     void build_cache() {
         cache_.clear();
+        weights_.clear();
         cached_ = false;
         if (settings_.bounces == 0) {
             cache_.resize(sensors_.size());
+            weights_.resize(tiles_.tile_count());
             cached_ = true;
             return;
         }
@@ -225,22 +237,48 @@ private:
             size_t b = cache[s].size() * sizeof(PathVertex) + sizeof(cache[s]);
             if (bytes.fetch_add(b) + b > max_cache_bytes_) overflow = true;
         });
+        std::vector<std::vector<float>> weights(tiles_.tile_count());
+        std::atomic<uint64_t> weight_rays{0};
+        if (!overflow)
+            pool_->run(tiles_.tile_count(), [&](size_t t, unsigned) {
+                const size_t g = tiles_.size(t);
+                if (g < 2 || overflow.load(std::memory_order_relaxed)) return;
+                std::vector<const std::vector<PathVertex>*> vertices(g);
+                for (size_t i = 0; i < g; ++i) vertices[i] = &cache[tiles_.of(t)[i]];
+                weight_rays += share_weights(*scene_, sensors_.data(), tiles_.of(t), g, vertices.data(),
+                                             settings_.samples, weights[t]);
+                size_t b = weights[t].size() * sizeof(float);
+                if (bytes.fetch_add(b) + b > max_cache_bytes_) overflow = true;
+            });
         size_t vertex_count = 0;
         for (const auto& c : cache) vertex_count += c.size();
         if (!overflow) {
             cache_ = std::move(cache);
+            weights_ = std::move(weights);
             cached_ = true;
         }
         if (stats_)
             std::fprintf(stderr,
                          "pathtrace: set_sensors sensors=%zu samples=%u bounces=%u vertices=%zu "
-                         "(%.2f per path) cache=%s\n",
+                         "(%.2f per path) tiles=%zu (share %u) share_rays=%llu cache=%s\n",
                          sensors_.size(), settings_.samples, settings_.bounces, vertex_count,
                          sensors_.empty() ? 0.0
                                           : double(vertex_count) / double(sensors_.size()) /
                                                 settings_.samples,
+                         tiles_.tile_count(), tile_size(), static_cast<unsigned long long>(weight_rays.load()),
                          cached_ ? "yes" : "no (over max_cache_mb, re-tracing per block)");
     }
+
+    // Sensors per path-sharing tile: `share`, but 1 where sharing does not apply (no bounces, or
+    // the light-side first bounce, whose balance heuristic is per sensor), and fewer where the
+    // tile's G x N paths would pass kMaxSharedPaths (sharing matters at low N).
+    uint32_t tile_size() const {
+        if (settings_.bounces == 0 || light_paths_ > 0) return 1;
+        return std::max<uint32_t>(1, std::min<uint32_t>(share_, kMaxSharedPaths / settings_.samples));
+    }
+
+    static constexpr uint32_t kDefaultShare = 16;
+    static constexpr uint32_t kMaxSharedPaths = 8192;
 
     GatherSettings settings_;
     plugin::EmissionProfiles profiles_;
@@ -253,6 +291,9 @@ private:
     std::unique_ptr<EmbreeScene> scene_;
     std::vector<ilp_sensor_desc> sensors_;
     std::vector<std::vector<PathVertex>> cache_;
+    SensorTiles tiles_;
+    uint32_t share_ = 1;
+    std::vector<std::vector<float>> weights_;  // per tile, share_weights() (empty for one member)
     bool cached_ = false;
 };
 

@@ -46,7 +46,11 @@ TEST_CASE("gi stage: a direct-light design made to hold under interreflection in
     ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
     const ilp::Scene scene = gi_box_room();
     auto direct = reg.create("direct", {{"threads", "2"}});
-    auto gi = reg.create("pathtrace", {{"samples", "512"}, {"seed", "3"}, {"threads", "2"}});
+    // share=1: each sensor its own paths, as in the CLI's GI stage (light_paths turns sharing
+    // off). With share=16 the stage's outcome is a matter of seed: over seeds 3-6 it stopped
+    // after 2 rounds at 3.8-4.7 % in three (lights 0.37-0.54 m off), reached 0.68 % in one;
+    // with share=1 all four reached 1.06-1.44 % with every light within 0.12 m.
+    auto gi = reg.create("pathtrace", {{"samples", "512"}, {"seed", "3"}, {"threads", "2"}, {"share", "1"}});
     auto gi_cheap = reg.create("pathtrace", {{"samples", "32"}, {"seed", "3"}, {"threads", "2"}});
     auto truth = reg.create("pathtrace", {{"samples", "4096"}, {"seed", "11"}, {"threads", "2"}});
     for (auto* e : {direct.get(), gi.get(), gi_cheap.get(), truth.get()}) e->set_scene(scene);

@@ -256,21 +256,33 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
         }
         const std::vector<Vec3> lights = {c.light};
         auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
+        // The plain estimator (each sensor its own independent paths), whose standard error the
+        // coverage below tests; and the default (scrambled Sobol first bounce, paths shared among
+        // 16 neighbours), which must keep the analytic mean and come closer to it per sensor.
         auto gi = make(reg, "pathtrace",
-                       {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}},
+                       {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"},
+                        {"share", "1"}, {"low_discrepancy", "0"}},
                        scene, sensors);
-        Result d = run(*direct, lights, sensors.size()), g = run(*gi, lights, sensors.size());
+        auto gi_default = make(reg, "pathtrace",
+                               {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}},
+                               scene, sensors);
+        Result d = run(*direct, lights, sensors.size()), g = run(*gi, lights, sensors.size()),
+               gd = run(*gi_default, lights, sensors.size());
         for (int ch = 0; ch < 3; ++ch) {
             CAPTURE(ch);
             double series = 0, rk = 1;
             for (int k = 1; k <= c.bounces; ++k) series += (rk *= albedo[ch]);
             const double expected = series / area;
-            double sum = 0, var = 0;
+            double sum = 0, var = 0, sum_default = 0, dev = 0, dev_default = 0;
             size_t covered = 0;
             for (size_t s = 0; s < sensors.size(); ++s) {
                 const double ind = double(g.value[3 * s + ch]) - d.value[3 * s + ch];
+                const double ind_default = double(gd.value[3 * s + ch]) - d.value[3 * s + ch];
                 const double se = g.error[3 * s + ch];
                 sum += ind;
+                sum_default += ind_default;
+                dev += (ind - expected) * (ind - expected);
+                dev_default += (ind_default - expected) * (ind_default - expected);
                 var += se * se;
                 covered += std::fabs(ind - expected) <= 3.0 * se;
             }
@@ -285,11 +297,24 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
             // With the light at the centre every vertex sees nearly the same direct term: the
             // reported spread is then only the facets', smaller than the facets' bias.
             if (ilp::length(c.light) > 0) CHECK(covered >= 0.95 * n);
+            const double mean_default = sum_default / n;
+            MESSAGE("  default: indirect mean " << mean_default << " (rel err " << (mean_default - expected) / expected
+                                                << "), rms deviation " << std::sqrt(dev_default / n) / expected
+                                                << " against the plain estimator's " << std::sqrt(dev / n) / expected);
+            CHECK(std::fabs(mean_default - expected) <= 0.01 * expected);
+            // Off-centre lights: measured 0.02-0.18x the plain estimator's squared deviation.
+            // With the light at the centre every path carries nearly the same value, so the plain
+            // estimator is almost exact (7e-5) while sharing's weights, which sum to 1 only on
+            // average, add a little (measured 3.8e-4 relative).
+            if (ilp::length(c.light) > 0)
+                CHECK(dev_default < 0.5 * dev);
+            else
+                CHECK(std::sqrt(dev_default / n) < 1e-3 * expected);
         }
     }
 }
 
-TEST_CASE("pathtrace: light_paths (light-side first bounce, MIS) keeps the furnace's analytic term, less noisy") {
+TEST_CASE("pathtrace: light_paths (light-side first bounce, MIS) and the shared default paths keep the furnace's analytic term, less noisy") {
     ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
     const ilp::Rgb albedo{0.5f, 0.3f, 0.8f};
     const float radius = 2.0f;
@@ -308,16 +333,27 @@ TEST_CASE("pathtrace: light_paths (light-side first bounce, MIS) keeps the furna
     // A light 5 cm from the wall: its bright spot is what the light-side bounce is for.
     const std::vector<Vec3> lights = {{0.0f, radius - 0.05f, 0.0f}};
     auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
-    auto plain = make(reg, "pathtrace", {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}}, scene, sensors);
-    auto mis = make(reg, "pathtrace", {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}, {"light_paths", "16384"}},
+    // Both with the plain gather paths (light_paths turns sharing off; share=1 here makes them
+    // the same paths).
+    auto plain = make(reg, "pathtrace",
+                      {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}, {"share", "1"}, {"low_discrepancy", "0"}},
+                      scene, sensors);
+    auto mis = make(reg, "pathtrace",
+                    {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}, {"light_paths", "16384"}, {"low_discrepancy", "0"}},
                     scene, sensors);
+    // And the default gather paths (scrambled Sobol first bounce, paths shared among neighbours):
+    // the same hot spot, found by the neighbours' paths instead of the light's.
+    auto shared = make(reg, "pathtrace", {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}}, scene, sensors);
     Result d = run(*direct, lights, sensors.size()), p = run(*plain, lights, sensors.size()),
-           m = run(*mis, lights, sensors.size());
+           m = run(*mis, lights, sensors.size()), sh = run(*shared, lights, sensors.size());
     for (int ch = 0; ch < 3; ++ch) {
         CAPTURE(ch);
         const double expected = (albedo[ch] + albedo[ch] * albedo[ch]) / area;
-        double sum = 0, spread_plain = 0, spread_mis = 0;
+        double sum = 0, spread_plain = 0, spread_mis = 0, sum_shared = 0, spread_shared = 0;
         for (size_t s = 0; s < sensors.size(); ++s) {
+            const double ind_shared = double(sh.value[3 * s + ch]) - d.value[3 * s + ch];
+            sum_shared += ind_shared;
+            spread_shared += (ind_shared - expected) * (ind_shared - expected);
             const double ind = double(m.value[3 * s + ch]) - d.value[3 * s + ch];
             const double ind_plain = double(p.value[3 * s + ch]) - d.value[3 * s + ch];
             sum += ind;
@@ -332,6 +368,12 @@ TEST_CASE("pathtrace: light_paths (light-side first bounce, MIS) keeps the furna
         CHECK(std::fabs(mean - expected) <= 0.02 * expected);
         // Same gather paths: the light-side bounce at least halves the variance (measured 0.09-0.39x).
         CHECK(spread_mis < 0.5 * spread_plain);
+        const double mean_shared = sum_shared / double(sensors.size());
+        MESSAGE("  default: indirect mean " << mean_shared << ", rms deviation "
+                                            << std::sqrt(spread_shared / double(sensors.size())) / expected);
+        CHECK(std::fabs(mean_shared - expected) <= 0.02 * expected);
+        // Measured 0.05-0.07x the plain estimator's squared deviation (rms 0.08 against 0.33-0.37).
+        CHECK(spread_shared < 0.2 * spread_plain);
     }
 }
 
