@@ -17,6 +17,8 @@
 //
 // usage: bench_gi_noise [--candidates N (15000; 0 skips the matrix)] [--reference-samples N]
 //                       [--matrix-all] (time the matrix for every setting, not only old and new)
+//                       [--settings "k=v,k=v;k=v"] (these pathtrace settings instead of the built-in list)
+//                       [--dump PREFIX] (per-sensor values of the last setting: PREFIX0.csv, PREFIX1.csv)
 #include <time.h>
 
 #include <algorithm>
@@ -125,6 +127,8 @@ int main(int argc, char** argv) {
     size_t wanted = 15000;
     long reference_samples = 16384;
     bool matrix_all = false;
+    std::string dump;    // per-sensor values of the last setting, as CSV
+    std::string custom;  // "k=v,k=v;k=v": these settings instead of the built-in list
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--candidates" && i + 1 < argc)
@@ -133,6 +137,10 @@ int main(int argc, char** argv) {
             reference_samples = std::strtol(argv[++i], nullptr, 10);
         else if (a == "--matrix-all")
             matrix_all = true;
+        else if (a == "--dump" && i + 1 < argc)
+            dump = argv[++i];
+        else if (a == "--settings" && i + 1 < argc)
+            custom = argv[++i];
         else {
             std::fprintf(stderr, "usage: bench_gi_noise [--candidates N] [--reference-samples N] [--matrix-all]\n");
             return 2;
@@ -166,13 +174,33 @@ int main(int argc, char** argv) {
             {"old: samples=64, plain", {{"samples", "64"}, {"share", "1"}, {"low_discrepancy", "0"}}, true},
             {"old: samples=128, plain", {{"samples", "128"}, {"share", "1"}, {"low_discrepancy", "0"}}, matrix_all},
             {"sobol only, 64", {{"samples", "64"}, {"share", "1"}}, matrix_all},
-            {"share=16 only, 64", {{"samples", "64"}, {"low_discrepancy", "0"}}, matrix_all},
-            {"share=8, 64", {{"samples", "64"}, {"share", "8"}}, matrix_all},
+            {"share=64 only, 64", {{"samples", "64"}, {"low_discrepancy", "0"}}, matrix_all},
+            {"share=16, 64", {{"samples", "64"}, {"share", "16"}}, matrix_all},
             {"share=32, 64", {{"samples", "64"}, {"share", "32"}}, matrix_all},
-            {"new default (64, sobol, share=16)", {}, true},
-            {"new: samples=128", {{"samples", "128"}}, matrix_all},
+            {"new default (64, sobol, share=64)", {}, true},
+            {"share=32, 128", {{"samples", "128"}, {"share", "32"}}, matrix_all},
         };
 
+        std::vector<Setting> chosen = settings;
+        if (!custom.empty()) {
+            chosen.clear();
+            size_t at = 0;
+            while (at <= custom.size()) {
+                const size_t end = std::min(custom.find(';', at), custom.size());
+                const std::string one = custom.substr(at, end - at);
+                Setting st{one, {}, matrix_all};
+                size_t b = 0;
+                while (b < one.size()) {
+                    const size_t e = std::min(one.find(',', b), one.size());
+                    const std::string kv = one.substr(b, e - b);
+                    const size_t eq = kv.find('=');
+                    if (eq != std::string::npos) st.options.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+                    b = e + 1;
+                }
+                chosen.push_back(st);
+                at = end + 1;
+            }
+        }
         std::vector<Evaluation> refs;
         for (const Design& d : designs) {
             auto ref = reg.create("pathtrace", {{"samples", rs}, {"share", "1"}, {"low_discrepancy", "0"}, {"seed", "1000"}});
@@ -203,13 +231,25 @@ int main(int argc, char** argv) {
         if (wanted > 0) candidates = ilp::CandidateSet::build_admissible(scene, sensor_set, ilp::CandidateOptions{}, wanted);
         std::printf("\n%-36s %-36s %7s %7s %7s %8s %8s %12s %12s\n", "setting", "design", "mean %", "p95 %",
                     "max %", "signed %", "eval s", "matrix cpu s", "matrix wall s");
-        for (const Setting& st : settings) {
+        for (const Setting& st : chosen) {
             auto est = reg.create("pathtrace", st.options);
             est->set_scene(scene);
             double matrix_cpu = NAN, matrix_wall = NAN;
             for (size_t k = 0; k < designs.size(); ++k) {
                 const Evaluation e = evaluate(*est, sensors, designs[k]);
                 const Difference df = compare(e, refs[k]);
+                if (!dump.empty() && &st == &chosen.back()) {
+                    FILE* f = std::fopen((dump + std::to_string(k) + ".csv").c_str(), "w");
+                    if (f) {
+                        std::fprintf(f, "sensor,x,y,z,nx,ny,nz,reference,reference_se,value,value_se\n");
+                        for (size_t s = 0; s < sensors.size(); ++s)
+                            std::fprintf(f, "%zu,%g,%g,%g,%g,%g,%g,%g,%g,%g,%g\n", s, sensors[s].position.x,
+                                         sensors[s].position.y, sensors[s].position.z, sensors[s].normal.x,
+                                         sensors[s].normal.y, sensors[s].normal.z, refs[k].value[s], refs[k].error[s],
+                                         e.value[s], e.error[s]);
+                        std::fclose(f);
+                    }
+                }
                 if (k == 0 && st.matrix && wanted > 0) {
                     const double a = cpu_now(), w = wall_now();
                     const ilp::ContributionMatrix m = ilp::compute_contributions(*est, candidates, sensor_set);

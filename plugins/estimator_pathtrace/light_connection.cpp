@@ -228,7 +228,7 @@ void connect_one_light(const EmbreeScene& scene, RTCIntersectContext& context,
 // Member i's sums over the path indices: its own path values (one member), or, with a tile of G
 // members, x_p = sum_m w_i(m, p) value(m, p) (path_sharing.hpp), in a fixed order.
 void sum_paths(const TileInput& tile, size_t i, size_t samples, int count, const float* values,
-               std::vector<double>& x, PathSums sums[kLanes]) {
+               std::vector<float>& x, PathSums sums[kLanes]) {
     const size_t g = tile.member_count, n = samples, row = n * kLanes * 3;
     if (g == 1) {
         for (size_t p = 0; p < n; ++p)
@@ -239,18 +239,24 @@ void sum_paths(const TileInput& tile, size_t i, size_t samples, int count, const
             }
         return;
     }
-    x.assign(row, 0.0);
-    const float* w = tile.weights + i * g * n;
-    for (size_t m = 0; m < g; ++m)
-        for (size_t p = 0; p < n; ++p) {
-            const double wp = w[m * n + p];
-            if (wp == 0.0) continue;
-            const float* v = values + m * row + p * kLanes * 3;
-            double* out = x.data() + p * kLanes * 3;
-            for (int e = 0; e < 3 * count; ++e) out[e] += wp * double(v[e]);
-        }
+    // In float, in a fixed order (the weights' path order): the per-path products are the
+    // cost of sharing (G x N per entry and channel), so they are kept cheap.
+    x.assign(row, 0.0f);
+    const ShareWeights& w = *tile.weights;
+    const int width = 3 * count;
+    for (uint32_t k = w.begin[i]; k < w.begin[i + 1]; ++k) {
+        const uint32_t col = w.path[k];
+        const float wp = w.weight[k];
+        const float* v = values + size_t(col) * kLanes * 3;
+        float* out = x.data() + size_t(col % n) * kLanes * 3;
+        for (int e = 0; e < width; ++e) out[e] += wp * v[e];
+    }
     for (size_t p = 0; p < n; ++p)
-        for (int j = 0; j < count; ++j) sums[j].add(x.data() + (p * kLanes + size_t(j)) * 3);
+        for (int j = 0; j < count; ++j) {
+            const float* v = x.data() + (p * kLanes + size_t(j)) * 3;
+            const double d[3] = {v[0], v[1], v[2]};
+            sums[j].add(d);
+        }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "gather_paths.hpp"
 #include "ilp/plugin_emission.hpp"
 #include "light_paths.hpp"
+#include "path_sharing.hpp"
 
 namespace ilp::pathtrace {
 
@@ -43,13 +44,13 @@ struct TileInput {
     const uint32_t* members = nullptr;
     size_t member_count = 0;
     const std::vector<PathVertex>* const* vertices = nullptr;  // per member
-    const float* weights = nullptr;  // share_weights(); unused (may be NULL) for one member
+    const ShareWeights* weights = nullptr;  // share_weights(); unused (may be NULL) for one member
 };
 
 // Per-thread buffers of connect_tile.
 struct ConnectionScratch {
     std::vector<float> values;
-    std::vector<double> shared;
+    std::vector<float> shared;
 };
 
 // Irradiance of each light at each member of the tile inside the block's sensor range: the exact

@@ -20,9 +20,9 @@ SensorTiles group_sensors(const ilp_sensor_desc* sensors, size_t count, uint32_t
 
 uint64_t share_weights(const EmbreeScene& scene, const ilp_sensor_desc* sensors, const uint32_t* members,
                        size_t member_count, const std::vector<PathVertex>* const* vertices, uint32_t samples,
-                       std::vector<float>& weights) {
+                       ShareWeights& out) {
     const size_t g = member_count, n = samples;
-    weights.assign(g * g * n, 0.0f);
+    std::vector<float> weights(g * g * n, 0.0f);  // [i][m * N + p]
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     uint64_t rays = 0;
@@ -76,6 +76,17 @@ uint64_t share_weights(const EmbreeScene& scene, const ilp_sensor_desc* sensors,
             }
             for (size_t i = 0; i < g; ++i) weights[i * g * n + column] = static_cast<float>(geometry[i] / total);
         }
+    }
+    out.begin.assign(1, 0);
+    out.path.clear();
+    out.weight.clear();
+    for (size_t i = 0; i < g; ++i) {
+        for (size_t col = 0; col < g * n; ++col)
+            if (weights[i * g * n + col] != 0.0f) {
+                out.path.push_back(static_cast<uint32_t>(col));
+                out.weight.push_back(weights[i * g * n + col]);
+            }
+        out.begin.push_back(static_cast<uint32_t>(out.path.size()));
     }
     return rays;
 }

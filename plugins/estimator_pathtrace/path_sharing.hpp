@@ -35,11 +35,20 @@ struct SensorTiles {
 // positions (ties keep the host's order): a function of the sensor set alone.
 SensorTiles group_sensors(const ilp_sensor_desc* sensors, size_t count, uint32_t tile_size);
 
-// The weights of one tile of G members with N paths each: weights[i * G * N + m * N + p] is
-// member i's weight for path p of member m (G x G x N floats, resized here). `vertices[m]` are
-// member m's path vertices (trace_gather_paths). Returns the visibility rays traced.
+// Member i's non-zero weights over the tile's G x N paths, member after member: entries
+// [begin[i], begin[i + 1]) of `path` (m * N + p: path p of member m) and `weight`, in increasing
+// path order. A sensor that cannot see a path's first vertex gives it no entry.
+struct ShareWeights {
+    std::vector<uint32_t> begin;
+    std::vector<uint32_t> path;
+    std::vector<float> weight;
+    size_t bytes() const { return 4 * (begin.size() + path.size() + weight.size()); }
+};
+
+// The weights of one tile of G members with N paths each. `vertices[m]` are member m's path
+// vertices (trace_gather_paths). Returns the visibility rays traced.
 uint64_t share_weights(const EmbreeScene& scene, const ilp_sensor_desc* sensors, const uint32_t* members,
                        size_t member_count, const std::vector<PathVertex>* const* vertices, uint32_t samples,
-                       std::vector<float>& weights);
+                       ShareWeights& out);
 
 }  // namespace ilp::pathtrace

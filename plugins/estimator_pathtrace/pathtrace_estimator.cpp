@@ -12,7 +12,7 @@
 //                   also depends on the other sensors of its tile (share)
 //   low_discrepancy=0|1  first-bounce directions from a scrambled Sobol sequence (default 1;
 //                   low_discrepancy.hpp), or independent uniforms (0)
-//   share=G         sensors per path-sharing tile, 1..64 (default 16): each sensor gathers the
+//   share=G         sensors per path-sharing tile, 1..64 (default 64): each sensor gathers the
 //                   paths of up to G spatial neighbours through a balance heuristic
 //                   (path_sharing.hpp). Unbiased; costs one visibility ray per member and path,
 //                   once per sensor set. Fewer members where G x samples would pass 8192; 1 with
@@ -90,7 +90,7 @@ public:
         return "Embree " RTC_VERSION_STRING " (rtcIntersect1 gather paths, rtcOccluded8 connections); "
                "options: bounces=0..8 (2), samples=1..65536 (64), seed (1), threads (0 = all), "
                "max_cache_mb (1024), light_radius (0 = unbiased), light_paths (0 = off), "
-               "low_discrepancy=0|1 (1), share=1..64 (16)";
+               "low_discrepancy=0|1 (1), share=1..64 (64)";
     }
 
     void set_scene(const ilp_scene_desc& desc) override {
@@ -136,7 +136,7 @@ public:
         const std::vector<uint32_t> order = spatial_order(args.lights, args.light_count);
         std::vector<uint64_t> rays(threads_, 0);
         std::vector<std::vector<std::vector<PathVertex>>> scratch(cached_ ? 0 : threads_);
-        std::vector<std::vector<float>> weight_scratch(cached_ ? 0 : threads_);
+        std::vector<ShareWeights> weight_scratch(cached_ ? 0 : threads_);
         // The light-side first bounce: M paths from every light of the block.
         std::vector<std::vector<LightSample>> light_samples(light_paths_ > 0 && settings_.bounces > 0 ? args.light_count : 0);
         if (!light_samples.empty())
@@ -161,10 +161,10 @@ public:
             const size_t t = tiles[k], g = tiles_.size(t);
             const uint32_t* members = tiles_.of(t);
             std::vector<const std::vector<PathVertex>*> vertices(g);
-            const float* weights = nullptr;
+            const ShareWeights* weights = nullptr;
             if (cached_) {
                 for (size_t i = 0; i < g; ++i) vertices[i] = &cache_[members[i]];
-                weights = weights_[t].data();
+                if (g > 1) weights = &weights_[t];
             } else {
                 std::vector<std::vector<PathVertex>>& traced = scratch[worker];
                 traced.resize(g);
@@ -176,7 +176,7 @@ public:
                 if (g > 1) {
                     rays[worker] += share_weights(*scene_, sensors_.data(), members, g, vertices.data(),
                                                   settings_.samples, weight_scratch[worker]);
-                    weights = weight_scratch[worker].data();
+                    weights = &weight_scratch[worker];
                 }
             }
             ConnectionTask task;
@@ -237,7 +237,7 @@ private:
             size_t b = cache[s].size() * sizeof(PathVertex) + sizeof(cache[s]);
             if (bytes.fetch_add(b) + b > max_cache_bytes_) overflow = true;
         });
-        std::vector<std::vector<float>> weights(tiles_.tile_count());
+        std::vector<ShareWeights> weights(tiles_.tile_count());
         std::atomic<uint64_t> weight_rays{0};
         if (!overflow)
             pool_->run(tiles_.tile_count(), [&](size_t t, unsigned) {
@@ -247,7 +247,7 @@ private:
                 for (size_t i = 0; i < g; ++i) vertices[i] = &cache[tiles_.of(t)[i]];
                 weight_rays += share_weights(*scene_, sensors_.data(), tiles_.of(t), g, vertices.data(),
                                              settings_.samples, weights[t]);
-                size_t b = weights[t].size() * sizeof(float);
+                size_t b = weights[t].bytes();
                 if (bytes.fetch_add(b) + b > max_cache_bytes_) overflow = true;
             });
         size_t vertex_count = 0;
@@ -277,7 +277,7 @@ private:
         return std::max<uint32_t>(1, std::min<uint32_t>(share_, kMaxSharedPaths / settings_.samples));
     }
 
-    static constexpr uint32_t kDefaultShare = 16;
+    static constexpr uint32_t kDefaultShare = 64;
     static constexpr uint32_t kMaxSharedPaths = 8192;
 
     GatherSettings settings_;
@@ -293,7 +293,7 @@ private:
     std::vector<std::vector<PathVertex>> cache_;
     SensorTiles tiles_;
     uint32_t share_ = 1;
-    std::vector<std::vector<float>> weights_;  // per tile, share_weights() (empty for one member)
+    std::vector<ShareWeights> weights_;  // per tile, share_weights() (empty for one member)
     bool cached_ = false;
 };
 

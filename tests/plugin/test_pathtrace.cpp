@@ -258,7 +258,8 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
         auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
         // The plain estimator (each sensor its own independent paths), whose standard error the
         // coverage below tests; and the default (scrambled Sobol first bounce, paths shared among
-        // 16 neighbours), which must keep the analytic mean and come closer to it per sensor.
+        // 32 neighbours at 256 paths), which must keep the analytic mean and come closer to it
+        // per sensor.
         auto gi = make(reg, "pathtrace",
                        {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"},
                         {"share", "1"}, {"low_discrepancy", "0"}},
@@ -266,14 +267,19 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
         auto gi_default = make(reg, "pathtrace",
                                {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}},
                                scene, sensors);
+        // The default's own paths, unshared: a sensor's weights for a path sum to 1 over the
+        // tile, so sharing moves light between sensors and the total stays the same.
+        auto gi_unshared = make(reg, "pathtrace",
+                                {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}, {"share", "1"}},
+                                scene, sensors);
         Result d = run(*direct, lights, sensors.size()), g = run(*gi, lights, sensors.size()),
-               gd = run(*gi_default, lights, sensors.size());
+               gd = run(*gi_default, lights, sensors.size()), gu = run(*gi_unshared, lights, sensors.size());
         for (int ch = 0; ch < 3; ++ch) {
             CAPTURE(ch);
             double series = 0, rk = 1;
             for (int k = 1; k <= c.bounces; ++k) series += (rk *= albedo[ch]);
             const double expected = series / area;
-            double sum = 0, var = 0, sum_default = 0, dev = 0, dev_default = 0;
+            double sum = 0, var = 0, sum_default = 0, sum_unshared = 0, dev = 0, dev_default = 0;
             size_t covered = 0;
             for (size_t s = 0; s < sensors.size(); ++s) {
                 const double ind = double(g.value[3 * s + ch]) - d.value[3 * s + ch];
@@ -281,6 +287,7 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
                 const double se = g.error[3 * s + ch];
                 sum += ind;
                 sum_default += ind_default;
+                sum_unshared += double(gu.value[3 * s + ch]) - d.value[3 * s + ch];
                 dev += (ind - expected) * (ind - expected);
                 dev_default += (ind_default - expected) * (ind_default - expected);
                 var += se * se;
@@ -302,10 +309,11 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
                                                 << "), rms deviation " << std::sqrt(dev_default / n) / expected
                                                 << " against the plain estimator's " << std::sqrt(dev / n) / expected);
             CHECK(std::fabs(mean_default - expected) <= 0.01 * expected);
-            // Off-centre lights: measured 0.02-0.18x the plain estimator's squared deviation.
+            CHECK(std::fabs(sum_default - sum_unshared) <= 1e-5 * std::fabs(sum_unshared));
+            // Off-centre lights: measured 0.002-0.03x the plain estimator's squared deviation.
             // With the light at the centre every path carries nearly the same value, so the plain
-            // estimator is almost exact (7e-5) while sharing's weights, which sum to 1 only on
-            // average, add a little (measured 3.8e-4 relative).
+            // estimator is almost exact (7e-5) while a sensor's weights, which sum to 1 over the
+            // tile's sensors but not over its own, add a little (measured 2.9e-4 relative).
             if (ilp::length(c.light) > 0)
                 CHECK(dev_default < 0.5 * dev);
             else
