@@ -101,9 +101,16 @@ TEST_CASE("cli: annealing improves cuts on path-traced contributions (partition 
     const std::string out = (dir / "a.json").string();
     REQUIRE(gi_run("solve --scene " + data + "partitions.obj --goal " + data +
                        "partitions-truth.json --estimator pathtrace --estimator-option samples=16 "
-                       "--estimator-option seed=3 --sensors 200 --candidates 1400 --no-refine --threads 2 --out " + out,
+                       "--estimator-option seed=3 --estimator-option share=1 --estimator-option low_discrepancy=0 "
+                       "--sensors 200 --candidates 1400 --no-refine --threads 2 --out " + out,
                    (dir / "a.txt").string()) == 0);
     const nlohmann::json d = nlohmann::json::parse(gi_slurp(out));
+    // The plain estimator (share=1 low_discrepancy=0): the light count before refinement depends
+    // on the estimator's noise. With the default (Sobol, paths shared by 64 sensors) the annealed
+    // cuts improve too, but the unrefined count over seeds 1-5 was 15, 6, 7, 21, 8 (the error
+    // keeps falling past eight lights: 2.6 % at 15, 1.7 % at 21); refined, seeds 1 and 4 came
+    // back with the eight true lights at 0.002 % and 0.000 %. The plain estimator gave eight for
+    // all five seeds.
     // The eight true lights, found by the cut search alone (no refinement); every annealed cut
     // ends below its tree error (measured on 1,400 admissible candidates: 8-9 % lower on the
     // smaller cuts; on the earlier 2,000-cell grid 18.7 % -> 8.7 % at eight lights).
