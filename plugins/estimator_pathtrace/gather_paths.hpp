@@ -5,7 +5,8 @@
 //   E_ind = (1/N) sum_paths sum_k (prod_{m<=k} albedo_m) * E_direct(x_k),
 // with E_direct(x_k) the direct irradiance on the side the path arrived from. Vertices are traced
 // once per sensor and connected to every light later, so the cost of a path is shared by all
-// candidate lights.
+// candidate lights; with share > 1 it is shared by the neighbouring sensors too, whose estimate
+// then weights every tile member's paths (path_sharing.hpp).
 #pragma once
 #include <cstdint>
 #include <vector>
