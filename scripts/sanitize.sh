@@ -79,10 +79,10 @@ status=0
 (cd "$DRIVER_BUILD" &&
  LD_PRELOAD="$preload" LD_LIBRARY_PATH="$BUILD_DIR/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" \
     ILP_TEST_CLI="$BUILD_DIR/bin/ilp" ILP_TEST_PLUGINS="$BUILD_DIR/lib/ilp/plugins" ILP_TEST_SANITIZED=1 \
-    ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_uninstrumented_tests" -LE internal "$@") || status=$?
+    ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_release_tests" -LE internal "$@") || status=$?
 (cd "$BUILD_DIR" &&
  LD_PRELOAD="$preload" ILP_TEST_SANITIZED=1 \
-    ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_uninstrumented_tests" -L internal "$@") || status=$?
+    ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_release_tests" -L internal "$@") || status=$?
 cpu_phase "sanitizer tests"
 cpu_report "sanitize ($BUILD_DIR)"
 exit $status

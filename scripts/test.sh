@@ -4,8 +4,9 @@
 #  - the C++ suite against libilp, the CLI and the plugins built with AddressSanitizer +
 #    UndefinedBehaviorSanitizer (scripts/sanitize.sh: the Release build's test driver, pointed at
 #    the instrumented binaries, so the suite compiles once);
-#  - the tests that cannot run instrumented (Python, Blender, OpenCL; scripts/test_split.sh says
-#    why) against the Release build, which is also what check-install installs.
+#  - against the Release build (which is also what check-install installs): the tests that cannot
+#    run instrumented (Python, Blender, OpenCL) and the few that repeat the solver at scale on the
+#    real scenes (scripts/test_split.sh names them and says why).
 # ILP_SKIP_SANITIZE=1 runs the whole suite against the Release build instead (quicker locally).
 #
 # Why each test once, not the whole suite twice: the two runs found the same failures, and the
@@ -34,8 +35,8 @@ if [[ "${ILP_SKIP_SANITIZE:-0}" == 1 ]]; then
     (cd "$build_dir" && ctest --output-on-failure -j"$(nproc)" --timeout 600) || status=$?
     cpu_phase "tests (Release, all)"
 else
-    (cd "$build_dir" && ctest --output-on-failure -j"$(nproc)" --timeout 600 -R "$ilp_uninstrumented_tests") || status=$?
-    cpu_phase "tests (Release: Python, Blender, OpenCL)"
+    (cd "$build_dir" && ctest --output-on-failure -j"$(nproc)" --timeout 600 -R "$ilp_release_tests") || status=$?
+    cpu_phase "tests (Release share)"
 fi
 bash scripts/check-install.sh "$(cd "$build_dir" && pwd)"  # install, build examples/ from the prefix, run them
 cpu_phase "check-install"

@@ -5,7 +5,8 @@
 //   E_ind = (1/N) sum_paths sum_k (prod_{m<=k} albedo_m) * E_direct(x_k),
 // with E_direct(x_k) the direct irradiance on the side the path arrived from. Vertices are traced
 // once per sensor and connected to every light later, so the cost of a path is shared by all
-// candidate lights.
+// candidate lights; with share > 1 it is shared by the neighbouring sensors too, whose estimate
+// then weights every tile member's paths (path_sharing.hpp).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -31,6 +32,9 @@ struct GatherSettings {
     uint64_t seed = 1;
     uint32_t samples = 64;
     uint32_t bounces = 2;
+    // First-bounce directions from a scrambled Sobol sequence (low_discrepancy.hpp) instead of
+    // independent uniforms; later bounces stay independent.
+    bool low_discrepancy = true;
 };
 
 // Appends sensor `index`'s path vertices to `out`, path after path, in vertex order.

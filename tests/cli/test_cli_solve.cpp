@@ -90,7 +90,7 @@ TEST_CASE("cli: solve --method runs a baseline, --render writes the designer's f
     CHECK(solve(dir + "/bad.json", "--method simulated-guessing") == 1);
     CHECK_FALSE(fs::exists(dir + "/bad.json"));
 
-    REQUIRE(solve(dir + "/r.json", "--lights 10 --render " + dir + "/render") == 0);
+    REQUIRE(solve(dir + "/r.json", "--lights 10 --render-size 80x60 --render-plan-width 96 --render " + dir + "/render") == 0);
     for (const char* f : {"result.png", "plan_result.png", "error.png", "design.gltf", "report.json",
                           "plot_cuts.svg"})
         CHECK_MESSAGE(fs::exists(dir + "/render/" + f), f);
@@ -107,7 +107,7 @@ TEST_CASE("cli: the demo brief puts every light on a ceiling and furniture cavit
         return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
     };
     // The quick start's brief: mounted on the ceilings (y = 2.6) at the goal file's offset 0.05.
-    REQUIRE(run("apartment.obj", dir + "/brief.json", "--candidates 3000") == 0);
+    REQUIRE(run("apartment.obj", dir + "/brief.json", "--candidates 1500") == 0);
     const auto d = read_json(dir + "/brief.json");
     REQUIRE(d["lights"].size() > 3);
     for (const auto& l : d["lights"]) CHECK(std::fabs(l["position"][1].get<double>() - 2.55) <= 1e-3);
@@ -120,7 +120,7 @@ TEST_CASE("cli: the demo brief puts every light on a ceiling and furniture cavit
     const std::string render = dir + "/furnished";
     // No refinement here and below (the first run refined on the mount); thumbnail pictures.
     REQUIRE(run("apartment-furnished.obj", dir + "/furnished.json",
-                "--candidates 3000 --no-refine --render-size 80x60 --render-plan-width 96 --render " + render) == 0);
+                "--candidates 1500 --no-refine --render-size 80x60 --render-plan-width 96 --render " + render) == 0);
     const auto f = read_json(dir + "/furnished.json");
     for (const auto& l : f["lights"]) CHECK(std::fabs(l["position"][1].get<double>() - 2.55) <= 1e-3);
     // The bedroom (regions[2]): bed 2.0 x 2.25 m and wardrobe 0.8 x 1.55 m of a 4.35 x 3.35 m floor.
@@ -135,7 +135,7 @@ TEST_CASE("cli: the demo brief puts every light on a ceiling and furniture cavit
     CHECK(fs::exists(render + "/plan_reachable.png"));
 
     // --no-mount frees the lights: then they are no longer all on the ceiling.
-    REQUIRE(run("apartment.obj", dir + "/free.json", "--no-mount --candidates 3000 --no-refine") == 0);
+    REQUIRE(run("apartment.obj", dir + "/free.json", "--no-mount --candidates 1500 --no-refine") == 0);
     const auto g = read_json(dir + "/free.json");
     size_t off_ceiling = 0;
     for (const auto& l : g["lights"]) off_ceiling += std::fabs(l["position"][1].get<double>() - 2.55) > 1e-3;

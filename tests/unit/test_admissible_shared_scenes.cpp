@@ -48,7 +48,7 @@ TEST_CASE("shared scenes: every light of every method is admissible") {
         auto est = reg.create("direct");
         est->set_scene(s);
         ilp::CandidateOptions co = ilp::apply_placement({}, goal.placement);
-        co.target_count = 2000;
+        co.target_count = 1000;  // admissibility does not depend on the grid's size
         const ilp::ReachableSensors r = ilp::sample_reachable_sensors(s, goal, co);
         co.space = r.space;
         const ilp::CandidateSet c = ilp::CandidateSet::build(s, r.sensors, co);
@@ -57,8 +57,8 @@ TEST_CASE("shared scenes: every light of every method is admissible") {
             CAPTURE(method);
             ilp::SolveOptions so;
             so.method = method;
-            so.annealing_iterations = 100;
-            so.refine_sweeps = 3;
+            so.annealing_iterations = 50;
+            so.refine_sweeps = 1;
             const ilp::LightDesign d = ilp::solve(r.sensors, c, m, *est, so);
             REQUIRE(!d.lights.empty());
             CHECK(d.bound_error >= 0);

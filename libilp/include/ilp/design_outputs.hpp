@@ -73,7 +73,7 @@ ILP_API void check_design_outputs(const std::string& dir, const DesignOutputOpti
 // rest of the run, since the folder is replaced as a whole), empty when it lies outside. Throws
 // ilp::Error when `out` names the folder itself or lies in one of its subfolders. The labels name
 // the two paths in the message as the caller's user knows them (e.g. "--out", "--render folder").
-std::string design_file_in_outputs(const std::string& out, const std::string& dir,
+ILP_API std::string design_file_in_outputs(const std::string& out, const std::string& dir,
                                    const std::string& out_label = "design file",
                                    const std::string& dir_label = "output folder");
 
