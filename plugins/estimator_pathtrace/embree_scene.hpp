@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "ilp/plugin_abi.h"
@@ -34,5 +35,27 @@ private:
     std::vector<Float3> albedo_;
     float offset_ = 1e-4f;
 };
+
+// True when nothing in `scene` blocks the ray from `origin` along the unit direction (dx, dy, dz)
+// between tnear and tfar: one occlusion ray, counted in `rays`.
+inline bool unoccluded(RTCScene scene, RTCIntersectContext& context, const float origin[3], float dx, float dy,
+                       float dz, float tnear, float tfar, uint64_t& rays) {
+    RTCRay ray;
+    ray.org_x = origin[0];
+    ray.org_y = origin[1];
+    ray.org_z = origin[2];
+    ray.dir_x = dx;
+    ray.dir_y = dy;
+    ray.dir_z = dz;
+    ray.tnear = tnear;
+    ray.tfar = tfar;
+    ray.time = 0.0f;
+    ray.mask = 0xFFFFFFFFu;
+    ray.id = 0;
+    ray.flags = 0;
+    ++rays;
+    rtcOccluded1(scene, &context, &ray);
+    return !(ray.tfar < 0.0f);  // Embree marks an occluded ray with tfar = -inf
+}
 
 }  // namespace ilp::pathtrace

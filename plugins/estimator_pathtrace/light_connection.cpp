@@ -62,22 +62,7 @@ float direct_irradiance(RTCScene scene, RTCIntersectContext& context, const floa
     if (!(n_dot_w > 0.0f)) return 0.0f;  // back side, or light in the sensor's plane
     const float d2 = wx * wx + wy * wy + wz * wz;
     const float d = std::sqrt(d2);
-    RTCRay ray;
-    ray.org_x = p[0];
-    ray.org_y = p[1];
-    ray.org_z = p[2];
-    ray.dir_x = wx / d;
-    ray.dir_y = wy / d;
-    ray.dir_z = wz / d;
-    ray.tnear = kSensorTnear;
-    ray.tfar = d * kShadowShorten;
-    ray.time = 0.0f;
-    ray.mask = 0xFFFFFFFFu;
-    ray.id = 0;
-    ray.flags = 0;
-    ++rays;
-    rtcOccluded1(scene, &context, &ray);
-    if (ray.tfar < 0.0f) return 0.0f;  // Embree marks an occluded ray with tfar = -inf
+    if (!unoccluded(scene, context, p, wx / d, wy / d, wz / d, kSensorTnear, d * kShadowShorten, rays)) return 0.0f;
     return li.toward_point(wx, wy, wz, d) * n_dot_w / (d2 * d);
 }
 

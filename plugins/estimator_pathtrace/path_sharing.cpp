@@ -47,22 +47,9 @@ uint64_t share_weights(const EmbreeScene& scene, const ilp_sensor_desc* sensors,
                 const float cos_y = -(y.normal[0] * dx + y.normal[1] * dy + y.normal[2] * dz) / r;
                 if (!(cos_s > 0.0f) || !(cos_y > 0.0f)) continue;
                 if (i != m) {  // m reached y by a ray: it sees y
-                    RTCRay ray;
-                    ray.org_x = s.position[0];
-                    ray.org_y = s.position[1];
-                    ray.org_z = s.position[2];
-                    ray.dir_x = dx / r;
-                    ray.dir_y = dy / r;
-                    ray.dir_z = dz / r;
-                    ray.tnear = 1e-5f;
-                    ray.tfar = r * (1.0f - 1e-4f);
-                    ray.time = 0.0f;
-                    ray.mask = 0xFFFFFFFFu;
-                    ray.id = 0;
-                    ray.flags = 0;
-                    ++rays;
-                    rtcOccluded1(scene.handle(), &context, &ray);
-                    if (ray.tfar < 0.0f) continue;
+                    if (!unoccluded(scene.handle(), context, s.position, dx / r, dy / r, dz / r, 1e-5f,
+                                    r * (1.0f - 1e-4f), rays))
+                        continue;
                 }
                 geometry[i] = double(cos_s) * double(cos_y) / double(r2);
                 total += geometry[i];
