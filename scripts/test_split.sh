@@ -10,7 +10,9 @@
 #   time, which under ASan costs minutes per kernel build and reports allocations inside
 #   libLLVM/libpocl that we cannot fix. The OpenCL plugin's host code is still built with the
 #   sanitizers (ILP_SANITIZE_OPENCL=1 runs these tests there too).
-ilp_uninstrumented_tests='python\.pytest|blender\.'
+# - export.*: shell scripts that read the Release libilp.so's symbol table (nm, readelf, sed);
+#   under the ASan preload LeakSanitizer reports those tools' own leaks.
+ilp_uninstrumented_tests='python\.pytest|blender\.|^export\.'
 if [[ "${ILP_SANITIZE_OPENCL:-0}" != 1 ]]; then ilp_uninstrumented_tests="$ilp_uninstrumented_tests|opencl"; fi
 # Tests at scale: the same solver, refinement and admissibility code as smaller tests that do
 # run instrumented, on the real scenes and at the sizes where the results are asserted (exact

@@ -87,14 +87,26 @@ static void record_options(LightDesign& d, const PyScene& scene, int sensors, lo
 }
 
 // The design's illuminance at each sensor: sum over lights of flux x unit-flux irradiance.
+// Lights that name a luminaire emit through its profile and aim.
 static std::vector<Rgb> predicted_illuminance(RadianceEstimator& estimator, const SensorSet& sensors,
-                                              const std::vector<Light>& lights) {
+                                              const std::vector<Light>& lights,
+                                              const std::vector<Luminaire>& luminaires) {
     std::vector<Rgb> out(sensors.size());
     if (sensors.empty()) return out;
     estimator.set_sensors(sensor_points(sensors));
+    const bool profiled = uses_luminaires(lights);
+    std::vector<LightEmission> emission;
+    if (profiled) {
+        estimator.set_profiles(luminaire_profiles(luminaires));
+        emission = design_emission(lights, luminaires);
+    }
     std::vector<float> e(3 * sensors.size());
-    for (const Light& l : lights) {
-        estimator.estimate(&l.position, 1, 0, sensors.size(), e.data(), nullptr);
+    for (size_t k = 0; k < lights.size(); ++k) {
+        const Light& l = lights[k];
+        if (profiled)
+            estimator.estimate_emission(&l.position, &emission[k], 1, 0, sensors.size(), e.data(), nullptr);
+        else
+            estimator.estimate(&l.position, 1, 0, sensors.size(), e.data(), nullptr);
         for (size_t i = 0; i < sensors.size(); ++i)
             for (int c = 0; c < 3; ++c) out[i][c] += l.flux[c] * e[3 * i + size_t(c)];
     }
@@ -267,11 +279,6 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
                             goal.regions[r].name + ": no light can reach any of this region (every point drawn faces "
                             "the inside of a closed object); fix the region, or pass keep_unreachable=True");
         }
-        // Luminaire goals need ilp::solve_luminaires and its outputs, not wired into Python yet:
-        // refused rather than solved as isotropic points.
-        if (!goal.luminaires.empty())
-            throw Error(goal.source, 0,
-                        "luminaires: ilp.solve() does not take goals with \"luminaires\" yet; use `ilp solve`");
         if (goal.kind == GoalKind::Requirements)
             throw Error(goal.source, 0,
                         "type: ilp.solve() does not take requirements goals yet (ilp::solve_requirements); use `ilp solve`");
@@ -279,24 +286,40 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
         const SensorSet& sens = st->reach.sensors;
         if (st->reach.space.valid()) copts.space = st->reach.space;
         progress.check();
-        const CandidateSet cands = CandidateSet::build_admissible(sc, sens, copts, copts.target_count);
-        st->messages.push_back(std::to_string(sens.size()) + " sensors, " + std::to_string(cands.size()) +
-                               " candidates (cell " + number(cands.cell_size()) + "), estimator " +
-                               st->estimator->info().name);
-        if (so.exact_lights > cands.size())
-            throw Error("lights=" + std::to_string(so.exact_lights) + " exceeds the " + std::to_string(cands.size()) +
-                        " candidate positions: ask for fewer lights, or more candidates");
-        const auto t_matrix = std::chrono::steady_clock::now();
-        const ContributionMatrix m = compute_contributions(*st->estimator, cands, sens, cop, progress);
-        const double matrix_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_matrix).count();
-        const double setup_s = std::chrono::duration<double>(t_matrix - t0).count();
-        LightDesign d = ilp::solve(sens, cands, m, *st->estimator, so, progress);
+        LightDesign d;
+        std::string cell_size;  // of the candidate grid (not with luminaires: a grid per type)
+        if (!goal.luminaires.empty()) {
+            // Luminaires, as `ilp solve` does them: candidates per type on its mount, columns
+            // through its profile and aim; rated fluxes, watts and the schedule. (No GI stage in
+            // the module yet: direct light, or the estimator chosen.)
+            st->messages.push_back(std::to_string(sens.size()) + " sensors, " + std::to_string(goal.luminaires.size()) +
+                                   " luminaire type(s), estimator " + st->estimator->info().name);
+            const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            d = solve_luminaires(sc, sens, goal.luminaires, copts, *st->estimator, so, cop, progress);
+            const double area = goal_area(sc, goal);
+            d.watts_per_m2 = area > 0 ? d.installed_watts / area : 0.0;
+            d.timings.insert(d.timings.begin(), {"setup", setup_s});
+        } else {
+            const CandidateSet cands = CandidateSet::build_admissible(sc, sens, copts, copts.target_count);
+            st->messages.push_back(std::to_string(sens.size()) + " sensors, " + std::to_string(cands.size()) +
+                                   " candidates (cell " + number(cands.cell_size()) + "), estimator " +
+                                   st->estimator->info().name);
+            if (so.exact_lights > cands.size())
+                throw Error("lights=" + std::to_string(so.exact_lights) + " exceeds the " + std::to_string(cands.size()) +
+                            " candidate positions: ask for fewer lights, or more candidates");
+            const auto t_matrix = std::chrono::steady_clock::now();
+            const ContributionMatrix m = compute_contributions(*st->estimator, cands, sens, cop, progress);
+            const double matrix_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_matrix).count();
+            const double setup_s = std::chrono::duration<double>(t_matrix - t0).count();
+            d = ilp::solve(sens, cands, m, *st->estimator, so, progress);
+            d.timings.insert(d.timings.begin(), {{"setup", setup_s}, {"contributions", matrix_s}});
+            cell_size = std::to_string(cands.cell_size());
+        }
         d.goal_unit = goal.unit;
         d.flux_unit = flux_unit_for(goal.unit);
-        d.timings.insert(d.timings.begin(), {{"setup", setup_s}, {"contributions", matrix_s}});
         d.options.emplace_back("scene", st->scene_label);
         d.options.emplace_back("goal", st->goal_label);
-        d.options.emplace_back("cell_size", std::to_string(cands.cell_size()));
+        if (!cell_size.empty()) d.options.emplace_back("cell_size", cell_size);
         {
             const auto& rs = st->reach.sampling.regions;
             if (d.regions.size() < rs.size()) d.regions.resize(rs.size());
@@ -319,7 +342,7 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
             st->files = outs.files;
             st->report_text = report_to_text(outs.report);
         }
-        st->predicted = predicted_illuminance(*st->estimator, sens, st->design.lights);
+        st->predicted = predicted_illuminance(*st->estimator, sens, st->design.lights, goal.luminaires);
     };
     run_cancellable(work, callback, cancel);
     return st;

@@ -292,6 +292,29 @@ def test_callback_exception_propagates(room_scene):
     assert len(ilp.solve(room_scene, ROOM_GOAL, candidates=1000).positions) >= 1
 
 
+def test_luminaire_goal(room_scene):
+    # A goal with catalogue fixtures runs ilp::solve_luminaires, as `ilp solve` does.
+    ies = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "demo", "downlight.ies")
+    goal = {**ROOM_GOAL, "luminaires": [{"name": "downlight", "photometry": ies, "watts": 11,
+                                         "mount": {"material": "ceiling", "facing": "down", "offset": 0.02}}]}
+    r = ilp.solve(room_scene, goal, candidates=800)
+    d = r.design
+    assert len(d["lights"]) >= 2
+    watts = 0.0
+    for light in d["lights"]:
+        assert light["luminaire"] == "downlight"
+        assert light["position"][1] == pytest.approx(2.6 - 0.02, abs=1e-3)  # on the ceiling, at the offset
+        assert light["flux"][1] <= 1200 * 1.0001                           # within the rating
+        assert light["aim"][1] == pytest.approx(-1.0)
+        assert light["watts"] == pytest.approx(11 * light["dimming"])
+        watts += light["watts"]
+    assert d["installed_watts"] == pytest.approx(watts)
+    assert d["watts_per_m2"] > 0
+    # The module's illuminance goes through the fixtures' profiles: it reproduces the design's error.
+    e = r.illuminance - r.sensor_targets
+    assert 100 * np.sqrt((e ** 2).sum() / (r.sensor_targets ** 2).sum()) == pytest.approx(r.error, rel=1e-3)
+
+
 def test_bound_eps_improv_follows_the_library(room_scene):
     # SolveOptions::bound_eps_improv exists from libilp main f18e708 on; before it the option is refused.
     try:
