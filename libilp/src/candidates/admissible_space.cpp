@@ -11,15 +11,14 @@
 #include "geometry/triangle_box.hpp"
 #include "ilp/error.hpp"
 #include "ilp/scene.hpp"
+#include "core/number_text.hpp"
 
 namespace ilp {
 
 namespace {
 
 std::string number_text(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
+    return ::ilp::detail::printf_number("%g", v);
 }
 
 // Extent along the scene's up direction of a box.

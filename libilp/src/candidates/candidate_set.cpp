@@ -25,6 +25,7 @@
 #include "ilp/candidates.hpp"
 #include "ilp/error.hpp"
 #include "ilp/scene.hpp"
+#include "core/number_text.hpp"
 
 namespace ilp {
 
@@ -33,9 +34,7 @@ namespace {
 constexpr size_t kMaxCells = size_t(1) << 26;  // 67M cells: 8 bytes of flags each is still sane
 
 std::string fmt(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
+    return ::ilp::detail::printf_number("%g", v);
 }
 
 [[noreturn]] void nothing_left(const Scene& scene, const std::string& filter, const CandidateOptions& o,

@@ -3,15 +3,14 @@
 #include <cstdio>
 
 #include "ilp/candidates.hpp"
+#include "core/number_text.hpp"
 
 namespace ilp {
 
 namespace {
 
 std::string placement_number(double v) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return buf;
+    return ::ilp::detail::printf_number("%.9g", v);
 }
 
 std::string joined_names(const std::vector<std::string>& v) {

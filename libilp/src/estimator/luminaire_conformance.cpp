@@ -11,6 +11,7 @@
 #include "ilp/emission.hpp"
 #include "ilp/error.hpp"
 #include "ilp/math.hpp"
+#include "core/number_text.hpp"
 
 namespace ilp::detail {
 namespace {
@@ -18,9 +19,7 @@ namespace {
 constexpr double kLumConfPi = 3.14159265358979323846;
 
 std::string lum_sci(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2e", v);
-    return buf;
+    return ::ilp::detail::printf_number("%.2e", v);
 }
 
 // A profile from a function of (gamma, C) in degrees, per unit flux, sampled every `step`

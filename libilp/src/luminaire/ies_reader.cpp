@@ -12,6 +12,7 @@
 #include "ilp/photometry.hpp"
 #include "luminaire/photometric_table.hpp"
 #include "luminaire/photometric_text.hpp"
+#include "core/number_text.hpp"
 
 namespace ilp {
 namespace {
@@ -42,9 +43,7 @@ bool is_tilt_line(const std::string& line) {
 }
 
 std::string ies_number(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
+    return ::ilp::detail::printf_number("%g", v);
 }
 
 // Strictly ascending angles within [lo, hi], named `what` in errors.

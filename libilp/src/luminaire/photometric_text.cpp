@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "ilp/error.hpp"
+#include "core/number_text.hpp"
 
 namespace ilp {
 namespace photometric_detail {
@@ -22,9 +23,7 @@ bool whole_number(const std::string& token, double& value) {
 }
 
 std::string shown_number(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
+    return ::ilp::detail::printf_number("%g", v);
 }
 
 std::string quoted_token(const std::string& token) {

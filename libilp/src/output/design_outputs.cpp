@@ -16,15 +16,14 @@
 #include "ilp/output.hpp"
 #include "ilp/scene.hpp"
 #include "output/staged_folder.hpp"
+#include "core/number_text.hpp"
 
 namespace ilp {
 
 namespace {
 
 std::string percent(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2f %%", v);
-    return buf;
+    return ::ilp::detail::printf_number("%.2f %%", v);
 }
 
 const char* kind_name(GoalKind k) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ilp/report.hpp"
+#include "core/number_text.hpp"
 
 namespace ilp {
 
@@ -15,9 +16,7 @@ namespace {
 constexpr double kW = 760, kH = 460, kLeft = 78, kRight = 24, kTop = 46, kBottom = 64;
 
 std::string num(double v) {
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "%.2f", v);
-    return buf;
+    return ::ilp::detail::printf_number("%.2f", v);
 }
 
 std::string label(double v) {

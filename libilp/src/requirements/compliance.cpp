@@ -5,15 +5,14 @@
 
 #include "ilp/error.hpp"
 #include "ilp/requirements.hpp"
+#include "core/number_text.hpp"
 
 namespace ilp {
 
 namespace {
 
 std::string lux_text(double v) {
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "%.4g lx", v);
-    return buf;
+    return ::ilp::detail::printf_number("%.4g lx", v);
 }
 
 }  // namespace

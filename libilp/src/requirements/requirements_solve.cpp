@@ -31,6 +31,7 @@
 #include "requirements/flux_lp.hpp"
 #include "requirements/requirement_search.hpp"
 #include "solver/type_emission_view.hpp"
+#include "core/number_text.hpp"
 
 namespace ilp {
 
@@ -76,15 +77,11 @@ FluxProblem subproblem(const CandidatePool& pool, const std::vector<size_t>& lig
 }
 
 std::string percent_text(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.1f %%", v);
-    return buf;
+    return ::ilp::detail::printf_number("%.1f %%", v);
 }
 
 std::string lux(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g lx", v);
-    return buf;
+    return ::ilp::detail::printf_number("%.4g lx", v);
 }
 
 std::string why_infeasible(const Goal& goal, const CandidatePool& pool, const std::vector<RegionLimits>& limits) {
