@@ -221,7 +221,10 @@ public:
             packed.assign(4 * nl, 0.0f);
             for (size_t l = 0; l < nl; ++l)
                 std::memcpy(&packed[4 * l], args.lights + 3 * (l0 + l), 3 * sizeof(float));
-            check(clEnqueueWriteBuffer(queue_.get(), lights_.get(), CL_FALSE, 0, packed.size() * sizeof(float),
+            // Blocking writes: `packed` and `frames` are host vectors, and a cancellation or an
+            // error thrown before the blocking read below would free them while the device may
+            // still be reading them (ASan caught PoCL's thread doing so).
+            check(clEnqueueWriteBuffer(queue_.get(), lights_.get(), CL_TRUE, 0, packed.size() * sizeof(float),
                                        packed.data(), 0, nullptr, nullptr),
                   "clEnqueueWriteBuffer(lights)");
             if (emission) {
@@ -233,7 +236,7 @@ public:
                     f[3] = e.profile == ILP_ISOTROPIC ? -1.0f : float(e.profile);
                     std::memcpy(f + 4, e.c0, 3 * sizeof(float));
                 }
-                check(clEnqueueWriteBuffer(queue_.get(), frames_.get(), CL_FALSE, 0, frames.size() * sizeof(float),
+                check(clEnqueueWriteBuffer(queue_.get(), frames_.get(), CL_TRUE, 0, frames.size() * sizeof(float),
                                            frames.data(), 0, nullptr, nullptr),
                       "clEnqueueWriteBuffer(frames)");
             }
