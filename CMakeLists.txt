@@ -45,6 +45,7 @@ pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 
 add_subdirectory(libilp)
 include(IlpPlugin)
+add_subdirectory(plugins/common)
 add_subdirectory(plugins/estimator_direct)
 add_subdirectory(plugins/estimator_pathtrace)
 if(ILP_BUILD_OPENCL)

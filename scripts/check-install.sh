@@ -52,7 +52,9 @@ for d in lib lib64 "lib/$(gcc -print-multiarch 2>/dev/null || true)"; do
 done
 [[ -n "$libdir" ]] || fail "no libilp.so under $prefix"
 for f in bin/ilp "$libdir/libilp.so" include/ilp/ilp.hpp include/ilp/plugin.hpp \
-         include/ilp/plugin_abi.h include/ilp/conformance.hpp include/ilp/export.hpp \
+         include/ilp/plugin_abi.h include/ilp/plugin_descriptors.hpp include/ilp/plugin_failure.hpp \
+         include/ilp/plugin_thread_pool.hpp include/ilp/plugin_emission.hpp include/ilp/splitmix64.hpp \
+         include/ilp/conformance.hpp include/ilp/export.hpp \
          include/ilp/version.hpp \
          "$libdir/cmake/ilp/ilpConfig.cmake" "$libdir/cmake/ilp/ilpConfigVersion.cmake" \
          "$libdir/cmake/ilp/ilpTargets.cmake" "$libdir/cmake/ilp/IlpPlugin.cmake" \

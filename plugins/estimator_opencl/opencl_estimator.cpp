@@ -23,7 +23,6 @@
 #include <CL/cl.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -138,7 +137,6 @@ public:
             profile_header_ = std::move(h);
             profile_data_ = std::move(d);
         }
-        profiles_ = std::move(copy);
     }
 
     // Every device this process can see, so `ilp estimators` shows what platform= / device= can name.
@@ -152,9 +150,8 @@ public:
         return s + "\n" + describe_devices(devices);
     }
 
+    // The descriptors arrive checked by the SDK's adapter (ilp/plugin_descriptors.hpp).
     void set_scene(const ilp_scene_desc& desc) override {
-        if (desc.vertex_count == 0 || desc.triangle_count == 0 || !desc.positions || !desc.indices)
-            throw Failure(ILP_STATUS_INVALID_ARGUMENT, "set_scene: the scene has no triangles");
         FlatBvh bvh;
         try {
             bvh = build_bvh(desc.positions, desc.vertex_count, desc.indices, desc.triangle_count);
@@ -174,32 +171,16 @@ public:
         if (count > size_t(UINT32_MAX) / 2)
             throw Failure(ILP_STATUS_INVALID_ARGUMENT, "set_sensors: too many sensors");
         std::vector<float> packed(8 * std::max<size_t>(count, 1), 0.0f);
-        for (size_t i = 0; i < count; ++i) {
+        for (size_t i = 0; i < count; ++i)
             for (int k = 0; k < 3; ++k) {
-                if (!std::isfinite(sensors[i].position[k]) || !std::isfinite(sensors[i].normal[k]))
-                    throw Failure(ILP_STATUS_INVALID_ARGUMENT,
-                                  "set_sensors: sensor " + std::to_string(i) + " is not finite");
                 packed[8 * i + k] = sensors[i].position[k];
                 packed[8 * i + 4 + k] = sensors[i].normal[k];
             }
-        }
         sensors_ = upload(packed.data(), packed.size() * sizeof(float), "sensors");
-        sensor_count_ = count;
     }
 
     void estimate(const ilp_estimate_args& args) override {
-        if (!nodes_) throw Failure(ILP_STATUS_INVALID_ARGUMENT, "estimate: set_scene was not called");
-        if (args.sensor_end > sensor_count_)
-            throw Failure(ILP_STATUS_INVALID_ARGUMENT,
-                          "estimate: sensor range ends at " + std::to_string(args.sensor_end) + " but only " +
-                              std::to_string(sensor_count_) + " sensors are set");
-        for (size_t i = 0; i < 3 * args.light_count; ++i)
-            if (!std::isfinite(args.lights[i]))
-                throw Failure(ILP_STATUS_INVALID_ARGUMENT,
-                              "estimate: light " + std::to_string(i / 3) + " is not finite");
         const ilp_light_emission* emission = ilp::plugin::emission_of(args);
-        if (emission)
-            for (size_t l = 0; l < args.light_count; ++l) profiles_.check(emission[l], l);
         const size_t ns = args.sensor_end - args.sensor_begin;
         if (args.std_error)  // exact up to float rounding: no Monte Carlo error
             std::fill(args.std_error, args.std_error + 3 * ns * args.light_count, 0.0f);
@@ -357,9 +338,7 @@ private:
     KernelHandle kernel_;
     BufferHandle nodes_, tris_, sensors_, lights_, out_;
     BufferHandle frames_, profile_header_, profile_data_, dummy_;
-    ilp::plugin::EmissionProfiles profiles_;  // host copy: checks the records' indices
     cl_uint node_count_ = 0;
-    size_t sensor_count_ = 0;
     size_t light_capacity_ = 0, out_capacity_ = 0;
 };
 

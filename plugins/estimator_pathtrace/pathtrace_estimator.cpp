@@ -49,10 +49,10 @@
 #include "embree_scene.hpp"
 #include "gather_paths.hpp"
 #include "ilp/plugin.hpp"
+#include "ilp/plugin_thread_pool.hpp"
 #include "light_connection.hpp"
 #include "morton_order.hpp"
 #include "path_sharing.hpp"
-#include "thread_pool.hpp"
 
 namespace ilp::pathtrace {
 namespace {
@@ -83,7 +83,7 @@ public:
         double radius = options.get_double("light_radius", 0.0, 0.0, 1e18);
         min_distance2_ = static_cast<float>(radius * radius);
         stats_ = stats_enabled();
-        pool_ = std::make_unique<ThreadPool>(threads_);
+        pool_ = std::make_unique<plugin::ThreadPool>(threads_);
     }
 
     static std::string describe() {
@@ -99,42 +99,18 @@ public:
         if (!sensors_.empty()) build_cache();
     }
 
+    // The descriptors arrive checked by the SDK's adapter (ilp/plugin_descriptors.hpp).
     void set_sensors(const ilp_sensor_desc* sensors, size_t count) override {
-        for (size_t i = 0; i < count; ++i) {
-            const ilp_sensor_desc& s = sensors[i];
-            float nn = s.normal[0] * s.normal[0] + s.normal[1] * s.normal[1] +
-                       s.normal[2] * s.normal[2];
-            bool finite = std::isfinite(s.position[0]) && std::isfinite(s.position[1]) &&
-                          std::isfinite(s.position[2]) && std::isfinite(nn);
-            if (!finite || std::fabs(nn - 1.0f) > 1e-3f)
-                throw plugin::Failure(ILP_STATUS_INVALID_ARGUMENT,
-                                      "set_sensors: sensor " + std::to_string(i) +
-                                          " has a non-finite position or a non-unit normal");
-        }
         sensors_.assign(sensors, sensors + count);
         tiles_ = group_sensors(sensors_.data(), sensors_.size(), tile_size());
         if (scene_) build_cache();
     }
 
     void estimate(const ilp_estimate_args& args) override {
-        if (!scene_)
-            throw plugin::Failure(ILP_STATUS_INVALID_ARGUMENT, "estimate: set_scene was not called");
-        if (args.sensor_end > sensors_.size())
-            throw plugin::Failure(ILP_STATUS_INVALID_ARGUMENT,
-                                  "estimate: sensor range [" + std::to_string(args.sensor_begin) +
-                                      ", " + std::to_string(args.sensor_end) + ") past the " +
-                                      std::to_string(sensors_.size()) + " sensors set");
-        for (size_t l = 0; l < 3 * args.light_count; ++l)
-            if (!std::isfinite(args.lights[l]))
-                throw plugin::Failure(ILP_STATUS_INVALID_ARGUMENT,
-                                      "estimate: light " + std::to_string(l / 3) +
-                                          " has a non-finite position");
         const ilp_light_emission* emission = plugin::emission_of(args);
-        if (emission)
-            for (size_t l = 0; l < args.light_count; ++l) profiles_.check(emission[l], l);
         const size_t block_sensors = args.sensor_end - args.sensor_begin;
         // The host may cancel a long call (ilp_host_callbacks): every light's paths and every
-        // sensor's connections first ask; the pool stops at the first Failure and rethrows it.
+        // tile's connections first ask (the pool), which stops at the first Failure and rethrows it.
         const plugin::Host host(args);
         const std::vector<uint32_t> order = spatial_order(args.lights, args.light_count);
         std::vector<uint64_t> rays(threads_, 0);
@@ -144,11 +120,10 @@ public:
         std::vector<std::vector<LightSample>> light_samples(light_paths_ > 0 && settings_.bounces > 0 ? args.light_count : 0);
         if (!light_samples.empty())
             pool_->run(args.light_count, [&](size_t l, unsigned) {
-                host.check_cancelled();
                 // A light with an emission profile has no light-side strategy (light_connection.cpp).
                 if (emission && emission[l].profile != ILP_ISOTROPIC) return;
                 trace_light_paths(*scene_, args.lights + 3 * l, settings_.seed, light_paths_, light_samples[l]);
-            });
+            }, host);
         // The tiles with a member in the block; each is connected whole (its members share
         // paths), and only its members inside the block are written.
         std::vector<size_t> tiles;
@@ -162,7 +137,6 @@ public:
             }
         std::vector<ConnectionScratch> connection_scratch(threads_);
         pool_->run(tiles.size(), [&](size_t k, unsigned worker) {
-            host.check_cancelled();
             const size_t t = tiles[k], g = tiles_.size(t);
             const uint32_t* members = tiles_.of(t);
             std::vector<const std::vector<PathVertex>*> vertices(g);
@@ -206,7 +180,7 @@ public:
             tile.vertices = vertices.data();
             tile.weights = weights;
             rays[worker] += connect_tile(*scene_, tile, task, connection_scratch[worker]);
-        });
+        }, host);
         if (stats_) {
             uint64_t total = 0;
             for (uint64_t r : rays) total += r;
@@ -292,7 +266,7 @@ private:
     float min_distance2_ = 0.0f;
     uint32_t light_paths_ = 0;
     bool stats_ = false;
-    std::unique_ptr<ThreadPool> pool_;
+    std::unique_ptr<plugin::ThreadPool> pool_;
     std::unique_ptr<EmbreeScene> scene_;
     std::vector<ilp_sensor_desc> sensors_;
     std::vector<std::vector<PathVertex>> cache_;

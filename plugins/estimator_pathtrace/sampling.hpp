@@ -7,15 +7,9 @@
 #include <cstdint>
 
 #include "embree_scene.hpp"
+#include "ilp/splitmix64.hpp"
 
 namespace ilp::pathtrace {
-
-inline uint64_t splitmix64(uint64_t x) {
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
 
 class Pcg32 {
 public:

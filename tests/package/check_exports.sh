@@ -7,8 +7,8 @@
 # the typeinfo, typeinfo name, vtable or VTT of such a type; never a name inside a detail
 # namespace, an anonymous namespace or a type the public headers only forward-declare (a pimpl's
 # Impl, CandidateSet::Constraint: their members are internals). The plugin SDK's headers
-# (plugin.hpp, plugin_emission.hpp) are compiled into plugins, not libilp, so their names do not
-# count.
+# (plugin.hpp and the plugin_*.hpp beside it) are compiled into plugins, not libilp, so their
+# names do not count.
 set -euo pipefail
 lib=$1
 headers=$2
@@ -16,7 +16,7 @@ headers=$2
 
 # Names the public headers declare at namespace scope: types (class/struct/enum, possibly marked
 # ILP_API) and functions (declarations start in column 0, as namespace members do in this tree).
-mapfile -t sources < <(ls "$headers"/*.hpp | grep -v -e '/plugin\.hpp$' -e '/plugin_emission\.hpp$')
+mapfile -t sources < <(ls "$headers"/*.hpp | grep -v -e '/plugin\.hpp$' -e '/plugin_[a-z0-9_]*\.hpp$')
 declared=$(
   {
     grep -hoE '^\s*(class|struct|enum( class)?)\s+(ILP_API\s+)?[A-Za-z_][A-Za-z0-9_]*' "${sources[@]}" |

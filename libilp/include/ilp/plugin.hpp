@@ -31,19 +31,10 @@
 #include <vector>
 
 #include "ilp/plugin_abi.h"
+#include "ilp/plugin_descriptors.hpp"
+#include "ilp/plugin_failure.hpp"
 
 namespace ilp::plugin {
-
-// Thrown by a plugin to report a specific status (anything else maps to ILP_STATUS_INTERNAL).
-class Failure : public std::runtime_error {
-public:
-    Failure(ilp_status status, const std::string& message)
-        : std::runtime_error(message), status_(status) {}
-    ilp_status status() const noexcept { return status_; }
-
-private:
-    ilp_status status_;
-};
 
 // key=value options with typed access. Every key must be read once: finish() refuses leftovers,
 // so a typo such as "bounce=2" is an error instead of a silent default.
@@ -119,10 +110,6 @@ public:
     }
 };
 
-// The part of ilp_estimate_args every ABI 1 host writes (through std_error); later fields are
-// read only where struct_size covers them.
-constexpr size_t kEstimateArgsAbi1Size = offsetof(ilp_estimate_args, std_error) + sizeof(float*);
-
 // The host's callbacks for one estimate() call (ilp_estimate_args.host), or none when the host
 // is older or passed none: then cancelled() is always false and log() does nothing. Cheap to
 // copy; usable from any thread while that call runs.
@@ -148,6 +135,14 @@ public:
 private:
     const ilp_host_callbacks* callbacks_ = nullptr;
 };
+
+// The plugin ABI versions a plugin built with this SDK serves: today only ILP_PLUGIN_ABI_VERSION.
+// A later SDK that bumps the version and still serves older hosts keeps their table layout and
+// widens this range.
+constexpr uint32_t kOldestServedAbi = 1;
+constexpr bool serves_abi(uint32_t host_abi) {
+    return host_abi >= kOldestServedAbi && host_abi <= ILP_PLUGIN_ABI_VERSION;
+}
 
 namespace detail {
 
@@ -200,53 +195,71 @@ struct Adapter {
             *out = nullptr;
             Options opts(options, count);
             auto* e = new T(opts);
+            Instance* i = nullptr;
             try {
                 opts.finish();
+                i = new Instance{e, BoundState{}};
             } catch (...) {
                 delete e;
                 throw;
             }
-            *out = reinterpret_cast<ilp_instance*>(static_cast<Estimator*>(e));
+            *out = reinterpret_cast<ilp_instance*>(i);
         });
     }
-    static Estimator* self(ilp_instance* instance) {
+    // What an ilp_instance points to: the plugin's object and what the adapter knows of the
+    // calls so far (plugin_descriptors.hpp), so that each call is checked before it reaches it.
+    struct Instance {
+        Estimator* estimator;
+        BoundState bound;
+    };
+    static Instance& self(ilp_instance* instance) {
         if (!instance) throw Failure(ILP_STATUS_INVALID_ARGUMENT, "NULL instance");
-        return reinterpret_cast<Estimator*>(instance);
+        return *reinterpret_cast<Instance*>(instance);
     }
     static void destroy(ilp_instance* instance) noexcept {
-        delete reinterpret_cast<Estimator*>(instance);
+        if (!instance) return;
+        auto* i = reinterpret_cast<Instance*>(instance);
+        delete i->estimator;
+        delete i;
     }
+    // A call that fails leaves what it sets unset: an instance is never left believing in a
+    // scene (sensors, profiles) that the plugin may have half-replaced.
     static ilp_status set_scene(ilp_instance* instance, const ilp_scene_desc* scene,
                                 char* message, size_t message_size) noexcept {
         return guarded(message, message_size, [&] {
-            if (!scene || scene->struct_size < sizeof(ilp_scene_desc))
-                throw Failure(ILP_STATUS_INVALID_ARGUMENT, "set_scene: bad scene descriptor");
-            self(instance)->set_scene(*scene);
+            Instance& i = self(instance);
+            i.bound.scene = false;
+            check_scene(scene);
+            i.estimator->set_scene(*scene);
+            i.bound.scene = true;
         });
     }
     static ilp_status set_sensors(ilp_instance* instance, const ilp_sensor_desc* sensors,
                                   size_t count, char* message, size_t message_size) noexcept {
         return guarded(message, message_size, [&] {
-            if (count && !sensors) throw Failure(ILP_STATUS_INVALID_ARGUMENT, "set_sensors: NULL");
-            self(instance)->set_sensors(sensors, count);
+            Instance& i = self(instance);
+            i.bound.sensors = 0;
+            check_sensors(sensors, count);
+            i.estimator->set_sensors(sensors, count);
+            i.bound.sensors = count;
         });
     }
     static ilp_status estimate(ilp_instance* instance, const ilp_estimate_args* args,
                                char* message, size_t message_size) noexcept {
         return guarded(message, message_size, [&] {
-            if (!args || args->struct_size < kEstimateArgsAbi1Size)
-                throw Failure(ILP_STATUS_INVALID_ARGUMENT, "estimate: bad argument struct");
-            if (args->sensor_end < args->sensor_begin ||
-                (args->light_count && !args->lights) || !args->irradiance)
-                throw Failure(ILP_STATUS_INVALID_ARGUMENT, "estimate: bad buffers or range");
-            self(instance)->estimate(*args);
+            Instance& i = self(instance);
+            check_estimate(args, i.bound);
+            i.estimator->estimate(*args);
         });
     }
     static ilp_status set_profiles(ilp_instance* instance, const ilp_emission_profile* profiles,
                                    size_t count, char* message, size_t message_size) noexcept {
         return guarded(message, message_size, [&] {
-            if (count && !profiles) throw Failure(ILP_STATUS_INVALID_ARGUMENT, "set_profiles: NULL");
-            self(instance)->set_profiles(profiles, count);
+            Instance& i = self(instance);
+            i.bound.profiles = 0;
+            check_profiles(profiles, count);
+            i.estimator->set_profiles(profiles, count);
+            i.bound.profiles = count;
         });
     }
 };
@@ -255,6 +268,12 @@ struct Adapter {
 }  // namespace ilp::plugin
 
 // One line at the end of a plugin's source file. CAPS is a combination of ILP_CAP_* bits.
+// The entry serves the ABI versions of ilp::plugin::serves_abi() (this SDK's, ILP_PLUGIN_ABI_VERSION)
+// and returns NULL to a host asking for any other, which the host reports as the plugin
+// declining its version: ABI versions differ in layout (plugin_abi.h), so a table of one
+// version handed to a host of another would be read wrongly. Within a version, fields appended
+// later are struct_size-gated on both sides, so an older or newer build of the same version
+// still gets the table.
 #define ILP_EXPORT_ESTIMATOR(CLASS, NAME, VERSION, DESCRIPTION, CAPS)                           \
     extern "C" ILP_PLUGIN_EXPORT const ilp_plugin_table* ilp_plugin_entry(uint32_t host_abi) {   \
         using A = ::ilp::plugin::detail::Adapter<CLASS>;                                         \
@@ -262,6 +281,5 @@ struct Adapter {
             sizeof(ilp_plugin_table), ILP_PLUGIN_ABI_VERSION, NAME, VERSION, DESCRIPTION, CAPS,  \
             &A::describe, &A::create, &A::destroy, &A::set_scene, &A::set_sensors, &A::estimate,  \
             &A::set_profiles};                                                                   \
-        (void)host_abi; /* the host compares table.abi_version and logs why it refuses */        \
-        return &table;                                                                           \
+        return ::ilp::plugin::serves_abi(host_abi) ? &table : nullptr;                           \
     }

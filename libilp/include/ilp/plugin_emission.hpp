@@ -40,17 +40,11 @@ public:
         std::vector<Table> tables(count);
         for (size_t i = 0; i < count; ++i) {
             const ilp_emission_profile& p = profiles[i];
-            const std::string name = "emission profile " + std::to_string(i);
-            if (p.gamma_count < 2 || p.c_count < 2 || !p.gamma || !p.c_planes || !p.intensity)
-                throw Failure(ILP_STATUS_INVALID_ARGUMENT, name + ": needs at least 2 gamma and 2 C angles and non-NULL arrays");
+            check_profile(p, "emission profile " + std::to_string(i));
             Table& t = tables[i];
             t.gamma.assign(p.gamma, p.gamma + p.gamma_count);
             t.c_planes.assign(p.c_planes, p.c_planes + p.c_count);
             t.intensity.assign(p.intensity, p.intensity + p.gamma_count * p.c_count);
-            check_axis(t.gamma, 180.0f, name + " gamma");
-            check_axis(t.c_planes, 360.0f, name + " C");
-            for (float v : t.intensity)
-                if (!(std::isfinite(v) && v >= 0.0f)) throw Failure(ILP_STATUS_INVALID_ARGUMENT, name + ": intensities must be finite and >= 0");
             t.rotational = true;
             for (size_t k = p.gamma_count; k < t.intensity.size() && t.rotational; ++k)
                 t.rotational = t.intensity[k] == t.intensity[k % p.gamma_count];
@@ -81,16 +75,7 @@ public:
 
     // Throws Failure (invalid argument) when light `l`'s record names no profile given to assign()
     // or its frame is not a unit nadir with a unit c0 orthogonal to it.
-    void check(const ilp_light_emission& e, size_t l) const {
-        if (e.profile == ILP_ISOTROPIC) return;
-        const std::string name = "light " + std::to_string(l);
-        if (e.profile >= tables_.size())
-            throw Failure(ILP_STATUS_INVALID_ARGUMENT, name + ": emission profile " + std::to_string(e.profile) + " of " +
-                                        std::to_string(tables_.size()) + " given to set_profiles");
-        const float nn = dot3(e.nadir, e.nadir), cc = dot3(e.c0, e.c0), nc = dot3(e.nadir, e.c0);
-        if (!(std::fabs(nn - 1) < 1e-3f && std::fabs(cc - 1) < 1e-3f && std::fabs(nc) < 1e-3f))
-            throw Failure(ILP_STATUS_INVALID_ARGUMENT, name + ": nadir and c0 must be orthogonal unit vectors");
-    }
+    void check(const ilp_light_emission& e, size_t l) const { check_emission(e, l, tables_.size()); }
 
     // Intensity per unit flux of a light with record e toward the unit direction d (leaving the
     // light). 1 / (4 pi) for an isotropic light.
@@ -173,12 +158,6 @@ private:
         return step;
     }
     static float dot3(const float* a, const float* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-    static void check_axis(const std::vector<float>& a, float last, const std::string& name) {
-        if (a.front() != 0.0f || a.back() != last)
-            throw Failure(ILP_STATUS_INVALID_ARGUMENT, name + " angles must run from 0 to " + std::to_string(int(last)) + " degrees");
-        for (size_t i = 1; i < a.size(); ++i)
-            if (!(a[i] > a[i - 1])) throw Failure(ILP_STATUS_INVALID_ARGUMENT, name + " angles must be strictly ascending");
-    }
     // i with axis[i] <= x <= axis[i + 1] and the weight of i + 1. Evenly spaced axes (step > 0)
     // find the interval by division; a neighbour interval at a sample gives the same value.
     static void bracket(const std::vector<float>& axis, float step, float x, size_t& i, float& t) {
@@ -197,12 +176,5 @@ private:
     }
     std::vector<Table> tables_;
 };
-
-// The per-light emission records of an estimate call, or NULL when the host sent none (every
-// light isotropic) or is older than the field.
-inline const ilp_light_emission* emission_of(const ilp_estimate_args& args) {
-    if (args.struct_size < offsetof(ilp_estimate_args, emission) + sizeof args.emission) return nullptr;
-    return args.emission;
-}
 
 }  // namespace ilp::plugin

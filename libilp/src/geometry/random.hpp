@@ -3,6 +3,8 @@
 #pragma once
 #include <cstdint>
 
+#include "ilp/splitmix64.hpp"
+
 namespace ilp {
 namespace geometry {
 
@@ -11,10 +13,9 @@ class Random {
 public:
     explicit Random(uint64_t seed = 0) : state_(seed) {}
     uint64_t next() {
-        uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
+        const uint64_t z = splitmix64(state_);
+        state_ += kSplitmix64Increment;
+        return z;
     }
     // Uniform in [0, 1): the top 24 bits, so every value is exactly representable.
     float uniform() { return float(next() >> 40) * (1.0f / 16777216.0f); }

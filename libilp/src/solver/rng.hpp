@@ -3,16 +3,17 @@
 #pragma once
 #include <cstdint>
 
+#include "ilp/splitmix64.hpp"
+
 namespace ilp::solver {
 
 class Rng {
 public:
     explicit Rng(uint64_t seed) : state_(seed) {}
     uint64_t next() {
-        uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
+        const uint64_t z = splitmix64(state_);
+        state_ += kSplitmix64Increment;
+        return z;
     }
     // Uniform in [0, 1) with 53 random bits.
     double uniform() { return double(next() >> 11) * (1.0 / 9007199254740992.0); }
