@@ -25,7 +25,7 @@ public:
           pool_(thread_count(options.get_int("threads", 0, 0, 1024))) {}
 
     // Every descriptor arrives checked by the SDK (ilp/plugin_descriptors.hpp): finite
-    // coordinates, indices in range, unit sensor normals, a sensor range inside the sensors
+    // coordinates, indices in range, finite sensors, a sensor range inside the sensors
     // set, finite lights, emission records naming a profile given to set_profiles. A refusal
     // names the field, and this class never sees the call. What is left is the plugin's own
     // work: set_scene is where a real plugin builds its acceleration structure (none here).

@@ -99,8 +99,10 @@ public:
         if (!sensors_.empty()) build_cache();
     }
 
-    // The descriptors arrive checked by the SDK's adapter (ilp/plugin_descriptors.hpp).
+    // The descriptors arrive checked by the SDK's adapter (ilp/plugin_descriptors.hpp); the
+    // gather paths' frames also need unit normals.
     void set_sensors(const ilp_sensor_desc* sensors, size_t count) override {
+        plugin::check_unit_normals(sensors, count);
         sensors_.assign(sensors, sensors + count);
         tiles_ = group_sensors(sensors_.data(), sensors_.size(), tile_size());
         if (scene_) build_cache();

@@ -232,8 +232,11 @@ TEST_CASE("plugin sdk: the adapter refuses bad sensors and bad estimate calls, n
     ++calls;
 
     std::vector<ilp_sensor_desc> s = {{{0.5f, 0.001f, 0.5f}, {0, 1, 0}}, {{0.2f, 0.001f, 0.7f}, {0, 1, 0}}};
+    s[1].normal[1] = NAN;
+    check_refused(set_sensors(inst, s), calls, "set_sensors: sensors[1].normal is not finite");
     s[1].normal[1] = 0.5f;
-    check_refused(set_sensors(inst, s), calls, "set_sensors: sensors[1].normal is not a finite unit vector (length 0.5)");
+    CHECK_THROWS_WITH_AS(ilp::plugin::check_unit_normals(s.data(), s.size()),
+                         "set_sensors: sensors[1].normal is not a unit vector (length 0.5)", Failure);
     s[1].normal[1] = 1;
     s[0].position[2] = INFINITY;
     check_refused(set_sensors(inst, s), calls, "set_sensors: sensors[0].position is not finite");
@@ -288,8 +291,9 @@ TEST_CASE("plugin sdk: ILP_EXPORT_ESTIMATOR serves the host's ABI version and de
     const std::string path = std::string(ILP_TEST_PLUGIN_DIR) + "/sdk_abi.so";
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     REQUIRE_MESSAGE(handle != nullptr, dlerror());
-    auto entry = reinterpret_cast<ilp_plugin_entry_fn>(dlsym(handle, ILP_PLUGIN_ENTRY_SYMBOL));
-    REQUIRE(entry != nullptr);
+    void* symbol = dlsym(handle, ILP_PLUGIN_ENTRY_SYMBOL);
+    REQUIRE(symbol != nullptr);
+    auto entry = reinterpret_cast<ilp_plugin_entry_fn>(symbol);
     const ilp_plugin_table* table = entry(ILP_PLUGIN_ABI_VERSION);
     REQUIRE(table != nullptr);
     CHECK(table->abi_version == ILP_PLUGIN_ABI_VERSION);

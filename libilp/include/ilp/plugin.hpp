@@ -14,6 +14,11 @@
 // in an ilp::plugin::EmissionProfiles from ilp/plugin_emission.hpp) and reads per-light records
 // in estimate() through ilp::plugin::emission_of(args).
 //
+// Every call is checked before it reaches the class (ilp/plugin_descriptors.hpp: finite numbers,
+// index ranges, counts, struct_size, the sensor range, emission records), so a plugin does not
+// validate its inputs by hand; each refusal names the field. ilp/plugin_thread_pool.hpp has a
+// worker pool that rethrows a worker's exception and honours the host's cancellation.
+//
 // Exceptions thrown by the class are caught at the boundary and turned into a status + message.
 // A plugin may also define `static std::string describe();` for extra listing lines.
 #pragma once

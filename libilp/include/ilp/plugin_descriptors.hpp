@@ -6,8 +6,8 @@
 //   set_scene     struct_size; vertex_count, triangle_count > 0 and below 2^32; positions and
 //                 indices non-NULL; every coordinate finite; every index below vertex_count;
 //                 albedo (when non-NULL) in [0, 1]; up a finite unit vector.
-//   set_sensors   sensors non-NULL when count > 0; count below 2^32; positions finite; normals
-//                 finite unit vectors (to 1e-3).
+//   set_sensors   sensors non-NULL when count > 0; count below 2^32; positions and normals finite
+//                 (check_unit_normals, for a plugin that needs unit normals, is its own call).
 //   set_profiles  profiles non-NULL when count > 0; each profile's axes and intensities as
 //                 plugin_abi.h describes them.
 //   estimate      struct_size; a scene set; sensor_begin <= sensor_end <= the sensors given to
@@ -106,10 +106,19 @@ inline void check_sensors(const ilp_sensor_desc* sensors, size_t count) {
     for (size_t i = 0; i < count; ++i) {
         if (!detail::finite3(sensors[i].position))
             refuse("set_sensors: sensors[" + std::to_string(i) + "].position is not finite");
-        if (!detail::unit3(sensors[i].normal))
-            refuse("set_sensors: sensors[" + std::to_string(i) + "].normal is not a finite unit vector (length " +
-                   detail::length_text(sensors[i].normal) + ")");
+        if (!detail::finite3(sensors[i].normal))
+            refuse("set_sensors: sensors[" + std::to_string(i) + "].normal is not finite");
     }
+}
+
+// Not run by the adapter (a cosine-weighted estimator reads any finite normal as its direction
+// and length): for a plugin that builds frames on the normals, as pathtrace does. Refuses a
+// normal whose length is not 1 to within 1e-3.
+inline void check_unit_normals(const ilp_sensor_desc* sensors, size_t count) {
+    for (size_t i = 0; i < count; ++i)
+        if (!detail::unit3(sensors[i].normal))
+            detail::refuse("set_sensors: sensors[" + std::to_string(i) + "].normal is not a unit vector (length " +
+                           detail::length_text(sensors[i].normal) + ")");
 }
 
 // One emission profile (ilp_emission_profile); `name` starts the message ("emission profile 3").
