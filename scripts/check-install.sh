@@ -239,4 +239,30 @@ set -e
   || { cat "$log/abi99-check.log" >&2; fail "check-estimator abi99 should fail cleanly (exit 1, reason), got exit $rc"; }
 pass "ilp estimators and ilp check-estimator report the refusal (exit $rc)"
 
+# The other direction: a plugin built with the installed SDK declines a host of another ABI.
+cat >"$work/abi99/ask.cpp" <<'EOF'
+// Asks a plugin's entry for ABI versions 0, this one and this one + 1; prints what it returned.
+#include <dlfcn.h>
+#include <cstdio>
+#include <ilp/plugin_abi.h>
+int main(int, char** argv) {
+    void* h = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!h) return 2;
+    void* sym = dlsym(h, ILP_PLUGIN_ENTRY_SYMBOL);
+    if (!sym) return 2;
+    auto entry = reinterpret_cast<ilp_plugin_entry_fn>(sym);
+    const uint32_t versions[3] = {0u, ILP_PLUGIN_ABI_VERSION, ILP_PLUGIN_ABI_VERSION + 1};
+    for (uint32_t v : versions) std::printf("%u:%s ", v, entry(v) ? "table" : "declined");
+    std::printf("\n");
+    return 0;
+}
+EOF
+run abi-ask-build c++ -std=c++17 $(pkg-config --cflags ilp) -o "$work/abi99/ask" "$work/abi99/ask.cpp"
+run abi-ask "$work/abi99/ask" "$custom_dir/estimator_unshadowed.so"
+abi=$(sed -n 's/^#define ILP_PLUGIN_ABI_VERSION \([0-9]*\)u$/\1/p' "$prefix/include/ilp/plugin_abi.h")
+[[ -n "$abi" ]] || fail "no ILP_PLUGIN_ABI_VERSION in the installed plugin_abi.h"
+grep -qx "0:declined $abi:table $((abi + 1)):declined " "$log/abi-ask.log" \
+  || { cat "$log/abi-ask.log" >&2; fail "the SDK plugin's entry does not serve exactly its own ABI version"; }
+pass "estimator_unshadowed (built with the installed SDK) serves ABI $abi, declines 0 and $((abi + 1))"
+
 printf '\ncheck-install: all checks passed in %ds\n' "$SECONDS"
