@@ -1,10 +1,11 @@
 // The Embree side shared by the in-tree Embree plugins (estimator_direct, estimator_pathtrace):
 // a device that records Embree's error messages, the two-sided triangle BVH of a scene
-// descriptor, and one occlusion ray. The descriptor is the one the SDK's adapter has already
+// descriptor, one occlusion ray and one closest-hit ray. The descriptor is the one the SDK's adapter has already
 // checked (ilp/plugin_descriptors.hpp), so nothing here validates it again.
 #pragma once
 #include <embree3/rtcore.h>
 
+#include <limits>
 #include <string>
 
 #include "ilp/plugin_abi.h"
@@ -69,6 +70,38 @@ inline bool unoccluded(RTCScene scene, RTCIntersectContext& context, const float
     ray.flags = 0;
     rtcOccluded1(scene, &context, &ray);
     return !(ray.tfar < 0.0f);  // Embree marks an occluded ray with tfar = -inf
+}
+
+// The first surface along the unit direction `dir` from `origin` (t from 0 to infinity): one
+// rtcIntersect1 ray. `found` is false when the ray escapes.
+struct Hit {
+    bool found = false;
+    unsigned triangle = 0;  // primitive index: the descriptor's triangle
+    float t = 0.0f;         // distance along dir
+};
+inline Hit closest_hit(RTCScene scene, RTCIntersectContext& context, const float origin[3], const float dir[3]) {
+    RTCRayHit rh;
+    rh.ray.org_x = origin[0];
+    rh.ray.org_y = origin[1];
+    rh.ray.org_z = origin[2];
+    rh.ray.dir_x = dir[0];
+    rh.ray.dir_y = dir[1];
+    rh.ray.dir_z = dir[2];
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.time = 0.0f;
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene, &context, &rh);
+    Hit hit;
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
+    hit.found = true;
+    hit.triangle = rh.hit.primID;
+    hit.t = rh.ray.tfar;
+    return hit;
 }
 
 }  // namespace ilp::embree

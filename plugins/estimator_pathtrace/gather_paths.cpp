@@ -32,34 +32,19 @@ void trace_gather_paths(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
         if (settings.low_discrepancy) scrambled_sobol_2d(p, scramble, u[0], u[1]);
         for (uint32_t k = 0; k < settings.bounces; ++k) {
             Float3 dir = sample_cosine_hemisphere(normal, u[2 * k], u[2 * k + 1]);
-            RTCRayHit rh;
-            rh.ray.org_x = origin[0];
-            rh.ray.org_y = origin[1];
-            rh.ray.org_z = origin[2];
-            rh.ray.dir_x = dir[0];
-            rh.ray.dir_y = dir[1];
-            rh.ray.dir_z = dir[2];
-            rh.ray.tnear = 0.0f;
-            rh.ray.tfar = std::numeric_limits<float>::infinity();
-            rh.ray.time = 0.0f;
-            rh.ray.mask = 0xFFFFFFFFu;
-            rh.ray.id = 0;
-            rh.ray.flags = 0;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-            rtcIntersect1(scene.handle(), &context, &rh);
+            const embree::Hit hit = embree::closest_hit(scene.handle(), context, origin.data(), dir.data());
             // Escaped into the void: no more light can come along this path.
-            if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
-            Float3 n = scene.normal(rh.hit.primID);
+            if (!hit.found) break;
+            Float3 n = scene.normal(hit.triangle);
             // Both sides of every triangle reflect; the side that counts is the one the path
             // arrived from, whatever the winding.
             if (n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2] > 0.0f) n = {-n[0], -n[1], -n[2]};
-            const Float3& albedo = scene.albedo(rh.hit.primID);
+            const Float3& albedo = scene.albedo(hit.triangle);
             for (int c = 0; c < 3; ++c) throughput[c] *= albedo[c];
             bool dead = (n[0] == 0.0f && n[1] == 0.0f && n[2] == 0.0f) ||
                         (throughput[0] == 0.0f && throughput[1] == 0.0f && throughput[2] == 0.0f);
             if (dead) break;
-            float t = rh.ray.tfar;
+            float t = hit.t;
             PathVertex v;
             for (int c = 0; c < 3; ++c) {
                 v.position[c] = origin[c] + t * dir[c] + offset * n[c];
