@@ -13,6 +13,7 @@
 #include <sys/utsname.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -100,7 +101,17 @@ int main(int argc, char** argv) {
         << " s.\n\n"
         << ilp::bench::markdown_table(results) << "\n"
         << ilp::bench::verdicts(results);
+    const std::string luminaires = ilp::bench::luminaire_table(results);
+    if (std::count(luminaires.begin(), luminaires.end(), '\n') > 2)  // rows beyond the header
+        doc << "\n### Luminaire goals (solve_luminaires, direct; N_L is the candidates of all types together)\n\n"
+            << luminaires;
     int mismatches = 0;
+    for (const auto& r : results)
+        if (r.luminaires && r.lum.ok && std::fabs(r.lum.error - r.lum.recheck) > 2e-2 * std::max(1.0, r.lum.recheck)) {
+            doc << "- MISMATCH " << r.spec.scene_key << " / " << r.spec.goal_name << " / luminaires: reported "
+                << r.lum.error << " %, recomputed " << r.lum.recheck << " %\n";
+            ++mismatches;
+        }
     for (const auto& r : results)
         for (const auto& m : r.runs)
             if (m.ok && std::fabs(m.error - m.recheck) > 1e-3 * std::max(1.0, m.recheck)) {

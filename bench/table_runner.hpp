@@ -5,6 +5,9 @@
 // ../shared/scenes, or "apartment" for demo/apartment.obj (the goal parser knows nothing of
 // scenes, so the file name carries it). A ground_truth goal runs twice: with `direct` and with
 // `pathtrace` (bounces=2, fewer sensors, candidates and samples: GI matrices cost ~50x more).
+// A goal with "luminaires" runs once, with `direct`, through solve_luminaires (the only method
+// that knows fixtures): its row reports lights, installed W and W/m^2, error and CPU time, and
+// for a ground truth whether the count, the types and the fluxes came back.
 #pragma once
 #include <algorithm>
 #include <chrono>
@@ -62,6 +65,21 @@ struct MethodRun {
     LightDesign design;
 };
 
+// A luminaire goal's one run (solve_luminaires) and, for a ground truth, what came back.
+struct LuminaireRun {
+    bool ok = false;
+    std::string failure;
+    double error = 0, recheck = 0, cpu_seconds = 0, seconds = 0;
+    size_t lights = 0;
+    double installed_watts = 0, watts_per_m2 = 0;
+    std::string schedule;        // "downlight 6, spot 4"
+    std::string truth_schedule;  // the same for the true lights (ground truth only)
+    bool count_ok = false, types_ok = false;  // each true light's nearest answer has its type
+    double worst_flux = 0;       // relative, over the true lights (nearest answer)
+    double worst_position = 0;   // scene units
+    bool within_ratings = false; // every light in [0, flux_max] (and >= flux_min when on)
+};
+
 struct ProblemResult {
     ProblemSpec spec;
     bool skipped = false;
@@ -69,6 +87,8 @@ struct ProblemResult {
     size_t sensors = 0, candidates = 0, truth_lights = 0;
     double setup_seconds = 0, matrix_seconds = 0;
     std::vector<MethodRun> runs;
+    bool luminaires = false;  // a luminaire goal: `lum` holds its run, `runs` is empty
+    LuminaireRun lum;
 };
 
 inline const std::vector<std::string>& all_methods() {
@@ -135,7 +155,7 @@ inline std::vector<ProblemSpec> discover_problems(const std::string& goals_dir, 
         p.sensors = s.sensors;
         p.cells = s.cells;
         const Goal g = Goal::load(f);
-        if (g.kind == GoalKind::GroundTruth) {
+        if (g.kind == GoalKind::GroundTruth && g.luminaires.empty()) {
             ProblemSpec gi = p;
             p.goal_name += " (direct)";
             out.push_back(p);
@@ -160,6 +180,96 @@ inline CandidateSet build_candidates(const Scene& scene, const SensorSet& sensor
     return CandidateSet::build_admissible(scene, sensors, CandidateOptions{}, wanted);
 }
 
+inline std::string schedule_text(const std::vector<std::string>& names, const std::vector<size_t>& counts) {
+    std::string s;
+    for (size_t t = 0; t < names.size(); ++t)
+        if (counts[t] > 0) s += (s.empty() ? "" : ", ") + names[t] + " " + std::to_string(counts[t]);
+    return s.empty() ? "none" : s;
+}
+
+// A luminaire goal: its sensors as `ilp solve` draws them (mount positions admissible), the
+// true lights' targets through their profiles, then solve_luminaires with the library's
+// options and the spec's candidate count per type.
+inline void run_luminaire_problem(ProblemResult& r, const Scene& scene, Goal& goal, RadianceEstimator& est,
+                                  std::chrono::steady_clock::time_point t0, std::FILE* log) {
+    r.luminaires = true;
+    const Vec3 up = scene.up();
+    CandidateOptions placement;
+    placement.target_count = r.spec.cells;
+    ReachableSensors reach = sample_reachable_sensors(scene, goal, placement);
+    if (reach.space.valid()) placement.space = reach.space;  // as `ilp solve` passes it on
+    SensorSet sensors = std::move(reach.sensors);
+    if (goal.kind == GoalKind::GroundTruth) apply_ground_truth(goal, est, sensors, &up);
+    r.sensors = sensors.size();
+    r.setup_seconds = seconds_since(t0);
+    LuminaireRun& run = r.lum;
+    try {
+        SolveOptions o;
+        const double c0 = cpu_seconds_now();
+        LightDesign d = solve_luminaires(scene, sensors, goal.luminaires, placement, est, o);
+        run.cpu_seconds = cpu_seconds_now() - c0;
+        fill_watts_per_m2(d, scene, goal);
+        r.candidates = d.candidate_count;
+        for (const StageTiming& st : d.timings) {
+            if (st.stage == "total") run.seconds = st.seconds;
+            if (st.stage == "luminaire columns") r.matrix_seconds = st.seconds;
+        }
+        run.ok = true;
+        run.error = d.error;
+        run.recheck = design_error(sensors, d.lights, goal.luminaires, est);
+        run.lights = d.lights.size();
+        run.installed_watts = d.installed_watts;
+        run.watts_per_m2 = d.watts_per_m2;
+        std::vector<std::string> names;
+        std::vector<size_t> counts(goal.luminaires.size(), 0), truth(goal.luminaires.size(), 0);
+        for (const Luminaire& l : goal.luminaires) names.push_back(l.name);
+        run.within_ratings = true;
+        for (const Light& l : d.lights) {
+            const int t = find_luminaire(goal.luminaires, l.luminaire);
+            if (t >= 0) ++counts[size_t(t)];
+            const Luminaire& lu = goal.luminaires[size_t(std::max(t, 0))];
+            const double f = std::max({double(l.flux.r), double(l.flux.g), double(l.flux.b)});
+            run.within_ratings = run.within_ratings && t >= 0 && f <= lu.flux_max * (1 + 1e-6) &&
+                                 (lu.flux_min <= 0 || f >= lu.flux_min * (1 - 1e-6));
+        }
+        run.schedule = schedule_text(names, counts);
+        if (goal.kind == GoalKind::GroundTruth) {
+            run.types_ok = true;
+            for (const GroundTruthLight& g : goal.lights) {
+                if (g.luminaire >= 0) ++truth[size_t(g.luminaire)];
+                const Light* best = nullptr;
+                for (const Light& l : d.lights)
+                    if (!best || length(l.position - g.position) < length(best->position - g.position)) best = &l;
+                if (!best) {
+                    run.types_ok = false;
+                    continue;
+                }
+                run.types_ok = run.types_ok && g.luminaire >= 0 && best->luminaire == names[size_t(g.luminaire)];
+                run.worst_position = std::max(run.worst_position, double(length(best->position - g.position)));
+                for (int c = 0; c < 3; ++c)
+                    if (g.flux[c] > 0)
+                        run.worst_flux = std::max(run.worst_flux, std::fabs(double(best->flux[c]) - g.flux[c]) / g.flux[c]);
+            }
+            run.truth_schedule = schedule_text(names, truth);
+            run.count_ok = d.lights.size() == goal.lights.size() && counts == truth;
+        }
+    } catch (const Error& e) {
+        run.failure = e.what();
+    }
+    if (log) {
+        if (run.ok)
+            std::fprintf(log, "# %s / %s (luminaires): %zu sensors, %zu candidates: %zu lights (%s), %.1f W, %.3f W/m^2, "
+                              "%.3f %% (recheck %.3f %%), cpu %.2f s\n",
+                         r.spec.scene_key.c_str(), r.spec.goal_name.c_str(), r.sensors, r.candidates, run.lights,
+                         run.schedule.c_str(), run.installed_watts, run.watts_per_m2, run.error, run.recheck,
+                         run.cpu_seconds);
+        else
+            std::fprintf(log, "# %s / %s (luminaires) failed: %s\n", r.spec.scene_key.c_str(), r.spec.goal_name.c_str(),
+                         run.failure.c_str());
+        std::fflush(log);
+    }
+}
+
 inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSpec& spec,
                                  const std::vector<std::string>& methods, const BenchSettings& settings,
                                  std::FILE* log = nullptr, bool equal_count_rows = true) {
@@ -182,6 +292,10 @@ inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSp
         r.truth_lights = goal.lights.size();
         auto est = registry.create(spec.estimator, spec.estimator_options);
         est->set_scene(scene);
+        if (!goal.luminaires.empty()) {
+            run_luminaire_problem(r, scene, goal, *est, t0, log);
+            return r;
+        }
         // As `ilp solve` samples them: goal points no admissible light reaches are drawn again.
         SensorSet sensors = sample_reachable_sensors(scene, goal, CandidateOptions{}).sensors;
         if (goal.kind == GoalKind::GroundTruth) apply_ground_truth(goal, *est, sensors);
@@ -324,6 +438,7 @@ inline std::string markdown_table(const std::vector<ProblemResult>& results) {
          "cov/base error | cov/base lights | cov/base time | stages (s) |\n";
     t << "|---|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|\n";
     for (const ProblemResult& r : results) {
+        if (r.luminaires) continue;  // luminaire_table()
         if (r.skipped) {
             t << "| " << r.spec.scene_key << " | " << r.spec.goal_name << " | " << r.spec.estimator
               << " | | | | skipped: " << r.reason << " | | | | | | | | |\n";
@@ -365,11 +480,36 @@ inline std::string markdown_table(const std::vector<ProblemResult>& results) {
     return t.str();
 }
 
+// The luminaire goals' table: one row per goal (solve_luminaires, `direct`).
+inline std::string luminaire_table(const std::vector<ProblemResult>& results) {
+    std::ostringstream t;
+    t << "| scene | goal | N_s | N_L (all types) | lights | schedule | truth | count, types | worst flux err % | "
+         "worst position | within ratings | installed W | W/m^2 | error % | solve s | cpu s |\n";
+    t << "|---|---|---:|---:|---:|---|---|---|---:|---:|---|---:|---:|---:|---:|---:|\n";
+    for (const ProblemResult& r : results) {
+        if (!r.luminaires) continue;
+        t << "| " << r.spec.scene_key << " | " << r.spec.goal_name << " | ";
+        if (r.skipped || !r.lum.ok) {
+            t << "| | | failed: " << (r.skipped ? r.reason : r.lum.failure) << " | | | | | | | | | | | |\n";
+            continue;
+        }
+        const LuminaireRun& m = r.lum;
+        const bool truth = !m.truth_schedule.empty();
+        t << r.sensors << " | " << r.candidates << " | " << m.lights << " | " << m.schedule << " | "
+          << (truth ? m.truth_schedule : "-") << " | "
+          << (truth ? std::string(m.count_ok ? "exact" : "NOT exact") + ", " + (m.types_ok ? "right" : "WRONG") : "-") << " | "
+          << (truth ? fixed(100 * m.worst_flux, 3) : "-") << " | " << (truth ? fixed(m.worst_position, 4) : "-") << " | "
+          << (m.within_ratings ? "yes" : "NO") << " | " << fixed(m.installed_watts, 1) << " | " << fixed(m.watts_per_m2, 3)
+          << " | " << fixed(m.error, 3) << " | " << fixed(m.seconds, 2) << " | " << fixed(m.cpu_seconds, 2) << " |\n";
+    }
+    return t.str();
+}
+
 // The two questions the table is for, answered per problem.
 inline std::string verdicts(const std::vector<ProblemResult>& results) {
     std::ostringstream t;
     for (const ProblemResult& r : results) {
-        if (r.skipped) continue;
+        if (r.skipped || r.luminaires) continue;
         const MethodRun *cov = nullptr, *hld = nullptr, *hldk = nullptr;
         for (const MethodRun& m : r.runs) {
             if (m.method == "coverage" && m.ok) cov = &m;

@@ -250,8 +250,7 @@ static int run_solve(const std::vector<std::string>& args) {
         const auto t_solve = std::chrono::steady_clock::now();
         rd = solve_requirements(scene, goal, sensors, sampler, copts, *estimator, ro, copt, progress);
         d = rd.design;
-        const double area = goal_area(scene, goal);
-        d.watts_per_m2 = area > 0 ? d.installed_watts / area : 0.0;
+        fill_watts_per_m2(d, scene, goal);
         d.timings.insert(d.timings.begin(), {"setup", std::chrono::duration<double>(t_solve - t0).count()});
         d.options.emplace_back("scene", scene_args.path);
         d.options.emplace_back("goal", goal_args.path);
@@ -261,8 +260,7 @@ static int run_solve(const std::vector<std::string>& args) {
                      goal.luminaires.size(), estimator->info().name.c_str());
         const auto t_solve = std::chrono::steady_clock::now();
         d = solve_luminaires(scene, sensors, goal.luminaires, copts, *estimator, o, copt, progress);
-        const double area = goal_area(scene, goal);
-        d.watts_per_m2 = area > 0 ? d.installed_watts / area : 0.0;
+        fill_watts_per_m2(d, scene, goal);
         if (run_gi) gi_report = interreflection_stage_luminaires(sensors, goal.luminaires, *estimator, *gi_estimator, d, progress);
         d.goal_unit = goal.unit;
         d.flux_unit = flux_unit_for(goal.unit);

@@ -296,8 +296,7 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
                                    " luminaire type(s), estimator " + st->estimator->info().name);
             const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             d = solve_luminaires(sc, sens, goal.luminaires, copts, *st->estimator, so, cop, progress);
-            const double area = goal_area(sc, goal);
-            d.watts_per_m2 = area > 0 ? d.installed_watts / area : 0.0;
+            fill_watts_per_m2(d, sc, goal);
             d.timings.insert(d.timings.begin(), {"setup", setup_s});
         } else {
             const CandidateSet cands = CandidateSet::build_admissible(sc, sens, copts, copts.target_count);

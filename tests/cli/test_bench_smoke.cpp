@@ -84,13 +84,48 @@ TEST_CASE("baselines: benchmark goal files name existing scenes and parse") {
                                                         ILP_SHARED_SCENES, s, messages);
     for (const auto& m : messages) MESSAGE(m);
     // The apartment is in the repository: its uniform, multi-colour and ground-truth goals (the
-    // last twice: direct and GI) are always there.
+    // last twice: direct and GI) and its two luminaire goals (once each) are always there.
     size_t apartment = 0;
     for (const auto& p : problems) apartment += p.scene_key == "apartment";
-    CHECK(apartment == 4);
+    CHECK(apartment == 6);
     for (const auto& p : problems) {
         INFO(p.goal_path);
         CHECK(ilp::Goal::load(p.goal_path).sensor_count > 0);
         if (p.estimator == "pathtrace") CHECK(p.goal_name.find("(GI)") != std::string::npos);
     }
+}
+
+// The luminaire rows: the apartment's ground truth of ceiling downlights and spots (aimed down)
+// through solve_luminaires at a small size must come back with its count, types and fluxes.
+TEST_CASE("baselines: benchmark luminaire row on the demo apartment recovers its fixtures") {
+    ilp::PluginRegistry registry({ILP_PLUGIN_DIR}, false, false);
+    ilp::bench::BenchSettings s;
+    ilp::bench::ProblemSpec p;
+    p.scene_key = "apartment";
+    p.scene_path = ilp::bench::scene_path_for("apartment", ILP_SOURCE_DIR, ILP_SHARED_SCENES);
+    REQUIRE(!p.scene_path.empty());
+    p.goal_name = "lumtruth";
+    p.goal_path = std::string(ILP_SOURCE_DIR) + "/bench/goals/apartment-lumtruth.json";
+    p.sensors = 200;
+    p.cells = 1500;
+    const ilp::bench::ProblemResult r = ilp::bench::run_problem(registry, p, ilp::bench::all_methods(), s);
+    REQUIRE_MESSAGE(!r.skipped, r.reason);
+    REQUIRE(r.luminaires);
+    REQUIRE_MESSAGE(r.lum.ok, r.lum.failure);
+    MESSAGE("lumtruth: " << r.lum.lights << " lights (" << r.lum.schedule << "; truth " << r.lum.truth_schedule << "), error "
+                         << r.lum.error << " %, worst flux " << 100 * r.lum.worst_flux << " %, " << r.lum.installed_watts
+                         << " W, " << r.lum.watts_per_m2 << " W/m^2, cpu " << r.lum.cpu_seconds << " s");
+    CHECK(r.truth_lights == 10);
+    CHECK(r.lum.count_ok);
+    CHECK(r.lum.types_ok);
+    CHECK(r.lum.within_ratings);
+    CHECK(r.lum.worst_flux < 0.01);
+    CHECK(r.lum.error < 0.5);
+    CHECK(std::fabs(r.lum.error - r.lum.recheck) <= 2e-2 * std::max(1.0, r.lum.recheck));
+    CHECK(r.lum.installed_watts > 0);
+    CHECK(r.lum.watts_per_m2 > 0);
+    const std::string table = ilp::bench::luminaire_table({r});
+    CHECK(table.find("| apartment | lumtruth |") != std::string::npos);
+    CHECK(table.find("exact, right") != std::string::npos);
+    CHECK(ilp::bench::markdown_table({r}).find("| apartment |") == std::string::npos);  // not in Table 1
 }

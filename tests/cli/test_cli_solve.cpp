@@ -216,23 +216,26 @@ TEST_CASE("cli: a luminaire brief gives rated lights with watts, a schedule, spo
     fs::remove_all(dir);
 }
 
-TEST_CASE("cli: a luminaire aimed \"free\" is refused with a message, nothing written") {
+TEST_CASE("cli: a luminaire aimed \"free\" is aimed within its max_tilt") {
     const std::string dir = temp_dir() + "_free";
     fs::create_directories(dir);
     const std::string goal = dir + "/goal.json";
     std::ofstream(goal) << R"({"unit": "lx", "sensors": 50,
-      "luminaires": [{"name": "spot", "photometry": ")" << demo("spot30.ldt") << R"(", "aim": "free", "max_tilt": 30}],
+      "luminaires": [{"name": "spot", "photometry": ")" << demo("spot30.ldt") << R"(", "aim": "free", "max_tilt": 30,
+                      "mount": {"material": "ceiling", "facing": "down", "offset": 0.02}}],
       "regions": [{"material": "floor", "group": "floor_living", "facing": "up", "target": 150}]})";
     const std::string cmd = std::string(ILP_CLI_PATH) + " solve --scene " + demo("apartment.obj") + " --goal " + goal +
-                            " --candidates 500 --out " + dir + "/r.json > /dev/null 2> " + dir + "/err";
+                            " --candidates 300 --out " + dir + "/r.json > /dev/null 2> " + dir + "/err";
     const int rc = std::system(cmd.c_str());
     REQUIRE(WIFEXITED(rc));
-    CHECK(WEXITSTATUS(rc) == 1);
-    CHECK_FALSE(fs::exists(dir + "/r.json"));
-    std::ifstream err(dir + "/err");
-    std::stringstream text;
-    text << err.rdbuf();
-    CHECK(text.str().find("\"free\"") != std::string::npos);
-    CHECK(text.str().find("not supported") != std::string::npos);
+    REQUIRE(WEXITSTATUS(rc) == 0);
+    const auto r = read_json(dir + "/r.json");
+    REQUIRE(r["lights"].size() > 0);
+    for (const auto& l : r["lights"]) {
+        const double x = l["aim"][0].get<double>(), y = l["aim"][1].get<double>(), z = l["aim"][2].get<double>();
+        CHECK(std::sqrt(x * x + y * y + z * z) == doctest::Approx(1.0).epsilon(1e-5));
+        CHECK(std::acos(std::min(1.0, -y)) * 180 / 3.14159265358979 <= 30.0 + 1e-3);  // the demo is +y up
+        CHECK(l["luminaire"].get<std::string>() == "spot");
+    }
     fs::remove_all(dir);
 }

@@ -116,6 +116,14 @@ TEST_CASE("luminaire goal: mistakes are refused naming the field") {
                         "luminaires[0].aim: the direction has zero length"));
     CHECK(ilp_test_strings::contains(lum_error(dir, goal(R"({"name": "a", "photometry": "photometry/downlight.ies", "max_tilt": 30})")),
                         "luminaires[0].max_tilt: only a luminaire with \"aim\": \"free\""));
+    CHECK(ilp_test_strings::contains(lum_error(dir, goal(R"({"name": "a", "photometry": "photometry/spot30.ldt", "aim": "free", "max_tilt": -5})")),
+                        "luminaires[0].max_tilt: must lie in [0, 90] degrees"));
+    CHECK(ilp_test_strings::contains(lum_error(dir, goal(R"({"name": "a", "photometry": "photometry/spot30.ldt", "aim": "free", "max_tilt": 95})")),
+                        "luminaires[0].max_tilt: must lie in [0, 90] degrees"));
+    CHECK(ilp_test_strings::contains(lum_error(dir, goal(R"({"name": "a", "photometry": "photometry/spot30.ldt", "aim": [0, 0, -1], "max_tilt": 20})")),
+                        "luminaires[0].max_tilt: only a luminaire with \"aim\": \"free\""));
+    CHECK(ilp_test_strings::contains(lum_error(dir, goal(R"({"name": "a", "photometry": "photometry/spot30.ldt", "aim": "free", "max_tilt": "steep"})")),
+                        "luminaires[0].max_tilt"));
     CHECK(ilp_test_strings::contains(lum_error(dir, goal(R"({"name": "a", "photometry": "photometry/downlight.ies", "colour": 1})")),
                         "luminaires[0].colour: unknown key"));
     CHECK(ilp_test_strings::contains(lum_error(dir, goal(R"({"name": "a", "photometry": "photometry/downlight.ies"}, {"name": "a", "photometry": "photometry/spot30.ldt"})")),

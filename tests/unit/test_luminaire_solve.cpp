@@ -135,15 +135,110 @@ TEST_CASE("luminaire solver: fluxes stay within the rating, max_count and flux_m
     }
 }
 
-TEST_CASE("luminaire solver: aim free is refused with a message, not ignored") {
+namespace {
+
+// Degrees between a light's aim and down (-y in the box room).
+double tilt_from_down(Vec3 aim) {
+    return std::acos(std::clamp(double(-aim.y) / double(length(aim)), -1.0, 1.0)) * 180.0 / kLumPi;
+}
+
+Luminaire free_spot(double max_tilt) {
+    Luminaire l = cosine_power_luminaire("spot", 12, 800, 8);
+    l.aim = AimRule::Free;
+    l.max_tilt_deg = max_tilt;
+    return l;
+}
+
+Vec3 tilted(double tilt_deg, double azimuth_deg) {
+    const double t = tilt_deg * kLumPi / 180, a = azimuth_deg * kLumPi / 180;
+    return normalize(Vec3{float(std::sin(t) * std::cos(a)), float(-std::cos(t)), float(std::sin(t) * std::sin(a))});
+}
+
+}  // namespace
+
+TEST_CASE("luminaire solver: tilted spots of a ground truth come back with their aims (aim free)") {
+    const float y = 2.5f - 0.02f;
+    std::vector<GroundTruthLight> truth = {lum_light({1.4f, y, 1.2f}, 700, 0), lum_light({4.3f, y, 1.5f}, 600, 0),
+                                           lum_light({3.0f, y, 3.0f}, 750, 0)};
+    truth[0].aim = tilted(25, 200);
+    truth[1].aim = tilted(32, -30);
+    truth[2].aim = tilted(12, 100);
     LumProblem p;
-    make_truth(p, {lum_light({1.5f, 2.48f, 2.0f}, 800, 0)}, 100);
-    std::vector<Luminaire> types = {cosine_power_luminaire("spot", 12, 800, 8)};
-    types[0].aim = AimRule::Free;
+    p.goal = Goal::parse(R"({"type": "ground_truth", "unit": "lx", "sensors": 400,
+                             "lights": [{"position": [1, 1, 1], "flux": 1}],
+                             "regions": [{"name": "floor", "material": "floor", "facing": "up"},
+                                         {"name": "walls", "material": "wall", "facing": "horizontal"}]})");
+    p.goal.luminaires = {free_spot(40)};
+    p.goal.lights = truth;
+    p.sensors = sample_sensors(p.scene, p.goal);
+    const Vec3 up = p.scene.up();
+    apply_ground_truth(p.goal, p.est, p.sensors, &up);
+    CandidateOptions co;
+    co.target_count = 1000;
+    const auto t0 = std::chrono::steady_clock::now();
+    const LightDesign d = solve_luminaires(p.scene, p.sensors, p.goal.luminaires, co, p.est, SolveOptions{});
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    MESSAGE("free spots: " << d.lights.size() << " lights, error " << d.error << " %, " << seconds << " s");
+    REQUIRE(d.lights.size() == truth.size());
+    double worst_flux = 0, worst_aim = 0, worst_distance = 0;
+    for (const GroundTruthLight& g : truth) {
+        const Light* best = nullptr;
+        for (const Light& l : d.lights)
+            if (!best || length(l.position - g.position) < length(best->position - g.position)) best = &l;
+        REQUIRE(best != nullptr);
+        CHECK(best->luminaire == "spot");
+        worst_flux = std::max(worst_flux, std::fabs(double(best->flux.g) - g.flux.g) / g.flux.g);
+        const double cosine = std::clamp(double(dot(best->aim, *g.aim)), -1.0, 1.0);
+        worst_aim = std::max(worst_aim, std::acos(cosine) * 180 / kLumPi);
+        worst_distance = std::max(worst_distance, double(length(best->position - g.position)));
+    }
+    MESSAGE("worst flux error " << 100 * worst_flux << " %, worst aim error " << worst_aim << " deg, worst position error "
+                                << worst_distance << " m");
+    CHECK(worst_flux < 1e-3);
+    CHECK(worst_aim < 0.5);
+    CHECK(worst_distance < 0.01);
+    CHECK(d.error < 0.1);
+    for (const Light& l : d.lights) {
+        CHECK(length(l.aim) == doctest::Approx(1.0).epsilon(1e-5));
+        CHECK(tilt_from_down(l.aim) <= 40.0 + 1e-3);
+    }
+    // The design re-evaluated through the estimator with its aims gives its error.
+    CHECK(design_error(p.sensors, d.lights, p.goal.luminaires, p.est) == doctest::Approx(d.error).epsilon(0.02));
+}
+
+TEST_CASE("luminaire solver: a free spot lights a wall better than one aimed down, within max_tilt") {
+    LumProblem p;
+    p.goal = Goal::parse(R"({"unit": "lx", "sensors": 200,
+                             "regions": [{"name": "wall", "material": "wall", "facing": [-1, 0, 0],
+                                          "box": {"min": [5.9, -1, -1], "max": [6.1, 3, 5]}, "target": 150}]})");
+    p.sensors = sample_sensors(p.scene, p.goal);
     CandidateOptions co;
     co.target_count = 500;
-    CHECK_THROWS_WITH_AS(solve_luminaires(p.scene, p.sensors, types, co, p.est, SolveOptions{}),
-                         doctest::Contains("\"free\""), Error);
+    SolveOptions o;
+    Luminaire down = free_spot(30);
+    down.aim = AimRule::Down;
+    const LightDesign d_down = solve_luminaires(p.scene, p.sensors, {down}, co, p.est, o);
+    const LightDesign d_free = solve_luminaires(p.scene, p.sensors, {free_spot(30)}, co, p.est, o);
+    MESSAGE("wall at x = 6: aimed down " << d_down.lights.size() << " lights, error " << d_down.error << " %; free (30 deg) "
+                                         << d_free.lights.size() << " lights, error " << d_free.error << " %");
+    CHECK(d_free.error < 0.8 * d_down.error);
+    double most = 0;
+    for (const Light& l : d_down.lights) CHECK(l.aim.y == -1.0f);
+    for (const Light& l : d_free.lights) {
+        most = std::max(most, tilt_from_down(l.aim));
+        CHECK(tilt_from_down(l.aim) <= 30.0 + 1e-3);
+        CHECK(length(l.aim) == doctest::Approx(1.0).epsilon(1e-5));
+        CHECK(l.flux.g <= 800.0f * (1 + 1e-6f));
+    }
+    MESSAGE("most tilt " << most << " deg");
+    CHECK(most > 5.0);  // the free spots do turn towards the wall
+    // max_count still holds for a free type.
+    Luminaire two = free_spot(30);
+    two.max_count = 2;
+    const LightDesign d_two = solve_luminaires(p.scene, p.sensors, {two}, co, p.est, o);
+    MESSAGE("max_count 2: " << d_two.lights.size() << " lights, error " << d_two.error << " %");
+    CHECK(d_two.lights.size() <= 2);
+    for (const Light& l : d_two.lights) CHECK(tilt_from_down(l.aim) <= 30.0 + 1e-3);
 }
 
 TEST_CASE("luminaire solver: one fixture type runs the coverage pipeline and recovers its ground truth") {
@@ -166,4 +261,18 @@ TEST_CASE("luminaire solver: one fixture type runs the coverage pipeline and rec
         CHECK(best->luminaire == "downlight");
     }
     CHECK(d.error < 0.1);
+}
+
+TEST_CASE("luminaire solver: the library fills W/m^2 over the goal's area") {
+    const Scene scene = lum_box_room();
+    const Goal floor = Goal::parse(R"({"unit": "lx", "regions": [{"material": "floor", "facing": "up", "target": 100}]})");
+    CHECK(goal_area(scene, floor) == doctest::Approx(24.0));  // the 6 x 4 m floor
+    LightDesign d;
+    d.installed_watts = 48;
+    CHECK(fill_watts_per_m2(d, scene, floor) == doctest::Approx(2.0));
+    CHECK(d.watts_per_m2 == doctest::Approx(2.0));
+    // Floor and walls, the floor selected twice: each triangle counts once (24 + 2 * 2.5 * (6 + 4)).
+    const Goal both = Goal::parse(R"({"unit": "lx", "regions": [{"material": "floor", "target": 100},
+                                     {"material": ["floor", "wall"], "target": 50}]})");
+    CHECK(fill_watts_per_m2(d, scene, both) == doctest::Approx(48.0 / 74.0));
 }

@@ -122,6 +122,10 @@ ILP_API std::vector<struct Sensor> sample_sensors(const class Scene& scene, cons
 // The area of the goal's surfaces (every triangle some region selects, counted once), in scene
 // units squared: what a design's installed W/m^2 is quoted over.
 ILP_API double goal_area(const class Scene& scene, const Goal& goal);
+// A luminaire design's power density: sets design.watts_per_m2 to its installed_watts over
+// goal_area() (0 when the goal's surfaces have no area) and returns it. solve_luminaires()
+// knows no goal, so its callers finish the design with this.
+ILP_API double fill_watts_per_m2(LightDesign& design, const class Scene& scene, const Goal& goal);
 
 ILP_API std::string flux_unit_for(const std::string& goal_unit);  // "lx" -> "lm", "W/m^2" -> "W"
 

@@ -20,7 +20,7 @@ namespace ilp {
 enum class AimRule {
     Down,    // along -up of the scene (a downlight)
     Vector,  // a fixed direction (Luminaire::aim_vector)
-    Free     // the solver aims it, within max_tilt of down (not supported by the solver yet)
+    Free     // the solver aims each light, within max_tilt of down (solve_luminaires)
 };
 
 struct Luminaire {
@@ -39,7 +39,8 @@ struct Luminaire {
 };
 
 // The direction a light of this type points for a scene whose up is `up` (unit): -up, or the
-// fixed vector. Throws ilp::Error for AimRule::Free (it has no single aim).
+// fixed vector. Throws ilp::Error for AimRule::Free (it has no single aim: solve_luminaires aims
+// each such light itself).
 ILP_API Vec3 luminaire_aim(const Luminaire& luminaire, Vec3 up);
 
 // The per-unit-flux profiles of the luminaires, in order (what RadianceEstimator::set_profiles

@@ -67,8 +67,11 @@ ILP_API double design_error(const SensorSet& sensors, const std::vector<struct L
 // fits the fluxes within 0 <= flux <= flux_max (a light below its flux_min is held at it or
 // switched off, whichever leaves the smaller error).
 // Fluxes are in the goal's flux unit (flux_max too). Fills the lights' luminaire, aim, dimming
-// and watts, the schedule and installed_watts (watts_per_m2 is the caller's: it needs the goal's
-// area). Throws ilp::Error for aim "free" (not supported yet) and as solve() does.
+// and watts, the schedule and installed_watts (watts_per_m2 needs the goal's area: the caller
+// finishes the design with fill_watts_per_m2(), goal.hpp). A type aimed "free" is tried at down
+// and at two rings of tilts (max_tilt / 2 and max_tilt) by the discrete stages, and each such
+// light's aim is then refined continuously within max_tilt of down beside its position; every
+// light of it leaves with a unit aim within max_tilt of -up. Throws ilp::Error as solve() does.
 ILP_API LightDesign solve_luminaires(const class Scene& scene, const SensorSet& sensors, const std::vector<Luminaire>& luminaires,
                              const CandidateOptions& placement, RadianceEstimator& estimator,
                              const SolveOptions& options = {}, const ContributionOptions& contribution = {},

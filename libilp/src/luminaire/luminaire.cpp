@@ -14,8 +14,8 @@ Vec3 luminaire_aim(const Luminaire& luminaire, Vec3 up) {
         case AimRule::Free: break;
     }
     throw Error("luminaire '" + luminaire.name +
-                "': \"aim\": \"free\" (the solver tilting each light) is not supported yet; give \"down\" or a "
-                "fixed [x,y,z]");
+                "': \"aim\": \"free\" has no single aim (the luminaire solver aims each light within max_tilt of "
+                "down)");
 }
 
 std::vector<EmissionProfile> luminaire_profiles(const std::vector<Luminaire>& luminaires) {

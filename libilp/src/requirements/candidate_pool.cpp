@@ -45,7 +45,10 @@ CandidatePool build_pool(const Scene& scene, const Goal& goal, const SensorSet& 
             k.watts = l.watts;
             k.cost_per_flux = pool.watts_known ? l.watts / l.flux_max : 1.0;
             k.max_count = l.max_count;
-            k.aim = luminaire_aim(l, scene.up());  // refuses "free"
+            if (l.aim == AimRule::Free)
+                throw Error("luminaire '" + l.name + "': \"aim\": \"free\" is not supported by requirement goals yet "
+                            "(a ground_truth, regions or painted goal aims free lights); give \"down\" or a fixed [x,y,z]");
+            k.aim = luminaire_aim(l, scene.up());
             pool.kinds.push_back(k);
             CandidateOptions o = placement;
             if (l.mount) {

@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -35,8 +36,10 @@ using solver::TypeEmissionView;
 // A light of a luminaire design while it is being solved.
 struct TypedLight {
     Vec3 position;
-    uint32_t type = 0;
-    int64_t candidate = -1;
+    uint32_t type = 0;     // the luminaire (index into the goal's types)
+    uint32_t variant = 0;  // its aim variant (one per type, several for an aim "free" type)
+    Vec3 aim{0, -1, 0};    // unit
+    int64_t candidate = -1;  // index into the variant's candidates, or -1 once moved
     std::vector<float> column;  // unit-flux irradiance, 3 N_s interleaved
 };
 
@@ -157,6 +160,129 @@ void give_profiles(RadianceEstimator& estimator, const std::vector<Luminaire>& t
     estimator.set_profiles(luminaire_profiles(types));
 }
 
+// Two unit vectors orthogonal to `up` and to each other: the tilt plane's axes.
+void lum_tilt_basis(Vec3 up, Vec3& e1, Vec3& e2) {
+    const Vec3 ref = std::fabs(up.x) < 0.9f ? Vec3{1, 0, 0} : Vec3{0, 0, 1};
+    e1 = normalize(ref - up * dot(ref, up));
+    e2 = normalize(cross(up, e1));
+}
+
+// An aim "free" light's aim from its tilt coordinates t = (a, b) (radians): tilted by
+// min(|t|, max_tilt) from -up towards a e1 + b e2.
+Vec3 lum_tilted_aim(float a, float b, Vec3 up, Vec3 e1, Vec3 e2, double max_tilt_rad) {
+    const double r = std::sqrt(double(a) * a + double(b) * b);
+    if (!(r > 0)) return up * -1.0f;
+    const double theta = std::min(r, max_tilt_rad);
+    const Vec3 side = (e1 * float(a / r) + e2 * float(b / r));
+    return normalize(up * float(-std::cos(theta)) + side * float(std::sin(theta)));
+}
+
+// The tilt coordinates of a unit aim (the inverse of lum_tilted_aim inside the cone).
+void lum_tilt_of(Vec3 aim, Vec3 up, Vec3 e1, Vec3 e2, float& a, float& b) {
+    const double theta = std::acos(std::clamp(double(-dot(aim, up)), -1.0, 1.0));
+    const double x = dot(aim, e1), y = dot(aim, e2), r = std::sqrt(x * x + y * y);
+    a = r > 0 ? float(theta * x / r) : 0.0f;
+    b = r > 0 ? float(theta * y / r) : 0.0f;
+}
+
+// A Nelder-Mead simplex in any dimension (standard coefficients: reflect 1, expand 2, contract
+// 1/2, shrink 1/2) from x0 (objective f0, known) with an axis step per coordinate (mirrored
+// when the first is refused: objective infinite). Stops after `budget` calls, when the values
+// agree to a relative 1e-7, or when the simplex has shrunk below 1 % of its steps.
+struct LumSimplex {
+    std::vector<double> x;
+    double value;
+};
+LumSimplex lum_simplex(const std::vector<double>& x0, double f0, const std::vector<double>& step, size_t budget,
+                       const std::function<double(const std::vector<double>&)>& f) {
+    const size_t n = x0.size();
+    std::vector<std::vector<double>> v(n + 1, x0);
+    std::vector<double> fv(n + 1, f0);
+    size_t calls = 0;
+    for (size_t i = 0; i < n; ++i) {
+        v[i + 1][i] += step[i];
+        fv[i + 1] = f(v[i + 1]);
+        ++calls;
+        if (!std::isfinite(fv[i + 1])) {
+            v[i + 1][i] = x0[i] - step[i];
+            fv[i + 1] = f(v[i + 1]);
+            ++calls;
+        }
+    }
+    std::vector<size_t> order(n + 1);
+    std::vector<double> c(n), xr(n), xe(n), xc(n);
+    auto along = [&](std::vector<double>& out, double t) {  // c + t (c - worst)
+        for (size_t k = 0; k < n; ++k) out[k] = c[k] + t * (c[k] - v[order[n]][k]);
+    };
+    while (calls < budget) {
+        for (size_t i = 0; i <= n; ++i) order[i] = i;
+        std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return fv[a] < fv[b]; });
+        const double lo = fv[order[0]], hi = fv[order[n]];
+        if (std::isfinite(hi) && hi - lo <= 1e-7 * std::fabs(lo)) break;
+        double size = 0;
+        for (size_t i = 1; i <= n; ++i)
+            for (size_t k = 0; k < n; ++k)
+                size = std::max(size, std::fabs(v[order[i]][k] - v[order[0]][k]) / step[k]);
+        if (size < 0.01) break;
+        std::fill(c.begin(), c.end(), 0.0);
+        for (size_t i = 0; i < n; ++i)
+            for (size_t k = 0; k < n; ++k) c[k] += v[order[i]][k] / double(n);
+        along(xr, 1.0);
+        const double fr = f(xr);
+        ++calls;
+        const size_t w = order[n];
+        if (fr < lo) {
+            along(xe, 2.0);
+            const double fe = f(xe);
+            ++calls;
+            if (fe < fr) { v[w] = xe; fv[w] = fe; } else { v[w] = xr; fv[w] = fr; }
+        } else if (fr < fv[order[n - 1]]) {
+            v[w] = xr;
+            fv[w] = fr;
+        } else {
+            along(xc, fr < hi ? 0.5 : -0.5);
+            const double fc = f(xc);
+            ++calls;
+            if (fc < std::min(fr, hi)) {
+                v[w] = xc;
+                fv[w] = fc;
+            } else {
+                for (size_t i = 1; i <= n && calls < budget; ++i) {
+                    std::vector<double>& p = v[order[i]];
+                    for (size_t k = 0; k < n; ++k) p[k] = v[order[0]][k] + 0.5 * (p[k] - v[order[0]][k]);
+                    fv[order[i]] = f(p);
+                    ++calls;
+                }
+            }
+        }
+    }
+    size_t best = 0;
+    for (size_t i = 1; i <= n; ++i)
+        if (fv[i] < fv[best]) best = i;
+    return {v[best], fv[best]};
+}
+
+// The discrete aims a type's candidates are tried with: its one aim, or, for aim "free", down
+// and two rings of kFreeAzimuths azimuths at max_tilt / 2 and max_tilt (the second ring turned
+// by half a step), so the cut search picks each light's aim to within max_tilt / 4 and the
+// polish refines it continuously.
+constexpr int kFreeAzimuths = 6;
+constexpr double kLumRadPerDeg = 3.14159265358979323846 / 180.0;
+std::vector<Vec3> lum_variant_aims(const Luminaire& t, Vec3 up) {
+    if (t.aim != AimRule::Free) return {luminaire_aim(t, up)};
+    std::vector<Vec3> out = {up * -1.0f};
+    const double tilt = t.max_tilt_deg * kLumRadPerDeg;
+    if (!(tilt > 0)) return out;
+    Vec3 e1, e2;
+    lum_tilt_basis(up, e1, e2);
+    for (int ring = 1; ring <= 2; ++ring)
+        for (int k = 0; k < kFreeAzimuths; ++k) {
+            const double phi = 2 * 180 * kLumRadPerDeg * (k + 0.5 * (ring - 1)) / kFreeAzimuths, r = tilt * ring / 2;
+            out.push_back(lum_tilted_aim(float(r * std::cos(phi)), float(r * std::sin(phi)), up, e1, e2, tilt));
+        }
+    return out;
+}
+
 }  // namespace
 
 double design_error(const SensorSet& sensors, const std::vector<Light>& lights, const std::vector<Luminaire>& luminaires,
@@ -197,12 +323,24 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         throw Error("solve: luminaire goals are solved by the coverage method only (got --method " + options.method + ")");
     if (sensors.empty()) throw Error("solve: the goal has no sensors");
     const Vec3 up = scene.up();
-    std::vector<Vec3> aims;
-    for (const Luminaire& t : types) aims.push_back(luminaire_aim(t, up));  // refuses "free"
+    // Aim variants: one per type, or down and two tilted rings for an aim "free" type; each
+    // variant has its own contribution columns over its type's candidates.
+    std::vector<Vec3> aims;          // per variant
+    std::vector<uint32_t> base_of;   // per variant: its type
+    std::vector<uint32_t> first_variant;  // per type
+    for (uint32_t t = 0; t < types.size(); ++t) {
+        first_variant.push_back(uint32_t(aims.size()));
+        for (const Vec3& a : lum_variant_aims(types[t], up)) {
+            aims.push_back(a);
+            base_of.push_back(t);
+        }
+    }
+    Vec3 tilt_e1, tilt_e2;
+    lum_tilt_basis(up, tilt_e1, tilt_e2);
     give_profiles(estimator, types);
 
-    // Candidates and columns per type.
-    const size_t nt = types.size(), ns = sensors.size(), n3 = 3 * ns;
+    // Candidates per type, columns per variant.
+    const size_t nt = types.size(), nv = aims.size(), ns = sensors.size(), n3 = 3 * ns;
     std::vector<CandidateSet> sets;
     std::vector<TypeEmissionView> views;
     std::vector<ContributionMatrix> matrices;
@@ -218,10 +356,20 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         } catch (const Error& e) {
             throw Error("luminaire '" + types[t].name + "': " + e.what());
         }
-        views.emplace_back(estimator, uint32_t(t), aims[t]);
     }
-    for (size_t t = 0; t < nt; ++t)
-        matrices.push_back(compute_contributions(views[t], sets[t], sensors, contribution_options, progress));
+    for (size_t v = 0; v < nv; ++v) views.emplace_back(estimator, base_of[v], aims[v]);
+    for (size_t v = 0; v < nv; ++v)
+        matrices.push_back(compute_contributions(views[v], sets[base_of[v]], sensors, contribution_options, progress));
+    // A light's unit-flux column at `position`, through its type's profile and its own aim.
+    auto light_column = [&](const TypedLight& l, Vec3 position, float* out) {
+        const LightEmission em = aimed_emission(l.type, l.aim);
+        estimator.estimate_emission(&position, &em, 1, 0, ns, out, nullptr);
+    };
+    auto set_variant = [&](TypedLight& l, uint32_t v) {
+        l.variant = v;
+        l.type = base_of[v];
+        l.aim = aims[v];
+    };
     const double matrix_s = std::chrono::duration<double>(LumClock::now() - t0).count();
     auto t_discrete = LumClock::now();
 
@@ -243,39 +391,40 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         throw Error("solve: exact_lights " + std::to_string(so.exact_lights) + " exceeds the " +
                     std::to_string(so.max_lights) + " lights the luminaires' max_count allow");
 
-    if (nt == 1) {
-        // One type: the coverage method as it stands, through the type's view.
+    if (nv == 1) {
+        // One type with one aim: the coverage method as it stands, through the type's view.
         design = solve(sensors, sets[0], matrices[0], views[0], so, progress);
         views[0].set_sensors(points);
         for (const Light& l : design.lights) {
             TypedLight tl;
             tl.position = l.position;
-            tl.type = 0;
+            set_variant(tl, 0);
             tl.candidate = l.candidate;
             tl.column.resize(n3);
             views[0].estimate(&tl.position, 1, 0, ns, tl.column.data(), nullptr);
             lights.push_back(std::move(tl));
         }
     } else {
-        // Several types: one pool of candidates (type t's block after type t-1's) for the
-        // discrete stages, so the cut search picks the type of each light.
+        // Several types or aims: one pool of candidates (variant v's block after variant
+        // v-1's) for the discrete stages, so the cut search picks the type and aim of each light.
         size_t pool_size = 0;
-        std::vector<size_t> first(nt + 1, 0);
-        for (size_t t = 0; t < nt; ++t) {
-            first[t] = pool_size;
-            pool_size += sets[t].size();
+        std::vector<size_t> first(nv + 1, 0);
+        for (size_t v = 0; v < nv; ++v) {
+            first[v] = pool_size;
+            pool_size += sets[base_of[v]].size();
         }
-        first[nt] = pool_size;
+        first[nv] = pool_size;
         ContributionMatrix pool(pool_size, ns);
         std::vector<Vec3> positions;
         Bounds domain = sets[0].domain();
-        for (size_t t = 0; t < nt; ++t) {
-            for (size_t j = 0; j < sets[t].size(); ++j) {
-                std::copy(matrices[t].column(j), matrices[t].column(j) + n3, pool.column(first[t] + j));
-                positions.push_back(sets[t].positions()[j]);
+        for (size_t v = 0; v < nv; ++v) {
+            const CandidateSet& set = sets[base_of[v]];
+            for (size_t j = 0; j < set.size(); ++j) {
+                std::copy(matrices[v].column(j), matrices[v].column(j) + n3, pool.column(first[v] + j));
+                positions.push_back(set.positions()[j]);
             }
-            domain.lo = min(domain.lo, sets[t].domain().lo);
-            domain.hi = max(domain.hi, sets[t].domain().hi);
+            domain.lo = min(domain.lo, set.domain().lo);
+            domain.hi = max(domain.hi, set.domain().hi);
         }
         const CandidateSet pool_set = CandidateSet::from_positions(positions, domain);
         SolveOptions grid = so;
@@ -298,7 +447,7 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
             estimator.set_sensors(points);
             std::vector<float> column(n3);
             for (int round = 0; round < 2; ++round) {
-                for (uint32_t t = 0; t < nt; ++t) {
+                for (uint32_t t = 0; t < nv; ++t) {
                     RefineOptions ro;
                     ro.sweeps = options.refine_sweeps;
                     for (size_t l = 0; l < placed.size(); ++l)
@@ -307,7 +456,7 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                     std::vector<std::pair<Vec3, uint32_t>> fixed;  // lights of other types keep their positions
                     for (size_t l = 0; l < placed.size(); ++l)
                         if (placed_type[l] != t) fixed.emplace_back(placed.position[l], placed_type[l]);
-                    RefineResult r = refine_placed(system, sets[t], views[t], placed, ro, progress);
+                    RefineResult r = refine_placed(system, sets[base_of[t]], views[t], placed, ro, progress);
                     placed = std::move(r.placed);
                     placed_type.assign(placed.size(), t);
                     for (size_t l = 0; l < placed.size(); ++l)
@@ -320,8 +469,8 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                 std::vector<Rgb3> a;
                 double current = fit_placed(system, placed, a);
                 for (size_t l = 0; l < placed.size(); ++l) {
-                    for (uint32_t u = 0; u < nt; ++u) {
-                        if (u == placed_type[l] || !sets[u].admissible(placed.position[l])) continue;
+                    for (uint32_t u = 0; u < nv; ++u) {
+                        if (u == placed_type[l] || !sets[base_of[u]].admissible(placed.position[l])) continue;
                         Vec3 p = placed.position[l];
                         views[u].estimate(&p, 1, 0, ns, column.data(), nullptr);
                         PlacedLights trial = placed;
@@ -340,14 +489,14 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         for (size_t l = 0; l < placed.size(); ++l) {
             TypedLight tl;
             tl.position = placed.position[l];
-            tl.type = placed_type[l];
-            tl.candidate = placed.candidate[l] >= 0 ? placed.candidate[l] - int64_t(first[tl.type]) : -1;
+            set_variant(tl, placed_type[l]);
+            tl.candidate = placed.candidate[l] >= 0 ? placed.candidate[l] - int64_t(first[tl.variant]) : -1;
             tl.column = placed.column[l];
             lights.push_back(std::move(tl));
         }
     }
     const auto t_solve = LumClock::now();
-    if (nt > 1)  // the pool's refinement ran here, not inside solve()
+    if (nv > 1)  // the pool's refinement ran here, not inside solve()
         for (StageTiming& st : design.timings)
             if (st.stage == "refine") st.seconds = std::chrono::duration<double>(t_solve - t_discrete).count();
 
@@ -367,14 +516,15 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
             best.erase(best.begin() + std::ptrdiff_t(weakest));
             double best_error = fit_rated(best, types, sensors).error;
             uint32_t best_type = t;
-            for (uint32_t u = 0; u < nt; ++u) {
+            for (uint32_t v = 0; v < nv; ++v) {  // each aim of each other type
+                const uint32_t u = base_of[v];
                 if (u == t || (types[u].max_count > 0 && count[u] >= types[u].max_count) ||
                     !sets[u].admissible(lights[weakest].position))
                     continue;
                 std::vector<TypedLight> trial = lights;
-                trial[weakest].type = u;
+                set_variant(trial[weakest], v);
                 trial[weakest].candidate = -1;
-                views[u].estimate(&trial[weakest].position, 1, 0, ns, trial[weakest].column.data(), nullptr);
+                views[v].estimate(&trial[weakest].position, 1, 0, ns, trial[weakest].column.data(), nullptr);
                 const double e = fit_rated(trial, types, sensors).error;
                 if (e < best_error) {
                     best_error = e;
@@ -411,19 +561,67 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                 const uint32_t t = ls[l].type;
                 const float step = cell[t] / float(1u << std::min<size_t>(first_halving + sweep, 10));
                 RatedGram trial = gram;
+                const size_t budget = ls.size() > 24 ? 20 : 40;
+                const double tilt_max = types[t].max_tilt_deg * kLumRadPerDeg;
+                if (types[t].aim == AimRule::Free && tilt_max > 0) {
+                    // An aim "free" light: its position and aim in one simplex (the two are
+                    // nearly interchangeable for where a spot's beam lands, so moving them in
+                    // turn crawls along that valley). Coordinates: the mount's tangent axes (or
+                    // x, y, z off the mount) and the tilt coordinates (radians), the aim kept
+                    // inside the max_tilt cone.
+                    const bool mounted = sets[t].mounted();
+                    const CandidateSet::MoveFrame frame = sets[t].move_frame(ls[l].position);
+                    const size_t dims = mounted ? size_t(frame.dims) : 3;
+                    const Vec3 origin = ls[l].position;
+                    auto position_at = [&](const std::vector<double>& x) {
+                        if (!mounted) return origin + Vec3{float(x[0]), float(x[1]), float(x[2])};
+                        float u[3] = {0, 0, 0};
+                        for (size_t k = 0; k < dims; ++k) u[k] = float(x[k]);
+                        return sets[t].place(frame, u);
+                    };
+                    Vec3 tilt0{0, 0, 0};
+                    lum_tilt_of(ls[l].aim, up, tilt_e1, tilt_e2, tilt0.x, tilt0.y);
+                    std::vector<double> x0(dims + 2, 0.0), steps(dims + 2, double(step));
+                    x0[dims] = tilt0.x;
+                    x0[dims + 1] = tilt0.y;
+                    steps[dims] = steps[dims + 1] = tilt_max / 4 / double(1u << std::min<size_t>(first_halving + sweep, 10));
+                    auto joint = [&](const std::vector<double>& x) {
+                        const double a = x[dims], b = x[dims + 1];
+                        if (!(a * a + b * b <= tilt_max * tilt_max)) return std::numeric_limits<double>::infinity();
+                        const Vec3 q = position_at(x);
+                        if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !sets[t].admissible(q))
+                            return std::numeric_limits<double>::infinity();
+                        TypedLight probe;
+                        probe.type = t;
+                        probe.aim = lum_tilted_aim(float(a), float(b), up, tilt_e1, tilt_e2, tilt_max);
+                        light_column(probe, q, trial_column.data());
+                        rated_gram_set(trial, ls, l, trial_column, sensors);
+                        return solve_rated(trial, &fit_now.flux).error;
+                    };
+                    const LumSimplex best = lum_simplex(x0, current, steps, 2 * budget, joint);
+                    if (best.value < current) {
+                        ls[l].position = position_at(best.x);
+                        ls[l].aim = lum_tilted_aim(float(best.x[dims]), float(best.x[dims + 1]), up, tilt_e1, tilt_e2, tilt_max);
+                        ls[l].candidate = -1;
+                        light_column(ls[l], ls[l].position, ls[l].column.data());
+                        rated_gram_set(gram, ls, l, ls[l].column, sensors);
+                        fit_now = solve_rated(gram, &fit_now.flux);
+                        current = fit_now.error;
+                    }
+                    continue;
+                }
                 auto objective = [&](Vec3 q) {
                     if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !sets[t].admissible(q))
                         return std::numeric_limits<double>::infinity();
-                    views[t].estimate(&q, 1, 0, ns, trial_column.data(), nullptr);
+                    light_column(ls[l], q, trial_column.data());
                     rated_gram_set(trial, ls, l, trial_column, sensors);
                     return solve_rated(trial, &fit_now.flux).error;
                 };
-                const size_t budget = ls.size() > 24 ? 20 : 40;
                 const solver::LightMove move = solver::simplex_move(sets[t], ls[l].position, current, step, budget, objective);
                 if (move.nm.value < current) {
                     ls[l].position = move.best;
                     ls[l].candidate = -1;
-                    views[t].estimate(&ls[l].position, 1, 0, ns, ls[l].column.data(), nullptr);
+                    light_column(ls[l], ls[l].position, ls[l].column.data());
                     rated_gram_set(gram, ls, l, ls[l].column, sensors);
                     fit_now = solve_rated(gram, &fit_now.flux);
                     current = fit_now.error;
@@ -435,6 +633,61 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
     };
     const double gain = options.min_light_gain;
     double error = polish(lights, 2);
+    // Merge (aim "free" types only): the discrete aims are max_tilt / 2 apart, so the grid may
+    // light one spot's patch with two neighbouring lights of two aims. Each free light and its
+    // nearest neighbour of the same type are tried as one light at their flux-weighted position
+    // and aim (re-polished); the closest pairs first, kept when the error rises by less than
+    // min_light_gain.
+    auto tilt_coords = [&](Vec3 aim) {
+        Vec3 q{0, 0, 0};
+        lum_tilt_of(aim, up, tilt_e1, tilt_e2, q.x, q.y);
+        return q;
+    };
+    for (bool merged = true; merged && lights.size() > 1;) {
+        merged = false;
+        if (options.exact_lights > 0 && lights.size() <= options.exact_lights) break;
+        std::vector<std::pair<float, std::pair<size_t, size_t>>> pairs;
+        for (size_t l = 0; l < lights.size(); ++l) {
+            if (types[lights[l].type].aim != AimRule::Free) continue;
+            size_t nearest = lights.size();
+            for (size_t m = 0; m < lights.size(); ++m)
+                if (m != l && lights[m].type == lights[l].type &&
+                    (nearest == lights.size() ||
+                     length(lights[m].position - lights[l].position) < length(lights[nearest].position - lights[l].position)))
+                    nearest = m;
+            if (nearest < lights.size() && nearest > l)
+                pairs.push_back({length(lights[nearest].position - lights[l].position), {l, nearest}});
+            else if (nearest < l) {
+                bool seen = false;  // the pair (nearest, l) is listed once
+                for (const auto& p : pairs) seen = seen || (p.second.first == nearest && p.second.second == l);
+                if (!seen) pairs.push_back({length(lights[nearest].position - lights[l].position), {nearest, l}});
+            }
+        }
+        std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        const RatedFit now = fit_rated(lights, types, sensors);
+        for (size_t c = 0; c < std::min<size_t>(pairs.size(), 6) && !merged; ++c) {
+            const size_t a = pairs[c].second.first, b = pairs[c].second.second;
+            const uint32_t t = lights[a].type;
+            const double fa = brightest(now.flux[a]), fb = brightest(now.flux[b]);
+            if (!(fa + fb > 0)) continue;
+            const float wa = float(fa / (fa + fb)), wb = 1.0f - wa;
+            std::vector<TypedLight> one = lights;
+            TypedLight& m = one[a];
+            const Vec3 mid = lights[a].position * wa + lights[b].position * wb;
+            m.position = sets[t].admissible(mid) ? mid : (fa >= fb ? lights[a].position : lights[b].position);
+            const Vec3 q = tilt_coords(lights[a].aim) * wa + tilt_coords(lights[b].aim) * wb;
+            m.aim = lum_tilted_aim(q.x, q.y, up, tilt_e1, tilt_e2, types[t].max_tilt_deg * kLumRadPerDeg);
+            m.candidate = -1;
+            light_column(m, m.position, m.column.data());
+            one.erase(one.begin() + std::ptrdiff_t(b));
+            const double e = polish(one, 4);
+            if (e <= error + gain) {
+                lights = std::move(one);
+                error = e;
+                merged = true;
+            }
+        }
+    }
     // Prune: the lights whose removal costs least, re-polished without them.
     for (bool pruned = true; pruned && lights.size() > 1;) {
         pruned = false;
@@ -480,10 +733,11 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         size_t best_j = 0;
         std::vector<size_t> used(nt, 0);
         for (const TypedLight& l : lights) ++used[l.type];
-        for (uint32_t t = 0; t < nt; ++t) {
+        for (uint32_t v = 0; v < nv; ++v) {
+            const uint32_t t = base_of[v];
             if (types[t].max_count > 0 && used[t] >= types[t].max_count) continue;
             for (size_t j = 0; j < sets[t].size(); ++j) {
-                const float* col = matrices[t].column(j);
+                const float* col = matrices[v].column(j);
                 double num = 0, norm = 0;
                 for (size_t i = 0; i < ns; ++i)
                     for (size_t c = 0; c < 3; ++c) {
@@ -493,7 +747,7 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                 const double score = norm > 0 ? num / std::sqrt(norm) : 0.0;
                 if (score > best_score) {
                     best_score = score;
-                    best_type = t;
+                    best_type = v;
                     best_j = j;
                 }
             }
@@ -501,8 +755,8 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         if (!(best_score > 0)) break;
         std::vector<TypedLight> grown = lights;
         TypedLight add;
-        add.position = sets[best_type].positions()[best_j];
-        add.type = best_type;
+        add.position = sets[base_of[best_type]].positions()[best_j];
+        set_variant(add, best_type);
         add.candidate = int64_t(best_j);
         add.column.assign(matrices[best_type].column(best_j), matrices[best_type].column(best_j) + n3);
         grown.push_back(std::move(add));
@@ -597,7 +851,12 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         out.flux = Rgb(float(fit.flux[l][0]), float(fit.flux[l][1]), float(fit.flux[l][2]));
         out.candidate = tl.candidate;
         out.luminaire = lu.name;
-        out.aim = aims[tl.type];
+        out.aim = lu.aim == AimRule::Free ? normalize(tl.aim) : tl.aim;
+        if (lu.aim == AimRule::Free) {
+            const double tilt = std::acos(std::clamp(double(-dot(out.aim, up)), -1.0, 1.0)) / kLumRadPerDeg;
+            if (!(tilt <= lu.max_tilt_deg + 1e-3))
+                throw Error("solve: internal error: a '" + lu.name + "' ends tilted beyond its max_tilt; please report this");
+        }
         out.dimming = std::clamp(brightest(fit.flux[l]) / lu.flux_max, 0.0, 1.0);
         out.watts = lu.watts * out.dimming;
         design.installed_watts += out.watts;
