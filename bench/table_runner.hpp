@@ -194,7 +194,7 @@ inline void run_luminaire_problem(ProblemResult& r, const Scene& scene, Goal& go
                                   std::chrono::steady_clock::time_point t0, std::FILE* log) {
     r.luminaires = true;
     const Vec3 up = scene.up();
-    CandidateOptions placement;
+    CandidateOptions placement = apply_placement(CandidateOptions{}, goal.placement);  // the goal's own, as `ilp solve`
     placement.target_count = r.spec.cells;
     ReachableSensors reach = sample_reachable_sensors(scene, goal, placement);
     if (reach.space.valid()) placement.space = reach.space;  // as `ilp solve` passes it on

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -261,6 +262,35 @@ TEST_CASE("luminaire solver: one fixture type runs the coverage pipeline and rec
         CHECK(best->luminaire == "downlight");
     }
     CHECK(d.error < 0.1);
+}
+
+namespace {
+
+double closest_pair(const std::vector<Light>& lights) {
+    double d = std::numeric_limits<double>::infinity();
+    for (size_t a = 0; a < lights.size(); ++a)
+        for (size_t b = a + 1; b < lights.size(); ++b) d = std::min(d, double(length(lights[a].position - lights[b].position)));
+    return d;
+}
+
+}  // namespace
+
+TEST_CASE("luminaire solver: no two lights of a design closer than the minimum spacing") {
+    const float y = 2.5f - 0.02f;
+    // Two spots of 1100 lm where one type of at most 1000 lm may be used: the unconstrained
+    // optimum puts two fixtures at each true place (a few cm apart at most); the design must
+    // keep them kMinLuminaireSpacing apart.
+    LumProblem p;
+    make_truth(p, {lum_light({1.5f, y, 2.0f}, 1100, 1), lum_light({4.5f, y, 2.0f}, 1100, 1)}, 400);
+    std::vector<Luminaire> rated = {cosine_power_luminaire("spot", 12, 1000, 10)};
+    CandidateOptions co;
+    co.target_count = 2000;
+    const LightDesign d = solve_luminaires(p.scene, p.sensors, rated, co, p.est, SolveOptions{});
+    MESSAGE("spots rated 1000 lm for 1100 lm each: " << d.lights.size() << " lights, error " << d.error
+                                                      << " %, closest pair " << closest_pair(d.lights) << " m");
+    CHECK(d.lights.size() >= 4);
+    CHECK(closest_pair(d.lights) >= double(kMinLuminaireSpacing) * (1 - 1e-4));
+    for (const Light& l : d.lights) CHECK(l.flux.g <= 1000.0f * (1 + 1e-6f));
 }
 
 TEST_CASE("luminaire solver: the library fills W/m^2 over the goal's area") {

@@ -38,6 +38,12 @@ struct Luminaire {
     size_t max_count = 0;          // at most this many lights of this type (0: no limit)
 };
 
+// No two lights of a luminaire design stand closer than this, centre to centre, in scene units
+// (metres for a goal in lx or W/m^2): about the housing of a recessed downlight or spot, so a
+// design never asks for two fixtures in one place. Without it the solver could answer a patch
+// that needs more than one fixture's rated flux with two lights a few centimetres apart.
+inline constexpr float kMinLuminaireSpacing = 0.1f;
+
 // The direction a light of this type points for a scene whose up is `up` (unit): -up, or the
 // fixed vector. Throws ilp::Error for AimRule::Free (it has no single aim: solve_luminaires aims
 // each such light itself).

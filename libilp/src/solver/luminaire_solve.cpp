@@ -549,6 +549,27 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
             cell[t] = std::max({e.x, e.y, e.z}) / 50.0f;
         }
     }
+    // Whether q is closer than kMinLuminaireSpacing to a light of ls other than `self`.
+    auto crowded = [&](const std::vector<TypedLight>& ls, size_t self, Vec3 q) {
+        for (size_t m = 0; m < ls.size(); ++m)
+            if (m != self && length(ls[m].position - q) < kMinLuminaireSpacing) return true;
+        return false;
+    };
+    // Of two lights closer than kMinLuminaireSpacing the dimmer goes (the rest re-fitted), until
+    // no such pair is left.
+    auto space_out = [&](std::vector<TypedLight>& ls) {
+        for (bool removed = true; removed && ls.size() > 1;) {
+            removed = false;
+            for (size_t a = 0; a < ls.size() && !removed; ++a)
+                for (size_t b = a + 1; b < ls.size() && !removed; ++b) {
+                    if (!(length(ls[a].position - ls[b].position) < kMinLuminaireSpacing)) continue;
+                    const RatedFit now = fit_rated(ls, types, sensors);
+                    const size_t dimmer = brightest(now.flux[b]) <= brightest(now.flux[a]) ? b : a;
+                    ls.erase(ls.begin() + std::ptrdiff_t(dimmer));
+                    removed = true;
+                }
+        }
+    };
     auto polish = [&](std::vector<TypedLight>& ls, size_t sweeps, size_t first_halving = 0) {
         RatedGram gram = rated_gram(ls, types, sensors);
         RatedFit fit_now = solve_rated(gram);
@@ -589,7 +610,8 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                         const double a = x[dims], b = x[dims + 1];
                         if (!(a * a + b * b <= tilt_max * tilt_max)) return std::numeric_limits<double>::infinity();
                         const Vec3 q = position_at(x);
-                        if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !sets[t].admissible(q))
+                        if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !sets[t].admissible(q) ||
+                            crowded(ls, l, q))
                             return std::numeric_limits<double>::infinity();
                         TypedLight probe;
                         probe.type = t;
@@ -611,7 +633,8 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                     continue;
                 }
                 auto objective = [&](Vec3 q) {
-                    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !sets[t].admissible(q))
+                    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !sets[t].admissible(q) ||
+                        crowded(ls, l, q))
                         return std::numeric_limits<double>::infinity();
                     light_column(ls[l], q, trial_column.data());
                     rated_gram_set(trial, ls, l, trial_column, sensors);
@@ -632,6 +655,7 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         return current;
     };
     const double gain = options.min_light_gain;
+    space_out(lights);
     double error = polish(lights, 2);
     // Merge (aim "free" types only): the discrete aims are max_tilt / 2 apart, so the grid may
     // light one spot's patch with two neighbouring lights of two aims. Each free light and its
@@ -680,6 +704,7 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
             m.candidate = -1;
             light_column(m, m.position, m.column.data());
             one.erase(one.begin() + std::ptrdiff_t(b));
+            if (crowded(one, a, one[a].position)) continue;
             const double e = polish(one, 4);
             if (e <= error + gain) {
                 lights = std::move(one);
@@ -737,6 +762,7 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
             const uint32_t t = base_of[v];
             if (types[t].max_count > 0 && used[t] >= types[t].max_count) continue;
             for (size_t j = 0; j < sets[t].size(); ++j) {
+                if (crowded(lights, lights.size(), sets[t].positions()[j])) continue;
                 const float* col = matrices[v].column(j);
                 double num = 0, norm = 0;
                 for (size_t i = 0; i < ns; ++i)
@@ -769,6 +795,7 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
     // A last polish with ever finer simplices (each sweep halves the step): positions to a
     // fraction of a millimetre where the goal allows it.
     error = polish(lights, 6, 2);
+    space_out(lights);  // no move or light added above comes closer; this is the guarantee
 
     // Rated fluxes. A light the fit leaves below its flux_min is either held on at flux_min or
     // switched off, whichever leaves the smaller error (the rest re-fitted each time); a light
