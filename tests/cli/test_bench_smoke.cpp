@@ -84,10 +84,10 @@ TEST_CASE("baselines: benchmark goal files name existing scenes and parse") {
                                                         ILP_SHARED_SCENES, s, messages);
     for (const auto& m : messages) MESSAGE(m);
     // The apartment is in the repository: its uniform, multi-colour and ground-truth goals (the
-    // last twice: direct and GI) and its two luminaire goals (once each) are always there.
+    // last twice: direct and GI) and its three luminaire goals (once each) are always there.
     size_t apartment = 0;
     for (const auto& p : problems) apartment += p.scene_key == "apartment";
-    CHECK(apartment == 6);
+    CHECK(apartment == 7);
     for (const auto& p : problems) {
         INFO(p.goal_path);
         CHECK(ilp::Goal::load(p.goal_path).sensor_count > 0);
