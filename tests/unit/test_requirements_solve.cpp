@@ -286,3 +286,17 @@ TEST_CASE("requirements: flux_min switches lights off or holds them, max_count i
     MESSAGE(message);
     CHECK(ilp_test_strings::contains(message, "max_count"));
 }
+
+TEST_CASE("requirements: a luminaire aimed free is refused naming it (the LP search has no aim stage)") {
+    const Scene scene = req_room();
+    Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 200}])", 60);
+    goal.luminaires[0].aim = AimRule::Free;
+    goal.luminaires[0].max_tilt_deg = 30;
+    const SensorSet sensors = sample_sensors(scene, goal);
+    CandidateOptions co;
+    co.target_count = 200;
+    ReqRoomEstimator est;
+    CHECK_THROWS_WITH_AS(
+        solve_requirements(scene, goal, sensors, [&](size_t r) { return req_check_sensors(scene, goal, r); }, co, est),
+        doctest::Contains("luminaire 'downlight': \"aim\": \"free\" is not supported by requirement goals"), Error);
+}
