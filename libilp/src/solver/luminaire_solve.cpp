@@ -6,6 +6,10 @@
 // mounts, with a type swap per light judged on the error. Last, the fluxes are fitted within
 // the rated bounds (0 <= flux <= flux_max; a light below flux_min is held at it or switched off,
 // whichever leaves the smaller error, and the rest re-fitted) and max_count is enforced.
+// A type aimed "free" enters the discrete stages as 13 aim variants (down and two tilted rings),
+// each with its own columns; in the rated stage its lights move position and aim in one simplex
+// within the max_tilt cone, and neighbouring free lights are tried merged. No two lights end
+// closer than kMinLuminaireSpacing (luminaire.hpp). docs/luminaires.md has the numbers.
 #include <algorithm>
 #include <array>
 #include <chrono>
