@@ -20,7 +20,7 @@ namespace ilp {
 enum class AimRule {
     Down,    // along -up of the scene (a downlight)
     Vector,  // a fixed direction (Luminaire::aim_vector)
-    Free     // the solver aims it, within max_tilt of down (not supported by the solver yet)
+    Free     // the solver aims each light, within max_tilt of down (solve_luminaires)
 };
 
 struct Luminaire {
@@ -38,8 +38,15 @@ struct Luminaire {
     size_t max_count = 0;          // at most this many lights of this type (0: no limit)
 };
 
+// No two lights of a luminaire design stand closer than this, centre to centre, in scene units
+// (metres for a goal in lx or W/m^2): about the housing of a recessed downlight or spot, so a
+// design never asks for two fixtures in one place. Without it the solver could answer a patch
+// that needs more than one fixture's rated flux with two lights a few centimetres apart.
+inline constexpr float kMinLuminaireSpacing = 0.1f;
+
 // The direction a light of this type points for a scene whose up is `up` (unit): -up, or the
-// fixed vector. Throws ilp::Error for AimRule::Free (it has no single aim).
+// fixed vector. Throws ilp::Error for AimRule::Free (it has no single aim: solve_luminaires aims
+// each such light itself).
 ILP_API Vec3 luminaire_aim(const Luminaire& luminaire, Vec3 up);
 
 // The per-unit-flux profiles of the luminaires, in order (what RadianceEstimator::set_profiles
