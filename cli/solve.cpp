@@ -93,9 +93,9 @@ static int run_solve(const std::vector<std::string>& args) {
         ("threads", po::value(&threads)->default_value(threads, "0"), "worker threads (0: all cores); results do not depend on it")
         ("gi", po::value(&gi_mode)->default_value("auto"), "interreflection stage: auto (on when --estimator is not given and the scene has materials with albedo), on, off")
         ("gi-estimator", po::value(&gi_args.name)->default_value("pathtrace"), "estimator that evaluates the chosen lights with interreflection")
-        ("gi-samples", po::value(&gi_samples)->default_value(gi_samples, "4096"), "gather paths per sensor for the GI evaluation of the chosen lights")
+        ("gi-samples", po::value(&gi_samples)->default_value(gi_samples, "4096"), "gather paths per sensor for the GI evaluation of the chosen lights (requirements goals: 256 unless given)")
         ("gi-bounces", po::value(&gi_bounces)->default_value(gi_bounces, "2"), "diffuse bounces of the GI evaluation")
-        ("gi-light-paths", po::value(&gi_light_paths)->default_value(gi_light_paths, "4096"), "rays from each chosen light whose hits the sensors connect to (the GI estimator's light-side first bounce; 0: off)")
+        ("gi-light-paths", po::value(&gi_light_paths)->default_value(gi_light_paths, "4096"), "rays from each chosen light whose hits the sensors connect to (the GI estimator's light-side first bounce; 0: off; requirements goals: 1024 unless given)")
         ("gi-refine-samples", po::value(&gi_refine_samples)->default_value(gi_refine_samples, "0"), "refinement moves lights with direct light plus each light's measured indirect part (0), or with a GI estimate at this many paths, corrected to the full evaluation at each round's start")
         ("gi-rounds", po::value(&gi_rounds)->default_value(gi_rounds, shown(gi_rounds.value)), "at most this many GI evaluations (re-fit, refine, trace again) while the GI error improves")
         ("method", po::value(&o.method)->default_value(o.method), "coverage (the paper's method) or a baseline: hld, nnls-threshold, greedy, greedy+refine (greedy, then coverage's refinement); requirements goals: the LP search (default) or lumen-grid")
@@ -198,10 +198,10 @@ static int run_solve(const std::vector<std::string>& args) {
     const bool requirements = goal.kind == GoalKind::Requirements;
     const bool run_gi = o.method == "coverage" && !requirements &&
                         (gi_mode == "on" || (gi_mode == "auto" && !estimator_given && has_albedo));
-    // A requirements goal is designed on the estimator's light; --gi on re-checks its compliance
-    // with interreflection at the same independent sensors (no re-solve).
-    const bool gi_check = requirements && gi_mode == "on";
-    const bool use_gi = run_gi || gi_check;
+    // A requirements goal gets the same default: with interreflection (a GI re-solve of the
+    // direct-light design, judged with the GI estimator) where the scene has albedo.
+    const bool gi_requirements = requirements && (gi_mode == "on" || (gi_mode == "auto" && !estimator_given && has_albedo));
+    const bool use_gi = run_gi || gi_requirements;
     if (gi_mode == "on" && o.method != "coverage" && !requirements)
         throw UsageError("--gi on needs --method coverage (the baselines have no GI stage)");
     if (requirements && o.method != "coverage" && o.method != "lumen-grid")
@@ -212,6 +212,12 @@ static int run_solve(const std::vector<std::string>& args) {
     std::unique_ptr<RadianceEstimator> gi_estimator;
     GiStageReport gi_report;
     std::string gi_options_note = "refine_samples=0";
+    if (gi_requirements) {
+        // A requirements GI re-solve traces its lights at the search sensors and at 4x as many
+        // check sensors each round: 256 paths per sensor unless asked (docs/requirements.md).
+        if ((*vm)["gi-samples"].defaulted()) gi_samples.value = 256;
+        if ((*vm)["gi-light-paths"].defaulted()) gi_light_paths.value = 1024;
+    }
     if (use_gi) {
         gi_args.plugin_paths = est_args.plugin_paths;
         gi_args.options = {"samples=" + std::to_string(gi_samples.value), "bounces=" + std::to_string(gi_bounces.value),
@@ -247,6 +253,7 @@ static int run_solve(const std::vector<std::string>& args) {
                      sensors.size(), goal.luminaires.size(), estimator->info().name.c_str());
         RequirementOptions ro = req_options;
         ro.method = o.method == "lumen-grid" ? "lumen-grid" : "lp";
+        if (gi_requirements) ro.gi_estimator = gi_estimator.get();
         const auto t_solve = std::chrono::steady_clock::now();
         rd = solve_requirements(scene, goal, sensors, sampler, copts, *estimator, ro, copt, progress);
         d = rd.design;
@@ -310,16 +317,6 @@ static int run_solve(const std::vector<std::string>& args) {
             if (t.stage == "total") t.seconds += gi_report.seconds;
         std::stable_partition(d.timings.begin(), d.timings.end(), [](const StageTiming& t) { return t.stage != "total"; });
     }
-    ComplianceReport gi_compliance;
-    if (gi_check) {
-        const auto t_gi = std::chrono::steady_clock::now();
-        gi_compliance = check_compliance(goal, check_sensors,
-                                         sensor_irradiance(check_sensors, d.lights, *gi_estimator, goal.luminaires));
-        const double gi_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_gi).count();
-        for (StageTiming& t : d.timings)
-            if (t.stage == "total") t.seconds += gi_s;
-        d.timings.insert(d.timings.end() - 1, {"gi check", gi_s});
-    }
     RadianceEstimator& evaluator = use_gi ? *gi_estimator : *estimator;
     record_reachability(d, reach);
     record_options(d, scene_args, goal_args, est_args, cand_args, copts, keep_unreachable(cand_args, goal));
@@ -365,13 +362,24 @@ static int run_solve(const std::vector<std::string>& args) {
         if (o.method != "lumen-grid")
             std::snprintf(relaxation, sizeof relaxation, "LP over all %zu candidates: %.1f", d.candidate_count,
                           rd.relaxation_power);
-        std::printf("\n%zu lights, %s %.1f %s (%s), %s at %zu independent sensors (%zu round(s)); %s\n",
+        const bool gi_light = rd.gi || (estimator->info().capabilities & ILP_CAP_GLOBAL_ILLUMINATION) != 0;
+        std::string light_text = gi_light ? "illuminance with interreflection" : "direct light only (no interreflection)";
+        if (rd.gi)
+            light_text += " (GI: " + gi_args.name + ", " + std::to_string(gi_samples.value) + " paths per sensor, " +
+                          std::to_string(gi_bounces.value) + " bounces)";
+        else if (!gi_light)
+            light_text += has_albedo ? ": the built room is brighter (--gi on designs with interreflection)"
+                                     : ": the scene has no material albedo";
+        std::printf("\n%zu lights, %s %.1f %s (%s), %s at %zu independent sensors (%zu round(s)%s); %s\n",
                     d.lights.size(), goal.luminaires.empty() ? "total flux" : "installed", rd.power,
                     goal.luminaires.empty() ? d.flux_unit.c_str() : "W", relaxation,
                     c.compliant ? "compliant" : "NOT compliant", c.sensors, rd.rounds,
-                    (estimator->info().capabilities & ILP_CAP_GLOBAL_ILLUMINATION) != 0
-                        ? "illuminance with interreflection"
-                        : "direct light only (no interreflection): the built room is brighter");
+                    rd.gi && o.method != "lumen-grid" ? (" + " + std::to_string(rd.gi_rounds) + " GI").c_str() : "",
+                    light_text.c_str());
+        if (rd.gi && o.method != "lumen-grid")
+            std::printf("the direct-light design before the GI re-solve: %zu lights, %.1f %s, %s on direct light\n",
+                        rd.direct_lights, rd.direct_power, goal.luminaires.empty() ? d.flux_unit.c_str() : "W",
+                        rd.direct_check.compliant ? "compliant" : "NOT compliant");
         auto table = [](const ComplianceReport& cr) {
         std::printf("  %-16s %9s %9s %9s %7s %7s %9s %9s  %s\n", "region", "Em req", "Em", "Emin", "U0 req", "U0",
                     "max req", "max", "result");
@@ -388,12 +396,6 @@ static int run_solve(const std::vector<std::string>& args) {
         };
         table(c);
         for (const std::string& n : rd.notes) std::printf("  %s\n", n.c_str());
-        if (gi_check) {
-            std::printf("\nwith interreflection (%s, %zu paths per sensor, %zu bounces), the same %zu sensors: %s\n",
-                        gi_args.name.c_str(), gi_samples.value, gi_bounces.value, gi_compliance.sensors,
-                        gi_compliance.compliant ? "compliant" : "NOT compliant");
-            table(gi_compliance);
-        }
     } else {
         const bool gi_estimator_used =
             (estimator->info().capabilities & ILP_CAP_GLOBAL_ILLUMINATION) != 0;

@@ -44,12 +44,15 @@ std::string req_temp_dir() {
 TEST_CASE("cli: a requirements brief is met with watts per light, and render reports its compliance") {
     const std::string dir = req_temp_dir();
     const std::string scene = req_demo("apartment.obj"), goal = req_demo("apartment-requirements.json");
-    REQUIRE(req_run("solve --scene " + scene + " --goal " + goal + " --sensors 240 --candidates 4000 --out " + dir +
+    REQUIRE(req_run("solve --scene " + scene + " --goal " + goal + " --sensors 240 --candidates 4000 --gi off --out " + dir +
                         "/result.json",
                     dir + "/solve.log") == 0);
     const std::string log = req_text(dir + "/solve.log");
     MESSAGE(log.substr(log.find("lights, installed") == std::string::npos ? 0 : log.find("lights, installed") - 4, 400));
     CHECK(log.find("compliant at 960 independent sensors") != std::string::npos);
+    // --gi off: designed and judged on direct light, and the summary says so.
+    CHECK(log.find("direct light only (no interreflection)") != std::string::npos);
+    CHECK(log.find("GI re-solve") == std::string::npos);
     const auto d = nlohmann::json::parse(req_text(dir + "/result.json"));
     CHECK(d["method"] == "requirements-lp");
     double watts = 0;
@@ -60,7 +63,7 @@ TEST_CASE("cli: a requirements brief is met with watts per light, and render rep
     CHECK(watts == doctest::Approx(d["installed_watts"].get<double>()).epsilon(1e-6));
     CHECK(watts > 0);
     // The design evaluated against the goal by `ilp render`: every region's numbers and verdict.
-    REQUIRE(req_run("render --scene " + scene + " --goal " + goal + " --design " + dir + "/result.json --size 48x36 --out " +
+    REQUIRE(req_run("render --scene " + scene + " --goal " + goal + " --design " + dir + "/result.json --size 48x36 --plan-width 300 --out " +
                         dir + "/render",
                     dir + "/render.log") == 0);
     const auto r = nlohmann::json::parse(req_text(dir + "/render/report.json"));
@@ -77,6 +80,15 @@ TEST_CASE("cli: a requirements brief is met with watts per light, and render rep
             CHECK(g["maintained"].get<double>() >= g["required"]["maintained"].get<double>() * (1 - 1e-6));
     }
     CHECK(req_text(dir + "/render/report.txt").find("Requirements (maintenance factor 0.80") != std::string::npos);
+    // An isolux plan per region, named in both reports.
+    for (const auto& g : r["regions"]) {
+        REQUIRE(g.contains("isolux_plan"));
+        const std::string png = dir + "/render/" + g["isolux_plan"].get<std::string>();
+        CHECK(fs::exists(png));
+        CHECK(fs::file_size(png) > 1000);
+    }
+    CHECK(fs::exists(dir + "/render/isolux_2_kitchen.png"));
+    CHECK(req_text(dir + "/render/report.txt").find("isolux plan of kitchen: isolux_2_kitchen.png") != std::string::npos);
     fs::remove_all(dir);
 }
 
@@ -99,5 +111,32 @@ TEST_CASE("cli: an infeasible requirements brief is refused naming the region, n
     CHECK(log.find("short") != std::string::npos);
     CHECK(log.find("region 'living area'") == std::string::npos);
     CHECK(!fs::exists(dir + "/result.json"));
+    fs::remove_all(dir);
+}
+
+TEST_CASE("cli: with the scene's albedo the requirements design is re-solved with interreflection") {
+    // The demo has MTL albedo: --gi auto runs the GI re-solve (a few paths per sensor here).
+    const std::string dir = req_temp_dir();
+    const std::string scene = req_demo("apartment.obj"), goal = req_demo("apartment-requirements.json");
+    REQUIRE(req_run("solve --scene " + scene + " --goal " + goal +
+                        " --sensors 80 --candidates 800 --gi-samples 16 --gi-light-paths 0 --out " + dir + "/result.json",
+                    dir + "/solve.log") == 0);
+    const std::string log = req_text(dir + "/solve.log");
+    MESSAGE(log.substr(0, std::min<size_t>(log.size(), 1600)));
+    CHECK(log.find("illuminance with interreflection (GI: pathtrace, 16 paths per sensor") != std::string::npos);
+    CHECK(log.find("gi round 1: ") != std::string::npos);
+    // The GI design's watts against the direct design it started from.
+    const size_t at = log.find("lights, installed ");
+    const size_t before = log.find("the direct-light design before the GI re-solve: ");
+    REQUIRE(at != std::string::npos);
+    REQUIRE(before != std::string::npos);
+    const double gi_w = std::stod(log.substr(at + std::string("lights, installed ").size()));
+    const std::string tail = log.substr(before);
+    const double direct_w = std::stod(tail.substr(tail.find("lights, ") + 8));
+    MESSAGE("GI " << gi_w << " W, direct " << direct_w << " W");
+    CHECK(gi_w < direct_w);
+    CHECK(gi_w > 0.5 * direct_w);
+    const auto d = nlohmann::json::parse(req_text(dir + "/result.json"));
+    CHECK(d["installed_watts"].get<double>() == doctest::Approx(gi_w).epsilon(1e-3));
     fs::remove_all(dir);
 }

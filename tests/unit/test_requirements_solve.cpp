@@ -13,6 +13,7 @@
 #include "ilp/goal.hpp"
 #include "ilp/luminaire.hpp"
 #include "ilp/plugin_abi.h"
+#include "ilp/report.hpp"
 #include "ilp/requirements.hpp"
 #include "ilp/scene.hpp"
 #include "ilp/sensor.hpp"
@@ -285,4 +286,80 @@ TEST_CASE("requirements: flux_min switches lights off or holds them, max_count i
     }
     MESSAGE(message);
     CHECK(ilp_test_strings::contains(message, "max_count"));
+}
+
+namespace {
+
+// The box room's exact direct light plus its interreflection as an integrating sphere: a closed
+// room of area A whose surfaces all reflect rho diffusely adds Phi rho / (A (1 - rho)) lx
+// everywhere (the split-flux formula), for a light whose whole flux lands inside it.
+class ReqSphereGiEstimator : public ilp_test::BoxRoomProfiledEstimator {
+public:
+    static constexpr double kArea = 2 * (6 * 4 + 6 * 2.5 + 4 * 2.5), kRho = 0.5;
+    ReqSphereGiEstimator() {
+        info_gi_.name = "box-room-sphere-gi";
+        info_gi_.capabilities = ILP_CAP_EMISSION_PROFILES | ILP_CAP_GLOBAL_ILLUMINATION;
+    }
+    const EstimatorInfo& info() const override { return info_gi_; }
+    void estimate_emission(const Vec3* lights, const LightEmission* emission, size_t light_count, size_t b, size_t e,
+                           float* out, float* err) override {
+        BoxRoomProfiledEstimator::estimate_emission(lights, emission, light_count, b, e, out, err);
+        const float add = float(kRho / (kArea * (1 - kRho)));
+        for (size_t k = 0; k < light_count * (e - b) * 3; ++k) out[k] += add;
+    }
+
+private:
+    EstimatorInfo info_gi_;
+};
+
+}  // namespace
+
+TEST_CASE("requirements: with a GI estimator the design is re-solved on interreflected light, with fewer watts") {
+    const Scene scene = req_room();
+    const Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 300, "uniformity": 0.4}])", 150);
+    const SensorSet sensors = sample_sensors(scene, goal);
+    CandidateOptions co;
+    co.target_count = 600;
+    ReqRoomEstimator est;
+    ReqSphereGiEstimator gi;
+    gi.set_profiles(luminaire_profiles(goal.luminaires));
+    auto sampler = [&](size_t round) { return req_check_sensors(scene, goal, round); };
+    const RequirementDesign direct = solve_requirements(scene, goal, sensors, sampler, co, est);
+    RequirementOptions with_gi;
+    with_gi.gi_estimator = &gi;
+    const RequirementDesign d = solve_requirements(scene, goal, sensors, sampler, co, est, with_gi);
+    MESSAGE("direct " << direct.design.lights.size() << " lights " << direct.power << " W; GI "
+                      << d.design.lights.size() << " lights " << d.power << " W, " << d.gi_rounds
+                      << " GI round(s), check Em " << d.check.regions[0].maintained << " U0 " << d.check.regions[0].uniformity);
+    REQUIRE(d.gi);
+    CHECK(!direct.gi);
+    // The direct stage is the direct solve's design.
+    CHECK(d.direct_power == doctest::Approx(direct.power));
+    CHECK(d.direct_lights == direct.design.lights.size());
+    // Compliant under the GI estimator at independent (4x, fresh) sensors.
+    CHECK(d.check.compliant);
+    CHECK(d.check.sensors == 4 * sensors.size());
+    CHECK(d.check.regions[0].maintained >= 300 * (1 - 1e-6));
+    // Interreflection adds rho / (A (1 - rho)) = 1/98 lx per lm everywhere: fewer watts are needed.
+    CHECK(d.power < 0.9 * direct.power);
+    CHECK(d.design.installed_watts == doctest::Approx(d.power));
+    CHECK(d.design.lights.size() <= direct.design.lights.size());
+    // The LP leans on the interreflected light: on direct light alone the GI design is short of Em.
+    const SensorSet check = req_check_sensors(scene, goal, 9);
+    const ComplianceReport on_direct = check_compliance(goal, check, sensor_irradiance(check, d.design.lights, est, goal.luminaires));
+    const ComplianceReport on_gi = check_compliance(goal, check, sensor_irradiance(check, d.design.lights, gi, goal.luminaires));
+    CHECK(on_direct.regions[0].maintained < 300);
+    CHECK(on_gi.regions[0].maintained >= 300 * 0.99);
+    // The lower bound on power: a mean of 375 lx needs 375 * 24 m^2 lm reaching the floor directly
+    // plus 24 m^2 * Phi / 98 from the sphere, i.e. Phi >= 9000 / (eta + 24 / 98) for a direct share
+    // eta <= 1 of the flux reaching the floor: at 100 lm/W at least 9000 / 1.245 / 100 W.
+    CHECK(d.power >= 9000.0 / (1.0 + 24.0 / 98.0) / 100.0);
+    // The lumen grid judged on the same GI estimator complies, with at least the LP's watts.
+    RequirementOptions grid = with_gi;
+    grid.method = "lumen-grid";
+    const RequirementDesign g = solve_requirements(scene, goal, sensors, sampler, co, est, grid);
+    MESSAGE("GI lumen grid: " << g.design.lights.size() << " lights, " << g.power << " W, compliant " << g.check.compliant);
+    CHECK(g.gi);
+    CHECK(g.check.compliant);
+    CHECK(g.power >= d.power);
 }

@@ -53,6 +53,9 @@ struct IlluminanceReport {
     // Requirements goals: each region's requirement checked at these sensors (requirements.hpp).
     bool has_compliance = false;
     ComplianceReport compliance;
+    // Requirements goals with plan views: per region (Goal::regions order) the file name of its
+    // isolux plan in the output folder (empty: none).
+    std::vector<std::string> isolux_plans;
 };
 
 // Irradiance of the design's lights at the sensors, in the goal's unit (replaces the

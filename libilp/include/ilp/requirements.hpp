@@ -52,6 +52,12 @@ struct RequirementOptions {
     double count_tolerance = 0.02;
     size_t compliance_rounds = 6;    // at most this many re-solves with tightened requirements
     double tighten_margin = 0.02;    // each re-solve asks this much more than the shortfall seen
+    // Interreflection (null: none). With the LP search: after the direct-light design, its lights
+    // are traced with this estimator, their fluxes re-solved by the LP (lights dropped by the same
+    // elimination) on those columns, and compliance is judged with it at fresh check sensors
+    // (tightened and re-solved where it fails, at most compliance_rounds more times). With the
+    // lumen grid: its utilisation and checks use it. The caller owns it.
+    RadianceEstimator* gi_estimator = nullptr;
 };
 
 struct RequirementDesign {
@@ -62,6 +68,13 @@ struct RequirementDesign {
     double power = 0;                // the design's: installed W with luminaires, else sum of flux
     size_t rounds = 0;               // solves (1 + the tightening rounds used)
     std::vector<std::string> notes;  // what the search did, for the summary
+    // With options.gi_estimator: `check`, `search` and `power` are the interreflected design's;
+    // the direct-light design it started from is summarised here.
+    bool gi = false;
+    size_t gi_rounds = 0;            // GI re-solves (LP search)
+    ComplianceReport direct_check;   // the direct-light design at its (direct) check sensors
+    double direct_power = 0;
+    size_t direct_lights = 0;
 };
 
 // The check sensors of a round (0, 1, ...): an independent, denser set each time (another seed,

@@ -15,6 +15,7 @@
 #include "ilp/gltf.hpp"
 #include "ilp/output.hpp"
 #include "ilp/scene.hpp"
+#include "output/isolux_plan.hpp"
 #include "output/staged_folder.hpp"
 #include "core/number_text.hpp"
 
@@ -121,6 +122,13 @@ DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, c
         white = exposure_white(lit);
     }
 
+    // Requirements goals: an isolux plan per region (named in the report, drawn below).
+    const bool isolux = o.plan && goal.kind == GoalKind::Requirements;
+    if (isolux) {
+        out.report.isolux_plans.assign(goal.regions.size(), std::string());
+        for (size_t r = 0; r < goal.regions.size(); ++r)
+            if (goal.regions[r].requirement) out.report.isolux_plans[r] = output_detail::isolux_file_name(goal, r);
+    }
     if (o.report) {
         write_file_atomic(path("report.txt"), report_to_text(out.report), o.protected_inputs);
         wrote(path("report.txt"));
@@ -199,6 +207,20 @@ DesignOutputs write_design_outputs(const std::string& dir, const Scene& scene, c
                           o.protected_inputs);
                 wrote(path("plan_reachable.png"));
             }
+        }
+    }
+
+    if (isolux) {
+        for (size_t r = 0; r < goal.regions.size(); ++r) {
+            if (out.report.isolux_plans[r].empty()) continue;
+            o.progress.check();
+            const RegionCompliance* c = out.report.has_compliance && r < out.report.compliance.regions.size()
+                                            ? &out.report.compliance.regions[r]
+                                            : nullptr;
+            const output_detail::IsoluxPlan plan = output_detail::isolux_plan(
+                scene, goal, r, sensors, design.lights, pictures, c, 96, std::min(o.plan_width, 1600));
+            write_png(path(out.report.isolux_plans[r]), plan.image, o.protected_inputs);
+            wrote(path(out.report.isolux_plans[r]));
         }
     }
 

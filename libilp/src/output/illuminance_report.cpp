@@ -186,6 +186,8 @@ std::string report_to_text(const IlluminanceReport& r) {
             if (!g.compliant) out += "  " + g.name + ": " + g.failure + "\n";
         out += "Em = maintenance factor x mean (new installation); Emin, U0 = Emin / mean and max are the new\n"
                "installation's; a dark region keeps every sensor at or below the dark level\n";
+        for (size_t k = 0; k < r.isolux_plans.size() && k < c.regions.size(); ++k)
+            if (!r.isolux_plans[k].empty()) out += "isolux plan of " + c.regions[k].name + ": " + r.isolux_plans[k] + "\n";
     }
     if (!r.schedule.empty()) {
         size_t lw = 9;
@@ -248,8 +250,8 @@ std::string report_to_json(const IlluminanceReport& r) {
         else e["bound_percent"] = nullptr;
         e["unreachable_percent"] = g.unreachable_percent;
         if (r.has_compliance)
-            for (const RegionCompliance& c : r.compliance.regions)
-                if (c.name == g.name) {
+            for (size_t ci = 0; ci < r.compliance.regions.size(); ++ci)
+                if (const RegionCompliance& c = r.compliance.regions[ci]; c.name == g.name) {
                     nlohmann::ordered_json q;
                     if (c.required.dark) {
                         q["dark"] = true;
@@ -265,6 +267,7 @@ std::string report_to_json(const IlluminanceReport& r) {
                     e["maintained"] = c.maintained;
                     e["compliant"] = c.compliant;
                     if (!c.compliant) e["failure"] = c.failure;
+                    if (ci < r.isolux_plans.size() && !r.isolux_plans[ci].empty()) e["isolux_plan"] = r.isolux_plans[ci];
                 }
         regions.push_back(e);
     }

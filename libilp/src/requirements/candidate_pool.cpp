@@ -105,25 +105,57 @@ std::vector<Rgb> pool_illuminance(const CandidatePool& pool, const std::vector<P
     return out;
 }
 
+std::vector<float> light_columns(const CandidatePool& pool, const std::vector<size_t>& lights, const SensorSet& sensors,
+                                 RadianceEstimator& estimator) {
+    const size_t ns = sensors.size();
+    estimator.set_sensors(points_of(sensors));
+    std::vector<float> out(lights.size() * ns, 0.0f);
+    // Batches of lights in one estimate call: an estimator that traces paths per sensor (the
+    // path tracer) shares them between the lights of a call.
+    constexpr size_t kBatch = 64;
+    std::vector<float> block;
+    std::vector<Vec3> pos;
+    std::vector<LightEmission> em;
+    for (size_t b = 0; b < lights.size(); b += kBatch) {
+        const size_t n = std::min(kBatch, lights.size() - b);
+        pos.clear();
+        em.clear();
+        bool profiled = false;
+        for (size_t k = 0; k < n; ++k) {
+            const LightKind& kind = pool.kinds[pool.kind[lights[b + k]]];
+            pos.push_back(pool.position[lights[b + k]]);
+            if (kind.luminaire >= 0) {
+                profiled = true;
+                em.push_back(aimed_emission(uint32_t(kind.luminaire), kind.aim));
+            } else {
+                em.push_back(LightEmission{});
+            }
+        }
+        block.assign(n * 3 * ns, 0.0f);
+        if (ns > 0) {
+            if (profiled) estimator.estimate_emission(pos.data(), em.data(), n, 0, ns, block.data(), nullptr);
+            else estimator.estimate(pos.data(), n, 0, ns, block.data(), nullptr);
+        }
+        for (size_t k = 0; k < n; ++k)
+            for (size_t i = 0; i < ns; ++i) {
+                const float* c = &block[(k * ns + i) * 3];
+                out[(b + k) * ns + i] = (c[0] + c[1] + c[2]) / 3.0f;
+            }
+    }
+    return out;
+}
+
 std::vector<Rgb> check_illuminance(const CandidatePool& pool, const std::vector<PlacedLight>& lights,
                                    const SensorSet& sensors, RadianceEstimator& estimator) {
     const size_t ns = sensors.size();
-    estimator.set_sensors(points_of(sensors));
-    std::vector<double> e(3 * ns, 0.0);
-    std::vector<float> col(3 * ns);
-    for (const PlacedLight& l : lights) {
-        const LightKind& k = pool.kinds[pool.kind[l.index]];
-        const Vec3 p = pool.position[l.index];
-        if (k.luminaire < 0) {
-            estimator.estimate(&p, 1, 0, ns, col.data(), nullptr);
-        } else {
-            const LightEmission em = aimed_emission(uint32_t(k.luminaire), k.aim);
-            estimator.estimate_emission(&p, &em, 1, 0, ns, col.data(), nullptr);
-        }
-        for (size_t i = 0; i < 3 * ns; ++i) e[i] += l.flux * double(col[i]);
-    }
+    std::vector<size_t> index;
+    for (const PlacedLight& l : lights) index.push_back(l.index);
+    const std::vector<float> cols = light_columns(pool, index, sensors, estimator);
+    std::vector<double> e(ns, 0.0);
+    for (size_t k = 0; k < lights.size(); ++k)
+        for (size_t i = 0; i < ns; ++i) e[i] += lights[k].flux * double(cols[k * ns + i]);
     std::vector<Rgb> out(ns);
-    for (size_t i = 0; i < ns; ++i) out[i] = Rgb(float(e[3 * i]), float(e[3 * i + 1]), float(e[3 * i + 2]));
+    for (size_t i = 0; i < ns; ++i) out[i] = Rgb(float(e[i]));
     return out;
 }
 

@@ -3,7 +3,7 @@
 // each grid point snapped to the nearest admissible position of the goal's first luminaire type,
 // every light at full output. N comes from the lumen method, N = Em * A / (Phi * UF * MF), with
 // the utilisation measured: Phi * UF / A is the region's mean illuminance per light of a first
-// 2 x 2 grid, through the estimator. A region still failing at the check sensors gets a grid of
+// 2 x 2 grid, through the estimator (the GI estimator's, interreflection included, when given). A region still failing at the check sensors gets a grid of
 // ceil(1.15 N) (at least N + 1) and all are evaluated again, until every region complies.
 #include <algorithm>
 #include <cmath>
@@ -114,7 +114,7 @@ std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool,
         const std::vector<size_t> trial = grid_over(foot[r], 4, choices[r], pool, eu, ev);
         std::vector<PlacedLight> t;
         for (size_t j : trial) t.push_back({j, kind.flux_max});
-        const std::vector<Rgb> e = pool_illuminance(pool, t);
+        const std::vector<Rgb> e = check_illuminance(pool, t, sensors, estimator);
         double sum = 0;
         size_t n = 0;
         for (size_t i = 0; i < sensors.size(); ++i)

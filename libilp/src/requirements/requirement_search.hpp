@@ -72,10 +72,44 @@ std::vector<RegionLimits> region_limits(const Goal& goal, const SensorSet& senso
 // Illuminance (grey, lx) of placed lights at the pool's sensors, and at another sensor set
 // through the estimator (the profiles must be set: build_pool sets them).
 std::vector<Rgb> pool_illuminance(const CandidatePool& pool, const std::vector<PlacedLight>& lights);
+// Scalar lux per unit flux of pool lights `lights` at `sensors` through the estimator:
+// [k * sensors.size() + i] (batched calls: a path tracer shares its paths between lights).
+std::vector<float> light_columns(const CandidatePool& pool, const std::vector<size_t>& lights, const SensorSet& sensors,
+                                 RadianceEstimator& estimator);
 std::vector<Rgb> check_illuminance(const CandidatePool& pool, const std::vector<PlacedLight>& lights,
                                    const SensorSet& sensors, RadianceEstimator& estimator);
 LightDesign pool_design(const Goal& goal, const CandidatePool& pool, const std::vector<PlacedLight>& lights);
 double pool_power(const CandidatePool& pool, const std::vector<PlacedLight>& lights);  // W, or flux
+
+// Steps 2 and 3 of the solve: a least-power set of lights from the pool, or infeasible.
+struct SearchResult {
+    bool feasible = false;
+    bool relaxation_feasible = false;  // false: no design on these candidates meets the requirements
+    double relaxation = 0, power = 0;
+    std::vector<size_t> lights;
+    std::vector<double> flux;
+    std::vector<std::string> notes;
+};
+SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& limits, const RequirementOptions& options,
+                    const std::vector<size_t>& max_count);
+
+// After a failed check: the failing regions' requirements tightened, and the check sensors that
+// broke a U0 or max (the worst 32 per region) appended to `search_sensors` as bound rows
+// (weight 0). Returns how many were appended.
+size_t tighten_after_check(const Goal& goal, const SensorSet& check, const std::vector<Rgb>& at_check,
+                           const ComplianceReport& report, double margin, std::vector<Tightening>& tight,
+                           SensorSet& search_sensors);
+
+// The interreflection stage of a requirements solve (gi_requirements.cpp): the lights of the
+// direct-light design `chosen` traced with the GI estimator at the search sensors, their fluxes
+// re-solved by the flux LP (and lights dropped by the same elimination) on those columns, and
+// compliance judged with the GI estimator at fresh check sensors (rounds first_round, ...),
+// tightened and re-solved where it fails. Fills out's design-side fields (check, search,
+// power, gi_rounds, notes) and returns the lights (indices into `pool`).
+std::vector<PlacedLight> gi_resolve(const Goal& goal, const CandidatePool& pool, const std::vector<PlacedLight>& chosen,
+                                    const SensorSet& sensors, const SensorSet& search_sensors,
+                                    const CheckSampler& check_sampler, size_t first_round, RadianceEstimator& gi,
+                                    const RequirementOptions& options, RequirementDesign& out, CandidatePool& gi_pool);
 
 // The lumen-method baseline: per lit region a regular grid on the first kind's candidates, every
 // light at full output, N from the lumen method with the utilisation measured at the sensors,

@@ -139,16 +139,6 @@ std::string why_infeasible(const Goal& goal, const CandidatePool& pool, const st
     return out;
 }
 
-// Steps 2 and 3: a least-power set of lights from the pool, or infeasible.
-struct SearchResult {
-    bool feasible = false;
-    bool relaxation_feasible = false;  // false: no design on these candidates meets the requirements
-    double relaxation = 0, power = 0;
-    std::vector<size_t> lights;
-    std::vector<double> flux;
-    std::vector<std::string> notes;
-};
-
 SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& limits, const RequirementOptions& options,
                     const std::vector<size_t>& max_count) {
     SearchResult out;
@@ -316,6 +306,42 @@ SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& 
     return out;
 }
 
+size_t tighten_after_check(const Goal& goal, const SensorSet& check, const std::vector<Rgb>& at_check,
+                           const ComplianceReport& report, double m, std::vector<Tightening>& tight,
+                           SensorSet& search_sensors) {
+    // Tighten: a short mean by its shortfall (plus the margin); U0 by its shortfall (at most
+    // 0.1) plus the margin, and max by the margin; and the check sensors that broke U0 or max
+    // (the worst 32 per region) join the search as bound rows only.
+    size_t added = 0;
+    for (size_t r = 0; r < report.regions.size(); ++r) {
+        const RegionCompliance& c = report.regions[r];
+        if (c.compliant || !goal.regions[r].requirement || c.sensors == 0) continue;
+        const Requirement& q = c.required;
+        if (!q.dark && c.maintained > 0 && c.maintained < q.maintained) tight[r].mean *= q.maintained / c.maintained * (1 + m);
+        const double hi = q.dark ? goal.dark_level : (q.max ? *q.max : std::numeric_limits<double>::infinity());
+        const double lo = q.dark ? 0.0 : q.uniformity * c.mean;
+        std::vector<std::pair<double, size_t>> bad;  // (how far out, sensor)
+        for (size_t i = 0; i < check.size(); ++i) {
+            if (check[i].region != r) continue;
+            const double e = (double(at_check[i].r) + at_check[i].g + at_check[i].b) / 3.0;
+            if (e < lo) bad.emplace_back((lo - e) / std::max(lo, 1e-12), i);
+            else if (e > hi) bad.emplace_back((e - hi) / hi, i);
+        }
+        std::sort(bad.begin(), bad.end(), [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+        for (size_t k = 0; k < std::min<size_t>(32, bad.size()); ++k) {
+            Sensor extra = check[bad[k].second];
+            extra.weight = 0;  // a bound row, not a sample of the mean
+            search_sensors.push_back(extra);
+            ++added;
+        }
+        if (q.uniformity > 0 && c.uniformity < q.uniformity)
+            tight[r].uniformity += std::min(q.uniformity - c.uniformity, 0.1) + m * q.uniformity;
+        if (!q.dark && q.max && c.max > *q.max) tight[r].max *= 1 - m;
+        if (q.dark && c.max > goal.dark_level) tight[r].max *= 1 - m;
+    }
+    return added;
+}
+
 }  // namespace requirements_detail
 
 RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const SensorSet& sensors,
@@ -330,6 +356,7 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
     if (!check_sampler) throw Error("solve_requirements: no check sensor sampler");
     if (!(options.count_tolerance >= 0)) throw Error("solve_requirements: count_tolerance must be >= 0");
     CandidatePool pool = build_pool(scene, goal, sensors, placement, estimator, contribution, progress);
+    if (options.gi_estimator && !goal.luminaires.empty()) options.gi_estimator->set_profiles(luminaire_profiles(goal.luminaires));
     double pool_s = std::chrono::duration<double>(Clock::now() - t0).count();
     std::vector<size_t> max_count;
     for (const LightKind& k : pool.kinds) max_count.push_back(k.max_count);
@@ -344,11 +371,14 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
     if (options.method == "lumen-grid") {
         const SensorSet check = check_sampler(0);
         if (check.empty()) throw Error("solve_requirements: the check sensor set is empty");
-        best = lumen_grid(goal, pool, sensors, check, estimator, rounds, out.notes, out.rounds);
+        // With a GI estimator the grid's utilisation and its checks are interreflected light.
+        RadianceEstimator& judge = options.gi_estimator ? *options.gi_estimator : estimator;
+        best = lumen_grid(goal, pool, sensors, check, judge, rounds, out.notes, out.rounds);
         have = true;
+        out.gi = options.gi_estimator != nullptr;
         check_count = check.size();
         out.search = check_compliance(goal, sensors, pool_illuminance(pool, best));
-        out.check = check_compliance(goal, check, check_illuminance(pool, best, check, estimator));
+        out.check = check_compliance(goal, check, check_illuminance(pool, best, check, judge));
     } else if (options.method != "lp") {
         throw Error("solve_requirements: unknown method '" + options.method + "' (expected lp or lumen-grid)");
     }
@@ -381,37 +411,7 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
         out.search = check_compliance(goal, sensors, at_search);
         out.check = check_compliance(goal, check, at_check);
         if (out.check.compliant || round + 1 == rounds) break;
-        // Tighten: a short mean by its shortfall (plus the margin); U0 by its shortfall (at most
-        // 0.1) plus the margin, and max by the margin; and the check sensors that broke U0 or max
-        // (the worst 32 per region) join the search as bound rows only.
-        const double m = options.tighten_margin;
-        size_t added = 0;
-        for (size_t r = 0; r < out.check.regions.size(); ++r) {
-            const RegionCompliance& c = out.check.regions[r];
-            if (c.compliant || !goal.regions[r].requirement || c.sensors == 0) continue;
-            const Requirement& q = c.required;
-            if (!q.dark && c.maintained > 0 && c.maintained < q.maintained) tight[r].mean *= q.maintained / c.maintained * (1 + m);
-            const double hi = q.dark ? goal.dark_level : (q.max ? *q.max : std::numeric_limits<double>::infinity());
-            const double lo = q.dark ? 0.0 : q.uniformity * c.mean;
-            std::vector<std::pair<double, size_t>> bad;  // (how far out, sensor)
-            for (size_t i = 0; i < check.size(); ++i) {
-                if (check[i].region != r) continue;
-                const double e = (double(at_check[i].r) + at_check[i].g + at_check[i].b) / 3.0;
-                if (e < lo) bad.emplace_back((lo - e) / std::max(lo, 1e-12), i);
-                else if (e > hi) bad.emplace_back((e - hi) / hi, i);
-            }
-            std::sort(bad.begin(), bad.end(), [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
-            for (size_t k = 0; k < std::min<size_t>(32, bad.size()); ++k) {
-                Sensor extra = check[bad[k].second];
-                extra.weight = 0;  // a bound row, not a sample of the mean
-                search_sensors.push_back(extra);
-                ++added;
-            }
-            if (q.uniformity > 0 && c.uniformity < q.uniformity)
-                tight[r].uniformity += std::min(q.uniformity - c.uniformity, 0.1) + m * q.uniformity;
-            if (!q.dark && q.max && c.max > *q.max) tight[r].max *= 1 - m;
-            if (q.dark && c.max > goal.dark_level) tight[r].max *= 1 - m;
-        }
+        const size_t added = tighten_after_check(goal, check, at_check, out.check, options.tighten_margin, tight, search_sensors);
         out.notes.push_back("round " + std::to_string(round + 1) + ": not compliant at " + std::to_string(check.size()) +
                             " check sensors; " + std::to_string(added) + " of them join the search");
         if (added > 0) {
@@ -421,11 +421,26 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
         }
     }
     if (!have) throw Error("solve_requirements: no design was found");
-    out.design = pool_design(goal, pool, best);
+    // Interreflection: the direct design's lights re-solved and judged with the GI estimator.
+    const CandidatePool* final_pool = &pool;
+    CandidatePool gi_pool;
+    double gi_s = 0;
+    if (options.gi_estimator && options.method == "lp") {
+        const auto tg = Clock::now();
+        out.direct_check = out.check;
+        out.direct_power = pool_power(pool, best);
+        out.direct_lights = best.size();
+        best = gi_resolve(goal, pool, best, sensors, search_sensors, check_sampler, out.rounds, *options.gi_estimator,
+                          options, out, gi_pool);
+        final_pool = &gi_pool;
+        check_count = out.check.sensors;
+        gi_s = std::chrono::duration<double>(Clock::now() - tg).count();
+    }
+    out.design = pool_design(goal, *final_pool, best);
     {
         // The relative L2 error against the sensors' targets (Em / MF; 0 in dark regions), the
         // number every design quotes; a requirements design is judged by its compliance instead.
-        const std::vector<Rgb> e = pool_illuminance(pool, best);  // the first sensors are `sensors`
+        const std::vector<Rgb> e = pool_illuminance(*final_pool, best);  // the first sensors are `sensors`
         double num = 0, den = 0;
         for (size_t i = 0; i < sensors.size(); ++i) {
             const double y = sensors[i].target.r, d = double(e[i].r) - y;
@@ -434,7 +449,7 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
         }
         out.design.error = den > 0 ? 100.0 * std::sqrt(num / den) : 0.0;
     }
-    out.power = pool_power(pool, best);
+    out.power = pool_power(*final_pool, best);
     if (options.method == "lumen-grid") out.relaxation_power = 0;
     out.design.sensor_count = sensors.size();
     out.design.candidate_count = pool.size();
@@ -444,7 +459,8 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
     out.design.options.emplace_back("check_sensors", std::to_string(check_count));
     const double total_s = std::chrono::duration<double>(Clock::now() - t0).count();
     out.design.timings.push_back({"candidate columns", pool_s});
-    out.design.timings.push_back({"requirements search", total_s - pool_s});
+    out.design.timings.push_back({"requirements search", total_s - pool_s - gi_s});
+    if (out.gi && options.method == "lp") out.design.timings.push_back({"gi re-solve", gi_s});
     out.design.timings.push_back({"total", total_s});
     return out;
 }
