@@ -6,10 +6,12 @@
 // and with `pathtrace` (bounces=2). Every error in the table is the design's own, and was checked
 // against design_error recomputed through the estimator (a mismatch is printed).
 //
-// usage: bench_table [--quick] [--only TEXT] [--out table.md] [--sensors N] [--cells N]
+// usage: bench_table [--quick] [--requirements] [--only TEXT] [--out table.md] [--sensors N] [--cells N]
 //   --quick   250 sensors, ~4,000 candidates (GI: 120 sensors, ~2,000 candidates, 8 samples)
 //   Candidate counts are after the filters (CandidateSet::build_admissible, the rule of `ilp solve --candidates`).
 //   --only    run only problems whose "<scene> <goal>" contains TEXT
+//   --requirements   only the requirement rows: every <scene>-requirements.json here and the demo's
+//             apartment-requirements.json, the LP search against the lumen-method grid (direct light)
 #include <sys/utsname.h>
 #include <unistd.h>
 
@@ -19,6 +21,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "requirements_rows.hpp"
 #include "table_runner.hpp"
 
 namespace {
@@ -41,6 +44,7 @@ std::string machine() {
 int main(int argc, char** argv) {
     ilp::bench::BenchSettings s;
     std::string only, out;
+    bool requirements_only = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&]() -> std::string {
@@ -56,6 +60,8 @@ int main(int argc, char** argv) {
             s.gi_sensors = 120;
             s.gi_cells = 2000;
             s.gi_samples = 8;
+        } else if (a == "--requirements") {
+            requirements_only = true;
         } else if (a == "--only") {
             only = value();
         } else if (a == "--out") {
@@ -65,7 +71,7 @@ int main(int argc, char** argv) {
         } else if (a == "--cells") {
             s.cells = size_t(std::atol(value().c_str()));
         } else {
-            std::cerr << "usage: bench_table [--quick] [--only TEXT] [--out table.md] [--sensors N] [--cells N]\n";
+            std::cerr << "usage: bench_table [--quick] [--requirements] [--only TEXT] [--out table.md] [--sensors N] [--cells N]\n";
             return 2;
         }
     }
@@ -83,8 +89,43 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<ilp::bench::ProblemResult> results;
     for (const auto& p : problems) {
+        if (requirements_only) break;
         if (!only.empty() && (p.scene_key + " " + p.goal_name).find(only) == std::string::npos) continue;
         results.push_back(ilp::bench::run_problem(registry, p, ilp::bench::all_methods(), s, stdout));
+    }
+    // Requirement rows: the demo's brief and every <scene>-requirements.json of bench/goals.
+    std::vector<ilp::bench::RequirementRow> req_rows;
+    {
+        namespace fs = std::filesystem;
+        std::vector<std::pair<std::string, std::string>> briefs = {{"apartment", src + "/demo/apartment-requirements.json"}};
+        std::vector<std::string> files;
+        for (const auto& e : fs::directory_iterator(src + "/bench/goals")) {
+            const std::string name = e.path().filename().string();
+            const std::string tail = "-requirements.json";
+            if (name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0)
+                files.push_back(e.path().string());
+        }
+        std::sort(files.begin(), files.end());
+        for (const std::string& f : files) {
+            const std::string stem = fs::path(f).filename().string();
+            briefs.emplace_back(stem.substr(0, stem.size() - std::string("-requirements.json").size()), f);
+        }
+        for (const auto& [key, goal] : briefs) {
+            if (!only.empty() && (key + " requirements").find(only) == std::string::npos) continue;
+            const std::string scene = ilp::bench::scene_path_for(key, src, shared);
+            if (scene.empty()) {
+                std::printf("# scene '%s' not found (looked in %s): skipping %s\n", key.c_str(), shared.c_str(), goal.c_str());
+                ilp::bench::RequirementRow r;
+                r.scene_key = key;
+                r.goal_path = goal;
+                r.skipped = true;
+                r.reason = "scene not found in " + shared;
+                req_rows.push_back(r);
+                continue;
+            }
+            std::printf("# %s / requirements\n", key.c_str());
+            req_rows.push_back(ilp::bench::run_requirement_brief(registry, key, scene, goal, stdout));
+        }
     }
     const double total = ilp::bench::seconds_since(t0);
 
@@ -100,6 +141,11 @@ int main(int argc, char** argv) {
         << " s.\n\n"
         << ilp::bench::markdown_table(results) << "\n"
         << ilp::bench::verdicts(results);
+    if (!req_rows.empty())
+        doc << "\n## Requirement goals: the LP search against the lumen-method grid (direct light)\n\n"
+            << "Installed W and luminaire count of each design; compliance at the independent check sensors "
+               "(another seed, 4x the sensors); CPU = process CPU seconds of the solve (all threads).\n\n"
+            << ilp::bench::requirement_table(req_rows);
     int mismatches = 0;
     for (const auto& r : results)
         for (const auto& m : r.runs)

@@ -135,6 +135,7 @@ inline std::vector<ProblemSpec> discover_problems(const std::string& goals_dir, 
         p.sensors = s.sensors;
         p.cells = s.cells;
         const Goal g = Goal::load(f);
+        if (g.kind == GoalKind::Requirements) continue;  // bench_table's requirement rows (requirements_rows.hpp)
         if (g.kind == GoalKind::GroundTruth) {
             ProblemSpec gi = p;
             p.goal_name += " (direct)";

@@ -363,3 +363,41 @@ TEST_CASE("requirements: with a GI estimator the design is re-solved on interref
     CHECK(g.check.compliant);
     CHECK(g.power >= d.power);
 }
+
+TEST_CASE("requirements: an LP too large for CLP is refused with its sizes, the lumen grid stops where U0 stalls") {
+    const Scene scene = req_room();
+    const Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 300, "uniformity": 0.6}])", 150);
+    const SensorSet sensors = sample_sensors(scene, goal);
+    CandidateOptions co;
+    co.target_count = 600;
+    ReqRoomEstimator est;
+    auto sampler = [&](size_t round) { return req_check_sensors(scene, goal, round); };
+    RequirementOptions small;
+    small.max_lp_entries = 1000;
+    CHECK_THROWS_WITH_AS(solve_requirements(scene, goal, sensors, sampler, co, est, small),
+                         doctest::Contains("sensors"), Error);
+    try {
+        solve_requirements(scene, goal, sensors, sampler, co, est, small);
+    } catch (const Error& e) {
+        const std::string m = e.what();
+        CHECK(m.find("candidates x 150 sensors") != std::string::npos);
+        CHECK(m.find("too large") != std::string::npos);
+    }
+    // At U0 0.6 the grid of Lambertian downlights does not comply (its corners stay dark); it
+    // stops growing once U0 no longer rises, rather than filling the ceiling.
+    RequirementOptions grid;
+    grid.method = "lumen-grid";
+    const RequirementDesign g = solve_requirements(scene, goal, sensors, sampler, co, est, grid);
+    const RequirementDesign d = solve_requirements(scene, goal, sensors, sampler, co, est);
+    std::string notes;
+    for (const std::string& n : g.notes) notes += n + "\n";
+    MESSAGE("grid " << g.design.lights.size() << " lights " << g.power << " W compliant " << g.check.compliant << " U0 "
+                    << g.check.regions[0].uniformity << "; LP " << d.design.lights.size() << " lights " << d.power
+                    << " W compliant " << d.check.compliant << "\n" << notes);
+    CHECK(d.check.compliant);
+    CHECK(!g.check.compliant);
+    CHECK(g.check.regions[0].uniformity < 0.6);
+    CHECK(notes.find("did not rise with more lights") != std::string::npos);
+    CHECK(g.design.lights.size() < 82);  // what the growth reached before the stall rule
+    for (const Light& l : g.design.lights) CHECK(l.dimming == doctest::Approx(1.0));
+}

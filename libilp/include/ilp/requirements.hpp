@@ -52,6 +52,9 @@ struct RequirementOptions {
     double count_tolerance = 0.02;
     size_t compliance_rounds = 6;    // at most this many re-solves with tightened requirements
     double tighten_margin = 0.02;    // each re-solve asks this much more than the shortfall seen
+    // The LP search refuses (ilp::Error naming the sizes) a pool whose candidates x sensors pass
+    // this: a dense LP that large takes CLP minutes (the demo: 3,270 x 600 = 2e6, about 1 s).
+    double max_lp_entries = 5e6;
     // Interreflection (null: none). With the LP search: after the direct-light design, its lights
     // are traced with this estimator, their fluxes re-solved by the LP (lights dropped by the same
     // elimination) on those columns, and compliance is judged with it at fresh check sensors

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/number_text.hpp"
 #include "ilp/error.hpp"
 #include "requirements/requirement_search.hpp"
 
@@ -129,13 +130,34 @@ std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool,
     }
     const size_t limit = std::max<size_t>(max_rounds, 24);
     rounds = 0;
+    // A region that meets its mean and max but not its U0, and whose U0 did not rise with the last
+    // growth (by 1 %), stops growing and goes back to its previous count: more lights of the same
+    // grid do not fix a shadow (a designer would not add them either).
+    std::vector<double> last_u0(nr, -1.0);
+    std::vector<size_t> last_count(nr, 0);
+    std::vector<char> stalled(nr, 0);
+    bool reverted = false;
     for (size_t round = 0; round < limit; ++round) {
         placed = assemble();
         rounds = round + 1;
         const ComplianceReport c = check_compliance(goal, check_sensors, check_illuminance(pool, placed, check_sensors, estimator));
         bool grown = false;
         for (size_t r = 0; r < nr; ++r) {
-            if (!lit[r] || c.regions[r].compliant) continue;
+            if (!lit[r] || c.regions[r].compliant || stalled[r]) continue;
+            const RegionCompliance& g = c.regions[r];
+            const Requirement& q = *goal.regions[r].requirement;
+            const bool only_u0 = g.maintained >= q.maintained * (1 - 1e-9) && (!q.max || g.max <= *q.max);
+            if (only_u0 && last_u0[r] >= 0 && g.uniformity <= last_u0[r] * 1.01 + 1e-12) {
+                stalled[r] = 1;
+                count[r] = last_count[r];
+                reverted = true;
+                notes.push_back("lumen grid: '" + goal.regions[r].name + "' U0 " +
+                                ::ilp::detail::printf_number("%.3f", g.uniformity) +
+                                " did not rise with more lights; its grid stays at " + std::to_string(count[r]));
+                continue;
+            }
+            last_u0[r] = g.uniformity;
+            last_count[r] = count[r];
             const size_t next = std::min(choices[r].size(), std::max(count[r] + 1, size_t(std::ceil(1.15 * double(count[r])))));
             if (next > count[r]) {
                 count[r] = next;
@@ -144,6 +166,7 @@ std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool,
         }
         if (c.compliant || !grown) break;
     }
+    if (reverted) placed = assemble();
     notes.push_back("lumen grid: " + std::to_string(placed.size()) + " '" + kind.name + "' at full output after " +
                     std::to_string(rounds) + " round(s)");
     return placed;

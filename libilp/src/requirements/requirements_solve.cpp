@@ -360,6 +360,17 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
     double pool_s = std::chrono::duration<double>(Clock::now() - t0).count();
     std::vector<size_t> max_count;
     for (const LightKind& k : pool.kinds) max_count.push_back(k.max_count);
+    // The LP's matrix is dense (every candidate lights most sensors): past this many entries CLP
+    // takes minutes and gigabytes (measured: 20,000 candidates x 600 sensors ran 6 CPU minutes
+    // without an answer), so the solve is refused with the numbers instead.
+    const double entries = double(pool.size()) * double(sensors.size());
+    if (options.method == "lp" && entries > options.max_lp_entries)
+        throw Error(goal.source, 0,
+                    "requirements: the LP over " + std::to_string(pool.size()) + " candidates x " +
+                        std::to_string(sensors.size()) + " sensors (" + ::ilp::detail::printf_number("%.3g", entries) +
+                        " matrix entries) is too large to solve in reasonable time (limit " +
+                        ::ilp::detail::printf_number("%.3g", options.max_lp_entries) +
+                        "): ask for fewer candidates (--candidates, or a luminaire mount) or fewer sensors");
 
     RequirementDesign out;
     std::vector<Tightening> tight(goal.regions.size());
