@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
     char date[64];
     std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
     std::ostringstream doc;
+    if (!requirements_only)
     doc << "## Table 1 on our scenes (" << date << ")\n\n"
         << "Machine: " << machine() << ". Solver threads: all cores. Times exclude the contribution matrix "
         << "(shared by every method, its own column). Direct rows: " << s.sensors << " sensors, ~" << s.cells
