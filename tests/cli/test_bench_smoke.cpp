@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "../../bench/requirements_rows.hpp"
 #include "../../bench/table_runner.hpp"
 
 TEST_CASE("baselines: benchmark smoke run on the demo apartment produces the table") {
@@ -93,4 +94,31 @@ TEST_CASE("baselines: benchmark goal files name existing scenes and parse") {
         CHECK(ilp::Goal::load(p.goal_path).sensor_count > 0);
         if (p.estimator == "pathtrace") CHECK(p.goal_name.find("(GI)") != std::string::npos);
     }
+}
+
+TEST_CASE("baselines: bench_table's requirement rows on the Cornell box (needs ../shared/scenes)") {
+    // About 2 CPU s. The shared scenes are not in the repository: without them this test says so
+    // and checks nothing else.
+    const std::string scene = ilp::bench::scene_path_for("cornell-box", ILP_SOURCE_DIR, ILP_SHARED_SCENES);
+    if (scene.empty()) {
+        MESSAGE("SKIPPED: the shared scene folder " << ILP_SHARED_SCENES << "/cornell-box is absent");
+        return;
+    }
+    ilp::PluginRegistry registry({ILP_PLUGIN_DIR}, false, false);
+    const ilp::bench::RequirementRow row = ilp::bench::run_requirement_brief(
+        registry, "cornell-box", scene, std::string(ILP_SOURCE_DIR) + "/bench/goals/cornell-box-requirements.json");
+    REQUIRE_MESSAGE(!row.skipped, row.reason);
+    REQUIRE(row.runs.size() == 2);
+    const auto& lp = row.runs[0];
+    const auto& grid = row.runs[1];
+    REQUIRE_MESSAGE(lp.ok, lp.failure);
+    REQUIRE_MESSAGE(grid.ok, grid.failure);
+    MESSAGE("LP " << lp.lights << " lights " << lp.watts << " W compliant " << lp.compliant << "; grid " << grid.lights
+                  << " lights " << grid.watts << " W compliant " << grid.compliant);
+    CHECK(row.check_sensors == 4 * row.sensors);
+    CHECK(lp.compliant);
+    CHECK(lp.watts >= lp.relaxation * (1 - 1e-9));
+    CHECK(lp.watts < 0.8 * grid.watts);  // at least 20 % fewer watts than the grid
+    const std::string table = ilp::bench::requirement_table({row});
+    CHECK(table.find("| cornell-box |") != std::string::npos);
 }

@@ -130,11 +130,11 @@ std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool,
     }
     const size_t limit = std::max<size_t>(max_rounds, 24);
     rounds = 0;
-    // A region that meets its mean and max but not its U0, and whose U0 did not rise with the last
-    // growth (by 1 %), stops growing and goes back to its previous count: more lights of the same
-    // grid do not fix a shadow (a designer would not add them either).
-    std::vector<double> last_u0(nr, -1.0);
-    std::vector<size_t> last_count(nr, 0);
+    // A region that meets its mean and max but not its U0, and whose U0 did not rise (by 1 %)
+    // over two growths in a row, stops growing and goes back to the count of its best U0: more
+    // lights of the same grid do not fix a shadow (a designer would not add them either).
+    std::vector<double> best_u0(nr, -1.0);
+    std::vector<size_t> best_count(nr, 0), strikes(nr, 0);
     std::vector<char> stalled(nr, 0);
     bool reverted = false;
     for (size_t round = 0; round < limit; ++round) {
@@ -147,17 +147,22 @@ std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool,
             const RegionCompliance& g = c.regions[r];
             const Requirement& q = *goal.regions[r].requirement;
             const bool only_u0 = g.maintained >= q.maintained * (1 - 1e-9) && (!q.max || g.max <= *q.max);
-            if (only_u0 && last_u0[r] >= 0 && g.uniformity <= last_u0[r] * 1.01 + 1e-12) {
+            if (!only_u0) {
+                strikes[r] = 0;
+            } else if (best_u0[r] < 0 || g.uniformity > best_u0[r] * 1.01 + 1e-12) {
+                best_u0[r] = g.uniformity;
+                best_count[r] = count[r];
+                strikes[r] = 0;
+            } else if (++strikes[r] >= 2) {
                 stalled[r] = 1;
-                count[r] = last_count[r];
+                count[r] = best_count[r];
                 reverted = true;
                 notes.push_back("lumen grid: '" + goal.regions[r].name + "' U0 " +
                                 ::ilp::detail::printf_number("%.3f", g.uniformity) +
-                                " did not rise with more lights; its grid stays at " + std::to_string(count[r]));
+                                " did not rise with more lights (best " + ::ilp::detail::printf_number("%.3f", best_u0[r]) +
+                                "); its grid goes back to " + std::to_string(count[r]));
                 continue;
             }
-            last_u0[r] = g.uniformity;
-            last_count[r] = count[r];
             const size_t next = std::min(choices[r].size(), std::max(count[r] + 1, size_t(std::ceil(1.15 * double(count[r])))));
             if (next > count[r]) {
                 count[r] = next;
