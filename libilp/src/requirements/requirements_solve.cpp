@@ -15,7 +15,11 @@
 //     its mean requirement is raised by the shortfall (plus a margin), and the check sensors
 //     that broke its U0 or max join the search sensors as bound rows (not as samples of its
 //     mean); steps 1-3 run again, a bounded number of rounds.
-// This is an LP-driven elimination, not the coverage method's light tree and cut search.
+//  5. With a GI estimator (RequirementOptions::gi_estimator): the lights of that direct-light
+//     design traced with it, their fluxes re-solved (and lights dropped) on the interreflected
+//     columns, and compliance judged with it at fresh check sensors (gi_requirements.cpp).
+// The LP over every candidate is refused above RequirementOptions::max_lp_entries (candidates x
+// sensors). This is an LP-driven elimination, not the coverage method's light tree and cut search.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
