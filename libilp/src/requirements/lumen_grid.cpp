@@ -3,12 +3,13 @@
 // each grid point snapped to the nearest admissible position of the goal's first luminaire type,
 // every light at full output. N comes from the lumen method, N = Em * A / (Phi * UF * MF), with
 // the utilisation measured: Phi * UF / A is the region's mean illuminance per light of a first
-// 2 x 2 grid, through the estimator. A region still failing at the check sensors gets a grid of
+// 2 x 2 grid, through the estimator (the GI estimator's, interreflection included, when given). A region still failing at the check sensors gets a grid of
 // ceil(1.15 N) (at least N + 1) and all are evaluated again, until every region complies.
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "core/number_text.hpp"
 #include "ilp/error.hpp"
 #include "requirements/requirement_search.hpp"
 
@@ -114,7 +115,7 @@ std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool,
         const std::vector<size_t> trial = grid_over(foot[r], 4, choices[r], pool, eu, ev);
         std::vector<PlacedLight> t;
         for (size_t j : trial) t.push_back({j, kind.flux_max});
-        const std::vector<Rgb> e = pool_illuminance(pool, t);
+        const std::vector<Rgb> e = check_illuminance(pool, t, sensors, estimator);
         double sum = 0;
         size_t n = 0;
         for (size_t i = 0; i < sensors.size(); ++i)
@@ -129,13 +130,39 @@ std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool,
     }
     const size_t limit = std::max<size_t>(max_rounds, 24);
     rounds = 0;
+    // A region that meets its mean and max but not its U0, and whose U0 did not rise (by 1 %)
+    // over two growths in a row, stops growing and goes back to the count of its best U0: more
+    // lights of the same grid do not fix a shadow (a designer would not add them either).
+    std::vector<double> best_u0(nr, -1.0);
+    std::vector<size_t> best_count(nr, 0), strikes(nr, 0);
+    std::vector<char> stalled(nr, 0);
+    bool reverted = false;
     for (size_t round = 0; round < limit; ++round) {
         placed = assemble();
         rounds = round + 1;
         const ComplianceReport c = check_compliance(goal, check_sensors, check_illuminance(pool, placed, check_sensors, estimator));
         bool grown = false;
         for (size_t r = 0; r < nr; ++r) {
-            if (!lit[r] || c.regions[r].compliant) continue;
+            if (!lit[r] || c.regions[r].compliant || stalled[r]) continue;
+            const RegionCompliance& g = c.regions[r];
+            const Requirement& q = *goal.regions[r].requirement;
+            const bool only_u0 = g.maintained >= q.maintained * (1 - 1e-9) && (!q.max || g.max <= *q.max);
+            if (!only_u0) {
+                strikes[r] = 0;
+            } else if (best_u0[r] < 0 || g.uniformity > best_u0[r] * 1.01 + 1e-12) {
+                best_u0[r] = g.uniformity;
+                best_count[r] = count[r];
+                strikes[r] = 0;
+            } else if (++strikes[r] >= 2) {
+                stalled[r] = 1;
+                count[r] = best_count[r];
+                reverted = true;
+                notes.push_back("lumen grid: '" + goal.regions[r].name + "' U0 " +
+                                ::ilp::detail::printf_number("%.3f", g.uniformity) +
+                                " did not rise with more lights (best " + ::ilp::detail::printf_number("%.3f", best_u0[r]) +
+                                "); its grid goes back to " + std::to_string(count[r]));
+                continue;
+            }
             const size_t next = std::min(choices[r].size(), std::max(count[r] + 1, size_t(std::ceil(1.15 * double(count[r])))));
             if (next > count[r]) {
                 count[r] = next;
@@ -144,6 +171,7 @@ std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool,
         }
         if (c.compliant || !grown) break;
     }
+    if (reverted) placed = assemble();
     notes.push_back("lumen grid: " + std::to_string(placed.size()) + " '" + kind.name + "' at full output after " +
                     std::to_string(rounds) + " round(s)");
     return placed;
