@@ -35,6 +35,12 @@ include(IlpUnity)
 find_package(Threads REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Eigen takes glibc's malloc as 16-byte aligned except under AddressSanitizer, where it aligns by
+# hand (a pointer offset from malloc's): code compiled both ways would then free another's
+# allocations wrongly. scripts/sanitize.sh links the tests' uninstrumented objects with the
+# instrumented library objects (tests/CMakeLists.txt, ILP_TESTS_INTERNAL_OBJECTS_FROM), so every
+# build uses the hand alignment: one more allocation word per Eigen vector, nothing else.
+add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=0)
 find_package(OpenMesh REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(nlohmann_json 3 REQUIRED)

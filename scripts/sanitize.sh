@@ -31,24 +31,23 @@ JOBS=${JOBS:-$(nproc)}
 source scripts/cpu_times.sh
 source scripts/test_split.sh
 if [[ ! -x "$DRIVER_BUILD/bin/ilp_tests" ]]; then
-    BUILD_DIR="$DRIVER_BUILD" bash scripts/build.sh -DILP_WERROR=ON -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-O1
+    BUILD_DIR="$DRIVER_BUILD" bash scripts/build.sh -DILP_WERROR=ON -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-Og
 fi
 DRIVER_BUILD=$(cd "$DRIVER_BUILD" && pwd)
 # A unity build, as in scripts/test.sh (cmake/IlpUnity.cmake says why and how), of the library,
-# the CLI, the plugins and the driver of the tests of internals (ilp_tests_internal links the
-# library's objects, so it must be instrumented itself; tests/CMakeLists.txt labels its tests
-# "internal"), with the fixture plugins the tests load. -O1 -g1 (line tables only) as ASan's
-# documentation advises: reports still name file:line, and it compiles in half the time of -O2 -g
-# (measured: refine.cpp 22 s against 52 s CPU).
+# the CLI and the plugins, and the driver of the tests of internals: ilp_tests_internal carries
+# the library's objects, so it is linked here from this tree's instrumented objects and the test
+# objects the driver's build already compiled (ILP_TESTS_INTERNAL_OBJECTS_FROM, see
+# tests/CMakeLists.txt: the library's copy of any shared inline code wins); tests/CMakeLists.txt
+# labels its tests "internal". The fixture plugins the tests load are the driver build's: they
+# are deliberately broken plugins for the loader's tests, not code under test. -O1 -g1 (line
+# tables only) as ASan's documentation advises: reports still name file:line, and it compiles in
+# half the time of -O2 -g (measured: refine.cpp 22 s against 52 s CPU).
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
     -DILP_SANITIZE=ON -DILP_WERROR=ON -DILP_BUILD_TESTS=ON -DILP_BUILD_BENCH=OFF -DILP_UNITY_BUILD=ON \
-    "-DILP_TESTS_OPTIMIZATION=-O1" >/dev/null
+    "-DILP_TESTS_INTERNAL_OBJECTS_FROM=$DRIVER_BUILD" >/dev/null
 targets=(ilp ilp_cli estimator_direct estimator_pathtrace ilp_tests_internal)
 if grep -q '^ILP_BUILD_OPENCL:BOOL=ON' "$BUILD_DIR/CMakeCache.txt"; then targets+=(estimator_opencl); fi
-for f in tests/plugin/fixtures/*.cpp; do
-    stem=$(basename "$f" .cpp)
-    targets+=("test_plugin_$stem")
-done
 cmake --build "$BUILD_DIR" -j"$JOBS" --target "${targets[@]}"
 BUILD_DIR=$(cd "$BUILD_DIR" && pwd)
 cpu_phase "sanitizer build"
@@ -75,13 +74,15 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN
 status=0
 # Only the test runs get the preload: this script's own tools (awk, mktemp) are no ASan programs.
 # The tests of the public API run from the normal build's driver, against the instrumented
-# libilp, CLI and plugins; the tests of internals from this build's own instrumented driver.
+# libilp, CLI and plugins; the tests of internals from this build's driver (its library objects
+# instrumented).
 (cd "$DRIVER_BUILD" &&
  LD_PRELOAD="$preload" LD_LIBRARY_PATH="$BUILD_DIR/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" \
     ILP_TEST_CLI="$BUILD_DIR/bin/ilp" ILP_TEST_PLUGINS="$BUILD_DIR/lib/ilp/plugins" ILP_TEST_SANITIZED=1 \
     ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_release_tests" -LE internal "$@") || status=$?
 (cd "$BUILD_DIR" &&
- LD_PRELOAD="$preload" ILP_TEST_SANITIZED=1 \
+ LD_PRELOAD="$preload" ILP_TEST_CLI="$BUILD_DIR/bin/ilp" ILP_TEST_PLUGINS="$BUILD_DIR/lib/ilp/plugins" \
+    ILP_TEST_BUILD_PLUGINS="$BUILD_DIR/lib/ilp/plugins" ILP_TEST_SANITIZED=1 \
     ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_release_tests" -L internal "$@") || status=$?
 cpu_phase "sanitizer tests"
 cpu_report "sanitize ($BUILD_DIR)"

@@ -14,10 +14,25 @@
 #   under the ASan preload LeakSanitizer reports those tools' own leaks.
 ilp_uninstrumented_tests='python\.pytest|blender\.|^export\.'
 if [[ "${ILP_SANITIZE_OPENCL:-0}" != 1 ]]; then ilp_uninstrumented_tests="$ilp_uninstrumented_tests|opencl"; fi
-# Tests at scale: the same solver, refinement and admissibility code as smaller tests that do
-# run instrumented, on the real scenes and at the sizes where the results are asserted (exact
-# recoveries of 6-10 lights, byte-identical designs across thread counts, every light of every
-# method admissible on the shared interiors, the demo brief on its furnished flat). Instrumented
-# they cost 4-8x their Release CPU: 290 of the sanitizer pass's 530 CPU s, measured at 240c11e.
+# Tests at scale: the same solver, refinement, admissibility, luminaire and path-tracing code as
+# smaller tests that do run instrumented, on the real scenes and at the sizes where the results
+# are asserted (exact recoveries of 6-10 lights, byte-identical designs across thread counts,
+# every light of every method admissible on the shared interiors, the demo brief on its
+# furnished flat). Instrumented they cost 4-8x their Release CPU: 290 of the sanitizer pass's
+# 530 CPU s, measured at 240c11e.
 ilp_scale_tests='^cli: the demo brief |^shared scenes: every light of every method|^every light of every method is admissible, free|^ground truth on a ceiling mount: |^solver: ground truth, apartment with its 10 lights|^solver: ground truth, other light sets|^solver: same seed gives the same design|^hostile: the same seed gives byte-identical'
+# Path-traced and luminaire solves at scale, and the benchmark harness: measured one at a time
+# (scripts/test_costs.py, at 4722936 + this split's commit) they were 144 of the sanitizer pass's
+# 340 CPU s. What each repeats runs instrumented in a smaller test:
+# - the GI stage through the CLI (41 s) and annealing on path-traced columns (16 s): the GI
+#   stage's closed-box test, the requirements brief re-solved with interreflection through the
+#   CLI, the solver's annealing tests on direct light, the path tracer's furnace, light-path and
+#   seed tests;
+# - rooms behind thin partitions against Cycles (9 s): the same path tracer on the furnace;
+# - the luminaire ground truths on the apartment (17 and 11 s) and the free-aim solve through
+#   the CLI (11 s): the luminaire solver's one-type pipeline, rating, spacing, tilted-spot and
+#   wall tests, and the luminaire brief through the CLI;
+# - the benchmark smoke runs (table 26 s, luminaire row 7 s, requirement rows 8 s): bench/'s
+#   harness code is not the library's; the methods it runs have their own instrumented tests.
+ilp_scale_tests="$ilp_scale_tests"'|^cli: solve adds the GI stage where|^cli: annealing improves cuts on path-traced|^pathtrace: rooms behind thin partitions|^luminaire solver: apartment ground truth of|^luminaire solver: ground truth of two fixture types|^cli: a luminaire aimed "free" is aimed within|^baselines: benchmark smoke run|^baselines: benchmark luminaire row|^baselines: bench_table.s requirement rows'
 ilp_release_tests="$ilp_uninstrumented_tests|$ilp_scale_tests"

@@ -27,9 +27,30 @@ endforeach()
 add_executable(ilp_tests unit/main.cpp ${ILP_TEST_PUBLIC_SOURCES})
 target_link_libraries(ilp_tests PRIVATE ilp::ilp doctest::doctest nlohmann_json::nlohmann_json
   Eigen3::Eigen embree)
-add_executable(ilp_tests_internal unit/main.cpp ${ILP_TEST_INTERNAL_SOURCES})
-target_link_libraries(ilp_tests_internal PRIVATE ilp_objects doctest::doctest)
-target_include_directories(ilp_tests_internal PRIVATE ${PROJECT_SOURCE_DIR}/libilp/src)
+# ILP_TESTS_INTERNAL_OBJECTS_FROM (scripts/sanitize.sh sets it): link ilp_tests_internal from the
+# test objects another build tree already compiled (the Release tree of scripts/test.sh) and this
+# tree's library objects, instead of compiling the tests again. The sanitizer pass wants the
+# library instrumented, not the tests' own code (assertions, reference computations), and the
+# driver's compile was 85 of that pass's CPU s. The library's objects come first on the link
+# line, so where both define the same inline or template function (the headers of libilp/src the
+# tests include), the linker keeps the instrumented copy: no library code runs uninstrumented.
+set(ILP_TESTS_INTERNAL_OBJECTS_FROM "" CACHE PATH
+  "Build tree whose compiled ilp_tests_internal objects this tree links (empty: compile them here)")
+if(ILP_TESTS_INTERNAL_OBJECTS_FROM)
+  set(ILP_INTERNAL_OBJECT_DIR "${ILP_TESTS_INTERNAL_OBJECTS_FROM}/tests/CMakeFiles/ilp_tests_internal.dir")
+  file(GLOB_RECURSE ILP_INTERNAL_TEST_OBJECTS "${ILP_INTERNAL_OBJECT_DIR}/*.o")
+  if(NOT ILP_INTERNAL_TEST_OBJECTS)
+    message(FATAL_ERROR "ILP_TESTS_INTERNAL_OBJECTS_FROM: no compiled test objects in ${ILP_INTERNAL_OBJECT_DIR} (build ilp_tests_internal there first)")
+  endif()
+  set_source_files_properties(${ILP_INTERNAL_TEST_OBJECTS} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+  add_executable(ilp_tests_internal $<TARGET_OBJECTS:ilp_objects> ${ILP_INTERNAL_TEST_OBJECTS})
+  get_target_property(ILP_OBJECTS_DEPENDENCIES ilp_objects INTERFACE_LINK_LIBRARIES)
+  target_link_libraries(ilp_tests_internal PRIVATE ${ILP_OBJECTS_DEPENDENCIES})
+else()
+  add_executable(ilp_tests_internal unit/main.cpp ${ILP_TEST_INTERNAL_SOURCES})
+  target_link_libraries(ilp_tests_internal PRIVATE ilp_objects doctest::doctest)
+  target_include_directories(ilp_tests_internal PRIVATE ${PROJECT_SOURCE_DIR}/libilp/src)
+endif()
 
 # main.cpp is doctest's implementation: DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN must come before the
 # first #include <doctest/doctest.h> of its translation unit, so it is never merged into a unity
@@ -42,15 +63,17 @@ set(ILP_TEST_PLUGIN_DIR "${PROJECT_BINARY_DIR}/tests/plugins")
 get_target_property(ILP_CLI_OUTPUT_NAME ilp_cli OUTPUT_NAME)
 set(ILP_TEST_CLI_DEFAULT "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${ILP_CLI_OUTPUT_NAME}")
 configure_file(support/test_paths.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/ilp_test_paths.hpp" @ONLY)
-# The test driver's own optimisation level, e.g. -O1 (empty: the build type's). The library, CLI
+# The test driver's own optimisation level, e.g. -Og (empty: the build type's). The library, CLI
 # and plugins it tests keep the build type's flags; the driver's code (assertions, doctest,
 # reference computations, tinygltf's reader) is a third of the build's compile time and little of
 # the suite's run time. GCC takes the last -O, so this overrides CMAKE_CXX_FLAGS_<CONFIG>.
-# Mind that libilp.so binds to the driver's copies of the template and inline functions both
-# define (ELF interposition; Eigen's product kernels among them), so at -O0 some unoptimised code
-# runs inside the solver: scripts/sanitize.sh
-# measured that trade (-O0 there), scripts/test.sh uses -O1.
-set(ILP_TESTS_OPTIMIZATION "" CACHE STRING "Optimisation flag for the test driver only (e.g. -O1); empty: the build type's")
+# libilp.so is linked with hidden visibility and -Bsymbolic-functions, so none of the driver's
+# copies of shared inline or template code (Eigen's kernels among them) runs inside the library
+# whatever this level. ilp_tests_internal links the library's objects after its own, so in the
+# Release tree the driver's copies of such code do win there (its tests are small; the sanitizer
+# tree links them the other way round, see ILP_TESTS_INTERNAL_OBJECTS_FROM above). scripts/test.sh
+# uses -Og: measured on the heaviest test translation unit, 13.9 CPU s against 19.4 at -O1.
+set(ILP_TESTS_OPTIMIZATION "" CACHE STRING "Optimisation flag for the test driver only (e.g. -Og); empty: the build type's")
 foreach(driver ilp_tests ilp_tests_internal)
   # tests/ for the shared test headers; bench/ for bench_inputs.hpp (header-only, public API):
   # the conformance tests check estimators on the same synthetic inputs the benchmarks time.
