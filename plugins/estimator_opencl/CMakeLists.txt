@@ -10,7 +10,7 @@ endif()
 include(IlpEmbedKernels)
 ilp_add_estimator_plugin(estimator_opencl
   SOURCES opencl_estimator.cpp bvh_builder.cpp cl_device.cpp cl_program.cpp
-  LIBRARIES OpenCL::OpenCL)
+  LIBRARIES OpenCL::OpenCL ilp_plugin_common)
 # Order matters: the host concatenates the files in this order into one program.
 ilp_embed_kernels(estimator_opencl NAMESPACE ilp::opencl_kernels
   FILES kernels/ray_triangle.cl kernels/bvh_occlusion.cl kernels/contribution.cl)

@@ -6,9 +6,12 @@
 // in two device buffers (set_profiles), the per-light frames in a third (estimate).
 //
 // computed by OpenCL 1.2 kernels (kernels/*.cl, embedded at build time) over a binned-SAH BVH
-// built on the host and collapsed to 4-wide nodes. The scene is uploaded once per set_scene, sensors once per set_sensors;
-// estimate() uploads only the block's light positions. Each entry is computed independently,
-// so results do not depend on the block tiling or on the work-group size.
+// built on the host and collapsed to 4-wide nodes. The scene is uploaded once per set_scene, sensors once per set_sensors
+// (with their Morton order: neighbouring work-items trace rays from neighbouring sensors, which
+// visit the same nodes, so the tree's working set stays in cache); estimate() uploads only the
+// block's light positions, sets only the arguments that change, and waits once per launch, on
+// the read of its output. Each entry is computed independently, so results do not depend on the
+// block tiling, the sensor order or the work-group size.
 //
 // Options:
 //   platform=<index | name or vendor substring>   default: every platform
@@ -33,6 +36,7 @@
 #include "cl_program.hpp"
 #include "ilp/plugin.hpp"
 #include "ilp/plugin_emission.hpp"
+#include "morton_order.hpp"
 
 namespace {
 
@@ -99,7 +103,13 @@ public:
         cl_int derr = CL_SUCCESS;
         dummy_.reset(clCreateBuffer(context_.get(), CL_MEM_READ_WRITE, 64, nullptr, &derr));
         check(derr, "clCreateBuffer(placeholder)");
-        warm_up();
+        warm_up();  // leaves every buffer argument at dummy_ until its setter replaces it
+    }
+
+    // The staging vectors below may still be read by a non-blocking write when a call ends early
+    // (cancellation, error): they are members, and nothing frees them before the queue drains.
+    ~OpenclEstimator() override {
+        if (queue_) clFinish(queue_.get());
     }
 
     void set_profiles(const ilp_emission_profile* profiles, size_t count) override {
@@ -137,6 +147,8 @@ public:
             profile_header_ = std::move(h);
             profile_data_ = std::move(d);
         }
+        set_buffer_arg(kArgProfileHeader, profile_header_ ? profile_header_.get() : dummy_.get());
+        set_buffer_arg(kArgProfileData, profile_data_ ? profile_data_.get() : dummy_.get());
     }
 
     // Every device this process can see, so `ilp estimators` shows what platform= / device= can name.
@@ -165,6 +177,9 @@ public:
         nodes_ = std::move(nodes);
         tris_ = std::move(tris);
         node_count_ = cl_uint(bvh.nodes.size());
+        set_buffer_arg(kArgNodes, nodes_.get());
+        set_scalar_arg(kArgNodeCount, node_count_);
+        set_buffer_arg(kArgTriangles, tris_.get());
     }
 
     void set_sensors(const ilp_sensor_desc* sensors, size_t count) override {
@@ -176,7 +191,16 @@ public:
                 packed[8 * i + k] = sensors[i].position[k];
                 packed[8 * i + 4 + k] = sensors[i].normal[k];
             }
-        sensors_ = upload(packed.data(), packed.size() * sizeof(float), "sensors");
+        BufferHandle uploaded = upload(packed.data(), packed.size() * sizeof(float), "sensors");
+        order_ = ilp::common::morton_order(packed.data(), count, 8);
+        std::vector<cl_uint> whole(order_.begin(), order_.end());
+        whole.resize(std::max<size_t>(count, 1), 0);
+        BufferHandle order = upload(whole.data(), whole.size() * sizeof(cl_uint), "sensor order");
+        sensors_ = std::move(uploaded);
+        sensor_order_ = std::move(order);
+        sensor_count_ = count;
+        set_buffer_arg(kArgSensors, sensors_.get());
+        order_first_ = order_count_ = size_t(-1);  // the next launch sets kArgOrder
     }
 
     void estimate(const ilp_estimate_args& args) override {
@@ -196,29 +220,31 @@ public:
 
         // The host may cancel a long call (ilp_host_callbacks): asked before every launch.
         const ilp::plugin::Host host(args);
-        std::vector<float> packed, frames;
+        // Everything enqueued by an earlier call that ended early has finished before the staging
+        // vectors are overwritten (within a call, each launch ends on a blocking read).
+        check(clFinish(queue_.get()), "clFinish");
         for (size_t l0 = 0; l0 < args.light_count; l0 += lights_per_launch) {
             const size_t nl = std::min(lights_per_launch, args.light_count - l0);
-            packed.assign(4 * nl, 0.0f);
+            light_stage_.assign(4 * nl, 0.0f);
             for (size_t l = 0; l < nl; ++l)
-                std::memcpy(&packed[4 * l], args.lights + 3 * (l0 + l), 3 * sizeof(float));
-            // Blocking writes: `packed` and `frames` are host vectors, and a cancellation or an
-            // error thrown before the blocking read below would free them while the device may
-            // still be reading them (ASan caught PoCL's thread doing so).
-            check(clEnqueueWriteBuffer(queue_.get(), lights_.get(), CL_TRUE, 0, packed.size() * sizeof(float),
-                                       packed.data(), 0, nullptr, nullptr),
+                std::memcpy(&light_stage_[4 * l], args.lights + 3 * (l0 + l), 3 * sizeof(float));
+            // Non-blocking: the in-order queue runs the kernel after the write, and the staging
+            // vectors are members that outlive any command still reading them (see the destructor).
+            check(clEnqueueWriteBuffer(queue_.get(), lights_.get(), CL_FALSE, 0, light_stage_.size() * sizeof(float),
+                                       light_stage_.data(), 0, nullptr, nullptr),
                   "clEnqueueWriteBuffer(lights)");
             if (emission) {
-                frames.assign(8 * nl, 0.0f);
+                frame_stage_.assign(8 * nl, 0.0f);
                 for (size_t l = 0; l < nl; ++l) {
                     const ilp_light_emission& e = emission[l0 + l];
-                    float* f = &frames[8 * l];
+                    float* f = &frame_stage_[8 * l];
                     std::memcpy(f, e.nadir, 3 * sizeof(float));
                     f[3] = e.profile == ILP_ISOTROPIC ? -1.0f : float(e.profile);
                     std::memcpy(f + 4, e.c0, 3 * sizeof(float));
                 }
-                check(clEnqueueWriteBuffer(queue_.get(), frames_.get(), CL_TRUE, 0, frames.size() * sizeof(float),
-                                           frames.data(), 0, nullptr, nullptr),
+                check(clEnqueueWriteBuffer(queue_.get(), frames_.get(), CL_FALSE, 0,
+                                           frame_stage_.size() * sizeof(float), frame_stage_.data(), 0, nullptr,
+                                           nullptr),
                       "clEnqueueWriteBuffer(frames)");
             }
             for (size_t s0 = 0; s0 < ns; s0 += sensors_per_launch) {
@@ -259,6 +285,23 @@ private:
         return b;
     }
 
+    // The kernel's arguments (kernels/contribution.cl). Buffers and the scene's node count are
+    // set when they change (set_scene, set_sensors, set_profiles, a larger block); a launch sets
+    // only the block's scalars, and the sensor order when the block's sensor range changes.
+    enum : cl_uint {
+        kArgNodes, kArgNodeCount, kArgTriangles, kArgSensors, kArgOrder, kArgSensorFirst, kArgSensorCount,
+        kArgLights, kArgLightCount, kArgTNear, kArgOut, kArgEmissionOn, kArgFrames, kArgProfileHeader,
+        kArgProfileData, kArgCount
+    };
+
+    void set_buffer_arg(cl_uint index, cl_mem buffer) {
+        check(clSetKernelArg(kernel_.get(), index, sizeof(cl_mem), &buffer), "clSetKernelArg");
+    }
+    template <class T>
+    void set_scalar_arg(cl_uint index, T value) {
+        check(clSetKernelArg(kernel_.get(), index, sizeof(T), &value), "clSetKernelArg");
+    }
+
     void ensure_capacity(size_t lights, size_t sensors) {
         cl_int err = CL_SUCCESS;
         if (lights > light_capacity_) {
@@ -267,66 +310,67 @@ private:
             frames_.reset(clCreateBuffer(context_.get(), CL_MEM_READ_ONLY, 8 * sizeof(float) * lights, nullptr, &err));
             check(err, "clCreateBuffer(frames)");
             light_capacity_ = lights;
+            set_buffer_arg(kArgLights, lights_.get());
+            set_buffer_arg(kArgFrames, frames_.get());
         }
         if (lights * sensors > out_capacity_) {
             out_.reset(clCreateBuffer(context_.get(), CL_MEM_WRITE_ONLY, 3 * sizeof(float) * lights * sensors,
                                       nullptr, &err));
             check(err, "clCreateBuffer(irradiance)");
             out_capacity_ = lights * sensors;
+            set_buffer_arg(kArgOut, out_.get());
         }
+    }
+
+    // The Morton order of the launch's sensors [first, first + count), as indices from `first`:
+    // the whole set's order from set_sensors, or that order restricted to the range (uploaded
+    // once per distinct range; the solver's calls mostly repeat one).
+    void use_sensor_order(size_t first, size_t count) {
+        if (first == order_first_ && count == order_count_) return;
+        if (first == 0 && count == sensor_count_) {
+            set_buffer_arg(kArgOrder, sensor_order_.get());
+        } else {
+            std::vector<cl_uint> sub;
+            sub.reserve(count);
+            for (uint32_t i : order_)
+                if (i >= first && i < first + count) sub.push_back(cl_uint(i - first));
+            if (sub.size() != count)
+                throw Failure(ILP_STATUS_INVALID_ARGUMENT, "estimate: sensor range outside set_sensors");
+            block_order_ = upload(sub.data(), sub.size() * sizeof(cl_uint), "sensor order");
+            set_buffer_arg(kArgOrder, block_order_.get());
+        }
+        order_first_ = first;
+        order_count_ = count;
     }
 
     // One empty launch at create time, so that a driver compiling lazily per local size (PoCL)
     // does it here, where the caller expects set-up cost, and not inside the first estimate().
+    // Leaves every buffer argument at the placeholder and every scalar at 0 (tnear at kTNear).
     void warm_up() {
-        cl_int err = CL_SUCCESS;
-        BufferHandle dummy(clCreateBuffer(context_.get(), CL_MEM_READ_WRITE, 64, nullptr, &err));
-        check(err, "clCreateBuffer(warm-up)");
-        cl_mem d = dummy.get();
-        cl_uint zero = 0;
-        float tnear = kTNear;
-        cl_kernel k = kernel_.get();
-        cl_int e = CL_SUCCESS;
-        for (cl_uint i : {0u, 2u, 3u, 6u, 9u, 11u, 12u, 13u}) e |= clSetKernelArg(k, i, sizeof(cl_mem), &d);
-        for (cl_uint i : {1u, 4u, 5u, 7u, 10u}) e |= clSetKernelArg(k, i, sizeof(cl_uint), &zero);
-        e |= clSetKernelArg(k, 8, sizeof(float), &tnear);
-        check(e == CL_SUCCESS ? CL_SUCCESS : CL_INVALID_KERNEL_ARGS, "clSetKernelArg(warm-up)");
+        cl_mem d = dummy_.get();
+        for (cl_uint i : {kArgNodes, kArgTriangles, kArgSensors, kArgOrder, kArgLights, kArgOut, kArgFrames,
+                          kArgProfileHeader, kArgProfileData})
+            set_buffer_arg(i, d);
+        for (cl_uint i : {kArgNodeCount, kArgSensorFirst, kArgSensorCount, kArgLightCount, kArgEmissionOn})
+            set_scalar_arg(i, cl_uint(0));
+        set_scalar_arg(kArgTNear, kTNear);
+        static_assert(kArgCount == 15, "every argument is set above");
         size_t global[2] = {work_group_, 1}, local[2] = {work_group_, 1};
-        check(clEnqueueNDRangeKernel(queue_.get(), k, 2, nullptr, global, local, 0, nullptr, nullptr),
+        check(clEnqueueNDRangeKernel(queue_.get(), kernel_.get(), 2, nullptr, global, local, 0, nullptr, nullptr),
               "clEnqueueNDRangeKernel(warm-up)");
         check(clFinish(queue_.get()), "clFinish(warm-up)");
     }
 
     void launch(size_t sensor_first, size_t sensors, size_t lights, bool with_emission) {
-        cl_kernel k = kernel_.get();
-        cl_mem nodes = nodes_.get(), tris = tris_.get(), sens = sensors_.get(), lts = lights_.get(),
-               out = out_.get();
-        cl_uint first = cl_uint(sensor_first), ns = cl_uint(sensors), nl = cl_uint(lights);
-        float tnear = kTNear;
-        cl_int e = CL_SUCCESS;
-        e |= clSetKernelArg(k, 0, sizeof(cl_mem), &nodes);
-        e |= clSetKernelArg(k, 1, sizeof(cl_uint), &node_count_);
-        e |= clSetKernelArg(k, 2, sizeof(cl_mem), &tris);
-        e |= clSetKernelArg(k, 3, sizeof(cl_mem), &sens);
-        e |= clSetKernelArg(k, 4, sizeof(cl_uint), &first);
-        e |= clSetKernelArg(k, 5, sizeof(cl_uint), &ns);
-        e |= clSetKernelArg(k, 6, sizeof(cl_mem), &lts);
-        e |= clSetKernelArg(k, 7, sizeof(cl_uint), &nl);
-        e |= clSetKernelArg(k, 8, sizeof(float), &tnear);
-        e |= clSetKernelArg(k, 9, sizeof(cl_mem), &out);
-        // Without profiles the emission buffers are never read: any valid buffer will do.
-        const cl_uint on = with_emission ? 1u : 0u;
-        cl_mem frames = with_emission ? frames_.get() : dummy_.get();
-        cl_mem header = profile_header_ ? profile_header_.get() : dummy_.get();
-        cl_mem data = profile_data_ ? profile_data_.get() : dummy_.get();
-        e |= clSetKernelArg(k, 10, sizeof(cl_uint), &on);
-        e |= clSetKernelArg(k, 11, sizeof(cl_mem), &frames);
-        e |= clSetKernelArg(k, 12, sizeof(cl_mem), &header);
-        e |= clSetKernelArg(k, 13, sizeof(cl_mem), &data);
-        check(e == CL_SUCCESS ? CL_SUCCESS : CL_INVALID_KERNEL_ARGS, "clSetKernelArg");
+        use_sensor_order(sensor_first, sensors);
+        set_scalar_arg(kArgSensorFirst, cl_uint(sensor_first));
+        set_scalar_arg(kArgSensorCount, cl_uint(sensors));
+        set_scalar_arg(kArgLightCount, cl_uint(lights));
+        // Without profiles the emission buffers are never read.
+        set_scalar_arg(kArgEmissionOn, with_emission ? 1u : 0u);
         size_t global[2] = {(sensors + work_group_ - 1) / work_group_ * work_group_, lights};
         size_t local[2] = {work_group_, 1};
-        check(clEnqueueNDRangeKernel(queue_.get(), k, 2, nullptr, global, local, 0, nullptr, nullptr),
+        check(clEnqueueNDRangeKernel(queue_.get(), kernel_.get(), 2, nullptr, global, local, 0, nullptr, nullptr),
               "clEnqueueNDRangeKernel(contribution)");
     }
 
@@ -336,10 +380,14 @@ private:
     QueueHandle queue_;
     ProgramHandle program_;
     KernelHandle kernel_;
-    BufferHandle nodes_, tris_, sensors_, lights_, out_;
+    BufferHandle nodes_, tris_, sensors_, sensor_order_, block_order_, lights_, out_;
     BufferHandle frames_, profile_header_, profile_data_, dummy_;
     cl_uint node_count_ = 0;
     size_t light_capacity_ = 0, out_capacity_ = 0;
+    size_t sensor_count_ = 0;
+    std::vector<uint32_t> order_;                     // sensor indices in Morton order of their positions
+    size_t order_first_ = size_t(-1), order_count_ = size_t(-1);  // the range kArgOrder holds
+    std::vector<float> light_stage_, frame_stage_;    // host sides of the non-blocking writes
 };
 
 }  // namespace

@@ -6,6 +6,13 @@
 #define ILP_STACK_SIZE 96
 #define ILP_EMPTY_CHILD 0xFFFFFFFFu
 
+// Minimum and maximum without fmin/fmax's NaN rule, which costs a compare and a blend per call
+// on x86 (PoCL's CPU device: the slab test ran at a third of the speed). No operand here can be
+// NaN: the bounds are finite and safe_inverse leaves no zero component to make 0 * inf, so the
+// results are the same values fmin/fmax give.
+#define ILP_MIN(a, b) select((b), (a), (a) < (b))
+#define ILP_MAX(a, b) select((b), (a), (a) > (b))
+
 // Tests the triangle packets of a leaf; true on the first hit (no closest hit needed).
 inline bool hit_leaf(const ShadowRay* ray, __global const float4* packets, uint first, uint count,
                      float tmin, float tmax) {
@@ -31,8 +38,8 @@ inline bool occluded(__global const float4* nodes, uint node_count, __global con
         float4 tx0 = (n[0] - ox) * ix, tx1 = (n[1] - ox) * ix;
         float4 ty0 = (n[2] - oy) * iy, ty1 = (n[3] - oy) * iy;
         float4 tz0 = (n[4] - oz) * iz, tz1 = (n[5] - oz) * iz;
-        float4 enter = fmax(fmax(fmin(tx0, tx1), fmin(ty0, ty1)), fmax(fmin(tz0, tz1), (float4)(tmin)));
-        float4 leave = fmin(fmin(fmax(tx0, tx1), fmax(ty0, ty1)), fmin(fmax(tz0, tz1), (float4)(tmax))) *
+        float4 enter = ILP_MAX(ILP_MAX(ILP_MIN(tx0, tx1), ILP_MIN(ty0, ty1)), ILP_MAX(ILP_MIN(tz0, tz1), (float4)(tmin)));
+        float4 leave = ILP_MIN(ILP_MIN(ILP_MAX(tx0, tx1), ILP_MAX(ty0, ty1)), ILP_MIN(ILP_MAX(tz0, tz1), (float4)(tmax))) *
                        1.00000024f;
         uint4 child = as_uint4(n[6]);
         uint4 count = as_uint4(n[7]);

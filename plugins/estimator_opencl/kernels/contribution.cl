@@ -3,8 +3,9 @@
 // with V from a shadow ray from the sensor toward the light over (tnear, d * (1 - 1e-4)), the
 // same segment convention as estimator_direct, and I the light's intensity per unit flux toward
 // the sensor: 1/(4 pi), or (emission_on) its emission profile, bilinear in (gamma, C) exactly as
-// the SDK's EmissionProfiles::toward (ilp/plugin_emission.hpp). Dimension 0 runs over sensors so
-// that neighbouring work-items share a light (coherent rays, coalesced writes on GPUs).
+// the SDK's EmissionProfiles::toward (ilp/plugin_emission.hpp). Dimension 0 runs over the block's
+// sensors in Morton order of their positions (`order`: indices from sensor_first), so that
+// neighbouring work-items share a light and start close together: coherent rays.
 
 #define ILP_INV_4PI 0.0795774715459476678f
 #define ILP_TFAR_SCALE (1.0f - 1e-4f)
@@ -79,6 +80,7 @@ float profile_toward(__global const uint* header, __global const float* data, ui
 __kernel void contribution(__global const float4* nodes, uint node_count,
                            __global const float4* tris,
                            __global const float4* sensors,  // position, normal per sensor
+                           __global const uint* order,      // the block's sensors, spatially ordered
                            uint sensor_first, uint sensor_count,
                            __global const float4* lights, uint light_count,
                            float tnear,
@@ -87,9 +89,10 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
                            __global const float4* frames,     // per light: (nadir, profile or -1), (c0, 0)
                            __global const uint* profile_header,
                            __global const float* profile_data) {
-    uint s = (uint)get_global_id(0);
+    uint i = (uint)get_global_id(0);
     uint l = (uint)get_global_id(1);
-    if (s >= sensor_count || l >= light_count) return;
+    if (i >= sensor_count || l >= light_count) return;
+    uint s = order[i];
     float3 p = sensors[2u * (sensor_first + s)].xyz;
     float3 n = sensors[2u * (sensor_first + s) + 1u].xyz;
     float3 w = lights[l].xyz - p;
