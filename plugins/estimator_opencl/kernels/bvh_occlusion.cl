@@ -54,10 +54,12 @@ inline bool occluded(__global const float4* nodes, uint node_count, __global con
                 stack[top++] = child.c;                                                    \
             }                                                                              \
         }
-        ILP_VISIT(s0)
-        ILP_VISIT(s1)
-        ILP_VISIT(s2)
-        ILP_VISIT(s3)
+        if (any(hit)) {  // most nodes a ray reaches miss all four children: one test skips them
+            ILP_VISIT(s0)
+            ILP_VISIT(s1)
+            ILP_VISIT(s2)
+            ILP_VISIT(s3)
+        }
 #undef ILP_VISIT
         if (top == 0) return false;
         node = stack[--top];
