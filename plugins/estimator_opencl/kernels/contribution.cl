@@ -5,7 +5,9 @@
 // the sensor: 1/(4 pi), or (emission_on) its emission profile, bilinear in (gamma, C) exactly as
 // the SDK's EmissionProfiles::toward (ilp/plugin_emission.hpp). Dimension 0 runs over the block's
 // sensors in Morton order of their positions (`order`: indices from sensor_first), so that
-// neighbouring work-items share a light and start close together: coherent rays.
+// neighbouring work-items share a light and start close together: coherent rays. Dimension 1 runs
+// over the launch's lights in Morton order too (`light_row`: each one's row in `out`), so that
+// consecutive work-groups aim at nearby lights and reuse the nodes around them.
 
 #define ILP_INV_4PI 0.0795774715459476678f
 #define ILP_TFAR_SCALE (1.0f - 1e-4f)
@@ -88,7 +90,8 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
                            uint emission_on,
                            __global const float4* frames,     // per light: (nadir, profile or -1), (c0, 0)
                            __global const uint* profile_header,
-                           __global const float* profile_data) {
+                           __global const float* profile_data,
+                           __global const uint* light_row) {  // output row of each (spatially ordered) light
     uint i = (uint)get_global_id(0);
     uint l = (uint)get_global_id(1);
     if (i >= sensor_count || l >= light_count) return;
@@ -112,7 +115,7 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
             e = intensity * n_dot_w / (d2 * d);
         }
     }
-    size_t o = ((size_t)l * sensor_count + s) * 3u;
+    size_t o = ((size_t)light_row[l] * sensor_count + s) * 3u;
     out[o] = e;
     out[o + 1u] = e;
     out[o + 2u] = e;
