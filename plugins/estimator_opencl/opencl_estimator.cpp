@@ -9,8 +9,8 @@
 // built on the host and collapsed to 4-wide nodes. The scene is uploaded once per set_scene, sensors once per set_sensors
 // (with their Morton order: neighbouring work-items trace rays from neighbouring sensors, which
 // visit the same nodes, so the tree's working set stays in cache); estimate() uploads only the
-// block's light positions, sets only the arguments that change, and waits once per launch, on
-// the read of its output. Each entry is computed independently, so results do not depend on the
+// block's light positions (in Morton order too, with each light's output row), sets only the
+// arguments that change, and waits once per launch, on the read of its output. Each entry is computed independently, so results do not depend on the
 // block tiling, the sensor order or the work-group size.
 //
 // Options:
