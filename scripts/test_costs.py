@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """CPU seconds of each test, measured one at a time (the figures scripts/test_split.sh quotes).
 
     scripts/test_costs.py BUILD_DIR [ctest selection arguments: -R RE, -E RE, -L L, -LE L]
@@ -8,6 +8,8 @@ the test's own command and working directory, and prints each test's CPU time (u
 test and all its children, from wait4's rusage) and wall time, the heaviest first, then the sum.
 One test at a time, so the figures are not one test's threads competing with another's.
 
+Debian's /usr/bin/python3 on purpose: a pyenv or virtualenv interpreter puts its own prefix in
+the tests' environment, and Blender's Python then misses Debian's numpy.
 Environment: ILP_CHILD_LD_PRELOAD is passed to the tests as LD_PRELOAD (this interpreter itself
 must not load the sanitizer runtime); everything else (LD_LIBRARY_PATH, ILP_TEST_CLI, ...) is
 inherited as ctest would pass it.
