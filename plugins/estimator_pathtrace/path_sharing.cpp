@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "morton_order.hpp"
+#include "spatial_order.hpp"
 
 namespace ilp::pathtrace {
 

@@ -51,7 +51,7 @@
 #include "ilp/plugin.hpp"
 #include "ilp/plugin_thread_pool.hpp"
 #include "light_connection.hpp"
-#include "morton_order.hpp"
+#include "spatial_order.hpp"
 #include "path_sharing.hpp"
 
 namespace ilp::pathtrace {
