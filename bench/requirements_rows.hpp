@@ -56,12 +56,7 @@ inline RequirementRow run_requirement_brief(const PluginRegistry& registry, cons
         row.sensors = sensors.size();
         // As `ilp solve` draws them: per round another seed and four times the sensors.
         auto sampler = [&](size_t round) {
-            Goal g = goal;
-            g.seed = goal.seed + 1000003 * (round + 1);
-            g.sensor_count = int(std::min<long long>(4LL * goal.sensor_count, Goal::kMaxSensors));
-            for (GoalRegion& r : g.regions)
-                if (r.sensors > 0) r.sensors = int(std::min<long long>(4LL * r.sensors, Goal::kMaxSensors));
-            return sample_reachable_sensors(scene, g, co).sensors;
+            return sample_reachable_sensors(scene, compliance_check_goal(goal, round), co).sensors;
         };
         for (const char* method : {"lp", "lumen-grid"}) {
             RequirementRun run;

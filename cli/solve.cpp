@@ -241,12 +241,7 @@ static int run_solve(const std::vector<std::string>& args) {
         // The independent checks: per round another seed and four times the sensors, drawn as the search's.
         const bool keep = keep_unreachable(cand_args, goal);
         auto sampler = [&](size_t round) {
-            Goal check_goal = goal;
-            check_goal.seed = goal.seed + 1000003 * (round + 1);
-            check_goal.sensor_count = int(std::min<long long>(4LL * goal.sensor_count, Goal::kMaxSensors));
-            for (GoalRegion& r : check_goal.regions)
-                if (r.sensors > 0) r.sensors = int(std::min<long long>(4LL * r.sensors, Goal::kMaxSensors));
-            check_sensors = sample_reachable_sensors(scene, check_goal, copts, keep).sensors;
+            check_sensors = sample_reachable_sensors(scene, compliance_check_goal(goal, round), copts, keep).sensors;
             return check_sensors;
         };
         std::fprintf(stderr, "%zu sensors (4x more, freshly drawn each round, check compliance), %zu luminaire type(s), estimator %s\n",

@@ -84,6 +84,11 @@ struct RequirementDesign {
 // more sensors), drawn as the goal's are.
 using CheckSampler = std::function<SensorSet(size_t round)>;
 
+// The goal a round's check sensors are drawn from: the same goal with another seed (one per
+// round) and four times the sensors, per region where a region states its own count (capped at
+// Goal::kMaxSensors). What `ilp solve`'s CheckSampler and bench_table's draw from.
+ILP_API Goal compliance_check_goal(const Goal& goal, size_t round);
+
 // Lights that meet every requirement of `goal` at `sensors` with the least power, checked at
 // the sampler's sensors and re-solved where the check fails (at most options.compliance_rounds
 // times: a short mean is raised by its shortfall, and the check sensors that broke a U0 or max

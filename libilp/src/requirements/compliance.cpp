@@ -17,6 +17,15 @@ std::string lux_text(double v) {
 
 }  // namespace
 
+Goal compliance_check_goal(const Goal& goal, size_t round) {
+    Goal g = goal;
+    g.seed = goal.seed + 1000003 * (round + 1);
+    g.sensor_count = int(std::min<long long>(4LL * goal.sensor_count, Goal::kMaxSensors));
+    for (GoalRegion& r : g.regions)
+        if (r.sensors > 0) r.sensors = int(std::min<long long>(4LL * r.sensors, Goal::kMaxSensors));
+    return g;
+}
+
 ComplianceReport check_compliance(const Goal& goal, const SensorSet& sensors, const std::vector<Rgb>& illuminance) {
     if (goal.kind != GoalKind::Requirements) throw Error("compliance: the goal is not a requirements goal");
     if (illuminance.size() != sensors.size())
