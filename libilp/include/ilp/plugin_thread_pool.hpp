@@ -34,17 +34,19 @@ public:
     using Body = std::function<void(size_t item, unsigned worker)>;
 
     // `threads` threads in all (0 counts as 1): threads - 1 workers plus the thread calling run().
+    // A thread that cannot be started (std::system_error) stops and joins those already
+    // running before the error leaves the constructor (a joinable std::thread destroyed would
+    // call std::terminate).
     explicit ThreadPool(unsigned threads) : threads_(threads ? threads : 1) {
-        for (unsigned w = 1; w < threads_; ++w) workers_.emplace_back([this, w] { work(w); });
-    }
-    ~ThreadPool() {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            stop_ = true;
+        try {
+            workers_.reserve(threads_ - 1);
+            for (unsigned w = 1; w < threads_; ++w) workers_.emplace_back([this, w] { work(w); });
+        } catch (...) {
+            stop_workers();
+            throw;
         }
-        wake_.notify_all();
-        for (auto& t : workers_) t.join();
     }
+    ~ThreadPool() { stop_workers(); }
     ThreadPool(const ThreadPool&) = delete;
     ThreadPool& operator=(const ThreadPool&) = delete;
 
@@ -83,6 +85,16 @@ public:
     }
 
 private:
+    void stop_workers() {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        for (auto& t : workers_)
+            if (t.joinable()) t.join();
+    }
+
     void drain(const Body& body, const Host& host, size_t count, unsigned worker) {
         try {
             for (size_t i; !failed_.load(std::memory_order_relaxed) &&
