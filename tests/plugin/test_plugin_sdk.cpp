@@ -6,12 +6,20 @@
 #include <doctest/doctest.h>
 
 #include <dlfcn.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "ilp/plugin.hpp"
@@ -152,6 +160,55 @@ TEST_CASE("plugin sdk: the pool rethrows the first exception after its workers s
     CHECK(sum.load() == 4950u);
 }
 
+TEST_CASE("plugin sdk: a pool whose threads cannot all start throws instead of terminating") {
+    // In a child process whose address space leaves room for a few thread stacks only: the
+    // constructor must stop and join the workers it started and rethrow std::system_error (a
+    // joinable std::thread destroyed during the unwinding would call std::terminate: SIGABRT).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    MESSAGE("skipped under a sanitizer (its shadow memory does not fit an address-space limit)");
+    return;
+#endif
+    const pid_t child = fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {
+        std::set_terminate([] { _exit(6); });  // std::terminate: a plain exit status, no handler
+        long pages = 0;
+        if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+            if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
+            std::fclose(f);
+        }
+        if (pages <= 0) _exit(3);
+        const rlim_t room = rlim_t(pages) * rlim_t(sysconf(_SC_PAGESIZE)) + (40u << 20);
+        rlimit lim{room, room};
+        if (setrlimit(RLIMIT_AS, &lim) != 0) _exit(4);
+        try {
+            ThreadPool pool(256);  // 255 stacks of 8 MiB: far beyond the 40 MiB left
+            _exit(2);              // every thread started: the limit did not bite
+        } catch (const std::system_error&) {
+            _exit(0);
+        } catch (...) {
+            _exit(5);
+        }
+    }
+    // Without the joins the unwinding either terminates or hangs (a condition variable with a
+    // waiting worker is destroyed): the child gets 10 s.
+    int status = 0;
+    pid_t done = 0;
+    for (int i = 0; i < 200 && done == 0; ++i) {
+        done = waitpid(child, &status, WNOHANG);
+        if (done == 0) usleep(50000);
+    }
+    if (done == 0) {
+        kill(child, SIGKILL);
+        waitpid(child, &status, 0);
+        FAIL("the child hung in the pool's constructor");
+    }
+    REQUIRE(done == child);
+    INFO("child status " << status);
+    REQUIRE(WIFEXITED(status));  // not killed by std::terminate
+    CHECK(WEXITSTATUS(status) == 0);
+}
+
 TEST_CASE("plugin sdk: the pool asks the host before every item and stops with ILP_STATUS_CANCELLED") {
     ThreadPool pool(3);
     for (bool here : {false, true}) {
@@ -187,8 +244,14 @@ TEST_CASE("plugin sdk: the adapter refuses bad scenes before the plugin sees the
 
     auto refused = [&](const ilp_scene_desc& d, const std::string& text) { check_refused(set_scene(inst, d), calls, text); };
     ilp_scene_desc d = sq.desc();
-    d.struct_size = sizeof d - 4;
-    refused(d, "scene.struct_size is " + std::to_string(sizeof d - 4));
+    d.struct_size = ilp::plugin::kSceneDescAbi1Size - 4;  // short of up
+    refused(d, "scene.struct_size is " + std::to_string(ilp::plugin::kSceneDescAbi1Size - 4));
+    // A record that ends with up (no tail padding, or an older host's ABI 1 size when a field
+    // has been appended since) is whole: only the fields it covers are read.
+    d = sq.desc();
+    d.struct_size = offsetof(ilp_scene_desc, up) + sizeof d.up;
+    CHECK(set_scene(inst, d).status == ILP_STATUS_OK);
+    CHECK(Recorder::calls == ++calls);
     d = sq.desc();
     d.triangle_count = 0;
     refused(d, "the scene has no triangles");

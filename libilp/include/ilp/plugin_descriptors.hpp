@@ -35,6 +35,9 @@ namespace ilp::plugin {
 // The part of ilp_estimate_args every ABI 1 host writes (through std_error); later fields are
 // read only where struct_size covers them.
 constexpr size_t kEstimateArgsAbi1Size = offsetof(ilp_estimate_args, std_error) + sizeof(float*);
+// The part of ilp_scene_desc every ABI 1 host writes (through up): a field appended within ABI 1
+// makes sizeof larger, and a plugin built then must still take an older host's shorter record.
+constexpr size_t kSceneDescAbi1Size = offsetof(ilp_scene_desc, up) + sizeof(float[3]);
 
 namespace detail {
 
@@ -67,9 +70,9 @@ inline void check_scene(const ilp_scene_desc* scene) {
     using detail::refuse;
     if (!scene) refuse("set_scene: NULL scene descriptor");
     const ilp_scene_desc& s = *scene;
-    if (s.struct_size < sizeof(ilp_scene_desc))
-        refuse("set_scene: scene.struct_size is " + std::to_string(s.struct_size) + ", ABI 1's ilp_scene_desc has " +
-               std::to_string(sizeof(ilp_scene_desc)) + " bytes");
+    if (s.struct_size < kSceneDescAbi1Size)
+        refuse("set_scene: scene.struct_size is " + std::to_string(s.struct_size) + ", ABI 1 needs at least " +
+               std::to_string(kSceneDescAbi1Size) + " bytes of ilp_scene_desc");
     if (s.vertex_count == 0 || s.triangle_count == 0)
         refuse("set_scene: the scene has no triangles (scene.vertex_count " + std::to_string(s.vertex_count) +
                ", scene.triangle_count " + std::to_string(s.triangle_count) + ")");
