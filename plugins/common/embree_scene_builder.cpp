@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <mutex>
+#include <utility>
 
 #include "ilp/plugin_failure.hpp"
 
@@ -22,16 +24,23 @@ Device::~Device() {
 
 void Device::on_error(void* user, RTCError code, const char* text) {
     auto* self = static_cast<Device*>(user);
+    std::string message = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (text ? text : "");
+    std::lock_guard<std::mutex> lock(self->mutex_);
     self->code_ = code;
-    self->message_ = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (text ? text : "");
+    self->message_ = std::move(message);
 }
 
 void Device::throw_if_failed(const std::string& what) {
     RTCError code = rtcGetDeviceError(device_);  // reading it clears it
-    if (code == RTC_ERROR_NONE) code = code_;
-    const std::string message = message_.empty() ? "Embree error " + std::to_string(static_cast<int>(code)) : message_;
-    const bool failed = code != RTC_ERROR_NONE || !message_.empty();
-    clear();
+    std::string recorded;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (code == RTC_ERROR_NONE) code = code_;
+        recorded.swap(message_);
+        code_ = RTC_ERROR_NONE;
+    }
+    const std::string message = recorded.empty() ? "Embree error " + std::to_string(static_cast<int>(code)) : recorded;
+    const bool failed = code != RTC_ERROR_NONE || !recorded.empty();
     if (failed)
         throw plugin::Failure(code == RTC_ERROR_OUT_OF_MEMORY ? ILP_STATUS_OUT_OF_MEMORY : ILP_STATUS_DEVICE_ERROR,
                               what + ": " + message);
@@ -39,6 +48,7 @@ void Device::throw_if_failed(const std::string& what) {
 
 void Device::clear() {
     rtcGetDeviceError(device_);
+    std::lock_guard<std::mutex> lock(mutex_);
     code_ = RTC_ERROR_NONE;
     message_.clear();
 }

@@ -6,6 +6,7 @@
 #include <embree3/rtcore.h>
 
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "ilp/plugin_abi.h"
@@ -30,8 +31,10 @@ public:
     void clear();
 
 private:
+    // Embree may call it from its build threads: code_ and message_ are guarded by mutex_.
     static void on_error(void* user, RTCError code, const char* text);
     RTCDevice device_ = nullptr;
+    std::mutex mutex_;
     RTCError code_ = RTC_ERROR_NONE;
     std::string message_;
 };
