@@ -609,10 +609,17 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                     std::vector<double> x0(dims + 2, 0.0), steps(dims + 2, double(step));
                     x0[dims] = tilt0.x;
                     x0[dims + 1] = tilt0.y;
+                    // An aim on the cone's edge reads back a hair outside it (float rounding):
+                    // the start is scaled back onto the edge, so the simplex starts inside.
+                    const double r0 = std::sqrt(x0[dims] * x0[dims] + x0[dims + 1] * x0[dims + 1]);
+                    if (r0 > tilt_max) {
+                        x0[dims] *= tilt_max / r0;
+                        x0[dims + 1] *= tilt_max / r0;
+                    }
                     steps[dims] = steps[dims + 1] = tilt_max / 4 / double(1u << std::min<size_t>(first_halving + sweep, 10));
                     auto joint = [&](const std::vector<double>& x) {
                         const double a = x[dims], b = x[dims + 1];
-                        if (!(a * a + b * b <= tilt_max * tilt_max)) return std::numeric_limits<double>::infinity();
+                        if (!(a * a + b * b <= tilt_max * tilt_max * (1 + 1e-9))) return std::numeric_limits<double>::infinity();
                         const Vec3 q = position_at(x);
                         if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !sets[t].admissible(q) ||
                             crowded(ls, l, q))
