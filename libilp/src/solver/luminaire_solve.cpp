@@ -891,8 +891,13 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         out.luminaire = lu.name;
         out.aim = lu.aim == AimRule::Free ? normalize(tl.aim) : tl.aim;
         if (lu.aim == AimRule::Free) {
-            const double tilt = std::acos(std::clamp(double(-dot(out.aim, up)), -1.0, 1.0)) / kLumRadPerDeg;
-            if (!(tilt <= lu.max_tilt_deg + 1e-3))
+            // The tilt as atan2(sine, cosine) in double: acos of a float cosine near 1 resolves
+            // it to ~0.02 degrees only, the sine keeps float's relative precision at any tilt.
+            const double ax = out.aim.x, ay = out.aim.y, az = out.aim.z, ux = up.x, uy = up.y, uz = up.z;
+            const double down = -(ax * ux + ay * uy + az * uz);
+            const double cx = ay * uz - az * uy, cy = az * ux - ax * uz, cz = ax * uy - ay * ux;
+            const double tilt = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), down);
+            if (!(tilt <= lu.max_tilt_deg * kLumRadPerDeg * (1 + 1e-5)))
                 throw Error("solve: internal error: a '" + lu.name + "' ends tilted beyond its max_tilt; please report this");
         }
         out.dimming = std::clamp(brightest(fit.flux[l]) / lu.flux_max, 0.0, 1.0);
