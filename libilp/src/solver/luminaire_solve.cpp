@@ -457,17 +457,28 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                     for (size_t l = 0; l < placed.size(); ++l)
                         if (placed_type[l] == t) ro.movable.push_back(l);
                     if (ro.movable.empty()) continue;
-                    std::vector<std::pair<Vec3, uint32_t>> fixed;  // lights of other types keep their positions
-                    for (size_t l = 0; l < placed.size(); ++l)
-                        if (placed_type[l] != t) fixed.emplace_back(placed.position[l], placed_type[l]);
+                    // Lights of other variants keep their positions and columns, so each light
+                    // out that matches one of them in both (each matched at most once) is that
+                    // light; the rest are this variant's. Variants of one free type share
+                    // positions: a position alone would not tell them apart.
+                    const PlacedLights before = placed;
+                    const std::vector<uint32_t> before_type = placed_type;
                     RefineResult r = refine_placed(system, sets[base_of[t]], views[t], placed, ro, progress);
                     placed = std::move(r.placed);
                     placed_type.assign(placed.size(), t);
-                    for (size_t l = 0; l < placed.size(); ++l)
-                        for (const auto& f : fixed)
-                            if (f.first.x == placed.position[l].x && f.first.y == placed.position[l].y &&
-                                f.first.z == placed.position[l].z)
-                                placed_type[l] = f.second;
+                    std::vector<char> matched(before.size(), 0);
+                    for (size_t l = 0; l < placed.size(); ++l) {
+                        const Vec3 p = placed.position[l];
+                        for (size_t m = 0; m < before.size(); ++m) {
+                            const Vec3 q = before.position[m];
+                            if (matched[m] || before_type[m] == t || q.x != p.x || q.y != p.y || q.z != p.z ||
+                                before.column[m] != placed.column[l])
+                                continue;
+                            matched[m] = 1;
+                            placed_type[l] = before_type[m];
+                            break;
+                        }
+                    }
                 }
                 // A light of one type may do better as another at the same place.
                 std::vector<Rgb3> a;
