@@ -306,3 +306,26 @@ TEST_CASE("luminaire solver: the library fills W/m^2 over the goal's area") {
                                      {"material": ["floor", "wall"], "target": 50}]})");
     CHECK(fill_watts_per_m2(d, scene, both) == doctest::Approx(48.0 / 74.0));
 }
+
+TEST_CASE("luminaire solver: exact_lights holds when spacing out removes a light") {
+    const float y = 2.5f - 0.02f;
+    // As in the spacing case: 1100 lm asked where a fixture gives 1000 lm, so the unconstrained
+    // optimum puts two fixtures at each true place, closer than the spacing allows: with
+    // exact_lights the design has exactly that many lights, spaced out (a light removed for
+    // spacing is grown back elsewhere).
+    LumProblem p;
+    make_truth(p, {lum_light({1.5f, y, 2.0f}, 1100, 1), lum_light({4.5f, y, 2.0f}, 1100, 1)}, 300);
+    std::vector<Luminaire> rated = {cosine_power_luminaire("spot", 12, 1000, 10)};
+    CandidateOptions co;
+    co.target_count = 1000;
+    for (size_t n : {3u, 4u}) {
+        SolveOptions o;
+        o.exact_lights = n;
+        const LightDesign d = solve_luminaires(p.scene, p.sensors, rated, co, p.est, o);
+        MESSAGE("exact_lights " << n << ": " << d.lights.size() << " lights, error " << d.error << " %, closest pair "
+                                << closest_pair(d.lights) << " m");
+        CHECK(d.lights.size() == n);
+        CHECK(closest_pair(d.lights) >= double(kMinLuminaireSpacing) * (1 - 1e-4));
+        for (const Light& l : d.lights) CHECK(l.flux.g <= 1000.0f * (1 + 1e-6f));
+    }
+}

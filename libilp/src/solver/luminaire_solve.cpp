@@ -676,8 +676,65 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         }
         return current;
     };
+    // One more light where the rated fit's residual is largest: the candidate (of any variant
+    // with room under its type's max_count, not crowded by `ls`) whose column correlates best
+    // with it. `any` takes the best even when none correlates positively (to meet exact_lights).
+    // False when there is no such candidate.
+    auto add_light = [&](std::vector<TypedLight>& ls, const RatedFit& now, bool any) {
+        std::vector<double> residual(n3);
+        for (size_t i = 0; i < ns; ++i)
+            for (size_t c = 0; c < 3; ++c) {
+                double v = sensors[i].target[int(c)];
+                for (size_t l = 0; l < ls.size(); ++l) v -= now.flux[l][c] * ls[l].column[3 * i + c];
+                residual[3 * i + c] = v * sensors[i].weight;
+            }
+        double best_score = -std::numeric_limits<double>::infinity();
+        bool found = false;
+        uint32_t best_type = 0;
+        size_t best_j = 0;
+        std::vector<size_t> used(nt, 0);
+        for (const TypedLight& l : ls) ++used[l.type];
+        for (uint32_t v = 0; v < nv; ++v) {
+            const uint32_t t = base_of[v];
+            if (types[t].max_count > 0 && used[t] >= types[t].max_count) continue;
+            for (size_t j = 0; j < sets[t].size(); ++j) {
+                if (crowded(ls, ls.size(), sets[t].positions()[j])) continue;
+                const float* col = matrices[v].column(j);
+                double num = 0, norm = 0;
+                for (size_t i = 0; i < ns; ++i)
+                    for (size_t c = 0; c < 3; ++c) {
+                        num += residual[3 * i + c] * col[3 * i + c];
+                        norm += double(sensors[i].weight) * col[3 * i + c] * col[3 * i + c];
+                    }
+                const double score = norm > 0 ? num / std::sqrt(norm) : 0.0;
+                if (score > best_score) {
+                    best_score = score;
+                    best_type = v;
+                    best_j = j;
+                    found = true;
+                }
+            }
+        }
+        if (!found || !(any || best_score > 0)) return false;
+        TypedLight add;
+        add.position = sets[base_of[best_type]].positions()[best_j];
+        set_variant(add, best_type);
+        add.candidate = int64_t(best_j);
+        add.column.assign(matrices[best_type].column(best_j), matrices[best_type].column(best_j) + n3);
+        ls.push_back(std::move(add));
+        return true;
+    };
     const double gain = options.min_light_gain;
     space_out(lights);
+    // Spacing out may take a design below exact_lights: it is grown back, each light where the
+    // residual is largest and no closer than kMinLuminaireSpacing to the others.
+    while (options.exact_lights > 0 && lights.size() < options.exact_lights) {
+        const size_t before = lights.size();
+        if (!add_light(lights, fit_rated(lights, types, sensors), true))
+            throw Error("solve: exact_lights " + std::to_string(options.exact_lights) + " cannot be met: only " +
+                        std::to_string(before) + " luminaires fit at least " + std::to_string(int(std::lround(kMinLuminaireSpacing * 1000))) +
+                        " mm apart on the candidates (and within max_count)");
+    }
     double error = polish(lights, 2);
     // Merge (aim "free" types only): the discrete aims are max_tilt / 2 apart, so the grid may
     // light one spot's patch with two neighbouring lights of two aims. Each free light and its
@@ -768,46 +825,8 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         if (!saturated) break;
         if (so.max_lights > 0 && lights.size() >= so.max_lights) break;
         if (options.exact_lights > 0 && lights.size() >= options.exact_lights) break;
-        std::vector<double> residual(n3);
-        for (size_t i = 0; i < ns; ++i)
-            for (size_t c = 0; c < 3; ++c) {
-                double v = sensors[i].target[int(c)];
-                for (size_t l = 0; l < lights.size(); ++l) v -= now.flux[l][c] * lights[l].column[3 * i + c];
-                residual[3 * i + c] = v * sensors[i].weight;
-            }
-        double best_score = 0;
-        uint32_t best_type = 0;
-        size_t best_j = 0;
-        std::vector<size_t> used(nt, 0);
-        for (const TypedLight& l : lights) ++used[l.type];
-        for (uint32_t v = 0; v < nv; ++v) {
-            const uint32_t t = base_of[v];
-            if (types[t].max_count > 0 && used[t] >= types[t].max_count) continue;
-            for (size_t j = 0; j < sets[t].size(); ++j) {
-                if (crowded(lights, lights.size(), sets[t].positions()[j])) continue;
-                const float* col = matrices[v].column(j);
-                double num = 0, norm = 0;
-                for (size_t i = 0; i < ns; ++i)
-                    for (size_t c = 0; c < 3; ++c) {
-                        num += residual[3 * i + c] * col[3 * i + c];
-                        norm += double(sensors[i].weight) * col[3 * i + c] * col[3 * i + c];
-                    }
-                const double score = norm > 0 ? num / std::sqrt(norm) : 0.0;
-                if (score > best_score) {
-                    best_score = score;
-                    best_type = v;
-                    best_j = j;
-                }
-            }
-        }
-        if (!(best_score > 0)) break;
         std::vector<TypedLight> grown = lights;
-        TypedLight add;
-        add.position = sets[base_of[best_type]].positions()[best_j];
-        set_variant(add, best_type);
-        add.candidate = int64_t(best_j);
-        add.column.assign(matrices[best_type].column(best_j), matrices[best_type].column(best_j) + n3);
-        grown.push_back(std::move(add));
+        if (!add_light(grown, now, false)) break;
         const double e = polish(grown, 2);
         if (!(e < error - gain)) break;
         lights = std::move(grown);
@@ -878,6 +897,10 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
     }
     if (lights.empty())
         throw Error("solve: no luminaire within its rated flux brings the result closer to the goal");
+    if (options.exact_lights > 0 && lights.size() != options.exact_lights)
+        throw Error("solve: exact_lights " + std::to_string(options.exact_lights) + " cannot be met: " +
+                    std::to_string(lights.size()) +
+                    " luminaires are left once those below their flux_min or left dark by the rated fit are off");
 
     // The design.
     design.lights.clear();
