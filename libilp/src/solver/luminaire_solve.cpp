@@ -457,17 +457,28 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                     for (size_t l = 0; l < placed.size(); ++l)
                         if (placed_type[l] == t) ro.movable.push_back(l);
                     if (ro.movable.empty()) continue;
-                    std::vector<std::pair<Vec3, uint32_t>> fixed;  // lights of other types keep their positions
-                    for (size_t l = 0; l < placed.size(); ++l)
-                        if (placed_type[l] != t) fixed.emplace_back(placed.position[l], placed_type[l]);
+                    // Lights of other variants keep their positions and columns, so each light
+                    // out that matches one of them in both (each matched at most once) is that
+                    // light; the rest are this variant's. Variants of one free type share
+                    // positions: a position alone would not tell them apart.
+                    const PlacedLights before = placed;
+                    const std::vector<uint32_t> before_type = placed_type;
                     RefineResult r = refine_placed(system, sets[base_of[t]], views[t], placed, ro, progress);
                     placed = std::move(r.placed);
                     placed_type.assign(placed.size(), t);
-                    for (size_t l = 0; l < placed.size(); ++l)
-                        for (const auto& f : fixed)
-                            if (f.first.x == placed.position[l].x && f.first.y == placed.position[l].y &&
-                                f.first.z == placed.position[l].z)
-                                placed_type[l] = f.second;
+                    std::vector<char> matched(before.size(), 0);
+                    for (size_t l = 0; l < placed.size(); ++l) {
+                        const Vec3 p = placed.position[l];
+                        for (size_t m = 0; m < before.size(); ++m) {
+                            const Vec3 q = before.position[m];
+                            if (matched[m] || before_type[m] == t || q.x != p.x || q.y != p.y || q.z != p.z ||
+                                before.column[m] != placed.column[l])
+                                continue;
+                            matched[m] = 1;
+                            placed_type[l] = before_type[m];
+                            break;
+                        }
+                    }
                 }
                 // A light of one type may do better as another at the same place.
                 std::vector<Rgb3> a;
@@ -609,10 +620,17 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                     std::vector<double> x0(dims + 2, 0.0), steps(dims + 2, double(step));
                     x0[dims] = tilt0.x;
                     x0[dims + 1] = tilt0.y;
+                    // An aim on the cone's edge reads back a hair outside it (float rounding):
+                    // the start is scaled back onto the edge, so the simplex starts inside.
+                    const double r0 = std::sqrt(x0[dims] * x0[dims] + x0[dims + 1] * x0[dims + 1]);
+                    if (r0 > tilt_max) {
+                        x0[dims] *= tilt_max / r0;
+                        x0[dims + 1] *= tilt_max / r0;
+                    }
                     steps[dims] = steps[dims + 1] = tilt_max / 4 / double(1u << std::min<size_t>(first_halving + sweep, 10));
                     auto joint = [&](const std::vector<double>& x) {
                         const double a = x[dims], b = x[dims + 1];
-                        if (!(a * a + b * b <= tilt_max * tilt_max)) return std::numeric_limits<double>::infinity();
+                        if (!(a * a + b * b <= tilt_max * tilt_max * (1 + 1e-9))) return std::numeric_limits<double>::infinity();
                         const Vec3 q = position_at(x);
                         if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) || !sets[t].admissible(q) ||
                             crowded(ls, l, q))
@@ -658,8 +676,65 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         }
         return current;
     };
+    // One more light where the rated fit's residual is largest: the candidate (of any variant
+    // with room under its type's max_count, not crowded by `ls`) whose column correlates best
+    // with it. `any` takes the best even when none correlates positively (to meet exact_lights).
+    // False when there is no such candidate.
+    auto add_light = [&](std::vector<TypedLight>& ls, const RatedFit& now, bool any) {
+        std::vector<double> residual(n3);
+        for (size_t i = 0; i < ns; ++i)
+            for (size_t c = 0; c < 3; ++c) {
+                double v = sensors[i].target[int(c)];
+                for (size_t l = 0; l < ls.size(); ++l) v -= now.flux[l][c] * ls[l].column[3 * i + c];
+                residual[3 * i + c] = v * sensors[i].weight;
+            }
+        double best_score = -std::numeric_limits<double>::infinity();
+        bool found = false;
+        uint32_t best_type = 0;
+        size_t best_j = 0;
+        std::vector<size_t> used(nt, 0);
+        for (const TypedLight& l : ls) ++used[l.type];
+        for (uint32_t v = 0; v < nv; ++v) {
+            const uint32_t t = base_of[v];
+            if (types[t].max_count > 0 && used[t] >= types[t].max_count) continue;
+            for (size_t j = 0; j < sets[t].size(); ++j) {
+                if (crowded(ls, ls.size(), sets[t].positions()[j])) continue;
+                const float* col = matrices[v].column(j);
+                double num = 0, norm = 0;
+                for (size_t i = 0; i < ns; ++i)
+                    for (size_t c = 0; c < 3; ++c) {
+                        num += residual[3 * i + c] * col[3 * i + c];
+                        norm += double(sensors[i].weight) * col[3 * i + c] * col[3 * i + c];
+                    }
+                const double score = norm > 0 ? num / std::sqrt(norm) : 0.0;
+                if (score > best_score) {
+                    best_score = score;
+                    best_type = v;
+                    best_j = j;
+                    found = true;
+                }
+            }
+        }
+        if (!found || !(any || best_score > 0)) return false;
+        TypedLight add;
+        add.position = sets[base_of[best_type]].positions()[best_j];
+        set_variant(add, best_type);
+        add.candidate = int64_t(best_j);
+        add.column.assign(matrices[best_type].column(best_j), matrices[best_type].column(best_j) + n3);
+        ls.push_back(std::move(add));
+        return true;
+    };
     const double gain = options.min_light_gain;
     space_out(lights);
+    // Spacing out may take a design below exact_lights: it is grown back, each light where the
+    // residual is largest and no closer than kMinLuminaireSpacing to the others.
+    while (options.exact_lights > 0 && lights.size() < options.exact_lights) {
+        const size_t before = lights.size();
+        if (!add_light(lights, fit_rated(lights, types, sensors), true))
+            throw Error("solve: exact_lights " + std::to_string(options.exact_lights) + " cannot be met: only " +
+                        std::to_string(before) + " luminaires fit at least " + std::to_string(int(std::lround(kMinLuminaireSpacing * 1000))) +
+                        " mm apart on the candidates (and within max_count)");
+    }
     double error = polish(lights, 2);
     // Merge (aim "free" types only): the discrete aims are max_tilt / 2 apart, so the grid may
     // light one spot's patch with two neighbouring lights of two aims. Each free light and its
@@ -750,46 +825,8 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         if (!saturated) break;
         if (so.max_lights > 0 && lights.size() >= so.max_lights) break;
         if (options.exact_lights > 0 && lights.size() >= options.exact_lights) break;
-        std::vector<double> residual(n3);
-        for (size_t i = 0; i < ns; ++i)
-            for (size_t c = 0; c < 3; ++c) {
-                double v = sensors[i].target[int(c)];
-                for (size_t l = 0; l < lights.size(); ++l) v -= now.flux[l][c] * lights[l].column[3 * i + c];
-                residual[3 * i + c] = v * sensors[i].weight;
-            }
-        double best_score = 0;
-        uint32_t best_type = 0;
-        size_t best_j = 0;
-        std::vector<size_t> used(nt, 0);
-        for (const TypedLight& l : lights) ++used[l.type];
-        for (uint32_t v = 0; v < nv; ++v) {
-            const uint32_t t = base_of[v];
-            if (types[t].max_count > 0 && used[t] >= types[t].max_count) continue;
-            for (size_t j = 0; j < sets[t].size(); ++j) {
-                if (crowded(lights, lights.size(), sets[t].positions()[j])) continue;
-                const float* col = matrices[v].column(j);
-                double num = 0, norm = 0;
-                for (size_t i = 0; i < ns; ++i)
-                    for (size_t c = 0; c < 3; ++c) {
-                        num += residual[3 * i + c] * col[3 * i + c];
-                        norm += double(sensors[i].weight) * col[3 * i + c] * col[3 * i + c];
-                    }
-                const double score = norm > 0 ? num / std::sqrt(norm) : 0.0;
-                if (score > best_score) {
-                    best_score = score;
-                    best_type = v;
-                    best_j = j;
-                }
-            }
-        }
-        if (!(best_score > 0)) break;
         std::vector<TypedLight> grown = lights;
-        TypedLight add;
-        add.position = sets[base_of[best_type]].positions()[best_j];
-        set_variant(add, best_type);
-        add.candidate = int64_t(best_j);
-        add.column.assign(matrices[best_type].column(best_j), matrices[best_type].column(best_j) + n3);
-        grown.push_back(std::move(add));
+        if (!add_light(grown, now, false)) break;
         const double e = polish(grown, 2);
         if (!(e < error - gain)) break;
         lights = std::move(grown);
@@ -860,6 +897,10 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
     }
     if (lights.empty())
         throw Error("solve: no luminaire within its rated flux brings the result closer to the goal");
+    if (options.exact_lights > 0 && lights.size() != options.exact_lights)
+        throw Error("solve: exact_lights " + std::to_string(options.exact_lights) + " cannot be met: " +
+                    std::to_string(lights.size()) +
+                    " luminaires are left once those below their flux_min or left dark by the rated fit are off");
 
     // The design.
     design.lights.clear();
@@ -884,8 +925,13 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         out.luminaire = lu.name;
         out.aim = lu.aim == AimRule::Free ? normalize(tl.aim) : tl.aim;
         if (lu.aim == AimRule::Free) {
-            const double tilt = std::acos(std::clamp(double(-dot(out.aim, up)), -1.0, 1.0)) / kLumRadPerDeg;
-            if (!(tilt <= lu.max_tilt_deg + 1e-3))
+            // The tilt as atan2(sine, cosine) in double: acos of a float cosine near 1 resolves
+            // it to ~0.02 degrees only, the sine keeps float's relative precision at any tilt.
+            const double ax = out.aim.x, ay = out.aim.y, az = out.aim.z, ux = up.x, uy = up.y, uz = up.z;
+            const double down = -(ax * ux + ay * uy + az * uz);
+            const double cx = ay * uz - az * uy, cy = az * ux - ax * uz, cz = ax * uy - ay * ux;
+            const double tilt = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), down);
+            if (!(tilt <= lu.max_tilt_deg * kLumRadPerDeg * (1 + 1e-5)))
                 throw Error("solve: internal error: a '" + lu.name + "' ends tilted beyond its max_tilt; please report this");
         }
         out.dimming = std::clamp(brightest(fit.flux[l]) / lu.flux_max, 0.0, 1.0);
