@@ -22,8 +22,8 @@ if [[ "${ILP_SANITIZE_OPENCL:-0}" != 1 ]]; then ilp_uninstrumented_tests="$ilp_u
 # 530 CPU s, measured at 240c11e.
 ilp_scale_tests='^cli: the demo brief |^shared scenes: every light of every method|^every light of every method is admissible, free|^ground truth on a ceiling mount: |^solver: ground truth, apartment with its 10 lights|^solver: ground truth, other light sets|^solver: same seed gives the same design|^hostile: the same seed gives byte-identical'
 # Path-traced and luminaire solves at scale, and the benchmark harness: measured one at a time
-# (scripts/test_costs.py, at 4722936 + this split's commit) they were 144 of the sanitizer pass's
-# 340 CPU s. What each repeats runs instrumented in a smaller test:
+# (scripts/test_costs.py, at 4722936, on a loaded machine) they were 144 of the sanitizer pass's
+# 340 CPU s; against Release they cost 19. What each repeats runs instrumented in a smaller test:
 # - the GI stage through the CLI (41 s) and annealing on path-traced columns (16 s): the GI
 #   stage's closed-box test, the requirements brief re-solved with interreflection through the
 #   CLI, the solver's annealing tests on direct light, the path tracer's furnace, light-path and

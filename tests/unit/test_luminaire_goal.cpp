@@ -124,6 +124,20 @@ TEST_CASE("luminaire goal: mistakes are refused naming the field") {
                         "luminaires[0].max_tilt: only a luminaire with \"aim\": \"free\""));
     CHECK(ilp_test_strings::contains(lum_error(dir, goal(R"({"name": "a", "photometry": "photometry/spot30.ldt", "aim": "free", "max_tilt": "steep"})")),
                         "luminaires[0].max_tilt"));
+    {
+        // TILT=INCLUDE factors that vary with tilt are not applied: such a file may only be aimed
+        // down (as photometered); aimed free or along a vector it is refused, naming the TILT line.
+        std::ifstream in(fs::path(ILP_SOURCE_DIR) / "demo" / "downlight.ies");
+        std::ofstream out(dir / "photometry" / "tilted.ies");
+        for (std::string line; std::getline(in, line);)
+            out << (line == "TILT=NONE" ? std::string("TILT=INCLUDE\n1\n3\n0 45 90\n1 0.95 0.9") : line) << "\n";
+    }
+    CHECK(lum_load(dir, goal(R"({"name": "a", "photometry": "photometry/tilted.ies"})")).luminaires.size() == 1);
+    for (const char* aim : {R"("free")", "[0.3, -1, 0]"}) {
+        const std::string e = lum_error(dir, goal(std::string(R"({"name": "a", "photometry": "photometry/tilted.ies", "aim": )") + aim + "}"));
+        CHECK(ilp_test_strings::contains(e, "luminaires[0].aim"));
+        CHECK(ilp_test_strings::contains(e, "tilted.ies:6: TILT=INCLUDE factors"));
+    }
     CHECK(ilp_test_strings::contains(lum_error(dir, goal(R"({"name": "a", "photometry": "photometry/downlight.ies", "colour": 1})")),
                         "luminaires[0].colour: unknown key"));
     CHECK(ilp_test_strings::contains(lum_error(dir, goal(R"({"name": "a", "photometry": "photometry/downlight.ies"}, {"name": "a", "photometry": "photometry/spot30.ldt"})")),

@@ -273,6 +273,11 @@ TEST_CASE("photometry: header fields scale the table as LM-63 and EULUMDAT say")
     tilt.tilt = "TILT=INCLUDE\n1\n3\n0 45 90\n1 0.95 0.9";
     const ilp::Photometry tilted = ilp::parse_ies(ies_of(gamma, {0}, f, tilt), "t.ies");
     CHECK(tilted.intensity(30, 0) == doctest::Approx(base.intensity(30, 0)));
+    CHECK(tilted.tilt_factors_line == 3);  // factors that vary: the TILT= line is recorded
+    IesSpec flat_tilt;
+    flat_tilt.tilt = "TILT=INCLUDE\n1\n3\n0 45 90\n1 1 1";
+    CHECK(ilp::parse_ies(ies_of(gamma, {0}, f, flat_tilt), "f.ies").tilt_factors_line == 0);
+    CHECK(base.tilt_factors_line == 0);
     // EULUMDAT: cd/klm x lamp flux / 1000 x conversion factor; LORL is the table's share of it.
     const PhotFn g80 = [](double g, double) { return 0.8 * 1000 / kPhotPi * std::cos(g * kPhotPi / 180); };
     const ilp::Photometry ldt = ilp::parse_ldt(ldt_of(1, 24, gamma, g80, 1000, 80, 2), "lor.ldt");

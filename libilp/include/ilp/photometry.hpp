@@ -29,6 +29,11 @@ struct ILP_API Photometry {
                             // (exact for the bilinear interpolant of the table)
     double input_watts = 0; // W from the file (0 when it states none; EULUMDAT: first lamp set)
     double light_output_ratio = 0;  // EULUMDAT's LORL as a fraction (0 for IES, which has none)
+    // IES TILT=INCLUDE whose lamp-output factors vary with the luminaire's tilt: the line of its
+    // TILT= entry (0: TILT=NONE, EULUMDAT, or every factor equal). The table is the output as
+    // photometered (aimed down); libilp does not apply the factors, so a goal refuses such a
+    // file for a luminaire it would tilt (aim other than "down").
+    int tilt_factors_line = 0;
 
     // Candela values are the file's times its multiplier (IES: candela multiplier x ballast
     // factor; EULUMDAT: conversion factor x first lamp set's flux / 1000).

@@ -547,6 +547,11 @@ private:
                 else if (length(*a) == 0) lu.aim = AimRule::Free;
                 else { lu.aim = AimRule::Vector; lu.aim_vector = *a; }
             }
+            if (lu.aim != AimRule::Down && lu.photometry.tilt_factors_line > 0)
+                fail(p + ".aim", lu.photometry_path + ":" + std::to_string(lu.photometry.tilt_factors_line) +
+                                     ": TILT=INCLUDE factors make the lamp's output depend on the luminaire's tilt, and "
+                                     "libilp does not apply them: aim this luminaire \"down\" (as photometered) or "
+                                     "use a file with TILT=NONE");
             if (l.contains("max_tilt")) {
                 if (lu.aim != AimRule::Free) fail(p + ".max_tilt", "only a luminaire with \"aim\": \"free\" tilts");
                 lu.max_tilt_deg = number(l["max_tilt"], p + ".max_tilt");

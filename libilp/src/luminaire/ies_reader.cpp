@@ -1,8 +1,11 @@
 // IES LM-63 photometric files (parse_ies, photometry.hpp): the 1995, 2002 and 2019 headers,
 // the 1991 one (IESNA91) and the untagged 1986 form; TILT=NONE and TILT=INCLUDE (tilt data are
-// read and checked; the luminaire is taken at its photometered output, as the table states it);
+// read and checked; the luminaire is taken at its photometered output, as the table states it,
+// and factors that vary are recorded, Photometry::tilt_factors_line, for the goal to refuse
+// tilting such a luminaire);
 // photometric type C with every horizontal symmetry (one plane, 0-90, 0-180, 90-270, 0-360).
 // Types A and B, and tilt data in a separate file, are refused.
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -124,10 +127,14 @@ Photometry parse_ies(const std::string& text, const std::string& source) {
         in.next_count("TILT lamp-to-luminaire geometry", 1, 3);
         const long pairs = in.next_count("TILT number of angle/factor pairs", 1, kIesMaxAngles);
         read_ies_angles(in, pairs, 0, 180, "TILT angle");
+        double lo = INFINITY, hi = -INFINITY;
         for (long k = 0; k < pairs; ++k) {
             const double f = in.next("TILT factor " + std::to_string(k + 1));
             if (f < 0) throw Error(source, in.line(), "TILT factor " + std::to_string(k + 1) + " is negative");
+            lo = std::min(lo, f);
+            hi = std::max(hi, f);
         }
+        if (hi - lo > 1e-9 * hi) p.tilt_factors_line = tl.number;
     } else if (tilt_kind != "NONE") {
         throw Error(source, tl.number, "TILT=" + tilt_value.substr(0, 60) +
                                            ": tilt data in a separate file are not supported (use TILT=NONE, or "
