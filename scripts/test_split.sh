@@ -12,7 +12,9 @@
 #   sanitizers (ILP_SANITIZE_OPENCL=1 runs these tests there too).
 # - export.*: shell scripts that read the Release libilp.so's symbol table (nm, readelf, sed);
 #   under the ASan preload LeakSanitizer reports those tools' own leaks.
-ilp_uninstrumented_tests='python\.pytest|blender\.|^export\.'
+# - the thread pool's failed-start test: it limits a forked child's address space (RLIMIT_AS),
+#   under which the preloaded ASan runtime cannot map its shadow and fake stacks.
+ilp_uninstrumented_tests='python\.pytest|blender\.|^export\.|^plugin sdk: a pool whose threads cannot all start'
 if [[ "${ILP_SANITIZE_OPENCL:-0}" != 1 ]]; then ilp_uninstrumented_tests="$ilp_uninstrumented_tests|opencl"; fi
 # Tests at scale: the same solver, refinement, admissibility, luminaire and path-tracing code as
 # smaller tests that do run instrumented, on the real scenes and at the sizes where the results

@@ -168,6 +168,12 @@ TEST_CASE("plugin sdk: a pool whose threads cannot all start throws instead of t
     MESSAGE("skipped under a sanitizer (its shadow memory does not fit an address-space limit)");
     return;
 #endif
+    // scripts/test_split.sh runs this test against the Release build; a run with the ASan runtime
+    // preloaded (scripts/sanitize.sh) could not map its shadow under the limit.
+    if (ilp_test_paths::programs_sanitized()) {
+        MESSAGE("skipped: the ASan runtime is preloaded (ILP_TEST_SANITIZED)");
+        return;
+    }
     const pid_t child = fork();
     REQUIRE(child >= 0);
     if (child == 0) {
