@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -20,6 +21,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include "ilp/plugin.hpp"
@@ -141,9 +143,17 @@ TEST_CASE("plugin sdk: the pool runs every item exactly once, on every worker, w
 TEST_CASE("plugin sdk: the pool rethrows the first exception after its workers stop, and runs again") {
     ThreadPool pool(4);
     std::atomic<size_t> ran{0};
+    std::atomic<bool> thrown{false};
     CHECK_THROWS_WITH_AS(pool.run(100000, [&](size_t i, unsigned) {
         ran.fetch_add(1);
-        if (i == 50) throw std::runtime_error("item 50 failed");
+        if (i == 50) {
+            thrown.store(true);
+            throw std::runtime_error("item 50 failed");
+        }
+        // Items after the throw take 1 ms each, so that the unwinding (slow under a sanitizer
+        // and on a loaded machine) has time to reach the pool: a pool that did not stop would
+        // run all 100,000 (about 33 s on the other three workers).
+        if (thrown.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }), "item 50 failed", std::runtime_error);
     // The hand-out stopped at the failure: far fewer than all the items ran.
     CHECK(ran.load() < 100000u);
