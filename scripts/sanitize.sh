@@ -76,13 +76,13 @@ status=0
 # The tests of the public API run from the normal build's driver, against the instrumented
 # libilp, CLI and plugins; the tests of internals from this build's driver (its library objects
 # instrumented).
+# Both drivers run the instrumented CLI and plugins (tests/support/test_paths.hpp.in).
+export ILP_TEST_CLI="$BUILD_DIR/bin/ilp" ILP_TEST_PLUGINS="$BUILD_DIR/lib/ilp/plugins" ILP_TEST_SANITIZED=1
 (cd "$DRIVER_BUILD" &&
  LD_PRELOAD="$preload" LD_LIBRARY_PATH="$BUILD_DIR/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" \
-    ILP_TEST_CLI="$BUILD_DIR/bin/ilp" ILP_TEST_PLUGINS="$BUILD_DIR/lib/ilp/plugins" ILP_TEST_SANITIZED=1 \
     ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_release_tests" -LE internal "$@") || status=$?
 (cd "$BUILD_DIR" &&
- LD_PRELOAD="$preload" ILP_TEST_CLI="$BUILD_DIR/bin/ilp" ILP_TEST_PLUGINS="$BUILD_DIR/lib/ilp/plugins" \
-    ILP_TEST_BUILD_PLUGINS="$BUILD_DIR/lib/ilp/plugins" ILP_TEST_SANITIZED=1 \
+ LD_PRELOAD="$preload" ILP_TEST_BUILD_PLUGINS="$ILP_TEST_PLUGINS" \
     ctest --output-on-failure -j"$JOBS" --timeout 1800 -E "$ilp_release_tests" -L internal "$@") || status=$?
 cpu_phase "sanitizer tests"
 cpu_report "sanitize ($BUILD_DIR)"
