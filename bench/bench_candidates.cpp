@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "candidates/sensor_visibility.hpp"
-#include "geometry/parallel.hpp"
+#include "parallel/parallel_for.hpp"
 #include "geometry/ray_scene.hpp"
 #include "ilp/candidates.hpp"
 #include "ilp/error.hpp"
@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
     }
     problems.push_back({"apartment", src + "/demo/apartment.obj", src + "/demo/apartment-goal.json"});
 
-    std::printf("sees-a-sensor filter, process CPU s (%u threads), median of %d\n", ilp::geometry::worker_count(), repeat);
+    std::printf("sees-a-sensor filter, process CPU s (%u threads), median of %d\n", ilp::parallel::resolve_threads(0), repeat);
     std::printf("%-16s %7s %7s %8s %10s %10s %7s %9s %10s\n", "scene", "sensors", "cells", "visible", "before s",
                 "after s", "ratio", "same", "build s");
     for (const Problem& pr : problems) {
@@ -93,12 +93,12 @@ int main(int argc, char** argv) {
             std::vector<double> t_before, t_after, t_build;
             for (int r = 0; r < repeat; ++r) {
                 double t0 = cpu_seconds();
-                ilp::geometry::parallel_for(cells.size(), 64, [&](size_t lo, size_t hi) {
+                ilp::parallel::parallel_chunks(cells.size(), 64, [&](size_t lo, size_t hi) {
                     for (size_t i = lo; i < hi; ++i) before[i] = sees.sees_any_brute_force(cells[i], i);
                 });
                 t_before.push_back(cpu_seconds() - t0);
                 t0 = cpu_seconds();
-                ilp::geometry::parallel_for(cells.size(), 256, [&](size_t lo, size_t hi) {
+                ilp::parallel::parallel_chunks(cells.size(), 256, [&](size_t lo, size_t hi) {
                     ilp::candidates_detail::SensorVisibility::Walk walk(sensors.size());
                     for (size_t i = lo; i < hi; ++i) after[i] = sees.sees_any(cells[i], walk);
                 });

@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "geometry/random.hpp"
+#include "random/random.hpp"
 #include "ilp/candidates.hpp"
 #include "ilp/error.hpp"
 #include "ilp/goal.hpp"
@@ -60,12 +60,12 @@ int main() {
             double build = seconds_since(t0);
             double build_cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
             // admissible() as the refinement calls it: points jittered around candidates
-            ilp::geometry::Random rng(5);
+            ilp::random::Random rng(5);
             size_t n = 20000, ok = 0;
             t0 = std::chrono::steady_clock::now();
             for (size_t i = 0; i < n; ++i) {
                 ilp::Vec3 p = cand.positions()[rng.below(cand.size())];
-                for (int k = 0; k < 3; ++k) p[k] += (rng.uniform() - 0.5f) * cand.cell_size();
+                for (int k = 0; k < 3; ++k) p[k] += (rng.uniform_float() - 0.5f) * cand.cell_size();
                 ok += cand.admissible(p);
             }
             double adm = seconds_since(t0) / double(n) * 1e6;

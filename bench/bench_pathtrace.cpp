@@ -216,18 +216,18 @@ void gi_experiment(const ilp::PluginRegistry& reg) {
         est->set_scene(scene);
         if (!setup.solve) {
             std::printf("%-16s %7s %12s %14s %14.2f\n", setup.label.c_str(), "-", "-", "-",
-                        ilp::design_error(sensors, truth, *est));
+                        ilp::design_error(sensors, truth, ilp::ColumnSource(*est, sensors)));
             continue;
         }
         const double a = now();
         const ilp::ContributionMatrix m = ilp::compute_contributions(*est, candidates, sensors);
         const double b = now();
-        ilp::LightDesign d = ilp::solve(sensors, candidates, m, *est);
+        ilp::LightDesign d = ilp::solve(sensors, candidates, m, ilp::ColumnSource(*est, sensors));
         const double c = now();
         // The known lights under the solving estimator: its noise floor (0 for an exact one
         // that models the same light transport; large for direct, which misses the GI).
-        const double floor = ilp::design_error(sensors, truth, *est);
-        const double vs_reference = ilp::design_error(sensors, d.lights, *reference);
+        const double floor = ilp::design_error(sensors, truth, ilp::ColumnSource(*est, sensors));
+        const double vs_reference = ilp::design_error(sensors, d.lights, ilp::ColumnSource(*reference, sensors));
         std::printf("%-16s %7zu %12.2f %14.2f %14.2f %10.1f %10.1f %9.1f\n", setup.label.c_str(),
                     d.lights.size(), d.error, vs_reference, floor, b - a, c - b, c - a);
     }

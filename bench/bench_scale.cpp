@@ -125,14 +125,14 @@ int main(int argc, char** argv) {
                         const double cpu0 = ilp::bench::cpu_seconds_now();
                         ilp::LightDesign d;
                         if (method == "coverage") {
-                            d = ilp::solve(sensors, cand, m, *est, o);
+                            d = ilp::solve(sensors, cand, m, ilp::ColumnSource(*est, sensors), o);
                         } else if (method == "hld-1%") {  // the paper's other weak-light threshold
                             o.method = "hld";
                             ilp::solver::baselines::HldOptions h;
                             h.weak_threshold = 0.01;
-                            d = ilp::solver::baselines::solve_hld(sensors, cand, m, *est, o, {}, h);
+                            d = ilp::solver::baselines::solve_hld(sensors, cand, m, ilp::ColumnSource(*est, sensors), o, {}, h);
                         } else {
-                            d = ilp::solver::solve_baseline(sensors, cand, m, *est, o);
+                            d = ilp::solver::solve_baseline(sensors, cand, m, ilp::ColumnSource(*est, sensors), o);
                         }
                         double total = 0;
                         for (const auto& t : d.timings)

@@ -22,7 +22,7 @@
 #include "solver/complement_search.hpp"
 #include "solver/least_squares_system.hpp"
 #include "solver/light_configuration.hpp"
-#include "solver/rng.hpp"
+#include "random/random.hpp"
 
 namespace {
 
@@ -64,7 +64,7 @@ void run(const Case& c, const ilp::PluginRegistry& registry) {
             po.prefilter_dims = 128;
             ilp::solver::ComplementSearch pre(sys, po);
             build_s = pre.build_seconds();
-            ilp::solver::Rng rng(3);
+            ilp::random::Random rng(3);
             const int nq = 20;
             for (int q = 0; q < nq; ++q) {
                 std::vector<uint32_t> set;
@@ -85,9 +85,9 @@ void run(const Case& c, const ilp::PluginRegistry& registry) {
 
         ilp::SolveOptions o;
         std::clock_t cpu0 = std::clock();
-        ilp::LightDesign d = ilp::solve(sensors, cand, m, *est, o);
+        ilp::LightDesign d = ilp::solve(sensors, cand, m, ilp::ColumnSource(*est, sensors), o);
         double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
-        double check = ilp::design_error(sensors, d.lights, *est);
+        double check = ilp::design_error(sensors, d.lights, ilp::ColumnSource(*est, sensors));
         std::printf("%-34s %6zu %7zu %5zu %4zu %7.2f %7.2f %7.2f | %6.2f %6.2f", c.label.c_str(), sensors.size(),
                     cand.size(), d.initial_light_count, d.lights.size(), d.error_before_refine, d.error, check, setup,
                     matrix);

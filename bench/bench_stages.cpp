@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
             const double c0 = ilp::bench::cpu_seconds_now();
             auto w0 = std::chrono::steady_clock::now();
             clock.mark("setup");
-            ilp::LightDesign d = ilp::solve(sensors, cand, m, *est, o, progress);
+            ilp::LightDesign d = ilp::solve(sensors, cand, m, ilp::ColumnSource(*est, sensors), o, progress);
             clock.mark("");
             const double wall = ilp::bench::seconds_since(w0), cpu = ilp::bench::cpu_seconds_now() - c0;
             std::printf("error %.4f %% | lights %zu | initial %zu (%.4f %%) | before refine %.3f %% | wall %.2f s | cpu %.2f s\n",
@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
                         d.error_before_refine, wall, cpu);
             std::printf("  stages (wall/cpu s):");
             for (auto& [name, w, c] : clock.done) std::printf(" %s %.2f/%.2f;", name.c_str(), w, c);
-            std::printf("\n  recheck %.4f %%\n", ilp::design_error(sensors, d.lights, *est));
+            std::printf("\n  recheck %.4f %%\n", ilp::design_error(sensors, d.lights, ilp::ColumnSource(*est, sensors)));
             if (tree_levels > 0) {
                 std::printf("  tree / annealed error by light count:");
                 for (size_t k = 0; k < d.cuts.size() && k < tree_levels; ++k) {

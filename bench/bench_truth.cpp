@@ -99,17 +99,14 @@ int main(int argc, char** argv) {
         std::sort(oracle.begin(), oracle.end());
         oracle.erase(std::unique(oracle.begin(), oracle.end()), oracle.end());
         solver::LightConfiguration oc = solver::fit_configuration(sys, oracle);
-        std::vector<SensorPoint> pts;
-        for (const Sensor& x : sensors) pts.push_back({x.position, x.normal});
-        est->set_sensors(pts);
-        solver::RefineResult orr = solver::refine_positions(sys, cand, *est, oc, ro);
+        solver::RefineResult orr = solver::refine_positions(sys, cand, ColumnSource(*est, sensors), oc, ro);
         std::printf("# oracle (nearest candidates): %zu lights, on grid %.2f %%, refined %.2f %% (%zu lights)\n",
                     oc.lights.size(), oc.error, orr.error, orr.lights.size());
 
         }
         SolveOptions o;
         const double c0 = bench::cpu_seconds_now();
-        LightDesign d = solve(sensors, cand, m, *est, o);
+        LightDesign d = solve(sensors, cand, m, ColumnSource(*est, sensors), o);
         const double cpu = bench::cpu_seconds_now() - c0;
         std::printf("# P_initial %zu lights\n", d.initial_light_count);
         if (!quiet)
@@ -136,15 +133,16 @@ int main(int argc, char** argv) {
         }
         if (sweep && !d.lights.empty()) {
             // Does the refinement stop short? Refine the answer again, a few times.
+            const ColumnSource columns(*est, sensors);
             solver::PlacedLights pl;
             for (const Light& l : d.lights) {
                 std::vector<float> col(3 * sensors.size());
                 Vec3 p = l.position;
-                est->estimate(&p, 1, 0, sensors.size(), col.data(), nullptr);
+                columns.columns(&p, 1, col.data());
                 pl.add(p, -1, col);
             }
             for (int r = 0; r < 3; ++r) {
-                solver::RefineResult rr = solver::refine_placed(sys, cand, *est, pl, ro);
+                solver::RefineResult rr = solver::refine_placed(sys, cand, columns, pl, ro);
                 std::printf("#   re-refine %d: %.3f %% (%zu lights, sweeps:", r + 1, rr.error, rr.lights.size());
                 for (double e : rr.sweep_errors) std::printf(" %.3f", e);
                 std::printf(")\n");
@@ -155,7 +153,7 @@ int main(int argc, char** argv) {
             for (size_t k = 1; k <= goal.lights.size() + 3; ++k) {
                 SolveOptions ok;
                 ok.exact_lights = k;
-                LightDesign dk = solve(sensors, cand, m, *est, ok);
+                LightDesign dk = solve(sensors, cand, m, ColumnSource(*est, sensors), ok);
                 std::printf("#   exact %2zu: annealed %6.2f %%, refined %6.2f %% (%zu lights)\n", k,
                             dk.error_before_refine, dk.error, dk.lights.size());
                 if (k == goal.lights.size() && !quiet) {
@@ -178,7 +176,7 @@ int main(int argc, char** argv) {
             SolveOptions ob;
             ob.refine_search = false;
             const double cb = bench::cpu_seconds_now();
-            LightDesign db = solve(sensors, cand, m, *est, ob);
+            LightDesign db = solve(sensors, cand, m, ColumnSource(*est, sensors), ob);
             const double cpub = bench::cpu_seconds_now() - cb;
             std::snprintf(row, sizeof row, " %zu | %.2f | %.1f |", db.lights.size(), db.error, cpub);
             before = row;

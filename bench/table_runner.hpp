@@ -207,7 +207,7 @@ inline void run_luminaire_problem(ProblemResult& r, const Scene& scene, Goal& go
     try {
         SolveOptions o;
         const double c0 = cpu_seconds_now();
-        LightDesign d = solve_luminaires(scene, sensors, goal.luminaires, placement, est, o);
+        LightDesign d = solve_luminaires(scene, sensors, goal.luminaires, placement, ColumnSource(est, sensors), o);
         run.cpu_seconds = cpu_seconds_now() - c0;
         fill_watts_per_m2(d, scene, goal);
         r.candidates = d.candidate_count;
@@ -217,7 +217,7 @@ inline void run_luminaire_problem(ProblemResult& r, const Scene& scene, Goal& go
         }
         run.ok = true;
         run.error = d.error;
-        run.recheck = design_error(sensors, d.lights, goal.luminaires, est);
+        run.recheck = design_error(sensors, d.lights, goal.luminaires, ColumnSource(est, sensors));
         run.lights = d.lights.size();
         run.installed_watts = d.installed_watts;
         run.watts_per_m2 = d.watts_per_m2;
@@ -321,12 +321,12 @@ inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSp
                 o.exact_lights = exact;
                 const double c0 = cpu_seconds_now();
                 if (method == "coverage") {
-                    run.design = solve(sensors, cand, m, *est, o);
+                    run.design = solve(sensors, cand, m, ColumnSource(*est, sensors), o);
                 } else if (method == "hld-1%") {
                     o.hld_weak_threshold = 0.01;
-                    run.design = solver::solve_baseline(sensors, cand, m, *est, o);
+                    run.design = solver::solve_baseline(sensors, cand, m, ColumnSource(*est, sensors), o);
                 } else {
-                    run.design = solver::solve_baseline(sensors, cand, m, *est, o);
+                    run.design = solver::solve_baseline(sensors, cand, m, ColumnSource(*est, sensors), o);
                 }
                 run.cpu_seconds = cpu_seconds_now() - c0;
                 run.ok = true;
@@ -335,7 +335,7 @@ inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSp
                 run.stages = run.design.timings;
                 for (const StageTiming& t : run.design.timings)
                     if (t.stage == "total") run.seconds = t.seconds;
-                run.recheck = design_error(sensors, run.design.lights, *est);
+                run.recheck = design_error(sensors, run.design.lights, ColumnSource(*est, sensors));
             } catch (const Error& e) {
                 run.failure = e.what();
             }
@@ -368,7 +368,7 @@ inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSp
                     h.ok = true;
                     h.design = x.design;
                     h.design.lights = best->annealed_lights;
-                    h.design.error = design_error(sensors, best->annealed_lights, *est);
+                    h.design.error = design_error(sensors, best->annealed_lights, ColumnSource(*est, sensors));
                     h.error = h.recheck = h.design.error;
                     h.lights = best->annealed_lights.size();
                     h.note = "largest cut with <= k lights of the " + x.method + " run";
@@ -397,7 +397,7 @@ inline ProblemResult run_problem(const PluginRegistry& registry, const ProblemSp
                 g.ok = true;
                 g.design = coverage->design;
                 g.design.lights = grid->annealed_lights;
-                g.error = g.recheck = design_error(sensors, grid->annealed_lights, *est);
+                g.error = g.recheck = design_error(sensors, grid->annealed_lights, ColumnSource(*est, sensors));
                 g.design.error = g.error;
                 g.lights = grid->annealed_lights.size();
                 g.note = "coverage's annealed cut before refinement";

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -261,9 +262,12 @@ static int run_solve(const std::vector<std::string>& args) {
         std::fprintf(stderr, "%zu sensors, %zu luminaire type(s), estimator %s\n", sensors.size(),
                      goal.luminaires.size(), estimator->info().name.c_str());
         const auto t_solve = std::chrono::steady_clock::now();
-        d = solve_luminaires(scene, sensors, goal.luminaires, copts, *estimator, o, copt, progress);
+        const ColumnSource columns(*estimator, sensors);
+        d = solve_luminaires(scene, sensors, goal.luminaires, copts, columns, o, copt, progress);
         fill_watts_per_m2(d, scene, goal);
-        if (run_gi) gi_report = interreflection_stage_luminaires(sensors, goal.luminaires, *estimator, *gi_estimator, d, progress);
+        if (run_gi)
+            gi_report = interreflection_stage_luminaires(sensors, goal.luminaires, columns,
+                                                         ColumnSource(*gi_estimator, sensors), d, progress);
         d.goal_unit = goal.unit;
         d.flux_unit = flux_unit_for(goal.unit);
         d.timings.insert(d.timings.begin(),
@@ -279,11 +283,12 @@ static int run_solve(const std::vector<std::string>& args) {
                              std::to_string(candidates.size()) +
                              " candidate positions: ask for fewer lights, or more candidates (--candidates, --cell-size)");
         const auto t_matrix = std::chrono::steady_clock::now();
-        const ContributionMatrix m = compute_contributions(*estimator, candidates, sensors, copt, progress);
+        const ColumnSource columns(*estimator, sensors);
+        const ContributionMatrix m = compute_contributions(columns, candidates, copt, progress);
         const double matrix_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_matrix).count();
         const double setup_s = std::chrono::duration<double>(t_matrix - t0).count();
 
-        d = solve(sensors, candidates, m, *estimator, o, progress);
+        d = solve(sensors, candidates, m, columns, o, progress);
         if (run_gi) {
             std::unique_ptr<RadianceEstimator> gi_refine;
             if (gi_refine_samples.value > 0) {
@@ -294,8 +299,10 @@ static int run_solve(const std::vector<std::string>& args) {
                 gi_refine->set_scene(scene);
                 gi_options_note = "refine_samples=" + std::to_string(gi_refine_samples.value);
             }
-            gi_report = interreflection_stage(sensors, candidates, m, *estimator, *gi_estimator, gi_options, d, progress,
-                                              gi_refine.get());
+            std::optional<ColumnSource> refine_columns;
+            if (gi_refine) refine_columns.emplace(*gi_refine, sensors);
+            gi_report = interreflection_stage(sensors, candidates, m, columns, ColumnSource(*gi_estimator, sensors),
+                                              gi_options, d, progress, refine_columns ? &*refine_columns : nullptr);
         }
         d.goal_unit = goal.unit;
         d.flux_unit = flux_unit_for(goal.unit);

@@ -33,10 +33,10 @@ int main(int argc, char** argv) {
         if (argc > 4) candidate_options.target_count = std::strtoul(argv[4], nullptr, 10);
         const ilp::CandidateSet candidates = ilp::CandidateSet::build(scene, sensors, candidate_options);
 
-        const ilp::ContributionMatrix contributions =
-            ilp::compute_contributions(*estimator, candidates, sensors);
-        const ilp::LightDesign design =
-            ilp::solve(sensors, candidates, contributions, *estimator);
+        // The estimator as the solver sees it: the columns of any light position at these sensors.
+        const ilp::ColumnSource columns(*estimator, sensors);
+        const ilp::ContributionMatrix contributions = ilp::compute_contributions(columns, candidates);
+        const ilp::LightDesign design = ilp::solve(sensors, candidates, contributions, columns);
 
         std::printf("%s: %zu triangles; %zu sensors, %zu candidates, estimator %s %s\n",
                     scene.source().c_str(), scene.triangle_count(), sensors.size(),

@@ -295,7 +295,7 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
             st->messages.push_back(std::to_string(sens.size()) + " sensors, " + std::to_string(goal.luminaires.size()) +
                                    " luminaire type(s), estimator " + st->estimator->info().name);
             const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            d = solve_luminaires(sc, sens, goal.luminaires, copts, *st->estimator, so, cop, progress);
+            d = solve_luminaires(sc, sens, goal.luminaires, copts, ColumnSource(*st->estimator, sens), so, cop, progress);
             fill_watts_per_m2(d, sc, goal);
             d.timings.insert(d.timings.begin(), {"setup", setup_s});
         } else {
@@ -307,10 +307,11 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
                 throw Error("lights=" + std::to_string(so.exact_lights) + " exceeds the " + std::to_string(cands.size()) +
                             " candidate positions: ask for fewer lights, or more candidates");
             const auto t_matrix = std::chrono::steady_clock::now();
-            const ContributionMatrix m = compute_contributions(*st->estimator, cands, sens, cop, progress);
+            const ColumnSource columns(*st->estimator, sens);
+            const ContributionMatrix m = compute_contributions(columns, cands, cop, progress);
             const double matrix_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_matrix).count();
             const double setup_s = std::chrono::duration<double>(t_matrix - t0).count();
-            d = ilp::solve(sens, cands, m, *st->estimator, so, progress);
+            d = ilp::solve(sens, cands, m, columns, so, progress);
             d.timings.insert(d.timings.begin(), {{"setup", setup_s}, {"contributions", matrix_s}});
             cell_size = std::to_string(cands.cell_size());
         }

@@ -137,7 +137,7 @@ TEST_CASE("hostile: ilp::solve stops on a cancel from another thread, in any sta
         bool cancelled = false;
         double latency = -1;
         try {
-            ilp::solve(sensors, cands, m, est, o, p);
+            ilp::solve(sensors, cands, m, ilp::ColumnSource(est, sensors), o, p);
         } catch (const ilp::Cancelled&) {
             cancelled = true;
             latency = ms_since(cancel.cancelled_at);
@@ -180,7 +180,7 @@ TEST_CASE("hostile: the same seed gives byte-identical results for 1 and 2 threa
         const ilp::ContributionMatrix m = ilp::compute_contributions(*est, cands, sensors);
         ilp::SolveOptions so = o;
         so.threads = threads;
-        return canonical_json(ilp::solve(sensors, cands, m, *est, so));
+        return canonical_json(ilp::solve(sensors, cands, m, ilp::ColumnSource(*est, sensors), so));
     };
     const auto t0 = Clock::now();
     const std::string one = run(1);

@@ -88,14 +88,14 @@ TEST_CASE("gi stage: a direct-light design made to hold under interreflection in
     ilp::SolveOptions so;
     so.exact_lights = 2;
     so.threads = 2;
-    ilp::LightDesign d = ilp::solve(sensors, candidates, m, *direct, so);
+    ilp::LightDesign d = ilp::solve(sensors, candidates, m, ilp::ColumnSource(*direct, sensors), so);
     REQUIRE(d.lights.size() == 2);
 
     ilp::GiStageOptions go;
     go.threads = 2;
     go.max_rounds = 10;
     go.refine_sweeps = 4;
-    const ilp::GiStageReport r = ilp::interreflection_stage(sensors, candidates, m, *direct, *gi, go, d);
+    const ilp::GiStageReport r = ilp::interreflection_stage(sensors, candidates, m, ilp::ColumnSource(*direct, sensors), ilp::ColumnSource(*gi, sensors), go, d);
     // Searched on direct light only, the design is far too bright once walls reflect.
     CHECK(r.direct_design_gi_error > 30.0);
     CHECK(r.gi_direct_ratio > 1.4);
@@ -115,8 +115,8 @@ TEST_CASE("gi stage: a direct-light design made to hold under interreflection in
     CHECK(r.rounds >= 1);
     // The reported error is the GI estimator's for the final lights, recomputed independently;
     // and an independent evaluation (other seed, more paths) agrees within the noise.
-    CHECK(ilp::design_error(sensors, d.lights, *gi) == doctest::Approx(d.error).epsilon(1e-3));
-    CHECK(ilp::design_error(sensors, d.lights, *truth) < d.error + 2.0);
+    CHECK(ilp::design_error(sensors, d.lights, ilp::ColumnSource(*gi, sensors)) == doctest::Approx(d.error).epsilon(1e-3));
+    CHECK(ilp::design_error(sensors, d.lights, ilp::ColumnSource(*truth, sensors)) < d.error + 2.0);
     double total = 0;
     for (const ilp::Light& l : d.lights) total += l.flux.r;
     CHECK(total == doctest::Approx(900.0 + 1300.0).epsilon(0.08));
@@ -126,5 +126,5 @@ TEST_CASE("gi stage: a direct-light design made to hold under interreflection in
     ilp::GiStageOptions bad;
     bad.max_rounds = 0;
     ilp::LightDesign copy = d;
-    CHECK_THROWS_AS(ilp::interreflection_stage(sensors, candidates, m, *direct, *gi, bad, copy), ilp::Error);
+    CHECK_THROWS_AS(ilp::interreflection_stage(sensors, candidates, m, ilp::ColumnSource(*direct, sensors), ilp::ColumnSource(*gi, sensors), bad, copy), ilp::Error);
 }

@@ -59,7 +59,7 @@ TEST_CASE("shared scenes: every light of every method is admissible") {
             so.method = method;
             so.annealing_iterations = 50;
             so.refine_sweeps = 1;
-            const ilp::LightDesign d = ilp::solve(r.sensors, c, m, *est, so);
+            const ilp::LightDesign d = ilp::solve(r.sensors, c, m, ilp::ColumnSource(*est, r.sensors), so);
             REQUIRE(!d.lights.empty());
             CHECK(d.bound_error >= 0);
             for (const ilp::Light& l : d.lights) {

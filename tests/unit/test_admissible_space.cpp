@@ -186,7 +186,7 @@ TEST_CASE("every light of every method is admissible, free and on a ceiling moun
             ilp::SolveOptions so;
             so.method = method;
             so.annealing_iterations = 200;
-            const ilp::LightDesign d = ilp::solve(r.sensors, c, m, *est, so);
+            const ilp::LightDesign d = ilp::solve(r.sensors, c, m, ilp::ColumnSource(*est, r.sensors), so);
             REQUIRE(!d.lights.empty());
             CHECK(d.bound_error > 0);
             CHECK(d.bound_error <= d.error + 0.5);  // refinement off the grid may dip just below
@@ -235,7 +235,7 @@ TEST_CASE("ground truth on a ceiling mount: the demo's lights at the mount offse
         const ilp::CandidateSet c = ilp::CandidateSet::build(s, r.sensors, co);
         for (const auto& l : g.lights) CHECK(c.admissible(l.position));
         const ilp::ContributionMatrix m = ilp::compute_contributions(*est, c, r.sensors);
-        const ilp::LightDesign d = ilp::solve(r.sensors, c, m, *est);
+        const ilp::LightDesign d = ilp::solve(r.sensors, c, m, ilp::ColumnSource(*est, r.sensors));
         CHECK(d.lights.size() == g.lights.size());
         CHECK(d.error < 0.1);
         for (const ilp::GroundTruthLight& t : g.lights) {

@@ -52,7 +52,7 @@ bool has_light_at(const LightDesign& d, Vec3 q, float tol) {
 }
 
 void check_error_is_recomputed(const LightDesign& d, Problem& p) {
-    const double again = design_error(p.sensors, d.lights, p.est);
+    const double again = design_error(p.sensors, d.lights, ColumnSource(p.est, p.sensors));
     CHECK(d.error == doctest::Approx(again).epsilon(1e-6));
 }
 
@@ -67,7 +67,7 @@ TEST_CASE("baselines: greedy recovers three well-separated lights exactly") {
     make_problem(p);
     SolveOptions o;
     o.method = "greedy";
-    LightDesign d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o);
+    LightDesign d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o);
     CHECK(d.method == "greedy");
     REQUIRE(d.lights.size() == 3);
     for (const Vec3& t : p.truth) CHECK(has_light_at(d, t, 1e-4f));
@@ -93,14 +93,14 @@ TEST_CASE("baselines: greedy honours max_lights and exact_lights") {
     SolveOptions o;
     o.method = "greedy";
     o.max_lights = 2;
-    LightDesign d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o);
+    LightDesign d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o);
     CHECK(d.lights.size() == 2);
     CHECK(d.error > 5.0);  // one of three rooms' lights is missing
     o.max_lights = 0;
     o.exact_lights = 5;
     // An exact fit leaves any light beyond the three at zero flux: five cannot be met, and the
     // method says so rather than returning fewer.
-    CHECK_THROWS_WITH_AS(solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o),
+    CHECK_THROWS_WITH_AS(solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o),
                          doctest::Contains("exact_lights 5 cannot be met"), Error);
 }
 
@@ -110,7 +110,7 @@ TEST_CASE("baselines: nnls-threshold with k = the true count finds the true ligh
     SolveOptions o;
     o.method = "nnls-threshold";
     o.exact_lights = 3;
-    LightDesign d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o);
+    LightDesign d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o);
     CHECK(d.method == "nnls-threshold");
     REQUIRE(d.lights.size() == 3);
     for (const Vec3& t : p.truth) CHECK(has_light_at(d, t, 1e-4f));
@@ -121,7 +121,7 @@ TEST_CASE("baselines: nnls-threshold with k = the true count finds the true ligh
     // Without a prescribed count, the eps_improv rule stops at the true count (a 4th light
     // cannot improve an exact fit by 10 %).
     o.exact_lights = 0;
-    d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o);
+    d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o);
     CHECK(d.lights.size() == 3);
     CHECK(d.error < 1e-2);
 }
@@ -132,7 +132,7 @@ TEST_CASE("baselines: nnls-threshold keeps too few lights well only when they ar
     SolveOptions o;
     o.method = "nnls-threshold";
     o.exact_lights = 1;
-    LightDesign d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o);
+    LightDesign d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o);
     REQUIRE(d.lights.size() == 1);
     // The strongest is the brightest true light (right room, 140 total flux).
     CHECK(length(d.lights[0].position - p.truth[2]) < 1e-4f);
@@ -145,7 +145,7 @@ TEST_CASE("baselines: hld returns a valid design that respects admissible()") {
     SolveOptions o;
     o.method = "hld";
     p.est.calls = 0;
-    LightDesign d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o);
+    LightDesign d = solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o);
     CHECK(d.method == "hld");
     CHECK(d.estimator == "two-room");
     REQUIRE(!d.lights.empty());
@@ -187,7 +187,7 @@ TEST_CASE("baselines: hld prunes weak lights level by level") {
     o.method = "hld";
     solver::baselines::HldOptions h;
     h.levels = 2;
-    LightDesign d = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, p.est, o, {}, h);
+    LightDesign d = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o, {}, h);
     std::vector<std::string> levels;
     for (const auto& kv : d.options)
         if (kv.first.rfind("level ", 0) == 0 && kv.first != "levels") levels.push_back(kv.second);
@@ -207,24 +207,24 @@ TEST_CASE("baselines: bad options and unknown methods are refused with the metho
     make_problem(p);
     SolveOptions o;
     o.method = "simplex";
-    CHECK_THROWS_WITH_AS(solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o),
+    CHECK_THROWS_WITH_AS(solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o),
                          doctest::Contains("unknown method 'simplex'"), Error);
     CHECK(solver::is_baseline_method("hld"));
     CHECK(!solver::is_baseline_method("coverage"));
     o.method = "greedy";
     o.eps_improv = 1.5;
-    CHECK_THROWS_WITH_AS(solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o),
+    CHECK_THROWS_WITH_AS(solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o),
                          doctest::Contains("greedy"), Error);
     o.eps_improv = 0.1;
     o.method = "hld";
     o.exact_lights = 3;
-    CHECK_THROWS_WITH_AS(solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o),
+    CHECK_THROWS_WITH_AS(solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o),
                          doctest::Contains("exact_lights"), Error);
     o.exact_lights = 0;
     o.method = "nnls-threshold";
     SensorSet dark = p.sensors;
     for (Sensor& s : dark) s.target = Rgb(0.0f);
-    CHECK_THROWS_WITH_AS(solver::solve_baseline(dark, p.candidates, p.matrix, p.est, o),
+    CHECK_THROWS_WITH_AS(solver::solve_baseline(dark, p.candidates, p.matrix, ColumnSource(p.est, dark), o),
                          doctest::Contains("nothing to light"), Error);
 }
 
@@ -237,7 +237,7 @@ TEST_CASE("baselines: hld measures weak lights against the level's total") {
     // Three lights share the goal (25-45 % each), so at 50 % of the total no light is strong
     // enough: the method keeps the strongest one instead of failing, and ends with one light.
     h.weak_threshold = 0.5;
-    LightDesign d = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, p.est, o, {}, h);
+    LightDesign d = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o, {}, h);
     CHECK(d.initial_light_count == 1);
     CHECK(d.lights.size() == 1);
     CHECK(d.error > 30.0);
@@ -245,7 +245,7 @@ TEST_CASE("baselines: hld measures weak lights against the level's total") {
     // what the strongest does), a 20 % bar keeps all three true cells.
     h.weak_of_total = false;
     h.weak_threshold = 0.2;
-    d = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, p.est, o, {}, h);
+    d = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o, {}, h);
     CHECK(d.initial_light_count >= 3);
     CHECK(d.error < 1.0);
 }
@@ -268,7 +268,7 @@ void make_uniform_problem(Problem& p) {
 
 LightDesign run_method(Problem& p, SolveOptions o, const std::string& method) {
     o.method = method;
-    return solve(p.sensors, p.candidates, p.matrix, p.est, o);
+    return solve(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o);
 }
 
 }  // namespace
@@ -342,15 +342,15 @@ TEST_CASE("baselines: hld's weak-light threshold is an option, recorded in the d
         return std::string();
     };
     o.hld_weak_threshold = 0.3;
-    const LightDesign strict = solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o);
+    const LightDesign strict = solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o);
     CHECK(recorded(strict) == "0.3");
     o.hld_weak_threshold = 0.01;
-    const LightDesign loose = solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o);
+    const LightDesign loose = solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o);
     CHECK(recorded(loose) == "0.01");
     // A stricter threshold prunes more of the sampled lights.
     CHECK(strict.initial_light_count < loose.initial_light_count);
     o.hld_weak_threshold = 1.5;
-    CHECK_THROWS_WITH_AS(solver::solve_baseline(p.sensors, p.candidates, p.matrix, p.est, o),
+    CHECK_THROWS_WITH_AS(solver::solve_baseline(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o),
                          doctest::Contains("weak_threshold"), Error);
 }
 
@@ -364,9 +364,9 @@ TEST_CASE("baselines: hld's traversal has the same patience, and keeps its best 
     h.weak_threshold = 0.002;
     h.improvement_ratio = 3.0;
     o.improv_patience = 1;
-    const LightDesign one = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, p.est, o, {}, h);
+    const LightDesign one = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o, {}, h);
     o.improv_patience = 2;
-    const LightDesign two = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, p.est, o, {}, h);
+    const LightDesign two = solver::baselines::solve_hld(p.sensors, p.candidates, p.matrix, ColumnSource(p.est, p.sensors), o, {}, h);
     REQUIRE(two.cuts.size() >= 3);
     CHECK(two.cuts[0].annealed_error / two.cuts[1].annealed_error < h.improvement_ratio);
     CHECK(two.cuts[0].annealed_error / two.cuts[2].annealed_error >= h.improvement_ratio);

@@ -9,7 +9,7 @@
 #include <Eigen/Dense>
 
 #include "solver/bounded_nnls.hpp"
-#include "solver/rng.hpp"
+#include "random/random.hpp"
 
 using namespace ilp::solver;
 
@@ -103,7 +103,7 @@ TEST_CASE("bounded nnls: an infinite bound is plain NNLS, and a bound hit makes 
 }
 
 TEST_CASE("bounded nnls: random problems match brute force over every active set") {
-    Rng rng(7);
+    ilp::random::Random rng(7);
     for (int trial = 0; trial < 200; ++trial) {
         const int m = 8, n = 1 + trial % 6;
         Eigen::MatrixXd A(m, n);

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "candidates/sensor_visibility.hpp"
-#include "geometry/random.hpp"
+#include "random/random.hpp"
 #include "geometry/ray_scene.hpp"
 #include "ilp/candidates.hpp"
 #include "ilp/error.hpp"
@@ -158,7 +158,7 @@ size_t check_visibility_matches_brute_force(const ilp::Scene& s, const ilp::Sens
     }
     std::vector<size_t> perm(pts.size());
     for (size_t i = 0; i < perm.size(); ++i) perm[i] = i;
-    ilp::geometry::Random rng(3);
+    ilp::random::Random rng(3);
     for (size_t i = perm.size(); i > 1; --i) std::swap(perm[i - 1], perm[rng.below(i)]);
     ilp::candidates_detail::SensorVisibility::Walk walk(sensors.size());
     for (size_t i : perm) mismatches += sees.sees_any(pts[i], walk) != (brute[i] != 0);

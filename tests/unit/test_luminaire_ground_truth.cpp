@@ -66,7 +66,7 @@ TEST_CASE("luminaire solver: apartment ground truth of downlights and spots come
     CandidateOptions co;
     co.target_count = 4000;
     const auto t0 = std::chrono::steady_clock::now();
-    const LightDesign d = solve_luminaires(scene, sensors, goal.luminaires, co, *est, SolveOptions{});
+    const LightDesign d = solve_luminaires(scene, sensors, goal.luminaires, co, ColumnSource(*est, sensors), SolveOptions{});
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     MESSAGE("found " << d.lights.size() << " lights, error " << d.error << " %, " << d.candidate_count
                      << " candidates, " << seconds << " s");
@@ -85,5 +85,5 @@ TEST_CASE("luminaire solver: apartment ground truth of downlights and spots come
     CHECK(types_match);
     CHECK(d.error < 0.1);
     CHECK(worst_flux < 1e-3);
-    CHECK(design_error(sensors, d.lights, goal.luminaires, *est) == doctest::Approx(d.error).epsilon(0.05));
+    CHECK(design_error(sensors, d.lights, goal.luminaires, ColumnSource(*est, sensors)) == doctest::Approx(d.error).epsilon(0.05));
 }

@@ -70,7 +70,7 @@ TEST_CASE("luminaire solver: ground truth of two fixture types on the ceiling is
     co.target_count = 3000;
     SolveOptions o;
     const auto t0 = std::chrono::steady_clock::now();
-    const LightDesign d = solve_luminaires(p.scene, p.sensors, p.goal.luminaires, co, p.est, o);
+    const LightDesign d = solve_luminaires(p.scene, p.sensors, p.goal.luminaires, co, ColumnSource(p.est, p.sensors), o);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     MESSAGE("found " << d.lights.size() << " lights, error " << d.error << " %, " << d.candidate_count
                      << " candidates, " << seconds << " s");
@@ -91,7 +91,7 @@ TEST_CASE("luminaire solver: ground truth of two fixture types on the ceiling is
     CHECK(worst_flux < 1e-3);
     CHECK(worst_distance < 0.01);
     // The result re-evaluated through the estimator (profiles and aims) gives the same error.
-    CHECK(design_error(p.sensors, d.lights, p.goal.luminaires, p.est) == doctest::Approx(d.error).epsilon(0.02));
+    CHECK(design_error(p.sensors, d.lights, p.goal.luminaires, ColumnSource(p.est, p.sensors)) == doctest::Approx(d.error).epsilon(0.02));
     // Schedule and watts: per type, and the installed total is their sum.
     REQUIRE(d.schedule.size() == 2);
     CHECK(d.schedule[0].count == 3);
@@ -111,7 +111,7 @@ TEST_CASE("luminaire solver: fluxes stay within the rating, max_count and flux_m
     CandidateOptions co;
     co.target_count = 2000;
     SolveOptions o;
-    LightDesign d = solve_luminaires(p.scene, p.sensors, rated, co, p.est, o);
+    LightDesign d = solve_luminaires(p.scene, p.sensors, rated, co, ColumnSource(p.est, p.sensors), o);
     MESSAGE("rated at 1000 lm: " << d.lights.size() << " lights, error " << d.error << " %");
     CHECK(d.lights.size() >= 3);
     for (const Light& l : d.lights) {
@@ -121,14 +121,14 @@ TEST_CASE("luminaire solver: fluxes stay within the rating, max_count and flux_m
     }
     // max_count 2 of that type: never more than two, each still within its rating.
     rated[0].max_count = 2;
-    d = solve_luminaires(p.scene, p.sensors, rated, co, p.est, o);
+    d = solve_luminaires(p.scene, p.sensors, rated, co, ColumnSource(p.est, p.sensors), o);
     MESSAGE("max_count 2: " << d.lights.size() << " lights, error " << d.error << " %");
     CHECK(d.lights.size() <= 2);
     for (const Light& l : d.lights) CHECK(l.flux.g <= 1000.0f * (1 + 1e-6f));
     // flux_min: every light is off or at least flux_min.
     rated[0].max_count = 0;
     rated[0].flux_min = 600;
-    d = solve_luminaires(p.scene, p.sensors, rated, co, p.est, o);
+    d = solve_luminaires(p.scene, p.sensors, rated, co, ColumnSource(p.est, p.sensors), o);
     MESSAGE("flux_min 600: " << d.lights.size() << " lights, error " << d.error << " %");
     for (const Light& l : d.lights) {
         CHECK(l.flux.g >= 600.0f * (1 - 1e-6f));
@@ -177,7 +177,7 @@ TEST_CASE("luminaire solver: tilted spots of a ground truth come back with their
     CandidateOptions co;
     co.target_count = 1000;
     const auto t0 = std::chrono::steady_clock::now();
-    const LightDesign d = solve_luminaires(p.scene, p.sensors, p.goal.luminaires, co, p.est, SolveOptions{});
+    const LightDesign d = solve_luminaires(p.scene, p.sensors, p.goal.luminaires, co, ColumnSource(p.est, p.sensors), SolveOptions{});
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     MESSAGE("free spots: " << d.lights.size() << " lights, error " << d.error << " %, " << seconds << " s");
     REQUIRE(d.lights.size() == truth.size());
@@ -204,7 +204,7 @@ TEST_CASE("luminaire solver: tilted spots of a ground truth come back with their
         CHECK(tilt_from_down(l.aim) <= 40.0 + 1e-3);
     }
     // The design re-evaluated through the estimator with its aims gives its error.
-    CHECK(design_error(p.sensors, d.lights, p.goal.luminaires, p.est) == doctest::Approx(d.error).epsilon(0.02));
+    CHECK(design_error(p.sensors, d.lights, p.goal.luminaires, ColumnSource(p.est, p.sensors)) == doctest::Approx(d.error).epsilon(0.02));
 }
 
 TEST_CASE("luminaire solver: a free spot lights a wall better than one aimed down, within max_tilt") {
@@ -218,8 +218,8 @@ TEST_CASE("luminaire solver: a free spot lights a wall better than one aimed dow
     SolveOptions o;
     Luminaire down = free_spot(30);
     down.aim = AimRule::Down;
-    const LightDesign d_down = solve_luminaires(p.scene, p.sensors, {down}, co, p.est, o);
-    const LightDesign d_free = solve_luminaires(p.scene, p.sensors, {free_spot(30)}, co, p.est, o);
+    const LightDesign d_down = solve_luminaires(p.scene, p.sensors, {down}, co, ColumnSource(p.est, p.sensors), o);
+    const LightDesign d_free = solve_luminaires(p.scene, p.sensors, {free_spot(30)}, co, ColumnSource(p.est, p.sensors), o);
     MESSAGE("wall at x = 6: aimed down " << d_down.lights.size() << " lights, error " << d_down.error << " %; free (30 deg) "
                                          << d_free.lights.size() << " lights, error " << d_free.error << " %");
     CHECK(d_free.error < 0.8 * d_down.error);
@@ -236,7 +236,7 @@ TEST_CASE("luminaire solver: a free spot lights a wall better than one aimed dow
     // max_count still holds for a free type.
     Luminaire two = free_spot(30);
     two.max_count = 2;
-    const LightDesign d_two = solve_luminaires(p.scene, p.sensors, {two}, co, p.est, o);
+    const LightDesign d_two = solve_luminaires(p.scene, p.sensors, {two}, co, ColumnSource(p.est, p.sensors), o);
     MESSAGE("max_count 2: " << d_two.lights.size() << " lights, error " << d_two.error << " %");
     CHECK(d_two.lights.size() <= 2);
     for (const Light& l : d_two.lights) CHECK(tilt_from_down(l.aim) <= 30.0 + 1e-3);
@@ -251,7 +251,7 @@ TEST_CASE("luminaire solver: one fixture type runs the coverage pipeline and rec
     const std::vector<Luminaire> one = {p.goal.luminaires[0]};
     CandidateOptions co;
     co.target_count = 2000;
-    const LightDesign d = solve_luminaires(p.scene, p.sensors, one, co, p.est, SolveOptions{});
+    const LightDesign d = solve_luminaires(p.scene, p.sensors, one, co, ColumnSource(p.est, p.sensors), SolveOptions{});
     MESSAGE("one type: " << d.lights.size() << " lights, error " << d.error << " %");
     REQUIRE(d.lights.size() == truth.size());
     for (const GroundTruthLight& g : truth) {
@@ -285,7 +285,7 @@ TEST_CASE("luminaire solver: no two lights of a design closer than the minimum s
     std::vector<Luminaire> rated = {cosine_power_luminaire("spot", 12, 1000, 10)};
     CandidateOptions co;
     co.target_count = 2000;
-    const LightDesign d = solve_luminaires(p.scene, p.sensors, rated, co, p.est, SolveOptions{});
+    const LightDesign d = solve_luminaires(p.scene, p.sensors, rated, co, ColumnSource(p.est, p.sensors), SolveOptions{});
     MESSAGE("spots rated 1000 lm for 1100 lm each: " << d.lights.size() << " lights, error " << d.error
                                                       << " %, closest pair " << closest_pair(d.lights) << " m");
     CHECK(d.lights.size() >= 4);
@@ -321,7 +321,7 @@ TEST_CASE("luminaire solver: exact_lights holds when spacing out removes a light
     for (size_t n : {3u, 4u}) {
         SolveOptions o;
         o.exact_lights = n;
-        const LightDesign d = solve_luminaires(p.scene, p.sensors, rated, co, p.est, o);
+        const LightDesign d = solve_luminaires(p.scene, p.sensors, rated, co, ColumnSource(p.est, p.sensors), o);
         MESSAGE("exact_lights " << n << ": " << d.lights.size() << " lights, error " << d.error << " %, closest pair "
                                 << closest_pair(d.lights) << " m");
         CHECK(d.lights.size() == n);

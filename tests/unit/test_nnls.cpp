@@ -10,7 +10,7 @@
 #include "ilp/sensor.hpp"
 #include "solver/least_squares_system.hpp"
 #include "solver/nnls.hpp"
-#include "solver/rng.hpp"
+#include "random/random.hpp"
 
 #include <Eigen/Dense>
 
@@ -47,7 +47,7 @@ Eigen::VectorXd brute_force(const Eigen::MatrixXd& A, const Eigen::VectorXd& y) 
     return best;
 }
 
-Eigen::MatrixXd random_matrix(Rng& rng, int rows, int cols, bool nonneg) {
+Eigen::MatrixXd random_matrix(ilp::random::Random& rng, int rows, int cols, bool nonneg) {
     Eigen::MatrixXd A(rows, cols);
     for (int i = 0; i < rows; ++i)
         for (int j = 0; j < cols; ++j) A(i, j) = nonneg ? rng.uniform() : rng.uniform() * 2 - 1;
@@ -57,7 +57,7 @@ Eigen::MatrixXd random_matrix(Rng& rng, int rows, int cols, bool nonneg) {
 }  // namespace
 
 TEST_CASE("nnls: Gram form matches brute force over every active set") {
-    Rng rng(7);
+    ilp::random::Random rng(7);
     for (int trial = 0; trial < 60; ++trial) {
         const int n = 2 + int(rng.below(7)), m = 3 + int(rng.below(12));
         Eigen::MatrixXd A = random_matrix(rng, m, n, trial % 2 == 0);
@@ -87,7 +87,7 @@ TEST_CASE("nnls: all-candidates solver recovers a sparse non-negative solution e
     // 200 sensors, 150 candidates that each reach a random 15% of the sensors (occlusion), target
     // made by 5 of them with RGB factors. With more sensors than candidates the non-negative
     // solution is unique, so it must be found exactly, through several working-set passes.
-    Rng rng(11);
+    ilp::random::Random rng(11);
     const size_t ns = 200, nl = 150;
     ContributionMatrix m(nl, ns);
     for (size_t j = 0; j < nl; ++j)
@@ -124,7 +124,7 @@ TEST_CASE("nnls: all-candidates solver recovers a sparse non-negative solution e
 }
 
 TEST_CASE("nnls: all-candidates solver satisfies KKT on an unreachable target, any thread count") {
-    Rng rng(5);
+    ilp::random::Random rng(5);
     const size_t ns = 80, nl = 900;
     ContributionMatrix m(nl, ns);
     for (size_t j = 0; j < nl; ++j) {

@@ -47,7 +47,7 @@ TEST_CASE("solver: recovers four known lights in two rooms and refinement reache
          {Rgb(40, 40, 40), Rgb(30, 30, 30), Rgb(50, 20, 20), Rgb(35, 35, 35)});
     SolveOptions o;
     o.threads = 2;
-    LightDesign d = solve(p.sensors, p.set, p.m, p.est, o);
+    LightDesign d = solve(p.sensors, p.set, p.m, ColumnSource(p.est, p.sensors), o);
     MESSAGE("P_initial " << d.initial_light_count << ", " << d.lights.size() << " lights, error before refine "
                          << d.error_before_refine << " %, after " << d.error << " %; total "
                          << d.timings.back().seconds << " s");
@@ -59,7 +59,7 @@ TEST_CASE("solver: recovers four known lights in two rooms and refinement reache
     CHECK(d.error < 2.0);
     CHECK(d.error <= d.error_before_refine + 1e-9);
     // The independent recomputation through the estimator agrees with the solver's bookkeeping.
-    CHECK(design_error(p.sensors, d.lights, p.est) == doctest::Approx(d.error).epsilon(1e-3));
+    CHECK(design_error(p.sensors, d.lights, ColumnSource(p.est, p.sensors)) == doctest::Approx(d.error).epsilon(1e-3));
     // Total flux is physical: close to the truth's.
     for (int c = 0; c < 3; ++c) {
         double want = 0, got = 0;
@@ -81,10 +81,10 @@ TEST_CASE("solver: same seed gives the same design, whatever the thread count") 
     SolveOptions o;
     o.seed = 42;
     o.threads = 1;
-    LightDesign a = solve(p.sensors, p.set, p.m, p.est, o);
+    LightDesign a = solve(p.sensors, p.set, p.m, ColumnSource(p.est, p.sensors), o);
     o.threads = 2;
-    LightDesign b = solve(p.sensors, p.set, p.m, p.est, o);
-    LightDesign c = solve(p.sensors, p.set, p.m, p.est, o);
+    LightDesign b = solve(p.sensors, p.set, p.m, ColumnSource(p.est, p.sensors), o);
+    LightDesign c = solve(p.sensors, p.set, p.m, ColumnSource(p.est, p.sensors), o);
     REQUIRE(a.lights.size() == b.lights.size());
     REQUIRE(b.lights.size() == c.lights.size());
     for (size_t k = 0; k < a.lights.size(); ++k) {
@@ -107,14 +107,14 @@ TEST_CASE("solver: exact_lights and max_lights shape the answer") {
     SolveOptions o;
     o.refine = false;
     o.exact_lights = 2;
-    LightDesign d2 = solve(p.sensors, p.set, p.m, p.est, o);
+    LightDesign d2 = solve(p.sensors, p.set, p.m, ColumnSource(p.est, p.sensors), o);
     CHECK(d2.lights.size() <= 2);
     size_t annealed = 0;
     for (auto& c : d2.cuts) annealed += c.annealed_error >= 0;
     CHECK(annealed == 1);
     o.exact_lights = 0;
     o.max_lights = 3;
-    LightDesign d3 = solve(p.sensors, p.set, p.m, p.est, o);
+    LightDesign d3 = solve(p.sensors, p.set, p.m, ColumnSource(p.est, p.sensors), o);
     CHECK(d3.lights.size() <= 3);
     CHECK(d3.error < d2.error + 1e-9);  // one room gets its second light
     for (auto& c : d3.cuts)
@@ -138,22 +138,22 @@ TEST_CASE("solver: bad problems raise ilp::Error naming the cause") {
         }
         return std::string("no error");
     };
-    CHECK(message([&] { solve({}, p.set, p.m, p.est, o); }).find("no sensors") != std::string::npos);
+    CHECK(message([&] { solve({}, p.set, p.m, ColumnSource(p.est, SensorSet{}), o); }).find("no sensors") != std::string::npos);
     SensorSet dark = p.sensors;
     for (auto& s : dark) s.target = Rgb(0.0f);
-    CHECK(message([&] { solve(dark, p.set, p.m, p.est, o); }).find("every target is zero") != std::string::npos);
+    CHECK(message([&] { solve(dark, p.set, p.m, ColumnSource(p.est, dark), o); }).find("every target is zero") != std::string::npos);
     SensorSet fewer(p.sensors.begin(), p.sensors.begin() + 10);
-    CHECK(message([&] { solve(fewer, p.set, p.m, p.est, o); }).find("contribution matrix") != std::string::npos);
+    CHECK(message([&] { solve(fewer, p.set, p.m, ColumnSource(p.est, fewer), o); }).find("contribution matrix") != std::string::npos);
     SolveOptions bad = o;
     bad.exact_lights = 5;
     bad.max_lights = 3;
-    CHECK(message([&] { solve(p.sensors, p.set, p.m, p.est, bad); }).find("exceeds max_lights") != std::string::npos);
+    CHECK(message([&] { solve(p.sensors, p.set, p.m, ColumnSource(p.est, p.sensors), bad); }).find("exceeds max_lights") != std::string::npos);
     bad = o;
     bad.eps_opt = 25;  // a percentage where a fraction is expected
-    CHECK(message([&] { solve(p.sensors, p.set, p.m, p.est, bad); }).find("eps_opt") != std::string::npos);
+    CHECK(message([&] { solve(p.sensors, p.set, p.m, ColumnSource(p.est, p.sensors), bad); }).find("eps_opt") != std::string::npos);
     bad = o;
     bad.eps_improv = -0.1;
-    CHECK(message([&] { solve(p.sensors, p.set, p.m, p.est, bad); }).find("eps_improv") != std::string::npos);
+    CHECK(message([&] { solve(p.sensors, p.set, p.m, ColumnSource(p.est, p.sensors), bad); }).find("eps_improv") != std::string::npos);
     // Candidates that reach only the left room (as if the door were shut): the right room
     // (region 1) asks for light that nothing can give.
     ContributionMatrix shut = p.m;
@@ -161,10 +161,10 @@ TEST_CASE("solver: bad problems raise ilp::Error naming the cause") {
         for (size_t i = 0; i < p.sensors.size(); ++i)
             if (p.sensors[i].region == 1)
                 for (int c = 0; c < 3; ++c) shut.column(j)[3 * i + c] = 0;
-    CHECK(message([&] { solve(p.sensors, p.set, shut, p.est, o); }).find("region(s) 1 ") != std::string::npos);
+    CHECK(message([&] { solve(p.sensors, p.set, shut, ColumnSource(p.est, p.sensors), o); }).find("region(s) 1 ") != std::string::npos);
     // A goal that keeps region 1 dark is fine.
     SensorSet left = p.sensors;
     for (auto& s : left)
         if (s.region == 1) s.target = Rgb(0.0f);
-    CHECK(message([&] { solve(left, p.set, shut, p.est, o); }) == "no error");
+    CHECK(message([&] { solve(left, p.set, shut, ColumnSource(p.est, left), o); }) == "no error");
 }

@@ -50,10 +50,10 @@ double farthest_truth(const std::vector<Light>& lights) {
 
 ContinuousSearchResult run(Fixture& f, LeastSquaresSystem& sys, const ComplementSearch& search,
                            const std::vector<uint32_t>& start, bool fixed, RefineResult* refined_start = nullptr) {
-    f.est.set_sensors(test::points_of(f.sensors));
+    const ColumnSource source(f.est, f.sensors);
     RefineOptions ro;
     LightConfiguration c = fit_configuration(sys, start);
-    RefineResult r = refine_positions(sys, f.set, f.est, c, ro);
+    RefineResult r = refine_positions(sys, f.set, source, c, ro);
     if (refined_start) *refined_start = r;
     ContinuousSearchOptions o;
     o.fixed_count = fixed;
@@ -61,7 +61,7 @@ ContinuousSearchResult run(Fixture& f, LeastSquaresSystem& sys, const Complement
     o.trial.evaluations_per_light = 40;
     o.trial.joint_iterations = 10;
     o.final_refine = ro;
-    ContinuousSearchResult out = continuous_search(sys, search, f.set, f.est, r, o);
+    ContinuousSearchResult out = continuous_search(sys, search, f.set, source, r, o);
     MESSAGE(start.size() << " lights at " << r.error << " % -> " << out.refined.lights.size() << " lights at "
                          << out.refined.error << " % (" << out.trials << " trials: " << out.pruned << " pruned, "
                          << out.relocated << " relocated, " << out.grown << " grown)");

@@ -48,8 +48,8 @@ Outcome recover(const std::vector<size_t>& subset, int sensor_count, size_t cell
     ContributionMatrix m = compute_contributions(*est, cand, sensors);
     SolveOptions o;
     Outcome out;
-    out.design = solve(sensors, cand, m, *est, o);
-    out.recheck = design_error(sensors, out.design.lights, *est);
+    out.design = solve(sensors, cand, m, ColumnSource(*est, sensors), o);
+    out.recheck = design_error(sensors, out.design.lights, ColumnSource(*est, sensors));
     for (const auto& g : goal.lights) {
         double best = 1e30;
         for (const auto& l : out.design.lights) best = std::min(best, double(length(l.position - g.position)));

@@ -8,7 +8,7 @@
 #include "solver/complement_search.hpp"
 #include "solver/light_tree.hpp"
 #include "solver/nnls.hpp"
-#include "solver/rng.hpp"
+#include "random/random.hpp"
 #include "unit/test_solver_fixture.hpp"
 
 using namespace ilp;
@@ -81,7 +81,7 @@ TEST_CASE("solver: complement prefilter agrees with the exact scan, whatever the
     o2.threads = 2;
     ComplementSearch exact(sys1), pre1(sys1, o1), pre2(sys2, o2);
     CHECK(pre1.dims() == 48);
-    Rng rng(9);
+    ilp::random::Random rng(9);
     size_t agree = 0;
     const size_t queries = 30;
     for (size_t q = 0; q < queries; ++q) {

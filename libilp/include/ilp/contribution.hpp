@@ -15,6 +15,7 @@ namespace ilp {
 
 class RadianceEstimator;
 class CandidateSet;
+class ColumnSource;
 
 class ILP_API ContributionMatrix {
 public:
@@ -56,9 +57,14 @@ ILP_API size_t contribution_memory_bytes(size_t candidates, size_t sensors, bool
 
 ILP_API std::vector<SensorPoint> sensor_points(const SensorSet& sensors);
 
-// Hands the sensors to the estimator and fills the matrix block by block, reporting progress
-// and honouring cancellation between blocks. Throws ilp::Error when the estimate exceeds the
-// memory budget (the message gives the estimate and how to lower it).
+// Fills the matrix of the candidates at the source's sensors block by block, reporting progress
+// and honouring cancellation between blocks (and inside the estimator's calls). Throws
+// ilp::Error when the estimate exceeds the memory budget (the message gives the estimate and how
+// to lower it).
+ILP_API ContributionMatrix compute_contributions(const ColumnSource& source, const CandidateSet& candidates,
+                                                 const ContributionOptions& options = {},
+                                                 const Progress& progress = {});
+// The same through a source made here for `sensors` (ColumnSource(estimator, sensors)).
 ILP_API ContributionMatrix compute_contributions(RadianceEstimator& estimator,
                                          const CandidateSet& candidates, const SensorSet& sensors,
                                          const ContributionOptions& options = {},

@@ -17,7 +17,7 @@
 
 namespace ilp {
 
-class RadianceEstimator;
+class ColumnSource;
 
 struct GiStageOptions {
     size_t max_rounds = 4;      // GI evaluations of the lights (each followed, but the last, by a refinement)
@@ -37,23 +37,22 @@ struct GiStageReport {
     double seconds = 0;
 };
 
-// The columns of the chosen lights: irradiance per unit flux at every sensor (3 N_s values per
-// light, interleaved like a matrix column), through `estimator`, which must already hold the
-// sensors. The one place the stage evaluates lights (a luminaire's emission would enter here).
-ILP_API std::vector<std::vector<float>> light_columns(RadianceEstimator& estimator, const std::vector<Vec3>& positions,
-                                              size_t sensor_count);
+// The columns of the chosen lights: irradiance per unit flux at every sensor of the source (3 N_s
+// values per light, interleaved like a matrix column), in one call, so that an estimator that
+// traces paths per sensor shares them among the lights. The one place the stage evaluates lights.
+ILP_API std::vector<std::vector<float>> light_columns(const ColumnSource& source, const std::vector<Vec3>& positions);
 
 // Runs the stage on `design` (replacing its lights and error; appending the
-// stage's options and timing). `direct` is the estimator the design was searched with (its
-// contributions are `direct_contributions`), `gi` the GI estimator; both must know the scene;
-// their sensors are replaced by `sensors`. Refinement moves lights with `gi_refine` (the same GI
-// estimator at fewer paths, sharing its first paths) when given, else with `direct`; either way
-// plus, held fixed per light, the difference of `gi` to it at the round's start positions.
-// Throws ilp::Error on bad options or sizes.
+// stage's options and timing). `direct` is the source the design was searched with (its
+// contributions are `direct_contributions`), `gi` a source with interreflection; every source is
+// made for `sensors`. Refinement moves lights with `gi_refine` (the same GI estimator at fewer
+// paths) when given, else with `direct`; either way plus, held fixed per light, the difference of
+// `gi` to it at the round's start positions. Throws ilp::Error on bad options, sizes, or a source
+// made for other sensors.
 ILP_API GiStageReport interreflection_stage(const SensorSet& sensors, const CandidateSet& candidates,
-                                    const ContributionMatrix& direct_contributions, RadianceEstimator& direct,
-                                    RadianceEstimator& gi, const GiStageOptions& options, LightDesign& design,
-                                    const Progress& progress = {}, RadianceEstimator* gi_refine = nullptr);
+                                    const ContributionMatrix& direct_contributions, const ColumnSource& direct,
+                                    const ColumnSource& gi, const GiStageOptions& options, LightDesign& design,
+                                    const Progress& progress = {}, const ColumnSource* gi_refine = nullptr);
 
 // The stage for a design of luminaires (solve_luminaires): the chosen lights traced with `gi`
 // through their profiles and aims, their fluxes re-fitted within 0 <= flux <= flux_max of their
@@ -64,7 +63,7 @@ ILP_API GiStageReport interreflection_stage(const SensorSet& sensors, const Cand
 // installed_watts and watts_per_m2 (rescaled), and the design's error (GI). One round:
 // report.rounds == 1.
 ILP_API GiStageReport interreflection_stage_luminaires(const SensorSet& sensors, const std::vector<struct Luminaire>& luminaires,
-                                               RadianceEstimator& direct, RadianceEstimator& gi, LightDesign& design,
+                                               const ColumnSource& direct, const ColumnSource& gi, LightDesign& design,
                                                const Progress& progress = {});
 
 }  // namespace ilp

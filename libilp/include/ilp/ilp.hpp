@@ -2,6 +2,7 @@
 #pragma once
 #include "ilp/admissible_space.hpp"
 #include "ilp/candidates.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/contribution.hpp"
 #include "ilp/design.hpp"
 #include "ilp/emission.hpp"

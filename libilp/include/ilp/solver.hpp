@@ -7,6 +7,7 @@
 #include <string>
 
 #include "ilp/candidates.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/contribution.hpp"
 #include "ilp/design.hpp"
 #include "ilp/luminaire.hpp"
@@ -14,8 +15,6 @@
 #include "ilp/sensor.hpp"
 
 namespace ilp {
-
-class RadianceEstimator;
 
 struct SolveOptions {
     std::string method = "coverage";   // coverage | hld | nnls-threshold | greedy | greedy+refine
@@ -49,16 +48,20 @@ struct SolveOptions {
     unsigned threads = 0;              // 0 = hardware concurrency; results do not depend on it
 };
 
-// Throws ilp::Error on contradictory options, an empty goal, all-zero targets, or a goal no
-// candidate reaches (naming the regions). `goal_unit` and `flux_unit` label the result.
+// `contributions` are the candidates' columns at `sensors` (compute_contributions), and `source`
+// gives the columns of positions off the grid (refinement, HLD) at the same sensors: it is all the
+// solver sees of light transport. Throws ilp::Error on contradictory options, an empty goal,
+// all-zero targets, a goal no candidate reaches (naming the regions), or a source made for other
+// sensors.
 ILP_API LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
-                  const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                  const ContributionMatrix& contributions, const ColumnSource& source,
                   const SolveOptions& options = {}, const Progress& progress = {});
 
-// Relative L2 error (%) of a set of lights at the sensors, evaluated through the estimator:
-// the number every method reports, recomputed independently of how the lights were found.
+// Relative L2 error (%) of a set of lights at the sensors, evaluated through the source (made
+// for these sensors): the number every method reports, recomputed independently of how the
+// lights were found.
 ILP_API double design_error(const SensorSet& sensors, const std::vector<struct Light>& lights,
-                    RadianceEstimator& estimator);
+                    const ColumnSource& source);
 
 // Luminaire designs (a goal with "luminaires"): candidates are, per luminaire type, its
 // admissible positions (on its mount when it has one, else as `placement` says), evaluated
@@ -73,12 +76,12 @@ ILP_API double design_error(const SensorSet& sensors, const std::vector<struct L
 // light's aim is then refined continuously within max_tilt of down beside its position; every
 // light of it leaves with a unit aim within max_tilt of -up. Throws ilp::Error as solve() does.
 ILP_API LightDesign solve_luminaires(const class Scene& scene, const SensorSet& sensors, const std::vector<Luminaire>& luminaires,
-                             const CandidateOptions& placement, RadianceEstimator& estimator,
+                             const CandidateOptions& placement, const ColumnSource& source,
                              const SolveOptions& options = {}, const ContributionOptions& contribution = {},
                              const Progress& progress = {});
 
 // design_error for a design that may hold luminaires (evaluated through their profiles).
 ILP_API double design_error(const SensorSet& sensors, const std::vector<struct Light>& lights,
-                    const std::vector<Luminaire>& luminaires, RadianceEstimator& estimator);
+                    const std::vector<Luminaire>& luminaires, const ColumnSource& source);
 
 }  // namespace ilp

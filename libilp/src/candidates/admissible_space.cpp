@@ -7,7 +7,7 @@
 #include <string>
 
 #include "candidates/admissible_space_impl.hpp"
-#include "geometry/parallel.hpp"
+#include "parallel/parallel_for.hpp"
 #include "geometry/triangle_box.hpp"
 #include "ilp/error.hpp"
 #include "ilp/scene.hpp"
@@ -132,7 +132,7 @@ AdmissibleSpace AdmissibleSpace::build(const Scene& scene, const SensorSet& seed
     const auto& tris = scene.triangles();
     const auto& pos = scene.positions();
     const Vec3 half = Vec3(1, 1, 1) * (0.5f * impl->h * (1 + 1e-3f));
-    geometry::parallel_for(tris.size(), 256, [&](size_t lo, size_t hi) {
+    parallel::parallel_chunks(tris.size(), 256, [&](size_t lo, size_t hi) {
         for (size_t t = lo; t < hi; ++t) {
             const Vec3 a = pos[tris[t].v[0]], b = pos[tris[t].v[1]], c = pos[tris[t].v[2]];
             int64_t i0[3], i1[3];

@@ -17,8 +17,8 @@
 #include "candidates/admissible_space_impl.hpp"
 #include "candidates/constraint.hpp"
 #include "candidates/sensor_visibility.hpp"
-#include "geometry/parallel.hpp"
-#include "geometry/random.hpp"
+#include "parallel/parallel_for.hpp"
+#include "random/random.hpp"
 #include "geometry/ray_scene.hpp"
 #include "geometry/surface_sampling.hpp"
 #include "goal/measured_side.hpp"
@@ -326,7 +326,7 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         if (!(count_d <= double(kMaxCells)))
             bad("the mounting surfaces would hold " + fmt(count_d) + " candidates; use a larger cell_size");
         size_t count = size_t(count_d);
-        geometry::Random rng(geometry::stream_seed(0x6D6F756E74ull, 0));  // "mount": fixed, reproducible
+        random::Random rng(random::stream_seed(0x6D6F756E74ull, 0));  // "mount": fixed, reproducible
         auto samples = geometry::sample_area(scene, table, count, rng);
         goal_detail::SideResolver sides(scene, *o.mounting);
         sides.prepare(table.triangles, [&]() -> const geometry::RayScene& { return *rays; });
@@ -375,7 +375,7 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
     auto remaining = [&] { return size_t(std::count(keep.begin(), keep.end(), uint8_t(1))); };
     auto apply = [&](const char* name, auto predicate, size_t chunk) {
         size_t before = remaining();
-        geometry::parallel_for(pts.size(), chunk, [&](size_t lo, size_t hi) {
+        parallel::parallel_chunks(pts.size(), chunk, [&](size_t lo, size_t hi) {
             for (size_t i = lo; i < hi; ++i)
                 if (keep[i] && !predicate(i)) keep[i] = 0;
         });
@@ -402,7 +402,7 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         if (o.require_visible) {
             candidates_detail::SensorVisibility sees(scene, *rays, sensors);
             std::vector<uint8_t> visible(pts.size(), 0);
-            geometry::parallel_for(pts.size(), 256, [&](size_t lo, size_t hi) {
+            parallel::parallel_chunks(pts.size(), 256, [&](size_t lo, size_t hi) {
                 candidates_detail::SensorVisibility::Walk walk(sensors.size());
                 for (size_t i = lo; i < hi; ++i)
                     if (keep[i]) visible[i] = sees.sees_any(pts[i], walk) ? 1 : 0;
@@ -416,7 +416,7 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         // with the first rays).
         std::vector<uint8_t> near_ok(pts.size(), 1);
         if (o.near_geometry > 0 && !o.mounting) {
-            geometry::parallel_for(pts.size(), 1024, [&](size_t lo, size_t hi) {
+            parallel::parallel_chunks(pts.size(), 1024, [&](size_t lo, size_t hi) {
                 for (size_t i = lo; i < hi; ++i)
                     if (keep[i]) near_ok[i] = rays->within(pts[i], o.near_geometry) ? 1 : 0;
             });
@@ -425,7 +425,7 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         if (o.require_visible) {
             // Chunks are runs of neighbouring cells, which is what the walk's caches feed on.
             candidates_detail::SensorVisibility sees(scene, *rays, sensors);
-            geometry::parallel_for(pts.size(), 256, [&](size_t lo, size_t hi) {
+            parallel::parallel_chunks(pts.size(), 256, [&](size_t lo, size_t hi) {
                 candidates_detail::SensorVisibility::Walk walk(sensors.size());
                 for (size_t i = lo; i < hi; ++i)
                     if (keep[i] && near_ok[i]) visible[i] = sees.sees_any(pts[i], walk) ? 1 : 0;

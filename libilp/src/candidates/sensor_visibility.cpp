@@ -17,7 +17,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "geometry/random.hpp"
+#include "random/random.hpp"
 #include "ilp/scene.hpp"
 
 namespace ilp {
@@ -177,7 +177,7 @@ bool SensorVisibility::sees_any_brute_force(Vec3 p, uint64_t salt) const {
             stride = q % n == 0 ? 1 : q;
             break;
         }
-    uint64_t at = geometry::Random(salt).next() % n;
+    uint64_t at = random::Random(salt).next() % n;
     const float eps = rays_.epsilon();
     Vec3 batch[geometry::RayScene::kPacket];
     int filled = 0;

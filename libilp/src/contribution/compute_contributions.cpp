@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ilp/candidates.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/contribution.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
@@ -27,15 +28,15 @@ namespace {
 // on every way out.
 class EstimatorProgressScope {
 public:
-    EstimatorProgressScope(RadianceEstimator& estimator, const Progress& progress) : estimator_(estimator) {
-        estimator_.set_progress(&progress);
+    EstimatorProgressScope(const ColumnSource& source, const Progress& progress) : source_(source) {
+        source_.set_progress(&progress);
     }
-    ~EstimatorProgressScope() { estimator_.set_progress(nullptr); }
+    ~EstimatorProgressScope() { source_.set_progress(nullptr); }
     EstimatorProgressScope(const EstimatorProgressScope&) = delete;
     EstimatorProgressScope& operator=(const EstimatorProgressScope&) = delete;
 
 private:
-    RadianceEstimator& estimator_;
+    const ColumnSource& source_;
 };
 
 }  // namespace
@@ -50,7 +51,12 @@ ContributionMatrix compute_contributions(RadianceEstimator& estimator,
                                          const CandidateSet& candidates, const SensorSet& sensors,
                                          const ContributionOptions& options,
                                          const Progress& progress) {
-    const size_t nl = candidates.size(), ns = sensors.size();
+    return compute_contributions(ColumnSource(estimator, sensors), candidates, options, progress);
+}
+
+ContributionMatrix compute_contributions(const ColumnSource& source, const CandidateSet& candidates,
+                                         const ContributionOptions& options, const Progress& progress) {
+    const size_t nl = candidates.size(), ns = source.sensor_count();
     if (options.block_lights == 0 || options.block_sensors == 0)
         throw Error("contribution options: block_lights and block_sensors must be > 0");
     const size_t bytes = contribution_memory_bytes(nl, ns, options.with_std_error);
@@ -68,8 +74,7 @@ ContributionMatrix compute_contributions(RadianceEstimator& estimator,
         progress.report("contributions", 1.0);
         return m;
     }
-    estimator.set_sensors(sensor_points(sensors));
-    const EstimatorProgressScope progress_scope(estimator, progress);
+    const EstimatorProgressScope progress_scope(source, progress);
 
     const size_t bl = std::min(options.block_lights, nl);
     const size_t bs = std::min(options.block_sensors, ns);
@@ -89,11 +94,11 @@ ContributionMatrix compute_contributions(RadianceEstimator& estimator,
         for (size_t s0 = 0; s0 < ns; s0 += bs) {
             const size_t s1 = std::min(ns, s0 + bs), w = s1 - s0;
             if (in_place) {
-                estimator.estimate(lights + l0, l1 - l0, 0, ns, m.column(l0),
-                                   options.with_std_error ? m.std_error_column(l0) : nullptr);
+                source.columns(lights + l0, l1 - l0, 0, ns, m.column(l0),
+                               options.with_std_error ? m.std_error_column(l0) : nullptr);
             } else {
-                estimator.estimate(lights + l0, l1 - l0, s0, s1, tile.data(),
-                                   options.with_std_error ? tile_err.data() : nullptr);
+                source.columns(lights + l0, l1 - l0, s0, s1, tile.data(),
+                               options.with_std_error ? tile_err.data() : nullptr);
                 for (size_t l = l0; l < l1; ++l) {
                     const float* src = tile.data() + (l - l0) * w * 3;
                     std::copy(src, src + w * 3, m.column(l) + 3 * s0);

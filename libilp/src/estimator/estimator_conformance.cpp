@@ -14,6 +14,7 @@
 #include <limits>
 
 #include "estimator/luminaire_conformance.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/error.hpp"
 #include "ilp/math.hpp"
 #include "ilp/plugin_abi.h"
@@ -167,9 +168,10 @@ std::string fmt(const char* format, double a) {
 std::string sci(double v) { return fmt("%.2e", v); }
 
 // Runs one estimate over [0, sensors) × lights, in blocks, into a full candidate-major buffer.
-std::vector<float> estimate_tiled(RadianceEstimator& e, const std::vector<Vec3>& lights,
-                                  size_t sensors, size_t block_lights, size_t block_sensors,
+std::vector<float> estimate_tiled(const ColumnSource& e, const std::vector<Vec3>& lights,
+                                  size_t block_lights, size_t block_sensors,
                                   std::vector<float>* std_error = nullptr) {
+    const size_t sensors = e.sensor_count();
     const float nan = std::numeric_limits<float>::quiet_NaN();
     std::vector<float> out(lights.size() * sensors * 3, nan);
     if (std_error) std_error->assign(out.size(), nan);
@@ -181,8 +183,7 @@ std::vector<float> estimate_tiled(RadianceEstimator& e, const std::vector<Vec3>&
             // NaN-filled, so that an entry the estimator forgets to write is caught.
             block.assign(nl * ns * 3, nan);
             if (std_error) block_err.assign(block.size(), nan);
-            e.estimate(lights.data() + l0, nl, s0, s0 + ns, block.data(),
-                       std_error ? block_err.data() : nullptr);
+            e.columns(lights.data() + l0, nl, s0, s0 + ns, block.data(), std_error ? block_err.data() : nullptr);
             for (size_t l = 0; l < nl; ++l)
                 for (size_t s = 0; s < ns; ++s)
                     for (int c = 0; c < 3; ++c) {
@@ -240,9 +241,7 @@ public:
             std::vector<float> full;
             if (guard("analytic", [&] {
                     a->set_scene(scene_);
-                    a->set_sensors(sensors_);
-                    full = estimate_tiled(*a, lights_, sensors_.size(), lights_.size(),
-                                          sensors_.size());
+                    full = estimate_tiled(ColumnSource(*a, sensors_), lights_, lights_.size(), sensors_.size());
                 })) {
                 check_values(full);
                 check_tiling(*a, full);
@@ -379,7 +378,7 @@ private:
             for (const Split& sp : splits) {
                 size_t at = 0;
                 const double d = max_relative_difference(
-                    full, estimate_tiled(e, lights_, sensors_.size(), sp.lights, sp.sensors), &at);
+                    full, estimate_tiled(ColumnSource(e, sensors_), lights_, sp.lights, sp.sensors), &at);
                 if (d > worst) {
                     worst = d;
                     where = std::to_string(sp.lights) + " lights × " + std::to_string(sp.sensors) +
@@ -399,13 +398,12 @@ private:
         double again = 0, fresh = 0;
         bool ok = guard("determinism", [&] {
             again = max_relative_difference(
-                full, estimate_tiled(a, lights_, sensors_.size(), lights_.size(), sensors_.size()), nullptr);
+                full, estimate_tiled(ColumnSource(a, sensors_), lights_, lights_.size(), sensors_.size()), nullptr);
             std::unique_ptr<RadianceEstimator> b = factory_(options_.estimator_options);
             if (!b) throw Error("the factory returned no estimator for a second instance");
             b->set_scene(scene_);
-            b->set_sensors(sensors_);
             fresh = max_relative_difference(
-                full, estimate_tiled(*b, lights_, sensors_.size(), lights_.size(), sensors_.size()), nullptr);
+                full, estimate_tiled(ColumnSource(*b, sensors_), lights_, lights_.size(), sensors_.size()), nullptr);
         });
         if (!ok) return;
         add("determinism", again == 0 && fresh == 0,
@@ -433,8 +431,7 @@ private:
         std::vector<float> err;
         std::vector<float> out;
         if (!guard("finite output", [&] {
-                e.set_sensors(sensors);
-                out = estimate_tiled(e, lights, sensors.size(), lights.size(), sensors.size(), &err);
+                out = estimate_tiled(ColumnSource(e, sensors), lights, lights.size(), sensors.size(), &err);
             }))
             return;
         size_t bad = first_bad(out), bad_err = first_bad(err);

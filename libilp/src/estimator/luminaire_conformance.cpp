@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "ilp/column_source.hpp"
 #include "ilp/emission.hpp"
 #include "ilp/error.hpp"
 #include "ilp/math.hpp"
@@ -46,9 +47,9 @@ std::vector<SensorPoint> ground_sensors() {
     return s;
 }
 
-std::vector<float> estimate_one(RadianceEstimator& e, Vec3 light, const LightEmission& em, size_t sensors) {
-    std::vector<float> out(sensors * 3);
-    e.estimate_emission(&light, &em, 1, 0, sensors, out.data(), nullptr);
+std::vector<float> estimate_one(const ColumnSource& e, Vec3 light, const LightEmission& em) {
+    std::vector<float> out(e.sensor_count() * 3);
+    e.emission_columns(&light, &em, 1, 0, e.sensor_count(), out.data());
     return out;
 }
 
@@ -60,7 +61,7 @@ Vec3 lum_rotated(Vec3 v, const double m[3][3]) {
 class LuminaireChecks {
 public:
     LuminaireChecks(RadianceEstimator& e, const Scene& scene, double tol, std::vector<ConformanceCheck>& out)
-        : e_(e), scene_(scene), tol_(tol), out_(out), sensors_(ground_sensors()) {}
+        : e_(e), scene_(scene), tol_(tol), out_(out), sensors_(ground_sensors()), source_(e, sensors_) {}
 
     void run() {
         const EmissionProfile lambert =
@@ -80,8 +81,8 @@ public:
             2.5f, 15.0f);
         if (!guard("luminaire: profiles", [&] {
                 e_.set_scene(scene_);
-                e_.set_sensors(sensors_);
-                e_.set_profiles({lambert, spot, iso, skew});
+                source_ = ColumnSource(e_, sensors_).with_profiles({lambert, spot, iso, skew});
+                source_.bind();
             }))
             return;
         check_lambertian();
@@ -114,7 +115,7 @@ private:
             const Vec3 aims[] = {{0, -1, 0}, {float(std::sin(lum_rad(30))), -float(std::cos(lum_rad(30))), 0}};
             for (const Vec3& aim : aims) {
                 const LightEmission em = aimed_emission(0, aim);
-                const auto got = estimate_one(e_, light, em, sensors_.size());
+                const auto got = estimate_one(source_, light, em);
                 for (size_t s = 0; s < sensors_.size(); ++s) {
                     const Vec3 w = light - sensors_[s].position;
                     const double d = std::sqrt(double(dot(w, w)));
@@ -143,9 +144,7 @@ private:
             std::vector<SensorPoint> patch;
             for (int i = -12; i <= 12; ++i)
                 for (int j = -12; j <= 12; ++j) patch.push_back({{0.07f * i, 1e-3f, -4 + 0.07f * j}, {0, 1, 0}});
-            e_.set_sensors(patch);
-            const auto got = estimate_one(e_, light, em, patch.size());
-            e_.set_sensors(sensors_);
+            const auto got = estimate_one(source_.at_sensors(patch), light, em);
             const double i0 = spot.at(0, 0);
             for (size_t s = 0; s < patch.size(); ++s) {
                 const Vec3 w = light - patch[s].position;
@@ -176,10 +175,10 @@ private:
         double worst = 0;
         const bool ok = guard("luminaire: isotropic profile", [&] {
             const Vec3 light{-0.7f, 1.8f, -3.3f};
-            const auto with = estimate_one(e_, light, aimed_emission(2, {0.3f, -1, 0.2f}), sensors_.size());
-            const auto none = estimate_one(e_, light, LightEmission{}, sensors_.size());
+            const auto with = estimate_one(source_, light, aimed_emission(2, {0.3f, -1, 0.2f}));
+            const auto none = estimate_one(source_, light, LightEmission{});
             std::vector<float> plain(sensors_.size() * 3);
-            e_.estimate(&light, 1, 0, sensors_.size(), plain.data(), nullptr);
+            source_.columns(&light, 1, plain.data());
             for (size_t k = 0; k < plain.size(); ++k) {
                 if (!(plain[k] > 0)) continue;
                 worst = std::max(worst, std::fabs(double(with[k]) - plain[k]) / plain[k]);
@@ -200,7 +199,7 @@ private:
         const bool ok = guard("luminaire: C-gamma frame", [&] {
             const Vec3 light{-0.4f, 2.1f, -3.9f};
             const LightEmission em = aimed_emission(3, {0.2f, -1, -0.3f});
-            const auto got = estimate_one(e_, light, em, sensors_.size());
+            const auto got = estimate_one(source_, light, em);
             double peak = 0;
             std::vector<double> want(sensors_.size());
             for (size_t s = 0; s < sensors_.size(); ++s) {
@@ -229,11 +228,11 @@ private:
             const Vec3 light{0.3f, 2.2f, -4.2f};
             const LightEmission em = aimed_emission(3, {0.4f, -1, 0.15f});
             e_.set_scene(scene_);
-            e_.set_sensors(sensors_);
-            const auto base = estimate_one(e_, light, em, sensors_.size());
+            source_.rebind();
+            const auto base = estimate_one(source_, light, em);
             LightEmission spun = em;  // the same aim turned 90 degrees about itself
             spun.c0 = normalize(cross(em.nadir, em.c0));
-            const auto turned_c0 = estimate_one(e_, light, spun, sensors_.size());
+            const auto turned_c0 = estimate_one(source_, light, spun);
             // A rotation by 70 degrees about (1, 2, 2) / 3.
             const double a = lum_rad(70), ux = 1.0 / 3, uy = 2.0 / 3, uz = 2.0 / 3;
             const double c = std::cos(a), s = std::sin(a), t = 1 - c;
@@ -246,11 +245,11 @@ private:
                                                UpAxis::Y, "<conformance scene, rotated>"));
             std::vector<SensorPoint> sensors;
             for (const SensorPoint& x : sensors_) sensors.push_back({lum_rotated(x.position, m), lum_rotated(x.normal, m)});
-            e_.set_sensors(sensors);
+            const ColumnSource rotated = source_.at_sensors(sensors);
             LightEmission em2 = em;
             em2.nadir = lum_rotated(em.nadir, m);
             em2.c0 = lum_rotated(em.c0, m);
-            const auto moved = estimate_one(e_, lum_rotated(light, m), em2, sensors.size());
+            const auto moved = estimate_one(rotated, lum_rotated(light, m), em2);
             double peak = 0;
             for (float v : base) peak = std::max(peak, double(v));
             if (!(peak > 0)) throw Error("the light lit no sensor");
@@ -259,7 +258,7 @@ private:
                 change = std::max(change, std::fabs(double(base[k]) - turned_c0[k]) / peak);
             }
             e_.set_scene(scene_);
-            e_.set_sensors(sensors_);
+            source_.rebind();
         });
         if (!ok) return;
         // The profile has no symmetry: turning only c0 must change the result (else C is ignored).
@@ -274,6 +273,7 @@ private:
     double tol_;
     std::vector<ConformanceCheck>& out_;
     std::vector<SensorPoint> sensors_;
+    ColumnSource source_;  // sensors_ with the four test profiles
 };
 
 }  // namespace

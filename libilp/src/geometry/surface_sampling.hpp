@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "geometry/random.hpp"
+#include "random/random.hpp"
 #include "ilp/math.hpp"
 
 namespace ilp {
@@ -29,7 +29,7 @@ AreaTable area_table(const Scene& scene, const std::vector<uint32_t>& triangles)
 
 // n samples: sample k picks its triangle at area fraction (k + u_k) / n, then a uniform point
 // inside it. Deterministic for a given Random state.
-std::vector<SurfaceSample> sample_area(const Scene& scene, const AreaTable& table, size_t n, Random& rng);
+std::vector<SurfaceSample> sample_area(const Scene& scene, const AreaTable& table, size_t n, random::Random& rng);
 
 }  // namespace geometry
 }  // namespace ilp

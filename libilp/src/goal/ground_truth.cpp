@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ilp/error.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/estimator.hpp"
 
 namespace ilp {
@@ -20,14 +21,7 @@ void apply_ground_truth(const Goal& goal, RadianceEstimator& estimator, SensorSe
             if (!std::isfinite(l.position[k]) || !(l.flux[k] >= 0) || !std::isfinite(l.flux[k]))
                 throw Error(goal.source, 0, "ground-truth light with a non-finite position or a negative flux");
 
-    std::vector<SensorPoint> points;
-    points.reserve(sensors.size());
-    for (const Sensor& s : sensors) points.push_back({s.position, s.normal});
-    estimator.set_sensors(points);
-    if (estimator.sensor_count() != sensors.size())
-        throw Error("estimator '" + estimator.info().name + "' reports " +
-                    std::to_string(estimator.sensor_count()) + " sensors after set_sensors(" +
-                    std::to_string(sensors.size()) + ")");
+    ColumnSource source(estimator, sensors);
 
     std::vector<Vec3> lights;
     for (const auto& l : goal.lights) lights.push_back(l.position);
@@ -49,7 +43,7 @@ void apply_ground_truth(const Goal& goal, RadianceEstimator& estimator, SensorSe
     }
     const bool profiled = std::any_of(goal.lights.begin(), goal.lights.end(),
                                       [](const GroundTruthLight& l) { return l.luminaire >= 0; });
-    if (profiled) estimator.set_profiles(luminaire_profiles(goal.luminaires));
+    if (profiled) source = source.with_profiles(luminaire_profiles(goal.luminaires));
     for (Sensor& s : sensors) s.target = Rgb(0.0f);
 
     // Blocks of sensors bound the buffer (lights x block x 3 floats) for million-sensor goals.
@@ -59,9 +53,9 @@ void apply_ground_truth(const Goal& goal, RadianceEstimator& estimator, SensorSe
         size_t end = std::min(sensors.size(), begin + block), n = end - begin;
         e.assign(lights.size() * n * 3, 0.0f);
         if (profiled)
-            estimator.estimate_emission(lights.data(), emission.data(), lights.size(), begin, end, e.data(), nullptr);
+            source.emission_columns(lights.data(), emission.data(), lights.size(), begin, end, e.data());
         else
-            estimator.estimate(lights.data(), lights.size(), begin, end, e.data(), nullptr);
+            source.columns(lights.data(), lights.size(), begin, end, e.data());
         for (size_t l = 0; l < lights.size(); ++l)
             for (size_t i = 0; i < n; ++i)
                 for (int c = 0; c < 3; ++c)

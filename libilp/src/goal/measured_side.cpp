@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "geometry/parallel.hpp"
+#include "parallel/parallel_for.hpp"
 #include "geometry/ray_scene.hpp"
 #include "ilp/error.hpp"
 #include "ilp/scene.hpp"
@@ -83,7 +83,7 @@ void SideResolver::prepare_with(const std::vector<uint32_t>& triangles, const ge
             todo.push_back(t);
         }
     std::vector<int8_t> result(todo.size());
-    geometry::parallel_for(todo.size(), 64, [&](size_t lo, size_t hi) {
+    parallel::parallel_chunks(todo.size(), 64, [&](size_t lo, size_t hi) {
         for (size_t i = lo; i < hi; ++i) result[i] = int8_t(enclosure_side(scene_, rays, todo[i]));
     });
     for (size_t i = 0; i < todo.size(); ++i) side[todo[i]] = result[i];

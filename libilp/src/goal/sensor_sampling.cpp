@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "geometry/random.hpp"
+#include "random/random.hpp"
 #include "geometry/ray_scene.hpp"
 #include "geometry/surface_sampling.hpp"
 #include "goal/measured_side.hpp"
@@ -122,7 +122,7 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal, const S
         goal_detail::SideResolver sides(scene, region.select, &side_cache);
         // Draws n points from one stream into sensors; returns how many the filter dropped.
         auto draw = [&](size_t n, uint64_t stream, size_t wanted) {
-            geometry::Random rng(geometry::stream_seed(goal.seed, stream));
+            random::Random rng(random::stream_seed(goal.seed, stream));
             std::vector<geometry::SurfaceSample> samples = geometry::sample_area(scene, tables[r], n, rng);
             if (sides.needs_rays()) {
                 std::vector<uint32_t> used;

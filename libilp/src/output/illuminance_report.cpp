@@ -10,6 +10,7 @@
 #include "core/json_finite.hpp"
 
 #include "ilp/error.hpp"
+#include "ilp/contribution.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/report.hpp"
 #include "output/renderer_impl.hpp"
@@ -18,10 +19,7 @@ namespace ilp {
 
 std::vector<Rgb> sensor_irradiance(const SensorSet& sensors, const std::vector<Light>& lights,
                                    RadianceEstimator& estimator, const std::vector<Luminaire>& luminaires) {
-    std::vector<SensorPoint> points;
-    points.reserve(sensors.size());
-    for (const auto& s : sensors) points.push_back({s.position, s.normal});
-    return output_detail::irradiance_at(points, lights, estimator, {}, "report", luminaires);
+    return output_detail::irradiance_at(sensor_points(sensors), lights, estimator, {}, "report", luminaires);
 }
 
 IlluminanceReport make_illuminance_report(const Goal& goal, const SensorSet& sensors,

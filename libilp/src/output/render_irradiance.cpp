@@ -7,6 +7,7 @@
 
 #include "goal/measured_side.hpp"
 #include "ilp/error.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/render.hpp"
 #include "ilp/scene.hpp"
@@ -25,11 +26,11 @@ std::vector<Rgb> irradiance_at(const std::vector<SensorPoint>& points, const std
     }
     const bool profiled = uses_luminaires(lights);
     std::vector<LightEmission> emission;
+    ColumnSource source(estimator, points);
     if (profiled) {
         emission = design_emission(lights, luminaires);
-        estimator.set_profiles(luminaire_profiles(luminaires));
+        source = source.with_profiles(luminaire_profiles(luminaires));
     }
-    estimator.set_sensors(points);
     // 32 lights × 32768 points × 3 floats = 12 MB per block: big enough to keep an estimator's
     // threads busy, small enough to bound memory and to poll for cancellation often.
     constexpr size_t kLights = 32, kPoints = 32768;
@@ -44,10 +45,9 @@ std::vector<Rgb> irradiance_at(const std::vector<SensorPoint>& points, const std
             progress.check();
             const size_t l1 = std::min(lights.size(), l0 + kLights);
             if (profiled)
-                estimator.estimate_emission(positions.data() + l0, emission.data() + l0, l1 - l0, s0, s1, block.data(),
-                                            nullptr);
+                source.emission_columns(positions.data() + l0, emission.data() + l0, l1 - l0, s0, s1, block.data());
             else
-                estimator.estimate(positions.data() + l0, l1 - l0, s0, s1, block.data(), nullptr);
+                source.columns(positions.data() + l0, l1 - l0, s0, s1, block.data());
             for (size_t l = l0; l < l1; ++l) {
                 const Rgb flux = lights[l].flux;
                 const float* e = block.data() + (l - l0) * ns * 3;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "geometry/parallel.hpp"
+#include "parallel/parallel_for.hpp"
 #include "ilp/render.hpp"
 #include "ilp/scene.hpp"
 #include "output/camera_frame.hpp"
@@ -33,7 +33,7 @@ SurfaceBuffer Renderer::trace(const Camera& camera) const {
     b.v.assign(n, 0.0f);
     const output_detail::CameraFrame frame(camera);
     const geometry::RayScene& rays = impl_->rays;
-    geometry::parallel_for(n, 1024, [&](size_t begin, size_t end) {
+    parallel::parallel_chunks(n, 1024, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
             const float px = float(i % size_t(camera.width)) + 0.5f;
             const float py = float(i / size_t(camera.width)) + 0.5f;

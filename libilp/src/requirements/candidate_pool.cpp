@@ -3,24 +3,13 @@
 #include <cmath>
 
 #include "ilp/error.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/luminaire.hpp"
 #include "ilp/scene.hpp"
 #include "requirements/requirement_search.hpp"
-#include "solver/type_emission_view.hpp"
 
 namespace ilp::requirements_detail {
-
-namespace {
-
-std::vector<SensorPoint> points_of(const SensorSet& sensors) {
-    std::vector<SensorPoint> p;
-    p.reserve(sensors.size());
-    for (const Sensor& s : sensors) p.push_back({s.position, s.normal});
-    return p;
-}
-
-}  // namespace
 
 CandidatePool build_pool(const Scene& scene, const Goal& goal, const SensorSet& sensors,
                          const CandidateOptions& placement, RadianceEstimator& estimator,
@@ -32,7 +21,7 @@ CandidatePool build_pool(const Scene& scene, const Goal& goal, const SensorSet& 
         pool.kinds.push_back(k);
         pool.sets.push_back(CandidateSet::build_admissible(scene, sensors, placement, placement.target_count));
     } else {
-        estimator.set_profiles(luminaire_profiles(goal.luminaires));
+        pool.profiles = std::make_shared<const std::vector<EmissionProfile>>(luminaire_profiles(goal.luminaires));
         pool.watts_known = true;
         for (const Luminaire& l : goal.luminaires) pool.watts_known = pool.watts_known && l.watts > 0;
         for (size_t t = 0; t < goal.luminaires.size(); ++t) {
@@ -79,14 +68,13 @@ void pool_columns(CandidatePool& pool, const SensorSet& sensors, RadianceEstimat
     size_t total = 0;
     for (const CandidateSet& s : pool.sets) total += s.size();
     pool.lux.reserve(total * ns);
+    ColumnSource source(estimator, sensors);
+    if (pool.profiles) source = source.with_profiles(pool.profiles);
     for (size_t t = 0; t < pool.kinds.size(); ++t) {
-        ContributionMatrix m;
-        if (pool.kinds[t].luminaire < 0) {
-            m = compute_contributions(estimator, pool.sets[t], sensors, contribution, progress);
-        } else {
-            solver::TypeEmissionView view(estimator, uint32_t(pool.kinds[t].luminaire), pool.kinds[t].aim);
-            m = compute_contributions(view, pool.sets[t], sensors, contribution, progress);
-        }
+        const LightKind& kind = pool.kinds[t];
+        const ColumnSource typed =
+            kind.luminaire < 0 ? source : source.with_emission(aimed_emission(uint32_t(kind.luminaire), kind.aim));
+        const ContributionMatrix m = compute_contributions(typed, pool.sets[t], contribution, progress);
         for (size_t j = 0; j < pool.sets[t].size(); ++j) {
             pool.kind.push_back(uint32_t(t));
             pool.candidate.push_back(int64_t(j));
@@ -111,7 +99,8 @@ std::vector<Rgb> pool_illuminance(const CandidatePool& pool, const std::vector<P
 std::vector<float> light_columns(const CandidatePool& pool, const std::vector<size_t>& lights, const SensorSet& sensors,
                                  RadianceEstimator& estimator) {
     const size_t ns = sensors.size();
-    estimator.set_sensors(points_of(sensors));
+    ColumnSource source(estimator, sensors);
+    if (pool.profiles) source = source.with_profiles(pool.profiles);
     std::vector<float> out(lights.size() * ns, 0.0f);
     // Batches of lights in one estimate call: an estimator that traces paths per sensor (the
     // path tracer) shares them between the lights of a call.
@@ -136,8 +125,8 @@ std::vector<float> light_columns(const CandidatePool& pool, const std::vector<si
         }
         block.assign(n * 3 * ns, 0.0f);
         if (ns > 0) {
-            if (profiled) estimator.estimate_emission(pos.data(), em.data(), n, 0, ns, block.data(), nullptr);
-            else estimator.estimate(pos.data(), n, 0, ns, block.data(), nullptr);
+            if (profiled) source.emission_columns(pos.data(), em.data(), n, 0, ns, block.data());
+            else source.columns(pos.data(), n, block.data());
         }
         for (size_t k = 0; k < n; ++k)
             for (size_t i = 0; i < ns; ++i) {

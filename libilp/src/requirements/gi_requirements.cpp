@@ -21,6 +21,7 @@ std::vector<PlacedLight> gi_resolve(const Goal& goal, const CandidatePool& pool,
     gi_pool = CandidatePool{};
     gi_pool.kinds = pool.kinds;
     gi_pool.watts_known = pool.watts_known;
+    gi_pool.profiles = pool.profiles;
     for (const PlacedLight& l : chosen) {
         gi_pool.kind.push_back(pool.kind[l.index]);
         gi_pool.candidate.push_back(pool.candidate[l.index]);

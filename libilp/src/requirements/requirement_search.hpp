@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ struct CandidatePool {
     size_t sensors = 0;
     std::vector<float> lux;           // candidate j's lx per unit flux at sensor i: [j * sensors + i]
     bool watts_known = false;         // every luminaire states watts: the objective is W
+    // The luminaires' profiles (kinds index them), shared by the pools made from this one; null:
+    // isotropic lights only.
+    std::shared_ptr<const std::vector<EmissionProfile>> profiles;
 
     size_t size() const { return position.size(); }
     const float* column(size_t j) const { return lux.data() + j * sensors; }

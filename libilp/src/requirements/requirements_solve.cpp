@@ -34,7 +34,6 @@
 #include "ilp/scene.hpp"
 #include "requirements/flux_lp.hpp"
 #include "requirements/requirement_search.hpp"
-#include "solver/type_emission_view.hpp"
 #include "core/number_text.hpp"
 
 namespace ilp {
@@ -360,7 +359,6 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
     if (!check_sampler) throw Error("solve_requirements: no check sensor sampler");
     if (!(options.count_tolerance >= 0)) throw Error("solve_requirements: count_tolerance must be >= 0");
     CandidatePool pool = build_pool(scene, goal, sensors, placement, estimator, contribution, progress);
-    if (options.gi_estimator && !goal.luminaires.empty()) options.gi_estimator->set_profiles(luminaire_profiles(goal.luminaires));
     double pool_s = std::chrono::duration<double>(Clock::now() - t0).count();
     std::vector<size_t> max_count;
     for (const LightKind& k : pool.kinds) max_count.push_back(k.max_count);

@@ -7,8 +7,8 @@
 #include <Eigen/Dense>
 
 #include "solver/kernels.hpp"
-#include "solver/parallel.hpp"
-#include "solver/rng.hpp"
+#include "parallel/parallel_for.hpp"
+#include "random/random.hpp"
 
 namespace ilp::solver {
 
@@ -42,7 +42,7 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
     const size_t d = std::min({options.prefilter_dims, n3, nl});
     if (d == 0) return;
     dims_ = d;
-    const unsigned threads = resolve_threads(options.threads);
+    const unsigned threads = parallel::resolve_threads(options.threads);
     std::vector<float> sw(n3);
     for (size_t e = 0; e < n3; ++e) sw[e] = std::sqrt(system.weights3()[e]);
     // v_j = W^1/2 c_j, each channel scaled to unit norm: then v_j . u = sum_c cos(c_jc, r+_c).
@@ -69,7 +69,7 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
     // Y = V_sample * Z summed over column blocks, chunk by chunk in a fixed order.
     auto multiply = [&](const MatF& z /* sample x d */) {
         std::vector<MatF> part(kChunks, MatF::Zero(Eigen::Index(n3), Eigen::Index(d)));
-        parallel_for(kChunks, threads, [&](size_t c0, size_t c1, unsigned w) {
+        parallel::parallel_partition(kChunks, threads, [&](size_t c0, size_t c1, unsigned w) {
             MatF v;
             for (size_t ch = c0; ch < c1; ++ch) {
                 if (w == 0) progress.report("tree", 0.0);
@@ -88,7 +88,7 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
     auto transpose_multiply = [&](const MatF& q /* n3 x d */, bool sample) {
         const size_t n = sample ? ns_cols : nl;
         MatF z{Eigen::Index(n), Eigen::Index(d)};
-        parallel_for((n + kBlock - 1) / kBlock, threads, [&](size_t b0, size_t b1, unsigned) {
+        parallel::parallel_partition((n + kBlock - 1) / kBlock, threads, [&](size_t b0, size_t b1, unsigned) {
             MatF v;
             for (size_t b = b0; b < b1; ++b) {
                 if (b == b0 || (b - b0) % 8 == 0) progress.check();
@@ -105,7 +105,7 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
         Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(yd.rows(), yd.cols());
         return MatF(q.cast<float>());
     };
-    Rng rng(0x5EEDC0DEull);
+    random::Random rng(0x5EEDC0DEull);
     MatF omega{Eigen::Index(ns_cols), Eigen::Index(d)};
     for (Eigen::Index i = 0; i < omega.rows(); ++i)
         for (Eigen::Index k = 0; k < omega.cols(); ++k) omega(i, k) = (rng.next() >> 63) ? 1.0f : -1.0f;
@@ -199,7 +199,7 @@ std::vector<uint32_t> ComplementSearch::query(const std::vector<float>& residual
         // 20,000 x 128).
         std::vector<float> approx(nl);
         const float* qv = q.data();
-        parallel_for(nl, nl >= 4096 ? resolve_threads(options_.threads) : 1, [&](size_t j0, size_t j1, unsigned) {
+        parallel::parallel_partition(nl, nl >= 4096 ? parallel::resolve_threads(options_.threads) : 1, [&](size_t j0, size_t j1, unsigned) {
             for (size_t j = j0; j < j1; ++j) {
                 const float* pj = &projected_[j * d];
                 float a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0, a7 = 0;

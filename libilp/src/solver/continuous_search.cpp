@@ -75,7 +75,7 @@ std::vector<size_t> near_change(const LeastSquaresSystem& sys, const PlacedLight
 }  // namespace
 
 ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const ComplementSearch& search,
-                                         const CandidateSet& candidates, RadianceEstimator& estimator,
+                                         const CandidateSet& candidates, const ColumnSource& source,
                                          RefineResult start, const ContinuousSearchOptions& options,
                                          const Progress& progress) {
     ContinuousSearchResult out;
@@ -110,7 +110,7 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
         progress.report("refine", std::min(1.0, double(out.trials) / double(budget)));
         RefineOptions ro = options.trial;
         ro.movable = near_change(system, p, changed, std::move(added), options.trial_neighbours);
-        RefineResult t = refine_placed(system, candidates, estimator, std::move(p), ro);
+        RefineResult t = refine_placed(system, candidates, source, std::move(p), ro);
         out.estimator_calls += t.estimator_calls;
         return t;
     };
@@ -266,7 +266,7 @@ ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const Compl
         if (!changed) break;
     }
     if (changed_any) {
-        RefineResult f = refine_placed(system, candidates, estimator, cur.placed, options.final_refine);
+        RefineResult f = refine_placed(system, candidates, source, cur.placed, options.final_refine);
         if (f.error <= cur.error) cur = std::move(f);
     }
     return out;

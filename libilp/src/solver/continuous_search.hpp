@@ -51,7 +51,7 @@ struct ContinuousSearchResult {
 // `start` is a refined configuration (refine_positions / refine_placed); the estimator holds the
 // sensors. Never returns a worse error than `start` unless a prune traded at most min_gain.
 ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const ComplementSearch& search,
-                                         const CandidateSet& candidates, RadianceEstimator& estimator,
+                                         const CandidateSet& candidates, const ColumnSource& source,
                                          RefineResult start, const ContinuousSearchOptions& options,
                                          const Progress& progress = {});
 

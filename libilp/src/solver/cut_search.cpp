@@ -4,7 +4,7 @@
 #include <cmath>
 #include <map>
 
-#include "solver/rng.hpp"
+#include "random/random.hpp"
 
 namespace ilp::solver {
 
@@ -56,7 +56,7 @@ AnnealingResult anneal_cut(LeastSquaresSystem& system, const ComplementSearch& s
                            const LightConfiguration& start, const AnnealingOptions& options,
                            const Progress& progress, double progress_begin, double progress_end) {
     Memo memo(system, search);
-    Rng rng(options.seed);
+    random::Random rng(options.seed);
     AnnealingResult result;
     LightConfiguration current = memo.fit(start.lights, &start);
     result.best = current;

@@ -5,23 +5,20 @@
 
 #include "ilp/design.hpp"
 #include "ilp/error.hpp"
-#include "ilp/estimator.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/solver.hpp"
 
 namespace ilp {
 
 double design_error(const SensorSet& sensors, const std::vector<Light>& lights,
-                    RadianceEstimator& estimator) {
+                    const ColumnSource& source) {
     if (sensors.empty()) throw Error("design_error: the sensor set is empty");
-    std::vector<SensorPoint> points;
-    points.reserve(sensors.size());
-    for (const Sensor& s : sensors) points.push_back({s.position, s.normal});
-    estimator.set_sensors(points);
+    source.require_sensors(sensors, "design_error");
     const size_t ns = sensors.size();
     std::vector<double> result(3 * ns, 0.0);
     std::vector<float> e(3 * ns);
     for (const Light& l : lights) {
-        estimator.estimate(&l.position, 1, 0, ns, e.data(), nullptr);
+        source.columns(&l.position, 1, e.data());
         for (size_t i = 0; i < ns; ++i)
             for (int c = 0; c < 3; ++c) result[3 * i + c] += double(l.flux[c]) * e[3 * i + c];
     }

@@ -13,7 +13,7 @@ namespace {
 // (a few tried in turn, as a grow step does), refined with the others; when none keeps a flux
 // the design stays short and the caller says so (check_exact_count).
 RefineResult restore_count(LeastSquaresSystem& system, const ComplementSearch& search, const CandidateSet& candidates,
-                           RadianceEstimator& estimator, RefineResult refined, size_t wanted,
+                           const ColumnSource& source, RefineResult refined, size_t wanted,
                            const RefineOptions& ro, const Progress& progress) {
     constexpr size_t kTries = 6;
     const size_t n3 = system.n3();
@@ -35,7 +35,7 @@ RefineResult restore_count(LeastSquaresSystem& system, const ComplementSearch& s
             tried.push_back(j);
             PlacedLights more = placed;
             more.add(candidates.positions()[j], j, std::vector<float>(system.column(j), system.column(j) + n3));
-            RefineResult next = refine_placed(system, candidates, estimator, std::move(more), ro, progress);
+            RefineResult next = refine_placed(system, candidates, source, std::move(more), ro, progress);
             if (next.lights.size() > refined.lights.size()) {
                 refined = std::move(next);
                 grown = true;
@@ -50,18 +50,15 @@ RefineResult restore_count(LeastSquaresSystem& system, const ComplementSearch& s
 }  // namespace
 
 RefineResult refine_design(LeastSquaresSystem& system, const ComplementSearch& search,
-                           const CandidateSet& candidates, const SensorSet& sensors, RadianceEstimator& estimator,
+                           const CandidateSet& candidates, const SensorSet& sensors, const ColumnSource& source,
                            const LightConfiguration& start, const SolveOptions& options, double bound_error,
                            const Progress& progress) {
-    std::vector<SensorPoint> points;
-    points.reserve(sensors.size());
-    for (const Sensor& s : sensors) points.push_back({s.position, s.normal});
-    estimator.set_sensors(points);
+    source.require_sensors(sensors, "refinement");
     RefineOptions ro;
     ro.sweeps = options.refine_sweeps;
-    RefineResult refined = refine_positions(system, candidates, estimator, start, ro, progress);
+    RefineResult refined = refine_positions(system, candidates, source, start, ro, progress);
     if (!options.refine_search)
-        return restore_count(system, search, candidates, estimator, std::move(refined), options.exact_lights, ro,
+        return restore_count(system, search, candidates, source, std::move(refined), options.exact_lights, ro,
                              progress);
     // The light count and the cut were chosen on grid errors; judge them again off the grid.
     ContinuousSearchOptions cs;
@@ -80,8 +77,8 @@ RefineResult refine_design(LeastSquaresSystem& system, const ComplementSearch& s
     cs.trial.evaluations_per_light = 40;
     cs.trial.joint_iterations = 10;
     cs.final_refine = ro;
-    ContinuousSearchResult moved = continuous_search(system, search, candidates, estimator, std::move(refined), cs, progress);
-    return restore_count(system, search, candidates, estimator, std::move(moved.refined), options.exact_lights, ro,
+    ContinuousSearchResult moved = continuous_search(system, search, candidates, source, std::move(refined), cs, progress);
+    return restore_count(system, search, candidates, source, std::move(moved.refined), options.exact_lights, ro,
                          progress);
 }
 

@@ -4,7 +4,7 @@
 // refined errors (continuous_search), under the same SolveOptions.
 #pragma once
 #include "ilp/candidates.hpp"
-#include "ilp/estimator.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/progress.hpp"
 #include "ilp/sensor.hpp"
 #include "ilp/solver.hpp"
@@ -17,7 +17,7 @@ namespace ilp::solver {
 // `start` is a grid configuration; `bound_error` the error (%) of NNLS over every candidate
 // (LightDesign::bound_error), which sets the grow rule's target. Sets the estimator's sensors.
 RefineResult refine_design(LeastSquaresSystem& system, const ComplementSearch& search,
-                           const CandidateSet& candidates, const SensorSet& sensors, RadianceEstimator& estimator,
+                           const CandidateSet& candidates, const SensorSet& sensors, const ColumnSource& source,
                            const LightConfiguration& start, const SolveOptions& options, double bound_error,
                            const Progress& progress = {});
 

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "ilp/error.hpp"
-#include "ilp/estimator.hpp"
+#include "ilp/column_source.hpp"
 #include "solver/least_squares_system.hpp"
 #include "solver/refine.hpp"
 
@@ -41,13 +41,13 @@ double column_total(const std::vector<std::vector<float>>& cols, const std::vect
 
 }  // namespace
 
-std::vector<std::vector<float>> light_columns(RadianceEstimator& estimator, const std::vector<Vec3>& positions,
-                                              size_t sensor_count) {
+std::vector<std::vector<float>> light_columns(const ColumnSource& source, const std::vector<Vec3>& positions) {
+    const size_t sensor_count = source.sensor_count();
     std::vector<std::vector<float>> out(positions.size(), std::vector<float>(3 * sensor_count));
     if (positions.empty() || sensor_count == 0) return out;
     std::vector<float> block(positions.size() * 3 * sensor_count);
     // One call for all lights: the estimator shares its gather paths among them.
-    estimator.estimate(positions.data(), positions.size(), 0, sensor_count, block.data(), nullptr);
+    source.columns(positions.data(), positions.size(), block.data());
     for (size_t l = 0; l < positions.size(); ++l)
         std::copy(block.begin() + std::ptrdiff_t(l * 3 * sensor_count),
                   block.begin() + std::ptrdiff_t((l + 1) * 3 * sensor_count), out[l].begin());
@@ -55,9 +55,9 @@ std::vector<std::vector<float>> light_columns(RadianceEstimator& estimator, cons
 }
 
 GiStageReport interreflection_stage(const SensorSet& sensors, const CandidateSet& candidates,
-                                    const ContributionMatrix& direct_contributions, RadianceEstimator& direct,
-                                    RadianceEstimator& gi, const GiStageOptions& options, LightDesign& design,
-                                    const Progress& progress, RadianceEstimator* gi_refine) {
+                                    const ContributionMatrix& direct_contributions, const ColumnSource& direct,
+                                    const ColumnSource& gi, const GiStageOptions& options, LightDesign& design,
+                                    const Progress& progress, const ColumnSource* gi_refine) {
     using namespace solver;
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
@@ -69,12 +69,11 @@ GiStageReport interreflection_stage(const SensorSet& sensors, const CandidateSet
                     std::to_string(sensors.size()));
     if (design.lights.empty()) throw Error("interreflection stage: the design has no lights");
     const size_t ns = sensors.size();
-    const std::vector<SensorPoint> points = sensor_points(sensors);
-    direct.set_sensors(points);
-    gi.set_sensors(points);
-    if (gi_refine) gi_refine->set_sensors(points);
+    direct.require_sensors(sensors, "interreflection stage (direct source)");
+    gi.require_sensors(sensors, "interreflection stage (GI source)");
+    if (gi_refine) gi_refine->require_sensors(sensors, "interreflection stage (refinement source)");
     // What refinement moves lights with: the cheap GI estimator, else direct light.
-    RadianceEstimator& mover = gi_refine ? *gi_refine : direct;
+    const ColumnSource& mover = gi_refine ? *gi_refine : direct;
     // Targets and weights (the same system every stage of the search used).
     LeastSquaresSystem system(direct_contributions, sensors, options.threads);
 
@@ -88,7 +87,7 @@ GiStageReport interreflection_stage(const SensorSet& sensors, const CandidateSet
     }
     {
         // What the direct design would give once built: its own fluxes, lit with interreflection.
-        const auto cols = light_columns(gi, positions, ns);
+        const auto cols = light_columns(gi, positions);
         const std::vector<float>& y = system.target();
         const std::vector<float>& w = system.weights3();
         double num = 0, den = 0;
@@ -109,7 +108,7 @@ GiStageReport interreflection_stage(const SensorSet& sensors, const CandidateSet
     } best;
     for (size_t round = 0; round < options.max_rounds; ++round) {
         progress.report("gi stage", double(round) / double(options.max_rounds));
-        const auto gcols = light_columns(gi, positions, ns);
+        const auto gcols = light_columns(gi, positions);
         PlacedLights placed;
         for (size_t p = 0; p < positions.size(); ++p) placed.add(positions[p], candidate[p], gcols[p]);
         std::vector<Rgb3> a;
@@ -118,7 +117,7 @@ GiStageReport interreflection_stage(const SensorSet& sensors, const CandidateSet
         ++report.rounds;
         const bool improved = err < best.error * (1.0 - options.min_gain);
         if (err < best.error) {
-            const auto dcols = light_columns(direct, positions, ns);
+            const auto dcols = light_columns(direct, positions);
             const double gi_total = column_total(gcols, a), direct_total = column_total(dcols, a);
             best.lights = placed;
             best.a = a;
@@ -129,7 +128,7 @@ GiStageReport interreflection_stage(const SensorSet& sensors, const CandidateSet
         if (!options.refine || round + 1 == options.max_rounds) break;
         // Refine with the mover's columns plus, held fixed, what the accurate evaluation adds to
         // them at the current positions (the indirect part, or the cheap estimate's deviation).
-        const auto dcols = light_columns(mover, positions, ns);
+        const auto dcols = light_columns(mover, positions);
         RefineOptions ro;
         ro.sweeps = options.refine_sweeps;
         ro.addend.resize(positions.size());

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <vector>
 
 #include "ilp/contribution.hpp"
 #include "ilp/error.hpp"
-#include "ilp/estimator.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/gi_stage.hpp"
 #include "ilp/luminaire.hpp"
 #include "solver/bounded_nnls.hpp"
@@ -16,13 +18,13 @@ namespace ilp {
 namespace {
 
 // Irradiance per unit flux of every light of the design at every sensor, through its emission.
-std::vector<float> luminaire_columns(RadianceEstimator& estimator, const std::vector<Light>& lights,
+std::vector<float> luminaire_columns(const ColumnSource& source, const std::vector<Light>& lights,
                                      const std::vector<LightEmission>& emission, size_t ns) {
     std::vector<Vec3> positions;
     for (const Light& l : lights) positions.push_back(l.position);
     std::vector<float> block(lights.size() * 3 * ns);
     if (!lights.empty())
-        estimator.estimate_emission(positions.data(), emission.data(), lights.size(), 0, ns, block.data(), nullptr);
+        source.emission_columns(positions.data(), emission.data(), lights.size(), 0, ns, block.data());
     return block;
 }
 
@@ -72,21 +74,20 @@ std::vector<Rgb> bounded_fit(const SensorSet& sensors, const std::vector<float>&
 }  // namespace
 
 GiStageReport interreflection_stage_luminaires(const SensorSet& sensors, const std::vector<Luminaire>& luminaires,
-                                               RadianceEstimator& direct, RadianceEstimator& gi, LightDesign& design,
+                                               const ColumnSource& direct_source, const ColumnSource& gi_source,
+                                               LightDesign& design,
                                                const Progress& progress) {
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
     if (sensors.empty()) throw Error("interreflection stage: the goal has no sensors");
     if (design.lights.empty()) throw Error("interreflection stage: the design has no lights");
     const size_t ns = sensors.size(), k = design.lights.size();
-    const std::vector<SensorPoint> points = sensor_points(sensors);
-    const std::vector<EmissionProfile> profiles = luminaire_profiles(luminaires);
+    direct_source.require_sensors(sensors, "interreflection stage (direct source)");
+    gi_source.require_sensors(sensors, "interreflection stage (GI source)");
+    const auto profiles = std::make_shared<const std::vector<EmissionProfile>>(luminaire_profiles(luminaires));
+    const ColumnSource direct = direct_source.with_profiles(profiles), gi = gi_source.with_profiles(profiles);
     const std::vector<LightEmission> emission = design_emission(design.lights, luminaires);
     progress.report("gi stage", 0.0);
-    direct.set_profiles(profiles);
-    direct.set_sensors(points);
-    gi.set_profiles(profiles);
-    gi.set_sensors(points);
     const std::vector<float> dcols = luminaire_columns(direct, design.lights, emission, ns);
     const std::vector<float> gcols = luminaire_columns(gi, design.lights, emission, ns);
     progress.check();

@@ -7,13 +7,13 @@
 
 #include "ilp/error.hpp"
 #include "solver/kernels.hpp"
-#include "solver/parallel.hpp"
+#include "parallel/parallel_for.hpp"
 
 namespace ilp::solver {
 
 LeastSquaresSystem::LeastSquaresSystem(const ContributionMatrix& matrix, const SensorSet& sensors,
                                        unsigned threads, const Progress& progress)
-    : matrix_(&matrix), threads_(resolve_threads(threads)) {
+    : matrix_(&matrix), threads_(parallel::resolve_threads(threads)) {
     if (matrix.sensors() != sensors.size())
         throw Error("contribution matrix has " + std::to_string(matrix.sensors()) +
                     " sensors but the sensor set has " + std::to_string(sensors.size()));
@@ -32,7 +32,7 @@ LeastSquaresSystem::LeastSquaresSystem(const ContributionMatrix& matrix, const S
     bool grey_targets = true;
     for (size_t e = 0; e < n3v; e += 3) grey_targets &= y_[e] == y_[e + 1] && y_[e] == y_[e + 2];
     std::vector<char> grey_columns(nl, 0);
-    parallel_for(nl, threads_, [&](size_t begin, size_t end, unsigned worker) {
+    parallel::parallel_partition(nl, threads_, [&](size_t begin, size_t end, unsigned worker) {
         for (size_t j = begin; j < end; ++j) {
             const float* col = matrix.column(j);
             if (grey_targets) {
@@ -88,7 +88,7 @@ void LeastSquaresSystem::ensure_gram(const std::vector<uint32_t>& set) {
 void LeastSquaresSystem::project_all(const float* v, std::vector<float>& out) const {
     const size_t nl = candidates(), n3v = n3();
     out.resize(3 * nl);
-    parallel_for(nl, threads_, [&](size_t begin, size_t end, unsigned) {
+    parallel::parallel_partition(nl, threads_, [&](size_t begin, size_t end, unsigned) {
         for (size_t j = begin; j < end; ++j) {
             double d[3];
             dot3f(column(j), v, n3v, d);
@@ -123,10 +123,10 @@ std::vector<float> LeastSquaresSystem::residual(const std::vector<uint32_t>& set
     std::vector<float> out(n3v);
     // Sensor blocks in parallel for large sets; every entry sums the lights in set order, so the
     // result does not depend on the thread count.
-    constexpr size_t kBlock = 3 * 64;  // parallel_for wants >= 64 items per thread
+    constexpr size_t kBlock = 3 * 64;  // parallel_partition wants >= 64 items per thread
     const size_t blocks = (n3v + kBlock - 1) / kBlock;
     const unsigned t = set.size() * n3v >= (size_t(1) << 21) ? threads_ : 1;
-    parallel_for(blocks, t, [&](size_t b0, size_t b1, unsigned) {
+    parallel::parallel_partition(blocks, t, [&](size_t b0, size_t b1, unsigned) {
         std::vector<double> r(kBlock);
         for (size_t blk = b0; blk < b1; ++blk) {
             const size_t e0 = blk * kBlock, e1 = std::min(n3v, e0 + kBlock), n = e1 - e0;

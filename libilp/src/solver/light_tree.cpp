@@ -6,7 +6,7 @@
 
 #include "solver/kernels.hpp"
 #include "solver/nnls.hpp"
-#include "solver/parallel.hpp"
+#include "parallel/parallel_for.hpp"
 
 namespace ilp::solver {
 
@@ -109,7 +109,7 @@ std::vector<LightConfiguration> build_light_tree(LeastSquaresSystem& system,
             const size_t km = members.size();
             row3.assign(3 * km, 0.0);
             const float* cj = system.column(j);
-            parallel_for(km, km * n3 >= (1u << 20) ? threads : 1, [&](size_t b0, size_t b1, unsigned) {
+            parallel::parallel_partition(km, km * n3 >= (1u << 20) ? threads : 1, [&](size_t b0, size_t b1, unsigned) {
                 for (size_t m = b0; m < b1; ++m) dot3d(cj, system.column(members[m]), system.weights3().data(), n3, &row3[3 * m]);
             });
             double diag[3];

@@ -20,12 +20,11 @@
 
 #include "ilp/contribution.hpp"
 #include "ilp/error.hpp"
-#include "ilp/estimator.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/luminaire.hpp"
 #include "ilp/scene.hpp"
 #include "ilp/solver.hpp"
 #include "solver/bounded_nnls.hpp"
-#include "solver/type_emission_view.hpp"
 #include "solver/kernels.hpp"
 #include "solver/least_squares_system.hpp"
 #include "solver/nelder_mead.hpp"
@@ -35,7 +34,6 @@ namespace ilp {
 
 namespace {
 
-using solver::TypeEmissionView;
 
 // A light of a luminaire design while it is being solved.
 struct TypedLight {
@@ -159,9 +157,10 @@ RatedFit fit_rated(const std::vector<TypedLight>& lights, const std::vector<Lumi
 
 double brightest(const solver::Rgb3& f) { return std::max({f[0], f[1], f[2]}); }
 
-// The luminaires' profiles to the estimator (one without profiles refuses here, saying so).
-void give_profiles(RadianceEstimator& estimator, const std::vector<Luminaire>& types) {
-    estimator.set_profiles(luminaire_profiles(types));
+// The source with the luminaires' profiles (an estimator without profiles refuses on its first
+// call, saying so).
+ColumnSource profiled(const ColumnSource& source, const std::vector<Luminaire>& types) {
+    return source.with_profiles(luminaire_profiles(types));
 }
 
 // Two unit vectors orthogonal to `up` and to each other: the tilt plane's axes.
@@ -290,17 +289,17 @@ std::vector<Vec3> lum_variant_aims(const Luminaire& t, Vec3 up) {
 }  // namespace
 
 double design_error(const SensorSet& sensors, const std::vector<Light>& lights, const std::vector<Luminaire>& luminaires,
-                    RadianceEstimator& estimator) {
-    if (!uses_luminaires(lights)) return design_error(sensors, lights, estimator);
+                    const ColumnSource& source) {
+    if (!uses_luminaires(lights)) return design_error(sensors, lights, source);
     if (sensors.empty()) throw Error("design_error: the sensor set is empty");
-    give_profiles(estimator, luminaires);
+    source.require_sensors(sensors, "design_error");
+    const ColumnSource lum = profiled(source, luminaires);
     const std::vector<LightEmission> emission = design_emission(lights, luminaires);
-    estimator.set_sensors(sensor_points(sensors));
     const size_t ns = sensors.size();
     std::vector<double> result(3 * ns, 0.0);
     std::vector<float> e(3 * ns);
     for (size_t l = 0; l < lights.size(); ++l) {
-        estimator.estimate_emission(&lights[l].position, &emission[l], 1, 0, ns, e.data(), nullptr);
+        lum.emission_columns(&lights[l].position, &emission[l], 1, 0, ns, e.data());
         for (size_t i = 0; i < ns; ++i)
             for (int c = 0; c < 3; ++c) result[3 * i + c] += double(lights[l].flux[c]) * e[3 * i + c];
     }
@@ -316,7 +315,7 @@ double design_error(const SensorSet& sensors, const std::vector<Light>& lights, 
 }
 
 LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const std::vector<Luminaire>& types,
-                             const CandidateOptions& placement, RadianceEstimator& estimator,
+                             const CandidateOptions& placement, const ColumnSource& source,
                              const SolveOptions& options, const ContributionOptions& contribution_options,
                              const Progress& progress) {
     using namespace solver;
@@ -341,12 +340,13 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
     }
     Vec3 tilt_e1, tilt_e2;
     lum_tilt_basis(up, tilt_e1, tilt_e2);
-    give_profiles(estimator, types);
+    source.require_sensors(sensors, "solve");
+    const ColumnSource lum = profiled(source, types);
 
     // Candidates per type, columns per variant.
     const size_t nt = types.size(), nv = aims.size(), ns = sensors.size(), n3 = 3 * ns;
     std::vector<CandidateSet> sets;
-    std::vector<TypeEmissionView> views;
+    std::vector<ColumnSource> views;  // per variant: its type's profile at its aim
     std::vector<ContributionMatrix> matrices;
     for (size_t t = 0; t < nt; ++t) {
         CandidateOptions o = placement;
@@ -361,13 +361,13 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
             throw Error("luminaire '" + types[t].name + "': " + e.what());
         }
     }
-    for (size_t v = 0; v < nv; ++v) views.emplace_back(estimator, base_of[v], aims[v]);
+    for (size_t v = 0; v < nv; ++v) views.push_back(lum.with_emission(aimed_emission(base_of[v], aims[v])));
     for (size_t v = 0; v < nv; ++v)
-        matrices.push_back(compute_contributions(views[v], sets[base_of[v]], sensors, contribution_options, progress));
+        matrices.push_back(compute_contributions(views[v], sets[base_of[v]], contribution_options, progress));
     // A light's unit-flux column at `position`, through its type's profile and its own aim.
     auto light_column = [&](const TypedLight& l, Vec3 position, float* out) {
         const LightEmission em = aimed_emission(l.type, l.aim);
-        estimator.estimate_emission(&position, &em, 1, 0, ns, out, nullptr);
+        lum.emission_columns(&position, &em, 1, 0, ns, out);
     };
     auto set_variant = [&](TypedLight& l, uint32_t v) {
         l.variant = v;
@@ -376,10 +376,6 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
     };
     const double matrix_s = std::chrono::duration<double>(LumClock::now() - t0).count();
     auto t_discrete = LumClock::now();
-
-    std::vector<SensorPoint> points;
-    points.reserve(ns);
-    for (const Sensor& s : sensors) points.push_back({s.position, s.normal});
 
     LightDesign design;
     std::vector<TypedLight> lights;
@@ -398,14 +394,13 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
     if (nv == 1) {
         // One type with one aim: the coverage method as it stands, through the type's view.
         design = solve(sensors, sets[0], matrices[0], views[0], so, progress);
-        views[0].set_sensors(points);
         for (const Light& l : design.lights) {
             TypedLight tl;
             tl.position = l.position;
             set_variant(tl, 0);
             tl.candidate = l.candidate;
             tl.column.resize(n3);
-            views[0].estimate(&tl.position, 1, 0, ns, tl.column.data(), nullptr);
+            views[0].columns(&tl.position, 1, tl.column.data());
             lights.push_back(std::move(tl));
         }
     } else {
@@ -433,7 +428,7 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         const CandidateSet pool_set = CandidateSet::from_positions(positions, domain);
         SolveOptions grid = so;
         grid.refine = false;  // the pool has no mount to move along; refined per type below
-        design = solve(sensors, pool_set, pool, estimator, grid, progress);
+        design = solve(sensors, pool_set, pool, source, grid, progress);
         t_discrete = LumClock::now();
         auto type_of = [&](int64_t j) {
             return uint32_t(std::upper_bound(first.begin(), first.end(), size_t(j)) - first.begin() - 1);
@@ -448,7 +443,6 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         }
         if (options.refine && placed.size() > 0) {
             LeastSquaresSystem system(pool, sensors, options.threads, progress);
-            estimator.set_sensors(points);
             std::vector<float> column(n3);
             for (int round = 0; round < 2; ++round) {
                 for (uint32_t t = 0; t < nv; ++t) {
@@ -487,7 +481,7 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                     for (uint32_t u = 0; u < nv; ++u) {
                         if (u == placed_type[l] || !sets[base_of[u]].admissible(placed.position[l])) continue;
                         Vec3 p = placed.position[l];
-                        views[u].estimate(&p, 1, 0, ns, column.data(), nullptr);
+                        views[u].columns(&p, 1, column.data());
                         PlacedLights trial = placed;
                         trial.column[l] = column;
                         trial.candidate[l] = -1;
@@ -519,7 +513,6 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
     std::vector<size_t> count(nt, 0);
     for (const TypedLight& l : lights) ++count[l.type];
     std::vector<float> column(n3);
-    estimator.set_sensors(points);
     for (uint32_t t = 0; t < nt; ++t) {
         while (types[t].max_count > 0 && count[t] > types[t].max_count) {
             RatedFit now = fit_rated(lights, types, sensors);
@@ -539,7 +532,7 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
                 std::vector<TypedLight> trial = lights;
                 set_variant(trial[weakest], v);
                 trial[weakest].candidate = -1;
-                views[v].estimate(&trial[weakest].position, 1, 0, ns, trial[weakest].column.data(), nullptr);
+                views[v].columns(&trial[weakest].position, 1, trial[weakest].column.data());
                 const double e = fit_rated(trial, types, sensors).error;
                 if (e < best_error) {
                     best_error = e;
@@ -942,7 +935,7 @@ LightDesign solve_luminaires(const Scene& scene, const SensorSet& sensors, const
         design.lights.push_back(std::move(out));
     }
     design.error = fit.error;
-    design.estimator = estimator.info().name;
+    design.estimator = source.estimator_info().name;
     design.sensor_count = ns;
     design.candidate_count = 0;
     for (const CandidateSet& s : sets) design.candidate_count += s.size();

@@ -7,7 +7,7 @@
 
 #include <Eigen/Dense>
 
-#include "solver/parallel.hpp"
+#include "parallel/parallel_for.hpp"
 
 namespace ilp::solver {
 

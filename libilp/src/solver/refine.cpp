@@ -32,8 +32,8 @@ struct State {
     size_t size() const { return pos.size(); }
 
     // Light l's column at p: the estimator's, plus its addend.
-    void evaluate(RadianceEstimator& estimator, size_t l, Vec3 p, std::vector<float>& out) const {
-        estimator.estimate(&p, 1, 0, sys->sensors(), out.data(), nullptr);
+    void evaluate(const ColumnSource& source, size_t l, Vec3 p, std::vector<float>& out) const {
+        source.columns(&p, 1, out.data());
         if (l < addend.size() && !addend[l].empty())
             for (size_t e = 0; e < out.size(); ++e) out[e] = std::max(0.0f, out[e] + addend[l][e]);
     }
@@ -100,7 +100,7 @@ void update_light(State& st, size_t l) {
 // the coupled valley, so a joint step finishes the job. Jacobian by central differences through
 // the estimator (3 k x 2 calls per iteration); fluxes re-fitted by NNLS after every step
 // (variable projection), so the result stays non-negative.
-double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet& candidates, float h,
+double joint_polish(State& st, const ColumnSource& source, const CandidateSet& candidates, float h,
                     size_t iterations, const std::vector<char>& movable, size_t& calls, const Progress& progress) {
     const size_t k = st.size(), n3 = st.sys->n3();
     // Position unknowns only for the movable lights (3 each, or 2 along a mount), then the
@@ -115,7 +115,7 @@ double joint_polish(State& st, RadianceEstimator& estimator, const CandidateSet&
     const float fd = 0.1f * h;
     std::vector<float> plus(n3), minus(n3);
     auto column_at = [&](size_t l, Vec3 p, std::vector<float>& out) {
-        st.evaluate(estimator, l, p, out);
+        st.evaluate(source, l, p, out);
         ++calls;
     };
     for (size_t it = 0; it < iterations; ++it) {
@@ -226,7 +226,7 @@ State state_of(const LeastSquaresSystem& system, PlacedLights lights) {
     return st;
 }
 
-RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEstimator& estimator,
+RefineResult refine_state(State st, const CandidateSet& candidates, const ColumnSource& source,
                           const RefineOptions& options, const Progress& progress);
 
 }  // namespace
@@ -264,13 +264,13 @@ std::vector<double> removal_errors(const LeastSquaresSystem& system, const Place
     return out;
 }
 
-RefineResult refine_placed(LeastSquaresSystem& system, const CandidateSet& candidates, RadianceEstimator& estimator,
+RefineResult refine_placed(LeastSquaresSystem& system, const CandidateSet& candidates, const ColumnSource& source,
                            PlacedLights start, const RefineOptions& options, const Progress& progress) {
-    return refine_state(state_of(system, std::move(start)), candidates, estimator, options, progress);
+    return refine_state(state_of(system, std::move(start)), candidates, source, options, progress);
 }
 
 RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& candidates,
-                              RadianceEstimator& estimator, const LightConfiguration& start,
+                              const ColumnSource& source, const LightConfiguration& start,
                               const RefineOptions& options, const Progress& progress) {
     State st;
     st.sys = &system;
@@ -286,12 +286,12 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
         st.b[p] = system.b(start.lights[p]);
         for (size_t q = 0; q < k; ++q) st.g[p][q] = system.gram(start.lights[p], start.lights[q]);
     }
-    return refine_state(std::move(st), candidates, estimator, options, progress);
+    return refine_state(std::move(st), candidates, source, options, progress);
 }
 
 namespace {
 
-RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEstimator& estimator,
+RefineResult refine_state(State st, const CandidateSet& candidates, const ColumnSource& source,
                           const RefineOptions& options, const Progress& progress) {
     RefineResult out;
     const LeastSquaresSystem& system = *st.sys;
@@ -316,7 +316,7 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
     auto evaluate = [&](size_t l, Vec3 p, std::vector<Rgb3>& gl, Rgb3& bl) -> double {
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !candidates.admissible(p))
             return std::numeric_limits<double>::infinity();
-        st.evaluate(estimator, l, p, column);
+        st.evaluate(source, l, p, column);
         ++out.estimator_calls;
         gl.assign(k, Rgb3{});
         for (size_t q = 0; q < k; ++q) gl[q] = q == l ? st.inner(column, column) : st.inner(column, st.col[q]);
@@ -345,7 +345,7 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
                                                 [&](Vec3 p) { return evaluate(l, p, gl, bl); });
             if (move.nm.value < current) {
                 Vec3 p = move.best;
-                st.evaluate(estimator, l, p, column);
+                st.evaluate(source, l, p, column);
                 ++out.estimator_calls;
                 st.pos[l] = p;
                 st.candidate[l] = -1;
@@ -367,7 +367,7 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
         size_t moving = 0;
         for (char m : movable) moving += m != 0;
         const size_t steps = moving <= 32 ? options.joint_iterations : std::max<size_t>(1, options.joint_iterations / 3);
-        current = joint_polish(st, estimator, candidates, h, steps, movable, out.estimator_calls, progress);
+        current = joint_polish(st, source, candidates, h, steps, movable, out.estimator_calls, progress);
         out.sweep_errors.push_back(current);
     }
     current = st.solve(a);

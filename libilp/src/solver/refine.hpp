@@ -10,7 +10,7 @@
 
 #include "ilp/candidates.hpp"
 #include "ilp/design.hpp"
-#include "ilp/estimator.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/progress.hpp"
 #include "solver/light_configuration.hpp"
 
@@ -65,12 +65,12 @@ struct RefineResult {
 // (CandidateSet::admissible; an inadmissible point scores +inf). Lights whose flux falls to zero
 // in every channel are dropped.
 RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& candidates,
-                              RadianceEstimator& estimator, const LightConfiguration& start,
+                              const ColumnSource& source, const LightConfiguration& start,
                               const RefineOptions& options, const Progress& progress = {});
 
 // The same from lights already off the grid (any admissible positions with their columns).
 RefineResult refine_placed(LeastSquaresSystem& system, const CandidateSet& candidates,
-                           RadianceEstimator& estimator, PlacedLights start, const RefineOptions& options,
+                           const ColumnSource& source, PlacedLights start, const RefineOptions& options,
                            const Progress& progress = {});
 
 // NNLS presence factors and error (%) of placed lights, from their columns (no estimator call).

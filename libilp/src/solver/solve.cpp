@@ -8,14 +8,14 @@
 #include <sstream>
 
 #include "ilp/error.hpp"
-#include "ilp/estimator.hpp"
+#include "ilp/column_source.hpp"
 #include "solver/baselines/method_dispatch.hpp"
 #include "solver/complement_search.hpp"
 #include "solver/cut_search.hpp"
 #include "solver/design_refinement.hpp"
 #include "solver/initial_configuration.hpp"
 #include "solver/light_tree.hpp"
-#include "solver/parallel.hpp"
+#include "parallel/parallel_for.hpp"
 #include "solver/refine.hpp"
 
 namespace ilp {
@@ -75,8 +75,8 @@ void check_inputs(const SensorSet& sensors, const CandidateSet& candidates, cons
 
     // A region asking for light that no candidate reaches can never be satisfied: say which.
     const size_t ns = sensors.size(), n3 = 3 * ns;
-    std::vector<std::vector<char>> reached(solver::resolve_threads(threads), std::vector<char>(ns, 0));
-    solver::parallel_for(m.candidates(), threads, [&](size_t b, size_t e, unsigned w) {
+    std::vector<std::vector<char>> reached(parallel::resolve_threads(threads), std::vector<char>(ns, 0));
+    parallel::parallel_partition(m.candidates(), threads, [&](size_t b, size_t e, unsigned w) {
         std::vector<char>& r = reached[w];
         for (size_t j = b; j < e; ++j) {
             const float* col = m.column(j);
@@ -160,13 +160,14 @@ std::vector<Light> lights_of(const CandidateSet& candidates, const solver::Light
 }  // namespace
 
 LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
-                  const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                  const ContributionMatrix& contributions, const ColumnSource& source,
                   const SolveOptions& options, const Progress& progress) {
     using namespace solver;
+    source.require_sensors(sensors, "solve");
     // The comparison methods share every input with the coverage method (same sensors,
     // candidates, matrix and estimator), so a table compares methods and nothing else.
     if (options.method != "coverage") {
-        LightDesign d = solve_baseline(sensors, candidates, contributions, estimator, options, progress);
+        LightDesign d = solve_baseline(sensors, candidates, contributions, source, options, progress);
         check_admissible(candidates, d);
         // The same bound as the coverage method's, so every method's report can be judged by it.
         LeastSquaresSystem system(contributions, sensors, options.threads, progress);
@@ -180,7 +181,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
 
     LightDesign design;
     design.method = "coverage";
-    design.estimator = estimator.info().name;
+    design.estimator = source.estimator_info().name;
     design.sensor_count = sensors.size();
     design.candidate_count = candidates.size();
     design.seed = options.seed;
@@ -261,7 +262,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
     // 4. Continuous refinement.
     design.error_before_refine = cuts.best.error;
     if (options.refine) {
-        RefineResult refined = refine_design(system, search, candidates, sensors, estimator, cuts.best, options,
+        RefineResult refined = refine_design(system, search, candidates, sensors, source, cuts.best, options,
                                              design.bound_error, progress);
         design.lights = refined.lights;
         design.error = refined.error;

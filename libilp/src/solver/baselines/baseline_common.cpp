@@ -48,10 +48,10 @@ void check_baseline_inputs(const std::string& method, const SensorSet& sensors,
 }
 
 LightDesign start_design(const std::string& method, const SensorSet& sensors, const CandidateSet& candidates,
-                         RadianceEstimator& estimator, const SolveOptions& o) {
+                         const ColumnSource& source, const SolveOptions& o) {
     LightDesign d;
     d.method = method;
-    d.estimator = estimator.info().name;
+    d.estimator = source.estimator_info().name;
     d.sensor_count = sensors.size();
     d.candidate_count = candidates.size();
     d.seed = o.seed;
@@ -90,13 +90,6 @@ LightConfiguration drop_negligible(LeastSquaresSystem& system, const LightConfig
         if (std::max({config.a[p][0], config.a[p][1], config.a[p][2]}) > relative * amax) keep.push_back(config.lights[p]);
     if (keep.size() == config.lights.size() || keep.empty()) return config;
     return fit_configuration(system, keep, &config);
-}
-
-std::vector<SensorPoint> sensor_points_of(const SensorSet& sensors) {
-    std::vector<SensorPoint> p;
-    p.reserve(sensors.size());
-    for (const Sensor& s : sensors) p.push_back({s.position, s.normal});
-    return p;
 }
 
 bool improves_enough(double previous_error, double error, double eps_improv) {

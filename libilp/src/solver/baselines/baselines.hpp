@@ -16,7 +16,7 @@
 #include "ilp/candidates.hpp"
 #include "ilp/contribution.hpp"
 #include "ilp/design.hpp"
-#include "ilp/estimator.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/progress.hpp"
 #include "ilp/sensor.hpp"
 #include "ilp/solver.hpp"
@@ -37,20 +37,20 @@ struct HldOptions {
 };
 
 LightDesign solve_hld(const SensorSet& sensors, const CandidateSet& candidates,
-                      const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                      const ContributionMatrix& contributions, const ColumnSource& source,
                       const SolveOptions& options, const Progress& progress = {},
                       const HldOptions& hld = {});
 
 LightDesign solve_nnls_threshold(const SensorSet& sensors, const CandidateSet& candidates,
-                                 const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                                 const ContributionMatrix& contributions, const ColumnSource& source,
                                  const SolveOptions& options, const Progress& progress = {});
 
 LightDesign solve_greedy(const SensorSet& sensors, const CandidateSet& candidates,
-                         const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                         const ContributionMatrix& contributions, const ColumnSource& source,
                          const SolveOptions& options, const Progress& progress = {});
 
 LightDesign solve_greedy_refine(const SensorSet& sensors, const CandidateSet& candidates,
-                                const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                                const ContributionMatrix& contributions, const ColumnSource& source,
                                 const SolveOptions& options, const Progress& progress = {});
 
 // --- shared by the four (baseline_common.cpp) ---
@@ -62,7 +62,7 @@ void check_baseline_inputs(const std::string& method, const SensorSet& sensors,
 
 // A design with the bookkeeping every method fills the same way.
 LightDesign start_design(const std::string& method, const SensorSet& sensors,
-                         const CandidateSet& candidates, RadianceEstimator& estimator,
+                         const CandidateSet& candidates, const ColumnSource& source,
                          const SolveOptions& options);
 
 // Grid lights of a configuration (lights NNLS left at zero flux, to 1e-9 relative, dropped).
@@ -74,7 +74,6 @@ std::vector<Light> lights_of(const CandidateSet& candidates, const LightConfigur
 LightConfiguration drop_negligible(LeastSquaresSystem& system, const LightConfiguration& config,
                                    double relative = 1e-6);
 
-std::vector<SensorPoint> sensor_points_of(const SensorSet& sensors);
 
 // The coverage solver's test of one more light: the relative improvement (e_best - e) / e_best
 // is at least eps_improv (each method then allows improv_patience misses in a row).

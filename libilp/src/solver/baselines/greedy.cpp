@@ -60,12 +60,12 @@ void record_greedy_cut(LightDesign& design, const CandidateSet& candidates, cons
 
 LightDesign greedy_design(const std::string& method, bool refine, const SensorSet& sensors,
                           const CandidateSet& candidates, const ContributionMatrix& contributions,
-                          RadianceEstimator& estimator, const SolveOptions& options, const Progress& progress) {
+                          const ColumnSource& source, const SolveOptions& options, const Progress& progress) {
     using Clock = std::chrono::steady_clock;
     auto since = [](Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); };
     const auto t0 = Clock::now();
     check_baseline_inputs(method, sensors, candidates, contributions, options);
-    LightDesign design = start_design(method, sensors, candidates, estimator, options);
+    LightDesign design = start_design(method, sensors, candidates, source, options);
 
     LeastSquaresSystem system(contributions, sensors, options.threads, progress);
     ComplementSearchOptions so;  // exact scan: a few dozen queries, no basis worth building
@@ -154,7 +154,7 @@ LightDesign greedy_design(const std::string& method, bool refine, const SensorSe
     if (!refine) {
         design.lights = lights_of(candidates, current);
         const auto t2 = Clock::now();
-        design.error = design_error(sensors, design.lights, estimator);
+        design.error = design_error(sensors, design.lights, source);
         design.timings = {{"system", t_system}, {"selection", t_select}, {"error check", since(t2)}, {"total", since(t0)}};
         return design;
     }
@@ -168,11 +168,11 @@ LightDesign greedy_design(const std::string& method, bool refine, const SensorSe
     const auto t2 = Clock::now();
     const double bound = greedy_bound_error(system, progress);
     const RefineResult refined =
-        refine_design(system, search, candidates, sensors, estimator, current, options, bound, progress);
+        refine_design(system, search, candidates, sensors, source, current, options, bound, progress);
     design.lights = refined.lights;
     const double t_refine = since(t2);
     const auto t3 = Clock::now();
-    design.error = design_error(sensors, design.lights, estimator);
+    design.error = design_error(sensors, design.lights, source);
     design.timings = {{"system", t_system}, {"selection", t_select}, {"refine", t_refine},
                       {"error check", since(t3)}, {"total", since(t0)}};
     return design;
@@ -181,17 +181,17 @@ LightDesign greedy_design(const std::string& method, bool refine, const SensorSe
 }  // namespace
 
 LightDesign solve_greedy(const SensorSet& sensors, const CandidateSet& candidates,
-                         const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                         const ContributionMatrix& contributions, const ColumnSource& source,
                          const SolveOptions& options, const Progress& progress) {
-    return greedy_design("greedy", false, sensors, candidates, contributions, estimator, options, progress);
+    return greedy_design("greedy", false, sensors, candidates, contributions, source, options, progress);
 }
 
 LightDesign solve_greedy_refine(const SensorSet& sensors, const CandidateSet& candidates,
-                                const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                                const ContributionMatrix& contributions, const ColumnSource& source,
                                 const SolveOptions& options, const Progress& progress) {
     if (options.refine && options.refine_sweeps == 0)
         throw Error("solve (greedy+refine): refine_sweeps must be at least 1");
-    return greedy_design("greedy+refine", options.refine, sensors, candidates, contributions, estimator, options,
+    return greedy_design("greedy+refine", options.refine, sensors, candidates, contributions, source, options,
                          progress);
 }
 

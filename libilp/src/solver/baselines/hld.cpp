@@ -67,8 +67,8 @@ struct Placement {
 class Context {
 public:
     Context(const SensorSet& sensors, const CandidateSet& candidates, const ContributionMatrix& matrix,
-            RadianceEstimator& estimator, LeastSquaresSystem& system)
-        : sensors_(sensors), candidates_(candidates), matrix_(matrix), estimator_(estimator), system_(system) {
+            const ColumnSource& source, LeastSquaresSystem& system)
+        : sensors_(sensors), candidates_(candidates), matrix_(matrix), source_(source), system_(system) {
         const auto& pos = candidates.positions();
         h_ = candidates.cell_size();
         Bounds b;
@@ -128,7 +128,7 @@ public:
     // Columns of `lights` into `out` (3 N_s floats each): matrix columns for candidates, one
     // batched estimator call per 256 free points.
     void columns(const std::vector<Placement>& lights, std::vector<float*> out) {
-        const size_t n3 = 3 * sensors_.size(), ns = sensors_.size();
+        const size_t n3 = 3 * sensors_.size();
         std::vector<Vec3> free_pos;
         std::vector<size_t> free_at;
         for (size_t l = 0; l < lights.size(); ++l) {
@@ -144,13 +144,13 @@ public:
         for (size_t b = 0; b < free_pos.size(); b += 256) {
             const size_t n = std::min<size_t>(256, free_pos.size() - b);
             buf.resize(n * n3);
-            estimator_.estimate(&free_pos[b], n, 0, ns, buf.data(), nullptr);
+            source_.columns(&free_pos[b], n, buf.data());
             estimator_calls_ += 1;
             for (size_t l = 0; l < n; ++l) std::copy(&buf[l * n3], &buf[(l + 1) * n3], out[free_at[b + l]]);
         }
     }
     void column(Vec3 p, float* out) {
-        estimator_.estimate(&p, 1, 0, sensors_.size(), out, nullptr);
+        source_.columns(&p, 1, out);
         ++estimator_calls_;
     }
 
@@ -163,7 +163,7 @@ private:
     const SensorSet& sensors_;
     const CandidateSet& candidates_;
     const ContributionMatrix& matrix_;
-    RadianceEstimator& estimator_;
+    const ColumnSource& source_;
     LeastSquaresSystem& system_;
     float h_ = 0;
     Vec3 lo_;
@@ -444,7 +444,7 @@ std::vector<Light> lights_of(const CutState& st) {
 }  // namespace
 
 LightDesign solve_hld(const SensorSet& sensors, const CandidateSet& candidates,
-                      const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                      const ContributionMatrix& contributions, const ColumnSource& source,
                       const SolveOptions& options, const Progress& progress, const HldOptions& hld) {
     const auto t0 = Clock::now();
     check_baseline_inputs("hld", sensors, candidates, contributions, options);
@@ -455,11 +455,10 @@ LightDesign solve_hld(const SensorSet& sensors, const CandidateSet& candidates,
         throw Error("solve (hld): weak_threshold must be in [0, 1), got " + format_number(hld.weak_threshold));
     if (!(hld.improvement_ratio >= 1))
         throw Error("solve (hld): improvement_ratio must be >= 1, got " + format_number(hld.improvement_ratio));
-    LightDesign design = start_design("hld", sensors, candidates, estimator, options);
-    estimator.set_sensors(sensor_points_of(sensors));
+    LightDesign design = start_design("hld", sensors, candidates, source, options);
 
     LeastSquaresSystem system(contributions, sensors, options.threads, progress);
-    Context ctx(sensors, candidates, contributions, estimator, system);
+    Context ctx(sensors, candidates, contributions, source, system);
     const int top = hld.levels > 0 ? int(std::min<size_t>(hld.levels, 12)) : auto_levels(candidates.size());
 
     // 1. Coarse to fine.
@@ -565,7 +564,7 @@ LightDesign solve_hld(const SensorSet& sensors, const CandidateSet& candidates,
                                         format_number(std::round(s.error * 100) / 100) + " %");
     design.options.emplace_back("estimator_calls", std::to_string(ctx.estimator_calls()));
     const auto t3 = Clock::now();
-    design.error = design_error(sensors, design.lights, estimator);
+    design.error = design_error(sensors, design.lights, source);
     design.timings = {{"sampling", t_sampling}, {"hierarchy", t_hierarchy}, {"cut optimisation", t_cuts},
                       {"error check", since(t3)}, {"total", since(t0)}};
     return design;

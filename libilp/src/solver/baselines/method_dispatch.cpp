@@ -19,19 +19,19 @@ bool is_baseline_method(const std::string& method) {
 namespace {
 
 LightDesign run_baseline(const SensorSet& sensors, const CandidateSet& candidates,
-                         const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                         const ContributionMatrix& contributions, const ColumnSource& source,
                          const SolveOptions& options, const Progress& progress) {
     if (options.method == "hld") {
         baselines::HldOptions hld;
         hld.weak_threshold = options.hld_weak_threshold;
-        return baselines::solve_hld(sensors, candidates, contributions, estimator, options, progress, hld);
+        return baselines::solve_hld(sensors, candidates, contributions, source, options, progress, hld);
     }
     if (options.method == "nnls-threshold")
-        return baselines::solve_nnls_threshold(sensors, candidates, contributions, estimator, options, progress);
+        return baselines::solve_nnls_threshold(sensors, candidates, contributions, source, options, progress);
     if (options.method == "greedy")
-        return baselines::solve_greedy(sensors, candidates, contributions, estimator, options, progress);
+        return baselines::solve_greedy(sensors, candidates, contributions, source, options, progress);
     if (options.method == "greedy+refine")
-        return baselines::solve_greedy_refine(sensors, candidates, contributions, estimator, options, progress);
+        return baselines::solve_greedy_refine(sensors, candidates, contributions, source, options, progress);
     throw Error("solve: unknown method '" + options.method + "' (known: coverage, hld, nnls-threshold, greedy, greedy+refine)");
 }
 
@@ -45,9 +45,9 @@ void check_exact_count(const LightDesign& design, const SolveOptions& options) {
 }
 
 LightDesign solve_baseline(const SensorSet& sensors, const CandidateSet& candidates,
-                           const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                           const ContributionMatrix& contributions, const ColumnSource& source,
                            const SolveOptions& options, const Progress& progress) {
-    LightDesign d = run_baseline(sensors, candidates, contributions, estimator, options, progress);
+    LightDesign d = run_baseline(sensors, candidates, contributions, source, options, progress);
     check_exact_count(d, options);
     return d;
 }

@@ -7,7 +7,7 @@
 #include "ilp/candidates.hpp"
 #include "ilp/contribution.hpp"
 #include "ilp/design.hpp"
-#include "ilp/estimator.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/progress.hpp"
 #include "ilp/sensor.hpp"
 #include "ilp/solver.hpp"
@@ -21,7 +21,7 @@ bool is_baseline_method(const std::string& method);
 // Runs the baseline named by options.method. Throws ilp::Error for any other name (listing the
 // known ones, "coverage" included), and for the same bad inputs solve() refuses.
 LightDesign solve_baseline(const SensorSet& sensors, const CandidateSet& candidates,
-                           const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                           const ContributionMatrix& contributions, const ColumnSource& source,
                            const SolveOptions& options, const Progress& progress = {});
 
 // With exact_lights, every method returns exactly that many lights or says why not: throws

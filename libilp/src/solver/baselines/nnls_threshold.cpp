@@ -16,13 +16,13 @@
 namespace ilp::solver::baselines {
 
 LightDesign solve_nnls_threshold(const SensorSet& sensors, const CandidateSet& candidates,
-                                 const ContributionMatrix& contributions, RadianceEstimator& estimator,
+                                 const ContributionMatrix& contributions, const ColumnSource& source,
                                  const SolveOptions& options, const Progress& progress) {
     using Clock = std::chrono::steady_clock;
     auto since = [](Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); };
     const auto t0 = Clock::now();
     check_baseline_inputs("nnls-threshold", sensors, candidates, contributions, options);
-    LightDesign design = start_design("nnls-threshold", sensors, candidates, estimator, options);
+    LightDesign design = start_design("nnls-threshold", sensors, candidates, source, options);
 
     LeastSquaresSystem system(contributions, sensors, options.threads, progress);
     NnlsReport report;
@@ -113,7 +113,7 @@ LightDesign solve_nnls_threshold(const SensorSet& sensors, const CandidateSet& c
     design.options.emplace_back("nnls_support", std::to_string(ranked.size()));
     design.options.emplace_back("nnls_outer_iterations", std::to_string(report.iterations));
     const auto t2 = Clock::now();
-    design.error = design_error(sensors, design.lights, estimator);
+    design.error = design_error(sensors, design.lights, source);
     design.timings = {{"nnls", t_nnls}, {"select", t_select}, {"error check", since(t2)}, {"total", since(t0)}};
     return design;
 }
