@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
             free_only.min_distance_goal = 0;
             const std::vector<ilp::Vec3> cells = ilp::CandidateSet::build(scene, sensors, free_only).positions();
             ilp::geometry::RayScene rays(scene);
-            ilp::candidates_detail::SensorVisibility sees(scene, rays, sensors);
+            ilp::candidates::SensorVisibility sees(scene, rays, sensors);
 
             std::vector<uint8_t> before(cells.size()), after(cells.size());
             std::vector<double> t_before, t_after, t_build;
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
                 t_before.push_back(cpu_seconds() - t0);
                 t0 = cpu_seconds();
                 ilp::parallel::parallel_chunks(cells.size(), 256, [&](size_t lo, size_t hi) {
-                    ilp::candidates_detail::SensorVisibility::Walk walk(sensors.size());
+                    ilp::candidates::SensorVisibility::Walk walk(sensors.size());
                     for (size_t i = lo; i < hi; ++i) after[i] = sees.sees_any(cells[i], walk);
                 });
                 t_after.push_back(cpu_seconds() - t0);

@@ -141,7 +141,7 @@ namespace {
 size_t check_visibility_matches_brute_force(const ilp::Scene& s, const ilp::SensorSet& sensors, Vec3 lo, Vec3 hi,
                                             float cell) {
     ilp::geometry::RayScene rays(s);
-    ilp::candidates_detail::SensorVisibility sees(s, rays, sensors);
+    ilp::candidates::SensorVisibility sees(s, rays, sensors);
     std::vector<Vec3> pts;
     for (float z = lo.z; z < hi.z; z += cell)
         for (float y = lo.y; y < hi.y; y += cell)
@@ -151,7 +151,7 @@ size_t check_visibility_matches_brute_force(const ilp::Scene& s, const ilp::Sens
     size_t mismatches = 0;
     for (size_t chunk : {size_t(256), pts.size()}) {
         for (size_t lo_i = 0; lo_i < pts.size(); lo_i += chunk) {
-            ilp::candidates_detail::SensorVisibility::Walk walk(sensors.size());
+            ilp::candidates::SensorVisibility::Walk walk(sensors.size());
             for (size_t i = lo_i; i < std::min(pts.size(), lo_i + chunk); ++i)
                 mismatches += sees.sees_any(pts[i], walk) != (brute[i] != 0);
         }
@@ -160,7 +160,7 @@ size_t check_visibility_matches_brute_force(const ilp::Scene& s, const ilp::Sens
     for (size_t i = 0; i < perm.size(); ++i) perm[i] = i;
     ilp::random::Random rng(3);
     for (size_t i = perm.size(); i > 1; --i) std::swap(perm[i - 1], perm[rng.below(i)]);
-    ilp::candidates_detail::SensorVisibility::Walk walk(sensors.size());
+    ilp::candidates::SensorVisibility::Walk walk(sensors.size());
     for (size_t i : perm) mismatches += sees.sees_any(pts[i], walk) != (brute[i] != 0);
     CHECK(mismatches == 0);
     return size_t(std::count(brute.begin(), brute.end(), uint8_t(1)));

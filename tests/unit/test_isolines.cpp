@@ -7,11 +7,11 @@
 #include <limits>
 #include <vector>
 
-#include "output/isolines.hpp"
-#include "output/isolux_plan.hpp"
+#include "render/isolines.hpp"
+#include "render/isolux_plan.hpp"
 
-using ilp::output_detail::IsoSegment;
-using ilp::output_detail::isolines;
+using ilp::render::IsoSegment;
+using ilp::render::isolines;
 
 namespace {
 
@@ -81,7 +81,7 @@ TEST_CASE("isolines: squares touching a NaN are skipped, a saddle gives two segm
 }
 
 TEST_CASE("isolux plan: levels are a round step around Em, Em among them") {
-    using ilp::output_detail::isolux_levels;
+    using ilp::render::isolux_levels;
     const std::vector<double> a = isolux_levels(500, 900);
     REQUIRE(!a.empty());
     CHECK(a.front() == doctest::Approx(100));

@@ -22,8 +22,8 @@
 #include "unit/test_strings.hpp"
 
 using namespace ilp;
-using ilp::requirements_detail::FluxProblem;
-using ilp::requirements_detail::RegionLimits;
+using ilp::requirements::FluxProblem;
+using ilp::requirements::RegionLimits;
 
 namespace {
 
@@ -77,14 +77,14 @@ TEST_CASE("requirements LP: one light over a plane needs exactly the flux that g
     r.sensors = {0, 1, 2, 3, 4};
     r.mean_min = em / mf;
     p.regions = {r};
-    const auto s = requirements_detail::solve_flux_lp(p);
+    const auto s = ilp::requirements::solve_flux_lp(p);
     REQUIRE(s.feasible);
     CHECK(s.flux[0] == doctest::Approx(em / mf / mean).epsilon(1e-6));
     CHECK(s.objective == doctest::Approx(em / mf / mean).epsilon(1e-6));
     // A rated flux below that is infeasible, and the best mean it reaches is its full output's.
     p.upper = {0.5 * em / mf / mean};
-    CHECK(!requirements_detail::solve_flux_lp(p).feasible);
-    CHECK(requirements_detail::max_region_mean(p, 0) == doctest::Approx(0.5 * em / mf).epsilon(1e-6));
+    CHECK(!ilp::requirements::solve_flux_lp(p).feasible);
+    CHECK(ilp::requirements::max_region_mean(p, 0) == doctest::Approx(0.5 * em / mf).epsilon(1e-6));
 }
 
 TEST_CASE("requirements LP: the uniformity constraint binds where the cheap light alone is too uneven") {
@@ -100,13 +100,13 @@ TEST_CASE("requirements LP: the uniformity constraint binds where the cheap ligh
     r.sensors = {0, 1};
     r.mean_min = 1.0;
     p.regions = {r};
-    auto s = requirements_detail::solve_flux_lp(p);
+    auto s = ilp::requirements::solve_flux_lp(p);
     REQUIRE(s.feasible);
     CHECK(s.flux[0] == doctest::Approx(1 / 0.6).epsilon(1e-6));  // mean 0.6 (x1 + x2) = 1, x2 = 0
     CHECK(s.flux[1] == doctest::Approx(0.0));
     // U0 >= 0.9: E1 = 0.9 mean binds, x2 = (0.34 / 0.46) x1, 0.6 (x1 + x2) = 1.
     p.regions[0].uniformity = 0.9;
-    s = requirements_detail::solve_flux_lp(p);
+    s = ilp::requirements::solve_flux_lp(p);
     REQUIRE(s.feasible);
     const double x1 = 1 / (0.6 * (1 + 0.34 / 0.46)), x2 = x1 * 0.34 / 0.46;
     CHECK(s.flux[0] == doctest::Approx(x1).epsilon(1e-6));
@@ -116,7 +116,7 @@ TEST_CASE("requirements LP: the uniformity constraint binds where the cheap ligh
     CHECK(e1 / (0.5 * (e0 + e1)) == doctest::Approx(0.9).epsilon(1e-6));
     // A max of 1.05 at every sensor with the mean at 1 and U0 0.9: E0 = 1.05 binds now.
     p.regions[0].max = 1.05;
-    s = requirements_detail::solve_flux_lp(p);
+    s = ilp::requirements::solve_flux_lp(p);
     REQUIRE(s.feasible);
     CHECK(s.flux[0] + 0.2 * s.flux[1] <= 1.05 + 1e-6);
     CHECK(s.flux[0] + 0.2 * s.flux[1] == doctest::Approx(1.05).epsilon(1e-6));

@@ -26,7 +26,7 @@ ILP_API void check_output_path(const std::string& path, const std::vector<std::s
 ILP_API void write_sensors_ply(const std::string& path, const SensorSet& sensors,
                        const std::vector<Rgb>& values, float scale = 0.0f);
 
-// The design as JSON (schema at the top of libilp/src/output/design_json.cpp; README "What a
+// The design as JSON (schema at the top of libilp/src/report/design_json.cpp; README "What a
 // solve writes"), and back.
 // The per-cut curve (light count, tree and annealed errors, convergence) is always written,
 // compactly; the per-cut light lists, which grow with the square of the light count (33 MB for

@@ -18,7 +18,7 @@ namespace ilp {
 namespace {
 
 std::string number_text(double v) {
-    return ::ilp::detail::printf_number("%g", v);
+    return ::ilp::core::printf_number("%g", v);
 }
 
 // Extent along the scene's up direction of a box.

@@ -21,7 +21,7 @@
 #include "random/random.hpp"
 #include "geometry/ray_scene.hpp"
 #include "geometry/surface_sampling.hpp"
-#include "goal/measured_side.hpp"
+#include "geometry/measured_side.hpp"
 #include "ilp/candidates.hpp"
 #include "ilp/error.hpp"
 #include "ilp/scene.hpp"
@@ -34,7 +34,7 @@ namespace {
 constexpr size_t kMaxCells = size_t(1) << 26;  // 67M cells: 8 bytes of flags each is still sane
 
 std::string fmt(double v) {
-    return ::ilp::detail::printf_number("%g", v);
+    return ::ilp::core::printf_number("%g", v);
 }
 
 [[noreturn]] void nothing_left(const Scene& scene, const std::string& filter, const CandidateOptions& o,
@@ -328,7 +328,7 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         size_t count = size_t(count_d);
         random::Random rng(random::stream_seed(0x6D6F756E74ull, 0));  // "mount": fixed, reproducible
         auto samples = geometry::sample_area(scene, table, count, rng);
-        goal_detail::SideResolver sides(scene, *o.mounting);
+        ilp::geometry::SideResolver sides(scene, *o.mounting);
         sides.prepare(table.triangles, [&]() -> const geometry::RayScene& { return *rays; });
         for (uint32_t t : table.triangles) constraint->mounting_normals[t] = sides.normal(t);
         Bounds loose = domain;
@@ -400,10 +400,10 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         if (o.near_geometry > 0 && !o.mounting)
             apply("near geometry", [&](size_t i) { return rays->within(pts[i], o.near_geometry); }, 1024);
         if (o.require_visible) {
-            candidates_detail::SensorVisibility sees(scene, *rays, sensors);
+            ilp::candidates::SensorVisibility sees(scene, *rays, sensors);
             std::vector<uint8_t> visible(pts.size(), 0);
             parallel::parallel_chunks(pts.size(), 256, [&](size_t lo, size_t hi) {
-                candidates_detail::SensorVisibility::Walk walk(sensors.size());
+                ilp::candidates::SensorVisibility::Walk walk(sensors.size());
                 for (size_t i = lo; i < hi; ++i)
                     if (keep[i]) visible[i] = sees.sees_any(pts[i], walk) ? 1 : 0;
             });
@@ -424,9 +424,9 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         std::vector<uint8_t> visible(pts.size(), 1);
         if (o.require_visible) {
             // Chunks are runs of neighbouring cells, which is what the walk's caches feed on.
-            candidates_detail::SensorVisibility sees(scene, *rays, sensors);
+            ilp::candidates::SensorVisibility sees(scene, *rays, sensors);
             parallel::parallel_chunks(pts.size(), 256, [&](size_t lo, size_t hi) {
-                candidates_detail::SensorVisibility::Walk walk(sensors.size());
+                ilp::candidates::SensorVisibility::Walk walk(sensors.size());
                 for (size_t i = lo; i < hi; ++i)
                     if (keep[i] && near_ok[i]) visible[i] = sees.sees_any(pts[i], walk) ? 1 : 0;
             });

@@ -10,7 +10,7 @@ namespace ilp {
 namespace {
 
 std::string placement_number(double v) {
-    return ::ilp::detail::printf_number("%.9g", v);
+    return ::ilp::core::printf_number("%.9g", v);
 }
 
 std::string joined_names(const std::vector<std::string>& v) {

@@ -21,7 +21,7 @@
 #include "ilp/scene.hpp"
 
 namespace ilp {
-namespace candidates_detail {
+namespace candidates {
 
 namespace {
 
@@ -193,5 +193,5 @@ bool SensorVisibility::sees_any_brute_force(Vec3 p, uint64_t salt) const {
     return filled > 0 && rays_.occluded_from(p, batch, filled, eps) != (1u << filled) - 1;
 }
 
-}  // namespace candidates_detail
+}  // namespace candidates
 }  // namespace ilp

@@ -13,7 +13,7 @@ namespace ilp {
 
 class Scene;
 
-namespace candidates_detail {
+namespace candidates {
 
 class SensorVisibility {
 public:
@@ -62,5 +62,5 @@ private:
     double margin_ = 0;            // how far inside a triangle a crossing must be to count
 };
 
-}  // namespace candidates_detail
+}  // namespace candidates
 }  // namespace ilp

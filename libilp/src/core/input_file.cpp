@@ -9,7 +9,7 @@
 
 #include "ilp/error.hpp"
 
-namespace ilp::detail {
+namespace ilp::core {
 
 namespace {
 
@@ -80,4 +80,4 @@ std::string read_input_file(const std::string& path, const std::string& what, si
     return data;
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::core

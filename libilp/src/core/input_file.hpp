@@ -8,7 +8,7 @@
 
 #include <sys/types.h>
 
-namespace ilp::detail {
+namespace ilp::core {
 
 // `what` names the file in messages ("goal file"). Throws ilp::Error naming `path`.
 std::string read_input_file(const std::string& path, const std::string& what, size_t max_bytes);
@@ -20,4 +20,4 @@ void check_plain_input_file(const std::string& path, const std::string& what);
 // What a file that is no plain file is, for messages: "a folder", "a FIFO (named pipe)", ...
 std::string file_kind(mode_t mode);
 
-}  // namespace ilp::detail
+}  // namespace ilp::core

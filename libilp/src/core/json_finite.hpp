@@ -7,7 +7,7 @@
 
 #include "ilp/error.hpp"
 
-namespace ilp::detail {
+namespace ilp::core {
 
 template <class Json>
 void require_finite_numbers(const Json& j, const std::string& what, const std::string& path = "") {
@@ -25,4 +25,4 @@ void require_finite_numbers(const Json& j, const std::string& what, const std::s
     }
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::core

@@ -5,7 +5,7 @@
 
 #include "ilp/error.hpp"
 
-namespace ilp::detail {
+namespace ilp::core {
 
 namespace {
 
@@ -144,4 +144,4 @@ void check_json_structure(const std::string& s, const std::string& source, int m
     }
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::core

@@ -7,10 +7,10 @@
 #pragma once
 #include <string>
 
-namespace ilp::detail {
+namespace ilp::core {
 
 constexpr int kMaxJsonDepth = 64;
 
 void check_json_structure(const std::string& text, const std::string& source, int max_depth = kMaxJsonDepth);
 
-}  // namespace ilp::detail
+}  // namespace ilp::core

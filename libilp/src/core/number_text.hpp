@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-namespace ilp::detail {
+namespace ilp::core {
 
 inline std::string printf_number(const char* format, double v) {
     char buf[64];
@@ -12,4 +12,4 @@ inline std::string printf_number(const char* format, double v) {
     return buf;
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::core

@@ -85,7 +85,7 @@ void write_all(int fd, const std::string& s) {
     // as the host's own: the parent reads the signal from the child's exit status.
     for (int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL, SIGTRAP, SIGSYS, SIGTERM, SIGINT, SIGPIPE})
         ::signal(sig, SIG_DFL);
-    detail::track_plugin_calls(call, call_size);
+    ilp::estimator::track_plugin_calls(call, call_size);
     std::string out;
     try {
         PluginRegistry registry(plugin_paths);
@@ -103,7 +103,7 @@ void write_all(int fd, const std::string& s) {
     } catch (const std::exception& e) {
         out += "error\t" + escape(std::string("internal error: ") + e.what()) + "\n";
     }
-    detail::note_plugin_call("");  // the checks are over: what follows is teardown
+    ilp::estimator::note_plugin_call("");  // the checks are over: what follows is teardown
     std::fflush(stdout);
     write_all(result_fd, out + "done\n");
     ::_exit(0);

@@ -249,7 +249,7 @@ public:
             }
             check_finite(*a);
             if (report_.info.capabilities & ILP_CAP_EMISSION_PROFILES)
-                detail::check_luminaires(*a, scene_, options_.tolerance, report_.checks);
+                ilp::estimator::check_luminaires(*a, scene_, options_.tolerance, report_.checks);
             else
                 add("luminaires", true, "not checked: the estimator does not declare emission-profiles "
                                         "(luminaire goals refuse it)");

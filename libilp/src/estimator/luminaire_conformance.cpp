@@ -14,13 +14,13 @@
 #include "ilp/math.hpp"
 #include "core/number_text.hpp"
 
-namespace ilp::detail {
+namespace ilp::estimator {
 namespace {
 
 constexpr double kLumConfPi = 3.14159265358979323846;
 
 std::string lum_sci(double v) {
-    return ::ilp::detail::printf_number("%.2e", v);
+    return ::ilp::core::printf_number("%.2e", v);
 }
 
 // A profile from a function of (gamma, C) in degrees, per unit flux, sampled every `step`
@@ -283,4 +283,4 @@ void check_luminaires(RadianceEstimator& estimator, const Scene& scene, double t
     LuminaireChecks(estimator, scene, tolerance, checks).run();
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::estimator

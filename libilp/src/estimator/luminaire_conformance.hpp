@@ -6,7 +6,7 @@
 #include "ilp/conformance.hpp"
 #include "ilp/scene.hpp"
 
-namespace ilp::detail {
+namespace ilp::estimator {
 
 // Appends the checks "luminaire: Lambertian downlight", "luminaire: spot cut-off",
 // "luminaire: isotropic profile", "luminaire: C-gamma frame" and "luminaire: rotation
@@ -17,4 +17,4 @@ namespace ilp::detail {
 void check_luminaires(RadianceEstimator& estimator, const Scene& scene, double tolerance,
                       std::vector<ConformanceCheck>& checks);
 
-}  // namespace ilp::detail
+}  // namespace ilp::estimator

@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-namespace ilp::detail {
+namespace ilp::estimator {
 
 namespace {
 char* g_buffer = nullptr;
@@ -20,4 +20,4 @@ void note_plugin_call(const char* call) {
     g_buffer[g_size - 1] = '\0';
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::estimator

@@ -5,9 +5,9 @@
 #pragma once
 #include <cstddef>
 
-namespace ilp::detail {
+namespace ilp::estimator {
 
 void track_plugin_calls(char* shared_buffer, size_t size);
 void note_plugin_call(const char* call);
 
-}  // namespace ilp::detail
+}  // namespace ilp::estimator

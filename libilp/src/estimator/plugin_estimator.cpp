@@ -20,7 +20,7 @@
 #include "ilp/progress.hpp"
 #include "ilp/scene.hpp"
 
-namespace ilp::detail {
+namespace ilp::estimator {
 
 namespace {
 
@@ -280,4 +280,4 @@ std::unique_ptr<RadianceEstimator> make_plugin_estimator(std::shared_ptr<const P
     return std::make_unique<PluginEstimator>(std::move(module), options);
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::estimator

@@ -8,7 +8,7 @@
 
 #include <unistd.h>
 
-namespace ilp::detail {
+namespace ilp::estimator {
 
 namespace {
 
@@ -47,4 +47,4 @@ PluginExitGuard::PluginExitGuard(const std::string& plugin_path, const char* cal
 
 PluginExitGuard::~PluginExitGuard() { g_active.fetch_sub(1); }
 
-}  // namespace ilp::detail
+}  // namespace ilp::estimator

@@ -6,7 +6,7 @@
 #pragma once
 #include <string>
 
-namespace ilp::detail {
+namespace ilp::estimator {
 
 class PluginExitGuard {
 public:
@@ -16,4 +16,4 @@ public:
     PluginExitGuard& operator=(const PluginExitGuard&) = delete;
 };
 
-}  // namespace ilp::detail
+}  // namespace ilp::estimator

@@ -12,7 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-namespace ilp::detail {
+namespace ilp::estimator {
 
 namespace {
 
@@ -81,7 +81,7 @@ bool fits(uint64_t a, uint64_t b, uint64_t c, uint64_t limit) {
 std::string plugin_file_problem(const std::string& path) {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) return std::string("cannot read: ") + std::strerror(errno);
-    if (!S_ISREG(st.st_mode)) return std::string("is ") + file_kind(st.st_mode) + ", not a plugin file";
+    if (!S_ISREG(st.st_mode)) return std::string("is ") + core::file_kind(st.st_mode) + ", not a plugin file";
     // (a folder reaches this check only from inside a plugin folder: a named folder is searched)
     Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
     if (f.fd < 0) return std::string("cannot open: ") + std::strerror(errno);
@@ -114,4 +114,4 @@ std::string plugin_file_problem(const std::string& path) {
     return "";
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::estimator

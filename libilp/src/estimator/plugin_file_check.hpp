@@ -6,9 +6,9 @@
 #pragma once
 #include <string>
 
-namespace ilp::detail {
+namespace ilp::estimator {
 
 // Empty when the file may be given to dlopen; otherwise why not.
 std::string plugin_file_problem(const std::string& path);
 
-}  // namespace ilp::detail
+}  // namespace ilp::estimator

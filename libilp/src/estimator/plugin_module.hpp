@@ -8,7 +8,7 @@
 #include "ilp/estimator.hpp"
 #include "ilp/plugin_abi.h"
 
-namespace ilp::detail {
+namespace ilp::estimator {
 
 struct PluginModule {
     void* handle = nullptr;
@@ -26,4 +26,4 @@ struct PluginModule {
 std::unique_ptr<RadianceEstimator> make_plugin_estimator(std::shared_ptr<const PluginModule> module,
                                                          const EstimatorOptions& options);
 
-}  // namespace ilp::detail
+}  // namespace ilp::estimator

@@ -39,20 +39,20 @@ static_assert(kAbi1TableSize <= sizeof(ilp_plugin_table), "ABI 1 fields must sta
 
 }  // namespace
 
-namespace detail {
+namespace estimator {
 
 PluginModule::~PluginModule() {
     if (handle) dlclose(handle);
 }
 
-}  // namespace detail
+}  // namespace estimator
 
 // ILP_NO_EXPORT: a nested type takes the visibility of its exported class; its members are
 // internals, not API.
 struct ILP_NO_EXPORT PluginRegistry::Impl {
     std::vector<PluginRecord> records;
     std::vector<std::string> folders;
-    std::vector<std::shared_ptr<const detail::PluginModule>> modules;  // usable ones, by name order of discovery
+    std::vector<std::shared_ptr<const ilp::estimator::PluginModule>> modules;  // usable ones, by name order of discovery
     std::set<std::string> seen_files;                                  // canonical paths already considered
 
     void consider_path(const std::string& path, bool explicit_path);
@@ -113,23 +113,23 @@ void PluginRegistry::Impl::consider_folder(const std::string& folder) {
 
 void PluginRegistry::Impl::consider_file(const std::string& path) {
     if (!seen_files.insert(canonical_or_same(path)).second) return;  // same file via two routes
-    const std::string problem = detail::plugin_file_problem(path);
+    const std::string problem = ilp::estimator::plugin_file_problem(path);
     if (!problem.empty()) {
         refuse(path, problem);
         return;
     }
     // Its constructors, entry and describe() run below.
-    const detail::PluginExitGuard exit_guard(path, "while it was being loaded");
+    const ilp::estimator::PluginExitGuard exit_guard(path, "while it was being loaded");
 
     dlerror();
-    detail::note_plugin_call("loading (its constructors)");
+    ilp::estimator::note_plugin_call("loading (its constructors)");
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
         const char* err = dlerror();
         refuse(path, std::string("not a loadable shared library: ") + (err ? err : "dlopen failed"));
         return;
     }
-    auto module = std::make_shared<detail::PluginModule>();
+    auto module = std::make_shared<ilp::estimator::PluginModule>();
     module->handle = handle;  // closed by ~PluginModule on every refusal below
 
     dlerror();
@@ -139,7 +139,7 @@ void PluginRegistry::Impl::consider_file(const std::string& path) {
         return;
     }
     auto entry = reinterpret_cast<ilp_plugin_entry_fn>(sym);
-    detail::note_plugin_call(ILP_PLUGIN_ENTRY_SYMBOL "()");
+    ilp::estimator::note_plugin_call(ILP_PLUGIN_ENTRY_SYMBOL "()");
     const ilp_plugin_table* table = entry(ILP_PLUGIN_ABI_VERSION);
     if (!table) {
         refuse(path, "the plugin declined ABI version " + std::to_string(ILP_PLUGIN_ABI_VERSION) +
@@ -196,7 +196,7 @@ void PluginRegistry::Impl::consider_file(const std::string& path) {
     }
     if (table->describe) {
         char buf[4096] = {0};
-        detail::note_plugin_call("describe()");
+        ilp::estimator::note_plugin_call("describe()");
         ilp_status st = table->describe(buf, sizeof buf);
         buf[sizeof buf - 1] = '\0';
         info.details = st == ILP_STATUS_OK ? buf : std::string("describe() failed: ") + buf;
@@ -238,7 +238,7 @@ const std::vector<std::string>& PluginRegistry::searched_folders() const { retur
 std::unique_ptr<RadianceEstimator> PluginRegistry::create(const std::string& name,
                                                           const EstimatorOptions& options) const {
     for (const auto& m : impl_->modules)
-        if (m->info.name == name) return detail::make_plugin_estimator(m, options);
+        if (m->info.name == name) return ilp::estimator::make_plugin_estimator(m, options);
 
     std::string usable, refused;
     for (const auto& r : impl_->records) {

@@ -83,8 +83,8 @@
 
 #include "core/input_file.hpp"
 #include "core/json_guard.hpp"
-#include "goal/json_lines.hpp"
-#include "goal/name_list.hpp"
+#include "core/json_lines.hpp"
+#include "core/name_list.hpp"
 #include "ilp/error.hpp"
 #include "ilp/goal.hpp"
 
@@ -108,7 +108,7 @@ public:
 
     Goal run() {
         json root;
-        detail::check_json_structure(text_, source_);  // depth and duplicate keys, with their line
+        ilp::core::check_json_structure(text_, source_);  // depth and duplicate keys, with their line
         try {
             root = json::parse(text_);
         } catch (const json::parse_error& e) {
@@ -135,7 +135,7 @@ public:
             size_t bracket = what.find("] ");
             throw Error(source_, line, "invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
         }
-        lines_ = goal_detail::json_lines(text_);
+        lines_ = ilp::core::json_lines(text_);
         if (!root.is_object()) fail("", "expected a JSON object {...} at the top level");
 
         Goal g;
@@ -306,7 +306,7 @@ private:
             std::string best;
             size_t best_d = 3;  // suggest only near misses
             for (const auto& a : allowed) {
-                size_t d = goal_detail::edit_distance(key, a);
+                size_t d = ilp::core::edit_distance(key, a);
                 if (d < best_d) { best_d = d; best = a; }
             }
             std::string list;
@@ -675,7 +675,7 @@ Goal Goal::parse(const std::string& json_text, const std::string& source_name) {
 }
 
 Goal Goal::load(const std::string& path) {
-    return parse(detail::read_input_file(path, "goal file", kMaxGoalBytes), path);
+    return parse(ilp::core::read_input_file(path, "goal file", kMaxGoalBytes), path);
 }
 
 std::optional<Requirement> activity_preset(const std::string& name) {

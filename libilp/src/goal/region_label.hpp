@@ -5,7 +5,7 @@
 
 #include "ilp/goal.hpp"
 
-namespace ilp::goal_detail {
+namespace ilp::goal {
 
 inline std::string region_label(const Goal& goal, size_t r) {
     std::string label = "regions[" + std::to_string(r) + "]";
@@ -14,4 +14,4 @@ inline std::string region_label(const Goal& goal, size_t r) {
     return label;
 }
 
-}  // namespace ilp::goal_detail
+}  // namespace ilp::goal

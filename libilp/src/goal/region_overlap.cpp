@@ -8,7 +8,7 @@
 
 #include "scene/mesh_data.hpp"
 
-namespace ilp::goal_detail {
+namespace ilp::goal {
 
 namespace {
 
@@ -38,14 +38,14 @@ void warn_conflicting_regions(const Goal& goal, const std::vector<std::vector<ui
     size_t shown = 0;
     for (const auto& [pair, count] : shared) {
         if (shown++ == 8) {
-            detail::warn(goal.source + ": " + std::to_string(shared.size() - 8) + " more pairs of regions share triangles with different targets");
+            ilp::scene::warn(goal.source + ": " + std::to_string(shared.size() - 8) + " more pairs of regions share triangles with different targets");
             break;
         }
-        detail::warn(goal.source + ": " + region_label(goal, pair.second) + " and " + region_label(goal, pair.first) + " share " +
+        ilp::scene::warn(goal.source + ": " + region_label(goal, pair.second) + " and " + region_label(goal, pair.first) + " share " +
                      std::to_string(count) + " triangle(s) but ask for different targets (" +
                      rgb_text(goal.regions[pair.second].target) + " vs " + rgb_text(goal.regions[pair.first].target) +
                      "): the design can meet neither there; narrow one region (box, facing, group)");
     }
 }
 
-}  // namespace ilp::goal_detail
+}  // namespace ilp::goal

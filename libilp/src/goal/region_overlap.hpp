@@ -8,9 +8,9 @@
 
 #include "ilp/goal.hpp"
 
-namespace ilp::goal_detail {
+namespace ilp::goal {
 
 void warn_conflicting_regions(const Goal& goal, const std::vector<std::vector<uint32_t>>& selections,
                               size_t triangle_count);
 
-}  // namespace ilp::goal_detail
+}  // namespace ilp::goal

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "goal/name_list.hpp"
+#include "core/name_list.hpp"
 #include "ilp/error.hpp"
 #include "ilp/scene.hpp"
 
@@ -63,7 +63,7 @@ std::vector<uint32_t> Selector::select(const Scene& scene, const std::string& co
                 for (size_t k = 0; k < n; ++k) names.push_back(name_of(k));
                 throw Error(where + "unknown " + what + " '" + name + "'; " + scene.source() +
                             " has " + std::to_string(n) + " " + what + "s: " +
-                            goal_detail::name_list(names, name));
+                            ilp::core::name_list(names, name));
             }
             mask[size_t(i)] = 1;
         }

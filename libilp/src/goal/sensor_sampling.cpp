@@ -7,7 +7,7 @@
 #include "random/random.hpp"
 #include "geometry/ray_scene.hpp"
 #include "geometry/surface_sampling.hpp"
-#include "goal/measured_side.hpp"
+#include "geometry/measured_side.hpp"
 #include "goal/region_overlap.hpp"
 #include "ilp/error.hpp"
 #include "goal/region_label.hpp"
@@ -81,7 +81,7 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal, const S
     for (size_t r = 0; r < goal.regions.size(); ++r) {
         std::vector<uint32_t> tris;
         try {
-            tris = goal.regions[r].select.select(scene, goal_detail::region_label(goal, r));
+            tris = goal.regions[r].select.select(scene, ilp::goal::region_label(goal, r));
         } catch (const Error& e) {
             throw Error(goal.source, 0, e.what());
         }
@@ -95,13 +95,13 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal, const S
                                                   " (check its material / group / box / facing)"
                               : tris.empty() ? "selects only unpainted triangles"
                                              : "selects only zero-area triangles";
-            throw Error(goal.source, 0, goal_detail::region_label(goal, r) + " " + why);
+            throw Error(goal.source, 0, ilp::goal::region_label(goal, r) + " " + why);
         }
     }
     {
         std::vector<std::vector<uint32_t>> selections;
         for (const auto& t : tables) selections.push_back(t.triangles);
-        goal_detail::warn_conflicting_regions(goal, selections, scene.triangle_count());
+        ilp::goal::warn_conflicting_regions(goal, selections, scene.triangle_count());
     }
     std::vector<size_t> counts = sensor_counts(goal, areas);
 
@@ -111,7 +111,7 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal, const S
         return *rays;
     };
 
-    goal_detail::SideCache side_cache;
+    ilp::geometry::SideCache side_cache;
     std::vector<Sensor> sensors;
     size_t total = 0;
     for (size_t c : counts) total += c;
@@ -119,7 +119,7 @@ std::vector<Sensor> sample_sensors(const Scene& scene, const Goal& goal, const S
     if (report) report->regions.assign(goal.regions.size(), RegionSampling{});
     for (size_t r = 0; r < goal.regions.size(); ++r) {
         const GoalRegion& region = goal.regions[r];
-        goal_detail::SideResolver sides(scene, region.select, &side_cache);
+        ilp::geometry::SideResolver sides(scene, region.select, &side_cache);
         // Draws n points from one stream into sensors; returns how many the filter dropped.
         auto draw = [&](size_t n, uint64_t stream, size_t wanted) {
             random::Random rng(random::stream_seed(goal.seed, stream));

@@ -20,10 +20,10 @@
 namespace ilp {
 namespace {
 
-using photometric_detail::CSymmetry;
-using photometric_detail::FileTable;
-using photometric_detail::NumberStream;
-using photometric_detail::TextLine;
+using ilp::luminaire::CSymmetry;
+using ilp::luminaire::FileTable;
+using ilp::luminaire::NumberStream;
+using ilp::luminaire::TextLine;
 
 constexpr long kIesMaxAngles = 10000;
 constexpr long kIesMaxValues = 1000000;  // 1,000 x 1,000 angles; real files hold ~65,000
@@ -46,7 +46,7 @@ bool is_tilt_line(const std::string& line) {
 }
 
 std::string ies_number(double v) {
-    return ::ilp::detail::printf_number("%g", v);
+    return ::ilp::core::printf_number("%g", v);
 }
 
 // Strictly ascending angles within [lo, hi], named `what` in errors.
@@ -69,7 +69,7 @@ std::vector<double> read_ies_angles(NumberStream& in, long count, double lo, dou
 }  // namespace
 
 Photometry parse_ies(const std::string& text, const std::string& source) {
-    const std::vector<TextLine> lines = photometric_detail::split_lines(text);
+    const std::vector<TextLine> lines = ilp::luminaire::split_lines(text);
     Photometry p;
     p.source = source;
     if (lines.empty()) throw Error(source, 1, "the file is empty (an IES LM-63 file is expected)");
@@ -193,7 +193,7 @@ Photometry parse_ies(const std::string& text, const std::string& source) {
     if (!in.at_end())
         throw Error(source, in.line(), "more numbers than the header's " + std::to_string(nv) + " x " +
                                            std::to_string(nh) + " candela values");
-    photometric_detail::unfold_into(p, t, c_line);
+    ilp::luminaire::unfold_into(p, t, c_line);
     p.lamp_flux = absolute ? p.flux : lamps * lumens * multiplier * ballast;
     return p;
 }

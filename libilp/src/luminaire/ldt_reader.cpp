@@ -12,10 +12,10 @@
 namespace ilp {
 namespace {
 
-using photometric_detail::CSymmetry;
-using photometric_detail::FileTable;
-using photometric_detail::NumberStream;
-using photometric_detail::TextLine;
+using ilp::luminaire::CSymmetry;
+using ilp::luminaire::FileTable;
+using ilp::luminaire::NumberStream;
+using ilp::luminaire::TextLine;
 
 constexpr long kLdtMaxAngles = 10000;
 constexpr long kLdtMaxValues = 1000000;  // real files hold ~10,000
@@ -30,7 +30,7 @@ std::string trimmed_text(const std::string& s) {
 }  // namespace
 
 Photometry parse_ldt(const std::string& text, const std::string& source) {
-    const std::vector<TextLine> lines = photometric_detail::split_lines(text);
+    const std::vector<TextLine> lines = ilp::luminaire::split_lines(text);
     Photometry p;
     p.source = source;
     p.format = "EULUMDAT";
@@ -42,7 +42,7 @@ Photometry parse_ldt(const std::string& text, const std::string& source) {
     };
     auto number_at = [&](size_t n, const char* what) {
         const TextLine& l = line_at(n, what);
-        return photometric_detail::parse_number(l.text, source, l.number, what);
+        return ilp::luminaire::parse_number(l.text, source, l.number, what);
     };
     auto count_at = [&](size_t n, const char* what, long lo, long hi) {
         const double v = number_at(n, what);
@@ -172,7 +172,7 @@ Photometry parse_ldt(const std::string& text, const std::string& source) {
         t.c_planes = planes;
         t.candela = std::move(values);
     }
-    photometric_detail::unfold_into(p, t, c_line);
+    ilp::luminaire::unfold_into(p, t, c_line);
     p.lamp_flux = first_flux;  // absolute photometry (lamps < 0): the luminaire's flux
     p.light_output_ratio = lorl / 100.0;
     return p;

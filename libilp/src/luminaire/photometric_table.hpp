@@ -8,7 +8,7 @@
 #include "ilp/photometry.hpp"
 
 namespace ilp {
-namespace photometric_detail {
+namespace luminaire {
 
 // Which part of the C circle a file tabulates; the rest follows by symmetry.
 enum class CSymmetry {
@@ -37,5 +37,5 @@ void unfold_into(Photometry& p, const FileTable& table, int line);
 double table_flux(const std::vector<double>& gamma, const std::vector<double>& c_planes,
                   const std::vector<double>& values);
 
-}  // namespace photometric_detail
+}  // namespace luminaire
 }  // namespace ilp

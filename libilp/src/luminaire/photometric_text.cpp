@@ -9,7 +9,7 @@
 #include "core/number_text.hpp"
 
 namespace ilp {
-namespace photometric_detail {
+namespace luminaire {
 namespace {
 
 // Parses a whole token as a number; false when it is not one.
@@ -23,7 +23,7 @@ bool whole_number(const std::string& token, double& value) {
 }
 
 std::string shown_number(double v) {
-    return ::ilp::detail::printf_number("%g", v);
+    return ::ilp::core::printf_number("%g", v);
 }
 
 std::string quoted_token(const std::string& token) {
@@ -111,5 +111,5 @@ double parse_number(const std::string& text, const std::string& source, int line
     return v;
 }
 
-}  // namespace photometric_detail
+}  // namespace luminaire
 }  // namespace ilp

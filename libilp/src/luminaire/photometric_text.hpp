@@ -5,7 +5,7 @@
 #include <vector>
 
 namespace ilp {
-namespace photometric_detail {
+namespace luminaire {
 
 struct TextLine {
     std::string text;  // without the line break, trailing blanks removed
@@ -42,5 +42,5 @@ private:
 double parse_number(const std::string& text, const std::string& source, int line,
                     const std::string& what);
 
-}  // namespace photometric_detail
+}  // namespace luminaire
 }  // namespace ilp

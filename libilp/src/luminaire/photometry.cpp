@@ -11,7 +11,7 @@
 #include "luminaire/photometric_table.hpp"
 
 namespace ilp {
-namespace photometric_detail {
+namespace luminaire {
 namespace {
 
 constexpr double kPhotometryPi = 3.14159265358979323846;
@@ -146,7 +146,7 @@ void unfold_into(Photometry& p, const FileTable& t, int line) {
         throw Error(p.source, line, "the candela table emits no light (every value is 0)");
 }
 
-}  // namespace photometric_detail
+}  // namespace luminaire
 
 double Photometry::intensity(double gamma_deg, double c_deg) const {
     if (gamma.size() < 2 || c_planes.size() < 2) return 0;
@@ -155,8 +155,8 @@ double Photometry::intensity(double gamma_deg, double c_deg) const {
     if (c < 0) c += 360.0;
     size_t ig, ic;
     double tg, tc;
-    photometric_detail::photometric_bracket(gamma, g, ig, tg);
-    photometric_detail::photometric_bracket(c_planes, c, ic, tc);
+    ilp::luminaire::photometric_bracket(gamma, g, ig, tg);
+    ilp::luminaire::photometric_bracket(c_planes, c, ic, tc);
     const size_t n = gamma.size();
     const double* r0 = candela.data() + ic * n;
     const double* r1 = candela.data() + (ic + 1) * n;
@@ -186,7 +186,7 @@ Photometry load_photometry(const std::string& path) {
         throw Error(path, 0, "unknown photometric file type (expected a .ies or .ldt file)");
     // Plain files only (a FIFO would block, a device never end), at most 16 MiB: real
     // photometric files are a few kB.
-    const std::string text = detail::read_input_file(path, "photometric file", size_t(16) << 20);
+    const std::string text = ilp::core::read_input_file(path, "photometric file", size_t(16) << 20);
     return ext == "ies" ? parse_ies(text, path) : parse_ldt(text, path);
 }
 

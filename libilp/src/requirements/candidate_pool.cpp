@@ -9,7 +9,7 @@
 #include "ilp/scene.hpp"
 #include "requirements/requirement_search.hpp"
 
-namespace ilp::requirements_detail {
+namespace ilp::requirements {
 
 CandidatePool build_pool(const Scene& scene, const Goal& goal, const SensorSet& sensors,
                          const CandidateOptions& placement, RadianceEstimator& estimator,
@@ -189,4 +189,4 @@ LightDesign pool_design(const Goal& goal, const CandidatePool& pool, const std::
     return d;
 }
 
-}  // namespace ilp::requirements_detail
+}  // namespace ilp::requirements

@@ -12,7 +12,7 @@ namespace ilp {
 namespace {
 
 std::string lux_text(double v) {
-    return ::ilp::detail::printf_number("%.4g lx", v);
+    return ::ilp::core::printf_number("%.4g lx", v);
 }
 
 }  // namespace

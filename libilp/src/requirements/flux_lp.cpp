@@ -6,7 +6,7 @@
 
 #include <ClpSimplex.hpp>
 
-namespace ilp::requirements_detail {
+namespace ilp::requirements {
 
 namespace {
 
@@ -158,4 +158,4 @@ double max_region_mean(const FluxProblem& p, size_t r) {
     return std::max(0.0, -model.objectiveValue());
 }
 
-}  // namespace ilp::requirements_detail
+}  // namespace ilp::requirements

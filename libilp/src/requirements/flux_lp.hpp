@@ -12,7 +12,7 @@
 #include <limits>
 #include <vector>
 
-namespace ilp::requirements_detail {
+namespace ilp::requirements {
 
 struct RegionLimits {
     std::vector<uint32_t> sensors;  // indices into the columns' sensor axis: the per-sensor rows
@@ -45,4 +45,4 @@ FluxSolution solve_flux_lp(const FluxProblem& problem);
 // light reaches r; 0 when none does).
 double max_region_mean(const FluxProblem& problem, size_t r);
 
-}  // namespace ilp::requirements_detail
+}  // namespace ilp::requirements

@@ -10,7 +10,7 @@
 #include "ilp/estimator.hpp"
 #include "requirements/requirement_search.hpp"
 
-namespace ilp::requirements_detail {
+namespace ilp::requirements {
 
 std::vector<PlacedLight> gi_resolve(const Goal& goal, const CandidatePool& pool, const std::vector<PlacedLight>& chosen,
                                     const SensorSet& sensors, const SensorSet& search_sensors_in,
@@ -77,7 +77,7 @@ std::vector<PlacedLight> gi_resolve(const Goal& goal, const CandidatePool& pool,
         const auto [check, at_check] = judge(placed, round);
         out.notes.push_back(tag + std::to_string(placed.size()) + " of the direct design's " +
                             std::to_string(chosen.size()) + " lights, " +
-                            ::ilp::detail::printf_number("%.1f", pool_power(gi_pool, placed)) +
+                            ::ilp::core::printf_number("%.1f", pool_power(gi_pool, placed)) +
                             (pool.watts_known ? " W" : " lm") + " on interreflected light");
         if (out.check.compliant || round + 1 == rounds) break;
         const size_t added =
@@ -89,4 +89,4 @@ std::vector<PlacedLight> gi_resolve(const Goal& goal, const CandidatePool& pool,
     return best;
 }
 
-}  // namespace ilp::requirements_detail
+}  // namespace ilp::requirements

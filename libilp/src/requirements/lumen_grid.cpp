@@ -13,7 +13,7 @@
 #include "ilp/error.hpp"
 #include "requirements/requirement_search.hpp"
 
-namespace ilp::requirements_detail {
+namespace ilp::requirements {
 
 namespace {
 
@@ -158,8 +158,8 @@ std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool,
                 count[r] = best_count[r];
                 reverted = true;
                 notes.push_back("lumen grid: '" + goal.regions[r].name + "' U0 " +
-                                ::ilp::detail::printf_number("%.3f", g.uniformity) +
-                                " did not rise with more lights (best " + ::ilp::detail::printf_number("%.3f", best_u0[r]) +
+                                ::ilp::core::printf_number("%.3f", g.uniformity) +
+                                " did not rise with more lights (best " + ::ilp::core::printf_number("%.3f", best_u0[r]) +
                                 "); its grid goes back to " + std::to_string(count[r]));
                 continue;
             }
@@ -177,4 +177,4 @@ std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool,
     return placed;
 }
 
-}  // namespace ilp::requirements_detail
+}  // namespace ilp::requirements

@@ -22,7 +22,7 @@ class RadianceEstimator;
 class Scene;
 }  // namespace ilp
 
-namespace ilp::requirements_detail {
+namespace ilp::requirements {
 
 // A kind of light: a luminaire type of the goal, or (luminaire = -1) an isotropic point.
 struct LightKind {
@@ -122,4 +122,4 @@ std::vector<PlacedLight> lumen_grid(const Goal& goal, const CandidatePool& pool,
                                     const SensorSet& check_sensors, RadianceEstimator& estimator, size_t max_rounds,
                                     std::vector<std::string>& notes, size_t& rounds);
 
-}  // namespace ilp::requirements_detail
+}  // namespace ilp::requirements

@@ -38,7 +38,7 @@
 
 namespace ilp {
 
-namespace requirements_detail {
+namespace requirements {
 
 std::vector<RegionLimits> region_limits(const Goal& goal, const SensorSet& sensors, const std::vector<Tightening>& tight) {
     std::vector<RegionLimits> out(goal.regions.size());
@@ -80,11 +80,11 @@ FluxProblem subproblem(const CandidatePool& pool, const std::vector<size_t>& lig
 }
 
 std::string percent_text(double v) {
-    return ::ilp::detail::printf_number("%.1f %%", v);
+    return ::ilp::core::printf_number("%.1f %%", v);
 }
 
 std::string lux(double v) {
-    return ::ilp::detail::printf_number("%.4g lx", v);
+    return ::ilp::core::printf_number("%.4g lx", v);
 }
 
 std::string why_infeasible(const Goal& goal, const CandidatePool& pool, const std::vector<RegionLimits>& limits) {
@@ -345,13 +345,13 @@ size_t tighten_after_check(const Goal& goal, const SensorSet& check, const std::
     return added;
 }
 
-}  // namespace requirements_detail
+}  // namespace requirements
 
 RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const SensorSet& sensors,
                                      const CheckSampler& check_sampler, const CandidateOptions& placement,
                                      RadianceEstimator& estimator, const RequirementOptions& options,
                                      const ContributionOptions& contribution, const Progress& progress) {
-    using namespace requirements_detail;
+    using namespace requirements;
     using Clock = std::chrono::steady_clock;
     const auto t0 = Clock::now();
     if (goal.kind != GoalKind::Requirements) throw Error("solve_requirements: the goal is not a requirements goal");
@@ -369,9 +369,9 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
     if (options.method == "lp" && entries > options.max_lp_entries)
         throw Error(goal.source, 0,
                     "requirements: the LP over " + std::to_string(pool.size()) + " candidates x " +
-                        std::to_string(sensors.size()) + " sensors (" + ::ilp::detail::printf_number("%.3g", entries) +
+                        std::to_string(sensors.size()) + " sensors (" + ::ilp::core::printf_number("%.3g", entries) +
                         " matrix entries) is too large to solve in reasonable time (limit " +
-                        ::ilp::detail::printf_number("%.3g", options.max_lp_entries) +
+                        ::ilp::core::printf_number("%.3g", options.max_lp_entries) +
                         "): ask for fewer candidates (--candidates, or a luminaire mount) or fewer sensors");
 
     RequirementDesign out;

@@ -8,7 +8,7 @@
 
 #include "ilp/error.hpp"
 
-namespace ilp::detail {
+namespace ilp::scene {
 
 bool is_readable_file(const std::string& path) {
     std::error_code ec;
@@ -33,4 +33,4 @@ std::string read_file_text(const std::string& path) {
     return data;
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::scene

@@ -2,9 +2,9 @@
 #pragma once
 #include <string>
 
-namespace ilp::detail {
+namespace ilp::scene {
 
 std::string read_file_text(const std::string& path);
 bool is_readable_file(const std::string& path);
 
-}  // namespace ilp::detail
+}  // namespace ilp::scene

@@ -6,7 +6,7 @@
 
 #include "ilp/scene.hpp"
 
-namespace ilp::detail {
+namespace ilp::scene {
 
 struct MeshData {
     std::vector<Vec3> positions;
@@ -27,4 +27,4 @@ MeshData read_openmesh(const std::string& path, float scale);
 // Prints "warning: <text>" on stderr. One place, so a host could later redirect it.
 void warn(const std::string& text);
 
-}  // namespace ilp::detail
+}  // namespace ilp::scene

@@ -9,7 +9,7 @@
 #include "scene/mesh_data.hpp"
 #include "scene/text_scan.hpp"
 
-namespace ilp::detail {
+namespace ilp::scene {
 
 namespace {
 
@@ -96,4 +96,4 @@ std::unordered_map<std::string, Rgb> read_mtl(const std::string& path) {
     return kd;
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::scene

@@ -5,10 +5,10 @@
 
 #include "ilp/math.hpp"
 
-namespace ilp::detail {
+namespace ilp::scene {
 
 // Material name -> Kd. Throws ilp::Error with file:line on a malformed Kd / newmtl line or an
 // unreadable file; Kd outside [0, 1] is clamped with a warning (albedo must be physical).
 std::unordered_map<std::string, Rgb> read_mtl(const std::string& path);
 
-}  // namespace ilp::detail
+}  // namespace ilp::scene

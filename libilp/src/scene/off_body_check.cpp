@@ -5,7 +5,7 @@
 #include "ilp/error.hpp"
 #include "scene/text_scan.hpp"
 
-namespace ilp::detail {
+namespace ilp::scene {
 
 void check_off_body(const std::string& path, std::string_view data) {
     struct Line {
@@ -74,4 +74,4 @@ void check_off_body(const std::string& path, std::string_view data) {
     }
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::scene

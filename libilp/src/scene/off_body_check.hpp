@@ -7,8 +7,8 @@
 #include <string>
 #include <string_view>
 
-namespace ilp::detail {
+namespace ilp::scene {
 
 void check_off_body(const std::string& path, std::string_view data);
 
-}  // namespace ilp::detail
+}  // namespace ilp::scene

@@ -38,7 +38,7 @@
 #include "scene/ply_body_check.hpp"
 #include "scene/text_scan.hpp"
 
-namespace ilp::detail {
+namespace ilp::scene {
 namespace {
 
 struct ColorTraits : public OpenMesh::DefaultTraits {
@@ -385,4 +385,4 @@ MeshData read_openmesh(const std::string& path, float scale) {
     return out;
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::scene

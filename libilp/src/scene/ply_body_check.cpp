@@ -8,7 +8,7 @@
 #include "ilp/error.hpp"
 #include "scene/text_scan.hpp"
 
-namespace ilp::detail {
+namespace ilp::scene {
 
 namespace {
 
@@ -168,4 +168,4 @@ void check_ply_body(const std::string& path, std::string_view header, std::strin
     }
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::scene

@@ -7,10 +7,10 @@
 #include <string>
 #include <string_view>
 
-namespace ilp::detail {
+namespace ilp::scene {
 
 // `header` is the text up to end_header, `body` what follows its line. Throws ilp::Error naming
 // `path` (and the line, for ASCII) on the first problem.
 void check_ply_body(const std::string& path, std::string_view header, std::string_view body);
 
-}  // namespace ilp::detail
+}  // namespace ilp::scene

@@ -13,9 +13,9 @@
 
 namespace ilp {
 
-namespace detail {
+namespace scene {
 void warn(const std::string& text) { std::cerr << "warning: " << text << '\n'; }
-}  // namespace detail
+}  // namespace scene
 
 Scene Scene::load(const std::string& path, const SceneOptions& options) {
     if (!(std::isfinite(options.scale) && options.scale > 0.0f))
@@ -28,9 +28,9 @@ Scene Scene::load(const std::string& path, const SceneOptions& options) {
         throw Error(path, 0, "unknown scene format '" + ext + "' (supported: .obj, .ply, .off, .stl)");
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw Error(path, 0, "no such file");
-    if (!detail::is_readable_file(path)) throw Error(path, 0, "not a readable file");
+    if (!ilp::scene::is_readable_file(path)) throw Error(path, 0, "not a readable file");
 
-    detail::MeshData m = is_obj ? detail::read_obj(path, options.scale) : detail::read_openmesh(path, options.scale);
+    ilp::scene::MeshData m = is_obj ? ilp::scene::read_obj(path, options.scale) : ilp::scene::read_openmesh(path, options.scale);
     Scene scene = from_triangles(std::move(m.positions), std::move(m.triangles), std::move(m.materials),
                                  std::move(m.groups), std::move(m.vertex_colors), options.up, path);
     scene.input_files_.push_back(path);

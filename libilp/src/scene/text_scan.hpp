@@ -7,7 +7,7 @@
 #include <string_view>
 #include <system_error>
 
-namespace ilp::detail {
+namespace ilp::scene {
 
 inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
@@ -81,4 +81,4 @@ void for_each_line(std::string_view text, F&& f) {
     }
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::scene

@@ -1,5 +1,5 @@
 // The isolux plan of a requirements region (isolux_plan.hpp).
-#include "output/isolux_plan.hpp"
+#include "render/isolux_plan.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,10 @@
 #include "core/number_text.hpp"
 #include "ilp/report.hpp"
 #include "ilp/scene.hpp"
-#include "output/isolines.hpp"
-#include "output/raster.hpp"
+#include "render/isolines.hpp"
+#include "render/raster.hpp"
 
-namespace ilp::output_detail {
+namespace ilp::render {
 
 namespace {
 
@@ -30,7 +30,7 @@ Colour8 isolux_colour(double t) {
 }
 
 std::string lux_label(double v) {
-    return ::ilp::detail::printf_number(v >= 100 || v == std::floor(v) ? "%.0f" : "%.3g", v);
+    return ::ilp::core::printf_number(v >= 100 || v == std::floor(v) ? "%.0f" : "%.3g", v);
 }
 
 }  // namespace
@@ -199,14 +199,14 @@ IsoluxPlan isolux_plan(const Scene& scene, const Goal& goal, size_t region, cons
     std::string title = goal.regions[region].name + ": ";
     if (q && !q->dark) {
         title += "Em required " + lux_label(q->maintained) + " lx";
-        if (q->uniformity > 0) title += ", U0 " + ::ilp::detail::printf_number("%.2f", q->uniformity);
+        if (q->uniformity > 0) title += ", U0 " + ::ilp::core::printf_number("%.2f", q->uniformity);
     } else if (q) {
         title += "dark (<= " + lux_label(goal.dark_level) + " lx)";
     }
-    std::string sub = "maintained lx (MF " + ::ilp::detail::printf_number("%.2f", mf) + ")";
+    std::string sub = "maintained lx (MF " + ::ilp::core::printf_number("%.2f", mf) + ")";
     if (compliance) {
         sub += "; achieved Em " + lux_label(compliance->maintained) + " lx, U0 " +
-               ::ilp::detail::printf_number("%.2f", compliance->uniformity) + (compliance->compliant ? ": pass" : ": FAIL");
+               ::ilp::core::printf_number("%.2f", compliance->uniformity) + (compliance->compliant ? ": pass" : ": FAIL");
     }
     draw_label(img, margin, 4, title, Colour8{240, 240, 240}, 2);
     draw_label(img, margin, 24, sub, Colour8{210, 210, 210}, 1);
@@ -222,4 +222,4 @@ IsoluxPlan isolux_plan(const Scene& scene, const Goal& goal, size_t region, cons
     return plan;
 }
 
-}  // namespace ilp::output_detail
+}  // namespace ilp::render

@@ -1,4 +1,4 @@
-#include "goal/measured_side.hpp"
+#include "geometry/measured_side.hpp"
 
 #include <cmath>
 
@@ -8,7 +8,7 @@
 #include "ilp/scene.hpp"
 
 namespace ilp {
-namespace goal_detail {
+namespace geometry {
 
 namespace {
 
@@ -102,5 +102,5 @@ Vec3 SideResolver::normal(uint32_t triangle) const {
     return s > 0 ? n : -n;
 }
 
-}  // namespace goal_detail
+}  // namespace geometry
 }  // namespace ilp

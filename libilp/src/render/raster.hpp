@@ -6,7 +6,7 @@
 #include "ilp/render.hpp"
 
 namespace ilp {
-namespace output_detail {
+namespace render {
 
 struct Colour8 {
     uint8_t r = 0, g = 0, b = 0;
@@ -27,5 +27,5 @@ void draw_text(Image& img, int x, int y, const std::string& text, Colour8 c, int
 // Text with a one-pixel dark halo, readable over any picture.
 void draw_label(Image& img, int x, int y, const std::string& text, Colour8 c, int scale);
 
-}  // namespace output_detail
+}  // namespace render
 }  // namespace ilp

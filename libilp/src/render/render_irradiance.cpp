@@ -5,16 +5,16 @@
 #include <string>
 #include <vector>
 
-#include "goal/measured_side.hpp"
+#include "geometry/measured_side.hpp"
 #include "ilp/error.hpp"
 #include "ilp/column_source.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/render.hpp"
 #include "ilp/scene.hpp"
-#include "output/renderer_impl.hpp"
+#include "render/renderer_impl.hpp"
 
 namespace ilp {
-namespace output_detail {
+namespace render {
 
 std::vector<Rgb> irradiance_at(const std::vector<SensorPoint>& points, const std::vector<Light>& lights,
                                RadianceEstimator& estimator, const Progress& progress,
@@ -76,7 +76,7 @@ std::vector<Light> ground_truth_lights(const Goal& goal, Vec3 up) {
     return lights;
 }
 
-}  // namespace output_detail
+}  // namespace render
 
 namespace {
 
@@ -103,7 +103,7 @@ LinearImage render_irradiance(const Renderer& renderer, const SurfaceBuffer& sur
         points.push_back({surfaces.position[i] + surfaces.normal[i] * off, surfaces.normal[i]});
         pixel.push_back(i);
     }
-    std::vector<Rgb> e = output_detail::irradiance_at(points, lights, estimator, progress, "render", luminaires);
+    std::vector<Rgb> e = ilp::render::irradiance_at(points, lights, estimator, progress, "render", luminaires);
     for (size_t k = 0; k < pixel.size(); ++k) {
         img.pixels[pixel[k]] = e[k];
         img.valid[pixel[k]] = 1;
@@ -157,7 +157,7 @@ LinearImage render_goal(const Renderer& renderer, const SurfaceBuffer& surfaces,
     std::vector<Vec3> measured(scene.triangle_count(), Vec3{});
     for (size_t r = 0; r < goal.regions.size(); ++r) {
         if (seen[r].empty()) continue;
-        goal_detail::SideResolver sides(scene, goal.regions[r].select);
+        ilp::geometry::SideResolver sides(scene, goal.regions[r].select);
         sides.prepare(seen[r], [&]() -> const geometry::RayScene& { return renderer.impl().rays; });
         for (uint32_t t : seen[r]) measured[t] = sides.normal(t);
     }
@@ -185,9 +185,9 @@ LinearImage render_goal(const Renderer& renderer, const SurfaceBuffer& surfaces,
         }
     }
     if (goal.kind == GoalKind::GroundTruth) {
-        const std::vector<Light> lights = output_detail::ground_truth_lights(goal, renderer.scene().up());
+        const std::vector<Light> lights = ilp::render::ground_truth_lights(goal, renderer.scene().up());
         std::vector<Rgb> e =
-            output_detail::irradiance_at(points, lights, *estimator, progress, "render goal", goal.luminaires);
+            ilp::render::irradiance_at(points, lights, *estimator, progress, "render goal", goal.luminaires);
         for (size_t k = 0; k < pixel.size(); ++k) img.pixels[pixel[k]] = e[k];
     }
     return img;

@@ -13,13 +13,13 @@
 #include "ilp/contribution.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/report.hpp"
-#include "output/renderer_impl.hpp"
+#include "render/renderer_impl.hpp"
 
 namespace ilp {
 
 std::vector<Rgb> sensor_irradiance(const SensorSet& sensors, const std::vector<Light>& lights,
                                    RadianceEstimator& estimator, const std::vector<Luminaire>& luminaires) {
-    return output_detail::irradiance_at(sensor_points(sensors), lights, estimator, {}, "report", luminaires);
+    return ilp::render::irradiance_at(sensor_points(sensors), lights, estimator, {}, "report", luminaires);
 }
 
 IlluminanceReport make_illuminance_report(const Goal& goal, const SensorSet& sensors,
@@ -297,7 +297,7 @@ std::string report_to_json(const IlluminanceReport& r) {
         j["maintenance_factor"] = r.compliance.maintenance_factor;
         j["compliant"] = r.compliance.compliant;
     }
-    detail::require_finite_numbers(j, "report");
+    ilp::core::require_finite_numbers(j, "report");
     return j.dump(2) + "\n";
 }
 

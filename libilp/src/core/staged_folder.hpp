@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace ilp::detail {
+namespace ilp::core {
 
 constexpr const char* kMarkerName = ".ilp-output";
 
@@ -36,4 +36,4 @@ private:
     bool committed_ = false;
 };
 
-}  // namespace ilp::detail
+}  // namespace ilp::core

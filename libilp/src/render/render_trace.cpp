@@ -7,8 +7,8 @@
 #include "parallel/parallel_for.hpp"
 #include "ilp/render.hpp"
 #include "ilp/scene.hpp"
-#include "output/camera_frame.hpp"
-#include "output/renderer_impl.hpp"
+#include "render/camera_frame.hpp"
+#include "render/renderer_impl.hpp"
 
 namespace ilp {
 
@@ -31,7 +31,7 @@ SurfaceBuffer Renderer::trace(const Camera& camera) const {
     b.facing.assign(n, 0.0f);
     b.u.assign(n, 0.0f);
     b.v.assign(n, 0.0f);
-    const output_detail::CameraFrame frame(camera);
+    const ilp::render::CameraFrame frame(camera);
     const geometry::RayScene& rays = impl_->rays;
     parallel::parallel_chunks(n, 1024, [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
@@ -40,7 +40,7 @@ SurfaceBuffer Renderer::trace(const Camera& camera) const {
             Vec3 o, d;
             frame.ray(camera, px, py, o, d);
             float t0 = 0.0f, t1 = std::numeric_limits<float>::infinity();
-            if (!output_detail::cut_interval(camera, o, d, t0, t1)) continue;
+            if (!ilp::render::cut_interval(camera, o, d, t0, t1)) continue;
             auto hit = rays.intersect(o, d, t0, t1);
             if (!hit) continue;
             Vec3 nrm = scene_.triangle_normal(hit->triangle);
@@ -58,7 +58,7 @@ SurfaceBuffer Renderer::trace(const Camera& camera) const {
 }
 
 bool Renderer::visible(const Camera& camera, Vec3 point) const {
-    const output_detail::CameraFrame frame(camera);
+    const ilp::render::CameraFrame frame(camera);
     Vec3 o, d;
     float t_point;
     if (camera.orthographic) {
@@ -73,7 +73,7 @@ bool Renderer::visible(const Camera& camera, Vec3 point) const {
     }
     float t0 = 0.0f, t1 = t_point - offset_;
     if (t1 <= 0) return true;
-    if (!output_detail::cut_interval(camera, o, d, t0, t1)) return true;  // all of it is cut away
+    if (!ilp::render::cut_interval(camera, o, d, t0, t1)) return true;  // all of it is cut away
     return !impl_->rays.intersect(o, d, t0, t1).has_value();
 }
 

@@ -255,13 +255,13 @@ std::string design_to_json(const LightDesign& d, const DesignJsonOptions& option
     ordered_json o = ordered_json::object();
     for (const auto& kv : d.options) o[kv.first] = kv.second;
     j["options"] = std::move(o);
-    detail::require_finite_numbers(j, "design");
+    ilp::core::require_finite_numbers(j, "design");
     return j.dump(1) + "\n";
 }
 
 LightDesign design_from_json(const std::string& text, const std::string& source) {
     json j;
-    detail::check_json_structure(text, source);
+    ilp::core::check_json_structure(text, source);
     try {
         j = json::parse(text);
     } catch (const json::parse_error& e) {
@@ -384,7 +384,7 @@ void write_design_json(const std::string& path, const LightDesign& design,
 }
 
 LightDesign read_design_json(const std::string& path) {
-    return design_from_json(detail::read_input_file(path, "design file", size_t(256) << 20), path);
+    return design_from_json(ilp::core::read_input_file(path, "design file", size_t(256) << 20), path);
 }
 
 }  // namespace ilp

@@ -6,7 +6,7 @@
 #include "ilp/render.hpp"
 
 namespace ilp {
-namespace output_detail {
+namespace render {
 
 struct CameraFrame {
     Vec3 forward, right, up;   // right = forward × up: x right, y up in the image
@@ -23,5 +23,5 @@ struct CameraFrame {
 // Returns false when none of the ray does.
 bool cut_interval(const Camera& c, Vec3 origin, Vec3 direction, float& t_near, float& t_far);
 
-}  // namespace output_detail
+}  // namespace render
 }  // namespace ilp

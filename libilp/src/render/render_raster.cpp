@@ -2,10 +2,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "output/raster.hpp"
+#include "render/raster.hpp"
 
 namespace ilp {
-namespace output_detail {
+namespace render {
 
 float srgb_encode(float x) {
     x = std::clamp(x, 0.0f, 1.0f);
@@ -67,5 +67,5 @@ void draw_ring(Image& img, float cx, float cy, float radius, float width, Colour
         }
 }
 
-}  // namespace output_detail
+}  // namespace render
 }  // namespace ilp

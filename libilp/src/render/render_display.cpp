@@ -8,12 +8,12 @@
 #include "ilp/error.hpp"
 #include "ilp/render.hpp"
 #include "ilp/scene.hpp"
-#include "output/legend.hpp"
-#include "output/raster.hpp"
+#include "render/legend.hpp"
+#include "render/raster.hpp"
 
 namespace ilp {
 
-using namespace output_detail;
+using namespace render;
 
 namespace {
 

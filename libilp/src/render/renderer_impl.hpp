@@ -21,7 +21,7 @@ struct ILP_NO_EXPORT Renderer::Impl {
     geometry::RayScene rays;
 };
 
-namespace output_detail {
+namespace render {
 
 // Irradiance of `lights` (flux per channel) at `points`: one set_sensors(), then estimate() in
 // blocks of lights × sensors so memory stays bounded and progress/cancel are polled. Lights that
@@ -34,5 +34,5 @@ std::vector<Rgb> irradiance_at(const std::vector<SensorPoint>& points, const std
 // an aim "down" is -up).
 std::vector<Light> ground_truth_lights(const Goal& goal, Vec3 up);
 
-}  // namespace output_detail
+}  // namespace render
 }  // namespace ilp

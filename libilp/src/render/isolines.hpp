@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace ilp::output_detail {
+namespace ilp::render {
 
 struct IsoSegment {
     double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
@@ -17,4 +17,4 @@ struct IsoSegment {
 std::vector<IsoSegment> isolines(const std::vector<double>& values, size_t nx, size_t ny, double level, double ox,
                                  double oy, double dx, double dy);
 
-}  // namespace ilp::output_detail
+}  // namespace ilp::render

@@ -1,9 +1,9 @@
 // Marching squares (isolines.hpp).
-#include "output/isolines.hpp"
+#include "render/isolines.hpp"
 
 #include <cmath>
 
-namespace ilp::output_detail {
+namespace ilp::render {
 
 std::vector<IsoSegment> isolines(const std::vector<double>& values, size_t nx, size_t ny, double level, double ox,
                                  double oy, double dx, double dy) {
@@ -53,4 +53,4 @@ std::vector<IsoSegment> isolines(const std::vector<double>& values, size_t nx, s
     return out;
 }
 
-}  // namespace ilp::output_detail
+}  // namespace ilp::render

@@ -4,13 +4,13 @@
 #include "ilp/admissible_space.hpp"
 #include "ilp/render.hpp"
 #include "ilp/sensor.hpp"
-#include "output/raster.hpp"
+#include "render/raster.hpp"
 
 namespace ilp {
 
 Image render_reachability(const Renderer& renderer, const SurfaceBuffer& surfaces, const LinearImage& goal,
                           const AdmissibleSpace& space) {
-    using namespace output_detail;
+    using namespace render;
     Image img(surfaces.width, surfaces.height);
     const float offset = renderer.surface_offset();
     size_t reachable = 0, unreachable = 0;

@@ -9,10 +9,10 @@
 #include "ilp/error.hpp"
 #include "ilp/render.hpp"
 #include "ilp/scene.hpp"
-#include "output/camera_frame.hpp"
+#include "render/camera_frame.hpp"
 
 namespace ilp {
-namespace output_detail {
+namespace render {
 
 namespace {
 constexpr float kPi = 3.14159265358979f;
@@ -59,7 +59,7 @@ bool cut_interval(const Camera& c, Vec3 origin, Vec3 direction, float& t_near, f
     return t_near < t_far;
 }
 
-}  // namespace output_detail
+}  // namespace render
 
 namespace {
 
@@ -207,7 +207,7 @@ Camera parse_camera(const std::string& text, const Scene& scene, int width, int 
 }
 
 ProjectedPoint project(const Camera& camera, Vec3 point) {
-    output_detail::CameraFrame f(camera);
+    ilp::render::CameraFrame f(camera);
     const Vec3 d = point - camera.position;
     ProjectedPoint p;
     p.depth = dot(d, f.forward);

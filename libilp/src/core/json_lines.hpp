@@ -6,9 +6,9 @@
 #include <string>
 
 namespace ilp {
-namespace goal_detail {
+namespace core {
 
 std::map<std::string, int> json_lines(const std::string& text);
 
-}  // namespace goal_detail
+}  // namespace core
 }  // namespace ilp

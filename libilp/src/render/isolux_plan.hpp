@@ -17,7 +17,7 @@ namespace ilp {
 class RadianceEstimator;
 class Scene;
 
-namespace output_detail {
+namespace render {
 
 struct IsoluxPlan {
     Image image;
@@ -41,5 +41,5 @@ IsoluxPlan isolux_plan(const Scene& scene, const Goal& goal, size_t region, cons
 // The file name of region `region`'s plan: isolux_<n>_<name, letters and digits only>.png.
 std::string isolux_file_name(const Goal& goal, size_t region);
 
-}  // namespace output_detail
+}  // namespace render
 }  // namespace ilp

@@ -1,9 +1,9 @@
-#include "goal/json_lines.hpp"
+#include "core/json_lines.hpp"
 
 #include <cctype>
 
 namespace ilp {
-namespace goal_detail {
+namespace core {
 
 namespace {
 
@@ -93,5 +93,5 @@ std::map<std::string, int> json_lines(const std::string& text) {
     return out;
 }
 
-}  // namespace goal_detail
+}  // namespace core
 }  // namespace ilp

@@ -4,10 +4,10 @@
 #include <string>
 
 #include "ilp/render.hpp"
-#include "output/raster.hpp"
+#include "render/raster.hpp"
 
 namespace ilp {
-namespace output_detail {
+namespace render {
 
 struct LegendSpec {
     std::string title;
@@ -27,5 +27,5 @@ float nice_ceil(float x);
 // "%g"-style with at most 4 significant digits, no exponent for everyday magnitudes.
 std::string format_number(double v, bool with_sign = false);
 
-}  // namespace output_detail
+}  // namespace render
 }  // namespace ilp

@@ -1,4 +1,4 @@
-#include "output/staged_folder.hpp"
+#include "core/staged_folder.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -17,7 +17,7 @@
 #include "ilp/error.hpp"
 #include "ilp/output.hpp"
 
-namespace ilp::detail {
+namespace ilp::core {
 
 namespace fs = std::filesystem;
 
@@ -176,4 +176,4 @@ void StagedFolder::commit(const std::string& run) {
     fs::remove_all(old, ec);
 }
 
-}  // namespace ilp::detail
+}  // namespace ilp::core

@@ -16,7 +16,7 @@ namespace {
 constexpr double kW = 760, kH = 460, kLeft = 78, kRight = 24, kTop = 46, kBottom = 64;
 
 std::string num(double v) {
-    return ::ilp::detail::printf_number("%.2f", v);
+    return ::ilp::core::printf_number("%.2f", v);
 }
 
 std::string label(double v) {

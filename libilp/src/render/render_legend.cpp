@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "output/legend.hpp"
+#include "render/legend.hpp"
 
 namespace ilp {
-namespace output_detail {
+namespace render {
 
 namespace {
 int font_scale(int width) { return width >= 560 ? 2 : 1; }
@@ -85,5 +85,5 @@ Image with_legend(const Image& picture, const LegendSpec& spec) {
     return img;
 }
 
-}  // namespace output_detail
+}  // namespace render
 }  // namespace ilp

@@ -3,10 +3,10 @@
 // bit 7 the descender row of g j p q y.
 #include <string>
 
-#include "output/raster.hpp"
+#include "render/raster.hpp"
 
 namespace ilp {
-namespace output_detail {
+namespace render {
 
 namespace {
 
@@ -75,5 +75,5 @@ void draw_label(Image& img, int x, int y, const std::string& text, Colour8 c, in
     draw_text(img, x, y, text, c, scale);
 }
 
-}  // namespace output_detail
+}  // namespace render
 }  // namespace ilp

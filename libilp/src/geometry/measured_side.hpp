@@ -15,7 +15,7 @@ namespace ilp {
 class Scene;
 namespace geometry { class RayScene; }
 
-namespace goal_detail {
+namespace geometry {
 
 // Rays per side of the open-space test. Deterministic directions (a Fibonacci lattice over the
 // hemisphere), so the answer never depends on a seed.
@@ -57,5 +57,5 @@ private:
     SideCache* side_ = &own_;
 };
 
-}  // namespace goal_detail
+}  // namespace geometry
 }  // namespace ilp

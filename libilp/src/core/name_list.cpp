@@ -1,10 +1,10 @@
-#include "goal/name_list.hpp"
+#include "core/name_list.hpp"
 
 #include <algorithm>
 #include <numeric>
 
 namespace ilp {
-namespace goal_detail {
+namespace core {
 
 size_t edit_distance(const std::string& a, const std::string& b) {
     std::vector<size_t> row(b.size() + 1);
@@ -36,5 +36,5 @@ std::string name_list(const std::vector<std::string>& names, const std::string& 
     return s;
 }
 
-}  // namespace goal_detail
+}  // namespace core
 }  // namespace ilp

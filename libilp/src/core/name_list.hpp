@@ -5,7 +5,7 @@
 #include <vector>
 
 namespace ilp {
-namespace goal_detail {
+namespace core {
 
 size_t edit_distance(const std::string& a, const std::string& b);
 
@@ -13,5 +13,5 @@ size_t edit_distance(const std::string& a, const std::string& b);
 std::string name_list(const std::vector<std::string>& names, const std::string& asked,
                       size_t max_shown = 25);
 
-}  // namespace goal_detail
+}  // namespace core
 }  // namespace ilp
