@@ -15,6 +15,7 @@
 
 #include "bench_inputs.hpp"  // bench/: the inputs bench_opencl measures
 #include "ilp/error.hpp"
+#include "support/temp_dir.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/scene.hpp"
 
@@ -27,14 +28,7 @@ using ilp::bench::sample_inputs;
 
 constexpr float kInvFourPi = 0.0795774715459476679f;
 
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const ilp::Error& e) {
-        return e.what();
-    }
-    return "";
-}
+using ilp::test::error_of;
 
 const ilp::PluginRegistry& registry() {
     static ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);

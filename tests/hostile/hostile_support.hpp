@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "ilp/error.hpp"
+#include "support/temp_dir.hpp"
 #include "ilp/goal.hpp"
 
 namespace ilp::hostile {
@@ -23,21 +24,8 @@ namespace ilp::hostile {
 namespace fs = std::filesystem;
 
 // A fresh folder per use (tests may run in parallel processes), removed afterwards.
-struct TempDir {
-    std::string path;
-    TempDir() {
-        std::string tmpl = (fs::temp_directory_path() / "ilp_hostile.XXXXXX").string();
-        std::vector<char> buf(tmpl.begin(), tmpl.end());
-        buf.push_back('\0');
-        REQUIRE(mkdtemp(buf.data()) != nullptr);
-        path = buf.data();
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
+struct TempDir : ilp::test::TempDir {
+    TempDir() : ilp::test::TempDir("ilp_hostile") {}
 
     std::string write(const std::string& name, const std::string& contents) const {
         std::string p = path + "/" + name;

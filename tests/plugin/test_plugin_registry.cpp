@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "ilp/error.hpp"
+#include "support/temp_dir.hpp"
 #include "ilp/estimator.hpp"
 #include "ilp/plugin_abi.h"
 #include "ilp/scene.hpp"
@@ -21,34 +22,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-    std::string path;
-    TempDir() {
-        std::string tmpl = (fs::temp_directory_path() / "ilp_plugin_test.XXXXXX").string();
-        std::vector<char> buf(tmpl.begin(), tmpl.end());
-        buf.push_back('\0');
-        REQUIRE(mkdtemp(buf.data()) != nullptr);
-        path = buf.data();
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
+struct TempDir : ilp::test::TempDir {
+    TempDir() : ilp::test::TempDir("ilp_plugin_test") {}
 };
+using ilp::test::error_of;
 
 const ilp::PluginRecord* find_record(const ilp::PluginRegistry& reg, const std::string& file_name) {
     for (const auto& r : reg.records())
         if (fs::path(r.path).filename() == file_name) return &r;
     return nullptr;
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const ilp::Error& e) {
-        return e.what();
-    }
-    return "";
 }
 
 ilp::Scene floor_scene() {

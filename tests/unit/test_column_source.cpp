@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "doctest/doctest.h"
+#include <doctest/doctest.h>
 #include "ilp/column_source.hpp"
 #include "ilp/error.hpp"
 
