@@ -234,7 +234,10 @@ CandidateSet CandidateSet::from_positions(std::vector<Vec3> positions, Bounds do
     return c;
 }
 
-CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, const CandidateOptions& o) {
+namespace {
+
+// The options build() refuses, naming the field.
+void check_build_options(const Scene& scene, const CandidateOptions& o) {
     auto bad = [&](const std::string& m) { throw Error(scene.source(), 0, "candidates: " + m); };
     if (!(o.min_distance_geometry >= 0) || !std::isfinite(o.min_distance_geometry)) bad("min_distance_geometry must be >= 0");
     if (!(o.min_distance_goal >= 0) || !std::isfinite(o.min_distance_goal)) bad("min_distance_goal must be >= 0");
@@ -243,6 +246,111 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
     if (o.cell_size == 0 && o.target_count == 0) bad("target_count must be > 0 when cell_size is 0");
     if (!(o.mounting_offset > 0) && o.mounting) bad("mounting_offset must be > 0");
 
+    if (o.box) {
+        // Embree's rays are valid within about +-1.8e18; the same bound the scene loader uses.
+        constexpr float kMaxCoordinate = 1e18f;
+        for (int a = 0; a < 3; ++a)
+            if (!std::isfinite(o.box->lo[a]) || !std::isfinite(o.box->hi[a]) || std::fabs(o.box->lo[a]) > kMaxCoordinate ||
+                std::fabs(o.box->hi[a]) > kMaxCoordinate)
+                bad("the candidate box reaches beyond +-1e18 scene units (or is not finite); give a box inside the scene");
+    }
+}
+
+// The candidate points of one build, before and through the filters.
+struct BuildPoints {
+    std::vector<Vec3> pts;
+    std::vector<size_t> cell_of;  // grid cell of each point (grid mode)
+};
+
+// Grid mode: one point at the centre of every cell of the domain.
+void grid_points(const Scene& scene, const SensorSet& sensors, const CandidateOptions& o, const CellGrid& grid,
+                 const int64_t n[3], const Bounds& domain, BuildPoints& b, std::vector<FilterReport>& report) {
+    std::vector<Vec3>& pts = b.pts;
+    std::vector<size_t>& cell_of = b.cell_of;
+    pts.reserve(grid.size());
+    for (int64_t k = 0; k < n[2]; ++k)
+        for (int64_t j = 0; j < n[1]; ++j)
+            for (int64_t i = 0; i < n[0]; ++i) {
+                Vec3 c = grid.centre(i, j, k);
+                // Grid rounding may push an outermost centre a hair outside a thin domain.
+                pts.push_back(min(max(c, domain.lo), domain.hi));
+                cell_of.push_back(grid.index(i, j, k));
+            }
+    report.push_back({"grid", pts.size()});
+    if (pts.empty()) nothing_left(scene, "grid", o, 0, sensors);
+}
+
+// Mount mode: points spread over the mount's surfaces at the offset, the grid re-laid over the
+// loosened domain for admissible(), and the clearance of every other surface. (A template: the
+// constraint is CandidateSet's private type, named by build().)
+template <class Constraint>
+void mount_points(const Scene& scene, const SensorSet& sensors, const CandidateOptions& o, Constraint* constraint,
+                  const std::shared_ptr<const geometry::RayScene>& rays, const Bounds& domain, float cell, int64_t n[3],
+                  BuildPoints& b, Bounds& out_domain, std::vector<FilterReport>& report) {
+    auto bad = [&](const std::string& m) { throw Error(scene.source(), 0, "candidates: " + m); };
+    std::vector<Vec3>& pts = b.pts;
+    CellGrid& grid = constraint->cells;
+    std::vector<uint32_t> tris;
+    try {
+        tris = o.mounting->select(scene, "mounting");
+    } catch (const Error& e) {
+        bad(e.what());
+    }
+    geometry::AreaTable table = geometry::area_table(scene, tris);
+    if (table.triangles.empty()) bad("the mounting selector selects no triangles");
+    double count_d = std::max(1.0, std::round(table.total() / (double(cell) * cell)));
+    if (!(count_d <= double(kMaxCells)))
+        bad("the mounting surfaces would hold " + fmt(count_d) + " candidates; use a larger cell_size");
+    size_t count = size_t(count_d);
+    random::Random rng(random::stream_seed(0x6D6F756E74ull, 0));  // "mount": fixed, reproducible
+    auto samples = geometry::sample_area(scene, table, count, rng);
+    ilp::geometry::SideResolver sides(scene, *o.mounting);
+    sides.prepare(table.triangles, [&]() -> const geometry::RayScene& { return *rays; });
+    for (uint32_t t : table.triangles) constraint->mounting_normals[t] = sides.normal(t);
+    Bounds loose = domain;
+    loose.lo = loose.lo - Vec3(1, 1, 1) * o.mounting_offset;
+    loose.hi = loose.hi + Vec3(1, 1, 1) * o.mounting_offset;
+    for (const auto& s : samples) {
+        Vec3 p = s.position + sides.normal(s.triangle) * o.mounting_offset;
+        if (loose.contains(p)) pts.push_back(p);
+    }
+    out_domain = loose;
+    constraint->domain = loose;
+    double md[3];
+    for (int a = 0; a < 3; ++a) md[a] = std::ceil(double(loose.extent()[a]) / cell) + 1;
+    if (!(md[0] * md[1] * md[2] <= double(kMaxCells)))
+        bad("the mounting domain needs too many cells of size " + fmt(cell) + "; use a larger cell_size");
+    for (int a = 0; a < 3; ++a) {
+        n[a] = int64_t(md[a]);
+        grid.n[a] = n[a];
+        grid.origin[a] = loose.lo[a] - 0.5f * cell;
+    }
+    constraint->free_distance = o.min_distance_geometry;
+    {
+        // The mount itself is at the offset by construction; every other surface (walls, a
+        // beam, furniture) must be min_distance_geometry away.
+        std::vector<char> on_mount(scene.triangle_count(), 0);
+        for (uint32_t t : table.triangles) on_mount[t] = 1;
+        std::vector<uint32_t> others;
+        for (uint32_t t = 0; t < scene.triangle_count(); ++t)
+            if (!on_mount[t]) others.push_back(t);
+        constraint->clearance = others.empty() ? nullptr : std::make_shared<geometry::RayScene>(scene, others);
+    }
+    constraint->near_geometry = 0;
+    constraint->mounting = std::make_shared<geometry::RayScene>(scene, table.triangles);
+    constraint->mounting_offset = o.mounting_offset;
+    // "On its mount" within 2 % of the offset and never more than 1 mm (scene units taken as
+    // metres); the moves place lights at the offset exactly, so this only absorbs rounding.
+    constraint->mounting_tolerance = std::min(0.02f * o.mounting_offset, 1e-3f);
+    report.push_back({"mounting", pts.size()});
+    if (pts.empty()) nothing_left(scene, "mounting", o, count, sensors);
+}
+
+}  // namespace
+
+CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, const CandidateOptions& o) {
+    check_build_options(scene, o);
+    auto bad = [&](const std::string& m) { throw Error(scene.source(), 0, "candidates: " + m); };
     CandidateSet out;
     auto constraint = std::make_shared<Constraint>();
     std::shared_ptr<const geometry::RayScene> rays;
@@ -255,14 +363,6 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
     constraint->rays = rays;
     constraint->clearance = rays;
 
-    if (o.box) {
-        // Embree's rays are valid within about +-1.8e18; the same bound the scene loader uses.
-        constexpr float kMaxCoordinate = 1e18f;
-        for (int a = 0; a < 3; ++a)
-            if (!std::isfinite(o.box->lo[a]) || !std::isfinite(o.box->hi[a]) || std::fabs(o.box->lo[a]) > kMaxCoordinate ||
-                std::fabs(o.box->hi[a]) > kMaxCoordinate)
-                bad("the candidate box reaches beyond +-1e18 scene units (or is not finite); give a box inside the scene");
-    }
     Bounds domain = o.box ? *o.box : scene.bounds();
     if (!o.box && !o.mounting) {
         domain.lo = domain.lo + Vec3(1, 1, 1) * o.min_distance_geometry;
@@ -298,77 +398,11 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
     constraint->free_distance = o.min_distance_geometry;
     constraint->near_geometry = o.near_geometry;
 
-    std::vector<Vec3> pts;
-    std::vector<size_t> cell_of;  // grid cell of each point (grid mode)
-
-    if (!o.mounting) {
-        pts.reserve(grid.size());
-        for (int64_t k = 0; k < n[2]; ++k)
-            for (int64_t j = 0; j < n[1]; ++j)
-                for (int64_t i = 0; i < n[0]; ++i) {
-                    Vec3 c = grid.centre(i, j, k);
-                    // Grid rounding may push an outermost centre a hair outside a thin domain.
-                    pts.push_back(min(max(c, domain.lo), domain.hi));
-                    cell_of.push_back(grid.index(i, j, k));
-                }
-        out.report_.push_back({"grid", pts.size()});
-        if (pts.empty()) nothing_left(scene, "grid", o, 0, sensors);
-    } else {
-        std::vector<uint32_t> tris;
-        try {
-            tris = o.mounting->select(scene, "mounting");
-        } catch (const Error& e) {
-            bad(e.what());
-        }
-        geometry::AreaTable table = geometry::area_table(scene, tris);
-        if (table.triangles.empty()) bad("the mounting selector selects no triangles");
-        double count_d = std::max(1.0, std::round(table.total() / (double(cell) * cell)));
-        if (!(count_d <= double(kMaxCells)))
-            bad("the mounting surfaces would hold " + fmt(count_d) + " candidates; use a larger cell_size");
-        size_t count = size_t(count_d);
-        random::Random rng(random::stream_seed(0x6D6F756E74ull, 0));  // "mount": fixed, reproducible
-        auto samples = geometry::sample_area(scene, table, count, rng);
-        ilp::geometry::SideResolver sides(scene, *o.mounting);
-        sides.prepare(table.triangles, [&]() -> const geometry::RayScene& { return *rays; });
-        for (uint32_t t : table.triangles) constraint->mounting_normals[t] = sides.normal(t);
-        Bounds loose = domain;
-        loose.lo = loose.lo - Vec3(1, 1, 1) * o.mounting_offset;
-        loose.hi = loose.hi + Vec3(1, 1, 1) * o.mounting_offset;
-        for (const auto& s : samples) {
-            Vec3 p = s.position + sides.normal(s.triangle) * o.mounting_offset;
-            if (loose.contains(p)) pts.push_back(p);
-        }
-        out.domain_ = loose;
-        constraint->domain = loose;
-        double md[3];
-        for (int a = 0; a < 3; ++a) md[a] = std::ceil(double(loose.extent()[a]) / cell) + 1;
-        if (!(md[0] * md[1] * md[2] <= double(kMaxCells)))
-            bad("the mounting domain needs too many cells of size " + fmt(cell) + "; use a larger cell_size");
-        for (int a = 0; a < 3; ++a) {
-            n[a] = int64_t(md[a]);
-            grid.n[a] = n[a];
-            grid.origin[a] = loose.lo[a] - 0.5f * cell;
-        }
-        constraint->free_distance = o.min_distance_geometry;
-        {
-            // The mount itself is at the offset by construction; every other surface (walls, a
-            // beam, furniture) must be min_distance_geometry away.
-            std::vector<char> on_mount(scene.triangle_count(), 0);
-            for (uint32_t t : table.triangles) on_mount[t] = 1;
-            std::vector<uint32_t> others;
-            for (uint32_t t = 0; t < scene.triangle_count(); ++t)
-                if (!on_mount[t]) others.push_back(t);
-            constraint->clearance = others.empty() ? nullptr : std::make_shared<geometry::RayScene>(scene, others);
-        }
-        constraint->near_geometry = 0;
-        constraint->mounting = std::make_shared<geometry::RayScene>(scene, table.triangles);
-        constraint->mounting_offset = o.mounting_offset;
-        // "On its mount" within 2 % of the offset and never more than 1 mm (scene units taken as
-        // metres); the moves place lights at the offset exactly, so this only absorbs rounding.
-        constraint->mounting_tolerance = std::min(0.02f * o.mounting_offset, 1e-3f);
-        out.report_.push_back({"mounting", pts.size()});
-        if (pts.empty()) nothing_left(scene, "mounting", o, count, sensors);
-    }
+    BuildPoints points;
+    std::vector<Vec3>& pts = points.pts;
+    std::vector<size_t>& cell_of = points.cell_of;
+    if (!o.mounting) grid_points(scene, sensors, o, grid, n, domain, points, out.report_);
+    else mount_points(scene, sensors, o, constraint.get(), rays, domain, cell, n, points, out.domain_, out.report_);
 
     // keep[i]: 1 while point i survives; flags are per point so threads never share a byte.
     std::vector<uint8_t> keep(pts.size(), 1);
