@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
         }
         std::vector<Evaluation> refs;
         for (const Design& d : designs) {
-            auto ref = reg.create("pathtrace", {{"samples", rs}, {"share", "1"}, {"low_discrepancy", "0"}, {"seed", "1000"}});
+            auto ref = reg.create("pathtrace", {{"samples", rs}, {"share", "1"}, {"low_discrepancy", "0"}, {"adaptive", "0"}, {"seed", "1000"}});
             ref->set_scene(scene);
             refs.push_back(evaluate(*ref, sensors, d));
             std::vector<double> rel;

@@ -229,12 +229,21 @@ void sum_paths(const TileInput& tile, size_t i, size_t samples, int count, const
     x.assign(row, 0.0f);
     const ShareWeights& w = *tile.weights;
     const int width = 3 * count;
+    // The columns come in increasing order, member after member (m * N + p), so the member's
+    // first column is tracked instead of dividing. A full block of 8 lights (the matrix's case)
+    // takes a fixed-width loop the compiler unrolls and vectorises.
+    size_t member_first = 0;
     for (uint32_t k = w.begin[i]; k < w.begin[i + 1]; ++k) {
         const uint32_t col = w.path[k];
+        while (col >= member_first + n) member_first += n;
         const float wp = w.weight[k];
         const float* v = values + size_t(col) * kLanes * 3;
-        float* out = x.data() + size_t(col % n) * kLanes * 3;
-        for (int e = 0; e < width; ++e) out[e] += wp * v[e];
+        float* out = x.data() + (size_t(col) - member_first) * kLanes * 3;
+        if (count == kLanes) {
+            for (int e = 0; e < 3 * kLanes; ++e) out[e] += wp * v[e];
+        } else {
+            for (int e = 0; e < width; ++e) out[e] += wp * v[e];
+        }
     }
     for (size_t p = 0; p < n; ++p)
         for (int j = 0; j < count; ++j) {

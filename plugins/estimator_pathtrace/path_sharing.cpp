@@ -19,9 +19,9 @@ SensorTiles group_sensors(const ilp_sensor_desc* sensors, size_t count, uint32_t
 }
 
 uint64_t share_weights(const EmbreeScene& scene, const ilp_sensor_desc* sensors, const uint32_t* members,
-                       size_t member_count, const std::vector<PathVertex>* const* vertices, uint32_t samples,
-                       ShareWeights& out) {
-    const size_t g = member_count, n = samples;
+                       size_t member_count, const std::vector<PathVertex>* const* vertices, const uint32_t* paths,
+                       uint32_t slots, ShareWeights& out) {
+    const size_t g = member_count, n = slots;
     std::vector<float> weights(g * g * n, 0.0f);  // [i][m * N + p]
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
@@ -52,16 +52,17 @@ uint64_t share_weights(const EmbreeScene& scene, const ilp_sensor_desc* sensors,
                         continue;
                 }
                 geometry[i] = double(cos_s) * double(cos_y) / double(r2);
-                total += geometry[i];
+                total += double(paths[i]) * geometry[i];
             }
             const size_t column = m * n + y.path;
             if (!(total > 0.0)) {
                 // Only where rounding put y exactly edge-on to its own sensor: that sensor keeps
-                // its path, as the unshared estimator does.
-                weights[m * g * n + column] = 1.0f;
+                // its path, as the unshared estimator does (P / n_m: the estimate divides by P).
+                weights[m * g * n + column] = static_cast<float>(double(n) / double(paths[m]));
                 continue;
             }
-            for (size_t i = 0; i < g; ++i) weights[i * g * n + column] = static_cast<float>(geometry[i] / total);
+            for (size_t i = 0; i < g; ++i)
+                weights[i * g * n + column] = static_cast<float>(double(n) * geometry[i] / total);
         }
     }
     out.begin.assign(1, 0);

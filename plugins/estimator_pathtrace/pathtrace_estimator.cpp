@@ -17,6 +17,11 @@
 //                   (path_sharing.hpp). Unbiased; costs one visibility ray per member and path,
 //                   once per sensor set. Fewer members where G x samples would pass 8192; 1 with
 //                   light_paths or bounces=0. share=1 low_discrepancy=0 is the plain estimator.
+//   adaptive=A      extra gather paths, in percent of samples x sensors, for the sensors whose
+//                   estimate is noisiest relative to its value (default 25; 0 = off, every sensor
+//                   traces `samples`): decided once per sensor set from an independent pilot
+//                   against proxy lights (path_allocation.hpp), at most 8x samples per sensor.
+//                   Unbiased; off with light_paths or bounces=0, like share.
 //   threads=T       worker threads, 0 = all hardware threads (default 0); never changes results
 //   max_cache_mb=M  bound on the cached path vertices (default 1024); above it the same paths
 //                   are re-traced for every block instead (identical results, slower)
@@ -51,6 +56,7 @@
 #include "ilp/plugin.hpp"
 #include "ilp/plugin_thread_pool.hpp"
 #include "light_connection.hpp"
+#include "path_allocation.hpp"
 #include "spatial_order.hpp"
 #include "path_sharing.hpp"
 
@@ -80,6 +86,8 @@ public:
         light_paths_ = static_cast<uint32_t>(options.get_int("light_paths", 0, 0, 1 << 20));
         settings_.low_discrepancy = options.get_int("low_discrepancy", 1, 0, 1) != 0;
         share_ = static_cast<uint32_t>(options.get_int("share", kDefaultShare, 1, 64));
+        allocation_.extra = double(options.get_int("adaptive", kDefaultAdaptive, 0, 1000)) / 100.0;
+        allocation_.max_factor = static_cast<uint32_t>(options.get_int("adaptive_max", 8, 1, 64));
         double radius = options.get_double("light_radius", 0.0, 0.0, 1e18);
         min_distance2_ = static_cast<float>(radius * radius);
         stats_ = stats_enabled();
@@ -90,7 +98,7 @@ public:
         return "Embree " RTC_VERSION_STRING " (rtcIntersect1 gather paths, rtcOccluded8 connections); "
                "options: bounces=0..8 (2), samples=1..65536 (64), seed (1), threads (0 = all), "
                "max_cache_mb (1024), light_radius (0 = unbiased), light_paths (0 = off), "
-               "low_discrepancy=0|1 (1), share=1..64 (64)";
+               "low_discrepancy=0|1 (1), share=1..64 (64), adaptive=0..1000 % extra paths (25)";
     }
 
     void set_scene(const ilp_scene_desc& desc) override {
@@ -141,6 +149,8 @@ public:
         pool_->run(tiles.size(), [&](size_t k, unsigned worker) {
             const size_t t = tiles[k], g = tiles_.size(t);
             const uint32_t* members = tiles_.of(t);
+            std::vector<uint32_t> counts(g);
+            for (size_t i = 0; i < g; ++i) counts[i] = paths_[members[i]];
             std::vector<const std::vector<PathVertex>*> vertices(g);
             const ShareWeights* weights = nullptr;
             if (cached_) {
@@ -151,12 +161,13 @@ public:
                 traced.resize(g);
                 for (size_t i = 0; i < g; ++i) {
                     traced[i].clear();
-                    trace_gather_paths(*scene_, sensors_[members[i]], members[i], settings_, traced[i]);
+                    trace_gather_paths(*scene_, sensors_[members[i]], members[i], sensor_settings(members[i]),
+                                       traced[i]);
                     vertices[i] = &traced[i];
                 }
                 if (g > 1) {
                     rays[worker] += share_weights(*scene_, sensors_.data(), members, g, vertices.data(),
-                                                  settings_.samples, weight_scratch[worker]);
+                                                  counts.data(), slots_[t], weight_scratch[worker]);
                     weights = &weight_scratch[worker];
                 }
             }
@@ -166,7 +177,7 @@ public:
             task.order = order.data();
             task.emission = emission;
             task.profiles = &profiles_;
-            task.samples = settings_.samples;
+            task.samples = slots_[t];  // the tile's path indices: its members' most paths
             task.min_distance2 = min_distance2_;
             task.light_paths = light_samples.empty() ? 0 : light_paths_;
             task.light_samples = light_samples.empty() ? nullptr : light_samples.data();
@@ -202,6 +213,7 @@ private:
         cache_.clear();
         weights_.clear();
         cached_ = false;
+        allocate();
         if (settings_.bounces == 0) {
             cache_.resize(sensors_.size());
             weights_.resize(tiles_.tile_count());
@@ -213,7 +225,7 @@ private:
         std::atomic<bool> overflow{false};
         pool_->run(sensors_.size(), [&](size_t s, unsigned) {
             if (overflow.load(std::memory_order_relaxed)) return;
-            trace_gather_paths(*scene_, sensors_[s], s, settings_, cache[s]);
+            trace_gather_paths(*scene_, sensors_[s], s, sensor_settings(s), cache[s]);
             cache[s].shrink_to_fit();
             size_t b = cache[s].size() * sizeof(PathVertex) + sizeof(cache[s]);
             if (bytes.fetch_add(b) + b > max_cache_bytes_) overflow = true;
@@ -225,9 +237,13 @@ private:
                 const size_t g = tiles_.size(t);
                 if (g < 2 || overflow.load(std::memory_order_relaxed)) return;
                 std::vector<const std::vector<PathVertex>*> vertices(g);
-                for (size_t i = 0; i < g; ++i) vertices[i] = &cache[tiles_.of(t)[i]];
+                std::vector<uint32_t> counts(g);
+                for (size_t i = 0; i < g; ++i) {
+                    vertices[i] = &cache[tiles_.of(t)[i]];
+                    counts[i] = paths_[tiles_.of(t)[i]];
+                }
                 weight_rays += share_weights(*scene_, sensors_.data(), tiles_.of(t), g, vertices.data(),
-                                             settings_.samples, weights[t]);
+                                             counts.data(), slots_[t], weights[t]);
                 size_t b = weights[t].bytes();
                 if (bytes.fetch_add(b) + b > max_cache_bytes_) overflow = true;
             });
@@ -243,11 +259,47 @@ private:
                          "pathtrace: set_sensors sensors=%zu samples=%u bounces=%u vertices=%zu "
                          "(%.2f per path) tiles=%zu (share %u) share_rays=%llu cache=%s\n",
                          sensors_.size(), settings_.samples, settings_.bounces, vertex_count,
-                         sensors_.empty() ? 0.0
-                                          : double(vertex_count) / double(sensors_.size()) /
-                                                settings_.samples,
+                         sensors_.empty() ? 0.0 : double(vertex_count) / double(total_paths()),
                          tiles_.tile_count(), tile_size(), static_cast<unsigned long long>(weight_rays.load()),
                          cached_ ? "yes" : "no (over max_cache_mb, re-tracing per block)");
+    }
+
+    // Paths per sensor (path_allocation.hpp) and per tile the most of its members'.
+    void allocate() {
+        AllocationSettings a = allocation_;
+        if (light_paths_ > 0) a.extra = 0;
+        const PathAllocation alloc = allocate_paths(*scene_, sensors_.data(), sensors_.size(), settings_, a, *pool_);
+        paths_ = alloc.paths;
+        slots_.assign(tiles_.tile_count(), settings_.samples);
+        for (size_t t = 0; t < tiles_.tile_count(); ++t)
+            for (size_t i = 0; i < tiles_.size(t); ++i) slots_[t] = std::max(slots_[t], paths_[tiles_.of(t)[i]]);
+        if (stats_) {
+            const uint64_t total = total_paths();
+            uint64_t above = 0, most = 0;
+            for (uint32_t n : paths_) {
+                above += n > settings_.samples;
+                most = std::max<uint64_t>(most, n);
+            }
+            std::fprintf(stderr,
+                         "pathtrace: allocation extra=%.2f paths=%llu (%.3f x samples) sensors_above=%llu most=%llu "
+                         "pilot_rays=%llu\n",
+                         a.extra, static_cast<unsigned long long>(total),
+                         paths_.empty() ? 0.0 : double(total) / double(paths_.size()) / settings_.samples,
+                         static_cast<unsigned long long>(above), static_cast<unsigned long long>(most),
+                         static_cast<unsigned long long>(alloc.rays));
+        }
+    }
+
+    uint64_t total_paths() const {
+        uint64_t total = 0;
+        for (uint32_t n : paths_) total += n;
+        return total;
+    }
+
+    GatherSettings sensor_settings(size_t s) const {
+        GatherSettings g = settings_;
+        g.samples = paths_[s];
+        return g;
     }
 
     // Sensors per path-sharing tile: `share`, but 1 where sharing does not apply (no bounces, or
@@ -259,6 +311,7 @@ private:
     }
 
     static constexpr uint32_t kDefaultShare = 64;
+    static constexpr long long kDefaultAdaptive = 25;
     static constexpr uint32_t kMaxSharedPaths = 8192;
 
     GatherSettings settings_;
@@ -275,6 +328,9 @@ private:
     SensorTiles tiles_;
     uint32_t share_ = 1;
     std::vector<ShareWeights> weights_;  // per tile, share_weights() (empty for one member)
+    AllocationSettings allocation_;
+    std::vector<uint32_t> paths_;        // gather paths per sensor (path_allocation.hpp)
+    std::vector<uint32_t> slots_;        // per tile, its members' most paths
     bool cached_ = false;
 };
 

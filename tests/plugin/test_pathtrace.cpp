@@ -592,3 +592,87 @@ TEST_CASE("pathtrace: light_radius bounds the near-light spike and only the indi
             << worst_u << " unbiased, " << worst_c << " with light_radius=0.25");
     CHECK(worst_c < worst_u);
 }
+
+TEST_CASE("pathtrace: adaptive gives the room lit only through a door more paths: lower error there at the same total, unbiased") {
+    // Room A's floor (80 sensors, the light's room) and room B's hidden floor (24 sensors, light
+    // only through the door): the entries of B are all indirect, their relative error the
+    // largest. The allocation (path_allocation.hpp) sees no light, only its proxy lights, most of
+    // which room B's sensors see through the door only.
+    ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
+    const ilp::Scene scene = two_rooms();
+    std::vector<ilp::SensorPoint> sensors;
+    for (int i = 0; i < 10; ++i)
+        for (int j = 0; j < 8; ++j) sensors.push_back({{0.2f + 0.4f * i, 1e-3f, 0.2f + 0.37f * j}, {0, 1, 0}});
+    const size_t hidden_begin = sensors.size();
+    for (const auto& s : hidden_sensors()) sensors.push_back(s);
+    const size_t ns = sensors.size();
+    const std::vector<Vec3> lights = {{3.0f, 1.5f, 1.3f}};
+
+    auto reference = make(reg, "pathtrace",
+                          {{"samples", "16384"}, {"seed", "999"}, {"share", "1"}, {"low_discrepancy", "0"}, {"adaptive", "0"}},
+                          scene, sensors);
+    const Result ref = run(*reference, lights, ns);
+    for (size_t i = 0; i < ref.value.size(); ++i) REQUIRE(ref.value[i] > 0.0f);
+
+    struct Errors {
+        double hidden_rms = 0, lit_rms = 0, worst = 0, signed_mean = 0, signed_se = 0;
+    };
+    // Over 8 seeds: relative RMS error of room B's and room A's entries, the mean over seeds of
+    // the worst sensor's, and the signed mean over room B with its standard error.
+    auto measure = [&](const ilp::EstimatorOptions& options) {
+        Errors e;
+        double h2 = 0, l2 = 0, sum = 0, sum2 = 0;
+        size_t hn = 0, ln = 0;
+        const int seeds = 8;
+        for (int seed = 1; seed <= seeds; ++seed) {
+            ilp::EstimatorOptions o = options;
+            o.push_back({"seed", std::to_string(seed)});
+            auto est = make(reg, "pathtrace", o, scene, sensors);
+            const Result r = run(*est, lights, ns);
+            double worst = 0, seed_sum = 0;
+            for (size_t s = 0; s < ns; ++s) {
+                double v = 0, w = 0;
+                for (int c = 0; c < 3; ++c) v += r.value[3 * s + c], w += ref.value[3 * s + c];
+                const double rel = (v - w) / w;
+                worst = std::max(worst, std::fabs(rel));
+                if (s >= hidden_begin) {
+                    h2 += rel * rel, ++hn;
+                    seed_sum += rel;
+                } else {
+                    l2 += rel * rel, ++ln;
+                }
+            }
+            e.worst += worst / seeds;
+            seed_sum /= double(ns - hidden_begin);
+            sum += seed_sum;
+            sum2 += seed_sum * seed_sum;
+        }
+        e.hidden_rms = std::sqrt(h2 / double(hn));
+        e.lit_rms = std::sqrt(l2 / double(ln));
+        e.signed_mean = sum / seeds;
+        e.signed_se = std::sqrt(std::max(0.0, sum2 / seeds - e.signed_mean * e.signed_mean) / (seeds - 1));
+        return e;
+    };
+    // The same total: 32 paths per sensor plus 100 % extra, against 64 each.
+    const Errors uniform = measure({{"samples", "64"}, {"adaptive", "0"}});
+    const Errors adaptive = measure({{"samples", "32"}, {"adaptive", "100"}});
+    MESSAGE("relative RMS error, room B (through the door): uniform 64 " << uniform.hidden_rms << ", adaptive 32+100 % "
+            << adaptive.hidden_rms << "; room A: " << uniform.lit_rms << ", " << adaptive.lit_rms
+            << "; worst sensor (mean over seeds): " << uniform.worst << ", " << adaptive.worst
+            << "; room B signed mean " << uniform.signed_mean << " +- " << uniform.signed_se << ", "
+            << adaptive.signed_mean << " +- " << adaptive.signed_se);
+    CHECK(adaptive.hidden_rms < 0.8 * uniform.hidden_rms);
+    CHECK(adaptive.worst < uniform.worst);
+    // Room A gave up paths for it: its error may grow, within the direct term's shelter.
+    CHECK(adaptive.lit_rms < 2.0 * uniform.lit_rms);
+    // Unbiased: room B's signed mean within 3 standard errors (over seeds) of 0, and small.
+    CHECK(std::fabs(adaptive.signed_mean) <= 3.0 * adaptive.signed_se + 2e-3);
+    CHECK(std::fabs(adaptive.signed_mean) < 0.02);
+    // adaptive=0 is the fixed-count estimator; and an allocation is a function of the seed.
+    auto a = make(reg, "pathtrace", {{"samples", "32"}, {"adaptive", "100"}, {"seed", "5"}, {"threads", "1"}}, scene, sensors);
+    auto b = make(reg, "pathtrace", {{"samples", "32"}, {"adaptive", "100"}, {"seed", "5"}, {"threads", "3"}, {"max_cache_mb", "0"}},
+                  scene, sensors);
+    const Result ra = run(*a, lights, ns), rb = run(*b, lights, ns);
+    CHECK(ra.value == rb.value);
+    CHECK(ra.error == rb.error);
+}
