@@ -171,14 +171,18 @@ int main(int argc, char** argv) {
                     sensors.size(), rs.c_str());
 
         const std::vector<Setting> settings = {
-            {"old: samples=64, plain", {{"samples", "64"}, {"share", "1"}, {"low_discrepancy", "0"}}, true},
-            {"old: samples=128, plain", {{"samples", "128"}, {"share", "1"}, {"low_discrepancy", "0"}}, matrix_all},
-            {"sobol only, 64", {{"samples", "64"}, {"share", "1"}}, matrix_all},
-            {"share=64 only, 64", {{"samples", "64"}, {"low_discrepancy", "0"}}, matrix_all},
-            {"share=16, 64", {{"samples", "64"}, {"share", "16"}}, matrix_all},
-            {"share=32, 64", {{"samples", "64"}, {"share", "32"}}, matrix_all},
-            {"new default (64, sobol, share=64)", {}, true},
-            {"share=32, 128", {{"samples", "128"}, {"share", "32"}}, matrix_all},
+            {"old: samples=64, plain", {{"samples", "64"}, {"share", "1"}, {"low_discrepancy", "0"}, {"adaptive", "0"}}, true},
+            {"old: samples=128, plain", {{"samples", "128"}, {"share", "1"}, {"low_discrepancy", "0"}, {"adaptive", "0"}}, matrix_all},
+            {"sobol only, 64", {{"samples", "64"}, {"share", "1"}, {"adaptive", "0"}}, matrix_all},
+            {"share=64 only, 64", {{"samples", "64"}, {"low_discrepancy", "0"}, {"adaptive", "0"}}, matrix_all},
+            {"share=16, 64", {{"samples", "64"}, {"share", "16"}, {"adaptive", "0"}}, matrix_all},
+            {"share=32, 64", {{"samples", "64"}, {"share", "32"}, {"adaptive", "0"}}, matrix_all},
+            {"previous default (sobol, share=64, 64)", {{"adaptive", "0"}}, true},
+            {"same, 96 paths each", {{"samples", "96"}, {"adaptive", "0"}}, true},
+            {"new default (previous + adaptive=50)", {}, true},
+            {"adaptive=50, adaptive_max=8", {{"adaptive_max", "8"}}, matrix_all},
+            {"adaptive=100", {{"adaptive", "100"}}, matrix_all},
+            {"share=32, 128", {{"samples", "128"}, {"share", "32"}, {"adaptive", "0"}}, matrix_all},
         };
 
         std::vector<Setting> chosen = settings;
@@ -215,7 +219,7 @@ int main(int argc, char** argv) {
                         100 * rel[size_t(0.95 * double(rel.size()))]);
         }
         {
-            auto second = reg.create("pathtrace", {{"samples", "1024"}, {"seed", "2000"}});
+            auto second = reg.create("pathtrace", {{"samples", "1024"}, {"seed", "2000"}});  // the default's adaptive too
             second->set_scene(scene);
             for (size_t k = 0; k < designs.size(); ++k) {
                 const Evaluation e = evaluate(*second, sensors, designs[k]);
@@ -229,8 +233,9 @@ int main(int argc, char** argv) {
 
         ilp::CandidateSet candidates;
         if (wanted > 0) candidates = ilp::CandidateSet::build_admissible(scene, sensor_set, ilp::CandidateOptions{}, wanted);
-        std::printf("\n%-36s %-36s %7s %7s %7s %8s %8s %12s %12s\n", "setting", "design", "mean %", "p95 %",
-                    "max %", "signed %", "eval s", "matrix cpu s", "matrix wall s");
+        std::printf("\n%-36s %-36s %7s %7s %7s %8s %8s %12s %12s %8s\n", "setting", "design", "mean %", "p95 %",
+                    "max %", "signed %", "eval s", "matrix cpu s", "matrix wall s", "x first");
+        double first_matrix_cpu = NAN;  // the first timed matrix (the built-in list's old plain 64)
         for (const Setting& st : chosen) {
             auto est = reg.create("pathtrace", st.options);
             est->set_scene(scene);
@@ -255,10 +260,13 @@ int main(int argc, char** argv) {
                     const ilp::ContributionMatrix m = ilp::compute_contributions(*est, candidates, sensor_set);
                     matrix_cpu = cpu_now() - a;
                     matrix_wall = wall_now() - w;
+                    if (std::isnan(first_matrix_cpu)) first_matrix_cpu = matrix_cpu;
                 }
-                std::printf("%-36s %-36s %7.2f %7.2f %7.2f %+8.2f %8.2f %12.1f %12.1f\n",
+                std::printf("%-36s %-36s %7.2f %7.2f %7.2f %+8.2f %8.2f %12.1f %12.1f %8.2f\n",
                             k == 0 ? st.label.c_str() : "", designs[k].name.c_str(), 100 * df.mean, 100 * df.p95,
-                            100 * df.max, 100 * df.signed_mean, e.cpu_s, matrix_cpu, matrix_wall);
+                            100 * df.max, 100 * df.signed_mean, e.cpu_s, matrix_cpu, matrix_wall,
+                            matrix_cpu / first_matrix_cpu);
+                std::fflush(stdout);
             }
         }
         if (wanted > 0)

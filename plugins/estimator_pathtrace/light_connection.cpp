@@ -210,8 +210,9 @@ void connect_one_light(const EmbreeScene& scene, RTCIntersectContext& context,
     }
 }
 
-// Member i's sums over the path indices: its own path values (one member), or, with a tile of G
-// members, x_p = sum_m w_i(m, p) value(m, p) (path_sharing.hpp), in a fixed order.
+// Member i's sums over the path indices: its own path values (one member, n = its paths), or,
+// with a tile of G members, over the n = B batches x_b = sum of w_i(m, p) value(m, p) over the
+// paths p = b mod B of every member m (path_sharing.hpp), in a fixed order.
 void sum_paths(const TileInput& tile, size_t i, size_t samples, int count, const float* values,
                std::vector<float>& x, PathSums sums[kLanes]) {
     const size_t g = tile.member_count, n = samples, row = n * kLanes * 3;
@@ -229,16 +230,21 @@ void sum_paths(const TileInput& tile, size_t i, size_t samples, int count, const
     x.assign(row, 0.0f);
     const ShareWeights& w = *tile.weights;
     const int width = 3 * count;
-    // The columns come in increasing order, member after member (m * N + p), so the member's
-    // first column is tracked instead of dividing. A full block of 8 lights (the matrix's case)
-    // takes a fixed-width loop the compiler unrolls and vectorises.
-    size_t member_first = 0;
+    // The columns come in increasing order, member after member (first[m] + p), so the batch is
+    // tracked instead of dividing. A full block of 8 lights (the matrix's case) takes a
+    // fixed-width loop the compiler unrolls and vectorises.
+    size_t member = 0, member_first = 0, member_end = tile.paths ? tile.paths[0] : n;
     for (uint32_t k = w.begin[i]; k < w.begin[i + 1]; ++k) {
         const uint32_t col = w.path[k];
-        while (col >= member_first + n) member_first += n;
+        while (col >= member_end) {
+            member_first = member_end;
+            member_end += tile.paths ? tile.paths[++member] : n;
+        }
         const float wp = w.weight[k];
         const float* v = values + size_t(col) * kLanes * 3;
-        float* out = x.data() + (size_t(col) - member_first) * kLanes * 3;
+        size_t batch = size_t(col) - member_first;
+        while (batch >= n) batch -= n;
+        float* out = x.data() + batch * kLanes * 3;
         if (count == kLanes) {
             for (int e = 0; e < 3 * kLanes; ++e) out[e] += wp * v[e];
         } else {
@@ -255,21 +261,28 @@ void sum_paths(const TileInput& tile, size_t i, size_t samples, int count, const
 
 }  // namespace
 
-uint64_t connect_tile(const EmbreeScene& scene, const TileInput& tile, const ConnectionTask& task,
+uint64_t connect_tile(const EmbreeScene& scene, const TileInput& tile, const ConnectionTask& shared_task,
                       ConnectionScratch& scratch) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     // Left incoherent: RTC_INTERSECT_CONTEXT_FLAG_COHERENT measured 15-20 % slower here.
     uint64_t rays = 0;
-    const size_t g = tile.member_count, n = task.samples, row = n * kLanes * 3;
+    const size_t g = tile.member_count;
+    // One member: the mean over its own paths (and its count in light_paths' balance heuristic).
+    ConnectionTask task = shared_task;
+    if (g == 1 && tile.paths) task.samples = tile.paths[0];
+    const size_t n = task.samples, stride = kLanes * 3;
+    // Member m's path values start at path first[m] of the tile.
+    std::vector<size_t> first(g + 1, 0);
+    for (size_t m = 0; m < g; ++m) first[m + 1] = first[m] + (tile.paths ? tile.paths[m] : n);
     const size_t full = task.light_count / kLanes * kLanes;
     for (size_t l0 = 0; l0 < task.light_count; l0 += kLanes) {
         const uint32_t* lights = task.order + l0;
         const int count = l0 < full ? kLanes : static_cast<int>(task.light_count - l0);
-        scratch.values.assign(g * row, 0.0f);
+        scratch.values.assign(first[g] * stride, 0.0f);
         for (size_t m = 0; m < g; ++m) {
             const std::vector<PathVertex>& list = *tile.vertices[m];
-            float* values = scratch.values.data() + m * row;
+            float* values = scratch.values.data() + first[m] * stride;
             if (count == kLanes) {
                 connect_eight_lights(scene, context, list.data(), list.size(), task, lights, values, rays);
             } else {

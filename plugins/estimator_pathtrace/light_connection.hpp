@@ -23,7 +23,9 @@ struct ConnectionTask {
     // Per light, how it emits (NULL: every light isotropic), and the profiles records index.
     const ilp_light_emission* emission = nullptr;
     const ilp::plugin::EmissionProfiles* profiles = nullptr;
-    uint32_t samples = 1;           // N, the number of paths the vertices came from
+    // N, the number of paths the vertices came from; with members of unequal counts
+    // (TileInput::paths) the base count B, the number of batches (path_sharing.hpp).
+    uint32_t samples = 1;
     // Lower bound on the squared distance in the path-vertex connections (0 = unbiased).
     float min_distance2 = 0.0f;
     // The light-side first bounce (light_paths.hpp): M paths per light, their samples per light
@@ -45,6 +47,8 @@ struct TileInput {
     size_t member_count = 0;
     const std::vector<PathVertex>* const* vertices = nullptr;  // per member
     const ShareWeights* weights = nullptr;  // share_weights(); unused (may be NULL) for one member
+    // Paths per member (path_allocation.hpp); NULL: the task's `samples` each.
+    const uint32_t* paths = nullptr;
 };
 
 // Per-thread buffers of connect_tile.
@@ -54,8 +58,8 @@ struct ConnectionScratch {
 };
 
 // Irradiance of each light at each member of the tile inside the block's sensor range: the exact
-// direct term plus the mean over the N path indices of the (shared) path values; std_error is the
-// standard error of that mean per channel. Returns the number of shadow rays traced.
+// direct term plus the mean over the N path indices (or B batches) of the (shared) path values;
+// std_error is the standard error of that mean per channel. Returns the number of shadow rays traced.
 uint64_t connect_tile(const EmbreeScene& scene, const TileInput& tile, const ConnectionTask& task,
                       ConnectionScratch& scratch);
 

@@ -107,6 +107,9 @@ PathAllocation allocate_paths(const EmbreeScene& scene, const ilp_sensor_desc* s
         tile.member_count = 1;
         tile.vertices = &vertices;
         rays[s] = connect_tile(scene, tile, task, scratch[worker]);
+        // Per proxy light, not per proxy design: scoring designs of 8 proxy lights (the root sum
+        // of squared errors over the summed value) measured worse on the demo flat (p95 7.4 %
+        // against 6.6 % at +50 %).
         double sum = 0;
         size_t reached = 0;
         for (size_t l = 0; l < k; ++l) {

@@ -27,8 +27,8 @@
 namespace ilp::pathtrace {
 
 struct AllocationSettings {
-    double extra = 0.25;          // extra paths, as a fraction of samples x sensors (0 = off)
-    uint32_t max_factor = 8;      // at most this many times `samples` for one sensor
+    double extra = 0.5;           // extra paths, as a fraction of samples x sensors (0 = off)
+    uint32_t max_factor = 4;      // at most this many times `samples` for one sensor
     uint32_t pilot_paths = 32;    // P (at most `samples`)
     uint32_t proxy_lights = 64;   // K (at most the sensor count)
 };

@@ -20,9 +20,12 @@ SensorTiles group_sensors(const ilp_sensor_desc* sensors, size_t count, uint32_t
 
 uint64_t share_weights(const EmbreeScene& scene, const ilp_sensor_desc* sensors, const uint32_t* members,
                        size_t member_count, const std::vector<PathVertex>* const* vertices, const uint32_t* paths,
-                       uint32_t slots, ShareWeights& out) {
-    const size_t g = member_count, n = slots;
-    std::vector<float> weights(g * g * n, 0.0f);  // [i][m * N + p]
+                       uint32_t batches, ShareWeights& out) {
+    const size_t g = member_count, b = batches;
+    std::vector<size_t> first(g + 1, 0);
+    for (size_t m = 0; m < g; ++m) first[m + 1] = first[m] + paths[m];
+    const size_t n = first[g];                    // the tile's paths
+    std::vector<float> weights(g * n, 0.0f);  // [i][first[m] + p]
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     uint64_t rays = 0;
@@ -54,25 +57,25 @@ uint64_t share_weights(const EmbreeScene& scene, const ilp_sensor_desc* sensors,
                 geometry[i] = double(cos_s) * double(cos_y) / double(r2);
                 total += double(paths[i]) * geometry[i];
             }
-            const size_t column = m * n + y.path;
+            const size_t column = first[m] + y.path;
             if (!(total > 0.0)) {
                 // Only where rounding put y exactly edge-on to its own sensor: that sensor keeps
-                // its path, as the unshared estimator does (P / n_m: the estimate divides by P).
-                weights[m * g * n + column] = static_cast<float>(double(n) / double(paths[m]));
+                // its path, as the unshared estimator does (B / n_m: the estimate divides by B).
+                weights[m * n + column] = static_cast<float>(double(b) / double(paths[m]));
                 continue;
             }
             for (size_t i = 0; i < g; ++i)
-                weights[i * g * n + column] = static_cast<float>(double(n) * geometry[i] / total);
+                weights[i * n + column] = static_cast<float>(double(b) * geometry[i] / total);
         }
     }
     out.begin.assign(1, 0);
     out.path.clear();
     out.weight.clear();
     for (size_t i = 0; i < g; ++i) {
-        for (size_t col = 0; col < g * n; ++col)
-            if (weights[i * g * n + col] != 0.0f) {
+        for (size_t col = 0; col < n; ++col)
+            if (weights[i * n + col] != 0.0f) {
                 out.path.push_back(static_cast<uint32_t>(col));
-                out.weight.push_back(weights[i * g * n + col]);
+                out.weight.push_back(weights[i * n + col]);
             }
         out.begin.push_back(static_cast<uint32_t>(out.path.size()));
     }

@@ -15,10 +15,11 @@
 // visibility ray per member and path), so they are computed once per sensor set.
 //
 // Members may trace different numbers of paths n_m (path_allocation.hpp). The balance heuristic
-// then weights by the sample counts, and with P = max_m n_m path indices the estimate is
-// (1/P) sum over all paths of w_i(y) x (path value) with
-//   w_i(y) = P G_i(y) / sum_u n_u G_u(y),
-// which is the weight above when every n_m = N = P.
+// then weights by the sample counts: the estimate is (1/B) sum over all paths of
+// w_i(y) x (path value) with
+//   w_i(y) = B G_i(y) / sum_u n_u G_u(y),
+// B the base path count (`samples`), which is the weight above when every n_m = N = B. Path p of
+// member m goes to batch p mod B; the B batch sums give the estimate's standard error.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -41,9 +42,9 @@ struct SensorTiles {
 // positions (ties keep the host's order): a function of the sensor set alone.
 SensorTiles group_sensors(const ilp_sensor_desc* sensors, size_t count, uint32_t tile_size);
 
-// Member i's non-zero weights over the tile's G x P path slots (P = max_m n_m), member after
-// member: entries [begin[i], begin[i + 1]) of `path` (m * P + p: path p of member m) and `weight`,
-// in increasing path order. A sensor that cannot see a path's first vertex gives it no entry.
+// Member i's non-zero weights over the tile's paths, member after member: entries
+// [begin[i], begin[i + 1]) of `path` (first[m] + p: path p of member m, first[m] = the paths of
+// the members before m) and `weight`, in increasing path order. A sensor that cannot see a path's first vertex gives it no entry.
 struct ShareWeights {
     std::vector<uint32_t> begin;
     std::vector<uint32_t> path;
@@ -51,11 +52,11 @@ struct ShareWeights {
     size_t bytes() const { return 4 * (begin.size() + path.size() + weight.size()); }
 };
 
-// The weights of one tile of G members, member m with paths[m] paths (P = `slots`, their
-// maximum). `vertices[m]` are member m's path vertices (trace_gather_paths). Returns the
-// visibility rays traced.
+// The weights of one tile of G members, member m with paths[m] paths, B = `batches`.
+// `vertices[m]` are member m's path vertices (trace_gather_paths). Returns the visibility rays
+// traced.
 uint64_t share_weights(const EmbreeScene& scene, const ilp_sensor_desc* sensors, const uint32_t* members,
                        size_t member_count, const std::vector<PathVertex>* const* vertices, const uint32_t* paths,
-                       uint32_t slots, ShareWeights& out);
+                       uint32_t batches, ShareWeights& out);
 
 }  // namespace ilp::pathtrace

@@ -18,10 +18,12 @@
 //                   once per sensor set. Fewer members where G x samples would pass 8192; 1 with
 //                   light_paths or bounces=0. share=1 low_discrepancy=0 is the plain estimator.
 //   adaptive=A      extra gather paths, in percent of samples x sensors, for the sensors whose
-//                   estimate is noisiest relative to its value (default 25; 0 = off, every sensor
+//                   estimate is noisiest relative to its value (default 50; 0 = off, every sensor
 //                   traces `samples`): decided once per sensor set from an independent pilot
-//                   against proxy lights (path_allocation.hpp), at most 8x samples per sensor.
-//                   Unbiased; off with light_paths or bounces=0, like share.
+//                   against proxy lights (path_allocation.hpp). Unbiased; off with light_paths or
+//                   bounces=0. A sensor's value then also depends on the sensor set through its
+//                   path count, never on the block or the threads.
+//   adaptive_max=F  at most F x samples paths for one sensor, 1..64 (default 4)
 //   threads=T       worker threads, 0 = all hardware threads (default 0); never changes results
 //   max_cache_mb=M  bound on the cached path vertices (default 1024); above it the same paths
 //                   are re-traced for every block instead (identical results, slower)
@@ -87,7 +89,7 @@ public:
         settings_.low_discrepancy = options.get_int("low_discrepancy", 1, 0, 1) != 0;
         share_ = static_cast<uint32_t>(options.get_int("share", kDefaultShare, 1, 64));
         allocation_.extra = double(options.get_int("adaptive", kDefaultAdaptive, 0, 1000)) / 100.0;
-        allocation_.max_factor = static_cast<uint32_t>(options.get_int("adaptive_max", 8, 1, 64));
+        allocation_.max_factor = static_cast<uint32_t>(options.get_int("adaptive_max", 4, 1, 64));
         double radius = options.get_double("light_radius", 0.0, 0.0, 1e18);
         min_distance2_ = static_cast<float>(radius * radius);
         stats_ = stats_enabled();
@@ -98,7 +100,8 @@ public:
         return "Embree " RTC_VERSION_STRING " (rtcIntersect1 gather paths, rtcOccluded8 connections); "
                "options: bounces=0..8 (2), samples=1..65536 (64), seed (1), threads (0 = all), "
                "max_cache_mb (1024), light_radius (0 = unbiased), light_paths (0 = off), "
-               "low_discrepancy=0|1 (1), share=1..64 (64), adaptive=0..1000 % extra paths (25)";
+               "low_discrepancy=0|1 (1), share=1..64 (64), adaptive=0..1000 % extra paths (50), "
+               "adaptive_max=1..64 (4)";
     }
 
     void set_scene(const ilp_scene_desc& desc) override {
@@ -167,7 +170,7 @@ public:
                 }
                 if (g > 1) {
                     rays[worker] += share_weights(*scene_, sensors_.data(), members, g, vertices.data(),
-                                                  counts.data(), slots_[t], weight_scratch[worker]);
+                                                  counts.data(), settings_.samples, weight_scratch[worker]);
                     weights = &weight_scratch[worker];
                 }
             }
@@ -177,7 +180,7 @@ public:
             task.order = order.data();
             task.emission = emission;
             task.profiles = &profiles_;
-            task.samples = slots_[t];  // the tile's path indices: its members' most paths
+            task.samples = settings_.samples;  // B: batches of a shared tile (path_sharing.hpp)
             task.min_distance2 = min_distance2_;
             task.light_paths = light_samples.empty() ? 0 : light_paths_;
             task.light_samples = light_samples.empty() ? nullptr : light_samples.data();
@@ -192,6 +195,7 @@ public:
             tile.member_count = g;
             tile.vertices = vertices.data();
             tile.weights = weights;
+            tile.paths = counts.data();
             rays[worker] += connect_tile(*scene_, tile, task, connection_scratch[worker]);
         }, host);
         if (stats_) {
@@ -243,7 +247,7 @@ private:
                     counts[i] = paths_[tiles_.of(t)[i]];
                 }
                 weight_rays += share_weights(*scene_, sensors_.data(), tiles_.of(t), g, vertices.data(),
-                                             counts.data(), slots_[t], weights[t]);
+                                             counts.data(), settings_.samples, weights[t]);
                 size_t b = weights[t].bytes();
                 if (bytes.fetch_add(b) + b > max_cache_bytes_) overflow = true;
             });
@@ -264,15 +268,12 @@ private:
                          cached_ ? "yes" : "no (over max_cache_mb, re-tracing per block)");
     }
 
-    // Paths per sensor (path_allocation.hpp) and per tile the most of its members'.
+    // Paths per sensor (path_allocation.hpp).
     void allocate() {
         AllocationSettings a = allocation_;
         if (light_paths_ > 0) a.extra = 0;
         const PathAllocation alloc = allocate_paths(*scene_, sensors_.data(), sensors_.size(), settings_, a, *pool_);
         paths_ = alloc.paths;
-        slots_.assign(tiles_.tile_count(), settings_.samples);
-        for (size_t t = 0; t < tiles_.tile_count(); ++t)
-            for (size_t i = 0; i < tiles_.size(t); ++i) slots_[t] = std::max(slots_[t], paths_[tiles_.of(t)[i]]);
         if (stats_) {
             const uint64_t total = total_paths();
             uint64_t above = 0, most = 0;
@@ -311,7 +312,7 @@ private:
     }
 
     static constexpr uint32_t kDefaultShare = 64;
-    static constexpr long long kDefaultAdaptive = 25;
+    static constexpr long long kDefaultAdaptive = 50;
     static constexpr uint32_t kMaxSharedPaths = 8192;
 
     GatherSettings settings_;
@@ -330,7 +331,6 @@ private:
     std::vector<ShareWeights> weights_;  // per tile, share_weights() (empty for one member)
     AllocationSettings allocation_;
     std::vector<uint32_t> paths_;        // gather paths per sensor (path_allocation.hpp)
-    std::vector<uint32_t> slots_;        // per tile, its members' most paths
     bool cached_ = false;
 };
 

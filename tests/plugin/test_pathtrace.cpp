@@ -267,19 +267,26 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
         auto gi_default = make(reg, "pathtrace",
                                {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}},
                                scene, sensors);
-        // The default's own paths, unshared: a sensor's weights for a path sum to 1 over the
-        // tile, so sharing moves light between sensors and the total stays the same.
+        // Sharing alone (every sensor 256 paths, adaptive=0), shared and unshared: a sensor's
+        // weights for a path sum to 1 over the tile, so sharing moves light between sensors and
+        // the total stays the same. (With adaptive allocation the members' counts differ and the
+        // weights sum to that only on average.)
+        auto gi_equal = make(reg, "pathtrace",
+                             {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}, {"adaptive", "0"}},
+                             scene, sensors);
         auto gi_unshared = make(reg, "pathtrace",
-                                {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}, {"share", "1"}},
+                                {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}, {"share", "1"},
+                                 {"adaptive", "0"}},
                                 scene, sensors);
         Result d = run(*direct, lights, sensors.size()), g = run(*gi, lights, sensors.size()),
-               gd = run(*gi_default, lights, sensors.size()), gu = run(*gi_unshared, lights, sensors.size());
+               gd = run(*gi_default, lights, sensors.size()), gu = run(*gi_unshared, lights, sensors.size()),
+               ge = run(*gi_equal, lights, sensors.size());
         for (int ch = 0; ch < 3; ++ch) {
             CAPTURE(ch);
             double series = 0, rk = 1;
             for (int k = 1; k <= c.bounces; ++k) series += (rk *= albedo[ch]);
             const double expected = series / area;
-            double sum = 0, var = 0, sum_default = 0, sum_unshared = 0, dev = 0, dev_default = 0;
+            double sum = 0, var = 0, sum_default = 0, sum_unshared = 0, sum_equal = 0, dev = 0, dev_default = 0;
             size_t covered = 0;
             for (size_t s = 0; s < sensors.size(); ++s) {
                 const double ind = double(g.value[3 * s + ch]) - d.value[3 * s + ch];
@@ -288,6 +295,7 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
                 sum += ind;
                 sum_default += ind_default;
                 sum_unshared += double(gu.value[3 * s + ch]) - d.value[3 * s + ch];
+                sum_equal += double(ge.value[3 * s + ch]) - d.value[3 * s + ch];
                 dev += (ind - expected) * (ind - expected);
                 dev_default += (ind_default - expected) * (ind_default - expected);
                 var += se * se;
@@ -309,7 +317,7 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
                                                 << "), rms deviation " << std::sqrt(dev_default / n) / expected
                                                 << " against the plain estimator's " << std::sqrt(dev / n) / expected);
             CHECK(std::fabs(mean_default - expected) <= 0.01 * expected);
-            CHECK(std::fabs(sum_default - sum_unshared) <= 1e-5 * std::fabs(sum_unshared));
+            CHECK(std::fabs(sum_equal - sum_unshared) <= 1e-5 * std::fabs(sum_unshared));
             // Off-centre lights: measured 0.002-0.03x the plain estimator's squared deviation.
             // With the light at the centre every path carries nearly the same value, so the plain
             // estimator is almost exact (7e-5) while a sensor's weights, which sum to 1 over the
@@ -668,7 +676,7 @@ TEST_CASE("pathtrace: adaptive gives the room lit only through a door more paths
     // Unbiased: room B's signed mean within 3 standard errors (over seeds) of 0, and small.
     CHECK(std::fabs(adaptive.signed_mean) <= 3.0 * adaptive.signed_se + 2e-3);
     CHECK(std::fabs(adaptive.signed_mean) < 0.02);
-    // adaptive=0 is the fixed-count estimator; and an allocation is a function of the seed.
+    // The allocation and the results are a function of the seed, not of the threads or the cache.
     auto a = make(reg, "pathtrace", {{"samples", "32"}, {"adaptive", "100"}, {"seed", "5"}, {"threads", "1"}}, scene, sensors);
     auto b = make(reg, "pathtrace", {{"samples", "32"}, {"adaptive", "100"}, {"seed", "5"}, {"threads", "3"}, {"max_cache_mb", "0"}},
                   scene, sensors);
