@@ -8,8 +8,9 @@
 // Options:
 //   bounces=B       path vertices per path, 0..8 (default 2); 0 reproduces estimator_direct
 //   samples=N       gather paths per sensor, 1..65536 (default 64)
-//   seed=S          sensor i's paths depend on (S, i) only (default 1); what sensor i reports
-//                   also depends on the other sensors of its tile (share)
+//   seed=S          sensor i's paths depend on (S, i) and its path count only (default 1); what
+//                   sensor i reports also depends on the other sensors of its tile (share), and
+//                   its path count on the sensor set (adaptive)
 //   low_discrepancy=0|1  first-bounce directions from a scrambled Sobol sequence (default 1;
 //                   low_discrepancy.hpp), or independent uniforms (0)
 //   share=G         sensors per path-sharing tile, 1..64 (default 64): each sensor gathers the

@@ -102,10 +102,11 @@ TEST_CASE("cli: annealing improves cuts on path-traced contributions (partition 
     REQUIRE(gi_run("solve --scene " + data + "partitions.obj --goal " + data +
                        "partitions-truth.json --estimator pathtrace --estimator-option samples=16 "
                        "--estimator-option seed=3 --estimator-option share=1 --estimator-option low_discrepancy=0 "
+                       "--estimator-option adaptive=0 "
                        "--sensors 200 --candidates 1400 --no-refine --threads 2 --out " + out,
                    (dir / "a.txt").string()) == 0);
     const nlohmann::json d = nlohmann::json::parse(gi_slurp(out));
-    // The plain estimator (share=1 low_discrepancy=0): the light count before refinement depends
+    // The plain estimator (share=1 low_discrepancy=0 adaptive=0): the light count before refinement depends
     // on the estimator's noise. With the default (Sobol, paths shared by 64 sensors) the annealed
     // cuts improve too, but the unrefined count over seeds 1-5 was 15, 6, 7, 21, 8 (the error
     // keeps falling past eight lights: 2.6 % at 15, 1.7 % at 21); refined, seeds 1 and 4 came

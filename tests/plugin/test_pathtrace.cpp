@@ -349,10 +349,11 @@ TEST_CASE("pathtrace: light_paths (light-side first bounce, MIS) and the shared 
     // A light 5 cm from the wall: its bright spot is what the light-side bounce is for.
     const std::vector<Vec3> lights = {{0.0f, radius - 0.05f, 0.0f}};
     auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
-    // Both with the plain gather paths (light_paths turns sharing off; share=1 here makes them
-    // the same paths).
+    // Both with the plain gather paths (light_paths turns sharing and adaptive allocation off;
+    // share=1 adaptive=0 here makes them the same paths).
     auto plain = make(reg, "pathtrace",
-                      {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}, {"share", "1"}, {"low_discrepancy", "0"}},
+                      {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}, {"share", "1"}, {"low_discrepancy", "0"},
+                       {"adaptive", "0"}},
                       scene, sensors);
     auto mis = make(reg, "pathtrace",
                     {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}, {"light_paths", "16384"}, {"low_discrepancy", "0"}},
