@@ -54,7 +54,16 @@ std::vector<uint32_t> paths_for_scores(const std::vector<float>& score, uint32_t
     if (!(hi > 0) || !(budget > total_at(hi))) return paths;
     // total_at falls with t; the smallest t (most paths) within the budget, by bisection on log t
     // (a fixed number of steps: a function of the scores alone).
+    // First bracket: down to where the highest score gets F N paths; where the budget reaches
+    // past that, down to where every sensor with a score does.
     double lo = hi / std::sqrt(f) * 0.5;
+    if (total_at(lo) <= budget) {
+        double least = hi;
+        for (float c : score)
+            if (c > 0) least = std::min(least, double(c));
+        hi = lo;
+        lo = least / std::sqrt(f) * 0.5;
+    }
     if (total_at(lo) <= budget) {
         hi = lo;
     } else {
