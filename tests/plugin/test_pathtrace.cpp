@@ -267,19 +267,26 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
         auto gi_default = make(reg, "pathtrace",
                                {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}},
                                scene, sensors);
-        // The default's own paths, unshared: a sensor's weights for a path sum to 1 over the
-        // tile, so sharing moves light between sensors and the total stays the same.
+        // Sharing alone (every sensor 256 paths, adaptive=0), shared and unshared: a sensor's
+        // weights for a path sum to 1 over the tile, so sharing moves light between sensors and
+        // the total stays the same. (With adaptive allocation the members' counts differ and the
+        // weights sum to that only on average.)
+        auto gi_equal = make(reg, "pathtrace",
+                             {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}, {"adaptive", "0"}},
+                             scene, sensors);
         auto gi_unshared = make(reg, "pathtrace",
-                                {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}, {"share", "1"}},
+                                {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}, {"share", "1"},
+                                 {"adaptive", "0"}},
                                 scene, sensors);
         Result d = run(*direct, lights, sensors.size()), g = run(*gi, lights, sensors.size()),
-               gd = run(*gi_default, lights, sensors.size()), gu = run(*gi_unshared, lights, sensors.size());
+               gd = run(*gi_default, lights, sensors.size()), gu = run(*gi_unshared, lights, sensors.size()),
+               ge = run(*gi_equal, lights, sensors.size());
         for (int ch = 0; ch < 3; ++ch) {
             CAPTURE(ch);
             double series = 0, rk = 1;
             for (int k = 1; k <= c.bounces; ++k) series += (rk *= albedo[ch]);
             const double expected = series / area;
-            double sum = 0, var = 0, sum_default = 0, sum_unshared = 0, dev = 0, dev_default = 0;
+            double sum = 0, var = 0, sum_default = 0, sum_unshared = 0, sum_equal = 0, dev = 0, dev_default = 0;
             size_t covered = 0;
             for (size_t s = 0; s < sensors.size(); ++s) {
                 const double ind = double(g.value[3 * s + ch]) - d.value[3 * s + ch];
@@ -288,6 +295,7 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
                 sum += ind;
                 sum_default += ind_default;
                 sum_unshared += double(gu.value[3 * s + ch]) - d.value[3 * s + ch];
+                sum_equal += double(ge.value[3 * s + ch]) - d.value[3 * s + ch];
                 dev += (ind - expected) * (ind - expected);
                 dev_default += (ind_default - expected) * (ind_default - expected);
                 var += se * se;
@@ -309,7 +317,7 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
                                                 << "), rms deviation " << std::sqrt(dev_default / n) / expected
                                                 << " against the plain estimator's " << std::sqrt(dev / n) / expected);
             CHECK(std::fabs(mean_default - expected) <= 0.01 * expected);
-            CHECK(std::fabs(sum_default - sum_unshared) <= 1e-5 * std::fabs(sum_unshared));
+            CHECK(std::fabs(sum_equal - sum_unshared) <= 1e-5 * std::fabs(sum_unshared));
             // Off-centre lights: measured 0.002-0.03x the plain estimator's squared deviation.
             // With the light at the centre every path carries nearly the same value, so the plain
             // estimator is almost exact (7e-5) while a sensor's weights, which sum to 1 over the
@@ -341,10 +349,11 @@ TEST_CASE("pathtrace: light_paths (light-side first bounce, MIS) and the shared 
     // A light 5 cm from the wall: its bright spot is what the light-side bounce is for.
     const std::vector<Vec3> lights = {{0.0f, radius - 0.05f, 0.0f}};
     auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
-    // Both with the plain gather paths (light_paths turns sharing off; share=1 here makes them
-    // the same paths).
+    // Both with the plain gather paths (light_paths turns sharing and adaptive allocation off;
+    // share=1 adaptive=0 here makes them the same paths).
     auto plain = make(reg, "pathtrace",
-                      {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}, {"share", "1"}, {"low_discrepancy", "0"}},
+                      {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}, {"share", "1"}, {"low_discrepancy", "0"},
+                       {"adaptive", "0"}},
                       scene, sensors);
     auto mis = make(reg, "pathtrace",
                     {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}, {"light_paths", "16384"}, {"low_discrepancy", "0"}},
@@ -591,4 +600,88 @@ TEST_CASE("pathtrace: light_radius bounds the near-light spike and only the indi
     MESSAGE("light 1 cm below the ceiling, worst relative std error of the indirect term: "
             << worst_u << " unbiased, " << worst_c << " with light_radius=0.25");
     CHECK(worst_c < worst_u);
+}
+
+TEST_CASE("pathtrace: adaptive gives the room lit only through a door more paths: lower error there at the same total, unbiased") {
+    // Room A's floor (80 sensors, the light's room) and room B's hidden floor (24 sensors, light
+    // only through the door): the entries of B are all indirect, their relative error the
+    // largest. The allocation (path_allocation.hpp) sees no light, only its proxy lights, most of
+    // which room B's sensors see through the door only.
+    ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
+    const ilp::Scene scene = two_rooms();
+    std::vector<ilp::SensorPoint> sensors;
+    for (int i = 0; i < 10; ++i)
+        for (int j = 0; j < 8; ++j) sensors.push_back({{0.2f + 0.4f * i, 1e-3f, 0.2f + 0.37f * j}, {0, 1, 0}});
+    const size_t hidden_begin = sensors.size();
+    for (const auto& s : hidden_sensors()) sensors.push_back(s);
+    const size_t ns = sensors.size();
+    const std::vector<Vec3> lights = {{3.0f, 1.5f, 1.3f}};
+
+    auto reference = make(reg, "pathtrace",
+                          {{"samples", "16384"}, {"seed", "999"}, {"share", "1"}, {"low_discrepancy", "0"}, {"adaptive", "0"}},
+                          scene, sensors);
+    const Result ref = run(*reference, lights, ns);
+    for (size_t i = 0; i < ref.value.size(); ++i) REQUIRE(ref.value[i] > 0.0f);
+
+    struct Errors {
+        double hidden_rms = 0, lit_rms = 0, worst = 0, signed_mean = 0, signed_se = 0;
+    };
+    // Over 8 seeds: relative RMS error of room B's and room A's entries, the mean over seeds of
+    // the worst sensor's, and the signed mean over room B with its standard error.
+    auto measure = [&](const ilp::EstimatorOptions& options) {
+        Errors e;
+        double h2 = 0, l2 = 0, sum = 0, sum2 = 0;
+        size_t hn = 0, ln = 0;
+        const int seeds = 8;
+        for (int seed = 1; seed <= seeds; ++seed) {
+            ilp::EstimatorOptions o = options;
+            o.push_back({"seed", std::to_string(seed)});
+            auto est = make(reg, "pathtrace", o, scene, sensors);
+            const Result r = run(*est, lights, ns);
+            double worst = 0, seed_sum = 0;
+            for (size_t s = 0; s < ns; ++s) {
+                double v = 0, w = 0;
+                for (int c = 0; c < 3; ++c) v += r.value[3 * s + c], w += ref.value[3 * s + c];
+                const double rel = (v - w) / w;
+                worst = std::max(worst, std::fabs(rel));
+                if (s >= hidden_begin) {
+                    h2 += rel * rel, ++hn;
+                    seed_sum += rel;
+                } else {
+                    l2 += rel * rel, ++ln;
+                }
+            }
+            e.worst += worst / seeds;
+            seed_sum /= double(ns - hidden_begin);
+            sum += seed_sum;
+            sum2 += seed_sum * seed_sum;
+        }
+        e.hidden_rms = std::sqrt(h2 / double(hn));
+        e.lit_rms = std::sqrt(l2 / double(ln));
+        e.signed_mean = sum / seeds;
+        e.signed_se = std::sqrt(std::max(0.0, sum2 / seeds - e.signed_mean * e.signed_mean) / (seeds - 1));
+        return e;
+    };
+    // The same total: 32 paths per sensor plus 100 % extra, against 64 each.
+    const Errors uniform = measure({{"samples", "64"}, {"adaptive", "0"}});
+    const Errors adaptive = measure({{"samples", "32"}, {"adaptive", "100"}});
+    MESSAGE("relative RMS error, room B (through the door): uniform 64 " << uniform.hidden_rms << ", adaptive 32+100 % "
+            << adaptive.hidden_rms << "; room A: " << uniform.lit_rms << ", " << adaptive.lit_rms
+            << "; worst sensor (mean over seeds): " << uniform.worst << ", " << adaptive.worst
+            << "; room B signed mean " << uniform.signed_mean << " +- " << uniform.signed_se << ", "
+            << adaptive.signed_mean << " +- " << adaptive.signed_se);
+    CHECK(adaptive.hidden_rms < 0.8 * uniform.hidden_rms);
+    CHECK(adaptive.worst < uniform.worst);
+    // Room A gave up paths for it: its error may grow, within the direct term's shelter.
+    CHECK(adaptive.lit_rms < 2.0 * uniform.lit_rms);
+    // Unbiased: room B's signed mean within 3 standard errors (over seeds) of 0, and small.
+    CHECK(std::fabs(adaptive.signed_mean) <= 3.0 * adaptive.signed_se + 2e-3);
+    CHECK(std::fabs(adaptive.signed_mean) < 0.02);
+    // The allocation and the results are a function of the seed, not of the threads or the cache.
+    auto a = make(reg, "pathtrace", {{"samples", "32"}, {"adaptive", "100"}, {"seed", "5"}, {"threads", "1"}}, scene, sensors);
+    auto b = make(reg, "pathtrace", {{"samples", "32"}, {"adaptive", "100"}, {"seed", "5"}, {"threads", "3"}, {"max_cache_mb", "0"}},
+                  scene, sensors);
+    const Result ra = run(*a, lights, ns), rb = run(*b, lights, ns);
+    CHECK(ra.value == rb.value);
+    CHECK(ra.error == rb.error);
 }
