@@ -28,6 +28,8 @@ struct RequirementRun {
     double watts = 0, relaxation = 0, cpu_seconds = 0;
     bool compliant = false;
     std::string failing;  // the failing regions' verdicts
+    std::string positions;  // the LP search's route kept
+    std::vector<RequirementRoute> routes;  // the LP search's routes (elimination, coverage)
 };
 
 struct RequirementRow {
@@ -73,6 +75,8 @@ inline RequirementRow run_requirement_brief(const PluginRegistry& registry, cons
                 run.relaxation = d.relaxation_power;
                 run.compliant = d.check.compliant;
                 row.check_sensors = d.check.sensors;
+                run.positions = d.positions;
+                run.routes = d.routes;
                 row.candidates = d.design.candidate_count;
                 for (const RegionCompliance& c : d.check.regions)
                     if (!c.compliant) run.failing += (run.failing.empty() ? "" : "; ") + c.name + ": " + c.failure;
@@ -81,8 +85,8 @@ inline RequirementRow run_requirement_brief(const PluginRegistry& registry, cons
             }
             if (log) {
                 if (run.ok)
-                    std::fprintf(log, "#   %-10s %4zu lights %9.1f W  %s  cpu %6.1f s\n", method, run.lights, run.watts,
-                                 run.compliant ? "compliant" : "NOT compliant", run.cpu_seconds);
+                    std::fprintf(log, "#   %-10s %4zu lights %9.1f W  %s  cpu %6.1f s %s\n", method, run.lights, run.watts,
+                                 run.compliant ? "compliant" : "NOT compliant", run.cpu_seconds, run.positions.c_str());
                 else
                     std::fprintf(log, "#   %-10s failed: %s\n", method, run.failure.c_str());
                 std::fflush(log);
@@ -98,12 +102,13 @@ inline RequirementRow run_requirement_brief(const PluginRegistry& registry, cons
 
 inline std::string requirement_table(const std::vector<RequirementRow>& rows) {
     std::ostringstream t;
-    t << "| scene | brief | sensors (check) | candidates | LP search: lights, W, compliant | lumen grid: lights, W, "
-         "compliant | W saved | CPU s (LP / grid) |\n|---|---|---|---|---|---|---|---|\n";
+    t << "| scene | brief | sensors (check) | candidates | LP search: lights, W, compliant | routes: elimination / "
+         "coverage (kept) | lumen grid: lights, W, compliant | W saved | CPU s (LP / grid) |\n"
+         "|---|---|---|---|---|---|---|---|---|\n";
     for (const RequirementRow& r : rows) {
         const std::string brief = std::filesystem::path(r.goal_path).filename().string();
         if (r.skipped) {
-            t << "| " << r.scene_key << " | " << brief << " | skipped: " << r.reason << " | | | | | |\n";
+            t << "| " << r.scene_key << " | " << brief << " | skipped: " << r.reason << " | | | | | | |\n";
             continue;
         }
         auto cell = [](const RequirementRun& x) -> std::string {
@@ -114,8 +119,14 @@ inline std::string requirement_table(const std::vector<RequirementRow>& rows) {
         const RequirementRun& grid = r.runs[1];
         std::string saved = "-";
         if (lp.ok && grid.ok && grid.watts > 0) saved = fixed(100.0 * (1 - lp.watts / grid.watts), 1) + " %";
+        std::string routes;
+        for (const RequirementRoute& x : lp.routes)
+            routes += (routes.empty() ? "" : " / ") +
+                      (x.found ? std::to_string(x.lights) + ", " + fixed(x.power, 1) + " W" + (x.compliant ? "" : " **no**")
+                               : std::string("none"));
+        if (!lp.positions.empty()) routes += " (" + lp.positions + ")";
         t << "| " << r.scene_key << " | " << brief << " | " << r.sensors << " (" << r.check_sensors << ") | "
-          << r.candidates << " | " << cell(lp) << " | " << cell(grid) << " | " << saved << " | "
+          << r.candidates << " | " << cell(lp) << " | " << routes << " | " << cell(grid) << " | " << saved << " | "
           << fixed(lp.cpu_seconds, 1) << " / " << fixed(grid.cpu_seconds, 1) << " |\n";
     }
     for (const RequirementRow& r : rows)

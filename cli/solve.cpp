@@ -101,6 +101,7 @@ static int run_solve(const std::vector<std::string>& args) {
         ("method", po::value(&o.method)->default_value(o.method), "coverage (the paper's method) or a baseline: hld, nnls-threshold, greedy, greedy+refine (greedy, then coverage's refinement); requirements goals: the LP search (default) or lumen-grid")
         ("hld-weak-threshold", po::value(&o.hld_weak_threshold)->default_value(o.hld_weak_threshold, "0.05"), "hld: prune a sampled light delivering less than this fraction of its level's total (Lin et al.: 0.01-0.05)")
         ("count-tolerance", po::value(&req_options.count_tolerance)->default_value(req_options.count_tolerance, "0.02"), "requirements goals: drop a light while the installed power stays within this fraction above the LP over all candidates (more: fewer lights, more watts)")
+        ("positions", po::value(&req_options.positions)->default_value(req_options.positions), "requirements goals: where the LP search's positions and count come from: elimination (the LP over every candidate, lights dropped), coverage (the light tree and a cut search judged by the LP's power), or best (both, the compliant design with the least power kept)")
         ("memory-budget", po::value(&memory_budget_gib)->default_value(8.0, "8"), "refuse a contribution matrix larger than this many GiB")
         ("render", po::value(&render_dir), "also write pictures, plots, glTF, report and sensor clouds into this folder (replaced as a whole)")
         ("render-size", po::value(&render_size)->default_value(render_size), "--render: perspective picture size WxH")
@@ -246,6 +247,8 @@ static int run_solve(const std::vector<std::string>& args) {
         };
         std::fprintf(stderr, "%zu sensors (4x more, freshly drawn each round, check compliance), %zu luminaire type(s), estimator %s\n",
                      sensors.size(), goal.luminaires.size(), estimator->info().name.c_str());
+        if (req_options.positions != "best" && req_options.positions != "elimination" && req_options.positions != "coverage")
+            throw UsageError("--positions must be best, elimination or coverage (got " + req_options.positions + ")");
         RequirementOptions ro = req_options;
         ro.method = o.method == "lumen-grid" ? "lumen-grid" : "lp";
         if (gi_requirements) ro.gi_estimator = gi_estimator.get();

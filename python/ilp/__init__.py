@@ -169,6 +169,7 @@ def solve(scene: Union[Scene, PathLike], goal: Union[Goal, Mapping[str, Any], Pa
           bound_ratio: Optional[float] = None, bound_eps_improv: Optional[float] = None,
           sweeps: Optional[int] = None, refine: bool = True, seed: Optional[int] = None,
           threads: Optional[int] = None, method: Optional[str] = None, memory_budget: Optional[float] = None,
+          count_tolerance: Optional[float] = None,
           render: Optional[PathLike] = None, out: Optional[PathLike] = None,
           progress: Optional[ProgressCallback] = None, cancel: Any = None) -> Result:
     """Finds the lights (number, position, RGB flux) that best produce the goal: ``ilp solve``.
@@ -188,6 +189,15 @@ def solve(scene: Union[Scene, PathLike], goal: Union[Goal, Mapping[str, Any], Pa
     ``illuminance`` (sensors, 3) predicted at ``sensor_positions`` (in the goal's unit; compare
     ``sensor_targets``), ``error`` (relative L2, %), ``bound_error``, ``design_json``, ``render()``;
     :func:`design_dict` gives the design as a dict.
+
+    A ``requirements`` goal (docs/requirements.md) is solved as ``ilp solve`` solves it
+    (``solve_requirements``: the least installed power meeting every region, checked at
+    independent sensors), on the estimator's light (the module has no GI re-solve);
+    ``method="lumen-grid"`` is the lumen-method baseline, ``count_tolerance`` is
+    ``--count-tolerance``. ``Result.compliance`` then holds the compliance table at the check
+    sensors: ``compliant``, ``power``, ``relaxation_power``, ``regions`` (per region
+    ``required``, ``mean``, ``min``, ``max``, ``maintained``, ``uniformity_u0``, ``compliant``,
+    ``failure``); None for other goals.
     """
     sc = _as_scene(scene)
     g = _as_goal(goal)
@@ -208,7 +218,7 @@ def solve(scene: Union[Scene, PathLike], goal: Union[Goal, Mapping[str, Any], Pa
         keep_unreachable=keep_unreachable, eps_opt=eps_opt, eps_improv=eps_improv, max_lights=max_lights,
         lights=lights, iterations=iterations, patience=patience, mutation_candidates=mutation_candidates,
         bound_ratio=bound_ratio, bound_eps_improv=bound_eps_improv, sweeps=sweeps, refine=refine, seed=seed, threads=threads, method=method,
-        memory_budget=memory_budget, render=None if render is None else _os.fspath(render),
+        memory_budget=memory_budget, count_tolerance=count_tolerance, render=None if render is None else _os.fspath(render),
         out=None if out is None else _os.fspath(out))
     return _core.solve(sc._core, g._core, options, progress, cancel)
 

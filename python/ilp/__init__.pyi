@@ -58,6 +58,7 @@ def solve(scene: Union[Scene, PathLike], goal: Union[Goal, Mapping[str, Any], Pa
           bound_ratio: Optional[float] = ..., bound_eps_improv: Optional[float] = ...,
           sweeps: Optional[int] = ..., refine: bool = ..., seed: Optional[int] = ...,
           threads: Optional[int] = ..., method: Optional[str] = ..., memory_budget: Optional[float] = ...,
+          count_tolerance: Optional[float] = ...,
           render: Optional[PathLike] = ..., out: Optional[PathLike] = ...,
           progress: Optional[ProgressCallback] = ..., cancel: Any = ...) -> Result: ...
 def render(result: Result, dir: PathLike, *, width: int = ..., height: int = ..., plan_width: int = ...,

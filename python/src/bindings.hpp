@@ -21,6 +21,7 @@
 #include "ilp/reachability.hpp"
 #include "ilp/render.hpp"
 #include "ilp/report.hpp"
+#include "ilp/requirements.hpp"
 
 namespace ilp::python {
 
@@ -54,6 +55,10 @@ struct SolveState {
     std::vector<std::string> messages;
     std::vector<std::string> files;  // written by solve(render=...)
     std::string report_text;
+    // A requirements goal (ilp::solve_requirements): the design's compliance at the independent
+    // check sensors (the report's sensors, as `ilp solve` writes it).
+    std::optional<RequirementDesign> requirements;
+    SensorSet check_sensors;
     ~SolveState() { estimator.reset(); }
 };
 

@@ -42,7 +42,9 @@ static py::dict render(const State& st, const std::string& dir, int width, int h
         [&](const Progress& progress) {
             DesignOutputOptions ro = o;
             ro.progress = progress;
-            outs = write_design_outputs(dir, *st->scene, st->goal, st->reach.sensors, st->design, *st->estimator, ro);
+            // A requirements goal's report is its compliance at the independent check sensors.
+            const SensorSet& report_sensors = st->requirements ? st->check_sensors : st->reach.sensors;
+            outs = write_design_outputs(dir, *st->scene, st->goal, report_sensors, st->design, *st->estimator, ro);
             // The estimator's sensors were replaced by pixels: give it the goal's back.
             st->estimator->set_sensors(sensor_points(st->reach.sensors));
         },
@@ -52,6 +54,61 @@ static py::dict render(const State& st, const std::string& dir, int width, int h
     r["report"] = report_to_text(outs.report);
     r["seconds"] = outs.seconds;
     return r;
+}
+
+// The compliance of a requirements design at the independent check sensors (None otherwise):
+// what `ilp solve` prints as its table, region by region, and the design's power.
+static py::object compliance(const State& st) {
+    if (!st->requirements) return py::none();
+    const RequirementDesign& rd = *st->requirements;
+    const ComplianceReport& c = rd.check;
+    py::list regions;
+    for (const RegionCompliance& g : c.regions) {
+        py::dict r;
+        r["name"] = g.name;
+        py::dict q;
+        q["dark"] = g.required.dark;
+        q["maintained"] = g.required.dark ? py::object(py::none()) : py::object(py::float_(g.required.maintained));
+        q["uniformity"] = g.required.uniformity > 0 ? py::object(py::float_(g.required.uniformity)) : py::object(py::none());
+        q["max"] = g.required.dark ? py::object(py::float_(c.dark_level))
+                                   : (g.required.max ? py::object(py::float_(*g.required.max)) : py::object(py::none()));
+        r["required"] = q;
+        r["sensors"] = g.sensors;
+        r["mean"] = g.mean;
+        r["min"] = g.min;
+        r["max"] = g.max;
+        r["maintained"] = g.maintained;
+        r["uniformity_u0"] = g.uniformity;
+        r["compliant"] = g.compliant;
+        r["failure"] = g.failure;
+        regions.append(r);
+    }
+    py::list routes;
+    for (const RequirementRoute& x : rd.routes) {
+        py::dict r;
+        r["name"] = x.name;
+        r["found"] = x.found;
+        r["compliant"] = x.compliant;
+        r["lights"] = x.lights;
+        r["rounds"] = x.rounds;
+        r["power"] = x.power;
+        routes.append(r);
+    }
+    py::dict out;
+    out["compliant"] = c.compliant;
+    out["check_sensors"] = c.sensors;
+    out["maintenance_factor"] = c.maintenance_factor;
+    out["dark_level"] = c.dark_level;
+    out["regions"] = regions;
+    out["power"] = rd.power;
+    out["relaxation_power"] = rd.relaxation_power;
+    out["installed_watts"] = st->design.installed_watts;
+    out["watts_per_m2"] = st->design.watts_per_m2;
+    out["rounds"] = rd.rounds;
+    out["positions"] = rd.positions;
+    out["routes"] = routes;
+    out["notes"] = rd.notes;
+    return std::move(out);
 }
 
 void bind_result(py::module_& m) {
@@ -105,6 +162,8 @@ void bind_result(py::module_& m) {
         .def_property_readonly("messages", [](const State& s) { return s->messages; })
         .def_property_readonly("files", [](const State& s) { return s->files; })
         .def_property_readonly("report", [](const State& s) { return s->report_text; })
+        .def_property_readonly("compliance", &compliance,
+                               "a requirements goal's compliance at the independent check sensors (None otherwise)")
         .def("render", &render, py::arg("dir"), py::arg("width") = 640, py::arg("height") = 480,
              py::arg("plan_width") = 800, py::arg("cut") = 0.9f, py::arg("cut_height") = py::none(),
              py::arg("camera") = "", py::arg("albedo") = false, py::arg("progress") = py::none(),

@@ -223,6 +223,20 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
     if (so.exact_lights > 0 && so.max_lights > 0 && so.exact_lights > so.max_lights)
         throw py::value_error("lights exceeds max_lights");
     if (so.mutation_candidates == 0) throw py::value_error("mutation_candidates must be at least 1");
+    // A requirements goal: the LP search (method None or "coverage", as `ilp solve`) or the
+    // lumen-method grid; count_tolerance as --count-tolerance.
+    RequirementOptions req_options;
+    if (st->goal.kind == GoalKind::Requirements) {
+        if (so.method != "coverage" && so.method != "lumen-grid")
+            throw py::value_error("a requirements goal is solved by the LP search (method None) or method='lumen-grid' "
+                                  "(got method='" + so.method + "')");
+        req_options.method = so.method == "lumen-grid" ? "lumen-grid" : "lp";
+    } else if (so.method == "lumen-grid") {
+        throw py::value_error("method='lumen-grid' needs a requirements goal");
+    }
+    req_options.count_tolerance = o.as<double>("count_tolerance", req_options.count_tolerance);
+    if (!(req_options.count_tolerance >= 0) || !std::isfinite(req_options.count_tolerance))
+        throw py::value_error("count_tolerance must be a fraction >= 0");
     ContributionOptions cop;
     {
         const double gib = o.as<double>("memory_budget", 8.0);
@@ -279,16 +293,30 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
                             goal.regions[r].name + ": no light can reach any of this region (every point drawn faces "
                             "the inside of a closed object); fix the region, or pass keep_unreachable=True");
         }
-        if (goal.kind == GoalKind::Requirements)
-            throw Error(goal.source, 0,
-                        "type: ilp.solve() does not take requirements goals yet (ilp::solve_requirements); use `ilp solve`");
         if (goal.kind == GoalKind::GroundTruth) apply_ground_truth(goal, *st->estimator, st->reach.sensors);
         const SensorSet& sens = st->reach.sensors;
         if (st->reach.space.valid()) copts.space = st->reach.space;
         progress.check();
         LightDesign d;
         std::string cell_size;  // of the candidate grid (not with luminaires: a grid per type)
-        if (!goal.luminaires.empty()) {
+        if (goal.kind == GoalKind::Requirements) {
+            // A requirements goal, as `ilp solve` does it (ilp::solve_requirements): the least
+            // installed power meeting every region, checked at independent sensors (another seed,
+            // four times the sensors, per round). The module has no GI re-solve: the light is
+            // the estimator's (direct unless a GI estimator is named).
+            auto sampler = [&, st](size_t round) {
+                st->check_sensors = sample_reachable_sensors(sc, compliance_check_goal(goal, round), copts, keep).sensors;
+                return st->check_sensors;
+            };
+            st->messages.push_back(std::to_string(sens.size()) + " sensors (4x more, freshly drawn each round, check "
+                                   "compliance), " + std::to_string(goal.luminaires.size()) +
+                                   " luminaire type(s), estimator " + st->estimator->info().name);
+            const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            st->requirements = solve_requirements(sc, goal, sens, sampler, copts, *st->estimator, req_options, cop, progress);
+            d = st->requirements->design;
+            fill_watts_per_m2(d, sc, goal);
+            d.timings.insert(d.timings.begin(), {"setup", setup_s});
+        } else if (!goal.luminaires.empty()) {
             // Luminaires, as `ilp solve` does them: candidates per type on its mount, columns
             // through its profile and aim; rated fluxes, watts and the schedule. (No GI stage in
             // the module yet: direct light, or the estimator chosen.)
@@ -337,7 +365,9 @@ static std::shared_ptr<SolveState> solve(const PyScene& scene, const PyGoal& goa
             ro.run_description = "ilp.solve(scene=" + st->scene_label + ", goal=" + st->goal_label + ", render=...)";
             ro.progress = progress;
             if (st->reach.space.valid()) ro.space = &st->reach.space;
-            const DesignOutputs outs = write_design_outputs(render_dir, sc, goal, sens, st->design, *st->estimator, ro);
+            const SensorSet& report_sensors = st->requirements ? st->check_sensors : sens;
+            const DesignOutputs outs =
+                write_design_outputs(render_dir, sc, goal, report_sensors, st->design, *st->estimator, ro);
             st->files = outs.files;
             st->report_text = report_to_text(outs.report);
         }

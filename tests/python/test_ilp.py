@@ -331,3 +331,52 @@ def test_defaults_are_the_libraries(room_scene):
     assert r.design["options"]["candidates"] == "2000"
     # (without refinement, which the default grid's size does not change)
     assert ilp.solve(room_scene, ROOM_GOAL, refine=False).design["options"]["candidates"] == "20000"
+
+
+def _requirements_goal(maintained):
+    ies = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "demo", "downlight.ies")
+    return {"type": "requirements", "sensors": 120, "seed": 3, "maintenance_factor": 0.8,
+            "luminaires": [{"name": "downlight", "photometry": ies, "watts": 11,
+                            "mount": {"material": "ceiling", "facing": "down", "offset": 0.02}}],
+            "regions": [{"name": "floor", "material": "floor", "facing": "up", "maintained": maintained,
+                         "uniformity": 0.4}]}
+
+
+def test_requirements_goal(room_scene):
+    # A requirements goal runs ilp::solve_requirements, as `ilp solve` does: compliant at the
+    # independent check sensors (4x the goal's 120, another seed), with fewer watts than the grid.
+    goal = _requirements_goal(200)
+    r = ilp.solve(room_scene, goal, candidates=800)
+    c = r.compliance
+    assert c is not None and c["compliant"]
+    assert c["check_sensors"] == 4 * 120
+    floor = c["regions"][0]
+    assert floor["name"] == "floor" and floor["compliant"] and floor["failure"] == ""
+    assert floor["required"]["maintained"] == 200 and floor["required"]["uniformity"] == pytest.approx(0.4)
+    assert floor["maintained"] == pytest.approx(0.8 * floor["mean"])
+    assert floor["maintained"] >= 200 * (1 - 1e-6)
+    assert floor["uniformity_u0"] == pytest.approx(floor["min"] / floor["mean"])
+    assert floor["uniformity_u0"] >= 0.4 - 1e-6
+    # The 12 m^2 floor at 200 / 0.8 lx takes at least 3000 lm reaching it: with 1200 lm / 11 W
+    # fixtures at least 27.5 W.
+    assert c["power"] >= 3000 / 1200 * 11
+    assert c["power"] >= c["relaxation_power"] * (1 - 1e-9)
+    d = r.design
+    assert d["installed_watts"] == pytest.approx(c["power"])
+    assert sum(light["watts"] for light in d["lights"]) == pytest.approx(c["power"])
+    for light in d["lights"]:
+        assert light["luminaire"] == "downlight" and light["flux"][1] <= 1200 * 1.0001
+    # The module's illuminance is the design's at the goal's sensors: its maintained mean meets Em.
+    assert 0.8 * r.illuminance[:, 1].mean() >= 200 * (1 - 1e-3)
+    grid = ilp.solve(room_scene, goal, candidates=800, method="lumen-grid")
+    assert grid.compliance["power"] > c["power"]
+    for light in grid.design["lights"]:
+        assert light["dimming"] == pytest.approx(1.0)
+    assert ilp.solve(room_scene, ROOM_GOAL, candidates=1000).compliance is None
+
+
+def test_requirements_infeasible_brief_names_the_region(room_scene):
+    with pytest.raises(ilp.Error, match="region 'floor'.*short"):
+        ilp.solve(room_scene, _requirements_goal(1e6), candidates=800)
+    with pytest.raises(ValueError, match="lumen-grid"):
+        ilp.solve(room_scene, _requirements_goal(200), method="greedy")

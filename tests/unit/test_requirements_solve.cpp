@@ -415,3 +415,116 @@ TEST_CASE("requirements: an LP too large for CLP is refused with its sizes, the 
     CHECK(g.design.lights.size() < 82);  // what the growth reached before the stall rule
     for (const Light& l : g.design.lights) CHECK(l.dimming == doctest::Approx(1.0));
 }
+
+TEST_CASE("requirements: the coverage route's tree and LP-judged cut search give a compliant design below the grid") {
+    const Scene scene = req_room();
+    const Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 300, "uniformity": 0.4}])", 150);
+    const SensorSet sensors = sample_sensors(scene, goal);
+    CandidateOptions co;
+    co.target_count = 600;
+    ReqRoomEstimator est;
+    auto sampler = [&](size_t round) { return req_check_sensors(scene, goal, round); };
+    RequirementOptions cov;
+    cov.positions = "coverage";
+    const RequirementDesign c = solve_requirements(scene, goal, sensors, sampler, co, est, cov);
+    RequirementOptions elim;
+    elim.positions = "elimination";
+    const RequirementDesign e = solve_requirements(scene, goal, sensors, sampler, co, est, elim);
+    const RequirementDesign b = solve_requirements(scene, goal, sensors, sampler, co, est);
+    RequirementOptions grid;
+    grid.method = "lumen-grid";
+    const RequirementDesign g = solve_requirements(scene, goal, sensors, sampler, co, est, grid);
+    std::string notes;
+    for (const std::string& n : c.notes) notes += n + "\n";
+    MESSAGE("coverage " << c.design.lights.size() << " lights " << c.power << " W, " << c.rounds << " round(s), U0 "
+                        << c.check.regions[0].uniformity << "; elimination " << e.design.lights.size() << " lights "
+                        << e.power << " W; best " << b.positions << " " << b.power << " W; grid " << g.power << " W; bound "
+                        << c.relaxation_power << "\n" << notes);
+    REQUIRE(c.routes.size() == 1);
+    CHECK(c.positions == "coverage");
+    CHECK(c.check.compliant);
+    CHECK(c.check.sensors == 4 * sensors.size());
+    CHECK(c.check.regions[0].maintained >= 300 * (1 - 1e-6));
+    CHECK(c.check.regions[0].uniformity >= 0.4 - 1e-6);
+    // The bound is the LP over every candidate, as the elimination's.
+    CHECK(c.relaxation_power == doctest::Approx(e.relaxation_power).epsilon(1e-6));
+    CHECK(c.power >= c.relaxation_power * (1 - 1e-9));
+    CHECK(c.power < g.power);
+    CHECK(notes.find("tree levels closed by the LP") != std::string::npos);
+    CHECK(notes.find("cut search by LP power") != std::string::npos);
+    // Both routes run by default; the compliant one with the least power is kept.
+    REQUIRE(b.routes.size() == 2);
+    CHECK(b.check.compliant);
+    double least = 1e300;
+    for (const RequirementRoute& r : b.routes)
+        if (r.compliant) least = std::min(least, r.power);
+    CHECK(b.power == doctest::Approx(least));
+    CHECK(b.power <= std::min(c.power, e.power) * (1 + 1e-9));
+    CHECK(b.power < g.power);
+}
+
+namespace {
+
+// Direct light, except that lights over the room's left half (x < 3 m) give only 60 % of it:
+// a shade the direct estimator does not know of, so the direct design's lights there cannot
+// meet the floor's mean at full output, and the GI re-solve has to add lights.
+class ReqShadedGiEstimator : public ilp_test::BoxRoomProfiledEstimator {
+public:
+    ReqShadedGiEstimator() {
+        info_gi_.name = "box-room-shaded";
+        info_gi_.capabilities = ILP_CAP_EMISSION_PROFILES | ILP_CAP_GLOBAL_ILLUMINATION;
+    }
+    const EstimatorInfo& info() const override { return info_gi_; }
+    void estimate_emission(const Vec3* lights, const LightEmission* emission, size_t light_count, size_t b, size_t e,
+                           float* out, float* err) override {
+        BoxRoomProfiledEstimator::estimate_emission(lights, emission, light_count, b, e, out, err);
+        for (size_t l = 0; l < light_count; ++l)
+            if (lights[l].x < 3)
+                for (size_t k = 0; k < (e - b) * 3; ++k) out[l * (e - b) * 3 + k] *= 0.6f;
+    }
+
+private:
+    EstimatorInfo info_gi_;
+};
+
+}  // namespace
+
+TEST_CASE("requirements: where the LP at the direct design's positions cannot close the GI check, lights are added") {
+    const Scene scene = req_room();
+    const Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 300, "uniformity": 0.4}])", 150);
+    const SensorSet sensors = sample_sensors(scene, goal);
+    CandidateOptions co;
+    co.target_count = 600;
+    ReqRoomEstimator est;
+    ReqShadedGiEstimator gi;
+    gi.set_profiles(luminaire_profiles(goal.luminaires));
+    auto sampler = [&](size_t round) { return req_check_sensors(scene, goal, round); };
+    RequirementOptions with_gi;
+    with_gi.gi_estimator = &gi;
+    const RequirementDesign d = solve_requirements(scene, goal, sensors, sampler, co, est, with_gi);
+    RequirementOptions fixed = with_gi;
+    fixed.gi_add_candidates = false;
+    const RequirementDesign f = solve_requirements(scene, goal, sensors, sampler, co, est, fixed);
+    std::string notes;
+    for (const std::string& n : d.notes) notes += n + "\n";
+    MESSAGE("direct " << d.direct_lights << " lights " << d.direct_power << " W; GI with added candidates "
+                      << d.design.lights.size() << " lights " << d.power << " W (" << d.gi_added << " added), compliant "
+                      << d.check.compliant << "; at fixed positions compliant " << f.check.compliant << " "
+                      << f.check.regions[0].failure << "\n" << notes);
+    REQUIRE(d.gi);
+    // At the direct design's positions the shaded half cannot be made up: not compliant.
+    CHECK(!f.check.compliant);
+    CHECK(f.gi_added == 0);
+    // With candidates added the GI design complies at fresh check sensors, judged by the shaded estimator.
+    CHECK(d.gi_added > 0);
+    CHECK(d.check.compliant);
+    CHECK(d.check.sensors == 4 * sensors.size());
+    CHECK(d.check.regions[0].maintained >= 300 * (1 - 1e-6));
+    CHECK(d.check.regions[0].uniformity >= 0.4 - 1e-6);
+    // The shade costs light: more watts than the direct design, and lights it did not have.
+    CHECK(d.power > d.direct_power);
+    CHECK(notes.find("more candidates") != std::string::npos);
+    const SensorSet check = req_check_sensors(scene, goal, 9);
+    const ComplianceReport on_gi = check_compliance(goal, check, sensor_irradiance(check, d.design.lights, gi, goal.luminaires));
+    CHECK(on_gi.regions[0].maintained >= 300 * 0.99);
+}

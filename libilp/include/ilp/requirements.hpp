@@ -47,6 +47,14 @@ ILP_API ComplianceReport check_compliance(const Goal& goal, const SensorSet& sen
 
 struct RequirementOptions {
     std::string method = "lp";       // "lp": the LP-driven search; "lumen-grid": the baseline
+    // Where the LP search's positions and count come from: "elimination" (the LP over every
+    // candidate, then lights dropped), "coverage" (the coverage method's light tree and a cut
+    // search judged by the LP's power, closed by the LP), or "best" (both, each with its own
+    // compliance rounds; the compliant design with the least power is kept).
+    std::string positions = "best";
+    size_t coverage_iterations = 300;  // the coverage cut search's annealing iterations (LPs)
+    size_t coverage_patience = 100;    // ... it stops after this many without a cheaper cut
+    size_t coverage_mutations = 12;    // ... a mutation picks among this many complements
     // The count reduction drops a light while the power stays within this fraction of the
     // relaxation's (the LP over every admissible candidate, a lower bound on any design's power).
     double count_tolerance = 0.02;
@@ -61,6 +69,20 @@ struct RequirementOptions {
     // (tightened and re-solved where it fails, at most compliance_rounds more times). With the
     // lumen grid: its utilisation and checks use it. The caller owns it.
     RadianceEstimator* gi_estimator = nullptr;
+    // With interreflection, where the LP at the design's positions cannot meet a requirement the
+    // GI check failed: candidates are added (the direct search's reserve, then the candidates
+    // brightest where the failing region is darkest), traced with the GI estimator, and the LP
+    // search re-run over them. false: the positions stay the direct design's.
+    bool gi_add_candidates = true;
+};
+
+// One route of the LP search (RequirementOptions::positions), as its compliance rounds left it.
+struct RequirementRoute {
+    std::string name;          // "elimination" or "coverage"
+    bool found = false;        // false: the route found no design (see the notes)
+    bool compliant = false;    // at its last round's independent check sensors (direct light)
+    size_t lights = 0, rounds = 0;
+    double power = 0;          // W with luminaires, else total flux
 };
 
 struct RequirementDesign {
@@ -71,6 +93,10 @@ struct RequirementDesign {
     double power = 0;                // the design's: installed W with luminaires, else sum of flux
     size_t rounds = 0;               // solves (1 + the tightening rounds used)
     std::vector<std::string> notes;  // what the search did, for the summary
+    // The LP search's routes tried (RequirementOptions::positions) and the one kept.
+    std::vector<RequirementRoute> routes;
+    std::string positions;           // the route of the design: "elimination" or "coverage"
+    size_t gi_added = 0;             // candidates the GI re-solve added to the direct design's
     // With options.gi_estimator: `check`, `search` and `power` are the interreflected design's;
     // the direct-light design it started from is summarised here.
     bool gi = false;

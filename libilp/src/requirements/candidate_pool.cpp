@@ -162,6 +162,21 @@ std::vector<Rgb> check_illuminance(const CandidatePool& pool, const std::vector<
     return out;
 }
 
+CandidatePool subpool(const CandidatePool& pool, const std::vector<size_t>& lights) {
+    CandidatePool sub;
+    sub.kinds = pool.kinds;
+    sub.watts_known = pool.watts_known;
+    sub.sensors = pool.sensors;
+    sub.lux.reserve(lights.size() * pool.sensors);
+    for (size_t j : lights) {
+        sub.kind.push_back(pool.kind[j]);
+        sub.candidate.push_back(pool.candidate[j]);
+        sub.position.push_back(pool.position[j]);
+        sub.lux.insert(sub.lux.end(), pool.column(j), pool.column(j) + pool.sensors);
+    }
+    return sub;
+}
+
 double pool_power(const CandidatePool& pool, const std::vector<PlacedLight>& lights) {
     double p = 0;
     for (const PlacedLight& l : lights) {

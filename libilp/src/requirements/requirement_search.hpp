@@ -89,9 +89,22 @@ struct SearchResult {
     std::vector<size_t> lights;
     std::vector<double> flux;
     std::vector<std::string> notes;
+    std::vector<size_t> support;  // the candidates the search's first LP lit (a reserve for the GI re-solve)
 };
 SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& limits, const RequirementOptions& options,
                     const std::vector<size_t>& max_count);
+
+// The coverage route (coverage_route.cpp): positions and count from the coverage method's light
+// tree over `pool` (the least-squares penalty aiming each lit region at its tightened maintained
+// mean, a dark region at 0), each level closed by the flux LP, a cut search at the cheapest
+// level's count judged by the LP's power, and the best cut closed by search() over its lights.
+// `search_sensors` are the pool's sensors (their regions and weights). Infeasible (with notes)
+// when no level meets the limits at its positions.
+SearchResult coverage_search(const CandidatePool& pool, const SensorSet& search_sensors,
+                             const std::vector<RegionLimits>& limits, const RequirementOptions& options,
+                             const std::vector<size_t>& max_count, uint64_t seed);
+// The pool restricted to `lights`, in that order (same kinds; columns at the pool's sensors).
+CandidatePool subpool(const CandidatePool& pool, const std::vector<size_t>& lights);
 
 // After a failed check: the failing regions' requirements tightened, and the check sensors that
 // broke a U0 or max (the worst 32 per region) appended to `search_sensors` as bound rows
@@ -104,12 +117,17 @@ size_t tighten_after_check(const Goal& goal, const SensorSet& check, const std::
 // direct-light design `chosen` traced with the GI estimator at the search sensors, their fluxes
 // re-solved by the flux LP (and lights dropped by the same elimination) on those columns, and
 // compliance judged with the GI estimator at fresh check sensors (rounds first_round, ...),
-// tightened and re-solved where it fails. Fills out's design-side fields (check, search,
+// tightened and re-solved where it fails. Where that LP cannot meet the tightened requirements
+// (and options.gi_add_candidates), candidates join gi_pool: first `reserve` (pool indices: the
+// direct search's other lit candidates), then per failing region the pool candidates brightest
+// (direct light) at its darkest search sensors under GI; they are traced and the search re-run.
+// Fills out's design-side fields (check, search,
 // power, gi_rounds, notes) and returns the lights (indices into `pool`).
 std::vector<PlacedLight> gi_resolve(const Goal& goal, const CandidatePool& pool, const std::vector<PlacedLight>& chosen,
                                     const SensorSet& sensors, const SensorSet& search_sensors,
                                     const CheckSampler& check_sampler, size_t first_round, RadianceEstimator& gi,
-                                    const RequirementOptions& options, RequirementDesign& out, CandidatePool& gi_pool);
+                                    const RequirementOptions& options, RequirementDesign& out, CandidatePool& gi_pool,
+                                    const std::vector<size_t>& reserve = {});
 
 // The lumen-method baseline: per lit region a regular grid on the first kind's candidates, every
 // light at full output, N from the lumen method with the utilisation measured at the sensors,

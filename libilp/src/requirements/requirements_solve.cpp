@@ -24,6 +24,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <numeric>
 
@@ -163,6 +164,7 @@ SearchResult search(const CandidatePool& pool, const std::vector<RegionLimits>& 
         }
     out.notes.push_back("relaxation: " + std::to_string(lights.size()) + " of " + std::to_string(pool.size()) +
                         " candidates lit");
+    out.support = lights;
     std::vector<double> lower(lights.size(), 0.0);
     // Solve over `ls` with lower bounds `lo`; lights left dark are dropped.
     auto resolve = [&](std::vector<size_t>& ls, std::vector<double>& lo, std::vector<double>& fx, double& power) {
@@ -377,12 +379,13 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
                         "): ask for fewer candidates (--candidates, or a luminaire mount) or fewer sensors");
 
     RequirementDesign out;
-    std::vector<Tightening> tight(goal.regions.size());
     std::vector<PlacedLight> best;
     bool have = false;
     SensorSet search_sensors = sensors;  // grows by the check sensors a round's design failed at
     size_t check_count = 0;
     const size_t rounds = std::max<size_t>(1, options.compliance_rounds + 1);
+    const CandidatePool* final_pool = &pool;
+    std::vector<size_t> reserve;  // the routes' other lit candidates (pool indices), for the GI re-solve
     if (options.method == "lumen-grid") {
         const SensorSet check = check_sampler(0);
         if (check.empty()) throw Error("solve_requirements: the check sensor set is empty");
@@ -396,48 +399,152 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
         out.check = check_compliance(goal, check, check_illuminance(pool, best, check, judge));
     } else if (options.method != "lp") {
         throw Error("solve_requirements: unknown method '" + options.method + "' (expected lp or lumen-grid)");
+    } else if (options.positions != "best" && options.positions != "elimination" && options.positions != "coverage") {
+        throw Error("solve_requirements: unknown positions '" + options.positions +
+                    "' (expected best, elimination or coverage)");
     }
-    for (size_t round = 0; round < rounds && options.method == "lp"; ++round) {
-        const std::vector<RegionLimits> limits = region_limits(goal, search_sensors, tight);
-        SearchResult s = search(pool, limits, options, max_count);
-        if (!s.feasible) {
-            std::string why = s.relaxation_feasible ? std::string() : why_infeasible(goal, pool, limits);
-            for (const std::string& n : s.notes)
-                if (n.rfind("relaxation:", 0) != 0) why += (why.empty() ? "" : "; ") + n;
-            if (round == 0) throw Error(goal.source, 0, "the requirements cannot be met: " + why);
-            out.notes.push_back("round " + std::to_string(round + 1) + ": " + why +
-                                " (with the tightened requirements); the previous round's design is kept");
-            break;
+    // One route of the LP search with its own compliance rounds (its own tightening, bound rows
+    // and columns): the elimination over every candidate, or the coverage tree and cut search.
+    struct RouteRun {
+        RequirementRoute summary;
+        CandidatePool pool;
+        SensorSet search_sensors;
+        std::vector<PlacedLight> best;
+        ComplianceReport search, check;
+        std::vector<std::string> notes;
+        std::vector<size_t> support;
+        size_t check_count = 0;
+    };
+    auto run_route = [&](bool coverage, RouteRun& run) {
+        run.summary.name = coverage ? "coverage" : "elimination";
+        run.search_sensors = sensors;
+        std::vector<Tightening> tight(goal.regions.size());
+        for (size_t round = 0; round < rounds; ++round) {
+            const std::vector<RegionLimits> limits = region_limits(goal, run.search_sensors, tight);
+            const std::string tag = run.summary.name + " round " + std::to_string(round + 1) + ": ";
+            SearchResult s = coverage ? coverage_search(run.pool, run.search_sensors, limits, options, max_count,
+                                                        goal.seed + round)
+                                      : search(run.pool, limits, options, max_count);
+            bool whole_infeasible = false;
+            if (coverage && round == 0 && (options.positions == "coverage" || !s.feasible)) {
+                // The bound (and, when it fails, the refusal) is the LP over every candidate.
+                const SearchResult whole = search(run.pool, limits, options, max_count);
+                whole_infeasible = !whole.relaxation_feasible;
+                if (!whole_infeasible) out.relaxation_power = whole.relaxation;
+            }
+            if (!s.feasible) {
+                std::string why;
+                if ((!coverage && !s.relaxation_feasible) || whole_infeasible) why = why_infeasible(goal, run.pool, limits);
+                for (const std::string& n : s.notes)
+                    if (n.rfind("relaxation:", 0) != 0) why += (why.empty() ? "" : "; ") + n;
+                if (round == 0 && (!coverage || whole_infeasible))
+                    throw Error(goal.source, 0, "the requirements cannot be met: " + why);
+                if (round == 0 && options.positions == "coverage")
+                    throw Error(goal.source, 0, "the coverage route found no design meeting the requirements: " + why);
+                run.notes.push_back(tag + why + (round == 0 ? "" : " (with the tightened requirements); the previous "
+                                                                     "round's design is kept"));
+                break;
+            }
+            if (round == 0 && !coverage) out.relaxation_power = s.relaxation;
+            for (const std::string& n : s.notes) run.notes.push_back(tag + n);
+            std::vector<PlacedLight> placed;
+            for (size_t k = 0; k < s.lights.size(); ++k) placed.push_back({s.lights[k], s.flux[k]});
+            run.support = s.support;
+            // A fresh check set every round: the one that judges a design never shaped it.
+            const SensorSet check = check_sampler(round);
+            if (check.empty()) throw Error("solve_requirements: the check sensor set is empty");
+            run.best = placed;
+            run.summary.found = true;
+            run.summary.rounds = round + 1;
+            run.check_count = check.size();
+            const std::vector<Rgb> at_check = check_illuminance(run.pool, placed, check, estimator);
+            std::vector<Rgb> at_search = pool_illuminance(run.pool, placed);
+            at_search.resize(sensors.size());  // the goal's own sensors come first; the added ones are the checks'
+            run.search = check_compliance(goal, sensors, at_search);
+            run.check = check_compliance(goal, check, at_check);
+            if (run.check.compliant || round + 1 == rounds) break;
+            const size_t added =
+                tighten_after_check(goal, check, at_check, run.check, options.tighten_margin, tight, run.search_sensors);
+            run.notes.push_back(tag + "not compliant at " + std::to_string(check.size()) + " check sensors; " +
+                                std::to_string(added) + " of them join the search");
+            if (added > 0) {
+                const auto tp = Clock::now();
+                pool_columns(run.pool, run.search_sensors, estimator, contribution, progress);
+                pool_s += std::chrono::duration<double>(Clock::now() - tp).count();
+            }
         }
-        if (round == 0) out.relaxation_power = s.relaxation;
-        for (const std::string& n : s.notes) out.notes.push_back("round " + std::to_string(round + 1) + ": " + n);
-        std::vector<PlacedLight> placed;
-        for (size_t k = 0; k < s.lights.size(); ++k) placed.push_back({s.lights[k], s.flux[k]});
-        // A fresh check set every round: the one that judges a design never shaped it.
-        const SensorSet check = check_sampler(round);
-        if (check.empty()) throw Error("solve_requirements: the check sensor set is empty");
-        best = placed;
-        have = true;
-        out.rounds = round + 1;
-        check_count = check.size();
-        const std::vector<Rgb> at_check = check_illuminance(pool, placed, check, estimator);
-        std::vector<Rgb> at_search = pool_illuminance(pool, placed);
-        at_search.resize(sensors.size());  // the goal's own sensors come first; the added ones are the checks'
-        out.search = check_compliance(goal, sensors, at_search);
-        out.check = check_compliance(goal, check, at_check);
-        if (out.check.compliant || round + 1 == rounds) break;
-        const size_t added = tighten_after_check(goal, check, at_check, out.check, options.tighten_margin, tight, search_sensors);
-        out.notes.push_back("round " + std::to_string(round + 1) + ": not compliant at " + std::to_string(check.size()) +
-                            " check sensors; " + std::to_string(added) + " of them join the search");
-        if (added > 0) {
-            const auto tp = Clock::now();
-            pool_columns(pool, search_sensors, estimator, contribution, progress);
-            pool_s += std::chrono::duration<double>(Clock::now() - tp).count();
+        run.summary.compliant = run.summary.found && run.check.compliant;
+        run.summary.lights = run.best.size();
+        run.summary.power = pool_power(run.pool, run.best);
+    };
+    std::vector<RouteRun> runs;
+    if (options.method == "lp") {
+        if (options.positions != "coverage") {
+            runs.emplace_back();
+            runs.back().pool = pool;
+            run_route(false, runs.back());
+        }
+        if (options.positions != "elimination") {
+            runs.emplace_back();
+            runs.back().pool = pool;
+            run_route(true, runs.back());
+        }
+        // The compliant design with the least power (then the fewest lights); where none complies,
+        // the least power.
+        size_t pick = runs.size();
+        for (size_t k = 0; k < runs.size(); ++k) {
+            const RequirementRoute& c = runs[k].summary;
+            if (!c.found) continue;
+            if (pick == runs.size()) {
+                pick = k;
+                continue;
+            }
+            const RequirementRoute& b = runs[pick].summary;
+            if (c.compliant != b.compliant ? c.compliant
+                                           : (c.power < b.power * (1 - 1e-6) ||
+                                              (c.power <= b.power * (1 + 1e-6) && c.lights < b.lights)))
+                pick = k;
+        }
+        for (RouteRun& r : runs) {
+            out.routes.push_back(r.summary);
+            for (std::string& n : r.notes) out.notes.push_back(std::move(n));
+        }
+        if (pick < runs.size()) {
+            RouteRun& r = runs[pick];
+            out.positions = r.summary.name;
+            if (runs.size() > 1) {
+                std::string cmp;
+                for (const RouteRun& x : runs)
+                    cmp += (cmp.empty() ? "" : "; ") + x.summary.name + " " +
+                           (x.summary.found ? std::to_string(x.summary.lights) + " lights " +
+                                                  ::ilp::detail::printf_number("%.1f", x.summary.power) +
+                                                  (pool.watts_known ? " W" : "") +
+                                                  (x.summary.compliant ? " compliant" : " NOT compliant")
+                                            : std::string("no design"));
+                out.notes.push_back("positions: " + cmp + "; kept " + r.summary.name);
+            }
+            best = r.best;
+            have = true;
+            out.search = r.search;
+            out.check = r.check;
+            out.rounds = r.summary.rounds;
+            check_count = r.check_count;
+            pool = std::move(r.pool);
+            search_sensors = std::move(r.search_sensors);
+            for (const RouteRun& x : runs)
+                for (size_t j : x.support) reserve.push_back(j);
+            std::sort(reserve.begin(), reserve.end());
+            reserve.erase(std::unique(reserve.begin(), reserve.end()), reserve.end());
+            std::vector<size_t> in_design;
+            for (const PlacedLight& l : best) in_design.push_back(l.index);
+            std::sort(in_design.begin(), in_design.end());
+            std::vector<size_t> rest;
+            std::set_difference(reserve.begin(), reserve.end(), in_design.begin(), in_design.end(), std::back_inserter(rest));
+            reserve = std::move(rest);
         }
     }
     if (!have) throw Error("solve_requirements: no design was found");
     // Interreflection: the direct design's lights re-solved and judged with the GI estimator.
-    const CandidatePool* final_pool = &pool;
     CandidatePool gi_pool;
     double gi_s = 0;
     if (options.gi_estimator && options.method == "lp") {
@@ -446,7 +553,7 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
         out.direct_power = pool_power(pool, best);
         out.direct_lights = best.size();
         best = gi_resolve(goal, pool, best, sensors, search_sensors, check_sampler, out.rounds, *options.gi_estimator,
-                          options, out, gi_pool);
+                          options, out, gi_pool, reserve);
         final_pool = &gi_pool;
         check_count = out.check.sensors;
         gi_s = std::chrono::duration<double>(Clock::now() - tg).count();
@@ -471,6 +578,7 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
     out.design.estimator = estimator.info().name;
     out.design.method = options.method == "lp" ? "requirements-lp" : "lumen-grid";
     out.design.options.emplace_back("requirements_rounds", std::to_string(out.rounds));
+    if (!out.positions.empty()) out.design.options.emplace_back("requirements_positions", out.positions);
     out.design.options.emplace_back("check_sensors", std::to_string(check_count));
     const double total_s = std::chrono::duration<double>(Clock::now() - t0).count();
     out.design.timings.push_back({"candidate columns", pool_s});

@@ -1,0 +1,195 @@
+// The coverage route of a requirements solve (requirement_search.hpp): candidate sets of
+// positions from the coverage method's light tree, judged and closed by the flux LP.
+//
+//  1. The penalty: the coverage least-squares problem with each lit region's sensors aiming at
+//     its (tightened) maintained mean Em / MF and a dark region's at 0; its NNLS over every
+//     candidate is P_initial and its light tree (light_tree.hpp) gives one configuration per
+//     light count.
+//  2. Each tree level is closed by the flux LP at its positions: its installed power, or
+//     infeasible. The level with the least power is the start of the cut search.
+//  3. The cut search at that count judges cuts by the LP's power, not by the L2 error: the
+//     annealing mutation of the coverage method (drop a random light, put one of the best
+//     complements of the remaining lights' positive residual in its place), Metropolis
+//     acceptance on the relative power, an infeasible cut never accepted.
+//  4. The best cut found is closed by the same search as the elimination route (requirements_
+//     solve.cpp) over its lights only: flux_min, max_count, and lights dropped while the power
+//     stays within count_tolerance of the cut's LP.
+// Only the solver's interfaces are used (least-squares system, complement search, tree, fits).
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include "core/number_text.hpp"
+#include "requirements/requirement_search.hpp"
+#include "solver/complement_search.hpp"
+#include "solver/initial_configuration.hpp"
+#include "solver/least_squares_system.hpp"
+#include "solver/light_configuration.hpp"
+#include "solver/light_tree.hpp"
+#include "solver/rng.hpp"
+
+namespace ilp::requirements_detail {
+
+SearchResult coverage_search(const CandidatePool& pool, const SensorSet& search_sensors,
+                             const std::vector<RegionLimits>& limits, const RequirementOptions& options,
+                             const std::vector<size_t>& max_count, uint64_t seed) {
+    SearchResult out;
+    const size_t ns = pool.sensors;
+    if (search_sensors.size() != ns || pool.size() == 0) {
+        out.notes.push_back("coverage: the pool's columns do not match the search sensors");
+        return out;
+    }
+    // 1. The penalty's targets: the tightened maintained mean of a lit region, 0 in a region
+    // that asks only a maximum (a dark region); sensors of other regions and bound rows
+    // (weight 0) do not count.
+    SensorSet ls = search_sensors;
+    std::vector<char> counted(ns, 0);
+    for (size_t r = 0; r < limits.size(); ++r) {
+        const bool lit = limits[r].mean_min > 0;
+        const bool dark = !lit && std::isfinite(limits[r].max);
+        if (!lit && !dark) continue;
+        for (uint32_t i : limits[r].sensors) {
+            ls[i].target = Rgb(float(lit ? limits[r].mean_min : 0.0));
+            counted[i] = 1;
+        }
+    }
+    for (size_t i = 0; i < ns; ++i)
+        if (!counted[i]) ls[i].weight = 0;
+    ContributionMatrix m(pool.size(), ns);
+    for (size_t j = 0; j < pool.size(); ++j) {
+        const float* c = pool.column(j);
+        float* d = m.column(j);
+        for (size_t i = 0; i < ns; ++i) d[3 * i] = d[3 * i + 1] = d[3 * i + 2] = c[i];
+    }
+    solver::LeastSquaresSystem system(m, ls, 0);
+    const solver::LightConfiguration initial = solver::initial_configuration(system, 1e-3);
+    if (initial.lights.empty()) {
+        out.notes.push_back("coverage: NNLS over every candidate lights none");
+        return out;
+    }
+    solver::ComplementSearchOptions so;
+    if (pool.size() >= 3000 && 3 * ns >= 512) so.prefilter_dims = 128;
+    solver::ComplementSearch complements(system, so);
+
+    // 2. Every level closed by the LP (memoised by the sorted set: the annealing revisits cuts).
+    std::map<std::vector<uint32_t>, double> memo;
+    size_t lps = 0;
+    auto power_of = [&](std::vector<uint32_t> set) -> double {
+        std::sort(set.begin(), set.end());
+        auto it = memo.find(set);
+        if (it != memo.end()) return it->second;
+        FluxProblem p;
+        p.sensors = ns;
+        p.regions = limits;
+        for (uint32_t j : set) {
+            const LightKind& k = pool.kinds[pool.kind[j]];
+            p.columns.push_back(pool.column(j));
+            p.cost.push_back(k.cost_per_flux);
+            p.lower.push_back(0.0);
+            p.upper.push_back(k.flux_max);
+        }
+        const FluxSolution s = solve_flux_lp(p);
+        ++lps;
+        const double power = s.feasible ? s.objective : std::numeric_limits<double>::infinity();
+        memo.emplace(std::move(set), power);
+        return power;
+    };
+    // The penalty knows no flux_max: P_initial may light too few positions for the LP at their
+    // rated output. It grows by best complements of its residual (a quarter more at a time)
+    // until the LP at its positions meets the requirements; the tree is built from that.
+    solver::LightConfiguration grown_initial = initial;
+    size_t grown = 0;
+    while (!std::isfinite(power_of(grown_initial.lights)) && grown_initial.lights.size() < pool.size()) {
+        const size_t n = grown_initial.lights.size();
+        const size_t want = std::min(pool.size(), std::max(n + 1, (5 * n + 3) / 4));
+        solver::LightConfiguration g = solver::grow_configuration(system, complements, grown_initial, want);
+        if (g.lights.size() == n) break;
+        grown += g.lights.size() - n;
+        grown_initial = std::move(g);
+    }
+    const std::vector<solver::LightConfiguration> levels = solver::build_light_tree(system, complements, grown_initial);
+    size_t best_level = levels.size();
+    double best_power = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < levels.size(); ++k) {
+        const double pw = power_of(levels[k].lights);
+        if (pw < best_power * (1 - 1e-9)) {
+            best_power = pw;
+            best_level = k;
+        }
+    }
+    out.notes.push_back("coverage: |P_initial| = " + std::to_string(initial.lights.size()) +
+                        (grown > 0 ? " grown by " + std::to_string(grown) + " complements" : std::string()) + ", " +
+                        std::to_string(levels.size()) + " tree levels closed by the LP");
+    if (best_level == levels.size()) {
+        out.notes.push_back("coverage: no tree level meets the requirements at its positions");
+        return out;
+    }
+    const double level_power = best_power;
+
+    // 3. The cut search at that count, judged by the LP's power.
+    std::vector<uint32_t> current = levels[best_level].lights, best = current;
+    double current_power = best_power;
+    solver::LightConfiguration fit = solver::fit_configuration(system, current);
+    const size_t k = current.size();
+    solver::Rng rng(seed * 0x9E3779B97F4A7C15ull + k);
+    const double t0 = 0.02, t1 = 0.0002;  // of the starting power: early a 2 % worse cut is taken with 1/e
+    const size_t iterations = k > 1 ? options.coverage_iterations : 0;
+    size_t since_best = 0, accepted = 0;
+    for (size_t it = 0; it < iterations; ++it) {
+        const double temperature =
+            level_power * t0 * std::pow(t1 / t0, double(it) / double(std::max<size_t>(1, iterations - 1)));
+        const size_t drop = size_t(rng.below(k));
+        std::vector<uint32_t> rest;
+        rest.reserve(k);
+        for (size_t p = 0; p < k; ++p)
+            if (p != drop) rest.push_back(current[p]);
+        const solver::LightConfiguration rest_fit = solver::fit_configuration(system, rest, &fit);
+        std::vector<uint32_t> exclude = current;
+        std::sort(exclude.begin(), exclude.end());
+        const std::vector<uint32_t> top =
+            complements.query(system.residual(rest_fit.lights, rest_fit.a), options.coverage_mutations, exclude);
+        const double u = rng.uniform();  // drawn every time: the stream does not depend on the outcome
+        if (!top.empty()) {
+            std::vector<uint32_t> next = rest;
+            next.push_back(top[size_t(rng.below(top.size()))]);
+            const double pw = power_of(next);
+            if (std::isfinite(pw) && (pw <= current_power || u < std::exp(-(pw - current_power) / temperature))) {
+                current = next;
+                current_power = pw;
+                fit = solver::fit_configuration(system, current, &rest_fit);
+                ++accepted;
+            }
+        }
+        if (current_power < best_power * (1 - 1e-9)) {
+            best_power = current_power;
+            best = current;
+            since_best = 0;
+        } else if (++since_best >= options.coverage_patience) {
+            break;
+        }
+    }
+    out.notes.push_back("coverage: the cheapest tree level has " + std::to_string(k) + " lights, " +
+                        ::ilp::detail::printf_number("%.1f", level_power) + " at its positions; the cut search by "
+                        "LP power: " + ::ilp::detail::printf_number("%.1f", best_power) + " (" +
+                        std::to_string(lps) + " LPs)");
+
+    // 4. Closed by the elimination's search over the cut's lights.
+    std::vector<size_t> chosen(best.begin(), best.end());
+    std::sort(chosen.begin(), chosen.end());
+    const CandidatePool sub = subpool(pool, chosen);
+    SearchResult s = search(sub, limits, options, max_count);
+    for (const std::string& n : s.notes)
+        if (n.rfind("relaxation:", 0) != 0) out.notes.push_back("coverage: " + n);
+    if (!s.feasible) return out;
+    out.feasible = true;
+    out.relaxation_feasible = true;
+    out.relaxation = s.relaxation;
+    out.power = s.power;
+    out.flux = s.flux;
+    out.support = chosen;
+    for (size_t j : s.lights) out.lights.push_back(chosen[j]);
+    return out;
+}
+
+}  // namespace ilp::requirements_detail
