@@ -156,9 +156,11 @@ TEST_CASE("requirements: a box room designed, checked at independent sensors, ag
     ReqRoomEstimator est;
     auto sampler = [&](size_t round) { return req_check_sensors(scene, goal, round); };
     const RequirementDesign d = solve_requirements(scene, goal, sensors, sampler, co, est);
+    std::string notes;
+    for (const std::string& n : d.notes) notes += n + "\n";
     MESSAGE(d.design.lights.size() << " lights, " << d.power << " W (relaxation " << d.relaxation_power << " W), "
                                    << d.rounds << " round(s), check mean " << d.check.regions[0].maintained
-                                   << " lx maintained, U0 " << d.check.regions[0].uniformity);
+                                   << " lx maintained, U0 " << d.check.regions[0].uniformity << "\n" << notes);
     CHECK(d.check.compliant);
     CHECK(d.search.compliant);
     CHECK(d.check.sensors == check.size());
@@ -450,7 +452,7 @@ TEST_CASE("requirements: the coverage route's tree and LP-judged cut search give
     CHECK(c.relaxation_power == doctest::Approx(e.relaxation_power).epsilon(1e-6));
     CHECK(c.power >= c.relaxation_power * (1 - 1e-9));
     CHECK(c.power < g.power);
-    CHECK(notes.find("tree levels closed by the LP") != std::string::npos);
+    CHECK(notes.find("closed by the LP from the top") != std::string::npos);
     CHECK(notes.find("cut search by LP power") != std::string::npos);
     // Both routes run by default; the compliant one with the least power is kept.
     REQUIRE(b.routes.size() == 2);

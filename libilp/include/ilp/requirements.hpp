@@ -52,9 +52,13 @@ struct RequirementOptions {
     // search judged by the LP's power, closed by the LP), or "best" (both, each with its own
     // compliance rounds; the compliant design with the least power is kept).
     std::string positions = "best";
-    size_t coverage_iterations = 300;  // the coverage cut search's annealing iterations (LPs)
-    size_t coverage_patience = 100;    // ... it stops after this many without a cheaper cut
+    size_t coverage_iterations = 200;  // the coverage cut search's annealing iterations (LPs)
+    size_t coverage_patience = 60;     // ... it stops after this many without a cheaper cut
     size_t coverage_mutations = 12;    // ... a mutation picks among this many complements
+    // ... and it stops once its LPs (the tree levels' included) have held this many lights x
+    // sensors in all: an LP over 240 lights x 1,200 rows takes CLP about 0.2 s, so a large pool's
+    // cut search is bounded by this (deterministic), a small one's by the iterations.
+    double coverage_lp_budget = 1.5e7;
     // The count reduction drops a light while the power stays within this fraction of the
     // relaxation's (the LP over every admissible candidate, a lower bound on any design's power).
     double count_tolerance = 0.02;
@@ -118,7 +122,9 @@ ILP_API Goal compliance_check_goal(const Goal& goal, size_t round);
 // Lights that meet every requirement of `goal` at `sensors` with the least power, checked at
 // the sampler's sensors and re-solved where the check fails (at most options.compliance_rounds
 // times: a short mean is raised by its shortfall, and the check sensors that broke a U0 or max
-// join the search; a design still failing is returned with check.compliant = false). With
+// join the search; a design still failing is returned with check.compliant = false). The
+// positions and count come from the LP elimination, the coverage route, or both
+// (options.positions; the compliant design with the least power is kept). With
 // luminaires, candidates are each type's admissible positions (its mount) and power is
 // sum watts * dimming; without, isotropic lights of unbounded flux and power = sum flux. Throws
 // ilp::Error when the goal cannot be met even with every candidate at full output, naming the

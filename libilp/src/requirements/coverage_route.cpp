@@ -75,6 +75,7 @@ SearchResult coverage_search(const CandidatePool& pool, const SensorSet& search_
     // 2. Every level closed by the LP (memoised by the sorted set: the annealing revisits cuts).
     std::map<std::vector<uint32_t>, double> memo;
     size_t lps = 0;
+    double lp_entries = 0;  // sum over the LPs solved of lights x sensors: the cut search's budget
     auto power_of = [&](std::vector<uint32_t> set) -> double {
         std::sort(set.begin(), set.end());
         auto it = memo.find(set);
@@ -91,36 +92,59 @@ SearchResult coverage_search(const CandidatePool& pool, const SensorSet& search_
         }
         const FluxSolution s = solve_flux_lp(p);
         ++lps;
+        lp_entries += double(set.size()) * double(ns);
         const double power = s.feasible ? s.objective : std::numeric_limits<double>::infinity();
         memo.emplace(std::move(set), power);
         return power;
     };
     // The penalty knows no flux_max: P_initial may light too few positions for the LP at their
-    // rated output. It grows by best complements of its residual (a quarter more at a time)
-    // until the LP at its positions meets the requirements; the tree is built from that.
+    // rated output. It grows by the best complements of its residual, a quarter more at a time
+    // (one query and one fit per step), until the LP at its positions meets the requirements,
+    // up to 2 |P_initial| (and 600) lights; the tree is built from that.
     solver::LightConfiguration grown_initial = initial;
     size_t grown = 0;
-    while (!std::isfinite(power_of(grown_initial.lights)) && grown_initial.lights.size() < pool.size()) {
+    // (The tree costs O(k^3) in its k lights: at 1,900 it takes minutes.)
+    const size_t grow_limit = std::min({pool.size(), std::max<size_t>(2 * initial.lights.size(), 16), size_t(600)});
+    while (!std::isfinite(power_of(grown_initial.lights)) && grown_initial.lights.size() < grow_limit) {
         const size_t n = grown_initial.lights.size();
-        const size_t want = std::min(pool.size(), std::max(n + 1, (5 * n + 3) / 4));
-        solver::LightConfiguration g = solver::grow_configuration(system, complements, grown_initial, want);
-        if (g.lights.size() == n) break;
-        grown += g.lights.size() - n;
-        grown_initial = std::move(g);
+        const size_t add = std::min(grow_limit, std::max(n + 1, (5 * n + 3) / 4)) - n;
+        std::vector<uint32_t> exclude = grown_initial.lights;
+        std::sort(exclude.begin(), exclude.end());
+        const std::vector<uint32_t> more =
+            complements.query(system.residual(grown_initial.lights, grown_initial.a), add, exclude);
+        if (more.empty()) break;
+        std::vector<uint32_t> lights = grown_initial.lights;
+        lights.insert(lights.end(), more.begin(), more.end());
+        grown += more.size();
+        grown_initial = solver::fit_configuration(system, lights, &grown_initial);
     }
     const std::vector<solver::LightConfiguration> levels = solver::build_light_tree(system, complements, grown_initial);
-    size_t best_level = levels.size();
-    double best_power = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < levels.size(); ++k) {
+    // The count: the tree traversed from its top (the most lights, the least power) down, each
+    // level closed by the LP; the fewest lights whose power stays within count_tolerance of the
+    // least seen. Below a level whose power passes 4 count_tolerance (or that is infeasible) the
+    // power only rises: the traversal stops there.
+    std::vector<double> level_power_of(levels.size(), std::numeric_limits<double>::infinity());
+    double least = std::numeric_limits<double>::infinity();
+    const double tol = std::max(0.0, options.count_tolerance);
+    size_t closed = 0;
+    for (size_t k = levels.size(); k-- > 0;) {
         const double pw = power_of(levels[k].lights);
-        if (pw < best_power * (1 - 1e-9)) {
-            best_power = pw;
-            best_level = k;
-        }
+        ++closed;
+        level_power_of[k] = pw;
+        if (!std::isfinite(pw) || (std::isfinite(least) && pw > least * (1 + 4 * tol) + 1e-12)) break;
+        least = std::min(least, pw);
     }
+    size_t best_level = levels.size();
+    double best_power = least;
+    for (size_t k = 0; k < levels.size() && best_level == levels.size(); ++k)
+        if (std::isfinite(level_power_of[k]) && level_power_of[k] <= least * (1 + tol) + 1e-12) {
+            best_level = k;
+            best_power = level_power_of[k];
+        }
     out.notes.push_back("coverage: |P_initial| = " + std::to_string(initial.lights.size()) +
                         (grown > 0 ? " grown by " + std::to_string(grown) + " complements" : std::string()) + ", " +
-                        std::to_string(levels.size()) + " tree levels closed by the LP");
+                        std::to_string(levels.size()) + " tree levels, " + std::to_string(closed) +
+                        " closed by the LP from the top");
     if (best_level == levels.size()) {
         out.notes.push_back("coverage: no tree level meets the requirements at its positions");
         return out;
@@ -136,7 +160,7 @@ SearchResult coverage_search(const CandidatePool& pool, const SensorSet& search_
     const double t0 = 0.02, t1 = 0.0002;  // of the starting power: early a 2 % worse cut is taken with 1/e
     const size_t iterations = k > 1 ? options.coverage_iterations : 0;
     size_t since_best = 0, accepted = 0;
-    for (size_t it = 0; it < iterations; ++it) {
+    for (size_t it = 0; it < iterations && lp_entries < options.coverage_lp_budget; ++it) {
         const double temperature =
             level_power * t0 * std::pow(t1 / t0, double(it) / double(std::max<size_t>(1, iterations - 1)));
         const size_t drop = size_t(rng.below(k));
@@ -169,10 +193,11 @@ SearchResult coverage_search(const CandidatePool& pool, const SensorSet& search_
             break;
         }
     }
-    out.notes.push_back("coverage: the cheapest tree level has " + std::to_string(k) + " lights, " +
+    out.notes.push_back("coverage: the tree's count " + std::to_string(k) + " lights, " +
                         ::ilp::detail::printf_number("%.1f", level_power) + " at its positions; the cut search by "
                         "LP power: " + ::ilp::detail::printf_number("%.1f", best_power) + " (" +
-                        std::to_string(lps) + " LPs)");
+                        std::to_string(lps) + " LPs in all" +
+                        (lp_entries >= options.coverage_lp_budget ? ", stopped by its LP budget" : "") + ")");
 
     // 4. Closed by the elimination's search over the cut's lights.
     std::vector<size_t> chosen(best.begin(), best.end());

@@ -17,9 +17,14 @@
 //     mean); steps 1-3 run again, a bounded number of rounds.
 //  5. With a GI estimator (RequirementOptions::gi_estimator): the lights of that direct-light
 //     design traced with it, their fluxes re-solved (and lights dropped) on the interreflected
-//     columns, and compliance judged with it at fresh check sensors (gi_requirements.cpp).
+//     columns, candidates added where that LP cannot meet the requirements, and compliance
+//     judged with it at fresh check sensors (gi_requirements.cpp).
+// Steps 2-4 are one route (the LP elimination). The other (RequirementOptions::positions,
+// coverage_route.cpp) takes positions and count from the coverage method's light tree and a cut
+// search judged by the LP's power, closed by the same LP and count reduction; by default both run,
+// each with its own compliance rounds, and the compliant design with the least power is kept.
 // The LP over every candidate is refused above RequirementOptions::max_lp_entries (candidates x
-// sensors). This is an LP-driven elimination, not the coverage method's light tree and cut search.
+// sensors).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -465,8 +470,13 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
             if (run.check.compliant || round + 1 == rounds) break;
             const size_t added =
                 tighten_after_check(goal, check, at_check, run.check, options.tighten_margin, tight, run.search_sensors);
-            run.notes.push_back(tag + "not compliant at " + std::to_string(check.size()) + " check sensors; " +
-                                std::to_string(added) + " of them join the search");
+            std::string failing;
+            for (const RegionCompliance& c : run.check.regions)
+                if (!c.compliant) failing += (failing.empty() ? " (" : "; ") + c.name + ": " + c.failure;
+            if (!failing.empty()) failing += ")";
+            run.notes.push_back(tag + ::ilp::detail::printf_number("%.1f", pool_power(run.pool, placed)) +
+                                (pool.watts_known ? " W" : "") + " not compliant at " + std::to_string(check.size()) +
+                                " check sensors" + failing + "; " + std::to_string(added) + " of them join the search");
             if (added > 0) {
                 const auto tp = Clock::now();
                 pool_columns(run.pool, run.search_sensors, estimator, contribution, progress);
