@@ -22,6 +22,7 @@
 
 #include "core/number_text.hpp"
 #include "requirements/requirement_search.hpp"
+#include "solver/bounded_nnls.hpp"
 #include "solver/complement_search.hpp"
 #include "solver/initial_configuration.hpp"
 #include "solver/least_squares_system.hpp"
@@ -98,24 +99,84 @@ SearchResult coverage_search(const CandidatePool& pool, const SensorSet& search_
         return power;
     };
     // The penalty knows no flux_max: P_initial may light too few positions for the LP at their
-    // rated output. It grows by the best complements of its residual, a quarter more at a time
+    // rated output. It grows by the best complements of its residual at rated output (each
+    // light's factor held to its flux_max), an eighth more at a time
     // (one query and one fit per step), until the LP at its positions meets the requirements,
     // up to 2 |P_initial| (and 600) lights; the tree is built from that.
+    auto rated_fit = [&](const std::vector<uint32_t>& set) {
+        const size_t n = set.size();
+        system.ensure_gram(set);
+        std::vector<double> g(n * n), b(n), upper(n), x(n, 0.0);
+        for (size_t p = 0; p < n; ++p) {
+            for (size_t q = 0; q < n; ++q) g[q * n + p] = system.gram(set[p], set[q])[0];
+            b[p] = system.b(set[p])[0];
+            upper[p] = pool.kinds[pool.kind[set[p]]].flux_max;
+        }
+        solver::bounded_nnls_gram(g.data(), b.data(), upper.data(), n, x.data(), 1e-10, std::sqrt(system.yy()[0]));
+        std::vector<solver::Rgb3> a(n);
+        for (size_t p = 0; p < n; ++p) a[p] = {x[p], x[p], x[p]};
+        return a;
+    };
     solver::LightConfiguration grown_initial = initial;
     size_t grown = 0;
     // (The tree costs O(k^3) in its k lights: at 1,900 it takes minutes.)
     const size_t grow_limit = std::min({pool.size(), std::max<size_t>(2 * initial.lights.size(), 16), size_t(600)});
     while (!std::isfinite(power_of(grown_initial.lights)) && grown_initial.lights.size() < grow_limit) {
         const size_t n = grown_initial.lights.size();
-        const size_t add = std::min(grow_limit, std::max(n + 1, (5 * n + 3) / 4)) - n;
+        const size_t add = std::min(grow_limit, std::max(n + 1, (9 * n + 7) / 8)) - n;
         std::vector<uint32_t> exclude = grown_initial.lights;
         std::sort(exclude.begin(), exclude.end());
+        // The residual of the penalty's fit with every light within its rated flux (bounded least
+        // squares): where the unbounded fit leans on more light than a fixture gives, that is
+        // what is missing.
         const std::vector<uint32_t> more =
-            complements.query(system.residual(grown_initial.lights, grown_initial.a), add, exclude);
+            complements.query(system.residual(grown_initial.lights, rated_fit(grown_initial.lights)), add, exclude);
         if (more.empty()) break;
         std::vector<uint32_t> lights = grown_initial.lights;
         lights.insert(lights.end(), more.begin(), more.end());
         grown += more.size();
+        grown_initial = solver::fit_configuration(system, lights, &grown_initial);
+    }
+    // A small region the penalty's residual hardly sees (a table top beside a floor) may still
+    // be out of reach of every light grown: per region that cannot reach its mean with these
+    // lights alone, the 8 candidates with the most light on it per watt join, a few times.
+    for (int pass = 0; pass < 4 && !std::isfinite(power_of(grown_initial.lights)); ++pass) {
+        FluxProblem p;
+        p.sensors = ns;
+        p.regions = limits;
+        for (uint32_t j : grown_initial.lights) {
+            const LightKind& kind = pool.kinds[pool.kind[j]];
+            p.columns.push_back(pool.column(j));
+            p.cost.push_back(kind.cost_per_flux);
+            p.lower.push_back(0.0);
+            p.upper.push_back(kind.flux_max);
+        }
+        std::vector<uint32_t> in = grown_initial.lights;
+        std::sort(in.begin(), in.end());
+        std::vector<uint32_t> lights = grown_initial.lights;
+        for (size_t r = 0; r < limits.size(); ++r) {
+            if (!(limits[r].mean_min > 0) || limits[r].sensors.empty()) continue;
+            FluxProblem alone = p;
+            for (size_t t = 0; t < alone.regions.size(); ++t)
+                if (t != r) alone.regions[t] = RegionLimits{};
+            alone.regions[r].uniformity = 0;
+            if (max_region_mean(alone, r) >= limits[r].mean_min) continue;
+            std::vector<std::pair<double, uint32_t>> rank;
+            for (size_t j = 0; j < pool.size(); ++j) {
+                if (std::binary_search(in.begin(), in.end(), uint32_t(j))) continue;
+                double v = 0;
+                for (uint32_t i : limits[r].sensors) v += double(pool.column(j)[i]);
+                if (v > 0) rank.emplace_back(-v * pool.kinds[pool.kind[j]].flux_max / pool.kinds[pool.kind[j]].cost_per_flux, uint32_t(j));
+            }
+            std::sort(rank.begin(), rank.end());
+            for (size_t k = 0; k < std::min<size_t>(8, rank.size()); ++k) {
+                lights.push_back(rank[k].second);
+                ++grown;
+            }
+        }
+        if (lights.size() == grown_initial.lights.size()) break;
+        std::sort(lights.begin(), lights.end());
+        lights.erase(std::unique(lights.begin(), lights.end()), lights.end());
         grown_initial = solver::fit_configuration(system, lights, &grown_initial);
     }
     const std::vector<solver::LightConfiguration> levels = solver::build_light_tree(system, complements, grown_initial);
