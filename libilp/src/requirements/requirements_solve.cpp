@@ -500,7 +500,12 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
             run_route(true, runs.back());
         }
         // The compliant design with the least power (then the fewest lights); where none complies,
-        // the least power.
+        // the one failing the fewest regions (an under-lit design is cheap), then the least power.
+        auto failing_regions = [](const ComplianceReport& c) {
+            size_t n = 0;
+            for (const RegionCompliance& g : c.regions) n += !g.compliant;
+            return n;
+        };
         size_t pick = runs.size();
         for (size_t k = 0; k < runs.size(); ++k) {
             const RequirementRoute& c = runs[k].summary;
@@ -510,7 +515,9 @@ RequirementDesign solve_requirements(const Scene& scene, const Goal& goal, const
                 continue;
             }
             const RequirementRoute& b = runs[pick].summary;
+            const size_t fc = failing_regions(runs[k].check), fb = failing_regions(runs[pick].check);
             if (c.compliant != b.compliant ? c.compliant
+                : fc != fb                 ? fc < fb
                                            : (c.power < b.power * (1 - 1e-6) ||
                                               (c.power <= b.power * (1 + 1e-6) && c.lights < b.lights)))
                 pick = k;
