@@ -140,3 +140,24 @@ TEST_CASE("cli: with the scene's albedo the requirements design is re-solved wit
     CHECK(d["installed_watts"].get<double>() == doctest::Approx(gi_w).epsilon(1e-3));
     fs::remove_all(dir);
 }
+
+TEST_CASE("cli: --positions picks the LP search's route, records it, and refuses another word") {
+    const std::string dir = req_temp_dir();
+    const std::string scene = req_demo("apartment.obj"), goal = req_demo("apartment-requirements.json");
+    REQUIRE(req_run("solve --scene " + scene + " --goal " + goal + " --gi off --sensors 120 --candidates 800 --positions coverage --out " +
+                        dir + "/result.json",
+                    dir + "/solve.log") == 0);
+    const std::string log = req_text(dir + "/solve.log");
+    MESSAGE(log.substr(0, std::min<size_t>(log.size(), 2000)));
+    CHECK(log.find("coverage round 1: coverage: |P_initial| = ") != std::string::npos);
+    CHECK(log.find("cut search by LP power") != std::string::npos);
+    CHECK(log.find("elimination round") == std::string::npos);
+    const auto d = nlohmann::json::parse(req_text(dir + "/result.json"));
+    CHECK(d["options"]["requirements_positions"] == "coverage");
+    double watts = 0;
+    for (const auto& l : d["lights"]) watts += l["watts"].get<double>();
+    CHECK(d["installed_watts"].get<double>() == doctest::Approx(watts));
+    CHECK(req_run("solve --scene " + scene + " --goal " + goal + " --gi off --positions nearest", dir + "/bad.log") != 0);
+    CHECK(req_text(dir + "/bad.log").find("--positions must be best, elimination or coverage") != std::string::npos);
+    fs::remove_all(dir);
+}
