@@ -47,6 +47,18 @@ ILP_API ComplianceReport check_compliance(const Goal& goal, const SensorSet& sen
 
 struct RequirementOptions {
     std::string method = "lp";       // "lp": the LP-driven search; "lumen-grid": the baseline
+    // Where the LP search's positions and count come from: "elimination" (the LP over every
+    // candidate, then lights dropped), "coverage" (the coverage method's light tree and a cut
+    // search judged by the LP's power, closed by the LP), or "best" (both, each with its own
+    // compliance rounds; the compliant design with the least power is kept).
+    std::string positions = "best";
+    size_t coverage_iterations = 200;  // the coverage cut search's annealing iterations (LPs)
+    size_t coverage_patience = 60;     // ... it stops after this many without a cheaper cut
+    size_t coverage_mutations = 12;    // ... a mutation picks among this many complements
+    // ... and it stops once its LPs (the tree levels' included) have held this many lights x
+    // sensors in all: an LP over 240 lights x 1,200 rows takes CLP about 0.2 s, so a large pool's
+    // cut search is bounded by this (deterministic), a small one's by the iterations.
+    double coverage_lp_budget = 1.5e7;
     // The count reduction drops a light while the power stays within this fraction of the
     // relaxation's (the LP over every admissible candidate, a lower bound on any design's power).
     double count_tolerance = 0.02;
@@ -61,6 +73,20 @@ struct RequirementOptions {
     // (tightened and re-solved where it fails, at most compliance_rounds more times). With the
     // lumen grid: its utilisation and checks use it. The caller owns it.
     RadianceEstimator* gi_estimator = nullptr;
+    // With interreflection, where the LP at the design's positions cannot meet a requirement the
+    // GI check failed: candidates are added (the direct search's reserve, then the candidates
+    // brightest where the failing region is darkest), traced with the GI estimator, and the LP
+    // search re-run over them. false: the positions stay the direct design's.
+    bool gi_add_candidates = true;
+};
+
+// One route of the LP search (RequirementOptions::positions), as its compliance rounds left it.
+struct RequirementRoute {
+    std::string name;          // "elimination" or "coverage"
+    bool found = false;        // false: the route found no design (see the notes)
+    bool compliant = false;    // at its last round's independent check sensors (direct light)
+    size_t lights = 0, rounds = 0;
+    double power = 0;          // W with luminaires, else total flux
 };
 
 struct RequirementDesign {
@@ -71,6 +97,10 @@ struct RequirementDesign {
     double power = 0;                // the design's: installed W with luminaires, else sum of flux
     size_t rounds = 0;               // solves (1 + the tightening rounds used)
     std::vector<std::string> notes;  // what the search did, for the summary
+    // The LP search's routes tried (RequirementOptions::positions) and the one kept.
+    std::vector<RequirementRoute> routes;
+    std::string positions;           // the route of the design: "elimination" or "coverage"
+    size_t gi_added = 0;             // candidates the GI re-solve added to the direct design's
     // With options.gi_estimator: `check`, `search` and `power` are the interreflected design's;
     // the direct-light design it started from is summarised here.
     bool gi = false;
@@ -92,7 +122,9 @@ ILP_API Goal compliance_check_goal(const Goal& goal, size_t round);
 // Lights that meet every requirement of `goal` at `sensors` with the least power, checked at
 // the sampler's sensors and re-solved where the check fails (at most options.compliance_rounds
 // times: a short mean is raised by its shortfall, and the check sensors that broke a U0 or max
-// join the search; a design still failing is returned with check.compliant = false). With
+// join the search; a design still failing is returned with check.compliant = false). The
+// positions and count come from the LP elimination, the coverage route, or both
+// (options.positions; the compliant design with the least power is kept). With
 // luminaires, candidates are each type's admissible positions (its mount) and power is
 // sum watts * dimming; without, isotropic lights of unbounded flux and power = sum flux. Throws
 // ilp::Error when the goal cannot be met even with every candidate at full output, naming the
