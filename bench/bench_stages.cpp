@@ -10,6 +10,9 @@
 //   --nnls 1  run only the NNLS over all candidates and report its passes, support, error, KKT
 //   --tree    also print the tree (and annealed) error of the first N cuts
 //   --scene   a folder of ../shared/scenes, or "apartment"; the goal is bench/goals/<scene>-<goal>.json
+//   --eps-improv E, --lights K  the solve's eps_improv and exact_lights (defaults: the library's)
+//   --goal-file  a goal file (relative to the source tree, e.g. demo/apartment-goal.json) instead;
+//             --goal then only names it in the output and the cache
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -71,17 +74,22 @@ void save_matrix(const std::string& path, const ilp::ContributionMatrix& m) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string scene_key, goal_name, cache;
+    std::string scene_key, goal_name, cache, goal_file;
     int sensors_wanted = 500;
     size_t cells = 20000, repeat = 1, tree_levels = 0;
     bool nnls_only = false;
     uint64_t seed = 1;
     long goal_seed = -1;
+    double eps_improv = -1;
+    size_t exact_lights = 0;
     unsigned threads = 0;
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string a = argv[i], v = argv[i + 1];
         if (a == "--scene") scene_key = v;
         else if (a == "--goal") goal_name = v;
+        else if (a == "--goal-file") goal_file = v;
+        else if (a == "--eps-improv") eps_improv = std::atof(v.c_str());
+        else if (a == "--lights") exact_lights = size_t(std::atol(v.c_str()));
         else if (a == "--sensors") sensors_wanted = std::atoi(v.c_str());
         else if (a == "--cells") cells = size_t(std::atol(v.c_str()));
         else if (a == "--seed") seed = uint64_t(std::atoll(v.c_str()));
@@ -103,7 +111,8 @@ int main(int argc, char** argv) {
     }
     const std::string src = ILP_SOURCE_DIR;
     const std::string scene_path = ilp::bench::scene_path_for(scene_key, src, ILP_SHARED_SCENES);
-    const std::string goal_path = src + "/bench/goals/" + scene_key + "-" + goal_name + ".json";
+    const std::string goal_path =
+        goal_file.empty() ? src + "/bench/goals/" + scene_key + "-" + goal_name + ".json" : src + "/" + goal_file;
     if (scene_path.empty()) {
         std::printf("bench_stages: scene '%s' not found\n", scene_key.c_str());
         return 0;
@@ -187,6 +196,8 @@ int main(int argc, char** argv) {
             ilp::SolveOptions o;
             o.seed = seed;
             o.threads = threads;
+            if (eps_improv >= 0) o.eps_improv = eps_improv;
+            o.exact_lights = exact_lights;
             const double c0 = ilp::bench::cpu_seconds_now();
             auto w0 = std::chrono::steady_clock::now();
             clock.mark("setup");
@@ -198,7 +209,18 @@ int main(int argc, char** argv) {
                         d.error_before_refine, wall, cpu);
             std::printf("  stages (wall/cpu s):");
             for (auto& [name, w, c] : clock.done) std::printf(" %s %.2f/%.2f;", name.c_str(), w, c);
-            std::printf("\n  recheck %.4f %%\n", ilp::design_error(sensors, d.lights, *est));
+            // A digest of the design (positions and fluxes, bit for bit), so that two builds can be
+            // checked to give the same design.
+            uint64_t digest = 1469598103934665603ull;
+            auto mix = [&](const void* p, size_t n) {
+                for (size_t b = 0; b < n; ++b) digest = (digest ^ static_cast<const unsigned char*>(p)[b]) * 1099511628211ull;
+            };
+            for (const ilp::Light& l : d.lights) {
+                mix(&l.position, sizeof l.position);
+                mix(&l.flux, sizeof l.flux);
+            }
+            std::printf("\n  recheck %.4f %% | error %.17g | design digest %016llx\n", ilp::design_error(sensors, d.lights, *est),
+                        d.error, static_cast<unsigned long long>(digest));
             if (tree_levels > 0) {
                 std::printf("  tree / annealed error by light count:");
                 for (size_t k = 0; k < d.cuts.size() && k < tree_levels; ++k) {
