@@ -137,7 +137,8 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
                          std::vector<char>& passive, double tolerance, double scale) {
     NnlsReport report;
     std::vector<char> blocked(n, 0);
-    std::vector<double> rhs, z;
+    std::vector<double> rhs, z, x_at;
+    std::vector<size_t> member_at;
     auto solve_passive = [&] {
         rhs.resize(chol.size());
         for (size_t r = 0; r < chol.size(); ++r) rhs[r] = b[chol.member(r)];
@@ -203,13 +204,21 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
         // of the variables.
         size_t best = n;
         double best_score = 0;
+        // The passive members and their values gathered once (the same sums in the same order).
+        const size_t np = chol.size();
+        member_at.resize(np);
+        x_at.resize(np);
+        for (size_t r = 0; r < np; ++r) {
+            member_at[r] = chol.member(r);
+            x_at[r] = x[member_at[r]];
+        }
         for (size_t j = 0; j < n; ++j) {
             if (passive[j] || blocked[j]) continue;
             double gjj = G[j * ld + j];
             if (!(gjj > 0)) continue;
             const double* gj = G + j * ld;
             double wj = b[j];
-            for (size_t r = 0; r < chol.size(); ++r) wj -= gj[chol.member(r)] * x[chol.member(r)];
+            for (size_t r = 0; r < np; ++r) wj -= gj[member_at[r]] * x_at[r];
             double sj = std::sqrt(gjj);
             if (wj <= tolerance * sj * scale) continue;
             double score = wj / sj;

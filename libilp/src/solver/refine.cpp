@@ -43,11 +43,20 @@ struct State {
         dot3d(c.data(), sys->target().data(), sys->weights3().data(), sys->n3(), v);
         return {v[0], v[1], v[2]};
     }
-    Rgb3 inner(const std::vector<float>& c1, const std::vector<float>& c2) const {
+    // out[q] = c^T W col[q] per channel for every light q, except out[self] = c^T W c (the light
+    // c replaces); dot3d's values bit for bit, with c weighted once.
+    void inner_row(const std::vector<float>& c, size_t self, std::vector<Rgb3>& out) const {
+        const size_t n3 = sys->n3();
+        weighted.resize(n3);
+        weighted_copy(c.data(), sys->weights3().data(), n3, weighted.data());
+        out.resize(size());
         double v[3];
-        dot3d(c1.data(), c2.data(), sys->weights3().data(), sys->n3(), v);
-        return {v[0], v[1], v[2]};
+        for (size_t q = 0; q < size(); ++q) {
+            dot3w(weighted.data(), q == self ? c.data() : col[q].data(), n3, v);
+            out[q] = {v[0], v[1], v[2]};
+        }
     }
+    mutable std::vector<double> weighted;  // inner_row's scratch
 
     // NNLS on the current Gram, with light `l` optionally replaced by (gl, bl); returns the error
     // in % and the factors.
@@ -88,10 +97,9 @@ struct State {
 
 // Recomputes light l's Gram row and right-hand side after its column changed.
 void update_light(State& st, size_t l) {
-    for (size_t q = 0; q < st.size(); ++q) {
-        Rgb3 g = st.inner(st.col[l], st.col[q]);
-        st.g[l][q] = st.g[q][l] = g;
-    }
+    std::vector<Rgb3> row;
+    st.inner_row(st.col[l], l, row);
+    for (size_t q = 0; q < st.size(); ++q) st.g[l][q] = st.g[q][l] = row[q];
     st.b[l] = st.rhs(st.col[l]);
 }
 
@@ -213,7 +221,18 @@ void update_all(State& st) {
     const size_t k = st.size();
     st.b.resize(k);
     st.g.assign(k, std::vector<Rgb3>(k));
-    for (size_t l = 0; l < k; ++l) update_light(st, l);
+    // Each pair once (inner products are symmetric bit for bit).
+    const size_t n3 = st.sys->n3();
+    std::vector<double> weighted(n3);
+    double v[3];
+    for (size_t l = 0; l < k; ++l) {
+        weighted_copy(st.col[l].data(), st.sys->weights3().data(), n3, weighted.data());
+        for (size_t q = 0; q <= l; ++q) {
+            dot3w(weighted.data(), st.col[q].data(), n3, v);
+            st.g[l][q] = st.g[q][l] = {v[0], v[1], v[2]};
+        }
+        st.b[l] = st.rhs(st.col[l]);
+    }
 }
 
 State state_of(const LeastSquaresSystem& system, PlacedLights lights) {
@@ -318,8 +337,7 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
             return std::numeric_limits<double>::infinity();
         st.evaluate(estimator, l, p, column);
         ++out.estimator_calls;
-        gl.assign(k, Rgb3{});
-        for (size_t q = 0; q < k; ++q) gl[q] = q == l ? st.inner(column, column) : st.inner(column, st.col[q]);
+        st.inner_row(column, l, gl);
         bl = st.rhs(column);
         std::vector<Rgb3> tmp;
         return st.solve(tmp, l, &gl, &bl);
@@ -350,11 +368,7 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
                 st.pos[l] = p;
                 st.candidate[l] = -1;
                 st.col[l] = column;
-                for (size_t q = 0; q < k; ++q) {
-                    Rgb3 gq = q == l ? st.inner(column, column) : st.inner(column, st.col[q]);
-                    st.g[l][q] = st.g[q][l] = gq;
-                }
-                st.b[l] = st.rhs(column);
+                update_light(st, l);
                 current = st.solve(a);
             }
         }
