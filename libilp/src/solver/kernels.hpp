@@ -3,6 +3,8 @@
 // SIMD width, so every lane always holds the same channel.
 #pragma once
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace ilp::solver {
 
@@ -48,6 +50,50 @@ inline void dot3w(const double* aw, const float* b, size_t n3, double out[3]) {
         for (int k = 0; k < 6; ++k) acc[k] += aw[e + k] * double(b[e + k]);
     double s[3] = {acc[0] + acc[3], acc[1] + acc[4], acc[2] + acc[5]};
     for (; e < n3; ++e) s[e % 3] += aw[e] * double(b[e]);
+    out[0] = s[0];
+    out[1] = s[1];
+    out[2] = s[2];
+}
+
+// The sensors where a column is not zero in every channel (its visibility pattern), split the
+// way dot3d's six lanes see them: even sensors feed lanes 0-2, odd ones lanes 3-5, and the last
+// sensor of an odd count is dot3d's tail.
+struct NonzeroSensors {
+    std::vector<uint32_t> even, odd, tail;
+
+    void assign(const float* a, size_t n3) {
+        even.clear();
+        odd.clear();
+        tail.clear();
+        const size_t main = n3 / 6 * 6;
+        for (size_t e = 0; e < n3; e += 3) {
+            if (a[e] == 0 && a[e + 1] == 0 && a[e + 2] == 0) continue;
+            const uint32_t i = uint32_t(e / 3);
+            (e >= main ? tail : (i & 1) ? odd : even).push_back(i);
+        }
+    }
+};
+
+// dot3w(aw, b) bit for bit, from a's nonzero sensors only: a skipped term is an exact zero, and
+// the others are summed in dot3d's lanes in dot3d's order. Most columns are zero over most
+// sensors (shadows, back faces), so a light's Gram row costs a fraction of the dense pass.
+inline void dot3s(const double* aw, const NonzeroSensors& nz, const float* b, double out[3]) {
+    double a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0;
+    for (uint32_t i : nz.even) {
+        const size_t e = 3 * size_t(i);
+        a0 += aw[e] * double(b[e]);
+        a1 += aw[e + 1] * double(b[e + 1]);
+        a2 += aw[e + 2] * double(b[e + 2]);
+    }
+    for (uint32_t i : nz.odd) {
+        const size_t e = 3 * size_t(i);
+        a3 += aw[e] * double(b[e]);
+        a4 += aw[e + 1] * double(b[e + 1]);
+        a5 += aw[e + 2] * double(b[e + 2]);
+    }
+    double s[3] = {a0 + a3, a1 + a4, a2 + a5};
+    for (uint32_t i : nz.tail)
+        for (size_t c = 0; c < 3; ++c) s[c] += aw[3 * size_t(i) + c] * double(b[3 * size_t(i) + c]);
     out[0] = s[0];
     out[1] = s[1];
     out[2] = s[2];

@@ -49,14 +49,16 @@ struct State {
         const size_t n3 = sys->n3();
         weighted.resize(n3);
         weighted_copy(c.data(), sys->weights3().data(), n3, weighted.data());
+        pattern.assign(c.data(), n3);
         out.resize(size());
         double v[3];
         for (size_t q = 0; q < size(); ++q) {
-            dot3w(weighted.data(), q == self ? c.data() : col[q].data(), n3, v);
+            dot3s(weighted.data(), pattern, q == self ? c.data() : col[q].data(), v);
             out[q] = {v[0], v[1], v[2]};
         }
     }
     mutable std::vector<double> weighted;  // inner_row's scratch
+    mutable NonzeroSensors pattern;
 
     // NNLS on the current Gram, with light `l` optionally replaced by (gl, bl); returns the error
     // in % and the factors.
@@ -279,11 +281,13 @@ void update_all(State& st) {
     // Each pair once (inner products are symmetric bit for bit).
     const size_t n3 = st.sys->n3();
     std::vector<double> weighted(n3);
+    NonzeroSensors pattern;
     double v[3];
     for (size_t l = 0; l < k; ++l) {
         weighted_copy(st.col[l].data(), st.sys->weights3().data(), n3, weighted.data());
+        pattern.assign(st.col[l].data(), n3);
         for (size_t q = 0; q <= l; ++q) {
-            dot3w(weighted.data(), st.col[q].data(), n3, v);
+            dot3s(weighted.data(), pattern, st.col[q].data(), v);
             st.g[l][q] = st.g[q][l] = {v[0], v[1], v[2]};
         }
         st.b[l] = st.rhs(st.col[l]);
