@@ -170,6 +170,81 @@ std::vector<uint32_t> ComplementSearch::query_exact(const std::vector<float>& re
     return out;
 }
 
+std::vector<float> ComplementSearch::approximate_scores(const std::vector<float>& u) const {
+    const size_t nl = system_->candidates(), n3 = system_->n3(), d = dims_;
+    std::vector<float> q(d, 0.0f);
+    for (size_t k = 0; k < d; ++k) {
+        const float* b = &basis_[k * n3];
+        float acc[8] = {};
+        size_t e = 0;
+        for (; e + 8 <= n3; e += 8)
+            for (int t = 0; t < 8; ++t) acc[t] += b[e + t] * u[e + t];
+        double s = 0;
+        for (int t = 0; t < 8; ++t) s += acc[t];
+        for (; e < n3; ++e) s += double(b[e]) * u[e];
+        q[k] = float(s);
+    }
+    // Approximate scores of every candidate: N_L x d; eight independent partial sums so the
+    // loop vectorises (a fixed order, so results do not depend on threads). Named
+    // accumulators rather than an array: the same sums in the same order, but they stay in
+    // registers in every build (an array stays in memory at -O1, and under AddressSanitizer
+    // every access to it is checked: 2.5x slower there, and 1.2x faster at -O3, measured on
+    // 20,000 x 128).
+    std::vector<float> approx(nl);
+    const float* qv = q.data();
+    parallel_for(nl, nl >= 4096 ? resolve_threads(options_.threads) : 1, [&](size_t j0, size_t j1, unsigned) {
+        for (size_t j = j0; j < j1; ++j) {
+            const float* pj = &projected_[j * d];
+            float a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0, a7 = 0;
+            size_t k = 0;
+            for (; k + 8 <= d; k += 8) {
+                const float* p = pj + k;
+                const float* r = qv + k;
+                a0 += p[0] * r[0];
+                a1 += p[1] * r[1];
+                a2 += p[2] * r[2];
+                a3 += p[3] * r[3];
+                a4 += p[4] * r[4];
+                a5 += p[5] * r[5];
+                a6 += p[6] * r[6];
+                a7 += p[7] * r[7];
+            }
+            float s = ((a0 + a1) + (a2 + a3)) + ((a4 + a5) + (a6 + a7));
+            for (; k < d; ++k) s += pj[k] * qv[k];
+            approx[j] = s;
+        }
+    });
+    return approx;
+}
+
+std::vector<uint32_t> ComplementSearch::rerank(std::vector<std::pair<float, uint32_t>> ranked, size_t m,
+                                               const float* u) const {
+    for (auto& s : ranked) s.first = exact_score(s.second, u);
+    m = std::min(m, ranked.size());
+    std::partial_sort(ranked.begin(), ranked.begin() + std::ptrdiff_t(m), ranked.end(), better);
+    std::vector<uint32_t> out;
+    for (size_t k = 0; k < m; ++k) out.push_back(ranked[k].second);
+    return out;
+}
+
+namespace {
+
+// The candidates not in the sorted list `exclude`, with their scores.
+std::vector<std::pair<float, uint32_t>> scored_except(const std::vector<float>& score,
+                                                      const std::vector<uint32_t>& exclude) {
+    std::vector<std::pair<float, uint32_t>> scored;
+    scored.reserve(score.size());
+    size_t ex = 0;
+    for (size_t j = 0; j < score.size(); ++j) {
+        while (ex < exclude.size() && exclude[ex] < j) ++ex;
+        if (ex < exclude.size() && exclude[ex] == j) continue;
+        scored.emplace_back(score[j], uint32_t(j));
+    }
+    return scored;
+}
+
+}  // namespace
+
 std::vector<uint32_t> ComplementSearch::query(const std::vector<float>& residual, size_t m,
                                               const std::vector<uint32_t>& exclude) const {
     auto start = Clock::now();
@@ -177,66 +252,64 @@ std::vector<uint32_t> ComplementSearch::query(const std::vector<float>& residual
     if (dims_ == 0) {
         out = query_exact(residual, m, exclude);
     } else {
-        const size_t nl = system_->candidates(), n3 = system_->n3(), d = dims_;
         std::vector<float> u = query_vector(residual);
-        std::vector<float> q(d, 0.0f);
-        for (size_t k = 0; k < d; ++k) {
-            const float* b = &basis_[k * n3];
-            float acc[8] = {};
-            size_t e = 0;
-            for (; e + 8 <= n3; e += 8)
-                for (int t = 0; t < 8; ++t) acc[t] += b[e + t] * u[e + t];
-            double s = 0;
-            for (int t = 0; t < 8; ++t) s += acc[t];
-            for (; e < n3; ++e) s += double(b[e]) * u[e];
-            q[k] = float(s);
-        }
-        // Approximate scores of every candidate: N_L x d; eight independent partial sums so the
-        // loop vectorises (a fixed order, so results do not depend on threads). Named
-        // accumulators rather than an array: the same sums in the same order, but they stay in
-        // registers in every build (an array stays in memory at -O1, and under AddressSanitizer
-        // every access to it is checked: 2.5x slower there, and 1.2x faster at -O3, measured on
-        // 20,000 x 128).
-        std::vector<float> approx(nl);
-        const float* qv = q.data();
-        parallel_for(nl, nl >= 4096 ? resolve_threads(options_.threads) : 1, [&](size_t j0, size_t j1, unsigned) {
-            for (size_t j = j0; j < j1; ++j) {
-                const float* pj = &projected_[j * d];
-                float a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0, a7 = 0;
-                size_t k = 0;
-                for (; k + 8 <= d; k += 8) {
-                    const float* p = pj + k;
-                    const float* r = qv + k;
-                    a0 += p[0] * r[0];
-                    a1 += p[1] * r[1];
-                    a2 += p[2] * r[2];
-                    a3 += p[3] * r[3];
-                    a4 += p[4] * r[4];
-                    a5 += p[5] * r[5];
-                    a6 += p[6] * r[6];
-                    a7 += p[7] * r[7];
-                }
-                float s = ((a0 + a1) + (a2 + a3)) + ((a4 + a5) + (a6 + a7));
-                for (; k < d; ++k) s += pj[k] * qv[k];
-                approx[j] = s;
-            }
-        });
-        std::vector<std::pair<float, uint32_t>> scored;
-        scored.reserve(nl);
-        size_t ex = 0;
-        for (size_t j = 0; j < nl; ++j) {
-            while (ex < exclude.size() && exclude[ex] < j) ++ex;
-            if (ex < exclude.size() && exclude[ex] == j) continue;
-            scored.emplace_back(approx[j], uint32_t(j));
-        }
+        std::vector<std::pair<float, uint32_t>> scored = scored_except(approximate_scores(u), exclude);
         const size_t r = std::min(scored.size(), std::max(options_.rerank, m));
         std::nth_element(scored.begin(), scored.begin() + std::ptrdiff_t(r), scored.end(), better);
         scored.resize(r);
-        for (auto& s : scored) s.first = exact_score(s.second, u.data());
-        m = std::min(m, r);
-        std::partial_sort(scored.begin(), scored.begin() + std::ptrdiff_t(m), scored.end(), better);
-        for (size_t k = 0; k < m; ++k) out.push_back(scored[k].second);
+        out = rerank(std::move(scored), m, u.data());
     }
+    ++queries_;
+    seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
+    return out;
+}
+
+ComplementShortlist ComplementSearch::shortlist(const std::vector<float>& residual, size_t m,
+                                                const std::vector<uint32_t>& exclude) const {
+    auto start = Clock::now();
+    ComplementShortlist s;
+    s.m = m;
+    if (dims_ == 0) {
+        s.residual = residual;
+        s.exclude = exclude;
+        return s;
+    }
+    s.u = query_vector(residual);
+    s.top = scored_except(approximate_scores(s.u), exclude);
+    s.pool = s.top.size();
+    const size_t r = std::min(s.top.size(), std::max(options_.rerank, m) + 1);
+    std::nth_element(s.top.begin(), s.top.begin() + std::ptrdiff_t(r), s.top.end(), better);
+    s.top.resize(r);
+    std::sort(s.top.begin(), s.top.end(), better);
+    seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
+    return s;
+}
+
+std::vector<uint32_t> ComplementSearch::query(const ComplementShortlist& s, uint32_t extra) const {
+    if (dims_ == 0) {
+        std::vector<uint32_t> exclude = s.exclude;
+        exclude.insert(std::upper_bound(exclude.begin(), exclude.end(), extra), extra);
+        exclude.erase(std::unique(exclude.begin(), exclude.end()), exclude.end());
+        return query(s.residual, s.m, exclude);
+    }
+    auto start = Clock::now();
+    // `extra` is in the pool unless the shortlist's exclusion list already had it.
+    std::vector<std::pair<float, uint32_t>> ranked;
+    ranked.reserve(s.top.size());
+    bool dropped = false;
+    for (const auto& c : s.top) {
+        if (c.second == extra) {
+            dropped = true;
+            continue;
+        }
+        ranked.push_back(c);
+    }
+    // Whether extra was in the pool, where the shortlist does not hold it: below the top r + 1,
+    // so it was not excluded before (the caller excludes a candidate it did not exclude then).
+    const size_t pool = s.pool - (dropped || s.top.size() < s.pool ? 1 : 0);
+    const size_t r = std::min(pool, std::max(options_.rerank, s.m));
+    ranked.resize(std::min(r, ranked.size()));
+    std::vector<uint32_t> out = rerank(std::move(ranked), s.m, s.u.data());
     ++queries_;
     seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
     return out;

@@ -22,6 +22,18 @@ struct ComplementSearchOptions {
     unsigned threads = 0;
 };
 
+// A query's first half, kept for reuse (ComplementSearch::shortlist): the prefilter's best
+// candidates for one residual and exclusion list, enough to answer the same query with one more
+// candidate excluded.
+struct ComplementShortlist {
+    size_t m = 0;                                 // the query size it serves
+    std::vector<float> u;                         // the query vector
+    std::vector<std::pair<float, uint32_t>> top;  // best first by approximate score (prefilter)
+    size_t pool = 0;                              // candidates not excluded
+    std::vector<float> residual;                  // exact scan (no prefilter): the residual ...
+    std::vector<uint32_t> exclude;                // ... and the exclusion list, for query()
+};
+
 class ComplementSearch {
 public:
     explicit ComplementSearch(const LeastSquaresSystem& system, const ComplementSearchOptions& options = {},
@@ -34,6 +46,14 @@ public:
     std::vector<uint32_t> query(const std::vector<float>& residual, size_t m,
                                 const std::vector<uint32_t>& exclude) const;
 
+    // query(residual, m, exclude + {extra}) in two halves: shortlist() scores every candidate
+    // once, query(shortlist, extra) re-ranks for one more excluded candidate. The same result
+    // as query(), bit for bit: the top r of a total order without one element are the top r + 1
+    // without that element (or without the last). The annealing asks for the complements of one
+    // configuration less a light many times, excluding each time the light it dropped.
+    ComplementShortlist shortlist(const std::vector<float>& residual, size_t m,
+                                  const std::vector<uint32_t>& exclude) const;
+    std::vector<uint32_t> query(const ComplementShortlist& shortlist, uint32_t extra) const;
     // The exact scan, whatever the options (for measuring the prefilter's recall).
     std::vector<uint32_t> query_exact(const std::vector<float>& residual, size_t m,
                                       const std::vector<uint32_t>& exclude) const;
@@ -45,6 +65,10 @@ public:
 
 private:
     std::vector<float> query_vector(const std::vector<float>& residual) const;
+    // The prefilter's approximate score of every candidate for query vector u.
+    std::vector<float> approximate_scores(const std::vector<float>& u) const;
+    // The best m of `ranked` (best first by approximate score) by exact score.
+    std::vector<uint32_t> rerank(std::vector<std::pair<float, uint32_t>> ranked, size_t m, const float* u) const;
     float exact_score(uint32_t j, const float* u) const;
 
     const LeastSquaresSystem* system_;

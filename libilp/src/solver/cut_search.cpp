@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 
 #include "solver/rng.hpp"
@@ -37,8 +38,22 @@ public:
         for (uint32_t j : sorted(rest.lights)) key.push_back(j);
         auto it = queries_.find(key);
         if (it != queries_.end()) return it->second;
-        return queries_.emplace(key, search_.query(system_.residual(rest.lights, rest.a), m, sorted(state)))
-            .first->second;
+        // The state is `rest` plus the light the mutation dropped: the scan over every candidate
+        // is shared by the queries of one `rest`, whichever light was dropped from it.
+        std::vector<uint32_t> rest_key = sorted(rest.lights), extra;
+        const std::vector<uint32_t> state_key = sorted(state);
+        std::set_difference(state_key.begin(), state_key.end(), rest_key.begin(), rest_key.end(),
+                            std::back_inserter(extra));
+        if (extra.size() != 1 || rest_key.size() + 1 != state_key.size())
+            return queries_.emplace(key, search_.query(system_.residual(rest.lights, rest.a), m, state_key))
+                .first->second;
+        rest_key.push_back(uint32_t(m));
+        auto sl = shortlists_.find(rest_key);
+        if (sl == shortlists_.end()) {
+            std::vector<uint32_t> exclude(rest_key.begin(), rest_key.end() - 1);
+            sl = shortlists_.emplace(rest_key, search_.shortlist(system_.residual(rest.lights, rest.a), m, exclude)).first;
+        }
+        return queries_.emplace(key, search_.query(sl->second, extra[0])).first->second;
     }
 
     size_t evaluations = 0;
@@ -48,6 +63,7 @@ private:
     const ComplementSearch& search_;
     std::map<std::vector<uint32_t>, LightConfiguration> fits_;
     std::map<std::vector<uint32_t>, std::vector<uint32_t>> queries_;
+    std::map<std::vector<uint32_t>, ComplementShortlist> shortlists_;  // by rest (sorted) and m
 };
 
 }  // namespace
