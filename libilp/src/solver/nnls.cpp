@@ -364,111 +364,111 @@ double IncrementalNnls::squared_error(double yy) const {
     return std::max(0.0, e);
 }
 
-SparseSolution nnls_all(const LeastSquaresSystem& system, const NnlsAllOptions& options,
-                        NnlsReport* report_out, const Progress& progress) {
-    const size_t nl = system.candidates(), ns = system.sensors(), n3 = system.n3();
-    Rgb3 ynorm;
-    for (int c = 0; c < 3; ++c) ynorm[c] = std::sqrt(system.yy()[c]);
-    // A grey problem has three identical channels: solve one, copy it.
-    const int channels = system.grey() ? 1 : 3;
+namespace {
 
-    std::vector<uint32_t> work;            // the working set
-    std::vector<char> in_work(nl, 0);
-    // The working-set problem of each channel, kept factored from one outer pass to the next.
-    std::vector<IncrementalNnls> sub;
-    for (int c = 0; c < channels; ++c) sub.emplace_back(1e-10, ynorm[c], 256);
-    auto xs = [&](size_t a, int c) { return sub[size_t(std::min(c, channels - 1))].x(a); };
-    std::vector<float> grad(3 * nl);
-    for (size_t j = 0; j < nl; ++j)
-        for (int c = 0; c < 3; ++c) grad[3 * j + c] = float(system.b(j)[c]);
+// nnls_all's state: the working set, its factored problem per channel (one for a grey problem)
+// and the gradient over every candidate, with one method per step of an outer pass.
+class WorkingSetNnls {
+public:
+    WorkingSetNnls(const LeastSquaresSystem& system, const NnlsAllOptions& options)
+        : system_(system), options_(options), channels_(system.grey() ? 1 : 3), in_work_(system.candidates(), 0),
+          grad_(3 * system.candidates()), sqrt_w_(system.sensors()) {
+        const size_t nl = system.candidates(), ns = system.sensors();
+        for (int c = 0; c < 3; ++c) ynorm_[size_t(c)] = std::sqrt(system.yy()[size_t(c)]);
+        for (int c = 0; c < channels_; ++c) sub_.emplace_back(1e-10, ynorm_[size_t(c)], 256);
+        for (size_t j = 0; j < nl; ++j)
+            for (int c = 0; c < 3; ++c) grad_[3 * j + size_t(c)] = float(system.b(j)[size_t(c)]);
+        for (size_t i = 0; i < ns; ++i) sqrt_w_[i] = std::sqrt(system.weights3()[3 * i]);
+    }
 
-    std::vector<float> sqrt_w(ns);
-    for (size_t i = 0; i < ns; ++i) sqrt_w[i] = std::sqrt(system.weights3()[3 * i]);
+    double x(size_t a, int c) const { return sub_[size_t(std::min(c, channels_ - 1))].x(a); }
 
-    NnlsReport report;
-    std::vector<uint32_t> fresh(options.warm.begin(), options.warm.end());
-    for (size_t outer = 0; outer < options.max_outer; ++outer) {
-        // Candidates violating KKT, ranked per channel by their normalised gradient (the cosine
-        // between column and residual); the best few of each channel join the working set.
-        if (outer > 0 || fresh.empty()) {
-            fresh.clear();
-            const size_t per_channel = 16 + work.size() / 4;
-            for (int c = 0; c < channels; ++c) {
-                std::vector<std::pair<float, uint32_t>> violators;
-                for (size_t j = 0; j < nl; ++j) {
-                    if (in_work[j]) continue;
-                    double nj = system.norm(j)[c];
-                    if (!(nj > 0)) continue;
-                    double g = grad[3 * j + c];
-                    if (g > options.tolerance * nj * ynorm[c])
-                        violators.emplace_back(float(g / nj), uint32_t(j));
-                }
-                auto better = [](const std::pair<float, uint32_t>& a, const std::pair<float, uint32_t>& b) {
-                    return a.first > b.first || (a.first == b.first && a.second < b.second);
-                };
-                if (violators.size() > per_channel) {
-                    std::nth_element(violators.begin(), violators.begin() + static_cast<std::ptrdiff_t>(per_channel),
-                                     violators.end(), better);
-                    violators.resize(per_channel);
-                }
-                for (auto& v : violators) fresh.push_back(v.second);
+    // Candidates violating KKT, ranked per channel by their normalised gradient (the cosine
+    // between column and residual); the best few of each channel, sorted, without repeats.
+    std::vector<uint32_t> violators() const {
+        const size_t nl = system_.candidates();
+        std::vector<uint32_t> fresh;
+        const size_t per_channel = 16 + work_.size() / 4;
+        for (int c = 0; c < channels_; ++c) {
+            std::vector<std::pair<float, uint32_t>> ranked;
+            for (size_t j = 0; j < nl; ++j) {
+                if (in_work_[j]) continue;
+                double nj = system_.norm(j)[size_t(c)];
+                if (!(nj > 0)) continue;
+                double g = grad_[3 * j + size_t(c)];
+                if (g > options_.tolerance * nj * ynorm_[size_t(c)]) ranked.emplace_back(float(g / nj), uint32_t(j));
             }
-            std::sort(fresh.begin(), fresh.end());
-            fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+            auto better = [](const std::pair<float, uint32_t>& a, const std::pair<float, uint32_t>& b) {
+                return a.first > b.first || (a.first == b.first && a.second < b.second);
+            };
+            if (ranked.size() > per_channel) {
+                std::nth_element(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(per_channel),
+                                 ranked.end(), better);
+                ranked.resize(per_channel);
+            }
+            for (auto& v : ranked) fresh.push_back(v.second);
         }
-        {
-            std::vector<uint32_t> kept;
-            for (uint32_t j : fresh)
-                if (j < nl && !in_work[j]) kept.push_back(j);
-            fresh.swap(kept);
-        }
-        if (fresh.empty()) {
-            report.converged = true;
-            break;
-        }
-        ++report.iterations;
+        std::sort(fresh.begin(), fresh.end());
+        fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+        return fresh;
+    }
 
-        // Extend the working-set Gram by the new columns: one GEMM per channel (the new columns
-        // against every member), appended to the factored problem.
-        const size_t old_n = work.size(), add_n = fresh.size(), new_n = old_n + add_n;
+    // The candidates of `fresh` not in the working set yet.
+    std::vector<uint32_t> new_ones(const std::vector<uint32_t>& fresh) const {
+        std::vector<uint32_t> kept;
+        for (uint32_t j : fresh)
+            if (j < system_.candidates() && !in_work_[j]) kept.push_back(j);
+        return kept;
+    }
+
+    // Extends the working-set Gram by the new columns: one GEMM per channel (the new columns
+    // against every member), appended to the factored problem, which is then solved.
+    void extend(const std::vector<uint32_t>& fresh) {
+        const size_t ns = system_.sensors();
+        const size_t old_n = work_.size(), add_n = fresh.size(), new_n = old_n + add_n;
         for (uint32_t j : fresh) {
-            in_work[j] = 1;
-            work.push_back(j);
+            in_work_[j] = 1;
+            work_.push_back(j);
         }
         Eigen::MatrixXd all(ns, new_n);
         std::vector<double> g(new_n);
-        for (int c = 0; c < channels; ++c) {
+        for (int c = 0; c < channels_; ++c) {
             for (size_t a = 0; a < new_n; ++a) {
-                const float* col = system.column(work[a]);
-                for (size_t i = 0; i < ns; ++i) all(i, a) = double(sqrt_w[i]) * col[3 * i + c];
+                const float* col = system_.column(work_[a]);
+                for (size_t i = 0; i < ns; ++i) all(i, a) = double(sqrt_w_[i]) * col[3 * i + size_t(c)];
             }
             Eigen::MatrixXd block = all.transpose() * all.rightCols(add_n);
             for (size_t a = 0; a < add_n; ++a) {
                 for (size_t m = 0; m < old_n + a; ++m) g[m] = block(Eigen::Index(m), Eigen::Index(a));
-                sub[size_t(c)].append(g.data(), block(Eigen::Index(old_n + a), Eigen::Index(a)), system.b(work[old_n + a])[c]);
+                sub_[size_t(c)].append(g.data(), block(Eigen::Index(old_n + a), Eigen::Index(a)),
+                                       system_.b(work_[old_n + a])[size_t(c)]);
             }
-            sub[size_t(c)].solve();
+            sub_[size_t(c)].solve();
         }
+    }
 
-        // Members at zero in every channel leave the working set (they re-enter if their
-        // gradient turns positive), so the problem stays the size of the support, not of
-        // everything ever tried. (Each removal moves the last member into the hole.)
-        for (size_t a = work.size(); a-- > 0;) {
+    // Members at zero in every channel leave the working set (they re-enter if their gradient
+    // turns positive), so the problem stays the size of the support, not of everything ever
+    // tried. (Each removal moves the last member into the hole.)
+    void drop_zeros() {
+        for (size_t a = work_.size(); a-- > 0;) {
             bool zero = true;
-            for (int c = 0; c < channels; ++c) zero &= !(sub[size_t(c)].x(a) > 0);
+            for (int c = 0; c < channels_; ++c) zero &= !(sub_[size_t(c)].x(a) > 0);
             if (!zero) continue;
-            in_work[work[a]] = 0;
-            for (auto& s : sub) s.remove(a);
-            work[a] = work.back();
-            work.pop_back();
+            in_work_[work_[a]] = 0;
+            for (auto& s : sub_) s.remove(a);
+            work_[a] = work_.back();
+            work_.pop_back();
         }
-        const size_t wn = work.size();
+    }
 
-        // Residual and gradient over all candidates: one pass over the matrix.
-        std::vector<double> r(system.target().begin(), system.target().end());
-        for (size_t a = 0; a < wn; ++a) {
-            const float* col = system.column(work[a]);
-            const double x0 = xs(a, 0), x1 = xs(a, 1), x2 = xs(a, 2);
+    // Residual and gradient over all candidates: one pass over the matrix.
+    void update_gradient() {
+        const size_t n3 = system_.n3();
+        std::vector<double> r(system_.target().begin(), system_.target().end());
+        for (size_t a = 0; a < work_.size(); ++a) {
+            const float* col = system_.column(work_[a]);
+            const double x0 = x(a, 0), x1 = x(a, 1), x2 = x(a, 2);
             for (size_t e = 0; e < n3; e += 3) {
                 r[e] -= x0 * col[e];
                 r[e + 1] -= x1 * col[e + 1];
@@ -476,30 +476,66 @@ SparseSolution nnls_all(const LeastSquaresSystem& system, const NnlsAllOptions& 
             }
         }
         std::vector<float> wr(n3);
-        for (size_t e = 0; e < n3; ++e) wr[e] = float(system.weights3()[e] * r[e]);
-        system.project_all(wr.data(), grad);
-        progress.report("nnls", std::min(0.95, 0.05 + 0.9 * double(outer + 1) / 30.0));
+        for (size_t e = 0; e < n3; ++e) wr[e] = float(system_.weights3()[e] * r[e]);
+        system_.project_all(wr.data(), grad_);
     }
 
-    SparseSolution out;
-    for (size_t a = 0; a < work.size(); ++a) {
-        const double x0 = xs(a, 0), x1 = xs(a, 1), x2 = xs(a, 2);
-        if (x0 > 0 || x1 > 0 || x2 > 0) {
-            out.index.push_back(work[a]);
-            out.a.push_back({x0, x1, x2});
+    // The members with a positive factor, in candidate order (so callers see the same solution
+    // whatever the working-set history).
+    SparseSolution solution() const {
+        SparseSolution out;
+        for (size_t a = 0; a < work_.size(); ++a) {
+            const double x0 = x(a, 0), x1 = x(a, 1), x2 = x(a, 2);
+            if (x0 > 0 || x1 > 0 || x2 > 0) {
+                out.index.push_back(work_[a]);
+                out.a.push_back({x0, x1, x2});
+            }
         }
+        std::vector<size_t> order(out.index.size());
+        std::iota(order.begin(), order.end(), 0);
+        std::sort(order.begin(), order.end(), [&](size_t p, size_t q) { return out.index[p] < out.index[q]; });
+        SparseSolution sorted;
+        for (size_t p : order) {
+            sorted.index.push_back(out.index[p]);
+            sorted.a.push_back(out.a[p]);
+        }
+        return sorted;
     }
-    // Candidate order, so callers see the same solution whatever the working-set history.
-    std::vector<size_t> order(out.index.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](size_t p, size_t q) { return out.index[p] < out.index[q]; });
-    SparseSolution sorted;
-    for (size_t p : order) {
-        sorted.index.push_back(out.index[p]);
-        sorted.a.push_back(out.a[p]);
+
+private:
+    const LeastSquaresSystem& system_;
+    const NnlsAllOptions& options_;
+    int channels_;
+    Rgb3 ynorm_{};
+    std::vector<uint32_t> work_;  // the working set
+    std::vector<char> in_work_;
+    std::vector<IncrementalNnls> sub_;  // kept factored from one outer pass to the next
+    std::vector<float> grad_;
+    std::vector<float> sqrt_w_;
+};
+
+}  // namespace
+
+SparseSolution nnls_all(const LeastSquaresSystem& system, const NnlsAllOptions& options,
+                        NnlsReport* report_out, const Progress& progress) {
+    WorkingSetNnls ws(system, options);
+    NnlsReport report;
+    std::vector<uint32_t> fresh(options.warm.begin(), options.warm.end());
+    for (size_t outer = 0; outer < options.max_outer; ++outer) {
+        if (outer > 0 || fresh.empty()) fresh = ws.violators();
+        fresh = ws.new_ones(fresh);
+        if (fresh.empty()) {
+            report.converged = true;
+            break;
+        }
+        ++report.iterations;
+        ws.extend(fresh);
+        ws.drop_zeros();
+        ws.update_gradient();
+        progress.report("nnls", std::min(0.95, 0.05 + 0.9 * double(outer + 1) / 30.0));
     }
     if (report_out) *report_out = report;
-    return sorted;
+    return ws.solution();
 }
 
 }  // namespace ilp::solver

@@ -369,28 +369,34 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
 
 namespace {
 
-RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEstimator& estimator,
-                          const RefineOptions& options, const Progress& progress) {
-    RefineResult out;
-    const LeastSquaresSystem& system = *st.sys;
-    const size_t k = st.size(), n3 = system.n3();
-    if (!options.addend.empty()) {
-        if (options.addend.size() != k)
-            throw Error("refine: " + std::to_string(options.addend.size()) + " addend columns for " +
-                        std::to_string(k) + " lights");
-        for (const auto& c : options.addend)
-            if (!c.empty() && c.size() != n3) throw Error("refine: an addend column has the wrong length");
-        st.addend = options.addend;
-    }
-    std::vector<Rgb3> a;
-    double current = st.solve(a);
+// The addend columns of RefineOptions, checked against the lights, into the state.
+void set_addend(State& st, const RefineOptions& options) {
+    if (options.addend.empty()) return;
+    const size_t k = st.size(), n3 = st.sys->n3();
+    if (options.addend.size() != k)
+        throw Error("refine: " + std::to_string(options.addend.size()) + " addend columns for " +
+                    std::to_string(k) + " lights");
+    for (const auto& c : options.addend)
+        if (!c.empty() && c.size() != n3) throw Error("refine: an addend column has the wrong length");
+    st.addend = options.addend;
+}
 
+// The length scale of the moves: the grid's cell, or a 50th of the domain without a grid.
+float move_scale(const CandidateSet& candidates) {
     float h = candidates.cell_size();
     if (!(h > 0)) {
         Vec3 e = candidates.domain().extent();
         h = std::max({e.x, e.y, e.z}) / 50.0f;
     }
-    std::vector<float> column(n3);
+    return h;
+}
+
+// The light-by-light simplex sweeps; returns the error after them (a: the fluxes).
+double sweep_lights(State& st, const CandidateSet& candidates, RadianceEstimator& estimator,
+                    const RefineOptions& options, const std::vector<char>& movable, float h, double current,
+                    std::vector<Rgb3>& a, RefineResult& out, const Progress& progress) {
+    const size_t k = st.size();
+    std::vector<float> column(st.sys->n3());
     auto evaluate = [&](MovingLight& moving, size_t l, Vec3 p, std::vector<Rgb3>& gl, Rgb3& bl) -> double {
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !candidates.admissible(p))
             return std::numeric_limits<double>::infinity();
@@ -400,10 +406,6 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
         bl = st.rhs(column);
         return moving.error(gl, bl);
     };
-
-    std::vector<char> movable(k, options.movable.empty() ? 1 : 0);
-    for (size_t l : options.movable)
-        if (l < k) movable[l] = 1;
     const size_t total_steps = std::max<size_t>(1, options.sweeps * k);
     for (size_t sweep = 0; sweep < options.sweeps && k > 0; ++sweep) {
         const double before = current;
@@ -434,18 +436,12 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
         out.sweep_errors.push_back(current);
         if (sweep >= 2 && before - current <= options.min_sweep_gain * before) break;
     }
+    return current;
+}
 
-    if (k > 0 && options.joint_iterations > 0) {
-        // Each joint step costs 6 k estimator calls; large configurations get fewer steps.
-        size_t moving = 0;
-        for (char m : movable) moving += m != 0;
-        const size_t steps = moving <= 32 ? options.joint_iterations : std::max<size_t>(1, options.joint_iterations / 3);
-        current = joint_polish(st, estimator, candidates, h, steps, movable, out.estimator_calls, progress);
-        out.sweep_errors.push_back(current);
-    }
-    current = st.solve(a);
-    // A light left with a negligible share of the flux (< 1 % of the mean) is a fitting artefact:
-    // drop it when the error rises by at most 0.1 percentage points without it.
+// A light left with a negligible share of the flux (< 1 % of the mean) is a fitting artefact:
+// dropped while the error rises by at most 0.1 percentage points without it. Returns the error.
+double drop_weak_lights(State& st, std::vector<Rgb3>& a, double current) {
     for (;;) {
         const size_t n = st.size();
         if (n <= 1) break;
@@ -477,10 +473,14 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
         a = wa;
         current = we;
     }
-    const size_t kept = st.size();
+    return current;
+}
+
+// The lights with a flux (above 1e-9 of the largest) into the result, with their columns.
+void collect_lights(const State& st, const std::vector<Rgb3>& a, RefineResult& out) {
     double amax = 0;
     for (auto& x : a) amax = std::max({amax, x[0], x[1], x[2]});
-    for (size_t p = 0; p < kept; ++p) {
+    for (size_t p = 0; p < st.size(); ++p) {
         if (!(std::max({a[p][0], a[p][1], a[p][2]}) > 1e-9 * amax)) continue;
         Light light;
         light.position = st.pos[p];
@@ -490,7 +490,31 @@ RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEsti
         out.placed.add(st.pos[p], st.candidate[p], st.col[p]);
         out.flux.push_back(a[p]);
     }
-    out.error = current;
+}
+
+RefineResult refine_state(State st, const CandidateSet& candidates, RadianceEstimator& estimator,
+                          const RefineOptions& options, const Progress& progress) {
+    RefineResult out;
+    const size_t k = st.size();
+    set_addend(st, options);
+    std::vector<Rgb3> a;
+    double current = st.solve(a);
+    const float h = move_scale(candidates);
+    std::vector<char> movable(k, options.movable.empty() ? 1 : 0);
+    for (size_t l : options.movable)
+        if (l < k) movable[l] = 1;
+    current = sweep_lights(st, candidates, estimator, options, movable, h, current, a, out, progress);
+    if (k > 0 && options.joint_iterations > 0) {
+        // Each joint step costs 6 k estimator calls; large configurations get fewer steps.
+        size_t moving = 0;
+        for (char m : movable) moving += m != 0;
+        const size_t steps = moving <= 32 ? options.joint_iterations : std::max<size_t>(1, options.joint_iterations / 3);
+        current = joint_polish(st, estimator, candidates, h, steps, movable, out.estimator_calls, progress);
+        out.sweep_errors.push_back(current);
+    }
+    current = st.solve(a);
+    out.error = drop_weak_lights(st, a, current);
+    collect_lights(st, a, out);
     progress.report("refine", 1.0);
     return out;
 }
