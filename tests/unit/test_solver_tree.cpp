@@ -99,3 +99,45 @@ TEST_CASE("solver: complement prefilter agrees with the exact scan, whatever the
     // Re-ranking exactly makes the prefilter's best the true best nearly always.
     CHECK(agree >= queries - 2);
 }
+
+TEST_CASE("solver: a complement shortlist answers a query with one more exclusion as the full query does") {
+    test::TwoRoomEstimator est;
+    SensorSet sensors = test::floor_sensors(20, 15);
+    std::vector<Vec3> cand = test::grid_candidates(0.3f);
+    test::apply_lights(est, sensors, {{-2.1f, 2.63f, 1.7f}, {1.9f, 2.55f, 2.2f}}, {Rgb(40, 40, 40), Rgb(50, 20, 20)});
+    ContributionMatrix m = test::contributions_of(est, cand, sensors);
+    LeastSquaresSystem sys(m, sensors, 2);
+    ComplementSearchOptions o;
+    o.prefilter_dims = 48;
+    o.rerank = 20;  // small, so the dropped light is often inside the shortlist and often not
+    ComplementSearch exact(sys), pre(sys, o);
+    Rng rng(17);
+    size_t inside = 0, cases = 0;
+    for (size_t q = 0; q < 20; ++q) {
+        std::vector<uint32_t> rest;
+        for (int k = 0; k < 3; ++k) rest.push_back(uint32_t(rng.below(cand.size())));
+        std::sort(rest.begin(), rest.end());
+        rest.erase(std::unique(rest.begin(), rest.end()), rest.end());
+        LightConfiguration c = fit_configuration(sys, rest);
+        const std::vector<float> r = sys.residual(c.lights, c.a);
+        for (const ComplementSearch* s : {&exact, &pre}) {
+            const ComplementShortlist list = s->shortlist(r, 8, rest);
+            // Extras: the full query's own best few (inside the shortlist) and random others.
+            std::vector<uint32_t> extras = s->query(r, 3, rest);
+            for (int t = 0; t < 3; ++t) extras.push_back(uint32_t(rng.below(cand.size())));
+            for (uint32_t extra : extras) {
+                if (std::binary_search(rest.begin(), rest.end(), extra)) continue;
+                std::vector<uint32_t> exclude = rest;
+                exclude.insert(std::upper_bound(exclude.begin(), exclude.end(), extra), extra);
+                const std::vector<uint32_t> want = s->query(r, 8, exclude), got = s->query(list, extra);
+                CHECK(got == want);
+                CHECK(std::find(got.begin(), got.end(), extra) == got.end());
+                ++cases;
+                if (s == &pre)
+                    for (const auto& e : list.top) inside += e.second == extra;
+            }
+        }
+    }
+    CHECK(cases >= 150);
+    CHECK(inside >= 20);  // the branch where the dropped light was in the shortlist ran
+}
