@@ -129,7 +129,7 @@ TEST_CASE("solver: a complement shortlist answers a query with one more exclusio
                 if (std::binary_search(rest.begin(), rest.end(), extra)) continue;
                 std::vector<uint32_t> exclude = rest;
                 exclude.insert(std::upper_bound(exclude.begin(), exclude.end(), extra), extra);
-                const std::vector<uint32_t> want = s->query(r, 8, exclude), got = s->query(list, extra);
+                const std::vector<uint32_t> want = s->query(r, 8, exclude), got = s->query(list, r, extra);
                 CHECK(got == want);
                 CHECK(std::find(got.begin(), got.end(), extra) == got.end());
                 ++cases;

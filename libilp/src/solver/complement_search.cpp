@@ -270,12 +270,10 @@ ComplementShortlist ComplementSearch::shortlist(const std::vector<float>& residu
     ComplementShortlist s;
     s.m = m;
     if (dims_ == 0) {
-        s.residual = residual;
         s.exclude = exclude;
         return s;
     }
-    s.u = query_vector(residual);
-    s.top = scored_except(approximate_scores(s.u), exclude);
+    s.top = scored_except(approximate_scores(query_vector(residual)), exclude);
     s.pool = s.top.size();
     const size_t r = std::min(s.top.size(), std::max(options_.rerank, m) + 1);
     std::nth_element(s.top.begin(), s.top.begin() + std::ptrdiff_t(r), s.top.end(), better);
@@ -285,12 +283,13 @@ ComplementShortlist ComplementSearch::shortlist(const std::vector<float>& residu
     return s;
 }
 
-std::vector<uint32_t> ComplementSearch::query(const ComplementShortlist& s, uint32_t extra) const {
+std::vector<uint32_t> ComplementSearch::query(const ComplementShortlist& s, const std::vector<float>& residual,
+                                              uint32_t extra) const {
     if (dims_ == 0) {
         std::vector<uint32_t> exclude = s.exclude;
         exclude.insert(std::upper_bound(exclude.begin(), exclude.end(), extra), extra);
         exclude.erase(std::unique(exclude.begin(), exclude.end()), exclude.end());
-        return query(s.residual, s.m, exclude);
+        return query(residual, s.m, exclude);
     }
     auto start = Clock::now();
     // `extra` is in the pool unless the shortlist's exclusion list already had it.
@@ -309,7 +308,8 @@ std::vector<uint32_t> ComplementSearch::query(const ComplementShortlist& s, uint
     const size_t pool = s.pool - (dropped || s.top.size() < s.pool ? 1 : 0);
     const size_t r = std::min(pool, std::max(options_.rerank, s.m));
     ranked.resize(std::min(r, ranked.size()));
-    std::vector<uint32_t> out = rerank(std::move(ranked), s.m, s.u.data());
+    const std::vector<float> u = query_vector(residual);
+    std::vector<uint32_t> out = rerank(std::move(ranked), s.m, u.data());
     ++queries_;
     seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
     return out;

@@ -25,13 +25,12 @@ struct ComplementSearchOptions {
 // A query's first half, kept for reuse (ComplementSearch::shortlist): the prefilter's best
 // candidates for one residual and exclusion list, enough to answer the same query with one more
 // candidate excluded.
+// Small (no vector of the sensors' size: the annealing keeps one per configuration it visits).
 struct ComplementShortlist {
     size_t m = 0;                                 // the query size it serves
-    std::vector<float> u;                         // the query vector
     std::vector<std::pair<float, uint32_t>> top;  // best first by approximate score (prefilter)
     size_t pool = 0;                              // candidates not excluded
-    std::vector<float> residual;                  // exact scan (no prefilter): the residual ...
-    std::vector<uint32_t> exclude;                // ... and the exclusion list, for query()
+    std::vector<uint32_t> exclude;                // exact scan (no prefilter): the exclusion list
 };
 
 class ComplementSearch {
@@ -51,9 +50,11 @@ public:
     // as query(), bit for bit: the top r of a total order without one element are the top r + 1
     // without that element (or without the last). The annealing asks for the complements of one
     // configuration less a light many times, excluding each time the light it dropped.
+    // `residual` is given again to the second half (the one the shortlist was made from).
     ComplementShortlist shortlist(const std::vector<float>& residual, size_t m,
                                   const std::vector<uint32_t>& exclude) const;
-    std::vector<uint32_t> query(const ComplementShortlist& shortlist, uint32_t extra) const;
+    std::vector<uint32_t> query(const ComplementShortlist& shortlist, const std::vector<float>& residual,
+                                uint32_t extra) const;
     // The exact scan, whatever the options (for measuring the prefilter's recall).
     std::vector<uint32_t> query_exact(const std::vector<float>& residual, size_t m,
                                       const std::vector<uint32_t>& exclude) const;

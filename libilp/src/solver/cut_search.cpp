@@ -48,12 +48,13 @@ public:
             return queries_.emplace(key, search_.query(system_.residual(rest.lights, rest.a), m, state_key))
                 .first->second;
         rest_key.push_back(uint32_t(m));
+        const std::vector<float> residual = system_.residual(rest.lights, rest.a);
         auto sl = shortlists_.find(rest_key);
         if (sl == shortlists_.end()) {
             std::vector<uint32_t> exclude(rest_key.begin(), rest_key.end() - 1);
-            sl = shortlists_.emplace(rest_key, search_.shortlist(system_.residual(rest.lights, rest.a), m, exclude)).first;
+            sl = shortlists_.emplace(rest_key, search_.shortlist(residual, m, exclude)).first;
         }
-        return queries_.emplace(key, search_.query(sl->second, extra[0])).first->second;
+        return queries_.emplace(key, search_.query(sl->second, residual, extra[0])).first->second;
     }
 
     size_t evaluations = 0;
