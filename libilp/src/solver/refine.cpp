@@ -96,61 +96,6 @@ struct State {
     }
 };
 
-// Light l's simplex: the NNLS of every other light, solved once and kept factored per channel
-// (one for a grey problem), so that trying a column for l costs one appended Gram row and a few
-// Lawson-Hanson steps from the others' optimum (O(k^2)) instead of a solve of all k lights from
-// scratch (O(k^3)). The error is the NNLS optimum's, which is unique: the same as State::solve's
-// up to rounding.
-class MovingLight {
-public:
-    MovingLight(const State& st, size_t l, const std::vector<Rgb3>& a) : st_(&st), l_(l) {
-        const LeastSquaresSystem& sys = *st.sys;
-        channels_ = sys.grey() ? 1 : 3;
-        for (size_t q = 0; q < st.size(); ++q)
-            if (q != l) others_.push_back(q);
-        const size_t m = others_.size();
-        std::vector<double> row(m), x(m);
-        for (int c = 0; c < channels_; ++c) {
-            IncrementalNnls n(1e-10, std::sqrt(sys.yy()[size_t(c)]), m + 1);
-            for (size_t i = 0; i < m; ++i) {
-                const size_t o = others_[i];
-                for (size_t j = 0; j < i; ++j) row[j] = st.g[o][others_[j]][size_t(c)];
-                n.append(row.data(), st.g[o][o][size_t(c)], st.b[o][size_t(c)]);
-                x[i] = a[o][size_t(c)];
-            }
-            n.set_x(x.data());
-            n.solve();
-            rest_.push_back(std::move(n));
-        }
-        row_.resize(m);
-    }
-
-    // The error (%) with light l's Gram row gl (gl[l]: its diagonal) and right-hand side bl.
-    double error(const std::vector<Rgb3>& gl, const Rgb3& bl) {
-        const LeastSquaresSystem& sys = *st_->sys;
-        Rgb3 sq{};
-        for (int c = 0; c < 3; ++c) {
-            if (c >= channels_) {
-                sq[size_t(c)] = sq[0];
-                continue;
-            }
-            IncrementalNnls n = rest_[size_t(c)];
-            for (size_t i = 0; i < others_.size(); ++i) row_[i] = gl[others_[i]][size_t(c)];
-            n.append(row_.data(), gl[l_][size_t(c)], bl[size_t(c)]);
-            n.solve();
-            sq[size_t(c)] = n.squared_error(sys.yy()[size_t(c)]);
-        }
-        return sys.relative_error(sq);
-    }
-
-private:
-    const State* st_;
-    size_t l_;
-    int channels_ = 3;
-    std::vector<size_t> others_;
-    std::vector<IncrementalNnls> rest_;
-    std::vector<double> row_;
-};
 
 // Recomputes light l's Gram row and right-hand side after its column changed.
 void update_light(State& st, size_t l) {
@@ -397,14 +342,15 @@ double sweep_lights(State& st, const CandidateSet& candidates, RadianceEstimator
                     std::vector<Rgb3>& a, RefineResult& out, const Progress& progress) {
     const size_t k = st.size();
     std::vector<float> column(st.sys->n3());
-    auto evaluate = [&](MovingLight& moving, size_t l, Vec3 p, std::vector<Rgb3>& gl, Rgb3& bl) -> double {
+    auto evaluate = [&](size_t l, Vec3 p, std::vector<Rgb3>& gl, Rgb3& bl) -> double {
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !candidates.admissible(p))
             return std::numeric_limits<double>::infinity();
         st.evaluate(estimator, l, p, column);
         ++out.estimator_calls;
         st.inner_row(column, l, gl);
         bl = st.rhs(column);
-        return moving.error(gl, bl);
+        std::vector<Rgb3> tmp;
+        return st.solve(tmp, l, &gl, &bl);
     };
     const size_t total_steps = std::max<size_t>(1, options.sweeps * k);
     for (size_t sweep = 0; sweep < options.sweeps && k > 0; ++sweep) {
@@ -419,9 +365,8 @@ double sweep_lights(State& st, const CandidateSet& candidates, RadianceEstimator
             // the first choice is not admissible).
             std::vector<Rgb3> gl;
             Rgb3 bl;
-            MovingLight moving(st, l, a);
             const LightMove move = simplex_move(candidates, st.pos[l], current, step, options.evaluations_per_light,
-                                                [&](Vec3 p) { return evaluate(moving, l, p, gl, bl); });
+                                                [&](Vec3 p) { return evaluate(l, p, gl, bl); });
             if (move.nm.value < current) {
                 Vec3 p = move.best;
                 st.evaluate(estimator, l, p, column);
