@@ -72,204 +72,259 @@ std::vector<size_t> near_change(const LeastSquaresSystem& sys, const PlacedLight
     return added;
 }
 
+// One run of the search: the moves (prune, grow, the patience chain, relocations and swaps)
+// tried on the current refined design, each judged by one rule.
+class ContinuousSearch {
+public:
+    ContinuousSearch(LeastSquaresSystem& system, const ComplementSearch& search, const CandidateSet& candidates,
+                     const ColumnSource& source, const ContinuousSearchOptions& options, const Progress& progress,
+                     RefineResult start)
+        : system_(system), search_(search), candidates_(candidates), source_(source), options_(options),
+          progress_(progress) {
+        out.refined = std::move(start);
+        budget_ = options.max_trials > 0 ? options.max_trials : 4 * out.refined.placed.size() + 16;
+        best_seen_ = out.refined.error;
+    }
+
+    ContinuousSearchResult run() {
+        RefineResult& cur = out.refined;
+        if (cur.placed.size() == 0) return std::move(out);
+        while (out.trials < budget_) {
+            k_ = cur.placed.size();
+            changed_ = false;
+            // Below min_gain no light can earn its place, and a relocation has nothing left to win.
+            can_gain_ = cur.error >= options_.min_gain;
+            prune();
+            grow();
+            grow_chain();
+            drop_from_grown();
+            refill_pruned();
+            swaps();
+            if (!changed_) break;
+        }
+        if (changed_any_) {
+            RefineResult f = refine_placed(system_, candidates_, source_, cur.placed, options_.final_refine);
+            if (f.error <= cur.error) cur = std::move(f);
+        }
+        return std::move(out);
+    }
+
+private:
+    std::vector<float> grid_light(uint32_t j) const {
+        return std::vector<float>(system_.column(j), system_.column(j) + system_.n3());
+    }
+
+    // The grid candidates to add to `lights`: the `screen` best complements of the residual
+    // (cosine to its positive part, as in the tree), re-ranked by the error they actually give
+    // when added (NNLS, no estimator call), best `keep` returned. The cosine alone favours
+    // candidates close to the goal surface that match one local peak of a refined residual.
+    std::vector<uint32_t> additions(const PlacedLights& lights, const std::vector<Rgb3>& flux, size_t keep) const {
+        std::vector<std::pair<double, uint32_t>> ranked;
+        PlacedLights more = lights;
+        std::vector<Rgb3> a;
+        for (uint32_t j : search_.query(residual_of(system_, lights, flux), std::max(keep, options_.screen), on_grid(lights))) {
+            more.add(candidates_.positions()[j], j, grid_light(j));
+            ranked.emplace_back(fit_placed(system_, more, a), j);
+            more.erase(more.size() - 1);
+        }
+        std::stable_sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        std::vector<uint32_t> picked;
+        for (size_t r = 0; r < ranked.size() && r < keep; ++r) picked.push_back(ranked[r].second);
+        return picked;
+    }
+
+    // A trial refines `p`, moving the lights it added (indices) and those near the changed columns.
+    RefineResult trial(PlacedLights p, const std::vector<const std::vector<float>*>& changed, std::vector<size_t> added) {
+        ++out.trials;
+        progress_.report("refine", std::min(1.0, double(out.trials) / double(budget_)));
+        RefineOptions ro = options_.trial;
+        ro.movable = near_change(system_, p, changed, std::move(added), options_.trial_neighbours);
+        RefineResult t = refine_placed(system_, candidates_, source_, std::move(p), ro);
+        out.estimator_calls += t.estimator_calls;
+        return t;
+    }
+
+    void accept(RefineResult t, size_t& counter) {
+        out.refined = std::move(t);
+        // Prunes are measured against the best error reached, so a chain of them cannot drift up
+        // by more than min_gain in all.
+        best_seen_ = std::min(best_seen_, out.refined.error);
+        ++counter;
+        changed_ = changed_any_ = true;
+    }
+
+    // One rule for every trial, by the light count it ended with (a trial's refinement may drop a
+    // light that became negligible): fewer lights must cost at most min_gain against the best
+    // error reached, as many must gain 1 % and min_gain, more must gain eps_improv and min_gain
+    // per step of the traversal's rule.
+    bool judge(RefineResult& t) {
+        const RefineResult& cur = out.refined;
+        const size_t n = t.placed.size(), k = k_;
+        const double gain = cur.error - t.error;
+        if (n < k) {
+            if (options_.fixed_count || t.error > best_seen_ + options_.min_gain) return false;
+            accept(std::move(t), out.pruned);
+        } else if (n == k) {
+            if (!(t.error < cur.error * (1 - options_.min_relocation_gain) && gain >= options_.min_gain)) return false;
+            accept(std::move(t), out.relocated);
+        } else {
+            const double eps = options_.target_error > 0 && cur.error > options_.target_error
+                                   ? std::min(options_.eps_improv, options_.eps_improv_above_target)
+                                   : options_.eps_improv;
+            if (options_.fixed_count || !(t.error <= (1 - eps) * cur.error && gain >= options_.min_gain)) return false;
+            out.grown += n - k - 1;
+            accept(std::move(t), out.grown);
+        }
+        return true;
+    }
+
+    // Prune the least needed light. The refined k - 1 trial is kept: refilling its hole later is
+    // a relocation too.
+    void prune() {
+        have_pruned_ = false;
+        const RefineResult& cur = out.refined;
+        if (!(k_ > 1 && (!options_.fixed_count || can_gain_))) return;
+        const std::vector<double> removal = removal_errors(system_, cur.placed);
+        std::vector<size_t> order(k_);
+        for (size_t l = 0; l < k_; ++l) order[l] = l;
+        std::stable_sort(order.begin(), order.end(), [&](size_t p, size_t q) { return removal[p] < removal[q]; });
+        RefineResult t = trial(without(cur.placed, order[0]), {&cur.placed.column[order[0]]}, {});
+        if (!judge(t) && t.placed.size() < k_) {
+            pruned_ = std::move(t);
+            have_pruned_ = true;
+        }
+    }
+
+    // Grow. The best k + 1 trial is kept even when it does not earn its light: dropping its least
+    // needed light then is a relocation (add where light is missing, refine, drop what became
+    // redundant), the one move that also fixes a light in the wrong room.
+    void grow() {
+        have_grown_ = false;
+        const RefineResult& cur = out.refined;
+        if (!(!changed_ && can_gain_ && (options_.max_lights == 0 || k_ < options_.max_lights))) return;
+        const std::vector<uint32_t> top = additions(cur.placed, cur.flux, options_.complements);
+        for (size_t g = 0; g < top.size() && g < (options_.fixed_count ? 1 : top.size()); ++g) {
+            if (out.trials >= budget_) break;
+            PlacedLights p = out.refined.placed;
+            p.add(candidates_.positions()[top[g]], top[g], grid_light(top[g]));
+            const std::vector<float> col = p.column.back();
+            RefineResult t = trial(std::move(p), {&col}, {k_});
+            if (judge(t)) break;
+            if (t.placed.size() > k_ && (!have_grown_ || t.error < grown_.error)) {
+                grown_ = std::move(t);
+                have_grown_ = true;
+            }
+        }
+    }
+
+    // Patience, as in the traversal: one more light that does not pay may still open the way for
+    // the next; k + 2 (+ ...) lights are held to the same rule against k.
+    void grow_chain() {
+        if (!(!changed_ && !options_.fixed_count && have_grown_)) return;
+        RefineResult chain = grown_;
+        for (size_t extra = 2; extra <= options_.patience && out.trials < budget_; ++extra) {
+            if (options_.max_lights > 0 && chain.placed.size() >= options_.max_lights) break;
+            const std::vector<uint32_t> top = additions(chain.placed, chain.flux, 1);
+            if (top.empty()) break;
+            PlacedLights p = chain.placed;
+            p.add(candidates_.positions()[top[0]], top[0], grid_light(top[0]));
+            const std::vector<float> col = p.column.back();
+            const size_t at = p.size() - 1;
+            chain = trial(std::move(p), {&col}, {at});
+            if (chain.placed.size() <= k_) break;
+            RefineResult candidate = chain;
+            if (judge(candidate)) break;
+        }
+    }
+
+    // The kept k + 1 trial less its least needed light.
+    void drop_from_grown() {
+        if (!(!changed_ && have_grown_ && grown_.placed.size() > k_ && out.trials < budget_)) return;
+        const std::vector<double> drop = removal_errors(system_, grown_.placed);
+        const size_t l = size_t(std::min_element(drop.begin(), drop.end()) - drop.begin());
+        RefineResult t = trial(without(grown_.placed, l), {&grown_.placed.column[l]}, {});
+        judge(t);
+    }
+
+    // The kept k - 1 trial with its hole refilled where light is missing most.
+    void refill_pruned() {
+        if (!(!changed_ && can_gain_ && have_pruned_ && pruned_.placed.size() < k_ && out.trials < budget_)) return;
+        const std::vector<uint32_t> top = additions(pruned_.placed, pruned_.flux, 1);
+        if (top.empty()) return;
+        PlacedLights p = pruned_.placed;
+        p.add(candidates_.positions()[top[0]], top[0], grid_light(top[0]));
+        const std::vector<float> col = p.column.back();
+        const size_t at = p.size() - 1;
+        RefineResult t = trial(std::move(p), {&col}, {at});
+        judge(t);
+    }
+
+    // Every light's best swaps, ranked by the error they give before any refinement (the other
+    // lights stay where they are, so this costs no estimator call); only the most promising are
+    // refined.
+    void swaps() {
+        if (!(!changed_ && can_gain_ && out.trials < budget_)) return;
+        const RefineResult& cur = out.refined;
+        const size_t k = k_;
+        struct Swap {
+            double predicted;
+            size_t light;
+            uint32_t candidate;
+        };
+        std::vector<Swap> swaps;
+        for (size_t l = 0; l < k; ++l) {
+            PlacedLights rest = without(cur.placed, l);
+            std::vector<Rgb3> a;
+            fit_placed(system_, rest, a);
+            for (uint32_t j : search_.query(residual_of(system_, rest, a), options_.complements, on_grid(cur.placed))) {
+                rest.add(candidates_.positions()[j], j, grid_light(j));
+                swaps.push_back({fit_placed(system_, rest, a), l, j});
+                rest.erase(rest.size() - 1);
+            }
+        }
+        // ... and the other way round: add where light is missing, then drop whichever light is
+        // then least needed (the removal above mostly refills the hole it made).
+        for (uint32_t j : additions(cur.placed, cur.flux, options_.complements)) {
+            PlacedLights more = cur.placed;
+            more.add(candidates_.positions()[j], j, grid_light(j));
+            const std::vector<double> drop = removal_errors(system_, more);
+            for (size_t l = 0; l < k; ++l) swaps.push_back({drop[l], l, j});
+        }
+        std::stable_sort(swaps.begin(), swaps.end(), [](const Swap& x, const Swap& y) { return x.predicted < y.predicted; });
+        for (size_t s = 0; s < std::min(options_.relocations, swaps.size()) && out.trials < budget_; ++s) {
+            PlacedLights p = without(out.refined.placed, swaps[s].light);
+            p.add(candidates_.positions()[swaps[s].candidate], swaps[s].candidate, grid_light(swaps[s].candidate));
+            const std::vector<float> col = p.column.back();
+            const size_t at = p.size() - 1;
+            RefineResult t = trial(std::move(p), {&out.refined.placed.column[swaps[s].light], &col}, {at});
+            if (judge(t)) break;
+        }
+    }
+
+    LeastSquaresSystem& system_;
+    const ComplementSearch& search_;
+    const CandidateSet& candidates_;
+    const ColumnSource& source_;
+    const ContinuousSearchOptions& options_;
+    const Progress& progress_;
+    ContinuousSearchResult out;
+    size_t budget_ = 0;
+    double best_seen_ = 0;
+    bool changed_any_ = false;
+    // Per round of moves.
+    size_t k_ = 0;
+    bool changed_ = false, can_gain_ = false;
+    RefineResult pruned_, grown_;
+    bool have_pruned_ = false, have_grown_ = false;
+};
+
 }  // namespace
 
 ContinuousSearchResult continuous_search(LeastSquaresSystem& system, const ComplementSearch& search,
                                          const CandidateSet& candidates, const ColumnSource& source,
                                          RefineResult start, const ContinuousSearchOptions& options,
                                          const Progress& progress) {
-    ContinuousSearchResult out;
-    out.refined = std::move(start);
-    RefineResult& cur = out.refined;
-    if (cur.placed.size() == 0) return out;
-    const size_t budget = options.max_trials > 0 ? options.max_trials : 4 * cur.placed.size() + 16;
-    const size_t n3 = system.n3();
-    auto grid_light = [&](uint32_t j) { return std::vector<float>(system.column(j), system.column(j) + n3); };
-    // The grid candidates to add to `lights`: the `screen` best complements of the residual
-    // (cosine to its positive part, as in the tree), re-ranked by the error they actually give
-    // when added (NNLS, no estimator call), best `keep` returned. The cosine alone favours
-    // candidates close to the goal surface that match one local peak of a refined residual.
-    auto additions = [&](const PlacedLights& lights, const std::vector<Rgb3>& flux, size_t keep) {
-        std::vector<std::pair<double, uint32_t>> ranked;
-        PlacedLights more = lights;
-        std::vector<Rgb3> a;
-        for (uint32_t j : search.query(residual_of(system, lights, flux), std::max(keep, options.screen), on_grid(lights))) {
-            more.add(candidates.positions()[j], j, grid_light(j));
-            ranked.emplace_back(fit_placed(system, more, a), j);
-            more.erase(more.size() - 1);
-        }
-        std::stable_sort(ranked.begin(), ranked.end(),
-                         [](const auto& x, const auto& y) { return x.first < y.first; });
-        std::vector<uint32_t> picked;
-        for (size_t r = 0; r < ranked.size() && r < keep; ++r) picked.push_back(ranked[r].second);
-        return picked;
-    };
-    // A trial refines `p`, moving the lights it added (indices) and those near the changed columns.
-    auto trial = [&](PlacedLights p, const std::vector<const std::vector<float>*>& changed, std::vector<size_t> added) {
-        ++out.trials;
-        progress.report("refine", std::min(1.0, double(out.trials) / double(budget)));
-        RefineOptions ro = options.trial;
-        ro.movable = near_change(system, p, changed, std::move(added), options.trial_neighbours);
-        RefineResult t = refine_placed(system, candidates, source, std::move(p), ro);
-        out.estimator_calls += t.estimator_calls;
-        return t;
-    };
-    // Prunes are measured against the best error reached, so a chain of them cannot drift up
-    // by more than min_gain in all.
-    double best_seen = cur.error;
-    bool changed_any = false;
-    while (out.trials < budget) {
-        const size_t k = cur.placed.size();
-        const std::vector<double> removal = removal_errors(system, cur.placed);
-        std::vector<size_t> order(k);
-        for (size_t l = 0; l < k; ++l) order[l] = l;
-        std::stable_sort(order.begin(), order.end(), [&](size_t p, size_t q) { return removal[p] < removal[q]; });
-        bool changed = false;
-        auto accept = [&](RefineResult t, size_t& counter) {
-            cur = std::move(t);
-            best_seen = std::min(best_seen, cur.error);
-            ++counter;
-            changed = changed_any = true;
-        };
-
-        // Below min_gain no light can earn its place, and a relocation has nothing left to win.
-        const bool can_gain = cur.error >= options.min_gain;
-        // One rule for every trial, by the light count it ended with (a trial's refinement may
-        // drop a light that became negligible): fewer lights must cost at most min_gain against
-        // the best error reached, as many must gain 1 % and min_gain, more must gain eps_improv
-        // and min_gain per step of the traversal's rule.
-        auto judge = [&](RefineResult& t) {
-            const size_t n = t.placed.size();
-            const double gain = cur.error - t.error;
-            if (n < k) {
-                if (options.fixed_count || t.error > best_seen + options.min_gain) return false;
-                accept(std::move(t), out.pruned);
-            } else if (n == k) {
-                if (!(t.error < cur.error * (1 - options.min_relocation_gain) && gain >= options.min_gain)) return false;
-                accept(std::move(t), out.relocated);
-            } else {
-                const double eps = options.target_error > 0 && cur.error > options.target_error
-                                       ? std::min(options.eps_improv, options.eps_improv_above_target)
-                                       : options.eps_improv;
-                if (options.fixed_count || !(t.error <= (1 - eps) * cur.error && gain >= options.min_gain))
-                    return false;
-                out.grown += n - k - 1;
-                accept(std::move(t), out.grown);
-            }
-            return true;
-        };
-
-        // Prune. The refined k - 1 trial is kept: refilling its hole later is a relocation too.
-        RefineResult pruned;
-        bool have_pruned = false;
-        if (k > 1 && (!options.fixed_count || can_gain)) {
-            RefineResult t = trial(without(cur.placed, order[0]), {&cur.placed.column[order[0]]}, {});
-            if (!judge(t) && t.placed.size() < k) {
-                pruned = std::move(t);
-                have_pruned = true;
-            }
-        }
-        // Grow. The best k + 1 trial is kept even when it does not earn its light: dropping its
-        // least needed light then is a relocation (add where light is missing, refine, drop what
-        // became redundant), the one move that also fixes a light in the wrong room.
-        RefineResult grown;
-        bool have_grown = false;
-        if (!changed && can_gain && (options.max_lights == 0 || k < options.max_lights)) {
-            const std::vector<uint32_t> top = additions(cur.placed, cur.flux, options.complements);
-            for (size_t g = 0; g < top.size() && g < (options.fixed_count ? 1 : top.size()); ++g) {
-                if (out.trials >= budget) break;
-                PlacedLights p = cur.placed;
-                p.add(candidates.positions()[top[g]], top[g], grid_light(top[g]));
-                const std::vector<float> col = p.column.back();
-                RefineResult t = trial(std::move(p), {&col}, {k});
-                if (judge(t)) break;
-                if (t.placed.size() > k && (!have_grown || t.error < grown.error)) {
-                    grown = std::move(t);
-                    have_grown = true;
-                }
-            }
-        }
-        // Patience, as in the traversal: one more light that does not pay may still open the way
-        // for the next; k + 2 (+ ...) lights are held to the same rule against k.
-        if (!changed && !options.fixed_count && have_grown) {
-            RefineResult chain = grown;
-            for (size_t extra = 2; extra <= options.patience && out.trials < budget; ++extra) {
-                if (options.max_lights > 0 && chain.placed.size() >= options.max_lights) break;
-                const std::vector<uint32_t> top = additions(chain.placed, chain.flux, 1);
-                if (top.empty()) break;
-                PlacedLights p = chain.placed;
-                p.add(candidates.positions()[top[0]], top[0], grid_light(top[0]));
-                const std::vector<float> col = p.column.back();
-                const size_t at = p.size() - 1;
-                chain = trial(std::move(p), {&col}, {at});
-                if (chain.placed.size() <= k) break;
-                RefineResult candidate = chain;
-                if (judge(candidate)) break;
-            }
-        }
-        if (!changed && have_grown && grown.placed.size() > k && out.trials < budget) {
-            const std::vector<double> drop = removal_errors(system, grown.placed);
-            const size_t l = size_t(std::min_element(drop.begin(), drop.end()) - drop.begin());
-            RefineResult t = trial(without(grown.placed, l), {&grown.placed.column[l]}, {});
-            judge(t);
-        }
-        if (!changed && can_gain && have_pruned && pruned.placed.size() < k && out.trials < budget) {
-            const std::vector<uint32_t> top = additions(pruned.placed, pruned.flux, 1);
-            if (!top.empty()) {
-                PlacedLights p = pruned.placed;
-                p.add(candidates.positions()[top[0]], top[0], grid_light(top[0]));
-                const std::vector<float> col = p.column.back();
-                const size_t at = p.size() - 1;
-                RefineResult t = trial(std::move(p), {&col}, {at});
-                judge(t);
-            }
-        }
-        if (!changed && can_gain && out.trials < budget) {
-            // Every light's best swaps, ranked by the error they give before any refinement
-            // (the other lights stay where they are, so this costs no estimator call); only the
-            // most promising are refined.
-            struct Swap {
-                double predicted;
-                size_t light;
-                uint32_t candidate;
-            };
-            std::vector<Swap> swaps;
-            for (size_t l = 0; l < k; ++l) {
-                PlacedLights rest = without(cur.placed, l);
-                std::vector<Rgb3> a;
-                fit_placed(system, rest, a);
-                for (uint32_t j : search.query(residual_of(system, rest, a), options.complements, on_grid(cur.placed))) {
-                    rest.add(candidates.positions()[j], j, grid_light(j));
-                    swaps.push_back({fit_placed(system, rest, a), l, j});
-                    rest.erase(rest.size() - 1);
-                }
-            }
-            // ... and the other way round: add where light is missing, then drop whichever light
-            // is then least needed (the removal above mostly refills the hole it made).
-            for (uint32_t j : additions(cur.placed, cur.flux, options.complements)) {
-                PlacedLights more = cur.placed;
-                more.add(candidates.positions()[j], j, grid_light(j));
-                const std::vector<double> drop = removal_errors(system, more);
-                for (size_t l = 0; l < k; ++l) swaps.push_back({drop[l], l, j});
-            }
-            std::stable_sort(swaps.begin(), swaps.end(),
-                             [](const Swap& x, const Swap& y) { return x.predicted < y.predicted; });
-            for (size_t s = 0; s < std::min(options.relocations, swaps.size()) && out.trials < budget; ++s) {
-                PlacedLights p = without(cur.placed, swaps[s].light);
-                p.add(candidates.positions()[swaps[s].candidate], swaps[s].candidate, grid_light(swaps[s].candidate));
-                const std::vector<float> col = p.column.back();
-                const size_t at = p.size() - 1;
-                RefineResult t = trial(std::move(p), {&cur.placed.column[swaps[s].light], &col}, {at});
-                if (judge(t)) break;
-            }
-        }
-        if (!changed) break;
-    }
-    if (changed_any) {
-        RefineResult f = refine_placed(system, candidates, source, cur.placed, options.final_refine);
-        if (f.error <= cur.error) cur = std::move(f);
-    }
-    return out;
+    return ContinuousSearch(system, search, candidates, source, options, progress, std::move(start)).run();
 }
 
 }  // namespace ilp::solver
