@@ -157,28 +157,9 @@ std::vector<Light> lights_of(const CandidateSet& candidates, const solver::Light
     return out;
 }
 
-}  // namespace
-
-LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
-                  const ContributionMatrix& contributions, const ColumnSource& source,
-                  const SolveOptions& options, const Progress& progress) {
-    using namespace solver;
-    source.require_sensors(sensors, "solve");
-    // The comparison methods share every input with the coverage method (same sensors,
-    // candidates, matrix and estimator), so a table compares methods and nothing else.
-    if (options.method != "coverage") {
-        LightDesign d = solve_baseline(sensors, candidates, contributions, source, options, progress);
-        check_admissible(candidates, d);
-        // The same bound as the coverage method's, so every method's report can be judged by it.
-        LeastSquaresSystem system(contributions, sensors, options.threads, progress);
-        record_bound(system, sensors, nnls_all(system, {}, nullptr, progress), d);
-        return d;
-    }
-    const auto t_start = Clock::now();
-    auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
-    check_options(options);
-    check_inputs(sensors, candidates, contributions, options.threads);
-
+// The design's header: method, estimator, sizes, seed and the options that produced it.
+LightDesign coverage_design(const SensorSet& sensors, const CandidateSet& candidates, const ColumnSource& source,
+                            const SolveOptions& options) {
     LightDesign design;
     design.method = "coverage";
     design.estimator = source.estimator_info().name;
@@ -201,6 +182,70 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
                       {"bound_ratio", num(options.bound_ratio)},
                       {"bound_eps_improv", num(options.bound_eps_improv)},
                       {"seed", std::to_string(options.seed)}};
+    return design;
+}
+
+using solver::ComplementSearch;
+using solver::CutOutcome;
+using solver::CutSearchResult;
+using solver::LeastSquaresSystem;
+using solver::LightConfiguration;
+
+// With a prescribed count above the tree's depth, the deepest level grown by complements.
+void grow_levels_to(LeastSquaresSystem& system, const ComplementSearch& search, const CandidateSet& candidates,
+                    size_t exact_lights, std::vector<LightConfiguration>& levels) {
+    if (exact_lights <= levels.size()) return;
+    LightConfiguration c = levels.back();
+    while (levels.size() < exact_lights) {
+        LightConfiguration g = solver::grow_configuration(system, search, c, c.lights.size() + 1);
+        if (g.lights.size() == c.lights.size())
+            throw Error("solve: exact_lights " + std::to_string(exact_lights) + " exceeds the " +
+                        std::to_string(candidates.size()) + " candidates");
+        levels.push_back(g);
+        c = g;
+    }
+}
+
+// Every cut the search judged, with its tree and annealed lights (LightDesign::cuts).
+void record_cuts(const CandidateSet& candidates, const std::vector<LightConfiguration>& levels,
+                 const CutSearchResult& cuts, LightDesign& design) {
+    for (const CutOutcome& c : cuts.cuts) {
+        CutRecord r;
+        r.light_count = c.light_count;
+        r.tree_error = c.tree_error;
+        r.lights = lights_of(candidates, levels[c.light_count - 1]);
+        if (c.annealed) {
+            r.annealed_error = c.annealing.best.error;
+            r.convergence = c.annealing.convergence;
+            r.annealed_lights = lights_of(candidates, c.annealing.best);
+        }
+        design.cuts.push_back(std::move(r));
+    }
+}
+
+}  // namespace
+
+LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
+                  const ContributionMatrix& contributions, const ColumnSource& source,
+                  const SolveOptions& options, const Progress& progress) {
+    using namespace solver;
+    source.require_sensors(sensors, "solve");
+    // The comparison methods share every input with the coverage method (same sensors,
+    // candidates, matrix and estimator), so a table compares methods and nothing else.
+    if (options.method != "coverage") {
+        LightDesign d = solve_baseline(sensors, candidates, contributions, source, options, progress);
+        check_admissible(candidates, d);
+        // The same bound as the coverage method's, so every method's report can be judged by it.
+        LeastSquaresSystem system(contributions, sensors, options.threads, progress);
+        record_bound(system, sensors, nnls_all(system, {}, nullptr, progress), d);
+        return d;
+    }
+    const auto t_start = Clock::now();
+    auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    check_options(options);
+    check_inputs(sensors, candidates, contributions, options.threads);
+
+    LightDesign design = coverage_design(sensors, candidates, source, options);
 
     // 1. P_initial.
     LeastSquaresSystem system(contributions, sensors, options.threads, progress);
@@ -223,17 +268,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
     if (candidates.size() >= 3000 && 3 * sensors.size() >= 512) so.prefilter_dims = 128;
     ComplementSearch search(system, so, progress);
     std::vector<LightConfiguration> levels = build_light_tree(system, search, initial, progress);
-    if (options.exact_lights > levels.size()) {
-        LightConfiguration c = levels.back();
-        while (levels.size() < options.exact_lights) {
-            LightConfiguration g = grow_configuration(system, search, c, c.lights.size() + 1);
-            if (g.lights.size() == c.lights.size())
-                throw Error("solve: exact_lights " + std::to_string(options.exact_lights) + " exceeds the " +
-                            std::to_string(candidates.size()) + " candidates");
-            levels.push_back(g);
-            c = g;
-        }
-    }
+    grow_levels_to(system, search, candidates, options.exact_lights, levels);
     progress.report("tree", 1.0);
     const auto t_tree = Clock::now();
 
@@ -244,18 +279,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
     ao.patience = options.annealing_patience;
     ao.seed = options.seed;
     CutSearchResult cuts = search_cuts(system, search, levels, options, ao, progress);
-    for (const CutOutcome& c : cuts.cuts) {
-        CutRecord r;
-        r.light_count = c.light_count;
-        r.tree_error = c.tree_error;
-        r.lights = lights_of(candidates, levels[c.light_count - 1]);
-        if (c.annealed) {
-            r.annealed_error = c.annealing.best.error;
-            r.convergence = c.annealing.convergence;
-            r.annealed_lights = lights_of(candidates, c.annealing.best);
-        }
-        design.cuts.push_back(std::move(r));
-    }
+    record_cuts(candidates, levels, cuts, design);
     progress.report("cut search", 1.0);
     const auto t_cut = Clock::now();
 
