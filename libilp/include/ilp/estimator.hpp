@@ -99,7 +99,7 @@ public:
 
     // Creates an estimator by plugin name. Throws ilp::Error when no usable plugin has that name
     // (listing the ones found and any refused ones), or when the plugin rejects the options.
-    // The registry must outlive the estimator.
+    // The estimator keeps its plugin loaded, so it may outlive the registry.
     std::unique_ptr<RadianceEstimator> create(const std::string& name,
                                               const EstimatorOptions& options = {}) const;
 
