@@ -14,20 +14,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/run_cli.hpp"
+
 namespace {
 
-std::string gi_slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+std::string gi_slurp(const std::string& path) { return ilp::test::read_text(path); }
 
-int gi_run(const std::string& args, const std::string& out) {
-    const std::string cmd = std::string(ILP_CLI_PATH) + " " + args + " > " + out + " 2> " + out + ".err";
-    const int rc = std::system(cmd.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+int gi_run(const std::string& args, const std::string& out) { return ilp::test::run_ilp(args, out, out + ".err"); }
 
 std::string gi_option(const nlohmann::json& d, const std::string& key) {
     const auto& o = d["options"];

@@ -14,24 +14,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/run_cli.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
 std::string req_demo(const char* name) { return std::string(ILP_SOURCE_DIR) + "/demo/" + name; }
 
-int req_run(const std::string& args, const std::string& log) {
-    const std::string cmd = std::string(ILP_CLI_PATH) + " " + args + " > " + log + " 2>&1";
-    const int rc = std::system(cmd.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+int req_run(const std::string& args, const std::string& log) { return ilp::test::run_ilp(args, log, log); }
 
-std::string req_text(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+std::string req_text(const std::string& path) { return ilp::test::read_text(path); }
 
 std::string req_temp_dir() {
     const fs::path dir = fs::temp_directory_path() / ("ilp_cli_req_" + std::to_string(::getpid()));

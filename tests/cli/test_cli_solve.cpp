@@ -16,6 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/run_cli.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -25,12 +27,9 @@ std::string demo(const char* name) { return std::string(ILP_SOURCE_DIR) + "/demo
 // Runs `ilp solve` on the demo ground truth at test size, direct light only (the GI stage has
 // its own tests, test_cli_gi.cpp); returns the exit status.
 int solve(const std::string& out, const std::string& extra) {
-    const std::string cmd = std::string(ILP_CLI_PATH) + " solve --scene " + demo("apartment.obj") +
-                            " --goal " + demo("apartment-ground-truth.json") +
-                            " --sensors 150 --candidates 3000 --gi off --out " + out + " " + extra +
-                            " > /dev/null 2> " + out + ".err";
-    const int rc = std::system(cmd.c_str());
-    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    return ilp::test::run_ilp("solve --scene " + demo("apartment.obj") + " --goal " + demo("apartment-ground-truth.json") +
+                                  " --sensors 150 --candidates 3000 --gi off --out " + out + " " + extra,
+                              "/dev/null", out + ".err");
 }
 
 nlohmann::json read_json(const std::string& path) {
