@@ -35,6 +35,8 @@ ilp_scale_tests='^cli: the demo brief |^shared scenes: every light of every meth
 #   the CLI (11 s): the luminaire solver's one-type pipeline, rating, spacing, tilted-spot and
 #   wall tests, and the luminaire brief through the CLI;
 # - the benchmark smoke runs (table 26 s, luminaire row 7 s, requirement rows 8 s): bench/'s
-#   harness code is not the library's; the methods it runs have their own instrumented tests.
-ilp_scale_tests="$ilp_scale_tests"'|^cli: solve adds the GI stage where|^cli: annealing improves cuts on path-traced|^pathtrace: rooms behind thin partitions|^luminaire solver: apartment ground truth of|^luminaire solver: ground truth of two fixture types|^cli: a luminaire aimed "free" is aimed within|^baselines: benchmark smoke run|^baselines: benchmark luminaire row|^baselines: bench_table.s requirement rows'
+#   harness code is not the library's; the methods it runs have their own instrumented tests;
+# - the requirements route chosen through the CLI (20 s instrumented, at 1484015): the coverage
+#   route and the choice between routes run instrumented in tests/unit/test_requirements_solve.cpp.
+ilp_scale_tests="$ilp_scale_tests"'|^cli: solve adds the GI stage where|^cli: annealing improves cuts on path-traced|^pathtrace: rooms behind thin partitions|^luminaire solver: apartment ground truth of|^luminaire solver: ground truth of two fixture types|^cli: a luminaire aimed "free" is aimed within|^baselines: benchmark smoke run|^baselines: benchmark luminaire row|^baselines: bench_table.s requirement rows|^cli: --positions picks the LP search.s route'
 ilp_release_tests="$ilp_uninstrumented_tests|$ilp_scale_tests"

@@ -37,8 +37,10 @@ std::string req_temp_dir() {
 TEST_CASE("cli: a requirements brief is met with watts per light, and render reports its compliance") {
     const std::string dir = req_temp_dir();
     const std::string scene = req_demo("apartment.obj"), goal = req_demo("apartment-requirements.json");
-    REQUIRE(req_run("solve --scene " + scene + " --goal " + goal + " --sensors 240 --candidates 4000 --gi off --out " + dir +
-                        "/result.json",
+    // --positions elimination: this test is about the report and the render; the default route
+    // choice (best of both) has its own tests (tests/unit/test_requirements_solve.cpp).
+    REQUIRE(req_run("solve --scene " + scene + " --goal " + goal +
+                        " --sensors 240 --candidates 4000 --gi off --positions elimination --out " + dir + "/result.json",
                     dir + "/solve.log") == 0);
     const std::string log = req_text(dir + "/solve.log");
     MESSAGE(log.substr(log.find("lights, installed") == std::string::npos ? 0 : log.find("lights, installed") - 4, 400));
@@ -112,7 +114,8 @@ TEST_CASE("cli: with the scene's albedo the requirements design is re-solved wit
     const std::string dir = req_temp_dir();
     const std::string scene = req_demo("apartment.obj"), goal = req_demo("apartment-requirements.json");
     REQUIRE(req_run("solve --scene " + scene + " --goal " + goal +
-                        " --sensors 80 --candidates 800 --gi-samples 16 --gi-light-paths 0 --out " + dir + "/result.json",
+                        " --sensors 80 --candidates 800 --gi-samples 16 --gi-light-paths 0 --positions elimination --out " +
+                        dir + "/result.json",
                     dir + "/solve.log") == 0);
     const std::string log = req_text(dir + "/solve.log");
     MESSAGE(log.substr(0, std::min<size_t>(log.size(), 1600)));
