@@ -81,17 +81,7 @@ SearchResult coverage_search(const CandidatePool& pool, const SensorSet& search_
         std::sort(set.begin(), set.end());
         auto it = memo.find(set);
         if (it != memo.end()) return it->second;
-        FluxProblem p;
-        p.sensors = ns;
-        p.regions = limits;
-        for (uint32_t j : set) {
-            const LightKind& k = pool.kinds[pool.kind[j]];
-            p.columns.push_back(pool.column(j));
-            p.cost.push_back(k.cost_per_flux);
-            p.lower.push_back(0.0);
-            p.upper.push_back(k.flux_max);
-        }
-        const FluxSolution s = solve_flux_lp(p);
+        const FluxSolution s = solve_flux_lp(subproblem(pool, std::vector<size_t>(set.begin(), set.end()), limits));
         ++lps;
         lp_entries += double(set.size()) * double(ns);
         const double power = s.feasible ? s.objective : std::numeric_limits<double>::infinity();
@@ -141,16 +131,8 @@ SearchResult coverage_search(const CandidatePool& pool, const SensorSet& search_
     // be out of reach of every light grown: per region that cannot reach its mean with these
     // lights alone, the 8 candidates with the most light on it per watt join, a few times.
     for (int pass = 0; pass < 4 && !std::isfinite(power_of(grown_initial.lights)); ++pass) {
-        FluxProblem p;
-        p.sensors = ns;
-        p.regions = limits;
-        for (uint32_t j : grown_initial.lights) {
-            const LightKind& kind = pool.kinds[pool.kind[j]];
-            p.columns.push_back(pool.column(j));
-            p.cost.push_back(kind.cost_per_flux);
-            p.lower.push_back(0.0);
-            p.upper.push_back(kind.flux_max);
-        }
+        const FluxProblem p =
+            subproblem(pool, std::vector<size_t>(grown_initial.lights.begin(), grown_initial.lights.end()), limits);
         std::vector<uint32_t> in = grown_initial.lights;
         std::sort(in.begin(), in.end());
         std::vector<uint32_t> lights = grown_initial.lights;

@@ -72,6 +72,9 @@ CandidatePool build_pool(const Scene& scene, const Goal& goal, const SensorSet& 
 void pool_columns(CandidatePool& pool, const SensorSet& sensors, RadianceEstimator& estimator,
                   const ContributionOptions& contribution, const Progress& progress);
 std::vector<RegionLimits> region_limits(const Goal& goal, const SensorSet& sensors, const std::vector<Tightening>& tight);
+// The LP of the fluxes of `lights` (pool indices) under the region limits, least cost (watts or
+// flux), each light within [0, flux_max] of its kind.
+FluxProblem subproblem(const CandidatePool& pool, const std::vector<size_t>& lights, const std::vector<RegionLimits>& limits);
 
 // Illuminance (grey, lx) of placed lights at the pool's sensors, and at another sensor set
 // through the estimator (the profiles must be set: build_pool sets them).
