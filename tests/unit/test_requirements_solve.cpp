@@ -306,26 +306,42 @@ TEST_CASE("requirements: a luminaire aimed free is refused naming it (the LP sea
 
 namespace {
 
-// The box room's exact direct light plus its interreflection as an integrating sphere: a closed
-// room of area A whose surfaces all reflect rho diffusely adds Phi rho / (A (1 - rho)) lx
-// everywhere (the split-flux formula), for a light whose whole flux lands inside it.
-class ReqSphereGiEstimator : public ilp_test::BoxRoomProfiledEstimator {
+// The box room's exact direct light, changed by adjust() and reported as light with
+// interreflection (the GI tests' stand-ins for a path tracer).
+class ReqGiEstimator : public ilp_test::BoxRoomProfiledEstimator {
 public:
-    static constexpr double kArea = 2 * (6 * 4 + 6 * 2.5 + 4 * 2.5), kRho = 0.5;
-    ReqSphereGiEstimator() {
-        info_gi_.name = "box-room-sphere-gi";
+    explicit ReqGiEstimator(const char* name) {
+        info_gi_.name = name;
         info_gi_.capabilities = ILP_CAP_EMISSION_PROFILES | ILP_CAP_GLOBAL_ILLUMINATION;
     }
     const EstimatorInfo& info() const override { return info_gi_; }
     void estimate_emission(const Vec3* lights, const LightEmission* emission, size_t light_count, size_t b, size_t e,
                            float* out, float* err) override {
         BoxRoomProfiledEstimator::estimate_emission(lights, emission, light_count, b, e, out, err);
-        const float add = float(kRho / (kArea * (1 - kRho)));
-        for (size_t k = 0; k < light_count * (e - b) * 3; ++k) out[k] += add;
+        adjust(lights, light_count, e - b, out);
     }
+
+protected:
+    // out: light_count blocks of `sensors` x 3 values, per unit flux.
+    virtual void adjust(const Vec3* lights, size_t light_count, size_t sensors, float* out) const = 0;
 
 private:
     EstimatorInfo info_gi_;
+};
+
+// Plus the interreflection of an integrating sphere: a closed room of area A whose surfaces all
+// reflect rho diffusely adds Phi rho / (A (1 - rho)) lx everywhere (the split-flux formula), for
+// a light whose whole flux lands inside it.
+class ReqSphereGiEstimator : public ReqGiEstimator {
+public:
+    static constexpr double kArea = 2 * (6 * 4 + 6 * 2.5 + 4 * 2.5), kRho = 0.5;
+    ReqSphereGiEstimator() : ReqGiEstimator("box-room-sphere-gi") {}
+
+protected:
+    void adjust(const Vec3*, size_t light_count, size_t sensors, float* out) const override {
+        const float add = float(kRho / (kArea * (1 - kRho)));
+        for (size_t k = 0; k < light_count * sensors * 3; ++k) out[k] += add;
+    }
 };
 
 }  // namespace
@@ -470,23 +486,16 @@ namespace {
 // Direct light, except that lights over the room's left half (x < 3 m) give only 60 % of it:
 // a shade the direct estimator does not know of, so the direct design's lights there cannot
 // meet the floor's mean at full output, and the GI re-solve has to add lights.
-class ReqShadedGiEstimator : public ilp_test::BoxRoomProfiledEstimator {
+class ReqShadedGiEstimator : public ReqGiEstimator {
 public:
-    ReqShadedGiEstimator() {
-        info_gi_.name = "box-room-shaded";
-        info_gi_.capabilities = ILP_CAP_EMISSION_PROFILES | ILP_CAP_GLOBAL_ILLUMINATION;
-    }
-    const EstimatorInfo& info() const override { return info_gi_; }
-    void estimate_emission(const Vec3* lights, const LightEmission* emission, size_t light_count, size_t b, size_t e,
-                           float* out, float* err) override {
-        BoxRoomProfiledEstimator::estimate_emission(lights, emission, light_count, b, e, out, err);
+    ReqShadedGiEstimator() : ReqGiEstimator("box-room-shaded") {}
+
+protected:
+    void adjust(const Vec3* lights, size_t light_count, size_t sensors, float* out) const override {
         for (size_t l = 0; l < light_count; ++l)
             if (lights[l].x < 3)
-                for (size_t k = 0; k < (e - b) * 3; ++k) out[l * (e - b) * 3 + k] *= 0.6f;
+                for (size_t k = 0; k < sensors * 3; ++k) out[l * sensors * 3 + k] *= 0.6f;
     }
-
-private:
-    EstimatorInfo info_gi_;
 };
 
 }  // namespace
