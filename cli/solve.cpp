@@ -21,7 +21,9 @@
 #include "ilp/output.hpp"
 #include "ilp/plugin_abi.h"
 #include "ilp/requirements.hpp"
+#include "ilp/session.hpp"
 #include "ilp/solver.hpp"
+#include "ilp/version.hpp"
 
 namespace ilp::cli {
 
@@ -50,13 +52,56 @@ static bool scene_has_albedo(const Scene& scene) {
     return false;
 }
 
+// FNV-1a of a file's bytes, as 16 hex digits (the cache's fingerprint of a scene file).
+static std::string file_fingerprint(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw Error(path, 0, "cannot read (for the --cache fingerprint)");
+    uint64_t h = 1469598103934665603ull;
+    unsigned char buf[1 << 16];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0)
+        for (size_t i = 0; i < n; ++i) h = (h ^ buf[i]) * 1099511628211ull;
+    std::fclose(f);
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+    return text;
+}
+
+// Every input of a run that determines its sensors, candidates and contribution matrix but the
+// goal file (whose geometry the session checks itself through the layout of the sensors it
+// samples): what a --cache folder must have been made with to be reused.
+static std::vector<std::pair<std::string, std::string>> cache_fingerprint(const Scene& scene, const SceneArgs& scene_args,
+                                                                          const EstimatorArgs& est,
+                                                                          const RadianceEstimator& estimator,
+                                                                          const CandidateArgs& cand,
+                                                                          const CandidateOptions& placement, bool keep) {
+    std::vector<std::pair<std::string, std::string>> fp;
+    fp.emplace_back("ilp", ILP_VERSION_STRING);
+    const std::vector<std::string>& files = scene.input_files().empty() ? std::vector<std::string>{scene_args.path}
+                                                                        : scene.input_files();
+    for (size_t k = 0; k < files.size(); ++k)
+        fp.emplace_back("scene file " + std::to_string(k + 1),
+                        std::filesystem::path(files[k]).filename().string() + " " + file_fingerprint(files[k]));
+    fp.emplace_back("scale", option_number(scene_args.scale));
+    fp.emplace_back("up", scene_args.up);
+    fp.emplace_back("estimator", est.name + " " + estimator.info().version);
+    std::string eopts;
+    for (const auto& e : est.options) eopts += (eopts.empty() ? "" : " ") + e;
+    fp.emplace_back("estimator_options", eopts);
+    fp.emplace_back("candidates", std::to_string(cand.count.value));
+    std::string place;
+    for (const auto& kv : placement_record(placement, keep)) place += kv.first + "=" + kv.second + " ";
+    fp.emplace_back("placement", place);
+    return fp;
+}
+
 static int run_solve(const std::vector<std::string>& args) {
     SceneArgs scene_args;
     GoalArgs goal_args;
     EstimatorArgs est_args;
     CandidateArgs cand_args;
     SolveOptions o;
-    std::string out_path;
+    std::string out_path, cache_dir;
     std::string render_dir, render_size = "640x480";
     int render_plan_width = 800;
     double memory_budget_gib = 8.0;
@@ -108,6 +153,7 @@ static int run_solve(const std::vector<std::string>& args) {
         ("render-size", po::value(&render_size)->default_value(render_size), "--render: perspective picture size WxH")
         ("render-plan-width", po::value(&render_plan_width)->default_value(render_plan_width), "--render: plan picture width (height follows the floor plan)")
         ("record-cuts", po::bool_switch(&record_cuts), "also write every cut's lights into the result (large: grows with the square of the light count)")
+        ("cache", po::value(&cache_dir), "keep the sensors' contribution matrix and the design in this folder between runs: a later run with the same scene, estimator and placement reuses the matrix and, after an edit of targets or weights, starts from the stored design (docs/design.md, Session)")
         ("out", po::value(&out_path), "write the design as JSON here (atomically; never over an input)");
     auto vm = parse_command_line(args, desc,
                                  "ilp solve --scene S --goal G [--out result.json] [--lights N | --max-lights N] "
@@ -184,6 +230,15 @@ static int run_solve(const std::vector<std::string>& args) {
     const auto t0 = std::chrono::steady_clock::now();
     const Scene scene = load_scene(scene_args);
     const Goal goal = load_goal(goal_args);
+    if (!cache_dir.empty()) {
+        if (goal.kind == GoalKind::Requirements || goal.kind == GoalKind::GroundTruth || !goal.luminaires.empty())
+            throw UsageError("--cache needs a regions or painted goal of point lights (not requirements, a ground "
+                             "truth or luminaires)");
+        if (o.method != "coverage") throw UsageError("--cache needs --method coverage");
+        if (gi_refine_samples.value > 0) throw UsageError("--cache does not take --gi-refine-samples yet");
+        if (!render_dir.empty() && std::filesystem::weakly_canonical(render_dir) == std::filesystem::weakly_canonical(cache_dir))
+            throw UsageError("--cache and --render name the same folder");
+    }
     auto registry = make_registry(est_args);
     // The material libraries and plugin files are inputs too; known only now.
     inputs = run_inputs(named, &scene, registry.get());
@@ -234,6 +289,7 @@ static int run_solve(const std::vector<std::string>& args) {
     const ReachableSensors reach = make_sensors(scene, goal, run_gi ? gi_estimator.get() : estimator.get(), copts,
                                                 keep_unreachable(cand_args, goal));
     const SensorSet& sensors = reach.sensors;
+    const CandidateOptions session_placement = copts;  // before the space is known (the session samples again)
     if (reach.space.valid()) copts.space = reach.space;
     Progress progress = progress_bar();
     LightDesign d;
@@ -277,6 +333,54 @@ static int run_solve(const std::vector<std::string>& args) {
                          {"setup", std::chrono::duration<double>(t_solve - t0).count()});
         d.options.emplace_back("scene", scene_args.path);
         d.options.emplace_back("goal", goal_args.path);
+    } else if (!cache_dir.empty()) {
+        // A session (ilp/session.hpp) kept in the cache folder between runs.
+        SessionOptions sopts;
+        sopts.candidates = session_placement;
+        sopts.contribution = copt;
+        sopts.keep_unreachable = keep_unreachable(cand_args, goal);
+        Session session(std::shared_ptr<const Scene>(&scene, [](const Scene*) {}), *estimator, sopts);
+        const auto fingerprint = cache_fingerprint(scene, scene_args, est_args, *estimator, cand_args, session_placement,
+                                                   sopts.keep_unreachable);
+        std::string why;
+        try {
+            if (!session.load(cache_dir, fingerprint, &why))
+                std::fprintf(stderr, "cache %s: %s: computing the contribution matrix\n", cache_dir.c_str(), why.c_str());
+        } catch (const Cancelled&) {
+            throw;
+        } catch (const Error& e) {
+            std::fprintf(stderr, "warning: the cache is unusable: %s; computing the contribution matrix again (the "
+                         "cache is rewritten)\n", e.what());
+        }
+        d = session.solve(goal, o, progress);
+        const SessionReport& sr = session.last_report();
+        const CandidateSet& candidates = session.candidates();
+        std::fprintf(stderr, "%zu sensors, %zu candidates (cell %.3g), estimator %s\n", sensors.size(),
+                     candidates.size(), candidates.cell_size(), estimator->info().name.c_str());
+        std::fprintf(stderr, "cache %s: contribution matrix %s; %s\n", cache_dir.c_str(),
+                     sr.matrix_reused ? "reused (no estimator call)" : "computed",
+                     sr.warm_kept   ? ("warm start from the cached design kept (error " +
+                                     std::to_string(sr.warm_error).substr(0, 5) + " %, accepted up to " +
+                                     std::to_string(sr.accept_error).substr(0, 5) + " %)").c_str()
+                     : sr.warm_started ? ("warm start tried (error " + std::to_string(sr.warm_error).substr(0, 5) +
+                                          " %), then the cold search (" + std::to_string(sr.cold_error).substr(0, 5) + " %)").c_str()
+                                       : "cold search");
+        if (!sr.reason.empty()) std::fprintf(stderr, "cache %s: %s\n", cache_dir.c_str(), sr.reason.c_str());
+        if (o.exact_lights > candidates.size())
+            throw UsageError("--lights " + std::to_string(o.exact_lights) + " exceeds the " +
+                             std::to_string(candidates.size()) + " candidate positions");
+        const ColumnSource columns(*estimator, sensors);
+        if (run_gi)
+            gi_report = interreflection_stage(sensors, candidates, session.contributions(), columns,
+                                              ColumnSource(*gi_estimator, sensors), gi_options, d, progress);
+        d.goal_unit = goal.unit;
+        d.flux_unit = flux_unit_for(goal.unit);
+        d.timings.front().seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() -
+                                     sr.seconds - (run_gi ? gi_report.seconds : 0.0);
+        d.options.emplace_back("scene", scene_args.path);
+        d.options.emplace_back("goal", goal_args.path);
+        d.options.emplace_back("cell_size", std::to_string(candidates.cell_size()));
+        session.save(cache_dir, fingerprint, inputs);
     } else {
         const CandidateSet candidates = CandidateSet::build_admissible(scene, sensors, copts, copts.target_count);
         std::fprintf(stderr, "%zu sensors, %zu candidates (cell %.3g), estimator %s\n", sensors.size(),

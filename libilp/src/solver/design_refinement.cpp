@@ -47,16 +47,11 @@ RefineResult restore_count(LeastSquaresSystem& system, const ComplementSearch& s
     return refined;
 }
 
-}  // namespace
-
-RefineResult refine_design(LeastSquaresSystem& system, const ComplementSearch& search,
-                           const CandidateSet& candidates, const SensorSet& sensors, const ColumnSource& source,
-                           const LightConfiguration& start, const SolveOptions& options, double bound_error,
-                           const Progress& progress) {
-    source.require_sensors(sensors, "refinement");
-    RefineOptions ro;
-    ro.sweeps = options.refine_sweeps;
-    RefineResult refined = refine_positions(system, candidates, source, start, ro, progress);
+// After the first refinement: the search on refined errors (refine_search), then the count.
+RefineResult search_refined(LeastSquaresSystem& system, const ComplementSearch& search, const CandidateSet& candidates,
+                            const ColumnSource& source, RefineResult refined, const SolveOptions& options,
+                            double bound_error, const RefineOptions& ro, const Progress& progress,
+                            const LocalRefinement* local = nullptr) {
     if (!options.refine_search)
         return restore_count(system, search, candidates, source, std::move(refined), options.exact_lights, ro,
                              progress);
@@ -77,9 +72,59 @@ RefineResult refine_design(LeastSquaresSystem& system, const ComplementSearch& s
     cs.trial.evaluations_per_light = 40;
     cs.trial.joint_iterations = 10;
     cs.final_refine = ro;
+    if (local) {
+        cs.max_trials = local->trials;
+        cs.trial.sweeps = 1;
+        cs.trial.evaluations_per_light = local->evaluations_per_light;
+        cs.trial.joint_iterations = 5;
+        cs.final_refine = RefineOptions{};
+        cs.final_refine.sweeps = 1;
+        cs.final_refine.evaluations_per_light = local->evaluations_per_light;
+        cs.final_refine.joint_iterations = local->joint_iterations;
+    }
     ContinuousSearchResult moved = continuous_search(system, search, candidates, source, std::move(refined), cs, progress);
     return restore_count(system, search, candidates, source, std::move(moved.refined), options.exact_lights, ro,
                          progress);
+}
+
+}  // namespace
+
+RefineResult refine_design_local(LeastSquaresSystem& system, const ComplementSearch& search,
+                                 const CandidateSet& candidates, const SensorSet& sensors, const ColumnSource& source,
+                                 PlacedLights start, const SolveOptions& options, double bound_error,
+                                 const LocalRefinement& local, const Progress& progress) {
+    source.require_sensors(sensors, "refinement");
+    RefineOptions ro;
+    ro.sweeps = std::min(options.refine_sweeps, local.sweeps);
+    ro.evaluations_per_light = local.evaluations_per_light;
+    ro.joint_iterations = local.joint_iterations;
+    ro.movable = local.movable;
+    RefineResult refined = refine_placed(system, candidates, source, std::move(start), ro, progress);
+    ro.movable.clear();  // light indices change from here on
+    return search_refined(system, search, candidates, source, std::move(refined), options, bound_error, ro, progress,
+                          &local);
+}
+
+RefineResult refine_design(LeastSquaresSystem& system, const ComplementSearch& search,
+                           const CandidateSet& candidates, const SensorSet& sensors, const ColumnSource& source,
+                           const LightConfiguration& start, const SolveOptions& options, double bound_error,
+                           const Progress& progress) {
+    source.require_sensors(sensors, "refinement");
+    RefineOptions ro;
+    ro.sweeps = options.refine_sweeps;
+    RefineResult refined = refine_positions(system, candidates, source, start, ro, progress);
+    return search_refined(system, search, candidates, source, std::move(refined), options, bound_error, ro, progress);
+}
+
+RefineResult refine_design_placed(LeastSquaresSystem& system, const ComplementSearch& search,
+                                  const CandidateSet& candidates, const SensorSet& sensors,
+                                  const ColumnSource& source, PlacedLights start, const SolveOptions& options,
+                                  double bound_error, const Progress& progress) {
+    source.require_sensors(sensors, "refinement");
+    RefineOptions ro;
+    ro.sweeps = options.refine_sweeps;
+    RefineResult refined = refine_placed(system, candidates, source, std::move(start), ro, progress);
+    return search_refined(system, search, candidates, source, std::move(refined), options, bound_error, ro, progress);
 }
 
 }  // namespace ilp::solver

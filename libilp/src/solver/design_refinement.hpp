@@ -14,11 +14,36 @@
 
 namespace ilp::solver {
 
+// A shortened refinement for a design that is already refined except near an edit (a session's
+// warm start): the sweeps move only `movable` lights, at most `sweeps` of them with fewer simplex
+// steps, and the search on refined errors tries at most `trials` moves, each and the final
+// polish with one short sweep.
+struct LocalRefinement {
+    std::vector<size_t> movable;        // light indices of the start; empty = all
+    size_t sweeps = 2;
+    size_t evaluations_per_light = 30;
+    size_t joint_iterations = 10;
+    size_t trials = 4;
+};
+
 // `start` is a grid configuration; `bound_error` the error (%) of NNLS over every candidate
 // (LightDesign::bound_error), which sets the grow rule's target. Sets the estimator's sensors.
 RefineResult refine_design(LeastSquaresSystem& system, const ComplementSearch& search,
                            const CandidateSet& candidates, const SensorSet& sensors, const ColumnSource& source,
                            const LightConfiguration& start, const SolveOptions& options, double bound_error,
                            const Progress& progress = {});
+
+// From lights already off the grid with their columns, shortened as `local` says.
+RefineResult refine_design_local(LeastSquaresSystem& system, const ComplementSearch& search,
+                                 const CandidateSet& candidates, const SensorSet& sensors, const ColumnSource& source,
+                                 PlacedLights start, const SolveOptions& options, double bound_error,
+                                 const LocalRefinement& local, const Progress& progress = {});
+
+// The same from lights already off the grid with their columns (a session's warm start: the
+// previous design's lights, re-fitted to edited targets), through the same stages.
+RefineResult refine_design_placed(LeastSquaresSystem& system, const ComplementSearch& search,
+                                  const CandidateSet& candidates, const SensorSet& sensors,
+                                  const ColumnSource& source, PlacedLights start, const SolveOptions& options,
+                                  double bound_error, const Progress& progress = {});
 
 }  // namespace ilp::solver

@@ -17,6 +17,8 @@
 #include "solver/light_tree.hpp"
 #include "parallel/parallel_for.hpp"
 #include "solver/refine.hpp"
+#include "solver/warm_start.hpp"
+#include "solver/nnls.hpp"
 
 namespace ilp {
 
@@ -228,7 +230,15 @@ void record_cuts(const CandidateSet& candidates, const std::vector<LightConfigur
 LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
                   const ContributionMatrix& contributions, const ColumnSource& source,
                   const SolveOptions& options, const Progress& progress) {
-    using namespace solver;
+    return solver::solve_coverage(sensors, candidates, contributions, source, options, progress, nullptr);
+}
+
+namespace solver {
+
+LightDesign solve_coverage(const SensorSet& sensors, const CandidateSet& candidates,
+                           const ContributionMatrix& contributions, const ColumnSource& source,
+                           const SolveOptions& options, const Progress& progress,
+                           std::vector<uint32_t>* bound_set) {
     source.require_sensors(sensors, "solve");
     // The comparison methods share every input with the coverage method (same sensors,
     // candidates, matrix and estimator), so a table compares methods and nothing else.
@@ -254,6 +264,7 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
     LightConfiguration initial =
         initial_configuration(system, options.presence_threshold, &nnls_report, progress, &full);
     record_bound(system, sensors, full, design);
+    if (bound_set) *bound_set = full.index;
     if (initial.lights.empty())
         throw Error("solve: NNLS over all candidates found no light that brings the result closer to the goal");
     design.initial_light_count = initial.lights.size();
@@ -306,5 +317,107 @@ LightDesign solve(const SensorSet& sensors, const CandidateSet& candidates,
                       {"total", seconds(t_start, t_end)}};
     return design;
 }
+
+LightDesign solve_warm(const SensorSet& sensors, const CandidateSet& candidates,
+                       const ContributionMatrix& contributions, const ColumnSource& source,
+                       const std::vector<Light>& previous, const std::vector<char>& changed,
+                       const SolveOptions& options, const Progress& progress, std::vector<uint32_t>& bound_set) {
+    source.require_sensors(sensors, "solve");
+    if (options.method != "coverage")
+        throw Error("solve: a warm start needs the coverage method (got " + options.method + ")");
+    const auto t_start = Clock::now();
+    auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+    check_options(options);
+    check_inputs(sensors, candidates, contributions, options.threads);
+    LightDesign design = coverage_design(sensors, candidates, source, options);
+    design.options.emplace_back("warm_start", "true");
+
+    // The bound, as a cold solve computes it, from the previous optimum's working set.
+    LeastSquaresSystem system(contributions, sensors, options.threads, progress);
+    NnlsAllOptions no;
+    for (uint32_t j : bound_set)
+        if (j < candidates.size()) no.warm.push_back(j);
+    const SparseSolution full = nnls_all(system, no, nullptr, progress);
+    record_bound(system, sensors, full, design);
+    bound_set = full.index;
+    if (full.index.empty())
+        throw Error("solve: NNLS over all candidates found no light that brings the result closer to the goal");
+    // |P_initial| as the cold solve counts it (the presence threshold on the optimum).
+    double amax = 0;
+    for (const Rgb3& a : full.a) amax = std::max({amax, a[0], a[1], a[2]});
+    for (const Rgb3& a : full.a)
+        if (std::max({a[0], a[1], a[2]}) > options.presence_threshold * amax) ++design.initial_light_count;
+    progress.report("nnls", 1.0);
+    const auto t_nnls = Clock::now();
+
+    // The previous lights with their columns at these sensors: a grid light's from the matrix,
+    // the others' through the source (one call for all).
+    const size_t n3 = system.n3();
+    PlacedLights start;
+    std::vector<Vec3> off_grid;
+    std::vector<size_t> off_slot;
+    for (const Light& l : previous) {
+        if (!candidates.admissible(l.position)) continue;
+        const bool on_grid = l.candidate >= 0 && size_t(l.candidate) < candidates.size() &&
+                             candidates.positions()[size_t(l.candidate)] == l.position;
+        if (on_grid) {
+            const float* c = system.column(size_t(l.candidate));
+            start.add(l.position, l.candidate, std::vector<float>(c, c + n3));
+        } else {
+            off_slot.push_back(start.size());
+            off_grid.push_back(l.position);
+            start.add(l.position, -1, {});
+        }
+    }
+    if (start.size() == 0) throw Error("solve: no light of the previous design is admissible here to start from");
+    if (!off_grid.empty()) {
+        const std::vector<float> cols = source.columns(off_grid);
+        for (size_t k = 0; k < off_grid.size(); ++k)
+            start.column[off_slot[k]].assign(cols.begin() + std::ptrdiff_t(k * n3), cols.begin() + std::ptrdiff_t((k + 1) * n3));
+    }
+    std::vector<Rgb3> a;
+    design.error_before_refine = fit_placed(system, start, a);
+
+    // The few queries of a shortened search: the exact scan (the prefilter's basis costs more).
+    ComplementSearchOptions so;
+    so.threads = options.threads;
+    const ComplementSearch search(system, so, progress);
+    if (options.refine) {
+        // Move the lights that light the edit: those putting at least 5 % of their light on a
+        // sensor whose target or weight changed (all of them where that is unknown).
+        LocalRefinement local;
+        if (changed.size() == sensors.size()) {
+            for (size_t l = 0; l < start.size(); ++l) {
+                double on = 0, all = 0;
+                for (size_t k = 0; k < n3; ++k) {
+                    const double v = start.column[l][k];
+                    all += v;
+                    if (changed[k / 3]) on += v;
+                }
+                if (all > 0 && on >= 0.05 * all) local.movable.push_back(l);
+            }
+            if (local.movable.empty()) local.movable.push_back(0);  // nothing near the edit: a token sweep
+        }
+        RefineResult refined = refine_design_local(system, search, candidates, sensors, source, std::move(start),
+                                                   options, design.bound_error, local, progress);
+        design.lights = refined.lights;
+        design.error = refined.error;
+    } else {
+        for (size_t l = 0; l < start.size(); ++l)
+            if (a[l][0] > 0 || a[l][1] > 0 || a[l][2] > 0)
+                design.lights.emplace_back(start.position[l],
+                                           Rgb(float(a[l][0]), float(a[l][1]), float(a[l][2])), start.candidate[l]);
+        design.error = design.error_before_refine;
+    }
+    check_admissible(candidates, design);
+    check_exact_count(design, options);
+    const auto t_end = Clock::now();
+    design.timings = {{"nnls", seconds(t_start, t_nnls)},
+                      {"refine", seconds(t_nnls, t_end)},
+                      {"total", seconds(t_start, t_end)}};
+    return design;
+}
+
+}  // namespace solver
 
 }  // namespace ilp
