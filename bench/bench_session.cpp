@@ -4,9 +4,11 @@
 // (demo/apartment.obj + demo/apartment-goal.json, the default grid of ~20,000 cells, the direct
 // estimator as `ilp solve --gi off` runs it). Wall and CPU seconds (the process's, all threads),
 // medians of --runs; the errors of both designs and the bound. Each warm run starts from the
-// same state: a session loaded from the cache the unedited solve saved (the load is not timed).
+// same state: a session loaded from the cache the unedited solve saved and re-solved on the
+// unedited goal (neither timed), as an interactive host holds it before the edit.
 //
-//   bench_session [--runs 3] [--threads 0] [--sensors 500] [--candidates 20000]
+//   bench_session [--runs 3] [--threads 0] [--sensors 500] [--candidates 20000] [--search 1]
+// (--search 1 also times the cold search with the matrix kept: the "search" column, else 0).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -14,6 +16,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -67,6 +70,7 @@ struct Edit {
 int main(int argc, char** argv) {
     size_t runs = 3, sensors = 500, candidates = 20000;
     unsigned threads = 0;
+    bool search = false;
     for (int i = 1; i + 1 < argc; i += 2) {
         const std::string a = argv[i];
         const unsigned long v = std::strtoul(argv[i + 1], nullptr, 10);
@@ -74,6 +78,7 @@ int main(int argc, char** argv) {
         else if (a == "--threads") threads = unsigned(v);
         else if (a == "--sensors") sensors = v;
         else if (a == "--candidates") candidates = v;
+        else if (a == "--search") search = v != 0;
         else {
             std::fprintf(stderr, "unknown option %s\n", a.c_str());
             return 2;
@@ -123,6 +128,7 @@ int main(int argc, char** argv) {
                 }
             if (!found) throw Error(std::string("bench_session: no region ") + e.region);
             std::vector<double> cw, cc, ww, wc, sw;
+            std::map<std::string, std::vector<double>> stages;
             LightDesign cold, warm;
             bool kept = true;
             for (size_t k = 0; k < runs; ++k) {
@@ -133,21 +139,31 @@ int main(int argc, char** argv) {
                 cw.push_back(c.wall);
                 cc.push_back(c.cpu);
                 // The cold search alone (the matrix kept): what the warm start saves beyond the matrix.
+                // The interactive case: a session holding the unedited goal's solve (loaded from
+                // the cache and re-solved on the unedited goal, not timed), then the edit.
                 Session s(scene, *direct, so);
                 if (!s.load(dir, fp)) throw Error("bench_session: the cache did not load");
+                (void)s.solve(base, o);
                 SessionOptions off = so;
                 const Timing w = timed([&] { warm = s.solve(g, o); });
+                for (const StageTiming& t : warm.timings) stages[t.stage].push_back(t.seconds);
                 kept = kept && s.last_report().warm_kept;
                 ww.push_back(w.wall);
                 wc.push_back(w.cpu);
-                off.warm_start = false;
-                Session search_only(scene, *direct, off);
-                if (!search_only.load(dir, fp)) throw Error("bench_session: the cache did not load");
-                sw.push_back(timed([&] { (void)search_only.solve(g, o); }).wall);
+                if (search) {
+                    off.warm_start = false;
+                    Session search_only(scene, *direct, off);
+                    if (!search_only.load(dir, fp)) throw Error("bench_session: the cache did not load");
+                    sw.push_back(timed([&] { (void)search_only.solve(g, o); }).wall);
+                }
             }
             std::printf("%-24s %9.3f %8.3f %9.3f %8.3f %7.2f %7.2f %7.2f %7.3f %6zu %6zu  %s\n", e.label, median(cw),
                         median(cc), median(ww), median(wc), cold.error, warm.error, cold.bound_error, median(sw),
                         cold.lights.size(), warm.lights.size(), kept ? "yes" : "no (cold fallback)");
+            std::printf("%-24s   warm stages (wall s):", "");
+            for (const StageTiming& t : warm.timings) std::printf(" %s %.3f", t.stage.c_str(), median(stages[t.stage]));
+            std::printf("\n");
+            std::fflush(stdout);
         }
         std::printf("\ncold: a fresh session (sampling, candidates, matrix, search); warm: a session loaded from the "
                     "unedited solve's cache; search: the cold search with the matrix kept (wall s)\n");

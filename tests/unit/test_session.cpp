@@ -2,7 +2,7 @@
 // estimator call computes it again), starts from the previous design and ends about as good as
 // a cold solve of the edited goal; a moved sensor set recomputes the matrix; the saved state
 // loads back (the next solve reuses it) and a corrupt or foreign cache is refused by name.
-// The demo apartment through the direct estimator at 200 sensors and ~3,000 candidates.
+// The demo apartment through the direct estimator at 150 sensors and ~2,000 candidates.
 #include <doctest/doctest.h>
 
 #include <cstdio>
@@ -24,7 +24,7 @@ using namespace ilp;
 
 namespace {
 
-// Counts the lights the estimator evaluates (the matrix is 3,000 of them at once).
+// Counts the lights the estimator evaluates (the matrix is 2,000 of them, 256 per call).
 class CountingEstimator : public RadianceEstimator {
 public:
     explicit CountingEstimator(RadianceEstimator& inner) : inner_(inner) {}
@@ -55,12 +55,12 @@ struct Flat {
         const std::string src = ILP_SOURCE_DIR;
         scene = std::make_shared<const Scene>(Scene::load(src + "/demo/apartment.obj"));
         goal = Goal::load(src + "/demo/apartment-goal.json");
-        goal.sensor_count = 200;
+        goal.sensor_count = 150;
         direct = registry.create("direct");
         direct->set_scene(*scene);
         counted = std::make_unique<CountingEstimator>(*direct);
         options.candidates = apply_placement(CandidateOptions{}, goal.placement);
-        options.candidates.target_count = 3000;
+        options.candidates.target_count = 2000;
     }
 };
 
@@ -99,6 +99,7 @@ TEST_CASE("session: a one-region edit re-solved warm reuses the matrix and match
     const Edit edits[] = {{"living floor", Rgb(400, 400, 400)}, {"kitchen floor", Rgb(250, 250, 250)},
                           {"study floor", Rgb(0, 0, 0)}};
     Goal goal = f.goal;
+    size_t kept = 0;
     for (const Edit& e : edits) {
         const std::string region = e.region;
         CAPTURE(region);
@@ -125,7 +126,10 @@ TEST_CASE("session: a one-region edit re-solved warm reuses the matrix and match
         CHECK(warm.bound_error == doctest::Approx(cold.bound_error).epsilon(1e-3));
         // Same quality: within 10 % (relative) or half a percentage point of the cold error.
         CHECK(warm.error <= std::max(1.1 * cold.error, cold.error + 0.5));
+        kept += r.warm_kept;
+        if (r.warm_kept) CHECK(warm.cuts.empty());  // no cut search ran
     }
+    CHECK(kept >= 1);  // the warm path itself, not only its fallback
     // The switched-off study gets (almost) no light: its target is 0, and the design no longer
     // pays for a light there.
     CHECK(session.last_design().error < 100.0);

@@ -196,6 +196,7 @@ LightDesign Session::solve(const Goal& goal, const SolveOptions& options, const 
                             ? "no contribution matrix yet"
                             : "the sensors or candidates changed: the contribution matrix is computed again";
         st.layout.clear();
+        st.verified_file.clear();
         st.matrix = compute_contributions(source, candidates, st.options.contribution, progress);
         st.layout = layout;
         ++st.computations;

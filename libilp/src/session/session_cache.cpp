@@ -8,7 +8,8 @@
 //                      candidate-major as in memory (and the standard errors)
 //   design.json        the last design (design_to_json)
 // The folder is written as one unit (staged beside it, then put in place); a matrix unchanged
-// since it was loaded from the same folder is hard-linked into the new one, not written again.
+// since it was loaded (and its checksum checked) from the same folder is hard-linked into the new
+// one, not written again.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -156,7 +157,8 @@ void Session::save(const std::string& dir, const std::vector<std::pair<std::stri
     const std::string matrix_path = folder.staging_path(kMatrixFile);
     std::error_code ec;
     bool linked = false;
-    if (holds_matrix(old_matrix, header)) {
+    if (!st.verified_file.empty() && fs::weakly_canonical(old_matrix, ec).string() == st.verified_file &&
+        holds_matrix(old_matrix, header)) {
         fs::create_hard_link(old_matrix, matrix_path, ec);
         linked = !ec;
     }
@@ -264,6 +266,7 @@ bool Session::load(const std::string& dir, const std::vector<std::pair<std::stri
     State& st = *s_;
     st.loaded = std::move(matrix);
     st.loaded_layout = layout;
+    st.verified_file = fs::weakly_canonical(matrix_path, ec).string();
     st.layout.clear();
     st.matrix = ContributionMatrix();
     st.design = std::move(design);

@@ -30,6 +30,9 @@ struct Session::State {
     // A loaded matrix waits here until a solve's layout matches it.
     ContributionMatrix loaded;
     std::string loaded_layout;
+    // The matrix file `matrix` was read from and checked (canonical path; "" once computed here):
+    // the only file save() links instead of writing.
+    std::string verified_file;
 
     std::optional<LightDesign> design;       // the last design
     std::string design_signature;            // the solve options it was made with (session.cpp)

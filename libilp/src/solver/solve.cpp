@@ -334,6 +334,7 @@ LightDesign solve_warm(const SensorSet& sensors, const CandidateSet& candidates,
 
     // The bound, as a cold solve computes it, from the previous optimum's working set.
     LeastSquaresSystem system(contributions, sensors, options.threads, progress);
+    const auto t_system = Clock::now();
     NnlsAllOptions no;
     for (uint32_t j : bound_set)
         if (j < candidates.size()) no.warm.push_back(j);
@@ -412,7 +413,8 @@ LightDesign solve_warm(const SensorSet& sensors, const CandidateSet& candidates,
     check_admissible(candidates, design);
     check_exact_count(design, options);
     const auto t_end = Clock::now();
-    design.timings = {{"nnls", seconds(t_start, t_nnls)},
+    design.timings = {{"system", seconds(t_start, t_system)},
+                      {"nnls", seconds(t_system, t_nnls)},
                       {"refine", seconds(t_nnls, t_end)},
                       {"total", seconds(t_start, t_end)}};
     return design;
