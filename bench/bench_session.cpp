@@ -165,8 +165,8 @@ int main(int argc, char** argv) {
             std::printf("\n");
             std::fflush(stdout);
         }
-        std::printf("\ncold: a fresh session (sampling, candidates, matrix, search); warm: a session loaded from the "
-                    "unedited solve's cache; search: the cold search with the matrix kept (wall s)\n");
+        std::printf("\ncold: a fresh session (sampling, candidates, matrix, search); warm: a session holding the "
+                    "unedited goal's solve; search: with --search 1, the cold search with the matrix kept (wall s; 0 = not run)\n");
         std::filesystem::remove_all(dir);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_session: %s\n", e.what());

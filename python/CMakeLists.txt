@@ -3,7 +3,7 @@
 # works from the build tree, and installed into ${ILP_INSTALL_PYTHONDIR} under the prefix.
 pybind11_add_module(ilp_python MODULE NO_EXTRAS  # no LTO: it links serially and says so on every build
   src/module.cpp src/scene_binding.cpp src/goal_binding.cpp src/estimators_binding.cpp
-  src/run_cancellable.cpp src/solve_binding.cpp src/result_binding.cpp)
+  src/run_cancellable.cpp src/solve_binding.cpp src/result_binding.cpp src/session_binding.cpp)
 set(ILP_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/ilp")
 set_target_properties(ilp_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY "${ILP_PYTHON_PACKAGE_DIR}")

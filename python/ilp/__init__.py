@@ -235,3 +235,31 @@ def render(result: Result, dir: PathLike, *, width: int = 640, height: int = 480
 
 
 Result.design = property(design_dict, doc="the design as a dict (schema ilp-design v1)")  # type: ignore[attr-defined]
+
+
+class Session:
+    """Interactive edits (``ilp::Session``, ``ilp solve --cache``): keeps the scene, the estimator,
+    the sensors, the candidates, their contribution matrix and the last design. ``solve(goal)``
+    after an edit of region targets or weights (a region brighter, dimmer, or switched off with
+    target 0) reuses the matrix and starts from the last design; a goal whose sensors move samples
+    and computes again. The placement is the first goal's (its ``placement``), ``candidates`` the
+    grid size. Direct light (or the estimator named): no GI stage."""
+
+    def __init__(self, scene: Union[Scene, PathLike], *, estimator: str = "direct",
+                 plugin_path: Sequence[PathLike] = (), candidates: int = 20000, seed: int = 1, threads: int = 0):
+        self._core = _core.Session(_as_scene(scene)._core, estimator, [_os.fspath(p) for p in plugin_path],
+                                   int(candidates), int(seed), int(threads))
+
+    def solve(self, goal: Union[Goal, Mapping[str, Any], PathLike]) -> Dict[str, Any]:
+        """Solves ``goal``. Returns a dict: ``design`` (schema ilp-design v1), ``design_json``,
+        ``error`` and ``bound_error`` (%), ``lights``, ``matrix_reused``, ``warm_started`` and
+        ``warm_kept`` (the warm design was kept, not replaced by the cold search), ``warm_error``,
+        ``cold_error`` (-1 when not run), ``reason`` and ``seconds``."""
+        r = dict(self._core.solve(_as_goal(goal)._core))
+        r["design"] = _json.loads(r["design_json"])
+        return r
+
+    @property
+    def matrix_computations(self) -> int:
+        """How often this session computed the contribution matrix."""
+        return int(self._core.matrix_computations)

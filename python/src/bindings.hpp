@@ -5,6 +5,7 @@
 //   run_cancellable.cpp    runs a long stage on a worker thread, GIL released; progress, Ctrl-C, cancel
 //   solve_binding.cpp      the pipeline of `ilp solve`, with its defaults
 //   result_binding.cpp     a solved design: numpy arrays, the design JSON, render()
+//   session_binding.cpp    ilp::Session: re-solves after goal edits, the matrix kept
 #pragma once
 
 #include <functional>
@@ -75,5 +76,6 @@ void bind_goal(py::module_& m);
 void bind_estimators(py::module_& m);
 void bind_solve(py::module_& m);
 void bind_result(py::module_& m);
+void bind_session(py::module_& m);
 
 }  // namespace ilp::python

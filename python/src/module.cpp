@@ -13,4 +13,5 @@ PYBIND11_MODULE(_core, m) {
     bind_estimators(m);
     bind_result(m);
     bind_solve(m);
+    bind_session(m);
 }

@@ -380,3 +380,30 @@ def test_requirements_infeasible_brief_names_the_region(room_scene):
         ilp.solve(room_scene, _requirements_goal(1e6), candidates=800)
     with pytest.raises(ValueError, match="lumen-grid"):
         ilp.solve(room_scene, _requirements_goal(200), method="greedy")
+
+
+def test_session_re_solves_a_target_edit_warm():
+    # The demo flat at test size: a one-region edit reuses the matrix and starts from the last
+    # design, about as good as a cold solve of the edited goal (a fresh session).
+    demo = os.path.join(os.path.dirname(__file__), "..", "..", "demo")
+    scene = ilp.Scene.load(os.path.join(demo, "apartment.obj"))
+    with open(os.path.join(demo, "apartment-goal.json")) as f:
+        goal = json.load(f)
+    goal["sensors"] = 120
+    s = ilp.Session(scene, candidates=1500, threads=2)
+    first = s.solve(goal)
+    assert not first["matrix_reused"] and not first["warm_started"]
+    assert first["lights"] == len(first["design"]["lights"]) >= 3
+    edited = copy.deepcopy(goal)
+    edited["regions"][0]["target"] = 400  # living floor 300 -> 400 lx
+    warm = s.solve(edited)
+    assert warm["matrix_reused"] and warm["warm_started"]
+    assert s.matrix_computations == 1
+    cold = ilp.Session(scene, candidates=1500, threads=2).solve(edited)
+    assert warm["bound_error"] == pytest.approx(cold["bound_error"], rel=1e-3)
+    assert warm["error"] <= max(1.1 * cold["error"], cold["error"] + 0.5)
+    # More light wanted in the living room: more flux in all.
+    total = lambda r: sum(l["flux"][1] for l in r["design"]["lights"])  # noqa: E731
+    assert total(warm) > total(first)
+    with pytest.raises(ilp.Error, match="luminaires"):
+        s.solve(os.path.join(demo, "apartment-luminaires.json"))

@@ -74,6 +74,7 @@ RefineResult search_refined(LeastSquaresSystem& system, const ComplementSearch& 
     cs.final_refine = ro;
     if (local) {
         cs.max_trials = local->trials;
+        cs.trial_neighbours = local->trial_neighbours;
         cs.trial.sweeps = 1;
         cs.trial.evaluations_per_light = local->evaluations_per_light;
         cs.trial.joint_iterations = 5;

@@ -16,14 +16,15 @@ namespace ilp::solver {
 
 // A shortened refinement for a design that is already refined except near an edit (a session's
 // warm start): the sweeps move only `movable` lights, at most `sweeps` of them with fewer simplex
-// steps, and the search on refined errors tries at most `trials` moves, each and the final
-// polish with one short sweep.
+// steps, and the search on refined errors tries at most `trials` moves (each moving the lights it
+// added and at most `trial_neighbours` others), each and the final polish with one short sweep.
 struct LocalRefinement {
     std::vector<size_t> movable;        // light indices of the start; empty = all
     size_t sweeps = 2;
     size_t evaluations_per_light = 30;
     size_t joint_iterations = 10;
     size_t trials = 4;
+    size_t trial_neighbours = 8;        // a trial moves what it added and this many overlapping lights
 };
 
 // `start` is a grid configuration; `bound_error` the error (%) of NNLS over every candidate
