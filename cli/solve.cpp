@@ -365,7 +365,9 @@ static int run_solve(const std::vector<std::string>& args) {
                      : sr.warm_started ? ("warm start tried (error " + std::to_string(sr.warm_error).substr(0, 5) +
                                           " %), then the cold search (" + std::to_string(sr.cold_error).substr(0, 5) + " %)").c_str()
                                        : "cold search");
-        if (!sr.reason.empty()) std::fprintf(stderr, "cache %s: %s\n", cache_dir.c_str(), sr.reason.c_str());
+        // (Why nothing was loaded was said above.)
+        if (!sr.reason.empty() && sr.reason != "no contribution matrix yet")
+            std::fprintf(stderr, "cache %s: %s\n", cache_dir.c_str(), sr.reason.c_str());
         if (o.exact_lights > candidates.size())
             throw UsageError("--lights " + std::to_string(o.exact_lights) + " exceeds the " +
                              std::to_string(candidates.size()) + " candidate positions");
