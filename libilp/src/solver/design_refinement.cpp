@@ -117,15 +117,4 @@ RefineResult refine_design(LeastSquaresSystem& system, const ComplementSearch& s
     return search_refined(system, search, candidates, source, std::move(refined), options, bound_error, ro, progress);
 }
 
-RefineResult refine_design_placed(LeastSquaresSystem& system, const ComplementSearch& search,
-                                  const CandidateSet& candidates, const SensorSet& sensors,
-                                  const ColumnSource& source, PlacedLights start, const SolveOptions& options,
-                                  double bound_error, const Progress& progress) {
-    source.require_sensors(sensors, "refinement");
-    RefineOptions ro;
-    ro.sweeps = options.refine_sweeps;
-    RefineResult refined = refine_placed(system, candidates, source, std::move(start), ro, progress);
-    return search_refined(system, search, candidates, source, std::move(refined), options, bound_error, ro, progress);
-}
-
 }  // namespace ilp::solver

@@ -40,11 +40,4 @@ RefineResult refine_design_local(LeastSquaresSystem& system, const ComplementSea
                                  PlacedLights start, const SolveOptions& options, double bound_error,
                                  const LocalRefinement& local, const Progress& progress = {});
 
-// The same from lights already off the grid with their columns (a session's warm start: the
-// previous design's lights, re-fitted to edited targets), through the same stages.
-RefineResult refine_design_placed(LeastSquaresSystem& system, const ComplementSearch& search,
-                                  const CandidateSet& candidates, const SensorSet& sensors,
-                                  const ColumnSource& source, PlacedLights start, const SolveOptions& options,
-                                  double bound_error, const Progress& progress = {});
-
 }  // namespace ilp::solver
