@@ -15,10 +15,28 @@
 // to every measured difference. A second reference, the new default settings at 16x samples
 // (seed 2000), is compared with it (signed mean ~0 says both are unbiased to that precision).
 //
+// The main job's GI evaluation: `ilp solve` searches on direct light and its GI stage evaluates
+// only the chosen lights, with the estimator options of ilp::gi_evaluation_options() (4096
+// gather paths + 4096 light-side paths per light, 2 bounces, the solve's seed; the library's
+// function, the one the CLI calls). Those rows ("main job") evaluate each design through a
+// ColumnSource, as the stage does, and compare it both with the plain reference above and with a
+// reference that has the light-side paths too (--lp-reference-samples gather + as many light
+// paths, the mean of two seeds, 3000 and 4000; half their mutual difference is printed as its
+// own error), since the plain reference's own error for lights 5 cm under the ceiling is ~5 %.
+// --design FILE adds a design read from a result.json (e.g. the quick start's, `ilp solve --scene
+// demo/apartment.obj --goal demo/apartment-goal.json --out FILE`), evaluated at the same 500
+// sensors, with the options its solve recorded (gi_estimator_options) as the main job's row.
+// The "x old" column of those rows is the evaluation's CPU time over the old plain 64-path
+// matrix's of the same run (one evaluation; the stage makes 1 + rounds of them).
+//
 // usage: bench_gi_noise [--candidates N (15000; 0 skips the matrix)] [--reference-samples N]
 //                       [--matrix-all] (time the matrix for every setting, not only old and new)
 //                       [--settings "k=v,k=v;k=v"] (these pathtrace settings instead of the built-in list)
 //                       [--dump PREFIX] (per-sensor values of the last setting: PREFIX0.csv, PREFIX1.csv)
+//                       [--design FILE] (a third design: a result.json's lights)
+//                       [--lp-reference-samples N] (16384; 0: no light-path reference)
+//                       [--gi-settings "k=v,k=v;k=v"] (the main job's variants: options over the stage's)
+//                       [--brief] (of the matrix rows only the old plain 64 and the default)
 #include <time.h>
 
 #include <algorithm>
@@ -31,10 +49,14 @@
 #include <vector>
 
 #include "ilp/candidates.hpp"
+#include "ilp/column_source.hpp"
 #include "ilp/contribution.hpp"
+#include "ilp/design.hpp"
 #include "ilp/error.hpp"
 #include "ilp/estimator.hpp"
+#include "ilp/gi_stage.hpp"
 #include "ilp/goal.hpp"
+#include "ilp/output.hpp"
 #include "ilp/scene.hpp"
 #include "ilp/sensor.hpp"
 
@@ -65,15 +87,11 @@ struct Evaluation {
     double cpu_s = 0;
 };
 
-// The design's illuminance per sensor (set_sensors included in the time: it traces the paths).
-Evaluation evaluate(ilp::RadianceEstimator& est, const std::vector<ilp::SensorPoint>& sensors, const Design& d) {
+// Per sensor: the design's illuminance from its lights' columns (mean of the channels), and a
+// standard error as if the lights' errors were independent (an indication only).
+Evaluation combine(const Design& d, size_t ns, const std::vector<float>& out, const std::vector<float>& err) {
     Evaluation e;
-    const size_t ns = sensors.size(), nl = d.positions.size();
-    std::vector<float> out(nl * ns * 3), err(out.size());
-    const double a = cpu_now();
-    est.set_sensors(sensors);
-    est.estimate(d.positions.data(), nl, 0, ns, out.data(), err.data());
-    e.cpu_s = cpu_now() - a;
+    const size_t nl = d.positions.size();
     e.value.assign(ns, 0.0);
     e.error.assign(ns, 0.0);
     for (size_t s = 0; s < ns; ++s) {
@@ -84,12 +102,73 @@ Evaluation evaluate(ilp::RadianceEstimator& est, const std::vector<ilp::SensorPo
             const float f[3] = {d.flux[l].r, d.flux[l].g, d.flux[l].b};
             for (int c = 0; c < 3; ++c) {
                 e.value[s] += f[c] * v[c] / 3.0;
-                var += std::pow(f[c] * u[c] / 3.0, 2);  // as if independent: an indication only
+                var += std::pow(f[c] * u[c] / 3.0, 2);
             }
         }
         e.error[s] = std::sqrt(var);
     }
     return e;
+}
+
+// The design's illuminance per sensor (set_sensors included in the time: it traces the paths).
+Evaluation evaluate(ilp::RadianceEstimator& est, const std::vector<ilp::SensorPoint>& sensors, const Design& d) {
+    const size_t ns = sensors.size(), nl = d.positions.size();
+    std::vector<float> out(nl * ns * 3), err(out.size());
+    const double a = cpu_now();
+    est.set_sensors(sensors);
+    est.estimate(d.positions.data(), nl, 0, ns, out.data(), err.data());
+    const double cpu = cpu_now() - a;
+    Evaluation e = combine(d, ns, out, err);
+    e.cpu_s = cpu;
+    return e;
+}
+
+// The same through a ColumnSource made for the sensors, the way the GI stage evaluates its lights
+// (one call for all lights; binding the sensors, i.e. tracing the gather paths, in the time).
+Evaluation evaluate_source(ilp::RadianceEstimator& est, const std::vector<ilp::SensorPoint>& sensors, const Design& d) {
+    const size_t ns = sensors.size(), nl = d.positions.size();
+    std::vector<float> out(nl * ns * 3), err(out.size());
+    const double a = cpu_now();
+    const ilp::ColumnSource source(est, sensors);
+    source.columns(d.positions.data(), nl, out.data(), err.data());
+    const double cpu = cpu_now() - a;
+    Evaluation e = combine(d, ns, out, err);
+    e.cpu_s = cpu;
+    return e;
+}
+
+// "k=v,k=v" -> options.
+ilp::EstimatorOptions parse_options(const std::string& one) {
+    ilp::EstimatorOptions o;
+    size_t b = 0;
+    while (b < one.size()) {
+        const size_t e = std::min(one.find(',', b), one.size());
+        const std::string kv = one.substr(b, e - b);
+        const size_t eq = kv.find('=');
+        if (eq != std::string::npos) o.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+        b = e + 1;
+    }
+    return o;
+}
+
+// `base` with the keys of `over` replaced or added.
+ilp::EstimatorOptions override_options(ilp::EstimatorOptions base, const ilp::EstimatorOptions& over) {
+    for (const auto& [k, v] : over) {
+        bool found = false;
+        for (auto& kv : base)
+            if (kv.first == k) {
+                kv.second = v;
+                found = true;
+            }
+        if (!found) base.emplace_back(k, v);
+    }
+    return base;
+}
+
+std::string options_text(const ilp::EstimatorOptions& o, char sep) {
+    std::string t;
+    for (const auto& [k, v] : o) t += (t.empty() ? "" : std::string(1, sep)) + k + "=" + v;
+    return t;
 }
 
 struct Difference {
@@ -129,6 +208,10 @@ int main(int argc, char** argv) {
     bool matrix_all = false;
     std::string dump;    // per-sensor values of the last setting, as CSV
     std::string custom;  // "k=v,k=v;k=v": these settings instead of the built-in list
+    std::string design_path;  // a third design, from a result.json
+    long lp_reference_samples = 16384;
+    std::string gi_custom;  // the main job's variants
+    bool brief = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--candidates" && i + 1 < argc)
@@ -141,8 +224,18 @@ int main(int argc, char** argv) {
             dump = argv[++i];
         else if (a == "--settings" && i + 1 < argc)
             custom = argv[++i];
+        else if (a == "--design" && i + 1 < argc)
+            design_path = argv[++i];
+        else if (a == "--lp-reference-samples" && i + 1 < argc)
+            lp_reference_samples = std::strtol(argv[++i], nullptr, 10);
+        else if (a == "--gi-settings" && i + 1 < argc)
+            gi_custom = argv[++i];
+        else if (a == "--brief")
+            brief = true;
         else {
-            std::fprintf(stderr, "usage: bench_gi_noise [--candidates N] [--reference-samples N] [--matrix-all]\n");
+            std::fprintf(stderr, "usage: bench_gi_noise [--candidates N] [--reference-samples N] [--matrix-all] "
+                                 "[--settings S] [--dump PREFIX] [--design result.json] [--lp-reference-samples N] "
+                                 "[--gi-settings S] [--brief]\n");
             return 2;
         }
     }
@@ -166,6 +259,27 @@ int main(int argc, char** argv) {
             designs[0].flux.push_back(l.flux);
             designs[1].flux.push_back(l.flux);
         }
+        // The main job's estimator options: the GI stage's, as `ilp solve` makes them (its seed 1).
+        ilp::EstimatorOptions main_job = ilp::gi_evaluation_options(ilp::GiEvaluationSettings{});
+        std::string design_options;  // what the design's solve recorded
+        if (!design_path.empty()) {
+            const ilp::LightDesign ld = ilp::read_design_json(design_path);
+            Design d;
+            d.name = "design of " + fs::path(design_path).filename().string();
+            for (const ilp::Light& l : ld.lights) {
+                d.positions.push_back(l.position);
+                d.flux.push_back(l.flux);
+            }
+            for (const auto& [k, v] : ld.options)
+                if (k == "gi_estimator_options") design_options = v;
+            std::printf("%s: %zu lights; its solve's gi_estimator_options: '%s'\n", design_path.c_str(),
+                        d.positions.size(), design_options.c_str());
+            designs.push_back(d);
+        }
+        std::printf("main job: ilp::gi_evaluation_options(defaults) = '%s'%s\n", options_text(main_job, ' ').c_str(),
+                    design_options.empty() ? ""
+                    : design_options == options_text(main_job, ' ') ? " (the same as the design's)"
+                                                                      : " (NOT the design's)");
         const std::string rs = std::to_string(reference_samples);
         std::printf("demo apartment: %zu sensors; reference pathtrace samples=%s share=1 low_discrepancy=0 seed=1000\n",
                     sensors.size(), rs.c_str());
@@ -186,6 +300,7 @@ int main(int argc, char** argv) {
         };
 
         std::vector<Setting> chosen = settings;
+        if (brief) chosen = {settings.front(), settings[8]};  // old plain 64 and the default
         if (!custom.empty()) {
             chosen.clear();
             size_t at = 0;
@@ -272,6 +387,81 @@ int main(int argc, char** argv) {
         if (wanted > 0)
             std::printf("(matrix: %zu sensors x %zu candidates, compute_contributions (it sets the sensors: paths traced); CPU s is process CPU time)\n",
                         sensors.size(), candidates.size());
+
+        // The main job: the GI stage's evaluation of the chosen lights, against both references.
+        std::vector<Evaluation> lp_refs;
+        if (lp_reference_samples > 0) {
+            const std::string ls = std::to_string(lp_reference_samples);
+            std::printf("\nlight-path reference: pathtrace samples=%s light_paths=%s (the rest default), mean of seeds 3000 and 4000\n",
+                        ls.c_str(), ls.c_str());
+            for (const Design& d : designs) {
+                Evaluation pair[2];
+                for (int k = 0; k < 2; ++k) {
+                    auto ref = reg.create("pathtrace", {{"samples", ls}, {"light_paths", ls}, {"seed", k ? "4000" : "3000"},
+                                                         {"max_cache_mb", "8192"}});
+                    ref->set_scene(scene);
+                    pair[k] = evaluate_source(*ref, sensors, d);
+                }
+                Evaluation mean = pair[0];
+                for (size_t s = 0; s < sensors.size(); ++s) {
+                    mean.value[s] = 0.5 * (pair[0].value[s] + pair[1].value[s]);
+                    mean.error[s] = 0.5 * std::hypot(pair[0].error[s], pair[1].error[s]);
+                }
+                mean.cpu_s = pair[0].cpu_s + pair[1].cpu_s;
+                // Half the two seeds' difference has the mean's own standard deviation.
+                Evaluation half = pair[0];
+                for (size_t s = 0; s < sensors.size(); ++s)
+                    half.value[s] = mean.value[s] + 0.5 * (pair[0].value[s] - pair[1].value[s]);
+                const Difference own = compare(half, mean);
+                std::vector<double> rel;
+                for (size_t s = 0; s < sensors.size(); ++s)
+                    if (mean.value[s] > 0) rel.push_back(mean.error[s] / mean.value[s]);
+                std::sort(rel.begin(), rel.end());
+                const size_t k = designs.size() > 0 ? size_t(&d - designs.data()) : 0;
+                const Difference vs_plain = compare(refs[k], mean);
+                std::printf("  %s: %.1f CPU s; its own error (half the seeds' difference) mean %.2f %%, p95 %.2f %%, max %.2f %%; "
+                            "reported standard error median %.2f %%, p95 %.2f %%; the plain reference against it: mean %.2f %%, "
+                            "p95 %.2f %%, signed %+.2f %%\n",
+                            d.name.c_str(), mean.cpu_s, 100 * own.mean, 100 * own.p95, 100 * own.max,
+                            100 * rel[rel.size() / 2], 100 * rel[size_t(0.95 * double(rel.size()))], 100 * vs_plain.mean,
+                            100 * vs_plain.p95, 100 * vs_plain.signed_mean);
+                lp_refs.push_back(mean);
+            }
+        }
+        struct GiRow {
+            std::string label;
+            ilp::EstimatorOptions options;
+        };
+        std::vector<GiRow> gi_rows = {{"main job (GI stage's evaluation)", main_job}};
+        const char* default_variants =
+            "light_paths=0;samples=1024;light_paths=16384;samples=16384;samples=8192,light_paths=8192;"
+            "samples=16384,light_paths=16384";
+        const std::string variants = gi_custom.empty() ? std::string(default_variants) : gi_custom;
+        for (size_t at = 0; at < variants.size();) {
+            const size_t end = std::min(variants.find(';', at), variants.size());
+            const std::string one = variants.substr(at, end - at);
+            if (!one.empty()) gi_rows.push_back({"  " + one, override_options(main_job, parse_options(one))});
+            at = end + 1;
+        }
+        std::printf("\n%-36s %-36s %29s   %29s %8s %8s\n", "main job's GI evaluation", "design",
+                    "vs plain ref: mean  p95  max signed", "vs light-path ref: mean p95 max signed", "eval s",
+                    "x first");
+        for (const GiRow& row : gi_rows) {
+            auto est = reg.create("pathtrace", row.options);
+            est->set_scene(scene);
+            for (size_t k = 0; k < designs.size(); ++k) {
+                const Evaluation e = evaluate_source(*est, sensors, designs[k]);
+                const Difference a = compare(e, refs[k]);
+                Difference b;
+                if (k < lp_refs.size()) b = compare(e, lp_refs[k]);
+                std::printf("%-36s %-36s %7.2f %6.2f %6.2f %+7.2f   %7.2f %6.2f %6.2f %+7.2f %8.2f %8.3f\n",
+                            k == 0 ? row.label.c_str() : "", designs[k].name.c_str(), 100 * a.mean, 100 * a.p95,
+                            100 * a.max, 100 * a.signed_mean, 100 * b.mean, 100 * b.p95, 100 * b.max,
+                            100 * b.signed_mean, e.cpu_s, e.cpu_s / first_matrix_cpu);
+                std::fflush(stdout);
+            }
+            if (&row == &gi_rows.front()) std::printf("  (options: %s)\n", options_text(row.options, ' ').c_str());
+        }
     } catch (const ilp::Error& e) {
         std::fprintf(stderr, "bench_gi_noise: %s\n", e.what());
         return 1;

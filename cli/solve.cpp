@@ -66,7 +66,9 @@ static int run_solve(const std::vector<std::string>& args) {
     EstimatorArgs gi_args;
     gi_args.name = "pathtrace";
     GiStageOptions gi_options;
-    Count<size_t> gi_samples{4096}, gi_bounces{2}, gi_rounds{gi_options.max_rounds}, gi_refine_samples{0}, gi_light_paths{4096};
+    const GiEvaluationSettings gi_defaults;
+    Count<size_t> gi_samples{gi_defaults.samples}, gi_bounces{gi_defaults.bounces}, gi_rounds{gi_options.max_rounds},
+        gi_refine_samples{0}, gi_light_paths{gi_defaults.light_paths};
     bool record_cuts = false;
     Count<size_t> max_lights{0}, exact_lights{0}, iterations{o.annealing_iterations},
         patience{o.annealing_patience}, mutation{o.mutation_candidates}, sweeps{o.refine_sweeps};
@@ -94,9 +96,9 @@ static int run_solve(const std::vector<std::string>& args) {
         ("threads", po::value(&threads)->default_value(threads, "0"), "worker threads (0: all cores); results do not depend on it")
         ("gi", po::value(&gi_mode)->default_value("auto"), "interreflection stage: auto (on when --estimator is not given and the scene has materials with albedo), on, off")
         ("gi-estimator", po::value(&gi_args.name)->default_value("pathtrace"), "estimator that evaluates the chosen lights with interreflection")
-        ("gi-samples", po::value(&gi_samples)->default_value(gi_samples, "4096"), "gather paths per sensor for the GI evaluation of the chosen lights (requirements goals: 256 unless given)")
-        ("gi-bounces", po::value(&gi_bounces)->default_value(gi_bounces, "2"), "diffuse bounces of the GI evaluation")
-        ("gi-light-paths", po::value(&gi_light_paths)->default_value(gi_light_paths, "4096"), "rays from each chosen light whose hits the sensors connect to (the GI estimator's light-side first bounce; 0: off; requirements goals: 1024 unless given)")
+        ("gi-samples", po::value(&gi_samples)->default_value(gi_samples, shown(gi_samples.value)), "gather paths per sensor for the GI evaluation of the chosen lights (requirements goals: 256 unless given)")
+        ("gi-bounces", po::value(&gi_bounces)->default_value(gi_bounces, shown(gi_bounces.value)), "diffuse bounces of the GI evaluation")
+        ("gi-light-paths", po::value(&gi_light_paths)->default_value(gi_light_paths, shown(gi_light_paths.value)), "rays from each chosen light whose hits the sensors connect to (the GI estimator's light-side first bounce; 0: off; requirements goals: 1024 unless given)")
         ("gi-refine-samples", po::value(&gi_refine_samples)->default_value(gi_refine_samples, "0"), "refinement moves lights with direct light plus each light's measured indirect part (0), or with a GI estimate at this many paths, corrected to the full evaluation at each round's start")
         ("gi-rounds", po::value(&gi_rounds)->default_value(gi_rounds, shown(gi_rounds.value)), "at most this many GI evaluations (re-fit, refine, trace again) while the GI error improves")
         ("method", po::value(&o.method)->default_value(o.method), "coverage (the paper's method) or a baseline: hld, nnls-threshold, greedy, greedy+refine (greedy, then coverage's refinement); requirements goals: the LP search (default) or lumen-grid")
@@ -222,10 +224,14 @@ static int run_solve(const std::vector<std::string>& args) {
     }
     if (use_gi) {
         gi_args.plugin_paths = est_args.plugin_paths;
-        gi_args.options = {"samples=" + std::to_string(gi_samples.value), "bounces=" + std::to_string(gi_bounces.value),
-                           "seed=" + std::to_string(o.seed)};
-        if (gi_light_paths.value > 0) gi_args.options.push_back("light_paths=" + std::to_string(gi_light_paths.value));
-        if (o.threads > 0) gi_args.options.push_back("threads=" + std::to_string(o.threads));
+        GiEvaluationSettings gs;
+        gs.samples = gi_samples.value;
+        gs.bounces = gi_bounces.value;
+        gs.light_paths = gi_light_paths.value;
+        gs.seed = o.seed;
+        gs.threads = o.threads;
+        gi_args.options.clear();
+        for (const auto& [key, value] : gi_evaluation_options(gs)) gi_args.options.push_back(key + "=" + value);
         gi_estimator = make_estimator(gi_args, *registry);
         gi_estimator->set_scene(scene);
     }

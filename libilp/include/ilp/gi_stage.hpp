@@ -7,11 +7,13 @@
 #pragma once
 #include "ilp/export.hpp"
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "ilp/candidates.hpp"
 #include "ilp/contribution.hpp"
 #include "ilp/design.hpp"
+#include "ilp/estimator.hpp"
 #include "ilp/progress.hpp"
 #include "ilp/sensor.hpp"
 
@@ -26,6 +28,23 @@ struct GiStageOptions {
     size_t refine_sweeps = 3;   // Nelder-Mead sweeps per refinement
     unsigned threads = 0;       // 0 = hardware concurrency; results do not depend on it
 };
+
+// The GI estimator's settings with which the stage evaluates the chosen lights (what `ilp solve`
+// passes to its --gi-estimator, pathtrace by default): many gather paths and a light-side first
+// bounce per light, since only k lights x N_s sensors are traced. The defaults are the CLI's.
+struct GiEvaluationSettings {
+    size_t samples = 4096;      // gather paths per sensor
+    size_t bounces = 2;         // diffuse bounces
+    size_t light_paths = 4096;  // rays from each chosen light whose hits the sensors connect to (0: off)
+    uint64_t seed = 1;          // the solve's seed
+    unsigned threads = 0;       // 0: the estimator's own default (all cores)
+};
+
+// The estimator options of those settings, in the order the CLI records them in a design's
+// gi_estimator_options: samples, bounces, seed, then light_paths and threads where not 0. Every
+// other option keeps the estimator's default (pathtrace: with light_paths its gather paths are
+// neither shared among sensors nor allocated adaptively).
+ILP_API EstimatorOptions gi_evaluation_options(const GiEvaluationSettings& settings);
 
 struct GiStageReport {
     double direct_error = 0;          // % error of the input design as its estimator predicted it

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "ilp/error.hpp"
 #include "ilp/column_source.hpp"
@@ -40,6 +41,15 @@ double column_total(const std::vector<std::vector<float>>& cols, const std::vect
 }
 
 }  // namespace
+
+EstimatorOptions gi_evaluation_options(const GiEvaluationSettings& s) {
+    EstimatorOptions o = {{"samples", std::to_string(s.samples)},
+                          {"bounces", std::to_string(s.bounces)},
+                          {"seed", std::to_string(s.seed)}};
+    if (s.light_paths > 0) o.emplace_back("light_paths", std::to_string(s.light_paths));
+    if (s.threads > 0) o.emplace_back("threads", std::to_string(s.threads));
+    return o;
+}
 
 std::vector<std::vector<float>> light_columns(const ColumnSource& source, const std::vector<Vec3>& positions) {
     const size_t sensor_count = source.sensor_count();
