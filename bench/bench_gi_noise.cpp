@@ -37,6 +37,9 @@
 //                       [--lp-reference-samples N] (16384; 0: no light-path reference)
 //                       [--gi-settings "k=v,k=v;k=v"] (the main job's variants: options over the stage's)
 //                       [--brief] (of the matrix rows only the old plain 64 and the default)
+//                       [--gi-two-seeds] (each main-job row also at seed + 1000: the p95 of
+//                       |E_1 - E_2| / sqrt(2) / E_ref is that of one evaluation's own error,
+//                       free of the reference's; a bias would not show in it, the signed mean does)
 #include <time.h>
 
 #include <algorithm>
@@ -212,6 +215,7 @@ int main(int argc, char** argv) {
     long lp_reference_samples = 16384;
     std::string gi_custom;  // the main job's variants
     bool brief = false;
+    bool gi_two_seeds = false;  // the main job's rows also at a second seed: their own noise, reference-free
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--candidates" && i + 1 < argc)
@@ -232,10 +236,12 @@ int main(int argc, char** argv) {
             gi_custom = argv[++i];
         else if (a == "--brief")
             brief = true;
+        else if (a == "--gi-two-seeds")
+            gi_two_seeds = true;
         else {
             std::fprintf(stderr, "usage: bench_gi_noise [--candidates N] [--reference-samples N] [--matrix-all] "
                                  "[--settings S] [--dump PREFIX] [--design result.json] [--lp-reference-samples N] "
-                                 "[--gi-settings S] [--brief]\n");
+                                 "[--gi-settings S] [--brief] [--gi-two-seeds]\n");
             return 2;
         }
     }
@@ -443,9 +449,9 @@ int main(int argc, char** argv) {
             if (!one.empty()) gi_rows.push_back({"  " + one, override_options(main_job, parse_options(one))});
             at = end + 1;
         }
-        std::printf("\n%-36s %-36s %29s   %29s %8s %8s\n", "main job's GI evaluation", "design",
+        std::printf("\n%-36s %-36s %29s   %29s %8s %8s%s\n", "main job's GI evaluation", "design",
                     "vs plain ref: mean  p95  max signed", "vs light-path ref: mean p95 max signed", "eval s",
-                    "x first");
+                    "x first", gi_two_seeds ? "   two seeds: own mean  p95  max" : "");
         for (const GiRow& row : gi_rows) {
             auto est = reg.create("pathtrace", row.options);
             est->set_scene(scene);
@@ -454,10 +460,27 @@ int main(int argc, char** argv) {
                 const Difference a = compare(e, refs[k]);
                 Difference b;
                 if (k < lp_refs.size()) b = compare(e, lp_refs[k]);
-                std::printf("%-36s %-36s %7.2f %6.2f %6.2f %+7.2f   %7.2f %6.2f %6.2f %+7.2f %8.2f %8.3f\n",
+                std::printf("%-36s %-36s %7.2f %6.2f %6.2f %+7.2f   %7.2f %6.2f %6.2f %+7.2f %8.2f %8.3f",
                             k == 0 ? row.label.c_str() : "", designs[k].name.c_str(), 100 * a.mean, 100 * a.p95,
                             100 * a.max, 100 * a.signed_mean, 100 * b.mean, 100 * b.p95, 100 * b.max,
                             100 * b.signed_mean, e.cpu_s, e.cpu_s / first_matrix_cpu);
+                if (gi_two_seeds) {
+                    long long seed = 1;
+                    for (const auto& [key, v] : row.options)
+                        if (key == "seed") seed = std::atoll(v.c_str());
+                    auto other = reg.create("pathtrace", override_options(row.options, {{"seed", std::to_string(seed + 1000)}}));
+                    other->set_scene(scene);
+                    const Evaluation e2 = evaluate_source(*other, sensors, designs[k]);
+                    // E_1 + (E_1 - E_2) / sqrt(2) - E_ref against E_ref: one evaluation's error, drawn
+                    // from the two seeds' difference (the same spread when the errors are independent).
+                    const Evaluation& r = k < lp_refs.size() ? lp_refs[k] : refs[k];
+                    Evaluation own = r;
+                    for (size_t s = 0; s < sensors.size(); ++s)
+                        own.value[s] = r.value[s] + (e.value[s] - e2.value[s]) / std::sqrt(2.0);
+                    const Difference o = compare(own, r);
+                    std::printf("   %7.2f %6.2f %6.2f", 100 * o.mean, 100 * o.p95, 100 * o.max);
+                }
+                std::printf("\n");
                 std::fflush(stdout);
             }
             if (&row == &gi_rows.front()) std::printf("  (options: %s)\n", options_text(row.options, ' ').c_str());

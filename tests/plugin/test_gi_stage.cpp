@@ -128,3 +128,24 @@ TEST_CASE("gi stage: a direct-light design made to hold under interreflection in
     ilp::LightDesign copy = d;
     CHECK_THROWS_AS(ilp::interreflection_stage(sensors, candidates, m, ilp::ColumnSource(*direct, sensors), ilp::ColumnSource(*gi, sensors), bad, copy), ilp::Error);
 }
+
+TEST_CASE("gi stage: the evaluation options are the CLI's defaults, each a pathtrace option") {
+    // What `ilp solve` passes to its GI estimator (and records as gi_estimator_options).
+    const ilp::EstimatorOptions defaults = ilp::gi_evaluation_options(ilp::GiEvaluationSettings{});
+    const ilp::EstimatorOptions expected = {{"samples", "4096"}, {"bounces", "2"}, {"seed", "1"}, {"light_paths", "4096"}};
+    CHECK(defaults == expected);
+    ilp::GiEvaluationSettings s;
+    s.samples = 128;
+    s.light_paths = 0;  // off: no key at all (pathtrace's default 0)
+    s.seed = 7;
+    s.threads = 3;
+    const ilp::EstimatorOptions other = {{"samples", "128"}, {"bounces", "2"}, {"seed", "7"}, {"threads", "3"}};
+    CHECK(ilp::gi_evaluation_options(s) == other);
+    // pathtrace refuses an unknown key, so creating it with both proves every key is its own.
+    ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
+    CHECK_NOTHROW(reg.create("pathtrace", defaults));
+    CHECK_NOTHROW(reg.create("pathtrace", ilp::gi_evaluation_options(s)));
+    ilp::EstimatorOptions typo = defaults;
+    typo.emplace_back("light_path", "4096");
+    CHECK_THROWS_AS(reg.create("pathtrace", typo), ilp::Error);
+}
