@@ -30,6 +30,25 @@ NelderMeadResult nelder_mead_2d(Vec3 start, double start_value, float step, size
                                 const std::function<double(Vec3)>& objective,
                                 const std::function<bool(Vec3)>& admissible);
 
+// An objective value known within bounds, lo <= exact <= hi (exact: lo == hi is the value
+// itself). `id` names the point for ScreenedObjective::exact.
+struct ScreenedValue {
+    double lo = 0, hi = 0;
+    bool exact = true;
+    size_t id = 0;
+    static ScreenedValue known(double v) { return {v, v, true, 0}; }
+};
+
+// An objective whose exact value is costly and a cheap bracket of it is not: the simplex asks
+// for the exact value only where the brackets do not settle a comparison, so it takes every
+// decision it would take on exact values (provided each bracket contains its exact value).
+class ScreenedObjective {
+public:
+    virtual ~ScreenedObjective() = default;
+    virtual ScreenedValue screen(Vec3 p) = 0;  // the bracket at p
+    virtual double exact(size_t id) = 0;       // the exact value at screen()'s point `id`
+};
+
 // One light's simplex search within the admissible space: 3-D for free lights, 2-D in the
 // mount's tangent coordinates for mounted ones (CandidateSet::move_frame / place), so every
 // point tried is on the mount. `objective` and the returned `best` are world positions.
@@ -39,5 +58,8 @@ struct LightMove {
 };
 LightMove simplex_move(const CandidateSet& candidates, Vec3 start, double start_value, float step, size_t budget,
                        const std::function<double(Vec3)>& objective);
+// The same on a screened objective: the same moves as on its exact values; nm.value is exact.
+LightMove simplex_move(const CandidateSet& candidates, Vec3 start, double start_value, float step, size_t budget,
+                       ScreenedObjective& objective);
 
 }  // namespace ilp::solver

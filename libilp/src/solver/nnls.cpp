@@ -230,6 +230,7 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
         }
         if (best == n) {
             report.converged = true;
+            report.blocked = size_t(std::count(blocked.begin(), blocked.end(), char(1)));
             break;
         }
         ++report.iterations;

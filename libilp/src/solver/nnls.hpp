@@ -21,6 +21,8 @@ namespace ilp::solver {
 struct NnlsReport {
     size_t iterations = 0;   // passive-set changes (nnls_gram) or outer passes (nnls_all)
     bool converged = false;  // KKT conditions met within tolerance
+    size_t blocked = 0;      // nnls_gram / IncrementalNnls: variables left out at the end as numerically
+                             // dependent on the passive set (their gradient was not tested)
 };
 
 // min_x 1/2 x^T G x - b^T x subject to x >= 0. G is n x n, column-major, symmetric positive

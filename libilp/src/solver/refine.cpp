@@ -82,7 +82,7 @@ struct State {
                 bb[p] = (p == l && bl) ? (*bl)[c] : b[p][c];
                 x[p] = 0;
             }
-            nnls_gram(G.data(), bb.data(), k, x.data(), 1e-10, std::sqrt(sys->yy()[c]));
+            nnls_gram(G.data(), bb.data(), k, x.data(), 1e-10, std::sqrt(sys->yy()[c]));  // ScreenedMove's tolerance
             double e = sys->yy()[c];
             for (size_t p = 0; p < k; ++p) {
                 a[p][c] = x[p];
@@ -96,6 +96,111 @@ struct State {
     }
 };
 
+// Light l's simplex on screened values (ScreenedObjective): the NNLS of every other light is
+// solved once and kept factored per channel (one for a grey problem), so that a trial point of l
+// costs one appended Gram row and a few Lawson-Hanson steps from the others' optimum (O(k^2)),
+// instead of State::solve's NNLS of all k lights from zero (O(k^3)). The two solves stop at
+// different points of the same problem, so their errors differ; the bracket below bounds the
+// difference, and the simplex asks for State::solve's value (exact()) only where a bracket does
+// not settle a comparison. Its moves are therefore those it would make on State::solve's values.
+//
+// The bracket. Both solves stop at a non-negative x where every variable outside the passive set
+// has gradient w_j = b_j - (G x)_j <= tol s_j |y| (s_j = sqrt(G_jj)), and the passive set's
+// Cholesky solve leaves |w_j| <= c k^1.5 eps s_j |y| inside it. By convexity
+//   f(x) - f* <= w.(x* - x) <= tau |y| (2 sum_j s_j x*_j + sum_j s_j x_j),  f = x.G x/2 - b.x,
+// tau = tol + c k^1.5 eps, and for non-negative columns sum_j s_j x_j <= sqrt(k) |A x| <=
+// sqrt(k) |y| (cross terms >= 0; x.G x <= |y|^2 where the error is >= 0). So either solve's
+// squared error (|y|^2 + 2 f) lies within 6 tau sqrt(k) |y|^2 above the optimum's, and its
+// evaluation adds a rounding of at most ~4 (k + 3) eps |y|^2: the two differ by at most
+// D = 6 tau sqrt(k) |y|^2 + 8 (k + 3) eps |y|^2 per channel. The bracket is 4 D on either side of
+// the incremental value (a factor 4 for what the bound's approximations leave out). It is not
+// used (the value is computed exactly at once) when the incremental solve did not converge or
+// left a numerically dependent variable out untested.
+class ScreenedMove final : public ScreenedObjective {
+public:
+    ScreenedMove(const State& st, size_t l, const std::vector<Rgb3>& a, const CandidateSet& candidates,
+                 const ColumnSource& source, size_t& estimator_calls, RefineResult& stats)
+        : st_(st), l_(l), candidates_(candidates), source_(source), calls_(estimator_calls), stats_(stats),
+          column_(st.sys->n3()) {
+        const LeastSquaresSystem& sys = *st.sys;
+        channels_ = sys.grey() ? 1 : 3;
+        for (size_t q = 0; q < st.size(); ++q)
+            if (q != l) others_.push_back(q);
+        const size_t m = others_.size();
+        std::vector<double> row(m), x(m);
+        for (int c = 0; c < channels_; ++c) {
+            IncrementalNnls n(kTolerance, std::sqrt(sys.yy()[size_t(c)]), m + 1);
+            for (size_t i = 0; i < m; ++i) {
+                const size_t o = others_[i];
+                for (size_t j = 0; j < i; ++j) row[j] = st.g[o][others_[j]][size_t(c)];
+                n.append(row.data(), st.g[o][o][size_t(c)], st.b[o][size_t(c)]);
+                x[i] = a[o][size_t(c)];
+            }
+            n.set_x(x.data());
+            n.solve();
+            rest_.push_back(std::move(n));
+        }
+        row_.resize(m);
+        const double k = double(st.size()), eps = std::numeric_limits<double>::epsilon();
+        const double tau = kTolerance + 8 * std::pow(k, 1.5) * eps;
+        margin_ = 4 * (6 * tau * std::sqrt(k) + 8 * (k + 3) * eps);
+    }
+
+    ScreenedValue screen(Vec3 p) override {
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !candidates_.admissible(p))
+            return ScreenedValue::known(std::numeric_limits<double>::infinity());
+        st_.evaluate(source_, l_, p, column_);
+        ++calls_;
+        const size_t id = gl_.size();
+        gl_.emplace_back();
+        st_.inner_row(column_, l_, gl_.back());
+        bl_.push_back(st_.rhs(column_));
+        const LeastSquaresSystem& sys = *st_.sys;
+        Rgb3 lo{}, hi{};
+        bool usable = true;
+        for (int c = 0; c < channels_ && usable; ++c) {
+            IncrementalNnls n = rest_[size_t(c)];
+            for (size_t i = 0; i < others_.size(); ++i) row_[i] = gl_[id][others_[i]][size_t(c)];
+            n.append(row_.data(), gl_[id][l_][size_t(c)], bl_[id][size_t(c)]);
+            const NnlsReport r = n.solve();
+            const double yy = sys.yy()[size_t(c)], sq = n.squared_error(yy), d = margin_ * yy;
+            usable = r.converged && r.blocked == 0 && std::isfinite(sq) && std::isfinite(d);
+            lo[size_t(c)] = std::max(0.0, sq - d);
+            hi[size_t(c)] = sq + d;
+        }
+        if (!usable) return ScreenedValue::known(exact(id));
+        for (int c = channels_; c < 3; ++c) {
+            lo[size_t(c)] = lo[0];
+            hi[size_t(c)] = hi[0];
+        }
+        ++stats_.screened_trials;
+        return {sys.relative_error(lo), sys.relative_error(hi), false, id};
+    }
+
+    // State::solve with l's row replaced: the value the unscreened simplex used.
+    double exact(size_t id) override {
+        ++stats_.exact_trials;
+        std::vector<Rgb3> tmp;
+        return st_.solve(tmp, l_, &gl_[id], &bl_[id]);
+    }
+
+private:
+    static constexpr double kTolerance = 1e-10;  // State::solve's
+    const State& st_;
+    size_t l_;
+    const CandidateSet& candidates_;
+    const ColumnSource& source_;
+    size_t& calls_;
+    RefineResult& stats_;
+    std::vector<float> column_;
+    int channels_ = 3;
+    double margin_ = 0;
+    std::vector<size_t> others_;
+    std::vector<IncrementalNnls> rest_;
+    std::vector<double> row_;
+    std::vector<std::vector<Rgb3>> gl_;  // per screened point: its Gram row and right-hand side
+    std::vector<Rgb3> bl_;
+};
 
 // Recomputes light l's Gram row and right-hand side after its column changed.
 void update_light(State& st, size_t l) {
@@ -365,8 +470,14 @@ double sweep_lights(State& st, const CandidateSet& candidates, const ColumnSourc
             // the first choice is not admissible).
             std::vector<Rgb3> gl;
             Rgb3 bl;
-            const LightMove move = simplex_move(candidates, st.pos[l], current, step, options.evaluations_per_light,
-                                                [&](Vec3 p) { return evaluate(l, p, gl, bl); });
+            LightMove move;
+            if (options.screen) {
+                ScreenedMove screened(st, l, a, candidates, source, out.estimator_calls, out);
+                move = simplex_move(candidates, st.pos[l], current, step, options.evaluations_per_light, screened);
+            } else {
+                move = simplex_move(candidates, st.pos[l], current, step, options.evaluations_per_light,
+                                    [&](Vec3 p) { return evaluate(l, p, gl, bl); });
+            }
             if (move.nm.value < current) {
                 Vec3 p = move.best;
                 st.evaluate(source, l, p, column);

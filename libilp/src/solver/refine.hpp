@@ -27,6 +27,9 @@ struct RefineOptions {
                                        // to every estimator evaluation of that light, held fixed
                                        // while it moves (the GI stage: a light's indirect part);
                                        // results are clamped at 0; empty = none
+    bool screen = true;                // the simplex screens its trial points with an incremental NNLS of
+                                       // the moving light and solves the full NNLS only where that does
+                                       // not settle a comparison (the same moves; false: every point solved)
 };
 
 // Lights off the grid with their contribution columns (as the estimator computed them), so that
@@ -57,6 +60,8 @@ struct RefineResult {
     double error = 0;                  // relative L2 error, %
     std::vector<double> sweep_errors;  // error after each sweep
     size_t estimator_calls = 0;
+    size_t screened_trials = 0;        // simplex points bracketed by the incremental NNLS (RefineOptions::screen)
+    size_t exact_trials = 0;           // ... and full NNLS solves of screened points (where a bracket did not settle)
     PlacedLights placed;               // the same lights as `lights`, same order, with their columns
     std::vector<Rgb3> flux;            // ... and their presence factors
 };
