@@ -38,5 +38,9 @@ ilp_scale_tests='^cli: the demo brief |^shared scenes: every light of every meth
 #   harness code is not the library's; the methods it runs have their own instrumented tests;
 # - the requirements route chosen through the CLI (20 s instrumented, at 1484015): the coverage
 #   route and the choice between routes run instrumented in tests/unit/test_requirements_solve.cpp.
-ilp_scale_tests="$ilp_scale_tests"'|^cli: solve adds the GI stage where|^cli: annealing improves cuts on path-traced|^pathtrace: rooms behind thin partitions|^luminaire solver: apartment ground truth of|^luminaire solver: ground truth of two fixture types|^cli: a luminaire aimed "free" is aimed within|^baselines: benchmark smoke run|^baselines: benchmark luminaire row|^baselines: bench_table.s requirement rows|^cli: --positions picks the LP search.s route'
+# - the session's quality tests (a warm re-solve against cold solves of the edited goal, moved
+#   sensors; 28 s against Release, seven and four solves of the demo): the session's warm path,
+#   its matrix reuse and its cache files run instrumented in its save/load test and in the CLI's
+#   --cache test, at a smaller size.
+ilp_scale_tests="$ilp_scale_tests"'|^session: a one-region edit re-solved warm|^session: moved sensors recompute the matrix|^cli: solve adds the GI stage where|^cli: annealing improves cuts on path-traced|^pathtrace: rooms behind thin partitions|^luminaire solver: apartment ground truth of|^luminaire solver: ground truth of two fixture types|^cli: a luminaire aimed "free" is aimed within|^baselines: benchmark smoke run|^baselines: benchmark luminaire row|^baselines: bench_table.s requirement rows|^cli: --positions picks the LP search.s route'
 ilp_release_tests="$ilp_uninstrumented_tests|$ilp_scale_tests"

@@ -51,16 +51,18 @@ struct Flat {
     std::unique_ptr<CountingEstimator> counted;
     Goal goal;
     SessionOptions options;
-    Flat() {
+    // The quality tests' size by default; the save/load test, which runs instrumented (see
+    // scripts/test_split.sh), a smaller one.
+    explicit Flat(size_t sensors = 150, size_t candidates = 2000) {
         const std::string src = ILP_SOURCE_DIR;
         scene = std::make_shared<const Scene>(Scene::load(src + "/demo/apartment.obj"));
         goal = Goal::load(src + "/demo/apartment-goal.json");
-        goal.sensor_count = 150;
+        goal.sensor_count = sensors;
         direct = registry.create("direct");
         direct->set_scene(*scene);
         counted = std::make_unique<CountingEstimator>(*direct);
         options.candidates = apply_placement(CandidateOptions{}, goal.placement);
-        options.candidates.target_count = 2000;
+        options.candidates.target_count = candidates;
     }
 };
 
@@ -165,7 +167,7 @@ TEST_CASE("session: save and load keep the matrix, a corrupt or foreign cache is
     const fs::path dir = fs::temp_directory_path() / ("ilp-session-test-" + std::to_string(::getpid()));
     fs::remove_all(dir);
     const std::vector<std::pair<std::string, std::string>> fp = {{"scene", "apartment"}, {"estimator", "direct"}};
-    Flat f;
+    Flat f(80, 600);
     LightDesign first;
     {
         Session session(f.scene, *f.direct, f.options);
