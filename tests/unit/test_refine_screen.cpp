@@ -54,20 +54,7 @@ private:
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-struct ScreenScene {
-    test::TwoRoomEstimator est;
-    SensorSet sensors = test::floor_sensors(20, 15);
-    std::vector<Vec3> cand = test::grid_candidates(0.4f);
-    CandidateSet set;
-    ContributionMatrix m;
-    ScreenScene() {
-        const std::vector<Vec3> truth = {{-2.1f, 2.63f, 1.7f}, {-1.3f, 2.71f, 4.4f}, {1.9f, 2.55f, 2.2f}, {2.6f, 2.6f, 4.9f}};
-        const std::vector<Rgb> flux = {Rgb(40, 40, 40), Rgb(30, 30, 30), Rgb(50, 20, 20), Rgb(35, 35, 35)};
-        test::apply_lights(est, sensors, truth, flux);
-        set = CandidateSet::from_positions(cand, test::room_bounds());
-        m = test::contributions_of(est, cand, sensors);
-    }
-};
+using ScreenScene = test::FourLightRooms;
 
 }  // namespace
 

@@ -16,20 +16,9 @@ using namespace ilp::solver;
 
 namespace {
 
-const std::vector<Vec3> kTruth = {{-2.1f, 2.63f, 1.7f}, {-1.3f, 2.71f, 4.4f}, {1.9f, 2.55f, 2.2f}, {2.6f, 2.6f, 4.9f}};
-const std::vector<Rgb> kFlux = {Rgb(40, 40, 40), Rgb(30, 30, 30), Rgb(50, 20, 20), Rgb(35, 35, 35)};
+const std::vector<Vec3>& kTruth = test::four_light_positions();
 
-struct Fixture {
-    test::TwoRoomEstimator est;
-    SensorSet sensors = test::floor_sensors(20, 15);
-    std::vector<Vec3> cand = test::grid_candidates(0.4f);
-    CandidateSet set;
-    ContributionMatrix m;
-    Fixture() {
-        test::apply_lights(est, sensors, kTruth, kFlux);
-        set = CandidateSet::from_positions(cand, test::room_bounds());
-        m = test::contributions_of(est, cand, sensors);
-    }
+struct Fixture : test::FourLightRooms {
     uint32_t nearest_candidate(Vec3 p) const {
         uint32_t best = 0;
         for (uint32_t j = 1; j < cand.size(); ++j)

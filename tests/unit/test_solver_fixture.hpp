@@ -111,4 +111,27 @@ inline void apply_lights(TwoRoomEstimator& est, SensorSet& sensors, const std::v
     }
 }
 
+// The two rooms' four known lights (positions, RGB fluxes) and the problem they make: the
+// 20 x 15 floor sensors' targets from those lights, the 0.4 m candidate grid and its matrix.
+inline const std::vector<Vec3>& four_light_positions() {
+    static const std::vector<Vec3> p = {{-2.1f, 2.63f, 1.7f}, {-1.3f, 2.71f, 4.4f}, {1.9f, 2.55f, 2.2f}, {2.6f, 2.6f, 4.9f}};
+    return p;
+}
+inline const std::vector<Rgb>& four_light_fluxes() {
+    static const std::vector<Rgb> f = {Rgb(40, 40, 40), Rgb(30, 30, 30), Rgb(50, 20, 20), Rgb(35, 35, 35)};
+    return f;
+}
+struct FourLightRooms {
+    TwoRoomEstimator est;
+    SensorSet sensors = floor_sensors(20, 15);
+    std::vector<Vec3> cand = grid_candidates(0.4f);
+    CandidateSet set;
+    ContributionMatrix m;
+    FourLightRooms() {
+        apply_lights(est, sensors, four_light_positions(), four_light_fluxes());
+        set = CandidateSet::from_positions(cand, room_bounds());
+        m = contributions_of(est, cand, sensors);
+    }
+};
+
 }  // namespace ilp::test
