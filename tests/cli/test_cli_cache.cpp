@@ -38,7 +38,7 @@ CacheRun solve_cached(const fs::path& dir, const std::string& scene, const std::
     const std::string out = (dir / ("result-" + tag + ".json")).string(), err = (dir / ("err-" + tag + ".txt")).string();
     CacheRun r;
     r.status = ilp::test::run_ilp("solve --scene " + scene + " --goal " + goal +
-                                      " --sensors 80 --candidates 600 --gi off --threads 2 --cache " +
+                                      " --sensors 80 --candidates 600 --lights 8 --iterations 100 --gi off --threads 2 --cache " +
                                       (dir / "cache").string() + " --out " + out,
                                   "/dev/null", err);
     r.err = text_of(err);

@@ -79,6 +79,15 @@ SolveOptions solve_options() {
     return o;
 }
 
+// The save/load test's solves: a prescribed count and a short annealing, since what it checks is
+// the state that comes back, not the design's quality (the two tests above check that).
+SolveOptions quick_solve_options() {
+    SolveOptions o = solve_options();
+    o.exact_lights = 8;
+    o.annealing_iterations = 100;
+    return o;
+}
+
 }  // namespace
 
 TEST_CASE("session: a one-region edit re-solved warm reuses the matrix and matches a cold solve") {
@@ -171,7 +180,7 @@ TEST_CASE("session: save and load keep the matrix, a corrupt or foreign cache is
     LightDesign first;
     {
         Session session(f.scene, *f.direct, f.options);
-        first = session.solve(f.goal, solve_options());
+        first = session.solve(f.goal, quick_solve_options());
         session.save(dir.string(), fp);
     }
     CHECK(fs::exists(dir / "manifest.json"));
@@ -184,7 +193,7 @@ TEST_CASE("session: save and load keep the matrix, a corrupt or foreign cache is
         Goal edited = f.goal;
         edited.regions[1].target = Rgb(250, 250, 250);
         const size_t before = f.counted->block_calls;
-        const LightDesign d = again.solve(edited, solve_options());
+        const LightDesign d = again.solve(edited, quick_solve_options());
         CHECK(again.last_report().matrix_reused);
         CHECK(again.last_report().warm_started);
         CHECK(again.matrix_computations() == 0);
