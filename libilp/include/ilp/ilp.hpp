@@ -16,6 +16,7 @@
 #include "ilp/progress.hpp"
 #include "ilp/scene.hpp"
 #include "ilp/selector.hpp"
+#include "ilp/session.hpp"
 #include "ilp/sensor.hpp"
 #include "ilp/solver.hpp"
 #include "ilp/version.hpp"
