@@ -53,6 +53,31 @@ SensorSet req_check_sensors(const Scene& scene, Goal goal, size_t round = 0) {
     return sample_sensors(scene, goal);
 }
 
+
+// The box room's 300 lx floor brief (150 sensors, U0 `u0`), its sensors, the 600-candidate
+// placement, the exact estimator and the check sampler: what the search tests below share.
+struct FloorBrief {
+    Scene scene = req_room();
+    Goal goal;
+    SensorSet sensors;
+    CandidateOptions co;
+    ReqRoomEstimator est;
+    CheckSampler sampler;
+    explicit FloorBrief(const std::string& u0 = "0.4")
+        : goal(req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 300, "uniformity": )" + u0 +
+                            "}]",
+                        150)),
+          sensors(sample_sensors(scene, goal)),
+          sampler([this](size_t round) { return req_check_sensors(scene, goal, round); }) {
+        co.target_count = 600;
+    }
+    FloorBrief(const FloorBrief&) = delete;
+    FloorBrief& operator=(const FloorBrief&) = delete;
+};
+struct FloorBriefU06 : FloorBrief {
+    FloorBriefU06() : FloorBrief("0.6") {}
+};
+
 }  // namespace
 
 TEST_CASE("requirements LP: one light over a plane needs exactly the flux that gives Em / MF") {
@@ -145,16 +170,9 @@ TEST_CASE("requirements: compliance of given illuminance, region by region") {
     CHECK(ilp_test_strings::contains(c.regions[1].failure, "dark"));
 }
 
-TEST_CASE("requirements: a box room designed, checked at independent sensors, against the lumen grid") {
-    const Scene scene = req_room();
-    const Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 300, "uniformity": 0.4}])", 150);
-    const SensorSet sensors = sample_sensors(scene, goal);
+TEST_CASE_FIXTURE(FloorBrief, "requirements: a box room designed, checked at independent sensors, against the lumen grid") {
     const SensorSet check = req_check_sensors(scene, goal);
     REQUIRE(check.size() == 4 * sensors.size());
-    CandidateOptions co;
-    co.target_count = 600;
-    ReqRoomEstimator est;
-    auto sampler = [&](size_t round) { return req_check_sensors(scene, goal, round); };
     const RequirementDesign d = solve_requirements(scene, goal, sensors, sampler, co, est);
     std::string notes;
     for (const std::string& n : d.notes) notes += n + "\n";
@@ -346,16 +364,9 @@ protected:
 
 }  // namespace
 
-TEST_CASE("requirements: with a GI estimator the design is re-solved on interreflected light, with fewer watts") {
-    const Scene scene = req_room();
-    const Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 300, "uniformity": 0.4}])", 150);
-    const SensorSet sensors = sample_sensors(scene, goal);
-    CandidateOptions co;
-    co.target_count = 600;
-    ReqRoomEstimator est;
+TEST_CASE_FIXTURE(FloorBrief, "requirements: with a GI estimator the design is re-solved on interreflected light, with fewer watts") {
     ReqSphereGiEstimator gi;
     gi.set_profiles(luminaire_profiles(goal.luminaires));
-    auto sampler = [&](size_t round) { return req_check_sensors(scene, goal, round); };
     const RequirementDesign direct = solve_requirements(scene, goal, sensors, sampler, co, est);
     RequirementOptions with_gi;
     with_gi.gi_estimator = &gi;
@@ -396,14 +407,7 @@ TEST_CASE("requirements: with a GI estimator the design is re-solved on interref
     CHECK(g.power >= d.power);
 }
 
-TEST_CASE("requirements: an LP too large for CLP is refused with its sizes, the lumen grid stops where U0 stalls") {
-    const Scene scene = req_room();
-    const Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 300, "uniformity": 0.6}])", 150);
-    const SensorSet sensors = sample_sensors(scene, goal);
-    CandidateOptions co;
-    co.target_count = 600;
-    ReqRoomEstimator est;
-    auto sampler = [&](size_t round) { return req_check_sensors(scene, goal, round); };
+TEST_CASE_FIXTURE(FloorBriefU06, "requirements: an LP too large for CLP is refused with its sizes, the lumen grid stops where U0 stalls") {
     RequirementOptions small;
     small.max_lp_entries = 1000;
     CHECK_THROWS_WITH_AS(solve_requirements(scene, goal, sensors, sampler, co, est, small),
@@ -434,14 +438,7 @@ TEST_CASE("requirements: an LP too large for CLP is refused with its sizes, the 
     for (const Light& l : g.design.lights) CHECK(l.dimming == doctest::Approx(1.0));
 }
 
-TEST_CASE("requirements: the coverage route's tree and LP-judged cut search give a compliant design below the grid") {
-    const Scene scene = req_room();
-    const Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 300, "uniformity": 0.4}])", 150);
-    const SensorSet sensors = sample_sensors(scene, goal);
-    CandidateOptions co;
-    co.target_count = 600;
-    ReqRoomEstimator est;
-    auto sampler = [&](size_t round) { return req_check_sensors(scene, goal, round); };
+TEST_CASE_FIXTURE(FloorBrief, "requirements: the coverage route's tree and LP-judged cut search give a compliant design below the grid") {
     RequirementOptions cov;
     cov.positions = "coverage";
     const RequirementDesign c = solve_requirements(scene, goal, sensors, sampler, co, est, cov);
@@ -500,16 +497,9 @@ protected:
 
 }  // namespace
 
-TEST_CASE("requirements: where the LP at the direct design's positions cannot close the GI check, lights are added") {
-    const Scene scene = req_room();
-    const Goal goal = req_goal(R"([{"name": "floor", "material": "floor", "facing": "up", "maintained": 300, "uniformity": 0.4}])", 150);
-    const SensorSet sensors = sample_sensors(scene, goal);
-    CandidateOptions co;
-    co.target_count = 600;
-    ReqRoomEstimator est;
+TEST_CASE_FIXTURE(FloorBrief, "requirements: where the LP at the direct design's positions cannot close the GI check, lights are added") {
     ReqShadedGiEstimator gi;
     gi.set_profiles(luminaire_profiles(goal.luminaires));
-    auto sampler = [&](size_t round) { return req_check_sensors(scene, goal, round); };
     RequirementOptions with_gi;
     with_gi.gi_estimator = &gi;
     const RequirementDesign d = solve_requirements(scene, goal, sensors, sampler, co, est, with_gi);
