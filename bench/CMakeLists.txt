@@ -2,6 +2,11 @@
 # that times internal stages (it includes headers from libilp/src, see cmake/IlpUsesInternals.cmake)
 # links the library's objects; the others link libilp.so, as a host does.
 include(IlpUsesInternals)
+# ILP_BENCH_OPTIMIZATION: an optimisation flag for the benchmark programs' own code only (empty:
+# the build type's). scripts/test.sh builds them at -Og: the test suite only smoke-runs a few of
+# them, whose time is spent in libilp (built at the build type's level), and -Og halves their
+# compile. A build that is used to take measurements leaves it empty.
+set(ILP_BENCH_OPTIMIZATION "" CACHE STRING "Optimisation flag for the benchmark programs' own code (e.g. -Og); empty: the build type's")
 file(GLOB ILP_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 foreach(src ${ILP_BENCH_SOURCES})
   get_filename_component(stem ${src} NAME_WE)
@@ -16,4 +21,7 @@ foreach(src ${ILP_BENCH_SOURCES})
   target_compile_definitions(${stem} PRIVATE ILP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ILP_SHARED_SCENES="${PROJECT_SOURCE_DIR}/../shared/scenes")
   ilp_set_warnings(${stem})
+  if(ILP_BENCH_OPTIMIZATION)
+    target_compile_options(${stem} PRIVATE ${ILP_BENCH_OPTIMIZATION})
+  endif()
 endforeach()

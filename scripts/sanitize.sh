@@ -31,7 +31,7 @@ JOBS=${JOBS:-$(nproc)}
 source scripts/cpu_times.sh
 source scripts/test_split.sh
 if [[ ! -x "$DRIVER_BUILD/bin/ilp_tests" ]]; then
-    BUILD_DIR="$DRIVER_BUILD" bash scripts/build.sh -DILP_WERROR=ON -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-Og
+    BUILD_DIR="$DRIVER_BUILD" bash scripts/build.sh -DILP_WERROR=ON -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-Og -DILP_BENCH_OPTIMIZATION=-Og
 fi
 DRIVER_BUILD=$(cd "$DRIVER_BUILD" && pwd)
 # A unity build, as in scripts/test.sh (cmake/IlpUnity.cmake says why and how), of the library,

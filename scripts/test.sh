@@ -28,7 +28,7 @@ bash scripts/install-deps.sh
 # The test driver at -Og: it is a third of the compile and little of the run time; libilp, the
 # CLI and the plugins stay Release (-O3), as users build them. See tests/CMakeLists.txt.
 build_dir="${BUILD_DIR:-build-test}"
-BUILD_DIR="$build_dir" bash scripts/build.sh -DILP_WERROR=ON -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-Og
+BUILD_DIR="$build_dir" bash scripts/build.sh -DILP_WERROR=ON -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-Og -DILP_BENCH_OPTIMIZATION=-Og
 cpu_phase "build (Release)"
 status=0
 if [[ "${ILP_SKIP_SANITIZE:-0}" == 1 ]]; then

@@ -96,6 +96,10 @@ foreach(src ${ILP_TEST_PLUGINS})
   get_filename_component(stem ${src} NAME_WE)
   ilp_add_estimator_plugin(test_plugin_${stem} SOURCES ${src} OUTPUT_DIRECTORY "${ILP_TEST_PLUGIN_DIR}")
   set_target_properties(test_plugin_${stem} PROPERTIES OUTPUT_NAME ${stem})
+  # Test code, not code under test: the driver's optimisation level (half the compile at -Og).
+  if(ILP_TESTS_OPTIMIZATION)
+    target_compile_options(test_plugin_${stem} PRIVATE ${ILP_TESTS_OPTIMIZATION})
+  endif()
   add_dependencies(ilp_tests test_plugin_${stem})
 endforeach()
 add_dependencies(ilp_tests ilp_cli ilp_tests_internal)
@@ -132,6 +136,9 @@ add_library(test_export_planted SHARED package/fixtures/export_planted.cpp)
 set_target_properties(test_export_planted PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/export_fixture")
 target_include_directories(test_export_planted PRIVATE ${PROJECT_SOURCE_DIR}/libilp/include
   "${PROJECT_BINARY_DIR}/libilp/include")
+if(ILP_TESTS_OPTIMIZATION)
+  target_compile_options(test_export_planted PRIVATE ${ILP_TESTS_OPTIMIZATION})
+endif()
 add_dependencies(ilp_tests test_export_planted)
 add_test(NAME export.libilp_symbols
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/package/check_exports.sh" "$<TARGET_FILE:ilp>"

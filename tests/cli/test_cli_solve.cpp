@@ -89,7 +89,9 @@ TEST_CASE("cli: solve --method runs a baseline, --render writes the designer's f
     CHECK(solve(dir + "/bad.json", "--method simulated-guessing") == 1);
     CHECK_FALSE(fs::exists(dir + "/bad.json"));
 
-    REQUIRE(solve(dir + "/r.json", "--lights 10 --render-size 80x60 --render-plan-width 96 --render " + dir + "/render") == 0);
+    // The folder's contents, not the design's quality: a short annealing, no refinement.
+    REQUIRE(solve(dir + "/r.json", "--lights 10 --iterations 100 --no-refine --render-size 80x60 --render-plan-width 96 --render " +
+                                       dir + "/render") == 0);
     for (const char* f : {"result.png", "plan_result.png", "error.png", "design.gltf", "report.json",
                           "plot_cuts.svg"})
         CHECK_MESSAGE(fs::exists(dir + "/render/" + f), f);
@@ -145,7 +147,8 @@ TEST_CASE("cli: the demo brief puts every light on a ceiling and furniture cavit
 TEST_CASE("cli: a luminaire brief gives rated lights with watts, a schedule, spot lights, and render reproduces it") {
     const std::string dir = temp_dir() + "_lum";
     fs::create_directories(dir);
-    // A small brief (two rooms' floors) so the test stays short: downlights and spots on the ceilings.
+    // A small brief (two rooms' floors) and a short annealing (100 iterations per cut) so the test
+    // stays short: downlights and spots on the ceilings.
     const std::string goal = dir + "/goal.json";
     std::ofstream(goal) << R"({"unit": "lx", "sensors": 150,
       "luminaires": [
@@ -157,7 +160,7 @@ TEST_CASE("cli: a luminaire brief gives rated lights with watts, a schedule, spo
                   {"name": "kitchen", "material": "floor", "group": "floor_kitchen", "facing": "up", "target": 250}]})";
     const std::string out = dir + "/render/result.json";
     const std::string cmd = std::string(ILP_CLI_PATH) + " solve --scene " + demo("apartment.obj") + " --goal " + goal +
-                            " --candidates 2000 --gi-samples 256 --gi-light-paths 256 --out " + out + " --render " + dir +
+                            " --candidates 2000 --gi-samples 256 --gi-light-paths 256 --iterations 100 --out " + out + " --render " + dir +
                             "/render --render-size 80x60 --render-plan-width 96 > " + dir +
                             "/solve.out 2> " + dir + "/solve.err";
     int rc = std::system(cmd.c_str());

@@ -214,21 +214,31 @@ def test_ctrl_c_stops_the_solve():
 
 
 def test_gil_released_while_solving():
+    # A solve of several seconds on a worker thread; the main thread ticks meanwhile and, once it
+    # has ticked 40 times, cancels the solve (no need to wait for its end). With the GIL held by
+    # the solve the main thread could not tick, nor cancel: it would tick once, after the solve.
     V, T, M, albedos, names = room(width=12, depth=9, height=3, n=12)
     scene = ilp.Scene.from_arrays(V, T, M, albedos, names)
+    stop = threading.Event()
     box = {}
-    worker = threading.Thread(target=lambda: box.setdefault("r", ilp.solve(scene, ROOM_GOAL, candidates=6000)))
+
+    def work():
+        try:
+            box["r"] = ilp.solve(scene, ROOM_GOAL, candidates=6000, cancel=stop)
+        except ilp.Cancelled:
+            box["cancelled"] = True
+
+    worker = threading.Thread(target=work)
     ticks = 0
-    t0 = time.monotonic()
     worker.start()
     while worker.is_alive():
         ticks += 1
+        if ticks == 40:
+            stop.set()
         time.sleep(0.005)
-    elapsed = time.monotonic() - t0
-    assert "r" in box
-    # The main thread ran Python all along (with the GIL held by the solve it would tick 0-2
-    # times); a loose bound, as other jobs may share the cores.
-    assert elapsed > 0.5 and ticks >= 20, (ticks, elapsed)
+    assert ticks >= 40, ticks
+    # The solve was still running when the main thread cancelled it.
+    assert box.get("cancelled") and "r" not in box, box
 
 
 def test_render_and_outputs(tmp_path, room_scene):
