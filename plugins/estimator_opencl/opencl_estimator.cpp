@@ -47,6 +47,8 @@ constexpr float kTNear = 1e-5f;  // as estimator_direct: well below any sensor o
 // Output of one kernel launch. Bounds device memory, and on GPUs keeps each launch far below
 // display-watchdog limits; the block is computed in as many launches as needed.
 constexpr size_t kMaxPairsPerLaunch = size_t(1) << 22;
+// Sensors per work-item (ILP_SENSORS_PER_ITEM in kernels/contribution.cl).
+constexpr size_t kSensorsPerItem = 8;
 
 class OpenclEstimator final : public ilp::plugin::Estimator {
 public:
@@ -378,7 +380,8 @@ private:
         set_scalar_arg(kArgLightCount, cl_uint(lights));
         // Without profiles the emission buffers are never read.
         set_scalar_arg(kArgEmissionOn, with_emission ? 1u : 0u);
-        size_t global[2] = {(sensors + work_group_ - 1) / work_group_ * work_group_, lights};
+        const size_t items = (sensors + kSensorsPerItem - 1) / kSensorsPerItem;
+        size_t global[2] = {(items + work_group_ - 1) / work_group_ * work_group_, lights};
         size_t local[2] = {work_group_, 1};
         check(clEnqueueNDRangeKernel(queue_.get(), kernel_.get(), 2, nullptr, global, local, 0, nullptr, nullptr),
               "clEnqueueNDRangeKernel(contribution)");

@@ -13,20 +13,44 @@
 #define ILP_MIN(a, b) select((b), (a), (a) < (b))
 #define ILP_MAX(a, b) select((b), (a), (a) > (b))
 
-// Tests the triangle packets of a leaf; true on the first hit (no closest hit needed).
-inline bool hit_leaf(const ShadowRay* ray, __global const float4* packets, uint first, uint count,
+// The last occluder a work-item found: the triangle packet that blocked a ray and the box of
+// its leaf, tried first on the work-item's next ray (rays from neighbouring sensors toward one
+// light often end on the same triangles). It changes no result: a leaf box that passes the slab
+// test below is one the full traversal reaches too (every ancestor's box contains it, exactly,
+// and the slab test is monotonic in the box), so a hit in the cached packet is a hit the
+// traversal would find; a miss falls through to the traversal.
+#define ILP_NO_PACKET 0xFFFFFFFFu
+typedef struct {
+    float lo_x, hi_x, lo_y, hi_y, lo_z, hi_z;
+    uint packet;  // ILP_NO_PACKET while empty
+} ShadowCache;
+
+// Tests the triangle packets of a leaf; the first packet with a hit, or ILP_NO_PACKET (no
+// closest hit needed).
+inline uint hit_leaf(const ShadowRay* ray, __global const float4* packets, uint first, uint count,
                      float tmin, float tmax) {
     for (uint i = 0u; i < count; ++i)
-        if (hit_packet(ray, packets + 9u * (first + i), tmin, tmax)) return true;
-    return false;
+        if (hit_packet(ray, packets + 9u * (first + i), tmin, tmax)) return first + i;
+    return ILP_NO_PACKET;
 }
 
-// True when anything blocks the segment org + t * dir, t in (tmin, tmax).
+// True when anything blocks the segment org + t * dir, t in (tmin, tmax). `cache` is tried
+// first and holds the occluder found on return true.
 inline bool occluded(__global const float4* nodes, uint node_count, __global const float4* tris,
-                     float3 org, float3 dir, float tmin, float tmax) {
+                     float3 org, float3 dir, float tmin, float tmax, ShadowCache* cache) {
     if (node_count == 0u) return false;
     ShadowRay ray = make_shadow_ray(org, dir);
     float3 idir = safe_inverse(dir);
+    if (cache->packet != ILP_NO_PACKET) {
+        // The same operations as one lane of the four-child test below, so the same decision.
+        float tx0 = (cache->lo_x - org.x) * idir.x, tx1 = (cache->hi_x - org.x) * idir.x;
+        float ty0 = (cache->lo_y - org.y) * idir.y, ty1 = (cache->hi_y - org.y) * idir.y;
+        float tz0 = (cache->lo_z - org.z) * idir.z, tz1 = (cache->hi_z - org.z) * idir.z;
+        float enter = ILP_MAX(ILP_MAX(ILP_MIN(tx0, tx1), ILP_MIN(ty0, ty1)), ILP_MAX(ILP_MIN(tz0, tz1), tmin));
+        float leave = ILP_MIN(ILP_MIN(ILP_MAX(tx0, tx1), ILP_MAX(ty0, ty1)), ILP_MIN(ILP_MAX(tz0, tz1), tmax)) *
+                      1.00000024f;
+        if (enter <= leave && hit_packet(&ray, tris + 9u * cache->packet, tmin, tmax)) return true;
+    }
     const float4 ox = (float4)(org.x), oy = (float4)(org.y), oz = (float4)(org.z);
     const float4 ix = (float4)(idir.x), iy = (float4)(idir.y), iz = (float4)(idir.z);
     uint stack[ILP_STACK_SIZE];
@@ -49,7 +73,17 @@ inline bool occluded(__global const float4* nodes, uint node_count, __global con
 #define ILP_VISIT(c)                                                                        \
         if (hit.c) {                                                                       \
             if (count.c != 0u) {                                                           \
-                if (hit_leaf(&ray, tris, child.c, count.c, tmin, tmax)) return true;        \
+                uint p = hit_leaf(&ray, tris, child.c, count.c, tmin, tmax);               \
+                if (p != ILP_NO_PACKET) {                                                  \
+                    cache->lo_x = n[0].c;                                                  \
+                    cache->hi_x = n[1].c;                                                  \
+                    cache->lo_y = n[2].c;                                                  \
+                    cache->hi_y = n[3].c;                                                  \
+                    cache->lo_z = n[4].c;                                                  \
+                    cache->hi_z = n[5].c;                                                  \
+                    cache->packet = p;                                                     \
+                    return true;                                                           \
+                }                                                                          \
             } else {                                                                       \
                 stack[top++] = child.c;                                                    \
             }                                                                              \

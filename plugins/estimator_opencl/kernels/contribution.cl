@@ -9,6 +9,9 @@
 // over the launch's lights in Morton order too (`light_row`: each one's row in `out`), so that
 // consecutive work-groups aim at nearby lights and reuse the nodes around them.
 
+// Sensors per work-item (kSensorsPerItem in opencl_estimator.cpp): consecutive in the Morton
+// order, traced one after another so that each ray can try the occluder of the one before.
+#define ILP_SENSORS_PER_ITEM 8u
 #define ILP_INV_4PI 0.0795774715459476678f
 #define ILP_TFAR_SCALE (1.0f - 1e-4f)
 #define ILP_DEGREES 57.2957795130823209f
@@ -92,31 +95,37 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
                            __global const uint* profile_header,
                            __global const float* profile_data,
                            __global const uint* light_row) {  // output row of each (spatially ordered) light
-    uint i = (uint)get_global_id(0);
     uint l = (uint)get_global_id(1);
-    if (i >= sensor_count || l >= light_count) return;
-    uint s = order[i];
-    float3 p = sensors[2u * (sensor_first + s)].xyz;
-    float3 n = sensors[2u * (sensor_first + s) + 1u].xyz;
-    float3 w = lights[l].xyz - p;
-    float n_dot_w = dot(n, w);
-    float e = 0.0f;
-    // Back-facing pairs (and lights in the sensor's plane) are exactly 0: skip the ray.
-    if (n_dot_w > 0.0f) {
-        float d2 = dot(w, w);
-        float d = sqrt(d2);
-        if (!occluded(nodes, node_count, tris, p, w / d, tnear, d * ILP_TFAR_SCALE)) {
-            float intensity = ILP_INV_4PI;
-            if (emission_on != 0u) {
-                float4 f0 = frames[2u * l], f1 = frames[2u * l + 1u];
-                if (f0.w >= 0.0f)
-                    intensity = profile_toward(profile_header, profile_data, (uint)f0.w, -w / d, f0.xyz, f1.xyz);
+    uint first = (uint)get_global_id(0) * ILP_SENSORS_PER_ITEM;
+    if (l >= light_count || first >= sensor_count) return;
+    uint last = min(first + ILP_SENSORS_PER_ITEM, sensor_count);
+    float3 q = lights[l].xyz;
+    ShadowCache cache;
+    cache.packet = ILP_NO_PACKET;
+    for (uint i = first; i < last; ++i) {
+        uint s = order[i];
+        float3 p = sensors[2u * (sensor_first + s)].xyz;
+        float3 n = sensors[2u * (sensor_first + s) + 1u].xyz;
+        float3 w = q - p;
+        float n_dot_w = dot(n, w);
+        float e = 0.0f;
+        // Back-facing pairs (and lights in the sensor's plane) are exactly 0: skip the ray.
+        if (n_dot_w > 0.0f) {
+            float d2 = dot(w, w);
+            float d = sqrt(d2);
+            if (!occluded(nodes, node_count, tris, p, w / d, tnear, d * ILP_TFAR_SCALE, &cache)) {
+                float intensity = ILP_INV_4PI;
+                if (emission_on != 0u) {
+                    float4 f0 = frames[2u * l], f1 = frames[2u * l + 1u];
+                    if (f0.w >= 0.0f)
+                        intensity = profile_toward(profile_header, profile_data, (uint)f0.w, -w / d, f0.xyz, f1.xyz);
+                }
+                e = intensity * n_dot_w / (d2 * d);
             }
-            e = intensity * n_dot_w / (d2 * d);
         }
+        size_t o = ((size_t)light_row[l] * sensor_count + s) * 3u;
+        out[o] = e;
+        out[o + 1u] = e;
+        out[o + 2u] = e;
     }
-    size_t o = ((size_t)light_row[l] * sensor_count + s) * 3u;
-    out[o] = e;
-    out[o + 1u] = e;
-    out[o + 2u] = e;
 }
