@@ -49,6 +49,7 @@ constexpr float kTNear = 1e-5f;  // as estimator_direct: well below any sensor o
 constexpr size_t kMaxPairsPerLaunch = size_t(1) << 22;
 // Sensors per work-item (ILP_SENSORS_PER_ITEM in kernels/contribution.cl).
 constexpr size_t kSensorsPerItem = 8;
+constexpr size_t kLightsPerItem = 8;
 
 class OpenclEstimator final : public ilp::plugin::Estimator {
 public:
@@ -100,7 +101,7 @@ public:
             // come in every shape. One fixed size, a multiple of the device's preferred multiple
             // (warp / wavefront / SIMD width) near 64, means one compile and coherent groups.
             multiple = std::max<size_t>(1, multiple);
-            work_group_ = std::min(limit, multiple * std::max<size_t>(1, 64 / multiple));
+            work_group_ = std::min(limit, multiple * std::max<size_t>(1, 8 / multiple));
         }
         cl_int derr = CL_SUCCESS;
         dummy_.reset(clCreateBuffer(context_.get(), CL_MEM_READ_WRITE, 64, nullptr, &derr));
@@ -229,22 +230,23 @@ public:
             const size_t nl = std::min(lights_per_launch, args.light_count - l0);
             // The launch's lights in Morton order, each with its row of the output.
             const std::vector<uint32_t> by_position = ilp::common::morton_order(args.lights + 3 * l0, nl, 3);
-            row_stage_.assign(by_position.begin(), by_position.end());
+            // One float4 per light: its position, and its output row's index in the fourth lane's
+            // bits (one write per launch, not two).
             light_stage_.assign(4 * nl, 0.0f);
-            for (size_t l = 0; l < nl; ++l)
-                std::memcpy(&light_stage_[4 * l], args.lights + 3 * (l0 + row_stage_[l]), 3 * sizeof(float));
+            for (size_t l = 0; l < nl; ++l) {
+                std::memcpy(&light_stage_[4 * l], args.lights + 3 * (l0 + by_position[l]), 3 * sizeof(float));
+                const cl_uint row = cl_uint(by_position[l]);
+                std::memcpy(&light_stage_[4 * l + 3], &row, sizeof row);
+            }
             // Non-blocking: the in-order queue runs the kernel after the write, and the staging
             // vectors are members that outlive any command still reading them (see the destructor).
             check(clEnqueueWriteBuffer(queue_.get(), lights_.get(), CL_FALSE, 0, light_stage_.size() * sizeof(float),
                                        light_stage_.data(), 0, nullptr, nullptr),
                   "clEnqueueWriteBuffer(lights)");
-            check(clEnqueueWriteBuffer(queue_.get(), light_rows_.get(), CL_FALSE, 0, row_stage_.size() * sizeof(cl_uint),
-                                       row_stage_.data(), 0, nullptr, nullptr),
-                  "clEnqueueWriteBuffer(light rows)");
             if (emission) {
                 frame_stage_.assign(8 * nl, 0.0f);
                 for (size_t l = 0; l < nl; ++l) {
-                    const ilp_light_emission& e = emission[l0 + row_stage_[l]];
+                    const ilp_light_emission& e = emission[l0 + by_position[l]];
                     float* f = &frame_stage_[8 * l];
                     std::memcpy(f, e.nadir, 3 * sizeof(float));
                     f[3] = e.profile == ILP_ISOTROPIC ? -1.0f : float(e.profile);
@@ -299,7 +301,7 @@ private:
     enum : cl_uint {
         kArgNodes, kArgNodeCount, kArgTriangles, kArgSensors, kArgOrder, kArgSensorFirst, kArgSensorCount,
         kArgLights, kArgLightCount, kArgTNear, kArgOut, kArgEmissionOn, kArgFrames, kArgProfileHeader,
-        kArgProfileData, kArgLightRow, kArgCount
+        kArgProfileData, kArgCount
     };
 
     void set_buffer_arg(cl_uint index, cl_mem buffer) {
@@ -317,10 +319,7 @@ private:
             check(err, "clCreateBuffer(lights)");
             frames_.reset(clCreateBuffer(context_.get(), CL_MEM_READ_ONLY, 8 * sizeof(float) * lights, nullptr, &err));
             check(err, "clCreateBuffer(frames)");
-            light_rows_.reset(clCreateBuffer(context_.get(), CL_MEM_READ_ONLY, sizeof(cl_uint) * lights, nullptr, &err));
-            check(err, "clCreateBuffer(light rows)");
             light_capacity_ = lights;
-            set_buffer_arg(kArgLightRow, light_rows_.get());
             set_buffer_arg(kArgLights, lights_.get());
             set_buffer_arg(kArgFrames, frames_.get());
         }
@@ -365,8 +364,7 @@ private:
         for (cl_uint i : {kArgNodeCount, kArgSensorFirst, kArgSensorCount, kArgLightCount, kArgEmissionOn})
             set_scalar_arg(i, cl_uint(0));
         set_scalar_arg(kArgTNear, kTNear);
-        set_buffer_arg(kArgLightRow, d);
-        static_assert(kArgCount == 16, "every argument is set above");
+        static_assert(kArgCount == 15, "every argument is set above");
         size_t global[2] = {work_group_, 1}, local[2] = {work_group_, 1};
         check(clEnqueueNDRangeKernel(queue_.get(), kernel_.get(), 2, nullptr, global, local, 0, nullptr, nullptr),
               "clEnqueueNDRangeKernel(warm-up)");
@@ -381,7 +379,8 @@ private:
         // Without profiles the emission buffers are never read.
         set_scalar_arg(kArgEmissionOn, with_emission ? 1u : 0u);
         const size_t items = (sensors + kSensorsPerItem - 1) / kSensorsPerItem;
-        size_t global[2] = {(items + work_group_ - 1) / work_group_ * work_group_, lights};
+        size_t global[2] = {(items + work_group_ - 1) / work_group_ * work_group_,
+                            (lights + kLightsPerItem - 1) / kLightsPerItem};
         size_t local[2] = {work_group_, 1};
         check(clEnqueueNDRangeKernel(queue_.get(), kernel_.get(), 2, nullptr, global, local, 0, nullptr, nullptr),
               "clEnqueueNDRangeKernel(contribution)");
@@ -393,7 +392,7 @@ private:
     QueueHandle queue_;
     ProgramHandle program_;
     KernelHandle kernel_;
-    BufferHandle nodes_, tris_, sensors_, sensor_order_, block_order_, lights_, light_rows_, out_;
+    BufferHandle nodes_, tris_, sensors_, sensor_order_, block_order_, lights_, out_;
     BufferHandle frames_, profile_header_, profile_data_, dummy_;
     cl_uint node_count_ = 0;
     size_t light_capacity_ = 0, out_capacity_ = 0;
@@ -401,7 +400,6 @@ private:
     std::vector<uint32_t> order_;                     // sensor indices in Morton order of their positions
     size_t order_first_ = size_t(-1), order_count_ = size_t(-1);  // the range kArgOrder holds
     std::vector<float> light_stage_, frame_stage_;    // host sides of the non-blocking writes
-    std::vector<cl_uint> row_stage_;
 };
 
 }  // namespace

@@ -34,22 +34,34 @@ inline uint hit_leaf(const ShadowRay* ray, __global const float4* packets, uint 
     return ILP_NO_PACKET;
 }
 
-// True when anything blocks the segment org + t * dir, t in (tmin, tmax). `cache` is tried
-// first and holds the occluder found on return true.
+// True when the cached packet blocks the ray (see ShadowCache).
+inline bool hit_cached(const ShadowCache* c, const ShadowRay* ray, __global const float4* tris, float3 org,
+                       float3 idir, float tmin, float tmax) {
+    if (c->packet == ILP_NO_PACKET) return false;
+    // The same operations as one lane of the four-child test in occluded, so the same decision.
+    float tx0 = (c->lo_x - org.x) * idir.x, tx1 = (c->hi_x - org.x) * idir.x;
+    float ty0 = (c->lo_y - org.y) * idir.y, ty1 = (c->hi_y - org.y) * idir.y;
+    float tz0 = (c->lo_z - org.z) * idir.z, tz1 = (c->hi_z - org.z) * idir.z;
+    float enter = ILP_MAX(ILP_MAX(ILP_MIN(tx0, tx1), ILP_MIN(ty0, ty1)), ILP_MAX(ILP_MIN(tz0, tz1), tmin));
+    float leave = ILP_MIN(ILP_MIN(ILP_MAX(tx0, tx1), ILP_MAX(ty0, ty1)), ILP_MIN(ILP_MAX(tz0, tz1), tmax)) *
+                  1.00000024f;
+    return enter <= leave && hit_packet(ray, tris + 9u * c->packet, tmin, tmax);
+}
+
+// True when anything blocks the segment org + t * dir, t in (tmin, tmax). The two caches are
+// tried first; both hold the occluder found on return true.
 inline bool occluded(__global const float4* nodes, uint node_count, __global const float4* tris,
-                     float3 org, float3 dir, float tmin, float tmax, ShadowCache* cache) {
+                     float3 org, float3 dir, float tmin, float tmax, ShadowCache* cache, ShadowCache* other) {
     if (node_count == 0u) return false;
     ShadowRay ray = make_shadow_ray(org, dir);
     float3 idir = safe_inverse(dir);
-    if (cache->packet != ILP_NO_PACKET) {
-        // The same operations as one lane of the four-child test below, so the same decision.
-        float tx0 = (cache->lo_x - org.x) * idir.x, tx1 = (cache->hi_x - org.x) * idir.x;
-        float ty0 = (cache->lo_y - org.y) * idir.y, ty1 = (cache->hi_y - org.y) * idir.y;
-        float tz0 = (cache->lo_z - org.z) * idir.z, tz1 = (cache->hi_z - org.z) * idir.z;
-        float enter = ILP_MAX(ILP_MAX(ILP_MIN(tx0, tx1), ILP_MIN(ty0, ty1)), ILP_MAX(ILP_MIN(tz0, tz1), tmin));
-        float leave = ILP_MIN(ILP_MIN(ILP_MAX(tx0, tx1), ILP_MAX(ty0, ty1)), ILP_MIN(ILP_MAX(tz0, tz1), tmax)) *
-                      1.00000024f;
-        if (enter <= leave && hit_packet(&ray, tris + 9u * cache->packet, tmin, tmax)) return true;
+    if (hit_cached(cache, &ray, tris, org, idir, tmin, tmax)) {
+        *other = *cache;
+        return true;
+    }
+    if (hit_cached(other, &ray, tris, org, idir, tmin, tmax)) {
+        *cache = *other;
+        return true;
     }
     const float4 ox = (float4)(org.x), oy = (float4)(org.y), oz = (float4)(org.z);
     const float4 ix = (float4)(idir.x), iy = (float4)(idir.y), iz = (float4)(idir.z);
@@ -82,6 +94,7 @@ inline bool occluded(__global const float4* nodes, uint node_count, __global con
                     cache->lo_z = n[4].c;                                                  \
                     cache->hi_z = n[5].c;                                                  \
                     cache->packet = p;                                                     \
+                    *other = *cache;                                                       \
                     return true;                                                           \
                 }                                                                          \
             } else {                                                                       \

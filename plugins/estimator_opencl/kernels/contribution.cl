@@ -6,12 +6,13 @@
 // the SDK's EmissionProfiles::toward (ilp/plugin_emission.hpp). Dimension 0 runs over the block's
 // sensors in Morton order of their positions (`order`: indices from sensor_first), so that
 // neighbouring work-items share a light and start close together: coherent rays. Dimension 1 runs
-// over the launch's lights in Morton order too (`light_row`: each one's row in `out`), so that
+// over the launch's lights in Morton order too (each one's row in `out` in the bits of lights[l].w), so that
 // consecutive work-groups aim at nearby lights and reuse the nodes around them.
 
 // Sensors per work-item (kSensorsPerItem in opencl_estimator.cpp): consecutive in the Morton
 // order, traced one after another so that each ray can try the occluder of the one before.
 #define ILP_SENSORS_PER_ITEM 8u
+#define ILP_LIGHTS_PER_ITEM 8u
 #define ILP_INV_4PI 0.0795774715459476678f
 #define ILP_TFAR_SCALE (1.0f - 1e-4f)
 #define ILP_DEGREES 57.2957795130823209f
@@ -87,20 +88,24 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
                            __global const float4* sensors,  // position, normal per sensor
                            __global const uint* order,      // the block's sensors, spatially ordered
                            uint sensor_first, uint sensor_count,
-                           __global const float4* lights, uint light_count,
+                           __global const float4* lights,   // position, output row's index (bits)
+                           uint light_count,
                            float tnear,
                            __global float* out,               // [light][sensor][3]
                            uint emission_on,
                            __global const float4* frames,     // per light: (nadir, profile or -1), (c0, 0)
                            __global const uint* profile_header,
-                           __global const float* profile_data,
-                           __global const uint* light_row) {  // output row of each (spatially ordered) light
-    uint l = (uint)get_global_id(1);
+                           __global const float* profile_data) {
     uint first = (uint)get_global_id(0) * ILP_SENSORS_PER_ITEM;
-    if (l >= light_count || first >= sensor_count) return;
+    uint l0 = (uint)get_global_id(1) * ILP_LIGHTS_PER_ITEM;
+    if (l0 >= light_count || first >= sensor_count) return;
     uint last = min(first + ILP_SENSORS_PER_ITEM, sensor_count);
+    uint l1 = min(l0 + ILP_LIGHTS_PER_ITEM, light_count);
+    ShadowCache by_sensor[ILP_SENSORS_PER_ITEM];  // each sensor's occluder toward the light before
+    for (uint k = 0u; k < ILP_SENSORS_PER_ITEM; ++k) by_sensor[k].packet = ILP_NO_PACKET;
+    for (uint l = l0; l < l1; ++l) {
     float3 q = lights[l].xyz;
-    ShadowCache cache;
+    ShadowCache cache;  // the occluder of the ray before, from the neighbouring sensor
     cache.packet = ILP_NO_PACKET;
     for (uint i = first; i < last; ++i) {
         uint s = order[i];
@@ -113,7 +118,7 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
         if (n_dot_w > 0.0f) {
             float d2 = dot(w, w);
             float d = sqrt(d2);
-            if (!occluded(nodes, node_count, tris, p, w / d, tnear, d * ILP_TFAR_SCALE, &cache)) {
+            if (!occluded(nodes, node_count, tris, p, w / d, tnear, d * ILP_TFAR_SCALE, &cache, &by_sensor[i - first])) {
                 float intensity = ILP_INV_4PI;
                 if (emission_on != 0u) {
                     float4 f0 = frames[2u * l], f1 = frames[2u * l + 1u];
@@ -123,9 +128,10 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
                 e = intensity * n_dot_w / (d2 * d);
             }
         }
-        size_t o = ((size_t)light_row[l] * sensor_count + s) * 3u;
+        size_t o = ((size_t)as_uint(lights[l].w) * sensor_count + s) * 3u;
         out[o] = e;
         out[o + 1u] = e;
         out[o + 2u] = e;
     }
+}
 }

@@ -18,8 +18,8 @@ inline ShadowRay make_shadow_ray(float3 org, float3 dir) {
     ShadowRay r;
     float3 a = fabs(dir);
     uint kz = (a.x >= a.y) ? ((a.x >= a.z) ? 0u : 2u) : ((a.y >= a.z) ? 1u : 2u);
-    uint kx = (kz + 1u) % 3u;
-    uint ky = (kx + 1u) % 3u;
+    uint kx = kz == 2u ? 0u : kz + 1u;
+    uint ky = kx == 2u ? 0u : kx + 1u;
     float dz = (kz == 0u) ? dir.x : ((kz == 1u) ? dir.y : dir.z);
     // Keep the winding of the sheared triangle independent of the direction's sign.
     if (dz < 0.0f) {
@@ -56,13 +56,15 @@ inline bool hit_packet(const ShadowRay* r, __global const float4* p, float tmin,
     float4 W = Bx * Ay - By * Ax;
     int4 negative = (U < 0.0f) | (V < 0.0f) | (W < 0.0f);
     int4 positive = (U > 0.0f) | (V > 0.0f) | (W > 0.0f);
+    int4 inside = ~(negative & positive);
+    if (!any(inside)) return false;  // most packets a ray meets miss on the edges: skip T
     float4 det = U + V + W;
     float4 T = U * (r->sz * Az) + V * (r->sz * Bz) + W * (r->sz * Cz);
     // Compare T/det against the interval without dividing: flip signs so that det > 0.
     int4 flip = det < 0.0f;
     det = select(det, -det, flip);
     T = select(T, -T, flip);
-    int4 hit = ~(negative & positive) & (det != 0.0f) & (T > tmin * det) & (T < tmax * det);
+    int4 hit = inside & (det != 0.0f) & (T > tmin * det) & (T < tmax * det);
     return any(hit);
 }
 
