@@ -37,8 +37,10 @@ struct Box {
 constexpr int kBins = 16;
 constexpr size_t kLeafTarget = 4;  // SAH may stop earlier; never split below this
 constexpr size_t kLeafMax = 16;    // above this, split even when SAH prefers a leaf
-// SAH costs relative to one triangle test: a box test is cheaper than a triangle test.
-constexpr float kTraversalCost = 1.0f;  // one 4-wide box test vs one 4-wide packet test
+// SAH costs relative to one triangle test: a box test is cheaper than a triangle test. 0.5
+// (deeper trees, smaller leaves) against 1.0: veach-ajar +9 %, sibenik +2 %, breakfast-room
+// -2 %, the rest within noise (bench_opencl, paired; see bench/RESULTS.md).
+constexpr float kTraversalCost = 0.5f;  // one 4-wide box test vs one 4-wide packet test
 constexpr size_t kPacket = 4;
 
 float packets_of(size_t n) { return float((n + kPacket - 1) / kPacket); }

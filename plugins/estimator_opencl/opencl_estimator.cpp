@@ -47,6 +47,7 @@ constexpr float kTNear = 1e-5f;  // as estimator_direct: well below any sensor o
 // Output of one kernel launch. Bounds device memory, and on GPUs keeps each launch far below
 // display-watchdog limits; the block is computed in as many launches as needed.
 constexpr size_t kMaxPairsPerLaunch = size_t(1) << 22;
+static_assert(kMaxPairsPerLaunch <= (size_t(1) << 24), "a launch's light rows travel as exact floats");
 // Sensors per work-item (ILP_SENSORS_PER_ITEM in kernels/contribution.cl).
 constexpr size_t kSensorsPerItem = 8;
 constexpr size_t kLightsPerItem = 8;
@@ -230,13 +231,14 @@ public:
             const size_t nl = std::min(lights_per_launch, args.light_count - l0);
             // The launch's lights in Morton order, each with its row of the output.
             const std::vector<uint32_t> by_position = ilp::common::morton_order(args.lights + 3 * l0, nl, 3);
-            // One float4 per light: its position, and its output row's index in the fourth lane's
-            // bits (one write per launch, not two).
+            // One float4 per light: its position, and its output row in the fourth lane (one write
+            // per launch, not two). As a float value, exact below 2^24 rows, not as bits: an
+            // integer's bits read as a float are a denormal, and the kernel's float3 arithmetic
+            // on the light carries the fourth lane along (x86 denormal assists, measured 12 %).
             light_stage_.assign(4 * nl, 0.0f);
             for (size_t l = 0; l < nl; ++l) {
                 std::memcpy(&light_stage_[4 * l], args.lights + 3 * (l0 + by_position[l]), 3 * sizeof(float));
-                const cl_uint row = cl_uint(by_position[l]);
-                std::memcpy(&light_stage_[4 * l + 3], &row, sizeof row);
+                light_stage_[4 * l + 3] = float(by_position[l]);
             }
             // Non-blocking: the in-order queue runs the kernel after the write, and the staging
             // vectors are members that outlive any command still reading them (see the destructor).

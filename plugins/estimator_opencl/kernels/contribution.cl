@@ -6,7 +6,7 @@
 // the SDK's EmissionProfiles::toward (ilp/plugin_emission.hpp). Dimension 0 runs over the block's
 // sensors in Morton order of their positions (`order`: indices from sensor_first), so that
 // neighbouring work-items share a light and start close together: coherent rays. Dimension 1 runs
-// over the launch's lights in Morton order too (each one's row in `out` in the bits of lights[l].w), so that
+// over the launch's lights in Morton order too (each one's row in `out` in lights[l].w, an exact float), so that
 // consecutive work-groups aim at nearby lights and reuse the nodes around them.
 
 // Sensors per work-item (kSensorsPerItem in opencl_estimator.cpp): consecutive in the Morton
@@ -88,7 +88,7 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
                            __global const float4* sensors,  // position, normal per sensor
                            __global const uint* order,      // the block's sensors, spatially ordered
                            uint sensor_first, uint sensor_count,
-                           __global const float4* lights,   // position, output row's index (bits)
+                           __global const float4* lights,   // position, output row (an exact float)
                            uint light_count,
                            float tnear,
                            __global float* out,               // [light][sensor][3]
@@ -128,7 +128,7 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
                 e = intensity * n_dot_w / (d2 * d);
             }
         }
-        size_t o = ((size_t)as_uint(lights[l].w) * sensor_count + s) * 3u;
+        size_t o = ((size_t)(uint)lights[l].w * sensor_count + s) * 3u;
         out[o] = e;
         out[o + 1u] = e;
         out[o + 2u] = e;
