@@ -10,15 +10,18 @@
 // (with their Morton order: neighbouring work-items trace rays from neighbouring sensors, which
 // visit the same nodes, so the tree's working set stays in cache); estimate() uploads only the
 // block's light positions (in Morton order too, with each light's output row), sets only the
-// arguments that change, and waits once per launch, on the read of its output. Each entry is computed independently, so results do not depend on the
-// block tiling, the sensor order or the work-group size.
+// arguments that change, and waits once per launch, on the read of its output. A work-item
+// traces a tile of 8 sensors x 8 lights and tries the occluders its earlier rays found before a
+// traversal (kernels/contribution.cl); a cached occluder counts only where its leaf box passes the
+// same slab test the traversal applies, so each entry is still the one an independent traversal
+// gives, and results do not depend on the block tiling, the sensor order or the work-group size.
 //
 // Options:
 //   platform=<index | name or vendor substring>   default: every platform
 //   device=<index within its platform | name substring>
 //   type=cpu|gpu|accelerator|all                  default all (a GPU is preferred when several match)
 //   work_group=N                                  work-items per group along the sensors; 0 = auto (a
-//                                                 multiple of the kernel's preferred multiple near 64)
+//                                                 multiple of the kernel's preferred multiple near 8)
 //   threads=N                                     accepted for uniformity with `direct`, ignored: the
 //                                                 OpenCL runtime schedules (PoCL: POCL_MAX_PTHREAD_COUNT)
 //   inject_build_error=1                          TESTING AID: appends a syntax error to the kernel
@@ -48,7 +51,8 @@ constexpr float kTNear = 1e-5f;  // as estimator_direct: well below any sensor o
 // display-watchdog limits; the block is computed in as many launches as needed.
 constexpr size_t kMaxPairsPerLaunch = size_t(1) << 22;
 static_assert(kMaxPairsPerLaunch <= (size_t(1) << 24), "a launch's light rows travel as exact floats");
-// Sensors per work-item (ILP_SENSORS_PER_ITEM in kernels/contribution.cl).
+// Sensors and lights per work-item (ILP_SENSORS_PER_ITEM, ILP_LIGHTS_PER_ITEM in
+// kernels/contribution.cl): 8 x 8 measured 2-3 % faster than 16 x 4, 16 x 2 and 16 x 1.
 constexpr size_t kSensorsPerItem = 8;
 constexpr size_t kLightsPerItem = 8;
 
@@ -100,7 +104,9 @@ public:
             // Never leave the local size to the driver: PoCL compiles a work-group function per
             // local size it derives from each global size (~0.6 s each), and the solver's calls
             // come in every shape. One fixed size, a multiple of the device's preferred multiple
-            // (warp / wavefront / SIMD width) near 64, means one compile and coherent groups.
+            // (warp / wavefront / SIMD width) near 8, means one compile and coherent groups. 8, not
+            // 64 as with one ray per work-item: a work-item is 64 rays now, and a one-light call
+            // over 1,000 sensors is then 16 groups, which PoCL shares among its threads.
             multiple = std::max<size_t>(1, multiple);
             work_group_ = std::min(limit, multiple * std::max<size_t>(1, 8 / multiple));
         }

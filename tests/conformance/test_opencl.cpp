@@ -359,6 +359,21 @@ TEST_CASE("opencl: results are identical across runs, block tilings and work-gro
     }
     CHECK(tiled == whole);
 
+    // A work-item's rays try the occluders of its earlier rays first (kernels/bvh_occlusion.cl):
+    // the neighbouring sensor's toward the same light, the same sensor's toward the light before.
+    // One sensor per call leaves the first empty on every ray, one light per call the second;
+    // neither may change an entry.
+    std::vector<float> by_sensor(whole.size(), -1.0f), by_light(whole.size(), -1.0f);
+    std::vector<float> column(in.lights.size() * 3);
+    for (size_t s = 0; s < ns; ++s) {
+        e->estimate(in.lights.data(), in.lights.size(), s, s + 1, column.data(), nullptr);
+        for (size_t l = 0; l < in.lights.size(); ++l) std::copy_n(&column[l * 3], 3, &by_sensor[(l * ns + s) * 3]);
+    }
+    CHECK(by_sensor == whole);
+    for (size_t l = 0; l < in.lights.size(); ++l)
+        e->estimate(in.lights.data() + l, 1, 0, ns, &by_light[l * ns * 3], nullptr);
+    CHECK(by_light == whole);
+
     auto e16 = make_opencl({{"work_group", "16"}});
     REQUIRE(e16);
     CHECK(run(*e16, scene, in) == whole);

@@ -13,12 +13,14 @@
 #define ILP_MIN(a, b) select((b), (a), (a) < (b))
 #define ILP_MAX(a, b) select((b), (a), (a) > (b))
 
-// The last occluder a work-item found: the triangle packet that blocked a ray and the box of
-// its leaf, tried first on the work-item's next ray (rays from neighbouring sensors toward one
-// light often end on the same triangles). It changes no result: a leaf box that passes the slab
-// test below is one the full traversal reaches too (every ancestor's box contains it, exactly,
-// and the slab test is monotonic in the box), so a hit in the cached packet is a hit the
-// traversal would find; a miss falls through to the traversal.
+// An occluder a work-item found: the triangle packet that blocked a ray and the box of its leaf,
+// tried first on a later ray of the same work-item (the neighbouring sensor's ray toward the same
+// light, the same sensor's toward the next light: such rays often end on the same triangles;
+// with the first alone, 40-86 % of the occluded rays of bench_opencl's scenes ended there). It
+// changes no result: a leaf box that passes the slab test below is one the full traversal
+// reaches too (every ancestor's box contains it, exactly, and the slab test is monotonic in the
+// box), so a hit in the cached packet is a hit the traversal would find; a miss falls through to
+// the traversal.
 #define ILP_NO_PACKET 0xFFFFFFFFu
 typedef struct {
     float lo_x, hi_x, lo_y, hi_y, lo_z, hi_z;

@@ -1,16 +1,18 @@
-// One work-item per (sensor, light) pair of a block: the unit-flux direct irradiance
+// One work-item per tile of 8 sensors x 8 lights of a block: the unit-flux direct irradiance
 //   E = I * max(0, n . w) / d^2 * V
 // with V from a shadow ray from the sensor toward the light over (tnear, d * (1 - 1e-4)), the
 // same segment convention as estimator_direct, and I the light's intensity per unit flux toward
 // the sensor: 1/(4 pi), or (emission_on) its emission profile, bilinear in (gamma, C) exactly as
 // the SDK's EmissionProfiles::toward (ilp/plugin_emission.hpp). Dimension 0 runs over the block's
-// sensors in Morton order of their positions (`order`: indices from sensor_first), so that
-// neighbouring work-items share a light and start close together: coherent rays. Dimension 1 runs
-// over the launch's lights in Morton order too (each one's row in `out` in lights[l].w, an exact float), so that
-// consecutive work-groups aim at nearby lights and reuse the nodes around them.
+// sensors in Morton order of their positions (`order`: indices from sensor_first), 8 consecutive
+// ones per work-item, so that a tile's rays start close together: coherent rays. Dimension 1 runs
+// over the launch's lights in Morton order too (each one's row in `out` in lights[l].w, an exact
+// float), 8 per work-item. A work-item traces its 64 rays light by light; each ray first tries the
+// occluder of the ray before it (the neighbouring sensor toward the same light) and the occluder
+// of its own sensor toward the light before (ShadowCache, bvh_occlusion.cl), which changes no
+// result, only how soon an occluded ray is known to be.
 
-// Sensors per work-item (kSensorsPerItem in opencl_estimator.cpp): consecutive in the Morton
-// order, traced one after another so that each ray can try the occluder of the one before.
+// Sensors and lights per work-item (kSensorsPerItem, kLightsPerItem in opencl_estimator.cpp).
 #define ILP_SENSORS_PER_ITEM 8u
 #define ILP_LIGHTS_PER_ITEM 8u
 #define ILP_INV_4PI 0.0795774715459476678f
@@ -104,34 +106,35 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
     ShadowCache by_sensor[ILP_SENSORS_PER_ITEM];  // each sensor's occluder toward the light before
     for (uint k = 0u; k < ILP_SENSORS_PER_ITEM; ++k) by_sensor[k].packet = ILP_NO_PACKET;
     for (uint l = l0; l < l1; ++l) {
-    float3 q = lights[l].xyz;
-    ShadowCache cache;  // the occluder of the ray before, from the neighbouring sensor
-    cache.packet = ILP_NO_PACKET;
-    for (uint i = first; i < last; ++i) {
-        uint s = order[i];
-        float3 p = sensors[2u * (sensor_first + s)].xyz;
-        float3 n = sensors[2u * (sensor_first + s) + 1u].xyz;
-        float3 w = q - p;
-        float n_dot_w = dot(n, w);
-        float e = 0.0f;
-        // Back-facing pairs (and lights in the sensor's plane) are exactly 0: skip the ray.
-        if (n_dot_w > 0.0f) {
-            float d2 = dot(w, w);
-            float d = sqrt(d2);
-            if (!occluded(nodes, node_count, tris, p, w / d, tnear, d * ILP_TFAR_SCALE, &cache, &by_sensor[i - first])) {
-                float intensity = ILP_INV_4PI;
-                if (emission_on != 0u) {
-                    float4 f0 = frames[2u * l], f1 = frames[2u * l + 1u];
-                    if (f0.w >= 0.0f)
-                        intensity = profile_toward(profile_header, profile_data, (uint)f0.w, -w / d, f0.xyz, f1.xyz);
+        float3 q = lights[l].xyz;
+        ShadowCache cache;  // the occluder of the ray before, from the neighbouring sensor
+        cache.packet = ILP_NO_PACKET;
+        for (uint i = first; i < last; ++i) {
+            uint s = order[i];
+            float3 p = sensors[2u * (sensor_first + s)].xyz;
+            float3 n = sensors[2u * (sensor_first + s) + 1u].xyz;
+            float3 w = q - p;
+            float n_dot_w = dot(n, w);
+            float e = 0.0f;
+            // Back-facing pairs (and lights in the sensor's plane) are exactly 0: skip the ray.
+            if (n_dot_w > 0.0f) {
+                float d2 = dot(w, w);
+                float d = sqrt(d2);
+                if (!occluded(nodes, node_count, tris, p, w / d, tnear, d * ILP_TFAR_SCALE, &cache,
+                              &by_sensor[i - first])) {
+                    float intensity = ILP_INV_4PI;
+                    if (emission_on != 0u) {
+                        float4 f0 = frames[2u * l], f1 = frames[2u * l + 1u];
+                        if (f0.w >= 0.0f)
+                            intensity = profile_toward(profile_header, profile_data, (uint)f0.w, -w / d, f0.xyz, f1.xyz);
+                    }
+                    e = intensity * n_dot_w / (d2 * d);
                 }
-                e = intensity * n_dot_w / (d2 * d);
             }
+            size_t o = ((size_t)(uint)lights[l].w * sensor_count + s) * 3u;
+            out[o] = e;
+            out[o + 1u] = e;
+            out[o + 2u] = e;
         }
-        size_t o = ((size_t)(uint)lights[l].w * sensor_count + s) * 3u;
-        out[o] = e;
-        out[o + 1u] = e;
-        out[o + 2u] = e;
     }
-}
 }
