@@ -52,7 +52,8 @@ constexpr float kTNear = 1e-5f;  // as estimator_direct: well below any sensor o
 constexpr size_t kMaxPairsPerLaunch = size_t(1) << 22;
 static_assert(kMaxPairsPerLaunch <= (size_t(1) << 24), "a launch's light rows travel as exact floats");
 // Sensors and lights per work-item (ILP_SENSORS_PER_ITEM, ILP_LIGHTS_PER_ITEM in
-// kernels/contribution.cl): 8 x 8 measured 2-3 % faster than 16 x 4, 16 x 2 and 16 x 1.
+// kernels/contribution.cl): 8 x 8 measured 2-3 % faster than 16 x 4 and 16 x 2, within noise of
+// 4 x 16, 8 x 16 and 16 x 8.
 constexpr size_t kSensorsPerItem = 8;
 constexpr size_t kLightsPerItem = 8;
 
