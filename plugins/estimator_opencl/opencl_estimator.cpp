@@ -10,15 +10,18 @@
 // (with their Morton order: neighbouring work-items trace rays from neighbouring sensors, which
 // visit the same nodes, so the tree's working set stays in cache); estimate() uploads only the
 // block's light positions (in Morton order too, with each light's output row), sets only the
-// arguments that change, and waits once per launch, on the read of its output. Each entry is computed independently, so results do not depend on the
-// block tiling, the sensor order or the work-group size.
+// arguments that change, and waits once per launch, on the read of its output. A work-item
+// traces a tile of 8 sensors x 8 lights and tries the occluders its earlier rays found before a
+// traversal (kernels/contribution.cl); a cached occluder counts only where its leaf box passes the
+// same slab test the traversal applies, so each entry is still the one an independent traversal
+// gives, and results do not depend on the block tiling, the sensor order or the work-group size.
 //
 // Options:
 //   platform=<index | name or vendor substring>   default: every platform
 //   device=<index within its platform | name substring>
 //   type=cpu|gpu|accelerator|all                  default all (a GPU is preferred when several match)
 //   work_group=N                                  work-items per group along the sensors; 0 = auto (a
-//                                                 multiple of the kernel's preferred multiple near 64)
+//                                                 multiple of the kernel's preferred multiple near 8)
 //   threads=N                                     accepted for uniformity with `direct`, ignored: the
 //                                                 OpenCL runtime schedules (PoCL: POCL_MAX_PTHREAD_COUNT)
 //   inject_build_error=1                          TESTING AID: appends a syntax error to the kernel
@@ -47,6 +50,12 @@ constexpr float kTNear = 1e-5f;  // as estimator_direct: well below any sensor o
 // Output of one kernel launch. Bounds device memory, and on GPUs keeps each launch far below
 // display-watchdog limits; the block is computed in as many launches as needed.
 constexpr size_t kMaxPairsPerLaunch = size_t(1) << 22;
+static_assert(kMaxPairsPerLaunch <= (size_t(1) << 24), "a launch's light rows travel as exact floats");
+// Sensors and lights per work-item (ILP_SENSORS_PER_ITEM, ILP_LIGHTS_PER_ITEM in
+// kernels/contribution.cl): 8 x 8 measured 2-3 % faster than 16 x 4 and 16 x 2, within noise of
+// 4 x 16, 8 x 16 and 16 x 8.
+constexpr size_t kSensorsPerItem = 8;
+constexpr size_t kLightsPerItem = 8;
 
 class OpenclEstimator final : public ilp::plugin::Estimator {
 public:
@@ -96,9 +105,11 @@ public:
             // Never leave the local size to the driver: PoCL compiles a work-group function per
             // local size it derives from each global size (~0.6 s each), and the solver's calls
             // come in every shape. One fixed size, a multiple of the device's preferred multiple
-            // (warp / wavefront / SIMD width) near 64, means one compile and coherent groups.
+            // (warp / wavefront / SIMD width) near 8, means one compile and coherent groups. 8, not
+            // 64 as with one ray per work-item: a work-item is 64 rays now, and a one-light call
+            // over 1,000 sensors is then 16 groups, which PoCL shares among its threads.
             multiple = std::max<size_t>(1, multiple);
-            work_group_ = std::min(limit, multiple * std::max<size_t>(1, 64 / multiple));
+            work_group_ = std::min(limit, multiple * std::max<size_t>(1, 8 / multiple));
         }
         cl_int derr = CL_SUCCESS;
         dummy_.reset(clCreateBuffer(context_.get(), CL_MEM_READ_WRITE, 64, nullptr, &derr));
@@ -227,22 +238,24 @@ public:
             const size_t nl = std::min(lights_per_launch, args.light_count - l0);
             // The launch's lights in Morton order, each with its row of the output.
             const std::vector<uint32_t> by_position = ilp::common::morton_order(args.lights + 3 * l0, nl, 3);
-            row_stage_.assign(by_position.begin(), by_position.end());
+            // One float4 per light: its position, and its output row in the fourth lane (one write
+            // per launch, not two). As a float value, exact below 2^24 rows, not as bits: an
+            // integer's bits read as a float are a denormal, and the kernel's float3 arithmetic
+            // on the light carries the fourth lane along (x86 denormal assists, measured 12 %).
             light_stage_.assign(4 * nl, 0.0f);
-            for (size_t l = 0; l < nl; ++l)
-                std::memcpy(&light_stage_[4 * l], args.lights + 3 * (l0 + row_stage_[l]), 3 * sizeof(float));
+            for (size_t l = 0; l < nl; ++l) {
+                std::memcpy(&light_stage_[4 * l], args.lights + 3 * (l0 + by_position[l]), 3 * sizeof(float));
+                light_stage_[4 * l + 3] = float(by_position[l]);
+            }
             // Non-blocking: the in-order queue runs the kernel after the write, and the staging
             // vectors are members that outlive any command still reading them (see the destructor).
             check(clEnqueueWriteBuffer(queue_.get(), lights_.get(), CL_FALSE, 0, light_stage_.size() * sizeof(float),
                                        light_stage_.data(), 0, nullptr, nullptr),
                   "clEnqueueWriteBuffer(lights)");
-            check(clEnqueueWriteBuffer(queue_.get(), light_rows_.get(), CL_FALSE, 0, row_stage_.size() * sizeof(cl_uint),
-                                       row_stage_.data(), 0, nullptr, nullptr),
-                  "clEnqueueWriteBuffer(light rows)");
             if (emission) {
                 frame_stage_.assign(8 * nl, 0.0f);
                 for (size_t l = 0; l < nl; ++l) {
-                    const ilp_light_emission& e = emission[l0 + row_stage_[l]];
+                    const ilp_light_emission& e = emission[l0 + by_position[l]];
                     float* f = &frame_stage_[8 * l];
                     std::memcpy(f, e.nadir, 3 * sizeof(float));
                     f[3] = e.profile == ILP_ISOTROPIC ? -1.0f : float(e.profile);
@@ -297,7 +310,7 @@ private:
     enum : cl_uint {
         kArgNodes, kArgNodeCount, kArgTriangles, kArgSensors, kArgOrder, kArgSensorFirst, kArgSensorCount,
         kArgLights, kArgLightCount, kArgTNear, kArgOut, kArgEmissionOn, kArgFrames, kArgProfileHeader,
-        kArgProfileData, kArgLightRow, kArgCount
+        kArgProfileData, kArgCount
     };
 
     void set_buffer_arg(cl_uint index, cl_mem buffer) {
@@ -315,10 +328,7 @@ private:
             check(err, "clCreateBuffer(lights)");
             frames_.reset(clCreateBuffer(context_.get(), CL_MEM_READ_ONLY, 8 * sizeof(float) * lights, nullptr, &err));
             check(err, "clCreateBuffer(frames)");
-            light_rows_.reset(clCreateBuffer(context_.get(), CL_MEM_READ_ONLY, sizeof(cl_uint) * lights, nullptr, &err));
-            check(err, "clCreateBuffer(light rows)");
             light_capacity_ = lights;
-            set_buffer_arg(kArgLightRow, light_rows_.get());
             set_buffer_arg(kArgLights, lights_.get());
             set_buffer_arg(kArgFrames, frames_.get());
         }
@@ -363,8 +373,7 @@ private:
         for (cl_uint i : {kArgNodeCount, kArgSensorFirst, kArgSensorCount, kArgLightCount, kArgEmissionOn})
             set_scalar_arg(i, cl_uint(0));
         set_scalar_arg(kArgTNear, kTNear);
-        set_buffer_arg(kArgLightRow, d);
-        static_assert(kArgCount == 16, "every argument is set above");
+        static_assert(kArgCount == 15, "every argument is set above");
         size_t global[2] = {work_group_, 1}, local[2] = {work_group_, 1};
         check(clEnqueueNDRangeKernel(queue_.get(), kernel_.get(), 2, nullptr, global, local, 0, nullptr, nullptr),
               "clEnqueueNDRangeKernel(warm-up)");
@@ -378,7 +387,9 @@ private:
         set_scalar_arg(kArgLightCount, cl_uint(lights));
         // Without profiles the emission buffers are never read.
         set_scalar_arg(kArgEmissionOn, with_emission ? 1u : 0u);
-        size_t global[2] = {(sensors + work_group_ - 1) / work_group_ * work_group_, lights};
+        const size_t items = (sensors + kSensorsPerItem - 1) / kSensorsPerItem;
+        size_t global[2] = {(items + work_group_ - 1) / work_group_ * work_group_,
+                            (lights + kLightsPerItem - 1) / kLightsPerItem};
         size_t local[2] = {work_group_, 1};
         check(clEnqueueNDRangeKernel(queue_.get(), kernel_.get(), 2, nullptr, global, local, 0, nullptr, nullptr),
               "clEnqueueNDRangeKernel(contribution)");
@@ -390,7 +401,7 @@ private:
     QueueHandle queue_;
     ProgramHandle program_;
     KernelHandle kernel_;
-    BufferHandle nodes_, tris_, sensors_, sensor_order_, block_order_, lights_, light_rows_, out_;
+    BufferHandle nodes_, tris_, sensors_, sensor_order_, block_order_, lights_, out_;
     BufferHandle frames_, profile_header_, profile_data_, dummy_;
     cl_uint node_count_ = 0;
     size_t light_capacity_ = 0, out_capacity_ = 0;
@@ -398,7 +409,6 @@ private:
     std::vector<uint32_t> order_;                     // sensor indices in Morton order of their positions
     size_t order_first_ = size_t(-1), order_count_ = size_t(-1);  // the range kArgOrder holds
     std::vector<float> light_stage_, frame_stage_;    // host sides of the non-blocking writes
-    std::vector<cl_uint> row_stage_;
 };
 
 }  // namespace
