@@ -37,6 +37,9 @@
 //                       [--lp-reference-samples N] (16384; 0: no light-path reference)
 //                       [--gi-settings "k=v,k=v;k=v"] (the main job's variants: options over the stage's)
 //                       [--brief] (of the matrix rows only the old plain 64 and the default)
+//                       [--lp-reference-options "k=v,k=v"] (options over the light-path reference's,
+//                       e.g. light_connections=1: a quieter reference; the plain reference stays
+//                       independent of it)
 //                       [--gi-two-seeds] (each main-job row also at seed + 1000: the p95 of
 //                       |E_1 - E_2| / sqrt(2) / E_ref is that of one evaluation's own error,
 //                       free of the reference's; a bias would not show in it, the signed mean does)
@@ -216,6 +219,7 @@ int main(int argc, char** argv) {
     std::string gi_custom;  // the main job's variants
     bool brief = false;
     bool gi_two_seeds = false;  // the main job's rows also at a second seed: their own noise, reference-free
+    std::string lp_reference_options;  // "k=v,k=v" over the light-path reference's options
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--candidates" && i + 1 < argc)
@@ -238,10 +242,12 @@ int main(int argc, char** argv) {
             brief = true;
         else if (a == "--gi-two-seeds")
             gi_two_seeds = true;
+        else if (a == "--lp-reference-options" && i + 1 < argc)
+            lp_reference_options = argv[++i];
         else {
             std::fprintf(stderr, "usage: bench_gi_noise [--candidates N] [--reference-samples N] [--matrix-all] "
                                  "[--settings S] [--dump PREFIX] [--design result.json] [--lp-reference-samples N] "
-                                 "[--gi-settings S] [--brief] [--gi-two-seeds]\n");
+                                 "[--gi-settings S] [--brief] [--gi-two-seeds] [--lp-reference-options S]\n");
             return 2;
         }
     }
@@ -398,13 +404,16 @@ int main(int argc, char** argv) {
         std::vector<Evaluation> lp_refs;
         if (lp_reference_samples > 0) {
             const std::string ls = std::to_string(lp_reference_samples);
-            std::printf("\nlight-path reference: pathtrace samples=%s light_paths=%s (the rest default), mean of seeds 3000 and 4000\n",
-                        ls.c_str(), ls.c_str());
+            std::printf("\nlight-path reference: pathtrace samples=%s light_paths=%s%s%s (the rest default), mean of seeds 3000 and 4000\n",
+                        ls.c_str(), ls.c_str(), lp_reference_options.empty() ? "" : " ", lp_reference_options.c_str());
             for (const Design& d : designs) {
                 Evaluation pair[2];
                 for (int k = 0; k < 2; ++k) {
-                    auto ref = reg.create("pathtrace", {{"samples", ls}, {"light_paths", ls}, {"seed", k ? "4000" : "3000"},
-                                                         {"max_cache_mb", "8192"}});
+                    const ilp::EstimatorOptions base = {{"samples", ls}, {"light_paths", ls}, {"seed", k ? "4000" : "3000"},
+                                                        {"max_cache_mb", "8192"}};
+                    auto ref = reg.create("pathtrace", lp_reference_options.empty()
+                                                           ? base
+                                                           : override_options(base, parse_options(lp_reference_options)));
                     ref->set_scene(scene);
                     pair[k] = evaluate_source(*ref, sensors, d);
                 }

@@ -52,13 +52,13 @@ void trace_gather_paths(const EmbreeScene& scene, const ilp_sensor_desc& sensor,
                 v.throughput[c] = throughput[c];
             }
             v.path = p;
-            v.sensor_pdf = 0.0f;
-            if (k == 0) {
-                const float cos_s = sensor_normal[0] * dir[0] + sensor_normal[1] * dir[1] + sensor_normal[2] * dir[2];
-                const float cos_y = -(n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2]);
-                if (cos_s > 0.0f && cos_y > 0.0f && t > 0.0f)
-                    v.sensor_pdf = cos_s * cos_y / (3.14159265358979323846f * t * t);
-            }
+            v.depth = k;
+            v.pdf = 0.0f;
+            // `normal` is still the previous point's (the sensor's for the first vertex).
+            const float cos_s = normal[0] * dir[0] + normal[1] * dir[1] + normal[2] * dir[2];
+            const float cos_y = -(n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2]);
+            if (cos_s > 0.0f && cos_y > 0.0f && t > 0.0f)
+                v.pdf = cos_s * cos_y / (3.14159265358979323846f * t * t);
             out.push_back(v);
             origin = {v.position[0], v.position[1], v.position[2]};
             normal = n;

@@ -22,10 +22,11 @@ struct PathVertex {
     float normal[3];      // unit geometric normal, turned towards the side the path came from
     float throughput[3];  // product of albedos up to and including this vertex
     uint32_t path;        // which of the sensor's paths (0..samples-1) it belongs to
-    // First bounce only: the area density with which the sensor's cosine sampling reaches this
-    // point, cos_s cos_y / (pi r^2); 0 at later bounces. The light-side first bounce
-    // (light_paths.hpp) weights against it.
-    float sensor_pdf;
+    uint32_t depth;       // 0 for a path's first vertex, 1 for its second, ...
+    // The area density with which the cosine sampling at the point before (the sensor for the
+    // first vertex) reaches this one, cos_prev cos_y / (pi r^2); 0 where a cosine is not
+    // positive. The light-side strategies (light_paths.hpp) weight against it.
+    float pdf;
 };
 
 struct GatherSettings {

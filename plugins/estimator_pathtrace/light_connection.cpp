@@ -4,10 +4,13 @@
 #include <cmath>
 #include <limits>
 
+#include "ilp/splitmix64.hpp"
+
 namespace ilp::pathtrace {
 namespace {
 
 constexpr float kInv4Pi = 0.0795774715459476678844f;  // intensity of a unit-flux isotropic light
+constexpr double kPi = 3.14159265358979323846;
 // Shadow rays stop just short of the light so a light lying on a surface is not self-occluded.
 constexpr float kShadowShorten = 1.0f - 1e-4f;
 // The sensor's shadow ray starts this far out, as estimator_direct's does; path vertices are
@@ -42,6 +45,26 @@ uint32_t light_side_paths(const ConnectionTask& task, size_t light) {
     if (task.light_paths == 0 || !task.light_samples) return 0;
     if (task.emission && task.emission[light].profile != ILP_ISOTROPIC) return 0;
     return task.light_paths;
+}
+
+// K of the later bounces' light-side strategy for this light: 0 wherever it has no light paths.
+uint32_t light_side_connections(const ConnectionTask& task, size_t light) {
+    return light_side_paths(task, light) > 0 ? task.light_connections : 0;
+}
+
+// The shift of a (sensor, light)'s stratified sample indices (light_paths.hpp), from the seed.
+uint64_t sample_offset(const ConnectionTask& task, size_t sensor, const float* light) {
+    return splitmix64(task.seed ^ splitmix64(light_position_key(light) ^ splitmix64(0x4C43u + uint64_t(sensor)))) %
+           uint64_t(task.light_paths);
+}
+
+// Light sample i (of K) of path `path`: stratified over the N paths, shifted by the offset; null
+// where that index is a light path that left no sample.
+const LightSample* picked_sample(const ConnectionTask& task, size_t light, uint64_t offset, uint32_t path, uint32_t i) {
+    const uint64_t m = task.light_paths, k = task.light_connections, n = task.samples;
+    const uint64_t j = ((uint64_t(path) * k + i) * m / (n * k) + offset) % m;
+    const std::vector<LightSample>& list = task.light_samples[light];
+    return j < list.size() ? &list[j] : nullptr;
 }
 
 LightIntensity intensity_of(const ConnectionTask& task, size_t light) {
@@ -90,7 +113,8 @@ void clear_packet(RTCRay8& packet, int valid[kLanes], float weight[kLanes]) {
 // ray is bit-identical whichever packet it travels in; Embree decides each lane on its own, so
 // the result does not depend on the packet mates (the tiling tests check it).
 bool set_lane(RTCRay8& packet, int valid[kLanes], float weight[kLanes], int j, const PathVertex& v,
-              const float* light, const LightIntensity& li, float min_distance2, float mis_n, float mis_m) {
+              const float* light, const LightIntensity& li, float min_distance2, float mis_n, float mis_m,
+              float mis_k) {
     const float dx = light[0] - v.position[0], dy = light[1] - v.position[1],
                 dz = light[2] - v.position[2];
     const float d2 = dx * dx + dy * dy + dz * dz;
@@ -107,13 +131,45 @@ bool set_lane(RTCRay8& packet, int valid[kLanes], float weight[kLanes], int j, c
     packet.dir_z[j] = dz / d;
     packet.tfar[j] = d * kShadowShorten;
     weight[j] = (li.isotropic() ? kInv4Pi : 1.0f) * cosine / std::fmax(d2, min_distance2);
-    if (mis_m > 0.0f && v.sensor_pdf > 0.0f) {
-        // Balance heuristic against the light-side first bounce (light_paths.hpp); mis_m is 0
-        // for a light with an emission profile (it has no light-side strategy, see
-        // light_side_paths()).
-        const float ps = mis_n * v.sensor_pdf, pl = mis_m * kInv4Pi * cosine / d2;
-        weight[j] *= ps / (ps + pl);
+    if (mis_m > 0.0f && v.pdf > 0.0f) {
+        // Balance heuristic against the light-side strategies (light_paths.hpp): the first
+        // bounce's M light paths, a later bounce's K light samples connected to the vertex
+        // before; mis_m and mis_k are 0 for a light with an emission profile (it has no
+        // light-side strategy, see light_side_paths()).
+        if (v.depth == 0) {
+            const float ps = mis_n * v.pdf, pl = mis_m * kInv4Pi * cosine / d2;
+            weight[j] *= ps / (ps + pl);
+        } else if (mis_k > 0.0f) {
+            const float pl = mis_k * kInv4Pi * cosine / d2;
+            weight[j] *= v.pdf / (v.pdf + pl);
+        }
     }
+    return true;
+}
+
+// Lane j := the shadow ray from vertex v to the light sample y (the later bounces' light-side
+// strategy, light_paths.hpp), weight[j] = p_g p_l / (p_g + K p_l); stays invalid where either
+// surface faces away from the other.
+bool set_sample_lane(RTCRay8& packet, int valid[kLanes], float weight[kLanes], int j, const PathVertex& v,
+                     const LightSample& y, float mis_k) {
+    const float dx = y.position[0] - v.position[0], dy = y.position[1] - v.position[1],
+                dz = y.position[2] - v.position[2];
+    const float r2 = dx * dx + dy * dy + dz * dz;
+    if (!(r2 > 0.0f)) return false;
+    const float r = std::sqrt(r2);
+    const float cos_x = (v.normal[0] * dx + v.normal[1] * dy + v.normal[2] * dz) / r;
+    const float cos_y = -(y.normal[0] * dx + y.normal[1] * dy + y.normal[2] * dz) / r;
+    if (!(cos_x > 0.0f) || !(cos_y > 0.0f)) return false;
+    const double pg = double(cos_x) * cos_y / (kPi * double(r2)), pl = y.light_pdf;
+    valid[j] = -1;
+    packet.org_x[j] = v.position[0];
+    packet.org_y[j] = v.position[1];
+    packet.org_z[j] = v.position[2];
+    packet.dir_x[j] = dx / r;
+    packet.dir_y[j] = dy / r;
+    packet.dir_z[j] = dz / r;
+    packet.tfar[j] = r * kShadowShorten;
+    weight[j] = static_cast<float>(pg * pl / (pg + double(mis_k) * pl));
     return true;
 }
 
@@ -157,15 +213,35 @@ inline void add_value(float* values, const PathVertex& v, int lane, float weight
     for (int c = 0; c < 3; ++c) out[c] += v.throughput[c] * weight;
 }
 
+// A light-sample connection's value: the path's throughput to v times y's albedo and the weight.
+inline void add_sample_value(float* values, const PathVertex& v, int lane, const LightSample& y, float weight) {
+    float* out = values + (size_t(v.path) * kLanes + size_t(lane)) * 3;
+    for (int c = 0; c < 3; ++c) out[c] += v.throughput[c] * (y.albedo[c] * weight);
+}
+
+// Whether vertex v connects to light samples: its path could have continued past it.
+inline bool continues(const ConnectionTask& task, const PathVertex& v) { return v.depth + 1 < task.bounces; }
+
 // Eight lights at once: one packet per vertex, a ray to each light. With the lights spatially
 // sorted the rays share an origin and roughly a direction; measured 1.2x faster than the layout
 // below for whole matrices.
+// A vertex's light-sample connections then follow its light connections, in the same order as
+// in connect_one_light().
 void connect_eight_lights(const EmbreeScene& scene, RTCIntersectContext& context,
                           const PathVertex* vertices, size_t vertex_count, const ConnectionTask& task,
-                          const uint32_t* lights, float* values, uint64_t& rays) {
+                          const uint32_t* lights, size_t sensor, float* values, uint64_t& rays) {
     alignas(32) RTCRay8 packet;
     alignas(32) int valid[kLanes];
     float weight[kLanes];
+    uint32_t k_of[kLanes];
+    uint64_t offset[kLanes];
+    const LightSample* picked[kLanes];
+    bool any_k = false;
+    for (int j = 0; j < kLanes; ++j) {
+        k_of[j] = light_side_connections(task, lights[j]);
+        offset[j] = k_of[j] > 0 ? sample_offset(task, sensor, task.lights + 3 * size_t(lights[j])) : 0;
+        any_k |= k_of[j] > 0;
+    }
     for (size_t i = 0; i < vertex_count; ++i) {
         const PathVertex& v = vertices[i];
         clear_packet(packet, valid, weight);
@@ -173,39 +249,88 @@ void connect_eight_lights(const EmbreeScene& scene, RTCIntersectContext& context
         for (int j = 0; j < kLanes; ++j)
             any |= set_lane(packet, valid, weight, j, v, task.lights + 3 * size_t(lights[j]),
                             intensity_of(task, lights[j]), task.min_distance2, float(task.samples),
-                            float(light_side_paths(task, lights[j])));
-        if (!any) continue;
-        rtcOccluded8(valid, scene.handle(), &context, &packet);
-        for (int j = 0; j < kLanes; ++j) {
-            if (!valid[j]) continue;
-            ++rays;
-            if (packet.tfar[j] >= 0.0f) add_value(values, v, j, weight[j] * intensity_of(task, lights[j]).owed(packet, j));
+                            float(light_side_paths(task, lights[j])), float(k_of[j]));
+        if (any) {
+            rtcOccluded8(valid, scene.handle(), &context, &packet);
+            for (int j = 0; j < kLanes; ++j) {
+                if (!valid[j]) continue;
+                ++rays;
+                if (packet.tfar[j] >= 0.0f)
+                    add_value(values, v, j, weight[j] * intensity_of(task, lights[j]).owed(packet, j));
+            }
+        }
+        if (!any_k || !continues(task, v)) continue;
+        for (uint32_t q = 0; q < task.light_connections; ++q) {
+            clear_packet(packet, valid, weight);
+            any = false;
+            for (int j = 0; j < kLanes; ++j) {
+                picked[j] = k_of[j] > 0 ? picked_sample(task, lights[j], offset[j], v.path, q) : nullptr;
+                if (picked[j]) any |= set_sample_lane(packet, valid, weight, j, v, *picked[j], float(k_of[j]));
+            }
+            if (!any) continue;
+            rtcOccluded8(valid, scene.handle(), &context, &packet);
+            for (int j = 0; j < kLanes; ++j) {
+                if (!valid[j]) continue;
+                ++rays;
+                if (packet.tfar[j] >= 0.0f) add_sample_value(values, v, j, *picked[j], weight[j]);
+            }
         }
     }
 }
 
 // One light: packets of 8 consecutive vertices. This keeps every lane busy when a block has
 // fewer than 8 lights, as in refinement's one-light calls (measured 1.3-2.2x faster there).
+// With light-sample connections their packets are traced first, so that each vertex's values
+// are added in the order of connect_eight_lights() (its light, then its samples).
 void connect_one_light(const EmbreeScene& scene, RTCIntersectContext& context,
                        const PathVertex* vertices, size_t vertex_count, const ConnectionTask& task,
-                       const float* light, const LightIntensity& li, uint32_t side_paths, float* values,
-                       int lane, uint64_t& rays) {
+                       size_t light_index, size_t sensor, float* values, int lane, uint64_t& rays) {
+    const float* light = task.lights + 3 * light_index;
+    const LightIntensity li = intensity_of(task, light_index);
+    const uint32_t side_paths = light_side_paths(task, light_index);
+    const uint32_t k = light_side_connections(task, light_index);
+    const uint64_t offset = k > 0 ? sample_offset(task, sensor, light) : 0;
     alignas(32) RTCRay8 packet;
     alignas(32) int valid[kLanes];
     float weight[kLanes];
+    alignas(32) RTCRay8 sample_packet;
+    alignas(32) int sample_valid[kLanes];
+    int sample_visible[kMaxLightConnections][kLanes];
+    float sample_weight[kMaxLightConnections][kLanes];
+    const LightSample* picked[kMaxLightConnections][kLanes];
     for (size_t i0 = 0; i0 < vertex_count; i0 += kLanes) {
         const int lanes = static_cast<int>(std::min<size_t>(kLanes, vertex_count - i0));
+        for (uint32_t q = 0; q < k; ++q) {
+            clear_packet(sample_packet, sample_valid, sample_weight[q]);
+            bool any = false;
+            for (int j = 0; j < lanes; ++j) {
+                const PathVertex& v = vertices[i0 + j];
+                picked[q][j] = continues(task, v) ? picked_sample(task, light_index, offset, v.path, q) : nullptr;
+                if (picked[q][j])
+                    any |= set_sample_lane(sample_packet, sample_valid, sample_weight[q], j, v, *picked[q][j], float(k));
+            }
+            if (any) rtcOccluded8(sample_valid, scene.handle(), &context, &sample_packet);
+            for (int j = 0; j < kLanes; ++j) {
+                sample_visible[q][j] = 0;
+                if (!sample_valid[j]) continue;
+                ++rays;
+                sample_visible[q][j] = sample_packet.tfar[j] >= 0.0f ? 1 : 0;
+            }
+        }
         clear_packet(packet, valid, weight);
         bool any = false;
         for (int j = 0; j < lanes; ++j)
             any |= set_lane(packet, valid, weight, j, vertices[i0 + j], light, li, task.min_distance2,
-                            float(task.samples), float(side_paths));
+                            float(task.samples), float(side_paths), float(k));
         if (any) rtcOccluded8(valid, scene.handle(), &context, &packet);
         for (int j = 0; j < lanes; ++j) {
             const PathVertex& v = vertices[i0 + j];
-            if (!valid[j]) continue;
-            ++rays;
-            if (packet.tfar[j] >= 0.0f) add_value(values, v, lane, weight[j] * li.owed(packet, j));
+            if (valid[j]) {
+                ++rays;
+                if (packet.tfar[j] >= 0.0f) add_value(values, v, lane, weight[j] * li.owed(packet, j));
+            }
+            for (uint32_t q = 0; q < k; ++q)
+                if (sample_visible[q][j]) add_sample_value(values, v, lane, *picked[q][j], sample_weight[q][j]);
         }
     }
 }
@@ -284,12 +409,12 @@ uint64_t connect_tile(const EmbreeScene& scene, const TileInput& tile, const Con
             const std::vector<PathVertex>& list = *tile.vertices[m];
             float* values = scratch.values.data() + first[m] * stride;
             if (count == kLanes) {
-                connect_eight_lights(scene, context, list.data(), list.size(), task, lights, values, rays);
+                connect_eight_lights(scene, context, list.data(), list.size(), task, lights, tile.members[m], values,
+                                     rays);
             } else {
                 for (int j = 0; j < count; ++j)
-                    connect_one_light(scene, context, list.data(), list.size(), task,
-                                      task.lights + 3 * size_t(lights[j]), intensity_of(task, lights[j]),
-                                      light_side_paths(task, lights[j]), values, j, rays);
+                    connect_one_light(scene, context, list.data(), list.size(), task, lights[j], tile.members[m],
+                                      values, j, rays);
             }
         }
         for (size_t i = 0; i < g; ++i) {

@@ -14,6 +14,8 @@
 
 namespace ilp::pathtrace {
 
+constexpr uint32_t kMaxLightConnections = 16;
+
 struct ConnectionTask {
     const float* lights = nullptr;  // 3 floats per light
     size_t light_count = 0;
@@ -32,6 +34,12 @@ struct ConnectionTask {
     // in host order (null when M = 0).
     uint32_t light_paths = 0;
     const std::vector<LightSample>* light_samples = nullptr;
+    // The later bounces' light-side strategy (light_paths.hpp): K light samples per gather vertex
+    // that is not its path's last possible one (0 = off; at most kMaxLightConnections), the
+    // bounce limit that decides it, and the seed of the samples' per (sensor, light) offsets.
+    uint32_t light_connections = 0;
+    uint32_t bounces = 0;
+    uint64_t seed = 1;
     // The block's sensors [sensor_begin, sensor_end): entry (sensor s, light l, channel c) at
     // irradiance[3 * (s - sensor_begin) + l * stride + c].
     size_t sensor_begin = 0, sensor_end = 0;

@@ -13,18 +13,18 @@ namespace {
 constexpr float kLightPi = 3.14159265358979323846f;
 constexpr float kLightInv4Pi = 0.0795774715459476678844f;
 
-uint64_t position_key(const float p[3]) {
+}  // namespace
+
+uint64_t light_position_key(const float p[3]) {
     uint32_t b[3];
     std::memcpy(b, p, sizeof b);
     return splitmix64(uint64_t(b[0]) ^ splitmix64(uint64_t(b[1]) ^ splitmix64(uint64_t(b[2]))));
 }
 
-}  // namespace
-
 void trace_light_paths(const EmbreeScene& scene, const float light[3], uint64_t seed, uint32_t count,
                        std::vector<LightSample>& out) {
     out.clear();
-    Pcg32 rng(seed ^ 0x6C69676874ull, position_key(light));
+    Pcg32 rng(seed ^ 0x6C69676874ull, light_position_key(light));
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     const float offset = scene.surface_offset();

@@ -5,7 +5,19 @@
 // is sampled from the light's side instead. Per sample of either strategy the first-bounce term
 // is rho p_s p_l V / (N p_s + M p_l), with p_s = cos_s cos_y / (pi r^2) the sensor-side and
 // p_l = cos_l / (4 pi d^2) the light-side area density, N gather paths and M light paths.
-// Unbiased (the two weights sum to one at every y); only the first bounce is combined.
+// Unbiased (the two weights sum to one at every y).
+//
+// The same light samples serve the later bounces (light_connections=K): a gather vertex x_k that
+// its path could continue from (k + 1 < bounces) connects to K of the light's samples y with a
+// shadow ray, which samples the path sensor ... x_k -> y -> light from the light's side, where the
+// gather path samples it by continuing from x_k to y and connecting y to the light. Per path both
+// terms are rho_y E(y) p_g / (p_g + K p_l) (times the path's throughput to x_k), p_g =
+// cos_x cos_y / (pi r^2) the continuation's area density at y, p_l as above, and E(y) = p_l for
+// an isotropic unit-flux light; so near a light, where E(y) ~ 1/d^2 makes a gather path's
+// second-bounce connection rare and large, the term stays below rho_y p_g / K. The K samples of
+// path p are the stratified indices (p K + i) M / (N K) shifted by one offset per (sensor,
+// light), drawn from the seed: each alone is uniform over the M light paths, so the estimate is
+// unbiased (a light path that left no sample contributes 0).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -20,6 +32,10 @@ struct LightSample {
     float albedo[3];
     float light_pdf;    // p_l: cos_l / (4 pi d^2)
 };
+
+// A hash of a light's position bits: light paths and the sample offsets depend on the position
+// alone, never on the light's index in a block.
+uint64_t light_position_key(const float light[3]);
 
 // M light paths of the light at `light` (uniform directions; they depend on the seed and the
 // light's position only). Rays that escape or hit a zero-albedo surface leave no sample.

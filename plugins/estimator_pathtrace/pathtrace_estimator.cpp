@@ -33,6 +33,12 @@
 //                   first bounce by the balance heuristic (light_paths.hpp). Unbiased; removes
 //                   the noise of a light's bright spot on a nearby ceiling or wall. Costs M shadow
 //                   rays per (light, sensor): meant for a few lights, not a candidate matrix.
+//   light_connections=K  the later bounces' light-side strategy (default 0 = off; needs
+//                   light_paths): every gather vertex its path could continue from connects to K
+//                   of each light's light-path hits, combined with the gather path's next vertex
+//                   by the balance heuristic (light_paths.hpp). Unbiased; removes the noise of a
+//                   light's bright spot seen from a wall (the second bounce). Costs K shadow rays
+//                   per such vertex and light. 0..16.
 //   light_radius=r  near-light treatment (default 0): a path vertex closer than r to a light
 //                   is treated as if it were at distance r. 0 keeps the estimator unbiased; its
 //                   variance then grows without bound as lights approach surfaces (the 1/d^2 of
@@ -87,6 +93,11 @@ public:
         max_cache_bytes_ =
             static_cast<size_t>(options.get_int("max_cache_mb", 1024, 0, 1 << 24)) << 20;
         light_paths_ = static_cast<uint32_t>(options.get_int("light_paths", 0, 0, 1 << 20));
+        light_connections_ =
+            static_cast<uint32_t>(options.get_int("light_connections", 0, 0, kMaxLightConnections));
+        if (light_connections_ > 0 && light_paths_ == 0)
+            throw plugin::Failure(ILP_STATUS_INVALID_ARGUMENT,
+                                  "light_connections needs light_paths (the light samples it connects to)");
         settings_.low_discrepancy = options.get_int("low_discrepancy", 1, 0, 1) != 0;
         share_ = static_cast<uint32_t>(options.get_int("share", kDefaultShare, 1, 64));
         allocation_.extra = double(options.get_int("adaptive", kDefaultAdaptive, 0, 1000)) / 100.0;
@@ -101,6 +112,7 @@ public:
         return "Embree " RTC_VERSION_STRING " (rtcIntersect1 gather paths, rtcOccluded8 connections); "
                "options: bounces=0..8 (2), samples=1..65536 (64), seed (1), threads (0 = all), "
                "max_cache_mb (1024), light_radius (0 = unbiased), light_paths (0 = off), "
+               "light_connections=0..16 (0 = off; with light_paths), "
                "low_discrepancy=0|1 (1), share=1..64 (64), adaptive=0..1000 % extra paths (50), "
                "adaptive_max=1..64 (4)";
     }
@@ -185,6 +197,9 @@ public:
             task.min_distance2 = min_distance2_;
             task.light_paths = light_samples.empty() ? 0 : light_paths_;
             task.light_samples = light_samples.empty() ? nullptr : light_samples.data();
+            task.light_connections = light_samples.empty() ? 0 : light_connections_;
+            task.bounces = settings_.bounces;
+            task.seed = settings_.seed;
             task.sensor_begin = args.sensor_begin;
             task.sensor_end = args.sensor_end;
             task.irradiance = args.irradiance;
@@ -322,6 +337,7 @@ private:
     size_t max_cache_bytes_ = 0;
     float min_distance2_ = 0.0f;
     uint32_t light_paths_ = 0;
+    uint32_t light_connections_ = 0;
     bool stats_ = false;
     std::unique_ptr<plugin::ThreadPool> pool_;
     std::unique_ptr<EmbreeScene> scene_;

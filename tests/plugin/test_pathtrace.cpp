@@ -420,6 +420,129 @@ TEST_CASE("pathtrace: light_paths results depend on each light alone, not its bl
     CHECK(t_mis == doctest::Approx(t_plain).epsilon(0.03));
 }
 
+TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the furnace's analytic terms, and quiet a box lit 5 cm under its ceiling") {
+    ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
+    SUBCASE("furnace: a light 5 cm from the wall, 2 and 3 bounces") {
+        const ilp::Rgb albedo{0.5f, 0.3f, 0.8f};
+        const float radius = 2.0f;
+        Mesh mesh = icosphere(4, radius, albedo, true);
+        ilp::Scene scene = mesh.scene();
+        double area = 0;
+        for (size_t t = 0; t < scene.triangle_count(); ++t) area += scene.triangle_area(t);
+        std::vector<ilp::SensorPoint> sensors;
+        for (size_t t = 0; t < scene.triangle_count(); t += 41) {
+            const auto& v = scene.triangles()[t].v;
+            Vec3 ctr = (scene.positions()[v[0]] + scene.positions()[v[1]] + scene.positions()[v[2]]) / 3.0f;
+            Vec3 n = scene.triangle_normal(t);
+            if (ilp::dot(n, ctr) > 0) n = -n;
+            sensors.push_back({ctr + n * 1e-3f, n});
+        }
+        const std::vector<Vec3> lights = {{0.0f, radius - 0.05f, 0.0f}};
+        auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
+        const Result d = run(*direct, lights, sensors.size());
+        for (const std::string bounces : {"2", "3"}) {
+            CAPTURE(bounces);
+            const ilp::EstimatorOptions base = {{"bounces", bounces}, {"samples", "256"}, {"seed", "5"},
+                                                {"light_paths", "4096"}};
+            auto before = make(reg, "pathtrace", base, scene, sensors);
+            ilp::EstimatorOptions with = base;
+            with.emplace_back("light_connections", "1");
+            auto after = make(reg, "pathtrace", with, scene, sensors);
+            const Result b = run(*before, lights, sensors.size()), a = run(*after, lights, sensors.size());
+            for (int ch = 0; ch < 3; ++ch) {
+                CAPTURE(ch);
+                const double rho = albedo[ch];
+                const double expected = (rho + rho * rho + (bounces[0] == '3' ? rho * rho * rho : 0.0)) / area;
+                double sum = 0, spread_after = 0, spread_before = 0;
+                for (size_t s = 0; s < sensors.size(); ++s) {
+                    const double ia = double(a.value[3 * s + ch]) - d.value[3 * s + ch];
+                    const double ib = double(b.value[3 * s + ch]) - d.value[3 * s + ch];
+                    sum += ia;
+                    spread_after += (ia - expected) * (ia - expected);
+                    spread_before += (ib - expected) * (ib - expected);
+                }
+                const double n = double(sensors.size()), mean = sum / n;
+                MESSAGE("bounces " << bounces << " ch " << ch << ": indirect mean " << mean / expected
+                                   << " x expected; rms deviation " << std::sqrt(spread_after / n) / expected
+                                   << " with light_connections=1, " << std::sqrt(spread_before / n) / expected
+                                   << " without");
+                // Unbiased: the mean over the sensors within its own noise (rms / sqrt(n), 3 sigma).
+                CHECK(std::fabs(mean - expected) <= 3.0 * std::sqrt(spread_after / n / n) + 1e-3 * expected);
+                // The same gather paths: the later bounces' light-side strategy lowers the spread.
+                CHECK(spread_after < 0.5 * spread_before);
+            }
+        }
+    }
+    SUBCASE("box: a light 5 cm under the ceiling, floor and wall sensors over seeds") {
+        Mesh mesh;
+        const uint32_t walls = mesh.material({0.8f, 0.7f, 0.6f});
+        mesh.box({0, 0, 0}, {4, 2.6f, 3}, walls);
+        const ilp::Scene scene = mesh.scene();
+        std::vector<ilp::SensorPoint> sensors;
+        for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 4; ++j) sensors.push_back({{0.3f + 0.68f * i, 1e-3f, 0.3f + 0.8f * j}, {0, 1, 0}});
+        for (int i = 0; i < 6; ++i) sensors.push_back({{3.999f, 0.3f + 0.35f * i, 0.4f + 0.4f * i}, {-1, 0, 0}});
+        const std::vector<Vec3> lights = {{1.1f, 2.55f, 0.9f}};
+        const size_t n = sensors.size();
+        constexpr int kSeeds = 6;
+        // Per sensor over the seeds: the mean and the variance of the indirect term (green).
+        auto spread = [&](const ilp::EstimatorOptions& options, std::vector<double>& mean, std::vector<double>& var) {
+            mean.assign(n, 0.0);
+            var.assign(n, 0.0);
+            std::vector<std::vector<double>> x(n);
+            for (int seed = 1; seed <= kSeeds; ++seed) {
+                ilp::EstimatorOptions o = options;
+                o.emplace_back("seed", std::to_string(seed));
+                auto est = make(reg, "pathtrace", o, scene, sensors);
+                const Result r = run(*est, lights, n);
+                for (size_t s = 0; s < n; ++s) x[s].push_back(r.value[3 * s + 1]);
+            }
+            for (size_t s = 0; s < n; ++s) {
+                for (double v : x[s]) mean[s] += v / kSeeds;
+                for (double v : x[s]) var[s] += (v - mean[s]) * (v - mean[s]) / (kSeeds - 1);
+            }
+        };
+        const ilp::EstimatorOptions before = {{"samples", "256"}, {"light_paths", "1024"}};
+        ilp::EstimatorOptions after = before;
+        after.emplace_back("light_connections", "1");
+        std::vector<double> mb, vb, ma, va;
+        spread(before, mb, vb);
+        spread(after, ma, va);
+        double var_before = 0, var_after = 0, diff = 0, diff_var = 0, total = 0;
+        for (size_t s = 0; s < n; ++s) {
+            var_before += vb[s];
+            var_after += va[s];
+            diff += ma[s] - mb[s];
+            diff_var += (va[s] + vb[s]) / kSeeds;
+            total += mb[s];
+        }
+        MESSAGE("box: summed variance " << var_after << " with light_connections=1, " << var_before << " without; "
+                                        << "difference of the summed means " << diff / total << " of the total, "
+                                        << std::sqrt(diff_var) / total << " its standard error");
+        // Both unbiased: the summed means agree within 4 standard errors (each sensor's estimate
+        // over the seeds is independent; the sensors' errors are summed as if independent).
+        CHECK(std::fabs(diff) <= 4.0 * std::sqrt(diff_var));
+        // Lower variance at the same gather and light paths.
+        CHECK(var_after < 0.5 * var_before);
+        // Bit for bit the same whatever the threads, and light 0 alone equals its column in a
+        // block of nine (eight-light packets, then one-light ones).
+        ilp::EstimatorOptions t1 = after, t3 = after;
+        t1.emplace_back("threads", "1");
+        t3.emplace_back("threads", "3");
+        std::vector<Vec3> many(9, lights[0]);
+        for (size_t l = 1; l < many.size(); ++l) many[l] = {0.4f + 0.35f * float(l), 2.55f - 0.2f * float(l % 3), 1.5f};
+        auto e1 = make(reg, "pathtrace", t1, scene, sensors), e3 = make(reg, "pathtrace", t3, scene, sensors);
+        const Result all1 = run(*e1, many, n), all3 = run(*e3, many, n);
+        CHECK(all1.value == all3.value);
+        for (size_t l : {size_t(0), size_t(8)}) {
+            const Result one = run(*e1, {many[l]}, n);
+            CHECK(std::equal(one.value.begin(), one.value.end(), all1.value.begin() + std::ptrdiff_t(l * 3 * n)));
+        }
+        // light_connections without light paths has nothing to connect to: a clear error.
+        CHECK_THROWS(reg.create("pathtrace", {{"light_connections", "1"}}));
+    }
+}
+
 namespace {
 
 // Two 4 x 3 x 3 rooms side by side, joined by a 1 m wide, 2 m high door in the corner of the
