@@ -68,7 +68,8 @@ EstimatorArgs gi_picture_args(const EstimatorArgs& gi) {
     EstimatorArgs p = gi;
     p.options.clear();
     for (const std::string& o : gi.options)
-        if (o.rfind("samples=", 0) != 0 && o.rfind("light_paths=", 0) != 0) p.options.push_back(o);
+        if (o.rfind("samples=", 0) != 0 && o.rfind("light_paths=", 0) != 0 && o.rfind("light_connections=", 0) != 0)
+            p.options.push_back(o);
     p.options.push_back("samples=" + std::to_string(kPicturePaths));
     return p;
 }

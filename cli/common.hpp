@@ -47,7 +47,8 @@ void add_estimator_options(po::options_description& desc, EstimatorArgs& args);
 std::unique_ptr<PluginRegistry> make_registry(const EstimatorArgs& args);
 std::unique_ptr<RadianceEstimator> make_estimator(const EstimatorArgs& args,
                                                   const PluginRegistry& registry);
-// The GI estimator's options for pictures: the same, with few paths per pixel (kPicturePaths).
+// The GI estimator's options for pictures: the same, with few paths per pixel (kPicturePaths)
+// and no light paths (nor the light connections that need them).
 constexpr int kPicturePaths = 8;
 EstimatorArgs gi_picture_args(const EstimatorArgs& gi);
 

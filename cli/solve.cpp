@@ -113,7 +113,7 @@ static int run_solve(const std::vector<std::string>& args) {
     GiStageOptions gi_options;
     const GiEvaluationSettings gi_defaults;
     Count<size_t> gi_samples{gi_defaults.samples}, gi_bounces{gi_defaults.bounces}, gi_rounds{gi_options.max_rounds},
-        gi_refine_samples{0}, gi_light_paths{gi_defaults.light_paths};
+        gi_refine_samples{0}, gi_light_paths{gi_defaults.light_paths}, gi_light_connections{gi_defaults.light_connections};
     bool record_cuts = false;
     Count<size_t> max_lights{0}, exact_lights{0}, iterations{o.annealing_iterations},
         patience{o.annealing_patience}, mutation{o.mutation_candidates}, sweeps{o.refine_sweeps};
@@ -144,6 +144,7 @@ static int run_solve(const std::vector<std::string>& args) {
         ("gi-samples", po::value(&gi_samples)->default_value(gi_samples, shown(gi_samples.value)), "gather paths per sensor for the GI evaluation of the chosen lights (requirements goals: 256 unless given)")
         ("gi-bounces", po::value(&gi_bounces)->default_value(gi_bounces, shown(gi_bounces.value)), "diffuse bounces of the GI evaluation")
         ("gi-light-paths", po::value(&gi_light_paths)->default_value(gi_light_paths, shown(gi_light_paths.value)), "rays from each chosen light whose hits the sensors connect to (the GI estimator's light-side first bounce; 0: off; requirements goals: 1024 unless given)")
+        ("gi-light-connections", po::value(&gi_light_connections)->default_value(gi_light_connections, shown(gi_light_connections.value)), "light-path hits each gather vertex below the last bounce connects to, per light (the GI estimator's light-side later bounces; 0: off; only with --gi-light-paths)")
         ("gi-refine-samples", po::value(&gi_refine_samples)->default_value(gi_refine_samples, "0"), "refinement moves lights with direct light plus each light's measured indirect part (0), or with a GI estimate at this many paths, corrected to the full evaluation at each round's start")
         ("gi-rounds", po::value(&gi_rounds)->default_value(gi_rounds, shown(gi_rounds.value)), "at most this many GI evaluations (re-fit, refine, trace again) while the GI error improves")
         ("method", po::value(&o.method)->default_value(o.method), "coverage (the paper's method) or a baseline: hld, nnls-threshold, greedy, greedy+refine (greedy, then coverage's refinement); requirements goals: the LP search (default) or lumen-grid")
@@ -186,6 +187,7 @@ static int run_solve(const std::vector<std::string>& args) {
     if (gi_samples.value == 0 || gi_samples.value > 65536) throw UsageError("--gi-samples must lie in 1 .. 65536");
     if (gi_bounces.value == 0 || gi_bounces.value > 8) throw UsageError("--gi-bounces must lie in 1 .. 8");
     if (gi_light_paths.value > (1u << 20)) throw UsageError("--gi-light-paths must lie in 0 .. 1048576");
+    if (gi_light_connections.value > 16) throw UsageError("--gi-light-connections must lie in 0 .. 16");
     if (gi_refine_samples.value > 65536) throw UsageError("--gi-refine-samples must lie in 0 .. 65536");
     if (gi_rounds.value == 0 || gi_rounds.value > 100) throw UsageError("--gi-rounds must lie in 1 .. 100");
     gi_options.max_rounds = gi_rounds.value;
@@ -283,6 +285,7 @@ static int run_solve(const std::vector<std::string>& args) {
         gs.samples = gi_samples.value;
         gs.bounces = gi_bounces.value;
         gs.light_paths = gi_light_paths.value;
+        gs.light_connections = gi_light_connections.value;
         gs.seed = o.seed;
         gs.threads = o.threads;
         gi_args.options.clear();

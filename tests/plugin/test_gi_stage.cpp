@@ -132,11 +132,12 @@ TEST_CASE("gi stage: a direct-light design made to hold under interreflection in
 TEST_CASE("gi stage: the evaluation options are the CLI's defaults, each a pathtrace option") {
     // What `ilp solve` passes to its GI estimator (and records as gi_estimator_options).
     const ilp::EstimatorOptions defaults = ilp::gi_evaluation_options(ilp::GiEvaluationSettings{});
-    const ilp::EstimatorOptions expected = {{"samples", "4096"}, {"bounces", "2"}, {"seed", "1"}, {"light_paths", "4096"}};
+    const ilp::EstimatorOptions expected = {{"samples", "4096"}, {"bounces", "2"}, {"seed", "1"}, {"light_paths", "4096"},
+                                            {"light_connections", "1"}};
     CHECK(defaults == expected);
     ilp::GiEvaluationSettings s;
     s.samples = 128;
-    s.light_paths = 0;  // off: no key at all (pathtrace's default 0)
+    s.light_paths = 0;  // off: no key at all (pathtrace's default 0), nor light_connections
     s.seed = 7;
     s.threads = 3;
     const ilp::EstimatorOptions other = {{"samples", "128"}, {"bounces", "2"}, {"seed", "7"}, {"threads", "3"}};

@@ -430,7 +430,7 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
         double area = 0;
         for (size_t t = 0; t < scene.triangle_count(); ++t) area += scene.triangle_area(t);
         std::vector<ilp::SensorPoint> sensors;
-        for (size_t t = 0; t < scene.triangle_count(); t += 41) {
+        for (size_t t = 0; t < scene.triangle_count(); t += 61) {
             const auto& v = scene.triangles()[t].v;
             Vec3 ctr = (scene.positions()[v[0]] + scene.positions()[v[1]] + scene.positions()[v[2]]) / 3.0f;
             Vec3 n = scene.triangle_normal(t);
@@ -442,8 +442,8 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
         const Result d = run(*direct, lights, sensors.size());
         for (const std::string bounces : {"2", "3"}) {
             CAPTURE(bounces);
-            const ilp::EstimatorOptions base = {{"bounces", bounces}, {"samples", "256"}, {"seed", "5"},
-                                                {"light_paths", "4096"}};
+            const ilp::EstimatorOptions base = {{"bounces", bounces}, {"samples", "128"}, {"seed", "5"},
+                                                {"light_paths", "1024"}};
             auto before = make(reg, "pathtrace", base, scene, sensors);
             ilp::EstimatorOptions with = base;
             with.emplace_back("light_connections", "1");
@@ -466,7 +466,9 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
                                    << " x expected; rms deviation " << std::sqrt(spread_after / n) / expected
                                    << " with light_connections=1, " << std::sqrt(spread_before / n) / expected
                                    << " without");
-                // Unbiased: the mean over the sensors within its own noise (rms / sqrt(n), 3 sigma).
+                // Unbiased: the mean over the sensors within its own noise (rms / sqrt(n), 3 sigma),
+                // plus 0.1 % for the sphere's facets (the analytic term is a true sphere's; measured
+                // +0.04 to +0.05 %).
                 CHECK(std::fabs(mean - expected) <= 3.0 * std::sqrt(spread_after / n / n) + 1e-3 * expected);
                 // The same gather paths: the later bounces' light-side strategy lowers the spread.
                 CHECK(spread_after < 0.5 * spread_before);

@@ -30,18 +30,23 @@ struct GiStageOptions {
 };
 
 // The GI estimator's settings with which the stage evaluates the chosen lights (what `ilp solve`
-// passes to its --gi-estimator, pathtrace by default): many gather paths and a light-side first
-// bounce per light, since only k lights x N_s sensors are traced. The defaults are the CLI's.
+// passes to its --gi-estimator, pathtrace by default): many gather paths and light-side paths
+// per light, connected to the sensors (the first bounce) and to the gather paths' vertices (the
+// later bounces), since only k lights x N_s sensors are traced. The defaults are the CLI's.
 struct GiEvaluationSettings {
     size_t samples = 4096;      // gather paths per sensor
     size_t bounces = 2;         // diffuse bounces
     size_t light_paths = 4096;  // rays from each chosen light whose hits the sensors connect to (0: off)
+    // Light-path hits each gather vertex below the last bounce connects to, per light (pathtrace's
+    // light_connections: the light-side later bounces; 0: off; used only with light_paths).
+    size_t light_connections = 1;
     uint64_t seed = 1;          // the solve's seed
     unsigned threads = 0;       // 0: the estimator's own default (all cores)
 };
 
 // The estimator options of those settings, in the order the CLI records them in a design's
-// gi_estimator_options: samples, bounces, seed, then light_paths and threads where not 0. Every
+// gi_estimator_options: samples, bounces, seed, then light_paths, light_connections (where
+// light_paths is not 0) and threads where not 0. Every
 // other option keeps the estimator's default (pathtrace: with light_paths its gather paths are
 // neither shared among sensors nor allocated adaptively).
 ILP_API EstimatorOptions gi_evaluation_options(const GiEvaluationSettings& settings);

@@ -47,6 +47,8 @@ EstimatorOptions gi_evaluation_options(const GiEvaluationSettings& s) {
                           {"bounces", std::to_string(s.bounces)},
                           {"seed", std::to_string(s.seed)}};
     if (s.light_paths > 0) o.emplace_back("light_paths", std::to_string(s.light_paths));
+    if (s.light_paths > 0 && s.light_connections > 0)
+        o.emplace_back("light_connections", std::to_string(s.light_connections));
     if (s.threads > 0) o.emplace_back("threads", std::to_string(s.threads));
     return o;
 }
