@@ -16,8 +16,9 @@
 // (seed 2000), is compared with it (signed mean ~0 says both are unbiased to that precision).
 //
 // The main job's GI evaluation: `ilp solve` searches on direct light and its GI stage evaluates
-// only the chosen lights, with the estimator options of ilp::gi_evaluation_options() (4096
-// gather paths + 4096 light-side paths per light, 2 bounces, the solve's seed; the library's
+// only the chosen lights, with the estimator options of ilp::gi_evaluation_options() (8192
+// gather paths + 4096 light-side paths per light connected to the sensors and to the gather
+// paths' first vertices, 2 bounces, the solve's seed; the library's
 // function, the one the CLI calls). Those rows ("main job") evaluate each design through a
 // ColumnSource, as the stage does, and compare it both with the plain reference above and with a
 // reference that has the light-side paths too (--lp-reference-samples gather + as many light

@@ -132,7 +132,7 @@ TEST_CASE("gi stage: a direct-light design made to hold under interreflection in
 TEST_CASE("gi stage: the evaluation options are the CLI's defaults, each a pathtrace option") {
     // What `ilp solve` passes to its GI estimator (and records as gi_estimator_options).
     const ilp::EstimatorOptions defaults = ilp::gi_evaluation_options(ilp::GiEvaluationSettings{});
-    const ilp::EstimatorOptions expected = {{"samples", "4096"}, {"bounces", "2"}, {"seed", "1"}, {"light_paths", "4096"},
+    const ilp::EstimatorOptions expected = {{"samples", "8192"}, {"bounces", "2"}, {"seed", "1"}, {"light_paths", "4096"},
                                             {"light_connections", "1"}};
     CHECK(defaults == expected);
     ilp::GiEvaluationSettings s;

@@ -484,7 +484,8 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
         for (int i = 0; i < 6; ++i)
             for (int j = 0; j < 4; ++j) sensors.push_back({{0.3f + 0.68f * i, 1e-3f, 0.3f + 0.8f * j}, {0, 1, 0}});
         for (int i = 0; i < 6; ++i) sensors.push_back({{3.999f, 0.3f + 0.35f * i, 0.4f + 0.4f * i}, {-1, 0, 0}});
-        const std::vector<Vec3> lights = {{1.1f, 2.55f, 0.9f}};
+        // One light in the open, one 15 cm from two walls (as mounted designs have them).
+        const std::vector<Vec3> lights = {{1.1f, 2.55f, 0.9f}, {3.85f, 2.55f, 2.85f}};
         const size_t n = sensors.size();
         constexpr int kSeeds = 6;
         // Per sensor over the seeds: the mean and the variance of the indirect term (green).
@@ -497,7 +498,7 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
                 o.emplace_back("seed", std::to_string(seed));
                 auto est = make(reg, "pathtrace", o, scene, sensors);
                 const Result r = run(*est, lights, n);
-                for (size_t s = 0; s < n; ++s) x[s].push_back(r.value[3 * s + 1]);
+                for (size_t s = 0; s < n; ++s) x[s].push_back(r.value[3 * s + 1] + r.value[3 * (n + s) + 1]);
             }
             for (size_t s = 0; s < n; ++s) {
                 for (double v : x[s]) mean[s] += v / kSeeds;
@@ -524,6 +525,24 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
         // Both unbiased: the summed means agree within 4 standard errors (each sensor's estimate
         // over the seeds is independent; the sensors' errors are summed as if independent).
         CHECK(std::fabs(diff) <= 4.0 * std::sqrt(diff_var));
+        // And with the plain gather estimator (no light paths, no sharing) at 64x the paths,
+        // within 4 of its reported standard errors (sensors independent, share=1).
+        auto plain = make(reg, "pathtrace",
+                          {{"samples", "16384"}, {"share", "1"}, {"adaptive", "0"}, {"low_discrepancy", "0"}, {"seed", "9"}},
+                          scene, sensors);
+        const Result p = run(*plain, lights, n);
+        double plain_total = 0, plain_var = 0, after_total = 0, after_var = 0;
+        for (size_t s = 0; s < n; ++s) {
+            for (size_t l = 0; l < lights.size(); ++l) {
+                plain_total += p.value[3 * (l * n + s) + 1];
+                plain_var += double(p.error[3 * (l * n + s) + 1]) * p.error[3 * (l * n + s) + 1];
+            }
+            after_total += ma[s];
+            after_var += va[s] / kSeeds;
+        }
+        MESSAGE("box: summed mean " << after_total << " with light_connections=1 (" << kSeeds << " seeds x 256 paths), "
+                                    << plain_total << " +- " << std::sqrt(plain_var) << " plain at 16384 paths");
+        CHECK(std::fabs(after_total - plain_total) <= 4.0 * std::sqrt(plain_var + after_var));
         // Lower variance at the same gather and light paths.
         CHECK(var_after < 0.5 * var_before);
         // Bit for bit the same whatever the threads, and light 0 alone equals its column in a

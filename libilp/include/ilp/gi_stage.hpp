@@ -34,7 +34,7 @@ struct GiStageOptions {
 // per light, connected to the sensors (the first bounce) and to the gather paths' vertices (the
 // later bounces), since only k lights x N_s sensors are traced. The defaults are the CLI's.
 struct GiEvaluationSettings {
-    size_t samples = 4096;      // gather paths per sensor
+    size_t samples = 8192;      // gather paths per sensor
     size_t bounces = 2;         // diffuse bounces
     size_t light_paths = 4096;  // rays from each chosen light whose hits the sensors connect to (0: off)
     // Light-path hits each gather vertex below the last bounce connects to, per light (pathtrace's
