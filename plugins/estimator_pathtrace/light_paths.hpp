@@ -17,7 +17,8 @@
 // second-bounce connection rare and large, the term stays below rho_y p_g / K. The K samples of
 // path p are the stratified indices (p K + i) M / (N K) shifted by one offset per (sensor,
 // light), drawn from the seed: each alone is uniform over the M light paths, so the estimate is
-// unbiased (a light path that left no sample contributes 0).
+// unbiased (a light path that left no sample contributes 0). light_radius clamps only the gather
+// paths' connections to the light, not the light-side terms.
 #pragma once
 #include <cstdint>
 #include <vector>
