@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <numeric>
 
@@ -37,6 +38,22 @@ public:
         cap_ = capacity;
     }
 
+    // Becomes a copy of `o` in every entry that is ever read (the rows' used parts), reusing
+    // this factor's storage: for a scratch copy taken many times over.
+    void copy_from(const ActiveCholesky& o) {
+        if (cap_ != o.cap_ || l_.size() != o.l_.size()) {
+            *this = o;
+            return;
+        }
+        members_ = o.members_;
+        for (size_t r = 0; r < o.members_.size(); ++r)
+            std::copy(&o.l_[r * cap_], &o.l_[r * cap_] + r + 1, &l_[r * cap_]);
+        fwd_valid_ = std::min(o.fwd_valid_, o.members_.size());
+        fwd_.assign(o.fwd_.begin(), o.fwd_.begin() + static_cast<std::ptrdiff_t>(std::min(o.fwd_.size(), fwd_valid_)));
+        fwd_rhs_.assign(o.fwd_rhs_.begin(),
+                        o.fwd_rhs_.begin() + static_cast<std::ptrdiff_t>(std::min(o.fwd_rhs_.size(), fwd_valid_)));
+    }
+
     // Variable `from` is now called `to` (the caller moved it).
     void rename(size_t from, size_t to) {
         for (size_t& m : members_)
@@ -66,6 +83,7 @@ public:
     // the triangular shape (O(p^2)).
     void remove(size_t pos) {
         const size_t k = members_.size();
+        fwd_valid_ = std::min(fwd_valid_, pos);
         for (size_t r = pos; r + 1 < k; ++r)
             std::copy(&l_[(r + 1) * cap_], &l_[(r + 1) * cap_] + r + 2, &l_[r * cap_]);
         for (size_t r = pos; r + 1 < k; ++r) {
@@ -87,13 +105,29 @@ public:
     // z = G_PP^{-1} rhs (both in member order). Both triangular solves walk rows of L (the
     // back substitution as row updates): reading L by columns strides through memory and was
     // most of nnls_all's time at 1,000+ passive variables.
+    //
+    // The forward half is kept between calls: its row r depends only on L's rows 0..r and
+    // rhs[0..r], so after a variable was appended (rows unchanged) or removed at position pos
+    // (rows before pos unchanged) only the rows from the first changed one on are recomputed,
+    // with the same operations as a full pass (the same values, bit for bit). A row counts as
+    // unchanged when its right-hand side is the same bit pattern as the cached one's.
     void solve(const std::vector<double>& rhs, std::vector<double>& z) const {
         const size_t k = members_.size();
-        z.assign(rhs.begin(), rhs.begin() + static_cast<std::ptrdiff_t>(k));
-        for (size_t r = 0; r < k; ++r) {
-            const double* lr = &l_[r * cap_];
-            z[r] = (z[r] - dot(lr, z.data(), r)) / lr[r];
+        size_t r0 = std::min(fwd_valid_, k);
+        if (r0 > 0 && std::memcmp(rhs.data(), fwd_rhs_.data(), r0 * sizeof(double)) != 0) {
+            size_t same = 0;
+            while (same < r0 && std::memcmp(&rhs[same], &fwd_rhs_[same], sizeof(double)) == 0) ++same;
+            r0 = same;
         }
+        fwd_.resize(std::max(fwd_.size(), k));
+        fwd_rhs_.resize(std::max(fwd_rhs_.size(), k));
+        for (size_t r = r0; r < k; ++r) {
+            const double* lr = &l_[r * cap_];
+            fwd_[r] = (rhs[r] - dot(lr, fwd_.data(), r)) / lr[r];
+            fwd_rhs_[r] = rhs[r];
+        }
+        fwd_valid_ = k;
+        z.assign(fwd_.begin(), fwd_.begin() + static_cast<std::ptrdiff_t>(k));
         for (size_t r = k; r-- > 0;) {
             const double* lr = &l_[r * cap_];
             const double zr = z[r] / lr[r];
@@ -122,6 +156,9 @@ private:
     size_t cap_;
     std::vector<double> l_;
     std::vector<size_t> members_;
+    // solve()'s forward substitution: fwd_[r] for the rows r < fwd_valid_, from fwd_rhs_[r].
+    mutable std::vector<double> fwd_, fwd_rhs_;
+    mutable size_t fwd_valid_ = 0;
 };
 
 }  // namespace nnls_detail
@@ -290,6 +327,22 @@ IncrementalNnls::IncrementalNnls(const IncrementalNnls& o)
 IncrementalNnls& IncrementalNnls::operator=(const IncrementalNnls& o) {
     if (this != &o) *this = IncrementalNnls(o);
     return *this;
+}
+
+void IncrementalNnls::copy_from(const IncrementalNnls& o) {
+    if (this == &o) return;
+    if (!chol_ || cap_ != o.cap_) {
+        *this = o;
+        return;
+    }
+    tol_ = o.tol_;
+    scale_ = o.scale_;
+    n_ = o.n_;
+    for (size_t m = 0; m < n_; ++m) std::copy(&o.g_[m * cap_], &o.g_[m * cap_] + n_, &g_[m * cap_]);
+    b_ = o.b_;
+    x_ = o.x_;
+    passive_ = o.passive_;
+    chol_->copy_from(*o.chol_);
 }
 
 void IncrementalNnls::append(const double* g, double gjj, double bj) {

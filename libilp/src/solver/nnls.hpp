@@ -46,6 +46,11 @@ public:
     IncrementalNnls(IncrementalNnls&&) noexcept;
     IncrementalNnls& operator=(IncrementalNnls&&) noexcept;
 
+    // *this = o, reusing this object's storage where the capacities agree (no allocation once
+    // warm) and copying only what the solver reads: for a scratch copy of one problem taken
+    // per trial (the same state, the same results bit for bit).
+    void copy_from(const IncrementalNnls& o);
+
     size_t size() const { return n_; }
     // Appends a variable at zero: g[m] = G(new, m) for the current variables m < size(), gjj its
     // own Gram entry, bj its right-hand side.

@@ -140,6 +140,7 @@ public:
             n.solve();
             rest_.push_back(std::move(n));
         }
+        work_ = rest_;
         row_.resize(m);
         const double k = double(st.size()), eps = std::numeric_limits<double>::epsilon();
         const double tau = kTolerance + 8 * std::pow(k, 1.5) * eps;
@@ -159,7 +160,8 @@ public:
         Rgb3 lo{}, hi{};
         bool usable = true;
         for (int c = 0; c < channels_ && usable; ++c) {
-            IncrementalNnls n = rest_[size_t(c)];
+            IncrementalNnls& n = work_[size_t(c)];
+            n.copy_from(rest_[size_t(c)]);
             for (size_t i = 0; i < others_.size(); ++i) row_[i] = gl_[id][others_[i]][size_t(c)];
             n.append(row_.data(), gl_[id][l_][size_t(c)], bl_[id][size_t(c)]);
             const NnlsReport r = n.solve();
@@ -197,6 +199,7 @@ private:
     double margin_ = 0;
     std::vector<size_t> others_;
     std::vector<IncrementalNnls> rest_;
+    std::vector<IncrementalNnls> work_;  // a trial's copy of rest_, its storage reused from trial to trial
     std::vector<double> row_;
     std::vector<std::vector<Rgb3>> gl_;  // per screened point: its Gram row and right-hand side
     std::vector<Rgb3> bl_;
