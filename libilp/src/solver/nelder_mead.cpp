@@ -11,43 +11,56 @@ namespace {
 // The simplex's comparisons on values that may be known only within bounds (ScreenedValue):
 // decided from the bounds where they settle it, otherwise on the exact values, fetched then. A
 // value whose bounds contain its exact value therefore compares exactly as the exact value would.
+// Where both are bracketed, the wider bracket is resolved first and the comparison tried again
+// on the exact value and the other's bracket (often enough to settle it, one exact value instead
+// of two); the decision is the same either way.
 template <class Eval>
 struct Compare {
     Eval& eval;
     void exact(ScreenedValue& v) const {
         if (!v.exact) eval.resolve(v);
     }
+    // Resolves one of two values, at least one of them bracketed: the one with the wider bracket
+    // (the first on equal widths).
+    void resolve_one(ScreenedValue& a, ScreenedValue& b) const {
+        if (a.exact) return exact(b);
+        if (b.exact) return exact(a);
+        if (b.hi - b.lo > a.hi - a.lo) exact(b); else exact(a);
+    }
     // a < b
     bool less(ScreenedValue& a, ScreenedValue& b) const {
-        if (!(a.exact && b.exact)) {
+        for (int round = 0; round < 2 && !(a.exact && b.exact); ++round) {
             if (a.hi < b.lo) return true;
             if (a.lo >= b.hi) return false;
-            exact(a);
-            exact(b);
+            resolve_one(a, b);
         }
+        exact(a);
+        exact(b);
         return a.lo < b.lo;
     }
     // a == b
     bool equal(ScreenedValue& a, ScreenedValue& b) const {
-        if (!(a.exact && b.exact)) {
+        for (int round = 0; round < 2 && !(a.exact && b.exact); ++round) {
             if (a.hi < b.lo || b.hi < a.lo) return false;
-            exact(a);
-            exact(b);
+            resolve_one(a, b);
         }
+        exact(a);
+        exact(b);
         return a.lo == b.lo;
     }
     // The stopping test on the values: isfinite(fn) && fn - f0 <= 1e-7 max(f0, 1e-12). Rounding
     // is monotone, so the bounds' extremes bound the computed difference and threshold.
     bool agree(ScreenedValue& f0, ScreenedValue& fn) const {
         auto test = [](double lo0, double hi_n) { return hi_n - lo0 <= 1e-7 * std::max(lo0, 1e-12); };
-        if (!(f0.exact && fn.exact)) {
+        for (int round = 0; round < 2 && !(f0.exact && fn.exact); ++round) {
             if (std::isfinite(fn.lo) && std::isfinite(fn.hi)) {
                 if (test(f0.lo, fn.hi)) return true;
                 if (!(fn.lo - f0.hi <= 1e-7 * std::max(f0.hi, 1e-12))) return false;
             }
-            exact(f0);
-            exact(fn);
+            resolve_one(f0, fn);
         }
+        exact(f0);
+        exact(fn);
         return std::isfinite(fn.lo) && test(f0.lo, fn.lo);
     }
 };

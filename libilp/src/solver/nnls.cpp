@@ -174,8 +174,8 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
                          std::vector<char>& passive, double tolerance, double scale) {
     NnlsReport report;
     std::vector<char> blocked(n, 0);
-    std::vector<double> rhs, z, x_at;
-    std::vector<size_t> member_at;
+    std::vector<double> rhs, z, x_at, gradient;
+    std::vector<size_t> member_at, eligible;
     auto solve_passive = [&] {
         rhs.resize(chol.size());
         for (size_t r = 0; r < chol.size(); ++r) rhs[r] = b[chol.member(r)];
@@ -249,13 +249,44 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
             member_at[r] = chol.member(r);
             x_at[r] = x[member_at[r]];
         }
-        for (size_t j = 0; j < n; ++j) {
-            if (passive[j] || blocked[j]) continue;
-            double gjj = G[j * ld + j];
-            if (!(gjj > 0)) continue;
-            const double* gj = G + j * ld;
-            double wj = b[j];
+        // The gradients of the variables that may enter, four at a time: each one's sum runs
+        // over r in order as before (the same values bit for bit), but four independent chains
+        // keep the pipeline busy where one chain waited on each subtraction.
+        eligible.clear();
+        for (size_t j = 0; j < n; ++j)
+            if (!passive[j] && !blocked[j] && G[j * ld + j] > 0) eligible.push_back(j);
+        const size_t ne = eligible.size();
+        gradient.resize(ne);
+        size_t e = 0;
+        for (; e + 4 <= ne; e += 4) {
+            const double* g0 = G + eligible[e] * ld;
+            const double* g1 = G + eligible[e + 1] * ld;
+            const double* g2 = G + eligible[e + 2] * ld;
+            const double* g3 = G + eligible[e + 3] * ld;
+            double w0 = b[eligible[e]], w1 = b[eligible[e + 1]], w2 = b[eligible[e + 2]], w3 = b[eligible[e + 3]];
+            for (size_t r = 0; r < np; ++r) {
+                const size_t m = member_at[r];
+                const double xr = x_at[r];
+                w0 -= g0[m] * xr;
+                w1 -= g1[m] * xr;
+                w2 -= g2[m] * xr;
+                w3 -= g3[m] * xr;
+            }
+            gradient[e] = w0;
+            gradient[e + 1] = w1;
+            gradient[e + 2] = w2;
+            gradient[e + 3] = w3;
+        }
+        for (; e < ne; ++e) {
+            const double* gj = G + eligible[e] * ld;
+            double wj = b[eligible[e]];
             for (size_t r = 0; r < np; ++r) wj -= gj[member_at[r]] * x_at[r];
+            gradient[e] = wj;
+        }
+        for (size_t t = 0; t < ne; ++t) {
+            const size_t j = eligible[t];
+            const double gjj = G[j * ld + j];
+            const double wj = gradient[t];
             double sj = std::sqrt(gjj);
             if (wj <= tolerance * sj * scale) continue;
             double score = wj / sj;
