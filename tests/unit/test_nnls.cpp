@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "ilp/contribution.hpp"
@@ -172,4 +173,107 @@ TEST_CASE("nnls: all-candidates solver satisfies KKT on an unreachable target, a
     CHECK(worst < 1e-4);
     for (auto& a : s1.a)
         for (double v : a) CHECK(v >= 0);
+}
+
+namespace {
+
+bool bits_equal(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Appends variable j of the Gram problem (G, b) to s.
+void append_gram_column(IncrementalNnls& s, const Eigen::MatrixXd& G, const Eigen::VectorXd& b, const std::vector<int>& vars,
+                   int j) {
+    std::vector<double> row;
+    for (int v : vars) row.push_back(G(j, v));
+    s.append(row.data(), G(j, j), b[j]);
+}
+
+}  // namespace
+
+TEST_CASE("nnls: an incremental problem stays at the optimum through appends and removals") {
+    // The factor's cached forward substitution must never outlive the rows it was computed from:
+    // after every change the solution is checked against a fresh solve of the same variables.
+    ilp::random::Random rng(11);
+    for (int trial = 0; trial < 12; ++trial) {
+        const int n = 10 + int(rng.below(8)), m = 20 + int(rng.below(10));
+        Eigen::MatrixXd A = random_matrix(rng, m, n, trial % 2 == 0);
+        Eigen::VectorXd y(m);
+        for (int i = 0; i < m; ++i) y[i] = rng.uniform() * 2 - 0.5;
+        const Eigen::MatrixXd G = A.transpose() * A;
+        const Eigen::VectorXd b = A.transpose() * y;
+        IncrementalNnls s(1e-12, y.norm(), 4);
+        std::vector<int> vars;
+        for (int step = 0; step < 40; ++step) {
+            const bool add = vars.size() < 3 || (vars.size() < size_t(n) && rng.below(3) != 0);
+            if (add) {
+                int j;
+                do j = int(rng.below(uint64_t(n))); while (std::find(vars.begin(), vars.end(), j) != vars.end());
+                append_gram_column(s, G, b, vars, j);
+                vars.push_back(j);
+            } else {
+                const size_t i = rng.below(vars.size());
+                s.remove(i);
+                vars[i] = vars.back();
+                vars.pop_back();
+            }
+            REQUIRE(s.solve().converged);
+            // The same variables solved from scratch.
+            const size_t k = vars.size();
+            std::vector<double> Gs(k * k), bs(k), x(k, 0.0);
+            for (size_t p = 0; p < k; ++p) {
+                bs[p] = b[vars[p]];
+                for (size_t q = 0; q < k; ++q) Gs[q * k + p] = G(vars[p], vars[q]);
+            }
+            nnls_gram(Gs.data(), bs.data(), k, x.data(), 1e-12, y.norm());
+            double fresh = y.squaredNorm();
+            for (size_t p = 0; p < k; ++p) {
+                double gx = 0;
+                for (size_t q = 0; q < k; ++q) gx += Gs[q * k + p] * x[q];
+                fresh += x[p] * (gx - 2 * bs[p]);
+            }
+            CHECK(std::fabs(s.squared_error(y.squaredNorm()) - std::max(0.0, fresh)) <= 1e-9 * y.squaredNorm());
+            for (size_t p = 0; p < k; ++p) CHECK(s.x(p) >= 0);
+        }
+    }
+}
+
+TEST_CASE("nnls: a scratch copy (copy_from) solves exactly as the copied problem does") {
+    // The screened refinement copies the other lights' factored problem into one scratch object
+    // per trial point; the copy must behave as a fresh copy bit for bit, whatever the scratch
+    // held before (a larger problem, another one solved in it).
+    ilp::random::Random rng(23);
+    for (int trial = 0; trial < 10; ++trial) {
+        const int n = 8 + int(rng.below(10)), m = 30;
+        Eigen::MatrixXd A = random_matrix(rng, m, n + 1, true);
+        Eigen::VectorXd y(m);
+        for (int i = 0; i < m; ++i) y[i] = rng.uniform() * 2 - 0.3;
+        const Eigen::MatrixXd G = A.transpose() * A;
+        const Eigen::VectorXd b = A.transpose() * y;
+        IncrementalNnls base(1e-10, y.norm(), size_t(n + 1));
+        std::vector<int> vars;
+        for (int j = 0; j < n; ++j) {
+            append_gram_column(base, G, b, vars, j);
+            vars.push_back(j);
+        }
+        base.solve();
+        IncrementalNnls scratch = base;
+        for (int round = 0; round < 3; ++round) {
+            // Dirty the scratch: the full problem, a removal, a solve.
+            scratch.copy_from(base);
+            append_gram_column(scratch, G, b, vars, n);
+            scratch.remove(rng.below(size_t(n)));
+            scratch.solve();
+            // Now the same trial on a fresh copy and on the scratch.
+            IncrementalNnls fresh = base;
+            scratch.copy_from(base);
+            append_gram_column(fresh, G, b, vars, n);
+            append_gram_column(scratch, G, b, vars, n);
+            const NnlsReport rf = fresh.solve();
+            const NnlsReport rs = scratch.solve();
+            CHECK(rf.iterations == rs.iterations);
+            CHECK(rf.converged == rs.converged);
+            REQUIRE(fresh.size() == scratch.size());
+            for (size_t p = 0; p < fresh.size(); ++p) CHECK(bits_equal(fresh.x(p), scratch.x(p)));
+            CHECK(bits_equal(fresh.squared_error(y.squaredNorm()), scratch.squared_error(y.squaredNorm())));
+        }
+    }
 }
