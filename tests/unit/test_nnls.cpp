@@ -199,7 +199,10 @@ TEST_CASE("nnls: an incremental problem stays at the optimum through appends and
         Eigen::VectorXd y(m);
         for (int i = 0; i < m; ++i) y[i] = rng.uniform() * 2 - 0.5;
         const Eigen::MatrixXd G = A.transpose() * A;
-        const Eigen::VectorXd b = A.transpose() * y;
+        // Every other trial gives every variable the same right-hand side, so that after a
+        // removal the rows that moved up keep their right-hand sides (only the factor's own
+        // bookkeeping can then tell that their forward values are stale).
+        const Eigen::VectorXd b = trial % 2 == 0 ? Eigen::VectorXd(A.transpose() * y) : Eigen::VectorXd::Constant(n, 0.25 * y.norm());
         IncrementalNnls s(1e-12, y.norm(), 4);
         std::vector<int> vars;
         for (int step = 0; step < 40; ++step) {
