@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <numeric>
 
@@ -37,6 +38,22 @@ public:
         cap_ = capacity;
     }
 
+    // Becomes a copy of `o` in every entry that is ever read (the rows' used parts), reusing
+    // this factor's storage: for a scratch copy taken many times over.
+    void copy_from(const ActiveCholesky& o) {
+        if (cap_ != o.cap_ || l_.size() != o.l_.size()) {
+            *this = o;
+            return;
+        }
+        members_ = o.members_;
+        for (size_t r = 0; r < o.members_.size(); ++r)
+            std::copy(&o.l_[r * cap_], &o.l_[r * cap_] + r + 1, &l_[r * cap_]);
+        fwd_valid_ = std::min(o.fwd_valid_, o.members_.size());
+        fwd_.assign(o.fwd_.begin(), o.fwd_.begin() + static_cast<std::ptrdiff_t>(std::min(o.fwd_.size(), fwd_valid_)));
+        fwd_rhs_.assign(o.fwd_rhs_.begin(),
+                        o.fwd_rhs_.begin() + static_cast<std::ptrdiff_t>(std::min(o.fwd_rhs_.size(), fwd_valid_)));
+    }
+
     // Variable `from` is now called `to` (the caller moved it).
     void rename(size_t from, size_t to) {
         for (size_t& m : members_)
@@ -66,6 +83,7 @@ public:
     // the triangular shape (O(p^2)).
     void remove(size_t pos) {
         const size_t k = members_.size();
+        fwd_valid_ = std::min(fwd_valid_, pos);
         for (size_t r = pos; r + 1 < k; ++r)
             std::copy(&l_[(r + 1) * cap_], &l_[(r + 1) * cap_] + r + 2, &l_[r * cap_]);
         for (size_t r = pos; r + 1 < k; ++r) {
@@ -87,13 +105,29 @@ public:
     // z = G_PP^{-1} rhs (both in member order). Both triangular solves walk rows of L (the
     // back substitution as row updates): reading L by columns strides through memory and was
     // most of nnls_all's time at 1,000+ passive variables.
+    //
+    // The forward half is kept between calls: its row r depends only on L's rows 0..r and
+    // rhs[0..r], so after a variable was appended (rows unchanged) or removed at position pos
+    // (rows before pos unchanged) only the rows from the first changed one on are recomputed,
+    // with the same operations as a full pass (the same values, bit for bit). A row counts as
+    // unchanged when its right-hand side is the same bit pattern as the cached one's.
     void solve(const std::vector<double>& rhs, std::vector<double>& z) const {
         const size_t k = members_.size();
-        z.assign(rhs.begin(), rhs.begin() + static_cast<std::ptrdiff_t>(k));
-        for (size_t r = 0; r < k; ++r) {
-            const double* lr = &l_[r * cap_];
-            z[r] = (z[r] - dot(lr, z.data(), r)) / lr[r];
+        size_t r0 = std::min(fwd_valid_, k);
+        if (r0 > 0 && std::memcmp(rhs.data(), fwd_rhs_.data(), r0 * sizeof(double)) != 0) {
+            size_t same = 0;
+            while (same < r0 && std::memcmp(&rhs[same], &fwd_rhs_[same], sizeof(double)) == 0) ++same;
+            r0 = same;
         }
+        fwd_.resize(std::max(fwd_.size(), k));
+        fwd_rhs_.resize(std::max(fwd_rhs_.size(), k));
+        for (size_t r = r0; r < k; ++r) {
+            const double* lr = &l_[r * cap_];
+            fwd_[r] = (rhs[r] - dot(lr, fwd_.data(), r)) / lr[r];
+            fwd_rhs_[r] = rhs[r];
+        }
+        fwd_valid_ = k;
+        z.assign(fwd_.begin(), fwd_.begin() + static_cast<std::ptrdiff_t>(k));
         for (size_t r = k; r-- > 0;) {
             const double* lr = &l_[r * cap_];
             const double zr = z[r] / lr[r];
@@ -122,6 +156,9 @@ private:
     size_t cap_;
     std::vector<double> l_;
     std::vector<size_t> members_;
+    // solve()'s forward substitution: fwd_[r] for the rows r < fwd_valid_, from fwd_rhs_[r].
+    mutable std::vector<double> fwd_, fwd_rhs_;
+    mutable size_t fwd_valid_ = 0;
 };
 
 }  // namespace nnls_detail
@@ -137,8 +174,8 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
                          std::vector<char>& passive, double tolerance, double scale) {
     NnlsReport report;
     std::vector<char> blocked(n, 0);
-    std::vector<double> rhs, z, x_at;
-    std::vector<size_t> member_at;
+    std::vector<double> rhs, z, x_at, gradient;
+    std::vector<size_t> member_at, eligible;
     auto solve_passive = [&] {
         rhs.resize(chol.size());
         for (size_t r = 0; r < chol.size(); ++r) rhs[r] = b[chol.member(r)];
@@ -212,13 +249,44 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
             member_at[r] = chol.member(r);
             x_at[r] = x[member_at[r]];
         }
-        for (size_t j = 0; j < n; ++j) {
-            if (passive[j] || blocked[j]) continue;
-            double gjj = G[j * ld + j];
-            if (!(gjj > 0)) continue;
-            const double* gj = G + j * ld;
-            double wj = b[j];
+        // The gradients of the variables that may enter, four at a time: each one's sum runs
+        // over r in order as before (the same values bit for bit), but four independent chains
+        // keep the pipeline busy where one chain waited on each subtraction.
+        eligible.clear();
+        for (size_t j = 0; j < n; ++j)
+            if (!passive[j] && !blocked[j] && G[j * ld + j] > 0) eligible.push_back(j);
+        const size_t ne = eligible.size();
+        gradient.resize(ne);
+        size_t e = 0;
+        for (; e + 4 <= ne; e += 4) {
+            const double* g0 = G + eligible[e] * ld;
+            const double* g1 = G + eligible[e + 1] * ld;
+            const double* g2 = G + eligible[e + 2] * ld;
+            const double* g3 = G + eligible[e + 3] * ld;
+            double w0 = b[eligible[e]], w1 = b[eligible[e + 1]], w2 = b[eligible[e + 2]], w3 = b[eligible[e + 3]];
+            for (size_t r = 0; r < np; ++r) {
+                const size_t m = member_at[r];
+                const double xr = x_at[r];
+                w0 -= g0[m] * xr;
+                w1 -= g1[m] * xr;
+                w2 -= g2[m] * xr;
+                w3 -= g3[m] * xr;
+            }
+            gradient[e] = w0;
+            gradient[e + 1] = w1;
+            gradient[e + 2] = w2;
+            gradient[e + 3] = w3;
+        }
+        for (; e < ne; ++e) {
+            const double* gj = G + eligible[e] * ld;
+            double wj = b[eligible[e]];
             for (size_t r = 0; r < np; ++r) wj -= gj[member_at[r]] * x_at[r];
+            gradient[e] = wj;
+        }
+        for (size_t t = 0; t < ne; ++t) {
+            const size_t j = eligible[t];
+            const double gjj = G[j * ld + j];
+            const double wj = gradient[t];
             double sj = std::sqrt(gjj);
             if (wj <= tolerance * sj * scale) continue;
             double score = wj / sj;
@@ -290,6 +358,22 @@ IncrementalNnls::IncrementalNnls(const IncrementalNnls& o)
 IncrementalNnls& IncrementalNnls::operator=(const IncrementalNnls& o) {
     if (this != &o) *this = IncrementalNnls(o);
     return *this;
+}
+
+void IncrementalNnls::copy_from(const IncrementalNnls& o) {
+    if (this == &o) return;
+    if (!chol_ || cap_ != o.cap_) {
+        *this = o;
+        return;
+    }
+    tol_ = o.tol_;
+    scale_ = o.scale_;
+    n_ = o.n_;
+    for (size_t m = 0; m < n_; ++m) std::copy(&o.g_[m * cap_], &o.g_[m * cap_] + n_, &g_[m * cap_]);
+    b_ = o.b_;
+    x_ = o.x_;
+    passive_ = o.passive_;
+    chol_->copy_from(*o.chol_);
 }
 
 void IncrementalNnls::append(const double* g, double gjj, double bj) {
