@@ -25,8 +25,11 @@ source scripts/cpu_times.sh
 source scripts/test_split.sh
 
 bash scripts/install-deps.sh
-# The test driver at -Og: it is a third of the compile and little of the run time; libilp, the
-# CLI and the plugins stay Release (-O3), as users build them. See tests/CMakeLists.txt.
+# The test driver, the fixture plugins and the benchmark programs' own code at -Og (tests and
+# benchmark harness are a third of the compile and little of the run time; the suite only
+# smoke-runs a few benchmarks, whose time is spent in libilp): libilp, the CLI and the plugins stay
+# Release (-O3), as users build them. See tests/CMakeLists.txt and bench/CMakeLists.txt; measured
+# at 89158e9: benchmarks 45 -> 25 CPU s of compile, fixtures 12 -> 5, the smoke runs unchanged.
 build_dir="${BUILD_DIR:-build-test}"
 BUILD_DIR="$build_dir" bash scripts/build.sh -DILP_WERROR=ON -DILP_UNITY_BUILD=ON -DILP_TESTS_OPTIMIZATION=-Og -DILP_BENCH_OPTIMIZATION=-Og
 cpu_phase "build (Release)"

@@ -108,6 +108,19 @@ void clear_packet(RTCRay8& packet, int valid[kLanes], float weight[kLanes]) {
     }
 }
 
+// Lane j := a valid shadow ray from v's position along the unit direction (ux, uy, uz), ending
+// just short of the distance d (kShadowShorten): what both kinds of lane below share.
+void aim_lane(RTCRay8& packet, int valid[kLanes], int j, const PathVertex& v, float ux, float uy, float uz, float d) {
+    valid[j] = -1;
+    packet.org_x[j] = v.position[0];
+    packet.org_y[j] = v.position[1];
+    packet.org_z[j] = v.position[2];
+    packet.dir_x[j] = ux;
+    packet.dir_y[j] = uy;
+    packet.dir_z[j] = uz;
+    packet.tfar[j] = d * kShadowShorten;
+}
+
 // Lane j := the shadow ray from vertex v to the light, or stays invalid when the light is behind
 // the vertex's surface. Both packet layouts below build their rays here, so a (vertex, light)
 // ray is bit-identical whichever packet it travels in; Embree decides each lane on its own, so
@@ -122,14 +135,7 @@ bool set_lane(RTCRay8& packet, int valid[kLanes], float weight[kLanes], int j, c
     const float d = std::sqrt(d2);
     const float cosine = (v.normal[0] * dx + v.normal[1] * dy + v.normal[2] * dz) / d;
     if (!(cosine > 0.0f)) return false;
-    valid[j] = -1;
-    packet.org_x[j] = v.position[0];
-    packet.org_y[j] = v.position[1];
-    packet.org_z[j] = v.position[2];
-    packet.dir_x[j] = dx / d;
-    packet.dir_y[j] = dy / d;
-    packet.dir_z[j] = dz / d;
-    packet.tfar[j] = d * kShadowShorten;
+    aim_lane(packet, valid, j, v, dx / d, dy / d, dz / d, d);
     weight[j] = (li.isotropic() ? kInv4Pi : 1.0f) * cosine / std::fmax(d2, min_distance2);
     if (mis_m > 0.0f && v.pdf > 0.0f) {
         // Balance heuristic against the light-side strategies (light_paths.hpp): the first
@@ -161,14 +167,7 @@ bool set_sample_lane(RTCRay8& packet, int valid[kLanes], float weight[kLanes], i
     const float cos_y = -(y.normal[0] * dx + y.normal[1] * dy + y.normal[2] * dz) / r;
     if (!(cos_x > 0.0f) || !(cos_y > 0.0f)) return false;
     const double pg = double(cos_x) * cos_y / (kPi * double(r2)), pl = y.light_pdf;
-    valid[j] = -1;
-    packet.org_x[j] = v.position[0];
-    packet.org_y[j] = v.position[1];
-    packet.org_z[j] = v.position[2];
-    packet.dir_x[j] = dx / r;
-    packet.dir_y[j] = dy / r;
-    packet.dir_z[j] = dz / r;
-    packet.tfar[j] = r * kShadowShorten;
+    aim_lane(packet, valid, j, v, dx / r, dy / r, dz / r, r);
     weight[j] = static_cast<float>(pg * pl / (pg + double(mis_k) * pl));
     return true;
 }

@@ -118,6 +118,26 @@ Mesh icosphere(int level, float r, ilp::Rgb albedo, bool inward) {
     return mesh;
 }
 
+// Every stride-th facet of a sphere's mesh: a sensor at its centre, 1 mm inside, facing the
+// centre; and the mesh's total area (the furnace's analytic term divides by it).
+std::vector<ilp::SensorPoint> facet_sensors(const ilp::Scene& scene, size_t stride) {
+    std::vector<ilp::SensorPoint> sensors;
+    for (size_t t = 0; t < scene.triangle_count(); t += stride) {
+        const auto& v = scene.triangles()[t].v;
+        Vec3 ctr = (scene.positions()[v[0]] + scene.positions()[v[1]] + scene.positions()[v[2]]) / 3.0f;
+        Vec3 n = scene.triangle_normal(t);
+        if (ilp::dot(n, ctr) > 0) n = -n;
+        sensors.push_back({ctr + n * 1e-3f, n});
+    }
+    return sensors;
+}
+
+double total_area(const ilp::Scene& scene) {
+    double area = 0;
+    for (size_t t = 0; t < scene.triangle_count(); ++t) area += scene.triangle_area(t);
+    return area;
+}
+
 struct Result {
     std::vector<float> value, error;
 };
@@ -243,17 +263,9 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
         CAPTURE(c.inward);
         Mesh mesh = icosphere(5, radius, albedo, c.inward);
         ilp::Scene scene = mesh.scene();
-        double area = 0;
-        for (size_t t = 0; t < scene.triangle_count(); ++t) area += scene.triangle_area(t);
+        const double area = total_area(scene);
         // Sensors at facet centres, 1 mm inside, facing the centre.
-        std::vector<ilp::SensorPoint> sensors;
-        for (size_t t = 0; t < scene.triangle_count(); t += 97) {
-            const auto& v = scene.triangles()[t].v;
-            Vec3 ctr = (scene.positions()[v[0]] + scene.positions()[v[1]] + scene.positions()[v[2]]) / 3.0f;
-            Vec3 n = scene.triangle_normal(t);
-            if (ilp::dot(n, ctr) > 0) n = -n;
-            sensors.push_back({ctr + n * 1e-3f, n});
-        }
+        const std::vector<ilp::SensorPoint> sensors = facet_sensors(scene, 97);
         const std::vector<Vec3> lights = {c.light};
         auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
         // The plain estimator (each sensor its own independent paths), whose standard error the
@@ -336,16 +348,8 @@ TEST_CASE("pathtrace: light_paths (light-side first bounce, MIS) and the shared 
     const float radius = 2.0f;
     Mesh mesh = icosphere(5, radius, albedo, true);
     ilp::Scene scene = mesh.scene();
-    double area = 0;
-    for (size_t t = 0; t < scene.triangle_count(); ++t) area += scene.triangle_area(t);
-    std::vector<ilp::SensorPoint> sensors;
-    for (size_t t = 0; t < scene.triangle_count(); t += 97) {
-        const auto& v = scene.triangles()[t].v;
-        Vec3 ctr = (scene.positions()[v[0]] + scene.positions()[v[1]] + scene.positions()[v[2]]) / 3.0f;
-        Vec3 n = scene.triangle_normal(t);
-        if (ilp::dot(n, ctr) > 0) n = -n;
-        sensors.push_back({ctr + n * 1e-3f, n});
-    }
+    const double area = total_area(scene);
+    const std::vector<ilp::SensorPoint> sensors = facet_sensors(scene, 97);
     // A light 5 cm from the wall: its bright spot is what the light-side bounce is for.
     const std::vector<Vec3> lights = {{0.0f, radius - 0.05f, 0.0f}};
     auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
@@ -427,16 +431,8 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
         const float radius = 2.0f;
         Mesh mesh = icosphere(4, radius, albedo, true);
         ilp::Scene scene = mesh.scene();
-        double area = 0;
-        for (size_t t = 0; t < scene.triangle_count(); ++t) area += scene.triangle_area(t);
-        std::vector<ilp::SensorPoint> sensors;
-        for (size_t t = 0; t < scene.triangle_count(); t += 61) {
-            const auto& v = scene.triangles()[t].v;
-            Vec3 ctr = (scene.positions()[v[0]] + scene.positions()[v[1]] + scene.positions()[v[2]]) / 3.0f;
-            Vec3 n = scene.triangle_normal(t);
-            if (ilp::dot(n, ctr) > 0) n = -n;
-            sensors.push_back({ctr + n * 1e-3f, n});
-        }
+        const double area = total_area(scene);
+        const std::vector<ilp::SensorPoint> sensors = facet_sensors(scene, 61);
         const std::vector<Vec3> lights = {{0.0f, radius - 0.05f, 0.0f}};
         auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
         const Result d = run(*direct, lights, sensors.size());
