@@ -165,6 +165,10 @@ int main(int argc, char** argv) {
             std::printf("nnls: %zu passes, converged %d, support %zu, error %.4f %%, worst KKT %.3g, grey %d, cpu %.2f s\n",
                         rep.iterations, int(rep.converged), x.index.size(), 100 * std::sqrt(e2 / y2), worst,
                         int(sys.grey()), cpu);
+            std::printf("matrix: %zu of %zu 8-sensor blocks read per pass over the candidates (%.1f %%)\n",
+                        sys.blocks_read(), sys.blocks_dense(),
+                        100.0 * double(sys.blocks_read()) / double(std::max<size_t>(1, sys.blocks_dense())));
+            std::printf("runs: %zu (%.1f per candidate)\n", sys.runs(), double(sys.runs()) / double(sys.candidates()));
             double amax = 0;
             for (auto& a : x.a) amax = std::max({amax, a[0], a[1], a[2]});
             ilp::solver::LightConfiguration kept;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "solver/kernels.hpp"
+#include "solver/least_squares_system.hpp"
 #include "random/random.hpp"
 
 using namespace ilp::solver;
@@ -52,4 +53,94 @@ TEST_CASE("solver kernels: dot3w and dot3s equal dot3d bit for bit, zero sensors
         }
     }
     CHECK(sparse_cases > 100);  // most cases did skip sensors
+}
+
+namespace {
+
+// A column whose sensors come in 8-sensor blocks that are wholly unlit with probability
+// `dark_blocks` (a wall between them and the light), the others lit here and there, with -0 among
+// the zeros.
+std::vector<float> blocky_column(ilp::random::Random& rng, size_t sensors, double dark_blocks) {
+    std::vector<float> a(3 * sensors, 0.0f);
+    bool dark = false;
+    for (size_t i = 0; i < sensors; ++i) {
+        if (i % 8 == 0) dark = rng.uniform() < dark_blocks;
+        for (size_t c = 0; c < 3; ++c)
+            a[3 * i + c] = dark ? (rng.uniform() < 0.3 ? -0.0f : 0.0f)
+                                : rng.uniform() < 0.2 ? 0.0f : float(rng.uniform() * 1e-3);
+    }
+    return a;
+}
+
+}  // namespace
+
+TEST_CASE("solver kernels: dot3f over a column's nonzero blocks (in place or packed) equals dot3f bit for bit") {
+    ilp::random::Random rng(29);
+    size_t skipped = 0, cases = 0;
+    for (size_t sensors : {1u, 7u, 8u, 9u, 16u, 17u, 250u, 501u}) {
+        const size_t n3 = 3 * sensors;
+        for (double dark : {0.0, 0.5, 0.9, 1.0}) {
+            for (size_t gap : {0u, 1u, 3u}) {
+                std::vector<float> a = blocky_column(rng, sensors, dark), b(n3);
+                for (float& v : b) v = float((rng.uniform() - 0.4) * 3e-3);  // residuals have both signs
+                std::vector<BlockRun> runs;
+                append_block_runs(a.data(), n3, gap, runs);
+                std::vector<float> packed;
+                size_t read = 0;
+                for (const BlockRun& r : runs) {
+                    CHECK(r.begin < r.end);
+                    CHECK(r.end <= n3 / 24);
+                    read += r.end - r.begin;
+                    packed.insert(packed.end(), a.begin() + std::ptrdiff_t(24 * r.begin), a.begin() + std::ptrdiff_t(24 * r.end));
+                }
+                // Every block outside the runs is zero.
+                for (size_t blk = 0, r = 0; blk < n3 / 24; ++blk) {
+                    while (r < runs.size() && runs[r].end <= blk) ++r;
+                    if (r < runs.size() && runs[r].begin <= blk) continue;
+                    for (size_t e = 24 * blk; e < 24 * blk + 24; ++e) CHECK(a[e] == 0.0f);
+                }
+                double want[3], in_place[3], from_packed[3];
+                dot3f(a.data(), b.data(), n3, want);
+                dot3f_runs(a.data(), b.data(), n3, runs.data(), runs.size(), in_place);
+                dot3f_packed(packed.data(), a.data(), b.data(), n3, runs.data(), runs.size(), from_packed);
+                CHECK(same_bits(want, in_place));
+                CHECK(same_bits(want, from_packed));
+                skipped += read < n3 / 24;
+                ++cases;
+            }
+        }
+    }
+    CHECK(skipped > cases / 3);  // many cases did skip blocks
+}
+
+TEST_CASE("least-squares system: project_all equals the dense dot3f pass, packed (sparse matrix) or in place (dense)") {
+    ilp::random::Random rng(31);
+    const size_t ns = 203, nl = 60;
+    for (double dark : {0.8, 0.1}) {  // 0.8: the nonzero blocks are packed; 0.1: read in place
+        ilp::ContributionMatrix m(nl, ns);
+        for (size_t j = 0; j < nl; ++j) {
+            const std::vector<float> col = blocky_column(rng, ns, dark);
+            std::copy(col.begin(), col.end(), m.column(j));
+        }
+        ilp::SensorSet sensors(ns);
+        for (auto& s : sensors) s.target = {float(rng.uniform()), float(rng.uniform()), float(rng.uniform())};
+        ilp::solver::LeastSquaresSystem sys(m, sensors, 2);
+        const double share = double(sys.blocks_read()) / double(sys.blocks_dense());
+        CHECK(share < 1.0);
+        CHECK((dark > 0.5 ? share < 0.5 : share > 0.7));
+        std::vector<float> v(3 * ns), got;
+        for (float& x : v) x = float(rng.uniform() - 0.5);
+        sys.project_all(v.data(), got);
+        REQUIRE(got.size() == 3 * nl);
+        for (size_t j = 0; j < nl; ++j) {
+            double want[3], one[3];
+            dot3f(m.column(j), v.data(), 3 * ns, want);
+            sys.dot3f_column(j, v.data(), one);
+            CHECK(same_bits(want, one));
+            for (size_t c = 0; c < 3; ++c) {
+                const float w = float(want[c]);
+                CHECK(std::memcmp(&got[3 * j + c], &w, sizeof(float)) == 0);
+            }
+        }
+    }
 }

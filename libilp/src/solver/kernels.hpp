@@ -22,6 +22,70 @@ inline void dot3f(const float* a, const float* b, size_t n3, double out[3]) {
     out[2] = s[2];
 }
 
+// Runs of dot3f's 24-float blocks (8 sensors) where a column is not zero: [begin, end) block
+// indices. Every block outside the runs is zero in all 24 entries.
+struct BlockRun {
+    uint32_t begin, end;
+};
+
+// dot3f(a, b) bit for bit, reading only a's runs (and the tail past the last whole block): a
+// skipped block adds 0 * b[e] = +-0 to each lane, which leaves a lane unchanged (a lane starts at
+// +0 and a float sum is never -0 in round-to-nearest unless both terms are -0), so the lanes see
+// the same nonzero terms in the same order. `b` must be finite.
+inline void dot3f_runs(const float* a, const float* b, size_t n3, const BlockRun* runs, size_t n_runs,
+                       double out[3]) {
+    float acc[24] = {};
+    for (size_t r = 0; r < n_runs; ++r)
+        for (size_t e = 24 * size_t(runs[r].begin), end = 24 * size_t(runs[r].end); e < end; e += 24)
+            for (int k = 0; k < 24; ++k) acc[k] += a[e + k] * b[e + k];
+    double s[3] = {0, 0, 0};
+    for (int k = 0; k < 24; ++k) s[k % 3] += acc[k];
+    for (size_t e = n3 / 24 * 24; e < n3; ++e) s[e % 3] += double(a[e]) * double(b[e]);
+    out[0] = s[0];
+    out[1] = s[1];
+    out[2] = s[2];
+}
+
+// dot3f_runs with the runs' blocks stored one after the other in `packed` (a column's nonzero
+// blocks copied out in order), the tail still read from the column `a`: the same sums, bit for
+// bit, from a sequential stream instead of jumps across the column.
+inline void dot3f_packed(const float* packed, const float* a, const float* b, size_t n3, const BlockRun* runs,
+                         size_t n_runs, double out[3]) {
+    float acc[24] = {};
+    const float* p = packed;
+    for (size_t r = 0; r < n_runs; ++r)
+        for (size_t e = 24 * size_t(runs[r].begin), end = 24 * size_t(runs[r].end); e < end; e += 24, p += 24)
+            for (int k = 0; k < 24; ++k) acc[k] += p[k] * b[e + k];
+    double s[3] = {0, 0, 0};
+    for (int k = 0; k < 24; ++k) s[k % 3] += acc[k];
+    for (size_t e = n3 / 24 * 24; e < n3; ++e) s[e % 3] += double(a[e]) * double(b[e]);
+    out[0] = s[0];
+    out[1] = s[1];
+    out[2] = s[2];
+}
+
+// The runs of a column (appended to `runs`); zero gaps of at most `merge_gap` blocks are read
+// through (the same result: they hold zeros) so that a run is worth its loop set-up.
+inline void append_block_runs(const float* a, size_t n3, size_t merge_gap, std::vector<BlockRun>& runs) {
+    const size_t blocks = n3 / 24;
+    size_t b = 0;
+    bool open = false;
+    size_t begin = 0, last_nonzero = 0;
+    for (; b < blocks; ++b) {
+        bool zero = true;
+        for (int k = 0; k < 24 && zero; ++k) zero = a[24 * b + size_t(k)] == 0;
+        if (zero) continue;
+        if (open && b - last_nonzero - 1 <= merge_gap) {
+            last_nonzero = b;
+            continue;
+        }
+        if (open) runs.push_back({uint32_t(begin), uint32_t(last_nonzero + 1)});
+        open = true;
+        begin = last_nonzero = b;
+    }
+    if (open) runs.push_back({uint32_t(begin), uint32_t(last_nonzero + 1)});
+}
+
 // Double accumulation of a * b * w (Gram entries and right-hand sides, where accuracy rules).
 inline void dot3d(const float* a, const float* b, const float* w, size_t n3, double out[3]) {
     double acc[6] = {};

@@ -32,9 +32,11 @@ LeastSquaresSystem::LeastSquaresSystem(const ContributionMatrix& matrix, const S
     bool grey_targets = true;
     for (size_t e = 0; e < n3v; e += 3) grey_targets &= y_[e] == y_[e + 1] && y_[e] == y_[e + 2];
     std::vector<char> grey_columns(nl, 0);
+    std::vector<std::vector<BlockRun>> column_runs(nl);
     parallel::parallel_partition(nl, threads_, [&](size_t begin, size_t end, unsigned worker) {
         for (size_t j = begin; j < end; ++j) {
             const float* col = matrix.column(j);
+            append_block_runs(col, n3v, kRunMergeGap, column_runs[j]);
             if (grey_targets) {
                 bool g = true;
                 for (size_t e = 0; e < n3v && g; e += 3) g = col[e] == col[e + 1] && col[e] == col[e + 2];
@@ -51,6 +53,28 @@ LeastSquaresSystem::LeastSquaresSystem(const ContributionMatrix& matrix, const S
                 progress.report("nnls", 0.05 * double(j - begin) / double(end - begin));
         }
     });
+    run_offset_.resize(nl + 1, 0);
+    for (size_t j = 0; j < nl; ++j) run_offset_[j + 1] = run_offset_[j] + column_runs[j].size();
+    runs_.reserve(run_offset_[nl]);
+    for (auto& r : column_runs) runs_.insert(runs_.end(), r.begin(), r.end());
+    if (double(blocks_read()) <= kPackedShare * double(blocks_dense())) {
+        packed_offset_.resize(nl + 1, 0);
+        for (size_t j = 0; j < nl; ++j) {
+            size_t blocks = 0;
+            for (const BlockRun& r : column_runs[j]) blocks += r.end - r.begin;
+            packed_offset_[j + 1] = packed_offset_[j] + 24 * blocks;
+        }
+        packed_.resize(packed_offset_[nl]);
+        parallel::parallel_partition(nl, threads_, [&](size_t begin, size_t end, unsigned) {
+            for (size_t j = begin; j < end; ++j) {
+                float* out = packed_.data() + packed_offset_[j];
+                for (const BlockRun& r : column_runs[j]) {
+                    const float* from = matrix.column(j) + 24 * size_t(r.begin);
+                    out = std::copy(from, from + 24 * size_t(r.end - r.begin), out);
+                }
+            }
+        });
+    }
     grey_ = grey_targets && std::all_of(grey_columns.begin(), grey_columns.end(), [](char g) { return g != 0; });
 }
 
@@ -86,17 +110,23 @@ void LeastSquaresSystem::ensure_gram(const std::vector<uint32_t>& set) {
 }
 
 void LeastSquaresSystem::project_all(const float* v, std::vector<float>& out) const {
-    const size_t nl = candidates(), n3v = n3();
+    const size_t nl = candidates();
     out.resize(3 * nl);
     parallel::parallel_partition(nl, threads_, [&](size_t begin, size_t end, unsigned) {
         for (size_t j = begin; j < end; ++j) {
             double d[3];
-            dot3f(column(j), v, n3v, d);
+            dot3f_column(j, v, d);
             out[3 * j] = float(d[0]);
             out[3 * j + 1] = float(d[1]);
             out[3 * j + 2] = float(d[2]);
         }
     });
+}
+
+size_t LeastSquaresSystem::blocks_read() const {
+    size_t n = 0;
+    for (const BlockRun& r : runs_) n += r.end - r.begin;
+    return n;
 }
 
 Rgb3 LeastSquaresSystem::squared_error(const std::vector<uint32_t>& set, const std::vector<Rgb3>& a) {

@@ -12,6 +12,7 @@
 #include "ilp/contribution.hpp"
 #include "ilp/progress.hpp"
 #include "ilp/sensor.hpp"
+#include "solver/kernels.hpp"
 
 namespace ilp::solver {
 
@@ -43,8 +44,22 @@ public:
     void ensure_gram(const std::vector<uint32_t>& set);
 
     // out[3j + c] = sum_i C(j, i, c) * v[3i + c] for every candidate (parallel, thread-count
-    // independent). `v` is interleaved like a column.
+    // independent). `v` is interleaved like a column, finite.
     void project_all(const float* v, std::vector<float>& out) const;
+    // One candidate's dot3f(column(j), v), bit for bit, reading only the column's nonzero
+    // 8-sensor blocks (most columns are zero over most sensors: shadows, other rooms).
+    void dot3f_column(size_t j, const float* v, double out[3]) const {
+        const BlockRun* runs = runs_.data() + run_offset_[j];
+        const size_t n_runs = run_offset_[j + 1] - run_offset_[j];
+        if (packed_.empty())
+            dot3f_runs(column(j), v, n3(), runs, n_runs, out);
+        else
+            dot3f_packed(packed_.data() + packed_offset_[j], column(j), v, n3(), runs, n_runs, out);
+    }
+    // 8-sensor blocks read per pass over all candidates, and the dense count (for benchmarks).
+    size_t blocks_read() const;
+    size_t runs() const { return runs_.size(); }
+    size_t blocks_dense() const { return candidates() * (n3() / 24); }
 
     // Squared weighted error per channel of presence factors `a` on `set`, from the Gram cache.
     Rgb3 squared_error(const std::vector<uint32_t>& set, const std::vector<Rgb3>& a);
@@ -64,6 +79,16 @@ private:
     Rgb3 yy_{};
     bool grey_ = false;
     std::vector<Rgb3> b_, norm_;
+    // Zero gaps of up to this many blocks are read through (cheaper than a new run).
+    static constexpr size_t kRunMergeGap = 1;
+    std::vector<size_t> run_offset_;  // column j's runs: runs_[run_offset_[j], run_offset_[j + 1])
+    std::vector<BlockRun> runs_;
+    // The runs' blocks copied out column by column (column j's from packed_offset_[j]), kept when
+    // they are at most kPackedShare of the matrix (else the runs are read in place): a pass then
+    // streams only the nonzero part. Empty when not kept.
+    static constexpr double kPackedShare = 0.6;
+    std::vector<float> packed_;
+    std::vector<size_t> packed_offset_;
     std::unordered_map<uint64_t, Rgb3> gram_;
 };
 
