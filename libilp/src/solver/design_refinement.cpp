@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "solver/column_cache.hpp"
 #include "solver/continuous_search.hpp"
 
 namespace ilp::solver {
@@ -71,6 +72,7 @@ RefineResult search_refined(LeastSquaresSystem& system, const ComplementSearch& 
     cs.trial.sweeps = 2;
     cs.trial.evaluations_per_light = 40;
     cs.trial.joint_iterations = 10;
+    cs.trial.columns = ro.columns;
     cs.final_refine = ro;
     if (local) {
         cs.max_trials = local->trials;
@@ -82,6 +84,7 @@ RefineResult search_refined(LeastSquaresSystem& system, const ComplementSearch& 
         cs.final_refine.sweeps = 1;
         cs.final_refine.evaluations_per_light = local->evaluations_per_light;
         cs.final_refine.joint_iterations = local->joint_iterations;
+        cs.final_refine.columns = ro.columns;
     }
     ContinuousSearchResult moved = continuous_search(system, search, candidates, source, std::move(refined), cs, progress);
     return restore_count(system, search, candidates, source, std::move(moved.refined), options.exact_lights, ro,
@@ -95,7 +98,9 @@ RefineResult refine_design_local(LeastSquaresSystem& system, const ComplementSea
                                  PlacedLights start, const SolveOptions& options, double bound_error,
                                  const LocalRefinement& local, const Progress& progress) {
     source.require_sensors(sensors, "refinement");
+    ColumnCache columns(system.n3());
     RefineOptions ro;
+    ro.columns = &columns;
     ro.sweeps = std::min(options.refine_sweeps, local.sweeps);
     ro.evaluations_per_light = local.evaluations_per_light;
     ro.joint_iterations = local.joint_iterations;
@@ -111,7 +116,9 @@ RefineResult refine_design(LeastSquaresSystem& system, const ComplementSearch& s
                            const LightConfiguration& start, const SolveOptions& options, double bound_error,
                            const Progress& progress) {
     source.require_sensors(sensors, "refinement");
+    ColumnCache columns(system.n3());
     RefineOptions ro;
+    ro.columns = &columns;
     ro.sweeps = options.refine_sweeps;
     RefineResult refined = refine_positions(system, candidates, source, start, ro, progress);
     return search_refined(system, search, candidates, source, std::move(refined), options, bound_error, ro, progress);

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "ilp/error.hpp"
+#include "solver/column_cache.hpp"
 #include "solver/kernels.hpp"
 #include "solver/nelder_mead.hpp"
 #include "solver/nnls.hpp"
@@ -28,14 +29,20 @@ struct State {
     // Per light, a column added to every estimator evaluation of it (RefineOptions::addend);
     // empty = none.
     std::vector<std::vector<float>> addend;
+    ColumnCache* cache = nullptr;  // RefineOptions::columns
 
     size_t size() const { return pos.size(); }
 
     // Light l's column at p: the estimator's, plus its addend.
     void evaluate(const ColumnSource& source, size_t l, Vec3 p, std::vector<float>& out) const {
-        source.columns(&p, 1, out.data());
-        if (l < addend.size() && !addend[l].empty())
+        if (l < addend.size() && !addend[l].empty()) {
+            source.columns(&p, 1, out.data());
             for (size_t e = 0; e < out.size(); ++e) out[e] = std::max(0.0f, out[e] + addend[l][e]);
+            return;
+        }
+        if (cache && cache->find(p, out.data())) return;
+        source.columns(&p, 1, out.data());
+        if (cache) cache->insert(p, out.data());
     }
 
     Rgb3 rhs(const std::vector<float>& c) const {
@@ -556,6 +563,7 @@ RefineResult refine_state(State st, const CandidateSet& candidates, const Column
     RefineResult out;
     const size_t k = st.size();
     set_addend(st, options);
+    st.cache = options.columns;
     std::vector<Rgb3> a;
     double current = st.solve(a);
     const float h = move_scale(candidates);

@@ -16,6 +16,8 @@
 
 namespace ilp::solver {
 
+class ColumnCache;
+
 struct RefineOptions {
     size_t sweeps = 4;                 // light-by-light passes
     size_t evaluations_per_light = 80; // simplex steps per light and sweep
@@ -27,6 +29,8 @@ struct RefineOptions {
                                        // to every estimator evaluation of that light, held fixed
                                        // while it moves (the GI stage: a light's indirect part);
                                        // results are clamped at 0; empty = none
+    ColumnCache* columns = nullptr;    // columns kept by position between evaluations (same values;
+                                       // used for lights without an addend); null: none
     bool screen = true;                // the simplex screens its trial points with an incremental NNLS of
                                        // the moving light and solves the full NNLS only where that does
                                        // not settle a comparison (the same moves; false: every point solved)
