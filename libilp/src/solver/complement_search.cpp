@@ -17,10 +17,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using MatF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic>;
 
-bool better(const std::pair<float, uint32_t>& a, const std::pair<float, uint32_t>& b) {
-    return a.first > b.first || (a.first == b.first && a.second < b.second);
-}
-
 // Fixed chunking for the basis sums, so the float summation order (and the basis) does not
 // depend on the thread count.
 constexpr size_t kChunks = 16;
@@ -113,9 +109,10 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
     q = orthonormal(multiply(transpose_multiply(q, true)));  // one power iteration
     MatF p = transpose_multiply(q, false);                   // N_L x d
     basis_.assign(q.data(), q.data() + q.size());
-    projected_.resize(d * nl);
+    std::vector<float> projected(d * nl);
     for (size_t j = 0; j < nl; ++j)
-        for (size_t k = 0; k < d; ++k) projected_[j * d + k] = p(Eigen::Index(j), Eigen::Index(k));
+        for (size_t k = 0; k < d; ++k) projected[j * d + k] = p(Eigen::Index(j), Eigen::Index(k));
+    prefilter_ = PrefilterBlocks(projected, d);
     build_seconds_ = std::chrono::duration<double>(Clock::now() - start).count();
 }
 
@@ -164,14 +161,14 @@ std::vector<uint32_t> ComplementSearch::query_exact(const std::vector<float>& re
         scored.emplace_back(s, uint32_t(j));
     }
     m = std::min(m, scored.size());
-    std::partial_sort(scored.begin(), scored.begin() + std::ptrdiff_t(m), scored.end(), better);
+    std::partial_sort(scored.begin(), scored.begin() + std::ptrdiff_t(m), scored.end(), ranks_before);
     std::vector<uint32_t> out(m);
     for (size_t k = 0; k < m; ++k) out[k] = scored[k].second;
     return out;
 }
 
-std::vector<float> ComplementSearch::approximate_scores(const std::vector<float>& u) const {
-    const size_t nl = system_->candidates(), n3 = system_->n3(), d = dims_;
+std::vector<float> ComplementSearch::query_coordinates(const std::vector<float>& u) const {
+    const size_t n3 = system_->n3(), d = dims_;
     std::vector<float> q(d, 0.0f);
     for (size_t k = 0; k < d; ++k) {
         const float* b = &basis_[k * n3];
@@ -184,66 +181,24 @@ std::vector<float> ComplementSearch::approximate_scores(const std::vector<float>
         for (; e < n3; ++e) s += double(b[e]) * u[e];
         q[k] = float(s);
     }
-    // Approximate scores of every candidate: N_L x d; eight independent partial sums so the
-    // loop vectorises (a fixed order, so results do not depend on threads). Named
-    // accumulators rather than an array: the same sums in the same order, but they stay in
-    // registers in every build (an array stays in memory at -O1, and under AddressSanitizer
-    // every access to it is checked: 2.5x slower there, and 1.2x faster at -O3, measured on
-    // 20,000 x 128).
-    std::vector<float> approx(nl);
-    const float* qv = q.data();
-    parallel::parallel_partition(nl, nl >= 4096 ? parallel::resolve_threads(options_.threads) : 1, [&](size_t j0, size_t j1, unsigned) {
-        for (size_t j = j0; j < j1; ++j) {
-            const float* pj = &projected_[j * d];
-            float a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0, a7 = 0;
-            size_t k = 0;
-            for (; k + 8 <= d; k += 8) {
-                const float* p = pj + k;
-                const float* r = qv + k;
-                a0 += p[0] * r[0];
-                a1 += p[1] * r[1];
-                a2 += p[2] * r[2];
-                a3 += p[3] * r[3];
-                a4 += p[4] * r[4];
-                a5 += p[5] * r[5];
-                a6 += p[6] * r[6];
-                a7 += p[7] * r[7];
-            }
-            float s = ((a0 + a1) + (a2 + a3)) + ((a4 + a5) + (a6 + a7));
-            for (; k < d; ++k) s += pj[k] * qv[k];
-            approx[j] = s;
-        }
-    });
-    return approx;
+    return q;
+}
+
+std::vector<ScoredCandidate> ComplementSearch::prefilter_top(const std::vector<float>& u, size_t want,
+                                                             const std::vector<uint32_t>& exclude, size_t& pool) const {
+    const std::vector<float> q = query_coordinates(u);
+    return prefilter_.top(q.data(), want, exclude, pool, options_.prune, parallel::resolve_threads(options_.threads));
 }
 
 std::vector<uint32_t> ComplementSearch::rerank(std::vector<std::pair<float, uint32_t>> ranked, size_t m,
                                                const float* u) const {
     for (auto& s : ranked) s.first = exact_score(s.second, u);
     m = std::min(m, ranked.size());
-    std::partial_sort(ranked.begin(), ranked.begin() + std::ptrdiff_t(m), ranked.end(), better);
+    std::partial_sort(ranked.begin(), ranked.begin() + std::ptrdiff_t(m), ranked.end(), ranks_before);
     std::vector<uint32_t> out;
     for (size_t k = 0; k < m; ++k) out.push_back(ranked[k].second);
     return out;
 }
-
-namespace {
-
-// The candidates not in the sorted list `exclude`, with their scores.
-std::vector<std::pair<float, uint32_t>> scored_except(const std::vector<float>& score,
-                                                      const std::vector<uint32_t>& exclude) {
-    std::vector<std::pair<float, uint32_t>> scored;
-    scored.reserve(score.size());
-    size_t ex = 0;
-    for (size_t j = 0; j < score.size(); ++j) {
-        while (ex < exclude.size() && exclude[ex] < j) ++ex;
-        if (ex < exclude.size() && exclude[ex] == j) continue;
-        scored.emplace_back(score[j], uint32_t(j));
-    }
-    return scored;
-}
-
-}  // namespace
 
 std::vector<uint32_t> ComplementSearch::query(const std::vector<float>& residual, size_t m,
                                               const std::vector<uint32_t>& exclude) const {
@@ -253,11 +208,8 @@ std::vector<uint32_t> ComplementSearch::query(const std::vector<float>& residual
         out = query_exact(residual, m, exclude);
     } else {
         std::vector<float> u = query_vector(residual);
-        std::vector<std::pair<float, uint32_t>> scored = scored_except(approximate_scores(u), exclude);
-        const size_t r = std::min(scored.size(), std::max(options_.rerank, m));
-        std::nth_element(scored.begin(), scored.begin() + std::ptrdiff_t(r), scored.end(), better);
-        scored.resize(r);
-        out = rerank(std::move(scored), m, u.data());
+        size_t pool = 0;
+        out = rerank(prefilter_top(u, std::max(options_.rerank, m), exclude, pool), m, u.data());
     }
     ++queries_;
     seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
@@ -273,12 +225,8 @@ ComplementShortlist ComplementSearch::shortlist(const std::vector<float>& residu
         s.exclude = exclude;
         return s;
     }
-    s.top = scored_except(approximate_scores(query_vector(residual)), exclude);
-    s.pool = s.top.size();
-    const size_t r = std::min(s.top.size(), std::max(options_.rerank, m) + 1);
-    std::nth_element(s.top.begin(), s.top.begin() + std::ptrdiff_t(r), s.top.end(), better);
-    s.top.resize(r);
-    std::sort(s.top.begin(), s.top.end(), better);
+    s.top = prefilter_top(query_vector(residual), std::max(options_.rerank, m) + 1, exclude, s.pool);
+    std::sort(s.top.begin(), s.top.end(), ranks_before);
     seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
     return s;
 }

@@ -9,17 +9,22 @@
 
 #include "ilp/progress.hpp"
 #include "solver/least_squares_system.hpp"
+#include "solver/prefilter_blocks.hpp"
 
 namespace ilp::solver {
 
 // Prefilter (large problems): the normalised columns are projected once onto a d-dimensional
-// basis of their span (randomised range finder, one power iteration); a query scores every
-// candidate in d dimensions (the projections fit in cache), then re-ranks the best `rerank`
-// exactly. Results are exact whenever the true top m are among those re-ranked.
+// basis of their span (randomised range finder, one power iteration); a query finds the best
+// `rerank` candidates by their d-dimensional scores (solver/prefilter_blocks.hpp: exact, but
+// skipping the blocks of candidates whose score bound cannot reach the best), then re-ranks
+// them exactly. Results are exact whenever the true top m are among those re-ranked.
 struct ComplementSearchOptions {
     size_t prefilter_dims = 0;   // 0: exact scan; else d (e.g. 128)
     size_t rerank = 96;          // candidates re-scored exactly after the prefilter
     unsigned threads = 0;
+    // The prefilter's selection pruned by block bounds (solver/prefilter_blocks.hpp); false: every
+    // candidate scored. The same results either way, bit for bit.
+    bool prune = true;
 };
 
 // A query's first half, kept for reuse (ComplementSearch::shortlist): the prefilter's best
@@ -63,11 +68,19 @@ public:
     double seconds() const { return seconds_; }
     double build_seconds() const { return build_seconds_; }
     size_t dims() const { return dims_; }
+    // The prefilter's approximate scores computed and the candidates its queries covered (their
+    // ratio: the fraction of candidates a query scores).
+    size_t prefilter_scored() const { return prefilter_.scored(); }
+    size_t prefilter_offered() const { return prefilter_.offered(); }
 
 private:
     std::vector<float> query_vector(const std::vector<float>& residual) const;
-    // The prefilter's approximate score of every candidate for query vector u.
-    std::vector<float> approximate_scores(const std::vector<float>& u) const;
+    // The query vector u in the prefilter's basis (d floats).
+    std::vector<float> query_coordinates(const std::vector<float>& u) const;
+    // The prefilter's best `want` candidates not in `exclude` for query vector u (no order); pool:
+    // the candidates not excluded.
+    std::vector<ScoredCandidate> prefilter_top(const std::vector<float>& u, size_t want,
+                                               const std::vector<uint32_t>& exclude, size_t& pool) const;
     // The best m of `ranked` (best first by approximate score) by exact score.
     std::vector<uint32_t> rerank(std::vector<std::pair<float, uint32_t>> ranked, size_t m, const float* u) const;
     float exact_score(uint32_t j, const float* u) const;
@@ -76,7 +89,7 @@ private:
     ComplementSearchOptions options_;
     size_t dims_ = 0;
     std::vector<float> basis_;       // D x d, column-major (orthonormal)
-    std::vector<float> projected_;   // d x N_L, column-major: basis^T v_j
+    PrefilterBlocks prefilter_;      // basis^T v_j of every candidate, in blocks
     std::vector<float> inv_norm_;   // 1 / |c_jc|_w, 0 for a candidate that misses channel c
     mutable std::vector<float> dots_;
     mutable size_t queries_ = 0;

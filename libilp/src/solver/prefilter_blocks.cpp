@@ -1,0 +1,212 @@
+#include "solver/prefilter_blocks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "parallel/parallel_for.hpp"
+
+namespace ilp::solver {
+
+namespace {
+
+// gamma_n for the float sums of block_dot, n = the depth of its summation tree
+// (d / 8 + 3 + 7 + 1 <= d + 11), taken twice: |block_dot(p, q) - p . q| <= gamma sum_k |p_k q_k|.
+double rounding_factor(size_t d) {
+    const double unit = std::ldexp(1.0, -24), depth = double(d + 11);
+    return 2 * depth * unit / (1 - depth * unit);
+}
+
+// The approximate score p . q over d coordinates: eight partial sums, so the full scan
+// vectorises, in a fixed order. Named accumulators rather than an array: the same sums in the
+// same order, but they stay in registers in every build (an array stays in memory at -O1, and
+// under AddressSanitizer every access to it is checked: 2.5x slower there, and 1.2x faster at
+// -O3, measured on 20,000 x 128). Every score of either path comes from here.
+inline float block_dot(const float* pj, const float* qv, size_t d) {
+    float a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0, a7 = 0;
+    size_t k = 0;
+    for (; k + 8 <= d; k += 8) {
+        const float* p = pj + k;
+        const float* r = qv + k;
+        a0 += p[0] * r[0];
+        a1 += p[1] * r[1];
+        a2 += p[2] * r[2];
+        a3 += p[3] * r[3];
+        a4 += p[4] * r[4];
+        a5 += p[5] * r[5];
+        a6 += p[6] * r[6];
+        a7 += p[7] * r[7];
+    }
+    float s = ((a0 + a1) + (a2 + a3)) + ((a4 + a5) + (a6 + a7));
+    for (; k < d; ++k) s += pj[k] * qv[k];
+    return s;
+}
+
+}  // namespace
+
+PrefilterBlocks::PrefilterBlocks(const std::vector<float>& projected, size_t d, size_t leaf) : d_(d) {
+    const size_t n = d == 0 ? 0 : projected.size() / d;
+    leaf = std::max<size_t>(1, leaf);
+    leaf_ = leaf;
+    index_.resize(n);
+    std::iota(index_.begin(), index_.end(), uint32_t(0));
+    for (float v : projected) finite_ = finite_ && std::isfinite(v);
+    start_.push_back(0);
+    if (finite_) {
+        // Recursive median splits on the widest coordinate (the order: value, then index, so
+        // the partition does not depend on the library's nth_element).
+        std::vector<float> low(d), high(d);
+        auto split = [&](auto&& self, size_t lo, size_t hi) -> void {
+            if (hi - lo <= leaf) {
+                start_.push_back(hi);
+                return;
+            }
+            // Each member's vector read once, in order (the coordinates' spans together).
+            std::copy_n(&projected[size_t(index_[lo]) * d], d, low.begin());
+            std::copy_n(&projected[size_t(index_[lo]) * d], d, high.begin());
+            for (size_t i = lo + 1; i < hi; ++i) {
+                const float* v = &projected[size_t(index_[i]) * d];
+                for (size_t k = 0; k < d; ++k) {
+                    low[k] = std::min(low[k], v[k]);
+                    high[k] = std::max(high[k], v[k]);
+                }
+            }
+            size_t widest = 0;
+            for (size_t k = 1; k < d; ++k)
+                if (high[k] - low[k] > high[widest] - low[widest]) widest = k;
+            const size_t mid = lo + (hi - lo) / 2;
+            std::nth_element(index_.begin() + std::ptrdiff_t(lo), index_.begin() + std::ptrdiff_t(mid),
+                             index_.begin() + std::ptrdiff_t(hi), [&](uint32_t x, uint32_t y) {
+                                 const float vx = projected[size_t(x) * d + widest], vy = projected[size_t(y) * d + widest];
+                                 return vx < vy || (vx == vy && x < y);
+                             });
+            self(self, lo, mid);
+            self(self, mid, hi);
+        };
+        if (n > 0) split(split, 0, n);
+    } else if (n > 0) {
+        start_.push_back(n);
+    }
+    projected_.resize(n * d);
+    for (size_t i = 0; i < n; ++i)
+        std::copy_n(projected.begin() + std::ptrdiff_t(size_t(index_[i]) * d), d, projected_.begin() + std::ptrdiff_t(i * d));
+    if (!finite_) return;
+    // Per block: a centre c_B (the mean, rounded to float, so that c_B . q is one more
+    // block_dot), and the slack that turns block_dot(c_B, q) into a bound on every member's
+    // block_dot, as a multiple of |q| (top()).
+    const size_t nb = blocks();
+    const double gamma = rounding_factor(d);
+    centre_.assign(nb * d, 0.0f);
+    slack_.assign(nb, 0.0);
+    scale_ = 0;
+    std::vector<double> c(d);
+    for (size_t b = 0; b < nb; ++b) {
+        const size_t p0 = start_[b], p1 = start_[b + 1];
+        std::fill(c.begin(), c.end(), 0.0);
+        for (size_t i = p0; i < p1; ++i)
+            for (size_t k = 0; k < d; ++k) c[k] += double(projected_[i * d + k]);
+        double cc = 0;
+        for (size_t k = 0; k < d; ++k) {
+            const float v = float(c[k] / double(p1 - p0));
+            centre_[b * d + k] = v;
+            cc += double(v) * double(v);
+        }
+        double rho2 = 0, norm2 = 0;
+        for (size_t i = p0; i < p1; ++i) {
+            double r2 = 0, n2 = 0;
+            for (size_t k = 0; k < d; ++k) {
+                const double v = double(projected_[i * d + k]), e = v - double(centre_[b * d + k]);
+                r2 += e * e;
+                n2 += v * v;
+            }
+            rho2 = std::max(rho2, r2);
+            norm2 = std::max(norm2, n2);
+        }
+        // p_j . q = c_B . q + (p_j - c_B) . q <= c_B . q + rho_B |q| (exact values); the two
+        // float sums are within gamma |c_B| |q| and gamma |p_j| |q| of theirs; the double sums
+        // here and in top() carry relative errors near d 2^-53, covered by the 1e-10's.
+        const double rho = std::sqrt(rho2), norm = std::sqrt(std::max(norm2, cc));
+        slack_[b] = rho * (1 + 1e-10) + (gamma + 1e-10) * (std::sqrt(cc) + norm) * (1 + 1e-10);
+        scale_ = std::max(scale_, norm);
+    }
+}
+
+std::vector<ScoredCandidate> PrefilterBlocks::top_full(const float* q, size_t want, const std::vector<uint32_t>& exclude,
+                                                       size_t& pool, unsigned threads) const {
+    const size_t n = index_.size(), d = d_;
+    std::vector<float> approx(n);
+    parallel::parallel_partition(n, n >= 4096 ? std::max(1u, threads) : 1, [&](size_t i0, size_t i1, unsigned) {
+        for (size_t i = i0; i < i1; ++i) approx[index_[i]] = block_dot(&projected_[i * d], q, d);
+    });
+    scored_ += n;
+    offered_ += n;
+    // The candidates not in the sorted list `exclude`, with their scores.
+    std::vector<ScoredCandidate> scored;
+    scored.reserve(n);
+    size_t ex = 0;
+    for (size_t j = 0; j < n; ++j) {
+        while (ex < exclude.size() && exclude[ex] < j) ++ex;
+        if (ex < exclude.size() && exclude[ex] == j) continue;
+        scored.emplace_back(approx[j], uint32_t(j));
+    }
+    pool = scored.size();
+    const size_t r = std::min(pool, want);
+    std::nth_element(scored.begin(), scored.begin() + std::ptrdiff_t(r), scored.end(), ranks_before);
+    scored.resize(r);
+    return scored;
+}
+
+std::vector<ScoredCandidate> PrefilterBlocks::top(const float* q, size_t want, const std::vector<uint32_t>& exclude,
+                                                  size_t& pool, bool prune, unsigned threads) const {
+    const size_t n = index_.size(), d = d_;
+    double q2 = 0;
+    for (size_t k = 0; k < d; ++k) q2 += double(q[k]) * double(q[k]);
+    // The bounds assume finite scores and an exclusion list sorted as documented; anything else
+    // gets the full scan (which defines the result).
+    if (!prune || !finite_ || !std::isfinite(q2) || !std::is_sorted(exclude.begin(), exclude.end()))
+        return top_full(q, want, exclude, pool, threads);
+    size_t excluded = 0;
+    for (size_t i = 0; i < exclude.size(); ++i) excluded += exclude[i] < n && (i == 0 || exclude[i] != exclude[i - 1]);
+    pool = n - excluded;
+    const size_t r = std::min(pool, want);
+    offered_ += n;
+    if (r == 0) return {};
+    // Block bounds, then the blocks with the highest bounds first (enough for about twice r
+    // members: they set a threshold near the final r-th best), then every other block whose
+    // bound reaches the r-th best so far. Any order gives the same result (a block is skipped
+    // only when none of its members can enter); this one keeps the skips predictable.
+    const double qn = std::sqrt(q2) * (1 + 1e-10);
+    if (!(scale_ * qn < 1e30)) return top_full(q, want, exclude, pool, threads);  // scores could overflow
+    const size_t nb = blocks();
+    std::vector<double> bound(nb);
+    for (size_t b = 0; b < nb; ++b) bound[b] = double(block_dot(&centre_[b * d], q, d)) + slack_[b] * qn + 1e-30;
+    std::vector<uint32_t> order(nb);
+    std::iota(order.begin(), order.end(), uint32_t(0));
+    const size_t first = std::min(nb, 2 * ((r + leaf_ - 1) / leaf_) + 1);
+    auto higher = [&](uint32_t x, uint32_t y) { return bound[x] > bound[y] || (bound[x] == bound[y] && x < y); };
+    std::nth_element(order.begin(), order.begin() + std::ptrdiff_t(first), order.end(), higher);
+    std::sort(order.begin(), order.begin() + std::ptrdiff_t(first), higher);
+    // The best r so far in a heap, the worst of them on top.
+    std::vector<ScoredCandidate> heap;
+    heap.reserve(r);
+    for (uint32_t b : order) {
+        if (heap.size() == r && bound[b] < double(heap.front().first)) continue;
+        for (size_t i = start_[b]; i < start_[b + 1]; ++i) {
+            const ScoredCandidate c{block_dot(&projected_[i * d], q, d), index_[i]};
+            ++scored_;
+            if (heap.size() == r && !ranks_before(c, heap.front())) continue;
+            if (std::binary_search(exclude.begin(), exclude.end(), c.second)) continue;
+            if (heap.size() < r) {
+                heap.push_back(c);
+                std::push_heap(heap.begin(), heap.end(), ranks_before);
+            } else {
+                std::pop_heap(heap.begin(), heap.end(), ranks_before);
+                heap.back() = c;
+                std::push_heap(heap.begin(), heap.end(), ranks_before);
+            }
+        }
+    }
+    return heap;
+}
+
+}  // namespace ilp::solver

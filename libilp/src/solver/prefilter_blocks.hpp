@@ -1,0 +1,61 @@
+// The complement prefilter's selection (solver/complement_search.hpp): the r candidates with the
+// best approximate scores p_j . q, exact but pruned. The projected candidates p_j are grouped at
+// construction into blocks of nearby vectors (recursive median splits on the widest
+// coordinate), each with a centre c_B and a radius rho_B >= |p_j - c_B|. A query bounds every
+// score in block B by c_B . q + rho_B |q| plus the float rounding of the score's sum, visits the
+// blocks by decreasing bound and stops once the next bound is below the r-th best score found.
+// Every score it computes is the same float expression, in the same order, as the full scan's,
+// so the selection is the full scan's, bit for bit, ties included.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace ilp::solver {
+
+using ScoredCandidate = std::pair<float, uint32_t>;  // (approximate score, candidate index)
+
+// The prefilter's total order: higher score first, then lower index.
+inline bool ranks_before(const ScoredCandidate& a, const ScoredCandidate& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+}
+
+class PrefilterBlocks {
+public:
+    PrefilterBlocks() = default;
+    // projected: N x d, candidate j's vector at [j * d, (j + 1) * d). leaf: the largest block
+    // (16: on the 20,000-candidate benchmark problems a query scored 17-37 % of the candidates,
+    // against 24-50 % with 32, for twice the block bounds; 8 scored 10-25 % for four times).
+    PrefilterBlocks(const std::vector<float>& projected, size_t d, size_t leaf = 16);
+
+    // The min(pool, want) best candidates (ranks_before, in no particular order) by approximate
+    // score for q (d floats), skipping the indices in `exclude` (sorted); pool: the candidates
+    // not excluded. prune = false: the full scan (every score, then a selection), the
+    // reference the pruned search must equal. threads: the full scan's workers.
+    std::vector<ScoredCandidate> top(const float* q, size_t want, const std::vector<uint32_t>& exclude,
+                                     size_t& pool, bool prune = true, unsigned threads = 1) const;
+
+    size_t candidates() const { return index_.size(); }
+    size_t blocks() const { return start_.empty() ? 0 : start_.size() - 1; }
+    // Candidate scores computed and candidates offered (N per query) so far: their ratio is the
+    // fraction of the candidates a query scores.
+    size_t scored() const { return scored_; }
+    size_t offered() const { return offered_; }
+
+private:
+    std::vector<ScoredCandidate> top_full(const float* q, size_t want, const std::vector<uint32_t>& exclude,
+                                          size_t& pool, unsigned threads) const;
+
+    size_t d_ = 0, leaf_ = 1;
+    std::vector<float> projected_;   // N x d in block order
+    std::vector<uint32_t> index_;    // block order -> candidate index
+    std::vector<size_t> start_;      // block b holds positions [start_[b], start_[b + 1])
+    std::vector<float> centre_;      // blocks x d: c_B
+    std::vector<double> slack_;      // bound_B = block_dot(c_B, q) + slack_B |q|
+    double scale_ = 0;               // the largest |p_j| and |c_B|
+    bool finite_ = true;             // every projected coordinate finite (else: the full scan)
+    mutable size_t scored_ = 0, offered_ = 0;
+};
+
+}  // namespace ilp::solver
