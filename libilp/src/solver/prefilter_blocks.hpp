@@ -2,8 +2,9 @@
 // best approximate scores p_j . q, exact but pruned. The projected candidates p_j are grouped at
 // construction into blocks of nearby vectors (recursive median splits on the widest
 // coordinate), each with a centre c_B and a radius rho_B >= |p_j - c_B|. A query bounds every
-// score in block B by c_B . q + rho_B |q| plus the float rounding of the score's sum, visits the
-// blocks by decreasing bound and stops once the next bound is below the r-th best score found.
+// score in block B by c_B . q + rho_B |q| plus the float rounding of the sums, scores the blocks
+// with the highest bounds first, then every other block whose bound reaches the r-th best score
+// found so far.
 // Every score it computes is the same float expression, in the same order, as the full scan's,
 // so the selection is the full scan's, bit for bit, ties included.
 #pragma once
@@ -25,8 +26,9 @@ class PrefilterBlocks {
 public:
     PrefilterBlocks() = default;
     // projected: N x d, candidate j's vector at [j * d, (j + 1) * d). leaf: the largest block
-    // (16: on the 20,000-candidate benchmark problems a query scored 17-37 % of the candidates,
-    // against 24-50 % with 32, for twice the block bounds; 8 scored 10-25 % for four times).
+    // (16: on the 20,000-candidate bench_stages problems a query scored 17-37 % of the
+    // candidates, against about 24-50 % with 32 at half the block bounds' cost, and 10-25 % with
+    // 8 at twice it, which made the cut search slower).
     PrefilterBlocks(const std::vector<float>& projected, size_t d, size_t leaf = 16);
 
     // The min(pool, want) best candidates (ranks_before, in no particular order) by approximate
