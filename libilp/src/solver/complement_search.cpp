@@ -141,7 +141,7 @@ std::vector<float> ComplementSearch::query_vector(const std::vector<float>& resi
 
 float ComplementSearch::exact_score(uint32_t j, const float* u) const {
     double d[3];
-    dot3f(system_->column(j), u, system_->n3(), d);
+    system_->dot3f_column(j, u, d);
     return float(d[0]) * inv_norm_[3 * j] + float(d[1]) * inv_norm_[3 * j + 1] + float(d[2]) * inv_norm_[3 * j + 2];
 }
 
