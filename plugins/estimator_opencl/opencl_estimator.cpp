@@ -224,7 +224,7 @@ public:
         // Tile the block: whole sensor rows where they fit, so each launch's output is one
         // contiguous slice of the host's buffer and reads back without a rectangle copy.
         const size_t max_pairs = std::max<size_t>(
-            1, std::min<size_t>(kMaxPairsPerLaunch, size_t(device_.max_alloc / (3 * sizeof(float)))));
+            1, std::min<size_t>(kMaxPairsPerLaunch, size_t(device_.max_alloc / sizeof(float))));
         const size_t sensors_per_launch = std::min(ns, max_pairs);
         const size_t lights_per_launch = std::max<size_t>(1, max_pairs / sensors_per_launch);
         ensure_capacity(std::min(lights_per_launch, args.light_count), sensors_per_launch);
@@ -243,10 +243,8 @@ public:
             // integer's bits read as a float are a denormal, and the kernel's float3 arithmetic
             // on the light carries the fourth lane along (x86 denormal assists, measured 12 %).
             light_stage_.assign(4 * nl, 0.0f);
-            for (size_t l = 0; l < nl; ++l) {
+            for (size_t l = 0; l < nl; ++l)
                 std::memcpy(&light_stage_[4 * l], args.lights + 3 * (l0 + by_position[l]), 3 * sizeof(float));
-                light_stage_[4 * l + 3] = float(by_position[l]);
-            }
             // Non-blocking: the in-order queue runs the kernel after the write, and the staging
             // vectors are members that outlive any command still reading them (see the destructor).
             check(clEnqueueWriteBuffer(queue_.get(), lights_.get(), CL_FALSE, 0, light_stage_.size() * sizeof(float),
@@ -270,20 +268,7 @@ public:
                 const size_t nsl = std::min(sensors_per_launch, ns - s0);
                 host.check_cancelled();
                 launch(args.sensor_begin + s0, nsl, nl, emission != nullptr);
-                float* dst = args.irradiance + 3 * (l0 * ns + s0);
-                if (nsl == ns) {
-                    check(clEnqueueReadBuffer(queue_.get(), out_.get(), CL_TRUE, 0, 3 * sizeof(float) * nl * nsl,
-                                              dst, 0, nullptr, nullptr),
-                          "clEnqueueReadBuffer(irradiance)");
-                } else {
-                    // Sensor rows longer than one launch (millions of sensors): nl == 1 here.
-                    const size_t origin[3] = {0, 0, 0};
-                    const size_t region[3] = {3 * sizeof(float) * nsl, nl, 1};
-                    check(clEnqueueReadBufferRect(queue_.get(), out_.get(), CL_TRUE, origin, origin, region,
-                                                  region[0], 0, 3 * sizeof(float) * ns, 0, dst, 0, nullptr,
-                                                  nullptr),
-                          "clEnqueueReadBufferRect(irradiance)");
-                }
+                read_output(args.irradiance + 3 * (l0 * ns + s0), ns, by_position.data(), nl, nsl);
             }
         }
     }
@@ -333,7 +318,7 @@ private:
             set_buffer_arg(kArgFrames, frames_.get());
         }
         if (lights * sensors > out_capacity_) {
-            out_.reset(clCreateBuffer(context_.get(), CL_MEM_WRITE_ONLY, 3 * sizeof(float) * lights * sensors,
+            out_.reset(clCreateBuffer(context_.get(), CL_MEM_WRITE_ONLY, sizeof(float) * lights * sensors,
                                       nullptr, &err));
             check(err, "clCreateBuffer(irradiance)");
             out_capacity_ = lights * sensors;
@@ -348,6 +333,7 @@ private:
         if (first == order_first_ && count == order_count_) return;
         if (first == 0 && count == sensor_count_) {
             set_buffer_arg(kArgOrder, sensor_order_.get());
+            launch_order_ = order_.data();
         } else {
             std::vector<cl_uint> sub;
             sub.reserve(count);
@@ -357,6 +343,8 @@ private:
                 throw Failure(ILP_STATUS_INVALID_ARGUMENT, "estimate: sensor range outside set_sensors");
             block_order_ = upload(sub.data(), sub.size() * sizeof(cl_uint), "sensor order");
             set_buffer_arg(kArgOrder, block_order_.get());
+            block_order_host_.assign(sub.begin(), sub.end());
+            launch_order_ = block_order_host_.data();
         }
         order_first_ = first;
         order_count_ = count;
@@ -378,6 +366,33 @@ private:
         check(clEnqueueNDRangeKernel(queue_.get(), kernel_.get(), 2, nullptr, global, local, 0, nullptr, nullptr),
               "clEnqueueNDRangeKernel(warm-up)");
         check(clFinish(queue_.get()), "clFinish(warm-up)");
+    }
+
+    // Waits for the launch and copies its output into the host's block: the device holds one
+    // value per pair, [light][sensor] in launch order (the lights' Morton order, the sensors'
+    // order from use_sensor_order), so that a work-item's stores are contiguous; the host puts
+    // each light's values into its row of the block at their sensors' columns, in all three
+    // channels. A row is 12 bytes per sensor: the scattered writes stay in one cache-resident row.
+    void read_output(float* block, size_t row_stride, const uint32_t* light_rows, size_t lights, size_t sensors) {
+        cl_int err = CL_SUCCESS;
+        const size_t bytes = sizeof(float) * lights * sensors;
+        void* mapped = clEnqueueMapBuffer(queue_.get(), out_.get(), CL_TRUE, CL_MAP_READ, 0, bytes, 0, nullptr,
+                                          nullptr, &err);
+        check(err, "clEnqueueMapBuffer(irradiance)");
+        const float* src = static_cast<const float*>(mapped);
+        const uint32_t* columns = launch_order_;
+        for (size_t l = 0; l < lights; ++l) {
+            float* row = block + 3 * row_stride * size_t(light_rows[l]);
+            const float* v = src + l * sensors;
+            for (size_t i = 0; i < sensors; ++i) {
+                float* o = row + 3 * size_t(columns[i]);
+                o[0] = v[i];
+                o[1] = v[i];
+                o[2] = v[i];
+            }
+        }
+        check(clEnqueueUnmapMemObject(queue_.get(), out_.get(), mapped, 0, nullptr, nullptr),
+              "clEnqueueUnmapMemObject(irradiance)");
     }
 
     void launch(size_t sensor_first, size_t sensors, size_t lights, bool with_emission) {
@@ -408,6 +423,8 @@ private:
     size_t sensor_count_ = 0;
     std::vector<uint32_t> order_;                     // sensor indices in Morton order of their positions
     size_t order_first_ = size_t(-1), order_count_ = size_t(-1);  // the range kArgOrder holds
+    std::vector<uint32_t> block_order_host_;          // the host side of block_order_
+    const uint32_t* launch_order_ = nullptr;          // the order kArgOrder holds (order_ or block_order_host_)
     std::vector<float> light_stage_, frame_stage_;    // host sides of the non-blocking writes
 };
 

@@ -93,7 +93,7 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
                            __global const float4* lights,   // position, output row (an exact float)
                            uint light_count,
                            float tnear,
-                           __global float* out,               // [light][sensor][3]
+                           __global float* out,               // [light][sensor], both in launch order
                            uint emission_on,
                            __global const float4* frames,     // per light: (nadir, profile or -1), (c0, 0)
                            __global const uint* profile_header,
@@ -131,10 +131,7 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
                     e = intensity * n_dot_w / (d2 * d);
                 }
             }
-            size_t o = ((size_t)(uint)lights[l].w * sensor_count + s) * 3u;
-            out[o] = e;
-            out[o + 1u] = e;
-            out[o + 2u] = e;
+            out[(size_t)l * sensor_count + i] = e;
         }
     }
 }
