@@ -53,10 +53,10 @@ inline bool hit_cached(const ShadowCache* c, const ShadowRay* ray, __global cons
 // True when anything blocks the segment org + t * dir, t in (tmin, tmax). The two caches are
 // tried first; both hold the occluder found on return true.
 inline bool occluded(__global const float4* nodes, uint node_count, __global const float4* tris,
-                     float3 org, float3 dir, float tmin, float tmax, ShadowCache* cache, ShadowCache* other) {
+                     const ShadowRay* rayp, float3 org, float3 idir, float tmin, float tmax, ShadowCache* cache,
+                     ShadowCache* other) {
     if (node_count == 0u) return false;
-    ShadowRay ray = make_shadow_ray(org, dir);
-    float3 idir = safe_inverse(dir);
+    const ShadowRay ray = *rayp;
     if (hit_cached(cache, &ray, tris, org, idir, tmin, tmax)) {
         *other = *cache;
         return true;

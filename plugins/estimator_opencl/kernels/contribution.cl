@@ -103,35 +103,65 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
     if (l0 >= light_count || first >= sensor_count) return;
     uint last = min(first + ILP_SENSORS_PER_ITEM, sensor_count);
     uint l1 = min(l0 + ILP_LIGHTS_PER_ITEM, light_count);
+    const uint m = last - first;  // the tile's sensors; lanes past them repeat the last one
+    // The tile's sensors, the same for all its lights: lane k is sensor first + k.
+    float sp[3][ILP_SENSORS_PER_ITEM], sn[3][ILP_SENSORS_PER_ITEM];
+    for (uint k = 0u; k < ILP_SENSORS_PER_ITEM; ++k) {
+        uint s = order[first + min(k, m - 1u)];
+        float4 p = sensors[2u * (sensor_first + s)], n = sensors[2u * (sensor_first + s) + 1u];
+        sp[0][k] = p.x;
+        sp[1][k] = p.y;
+        sp[2][k] = p.z;
+        sn[0][k] = n.x;
+        sn[1][k] = n.y;
+        sn[2][k] = n.z;
+    }
+    const float8 px = vload8(0, sp[0]), py = vload8(0, sp[1]), pz = vload8(0, sp[2]);
+    const float8 nx = vload8(0, sn[0]), ny = vload8(0, sn[1]), nz = vload8(0, sn[2]);
     ShadowCache by_sensor[ILP_SENSORS_PER_ITEM];  // each sensor's occluder toward the light before
     for (uint k = 0u; k < ILP_SENSORS_PER_ITEM; ++k) by_sensor[k].packet = ILP_NO_PACKET;
     for (uint l = l0; l < l1; ++l) {
-        float3 q = lights[l].xyz;
+        const float3 q = lights[l].xyz;
+        __global float* row = out + (size_t)l * sensor_count + first;
+        // The eight rays toward this light, set up lane by lane with the operations a single ray
+        // uses: w = q - p, n . w and w . w as dot() sums them ((x + y) + z), d = sqrt(w . w),
+        // the direction w / d.
+        const float8 wx = (float8)(q.x) - px, wy = (float8)(q.y) - py, wz = (float8)(q.z) - pz;
+        const float8 ndw = (nx * wx + ny * wy) + nz * wz;
+        if (!any(ndw > 0.0f)) {  // back-facing pairs (and lights in the sensor's plane) are exactly 0
+            for (uint k = 0u; k < m; ++k) row[k] = 0.0f;
+            continue;
+        }
+        const float8 d2 = (wx * wx + wy * wy) + wz * wz;
+        const float8 d = sqrt(d2);
+        ShadowRays8 rays;
+        make_shadow_rays8(&rays, px, py, pz, wx / d, wy / d, wz / d);
+        float n_dot_w[ILP_SENSORS_PER_ITEM], tmax[ILP_SENSORS_PER_ITEM], dist[ILP_SENSORS_PER_ITEM],
+            denominator[ILP_SENSORS_PER_ITEM];
+        vstore8(ndw, 0, n_dot_w);
+        vstore8(d * ILP_TFAR_SCALE, 0, tmax);
+        vstore8(d, 0, dist);
+        vstore8(d2 * d, 0, denominator);
         ShadowCache cache;  // the occluder of the ray before, from the neighbouring sensor
         cache.packet = ILP_NO_PACKET;
-        for (uint i = first; i < last; ++i) {
-            uint s = order[i];
-            float3 p = sensors[2u * (sensor_first + s)].xyz;
-            float3 n = sensors[2u * (sensor_first + s) + 1u].xyz;
-            float3 w = q - p;
-            float n_dot_w = dot(n, w);
+        for (uint k = 0u; k < m; ++k) {
             float e = 0.0f;
-            // Back-facing pairs (and lights in the sensor's plane) are exactly 0: skip the ray.
-            if (n_dot_w > 0.0f) {
-                float d2 = dot(w, w);
-                float d = sqrt(d2);
-                if (!occluded(nodes, node_count, tris, p, w / d, tnear, d * ILP_TFAR_SCALE, &cache,
-                              &by_sensor[i - first])) {
+            if (n_dot_w[k] > 0.0f) {
+                const ShadowRay ray = shadow_ray_of(&rays, k);
+                const float3 p = (float3)(sp[0][k], sp[1][k], sp[2][k]);
+                const float3 idir = (float3)(rays.ix[k], rays.iy[k], rays.iz[k]);
+                if (!occluded(nodes, node_count, tris, &ray, p, idir, tnear, tmax[k], &cache, &by_sensor[k])) {
                     float intensity = ILP_INV_4PI;
                     if (emission_on != 0u) {
                         float4 f0 = frames[2u * l], f1 = frames[2u * l + 1u];
                         if (f0.w >= 0.0f)
-                            intensity = profile_toward(profile_header, profile_data, (uint)f0.w, -w / d, f0.xyz, f1.xyz);
+                            intensity = profile_toward(profile_header, profile_data, (uint)f0.w, -(q - p) / dist[k],
+                                                       f0.xyz, f1.xyz);
                     }
-                    e = intensity * n_dot_w / (d2 * d);
+                    e = intensity * n_dot_w[k] / denominator[k];
                 }
             }
-            out[(size_t)l * sensor_count + i] = e;
+            row[k] = e;
         }
     }
 }

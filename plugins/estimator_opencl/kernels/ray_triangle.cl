@@ -14,31 +14,66 @@ typedef struct {
     float sx, sy, sz;  // shear constants Sx, Sy, Sz
 } ShadowRay;
 
-inline ShadowRay make_shadow_ray(float3 org, float3 dir) {
-    ShadowRay r;
-    float3 a = fabs(dir);
-    uint kz = (a.x >= a.y) ? ((a.x >= a.z) ? 0u : 2u) : ((a.y >= a.z) ? 1u : 2u);
-    uint kx = kz == 2u ? 0u : kz + 1u;
-    uint ky = kx == 2u ? 0u : kx + 1u;
-    float dz = (kz == 0u) ? dir.x : ((kz == 1u) ? dir.y : dir.z);
+// The divisor of an inverse direction: components below 1e-30 in magnitude become +-1e-30 (the
+// sign kept), so the slab tests never see an infinite inverse and no 0 * inf NaN can appear.
+inline float8 safe_inverse_operand8(float8 d) {
+    const float8 tiny = (float8)(1e-30f);
+    return select(copysign(tiny, d), d, fabs(d) > tiny);
+}
+
+// The constants of eight rays at once (one per lane: a tile's sensors toward one light), with
+// their inverse directions for the slab tests (see safe_inverse). Every lane goes through the
+// same float operations as a scalar set-up would (selects, one division each), so the values are
+// the same; what is saved is seven of every eight divisions' latency on a ray's critical path.
+typedef struct {
+    uint kx[8], ky[8], kz[8];
+    float ox[8], oy[8], oz[8], sx[8], sy[8], sz[8];
+    float ix[8], iy[8], iz[8];
+} ShadowRays8;
+
+#define ILP_PICK8(k, x, y, z) select(select((z), (y), (k) == 1), (x), (k) == 0)
+
+inline void make_shadow_rays8(ShadowRays8* r, float8 px, float8 py, float8 pz, float8 dx, float8 dy, float8 dz) {
+    const float8 ax = fabs(dx), ay = fabs(dy), az = fabs(dz);
+    // kz: the axis of the largest component (ties to the lower axis).
+    int8 kz = select(select((int8)(2), (int8)(1), ay >= az), select((int8)(2), (int8)(0), ax >= az), ax >= ay);
+    int8 kx = select(kz + 1, (int8)(0), kz == 2);
+    int8 ky = select(kx + 1, (int8)(0), kx == 2);
+    const float8 dzk = ILP_PICK8(kz, dx, dy, dz);
     // Keep the winding of the sheared triangle independent of the direction's sign.
-    if (dz < 0.0f) {
-        uint t = kx;
-        kx = ky;
-        ky = t;
-    }
-    float dx = (kx == 0u) ? dir.x : ((kx == 1u) ? dir.y : dir.z);
-    float dy = (ky == 0u) ? dir.x : ((ky == 1u) ? dir.y : dir.z);
-    r.kx = kx;
-    r.ky = ky;
-    r.kz = kz;
-    r.ox = (kx == 0u) ? org.x : ((kx == 1u) ? org.y : org.z);
-    r.oy = (ky == 0u) ? org.x : ((ky == 1u) ? org.y : org.z);
-    r.oz = (kz == 0u) ? org.x : ((kz == 1u) ? org.y : org.z);
-    r.sx = dx / dz;
-    r.sy = dy / dz;
-    r.sz = 1.0f / dz;
-    return r;
+    const int8 flip = dzk < 0.0f;
+    const int8 t = kx;
+    kx = select(kx, ky, flip);
+    ky = select(ky, t, flip);
+    const float8 dxk = ILP_PICK8(kx, dx, dy, dz), dyk = ILP_PICK8(ky, dx, dy, dz);
+    vstore8(as_uint8(kx), 0, r->kx);
+    vstore8(as_uint8(ky), 0, r->ky);
+    vstore8(as_uint8(kz), 0, r->kz);
+    vstore8(ILP_PICK8(kx, px, py, pz), 0, r->ox);
+    vstore8(ILP_PICK8(ky, px, py, pz), 0, r->oy);
+    vstore8(ILP_PICK8(kz, px, py, pz), 0, r->oz);
+    vstore8(dxk / dzk, 0, r->sx);
+    vstore8(dyk / dzk, 0, r->sy);
+    vstore8(1.0f / dzk, 0, r->sz);
+    vstore8(1.0f / safe_inverse_operand8(dx), 0, r->ix);
+    vstore8(1.0f / safe_inverse_operand8(dy), 0, r->iy);
+    vstore8(1.0f / safe_inverse_operand8(dz), 0, r->iz);
+}
+#undef ILP_PICK8
+
+// Ray k of the eight.
+inline ShadowRay shadow_ray_of(const ShadowRays8* r, uint k) {
+    ShadowRay ray;
+    ray.kx = r->kx[k];
+    ray.ky = r->ky[k];
+    ray.kz = r->kz[k];
+    ray.ox = r->ox[k];
+    ray.oy = r->oy[k];
+    ray.oz = r->oz[k];
+    ray.sx = r->sx[k];
+    ray.sy = r->sy[k];
+    ray.sz = r->sz[k];
+    return ray;
 }
 
 // True when any of the four triangles of packet p (nine float4: v0.x v0.y v0.z v1.x ... v2.z,
@@ -81,10 +116,3 @@ inline bool hit_box(float3 lo, float3 hi, float3 org, float3 idir, float tmin, f
     return enter <= leave;
 }
 
-inline float3 safe_inverse(float3 d) {
-    const float tiny = 1e-30f;
-    float3 s = (float3)(fabs(d.x) > tiny ? d.x : copysign(tiny, d.x),
-                        fabs(d.y) > tiny ? d.y : copysign(tiny, d.y),
-                        fabs(d.z) > tiny ? d.z : copysign(tiny, d.z));
-    return 1.0f / s;
-}
