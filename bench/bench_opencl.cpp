@@ -74,6 +74,18 @@ Timing measure(ilp::RadianceEstimator& e, const ilp::Scene& scene, const Inputs&
     return t;
 }
 
+// FNV-1a (64-bit) of the output's bytes: equal hashes from two plugin builds mean byte-identical
+// blocks (what the visibility difference to direct alone cannot show).
+unsigned long long fnv1a(const std::vector<float>& v) {
+    unsigned long long h = 1469598103934665603ull;
+    const unsigned char* p = reinterpret_cast<const unsigned char*>(v.data());
+    for (size_t i = 0; i < v.size() * sizeof(float); ++i) {
+        h ^= p[i];
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -171,8 +183,9 @@ int main(int argc, char** argv) {
                         pairs / o.median * 1e-6, double(front) / o.median * 1e-6,
                         double(front) / o.median_cpu * 1e-6, d.median / o.median, d.median_cpu / o.median_cpu,
                         100.0 * double(differs) / pairs);
-            std::printf("%-24s set_scene+set_sensors: direct %.3f s, opencl %.3f s (BVH build + upload)\n", "",
-                        d.set_scene, o.set_scene);
+            std::printf("%-24s set_scene+set_sensors: direct %.3f s, opencl %.3f s (BVH build + upload);"
+                        " opencl output hash %016llx\n",
+                        "", d.set_scene, o.set_scene, fnv1a(o.out));
             // The solver's refinement asks for one light at a time over varying sensor ranges:
             // per-call overhead (launch, transfer, any per-shape recompilation) shows up here.
             const int calls = 40;

@@ -9,8 +9,9 @@
 // built on the host and collapsed to 4-wide nodes. The scene is uploaded once per set_scene, sensors once per set_sensors
 // (with their Morton order: neighbouring work-items trace rays from neighbouring sensors, which
 // visit the same nodes, so the tree's working set stays in cache); estimate() uploads only the
-// block's light positions (in Morton order too, with each light's output row), sets only the
-// arguments that change, and waits once per launch, on the read of its output. A work-item
+// block's light positions (in Morton order too), sets only the arguments that change, and waits
+// once per launch, on the map of its output: one value per pair in the launch's order, which the
+// host copies into the block's rows and columns (read_output). A work-item
 // traces a tile of 8 sensors x 8 lights and tries the occluders its earlier rays found before a
 // traversal (kernels/contribution.cl); a cached occluder counts only where its leaf box passes the
 // same slab test the traversal applies, so each entry is still the one an independent traversal
@@ -50,7 +51,6 @@ constexpr float kTNear = 1e-5f;  // as estimator_direct: well below any sensor o
 // Output of one kernel launch. Bounds device memory, and on GPUs keeps each launch far below
 // display-watchdog limits; the block is computed in as many launches as needed.
 constexpr size_t kMaxPairsPerLaunch = size_t(1) << 22;
-static_assert(kMaxPairsPerLaunch <= (size_t(1) << 24), "a launch's light rows travel as exact floats");
 // Sensors and lights per work-item (ILP_SENSORS_PER_ITEM, ILP_LIGHTS_PER_ITEM in
 // kernels/contribution.cl): 8 x 8 measured 2-3 % faster than 16 x 4 and 16 x 2, within noise of
 // 4 x 16, 8 x 16 and 16 x 8.
@@ -236,12 +236,10 @@ public:
         check(clFinish(queue_.get()), "clFinish");
         for (size_t l0 = 0; l0 < args.light_count; l0 += lights_per_launch) {
             const size_t nl = std::min(lights_per_launch, args.light_count - l0);
-            // The launch's lights in Morton order, each with its row of the output.
+            // The launch's lights in Morton order (by_position[l]: the block row of the l-th).
             const std::vector<uint32_t> by_position = ilp::common::morton_order(args.lights + 3 * l0, nl, 3);
-            // One float4 per light: its position, and its output row in the fourth lane (one write
-            // per launch, not two). As a float value, exact below 2^24 rows, not as bits: an
-            // integer's bits read as a float are a denormal, and the kernel's float3 arithmetic
-            // on the light carries the fourth lane along (x86 denormal assists, measured 12 %).
+            // One float4 per light, its position; the fourth lane 0 (the kernel's float3
+            // arithmetic carries it along, and a denormal there costs x86 assists: 12 %).
             light_stage_.assign(4 * nl, 0.0f);
             for (size_t l = 0; l < nl; ++l)
                 std::memcpy(&light_stage_[4 * l], args.lights + 3 * (l0 + by_position[l]), 3 * sizeof(float));

@@ -223,6 +223,41 @@ TEST_CASE("opencl: analytic irradiance above a floor, and a blocker that casts a
     for (float v : err) CHECK(v == 0.0f);
 }
 
+TEST_CASE("opencl: lights behind every sensor of a tile, in their plane, and in front of some") {
+    // A work-item sets up its tile's eight rays toward a light together (kernels/contribution.cl)
+    // and skips the tile when the light is behind all of them; a partial tile repeats its last
+    // sensor in the unused lanes. 11 sensors (a full tile and a partial one), up-facing except
+    // sensors 3 and 9, and lights below the floor, in the sensors' plane, and above.
+    std::vector<ilp::Vec3> p;
+    std::vector<ilp::Triangle> t;
+    add_quad(p, t, {-10, 0, -10}, {-10, 0, 10}, {10, 0, 10}, {10, 0, -10});
+    ilp::Scene scene = ilp::Scene::from_triangles(p, t, {}, {});
+    auto e = make_opencl();
+    if (!e) return;
+    e->set_scene(scene);
+    std::vector<ilp::SensorPoint> s;
+    for (int k = 0; k < 11; ++k)
+        s.push_back({{float(k) - 5.0f, 1e-3f, 0.5f * float(k % 3)}, {0, (k == 3 || k == 9) ? -1.0f : 1.0f, 0}});
+    e->set_sensors(s);
+    // Below the floor (it blocks the down-facing sensors' rays), in the plane y = 1e-3, above.
+    std::vector<ilp::Vec3> lights = {{0, -2, 0}, {20, 1e-3f, 0}, {1, 3, -1}};
+    std::vector<float> out(lights.size() * s.size() * 3, -1.0f);
+    e->estimate(lights.data(), lights.size(), 0, s.size(), out.data(), nullptr);
+    for (size_t l = 0; l < lights.size(); ++l)
+        for (size_t k = 0; k < s.size(); ++k) {
+            CAPTURE(l);
+            CAPTURE(k);
+            const float* v = &out[(l * s.size() + k) * 3];
+            const ilp::Vec3 w = lights[l] - s[k].position;
+            const float d = ilp::length(w), cos = ilp::dot(s[k].normal, w) / d;
+            const float expected = l == 2 && cos > 0 ? kInvFourPi * cos / (d * d) : 0.0f;
+            if (expected == 0.0f) CHECK(v[0] == 0.0f);
+            else CHECK(v[0] == doctest::Approx(expected).epsilon(1e-6));
+            CHECK(v[1] == v[0]);
+            CHECK(v[2] == v[0]);
+        }
+}
+
 TEST_CASE("opencl: shadow rays through shared edges and vertices do not leak") {
     // A blocker at y = 1 made of a fan of 8 triangles around its centre plus a diagonal-split
     // quad: rays straight down through the fan's centre vertex, along its spokes and along the

@@ -8,7 +8,7 @@
 
 // Minimum and maximum without fmin/fmax's NaN rule, which costs a compare and a blend per call
 // on x86 (PoCL's CPU device: the slab test ran at a third of the speed). No operand here can be
-// NaN: the bounds are finite and safe_inverse leaves no zero component to make 0 * inf, so the
+// NaN: the bounds are finite and safe_inverse_operand8 leaves no zero component to make 0 * inf, so the
 // results are the same values fmin/fmax give.
 #define ILP_MIN(a, b) select((b), (a), (a) < (b))
 #define ILP_MAX(a, b) select((b), (a), (a) > (b))
@@ -50,8 +50,9 @@ inline bool hit_cached(const ShadowCache* c, const ShadowRay* ray, __global cons
     return enter <= leave && hit_packet(ray, tris + 9u * c->packet, tmin, tmax);
 }
 
-// True when anything blocks the segment org + t * dir, t in (tmin, tmax). The two caches are
-// tried first; both hold the occluder found on return true.
+// True when anything blocks the segment org + t * dir, t in (tmin, tmax), for the ray set up by
+// make_shadow_rays8 (its constants and inverse direction idir). The two caches are tried first;
+// both hold the occluder found on return true.
 inline bool occluded(__global const float4* nodes, uint node_count, __global const float4* tris,
                      const ShadowRay* rayp, float3 org, float3 idir, float tmin, float tmax, ShadowCache* cache,
                      ShadowCache* other) {

@@ -6,15 +6,21 @@
 // the SDK's EmissionProfiles::toward (ilp/plugin_emission.hpp). Dimension 0 runs over the block's
 // sensors in Morton order of their positions (`order`: indices from sensor_first), 8 consecutive
 // ones per work-item, so that a tile's rays start close together: coherent rays. Dimension 1 runs
-// over the launch's lights in Morton order too (each one's row in `out` in lights[l].w, an exact
-// float), 8 per work-item. A work-item traces its 64 rays light by light; each ray first tries the
-// occluder of the ray before it (the neighbouring sensor toward the same light) and the occluder
-// of its own sensor toward the light before (ShadowCache, bvh_occlusion.cl), which changes no
-// result, only how soon an occluded ray is known to be.
+// over the launch's lights in Morton order too, 8 per work-item. `out` holds one value per pair in
+// that launch order, [light][sensor position], so that a work-item's stores are contiguous (the
+// host puts them into its block's rows and columns, and into all three channels). A work-item
+// traces its 64 rays light by light: the eight rays toward a light are set up together in float8
+// lanes (make_shadow_rays8), then traced one by one; each ray first tries the occluder of the ray
+// before it (the neighbouring sensor toward the same light) and the occluder of its own sensor
+// toward the light before (ShadowCache, bvh_occlusion.cl), which changes no result, only how soon
+// an occluded ray is known to be.
 
 // Sensors and lights per work-item (kSensorsPerItem, kLightsPerItem in opencl_estimator.cpp).
 #define ILP_SENSORS_PER_ITEM 8u
 #define ILP_LIGHTS_PER_ITEM 8u
+#if ILP_SENSORS_PER_ITEM != 8
+#error "a tile's sensors are the eight lanes of make_shadow_rays8"
+#endif
 #define ILP_INV_4PI 0.0795774715459476678f
 #define ILP_TFAR_SCALE (1.0f - 1e-4f)
 #define ILP_DEGREES 57.2957795130823209f

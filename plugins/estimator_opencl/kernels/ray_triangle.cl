@@ -22,9 +22,10 @@ inline float8 safe_inverse_operand8(float8 d) {
 }
 
 // The constants of eight rays at once (one per lane: a tile's sensors toward one light), with
-// their inverse directions for the slab tests (see safe_inverse). Every lane goes through the
-// same float operations as a scalar set-up would (selects, one division each), so the values are
-// the same; what is saved is seven of every eight divisions' latency on a ray's critical path.
+// their inverse directions for the slab tests (see safe_inverse_operand8). Every lane goes through
+// the same float operations a ray set up alone would (selects, one correctly rounded division per
+// value), so the values are the same bits; what is saved is the latency of a chain of divisions
+// on each ray's critical path, paid once per eight rays (8-wide AVX lanes on PoCL's CPU device).
 typedef struct {
     uint kx[8], ky[8], kz[8];
     float ox[8], oy[8], oz[8], sx[8], sy[8], sz[8];
@@ -103,8 +104,8 @@ inline bool hit_packet(const ShadowRay* r, __global const float4* p, float tmin,
     return any(hit);
 }
 
-// Slab test against [lo, hi] for parameters in [tmin, tmax]. idir has no zero components (see
-// safe_inverse), so no 0 * inf NaN can appear. The far distance is widened by 2 ulp-scale
+// Slab test against [lo, hi] for parameters in [tmin, tmax]. idir has no infinite components
+// (see safe_inverse_operand8), so no 0 * inf NaN can appear. The far distance is widened by 2 ulp-scale
 // factors (Ize 2013) so that rounding never culls a box the ray grazes.
 inline bool hit_box(float3 lo, float3 hi, float3 org, float3 idir, float tmin, float tmax) {
     float3 t0 = (lo - org) * idir;
