@@ -96,7 +96,7 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
                            __global const float4* sensors,  // position, normal per sensor
                            __global const uint* order,      // the block's sensors, spatially ordered
                            uint sensor_first, uint sensor_count,
-                           __global const float4* lights,   // position, output row (an exact float)
+                           __global const float4* lights,   // position (w unused: 0)
                            uint light_count,
                            float tnear,
                            __global float* out,               // [light][sensor], both in launch order
