@@ -134,4 +134,17 @@ struct FourLightRooms {
     }
 };
 
+// Two lights, one per room, one of them reddish, on a 0.3 m candidate grid: the complement
+// search's test problem.
+struct TwoLightRooms {
+    TwoRoomEstimator est;
+    SensorSet sensors = floor_sensors(20, 15);
+    std::vector<Vec3> cand = grid_candidates(0.3f);
+    ContributionMatrix m;
+    TwoLightRooms() {
+        apply_lights(est, sensors, {{-2.1f, 2.63f, 1.7f}, {1.9f, 2.55f, 2.2f}}, {Rgb(40, 40, 40), Rgb(50, 20, 20)});
+        m = contributions_of(est, cand, sensors);
+    }
+};
+
 }  // namespace ilp::test

@@ -127,12 +127,8 @@ TEST_CASE("solver: pruning skips most of the blocks when the candidates cluster"
 }
 
 TEST_CASE("solver: the complement search answers the same with and without pruning") {
-    test::TwoRoomEstimator est;
-    SensorSet sensors = test::floor_sensors(20, 15);
-    std::vector<Vec3> cand = test::grid_candidates(0.3f);
-    test::apply_lights(est, sensors, {{-2.1f, 2.63f, 1.7f}, {1.9f, 2.55f, 2.2f}}, {Rgb(40, 40, 40), Rgb(50, 20, 20)});
-    ContributionMatrix m = test::contributions_of(est, cand, sensors);
-    LeastSquaresSystem sys(m, sensors, 2);
+    test::TwoLightRooms f;
+    LeastSquaresSystem sys(f.m, f.sensors, 2);
     ComplementSearchOptions on, off;
     on.prefilter_dims = off.prefilter_dims = 48;
     on.rerank = off.rerank = 24;
@@ -141,7 +137,7 @@ TEST_CASE("solver: the complement search answers the same with and without pruni
     ilp::random::Random rng(5);
     for (size_t t = 0; t < 12; ++t) {
         std::vector<uint32_t> rest;
-        for (int k = 0; k < 3; ++k) rest.push_back(uint32_t(rng.below(cand.size())));
+        for (int k = 0; k < 3; ++k) rest.push_back(uint32_t(rng.below(f.cand.size())));
         std::sort(rest.begin(), rest.end());
         rest.erase(std::unique(rest.begin(), rest.end()), rest.end());
         const LightConfiguration c = fit_configuration(sys, rest);
@@ -150,10 +146,10 @@ TEST_CASE("solver: the complement search answers the same with and without pruni
         CHECK(pruned.query(r, want, rest) == full.query(r, want, rest));
         const ComplementShortlist a = pruned.shortlist(r, want, rest), b = full.shortlist(r, want, rest);
         CHECK(a.pool == b.pool);
-        CHECK(a.pool == cand.size() - rest.size());
+        CHECK(a.pool == f.cand.size() - rest.size());
         CHECK(same_selection(a.top, b.top));
         REQUIRE(!a.top.empty());
-        for (uint32_t extra : {a.top.front().second, a.top.back().second, uint32_t(rng.below(cand.size()))})
+        for (uint32_t extra : {a.top.front().second, a.top.back().second, uint32_t(rng.below(f.cand.size()))})
             if (!std::binary_search(rest.begin(), rest.end(), extra)) CHECK(pruned.query(a, r, extra) == full.query(b, r, extra));
     }
     CHECK(full.prefilter_scored() == full.prefilter_offered());

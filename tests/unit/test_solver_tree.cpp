@@ -69,12 +69,8 @@ TEST_CASE("solver: light tree records every level with lights drawn from the can
 }
 
 TEST_CASE("solver: complement prefilter agrees with the exact scan, whatever the thread count") {
-    test::TwoRoomEstimator est;
-    SensorSet sensors = test::floor_sensors(20, 15);
-    std::vector<Vec3> cand = test::grid_candidates(0.3f);
-    test::apply_lights(est, sensors, {{-2.1f, 2.63f, 1.7f}, {1.9f, 2.55f, 2.2f}}, {Rgb(40, 40, 40), Rgb(50, 20, 20)});
-    ContributionMatrix m = test::contributions_of(est, cand, sensors);
-    LeastSquaresSystem sys1(m, sensors, 1), sys2(m, sensors, 2);
+    test::TwoLightRooms f;
+    LeastSquaresSystem sys1(f.m, f.sensors, 1), sys2(f.m, f.sensors, 2);
     ComplementSearchOptions o1, o2;
     o1.prefilter_dims = o2.prefilter_dims = 48;
     o1.threads = 1;
@@ -86,7 +82,7 @@ TEST_CASE("solver: complement prefilter agrees with the exact scan, whatever the
     const size_t queries = 30;
     for (size_t q = 0; q < queries; ++q) {
         std::vector<uint32_t> set;
-        for (int k = 0; k < 3; ++k) set.push_back(uint32_t(rng.below(cand.size())));
+        for (int k = 0; k < 3; ++k) set.push_back(uint32_t(rng.below(f.cand.size())));
         std::sort(set.begin(), set.end());
         set.erase(std::unique(set.begin(), set.end()), set.end());
         LightConfiguration c = fit_configuration(sys1, set);
@@ -101,12 +97,8 @@ TEST_CASE("solver: complement prefilter agrees with the exact scan, whatever the
 }
 
 TEST_CASE("solver: a complement shortlist answers a query with one more exclusion as the full query does") {
-    test::TwoRoomEstimator est;
-    SensorSet sensors = test::floor_sensors(20, 15);
-    std::vector<Vec3> cand = test::grid_candidates(0.3f);
-    test::apply_lights(est, sensors, {{-2.1f, 2.63f, 1.7f}, {1.9f, 2.55f, 2.2f}}, {Rgb(40, 40, 40), Rgb(50, 20, 20)});
-    ContributionMatrix m = test::contributions_of(est, cand, sensors);
-    LeastSquaresSystem sys(m, sensors, 2);
+    test::TwoLightRooms f;
+    LeastSquaresSystem sys(f.m, f.sensors, 2);
     ComplementSearchOptions o;
     o.prefilter_dims = 48;
     o.rerank = 20;  // small, so the dropped light is often inside the shortlist and often not
@@ -115,7 +107,7 @@ TEST_CASE("solver: a complement shortlist answers a query with one more exclusio
     size_t inside = 0, cases = 0;
     for (size_t q = 0; q < 20; ++q) {
         std::vector<uint32_t> rest;
-        for (int k = 0; k < 3; ++k) rest.push_back(uint32_t(rng.below(cand.size())));
+        for (int k = 0; k < 3; ++k) rest.push_back(uint32_t(rng.below(f.cand.size())));
         std::sort(rest.begin(), rest.end());
         rest.erase(std::unique(rest.begin(), rest.end()), rest.end());
         LightConfiguration c = fit_configuration(sys, rest);
@@ -124,7 +116,7 @@ TEST_CASE("solver: a complement shortlist answers a query with one more exclusio
             const ComplementShortlist list = s->shortlist(r, 8, rest);
             // Extras: the full query's own best few (inside the shortlist) and random others.
             std::vector<uint32_t> extras = s->query(r, 3, rest);
-            for (int t = 0; t < 3; ++t) extras.push_back(uint32_t(rng.below(cand.size())));
+            for (int t = 0; t < 3; ++t) extras.push_back(uint32_t(rng.below(f.cand.size())));
             for (uint32_t extra : extras) {
                 if (std::binary_search(rest.begin(), rest.end(), extra)) continue;
                 std::vector<uint32_t> exclude = rest;

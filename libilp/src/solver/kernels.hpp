@@ -8,18 +8,23 @@
 
 namespace ilp::solver {
 
-// Float accumulation (for the full passes over all candidates, where bandwidth rules).
-inline void dot3f(const float* a, const float* b, size_t n3, double out[3]) {
-    float acc[24] = {};
-    size_t e = 0;
-    for (; e + 24 <= n3; e += 24)
-        for (int k = 0; k < 24; ++k) acc[k] += a[e + k] * b[e + k];
+// dot3f's last steps: the 24 lanes summed per channel in lane order, then the tail past the last
+// whole block of 24 (8 sensors) in double.
+inline void finish_dot3f(const float acc[24], const float* a, const float* b, size_t n3, double out[3]) {
     double s[3] = {0, 0, 0};
     for (int k = 0; k < 24; ++k) s[k % 3] += acc[k];
-    for (; e < n3; ++e) s[e % 3] += double(a[e]) * double(b[e]);
+    for (size_t e = n3 / 24 * 24; e < n3; ++e) s[e % 3] += double(a[e]) * double(b[e]);
     out[0] = s[0];
     out[1] = s[1];
     out[2] = s[2];
+}
+
+// Float accumulation (for the full passes over all candidates, where bandwidth rules).
+inline void dot3f(const float* a, const float* b, size_t n3, double out[3]) {
+    float acc[24] = {};
+    for (size_t e = 0; e + 24 <= n3; e += 24)
+        for (int k = 0; k < 24; ++k) acc[k] += a[e + k] * b[e + k];
+    finish_dot3f(acc, a, b, n3, out);
 }
 
 // Runs of dot3f's 24-float blocks (8 sensors) where a column is not zero: [begin, end) block
@@ -38,12 +43,7 @@ inline void dot3f_runs(const float* a, const float* b, size_t n3, const BlockRun
     for (size_t r = 0; r < n_runs; ++r)
         for (size_t e = 24 * size_t(runs[r].begin), end = 24 * size_t(runs[r].end); e < end; e += 24)
             for (int k = 0; k < 24; ++k) acc[k] += a[e + k] * b[e + k];
-    double s[3] = {0, 0, 0};
-    for (int k = 0; k < 24; ++k) s[k % 3] += acc[k];
-    for (size_t e = n3 / 24 * 24; e < n3; ++e) s[e % 3] += double(a[e]) * double(b[e]);
-    out[0] = s[0];
-    out[1] = s[1];
-    out[2] = s[2];
+    finish_dot3f(acc, a, b, n3, out);
 }
 
 // dot3f_runs with the runs' blocks stored one after the other in `packed` (a column's nonzero
@@ -56,12 +56,7 @@ inline void dot3f_packed(const float* packed, const float* a, const float* b, si
     for (size_t r = 0; r < n_runs; ++r)
         for (size_t e = 24 * size_t(runs[r].begin), end = 24 * size_t(runs[r].end); e < end; e += 24, p += 24)
             for (int k = 0; k < 24; ++k) acc[k] += p[k] * b[e + k];
-    double s[3] = {0, 0, 0};
-    for (int k = 0; k < 24; ++k) s[k % 3] += acc[k];
-    for (size_t e = n3 / 24 * 24; e < n3; ++e) s[e % 3] += double(a[e]) * double(b[e]);
-    out[0] = s[0];
-    out[1] = s[1];
-    out[2] = s[2];
+    finish_dot3f(acc, a, b, n3, out);
 }
 
 // The runs of a column (appended to `runs`); zero gaps of at most `merge_gap` blocks are read
