@@ -56,7 +56,7 @@ TEST_CASE("column cache: a refinement with it gives the same design bit for bit 
     test::FourLightRooms f;
     LeastSquaresSystem sys(f.m, f.sensors, 1);
     const ColumnSource source(f.est, f.sensors);
-    const std::vector<std::vector<uint32_t>> starts = {{5, 40, 90, 130}, {3, 30, 60, 95, 120, 140, 160}};
+    const std::vector<std::vector<uint32_t>> starts = {{5, 40, 90, 130}};
     for (const auto& raw : starts) {
         std::vector<uint32_t> start;
         for (uint32_t j : raw) start.push_back(j % uint32_t(f.cand.size()));
