@@ -137,6 +137,17 @@ public:
         }
     }
 
+    // Row r's used part (entries 0..r).
+    const double* row(size_t r) const { return &l_[r * cap_]; }
+    // Becomes the factor whose members are members[0..k) and whose rows are `packed` (row r's
+    // r + 1 entries after row r - 1's): a state saved through member() and row().
+    void load(const size_t* members, size_t k, const double* packed) {
+        reserve(k);
+        members_.assign(members, members + k);
+        for (size_t r = 0; r < k; ++r, packed += r) std::copy(packed, packed + r + 1, &l_[r * cap_]);
+        fwd_valid_ = 0;
+    }
+
     // sum_c a[c] b[c], four partial sums (vectorisable; a fixed order).
     static double dot(const double* a, const double* b, size_t n) {
         double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
@@ -170,10 +181,26 @@ namespace {
 // Lawson-Hanson from a state whose passive set is factored in `chol` (x > 0 there, 0 elsewhere):
 // re-solves the passive set, restores feasibility, then lets KKT violators enter one at a time.
 // G is read as G[j * ld + m].
-NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, double* x, ActiveCholesky& chol,
-                         std::vector<char>& passive, double tolerance, double scale) {
-    NnlsReport report;
-    std::vector<char> blocked(n, 0);
+//
+// The loop is written once for two uses: the ordinary solve (NoObserver: no extra operation)
+// and NnlsFromZero's recording and resumption. An Observer with kActive set sees the state at
+// the top of every outer iteration (at_iteration), leaves its variable `excluded` out of the
+// entering test and sees the selection's running best just before that variable's place in
+// the scan (before_excluded). `iter0`, `blocked` and `report` give the iteration to start at;
+// `initial_solve` says whether the passive set is re-solved and made feasible first.
+struct NoObserver {
+    static constexpr bool kActive = false;
+    size_t excluded = 0;
+    void at_iteration(size_t, const ActiveCholesky&, const double*, const std::vector<char>&, const NnlsReport&) {}
+    void before_excluded(size_t, double) {}
+    void finished(size_t) {}
+};
+
+template <class Observer>
+NnlsReport lawson_hanson_loop(const double* G, size_t ld, const double* b, size_t n, double* x, ActiveCholesky& chol,
+                              std::vector<char>& passive, std::vector<char>& blocked, size_t iter0,
+                              bool initial_solve, NnlsReport report, double tolerance, double scale,
+                              Observer& observer) {
     std::vector<double> rhs, z, x_at, gradient;
     std::vector<size_t> member_at, eligible;
     auto solve_passive = [&] {
@@ -228,12 +255,14 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
         }
     };
 
-    if (chol.size() > 0) {
+    if (initial_solve && chol.size() > 0) {
         solve_passive();
         make_feasible();
     }
     const size_t max_iterations = 3 * n + 30;
-    for (size_t iter = 0; iter < max_iterations; ++iter) {
+    size_t iter = iter0;
+    for (; iter < max_iterations; ++iter) {
+        if constexpr (Observer::kActive) observer.at_iteration(iter, chol, x, blocked, report);
         // The most violated variable enters. Candidates with parallel columns (one a dimmer copy
         // of the other) score the same up to rounding; the brighter one (larger G_jj, smaller
         // factor) is preferred, so that which copy enters (and so the size of the largest factor,
@@ -254,7 +283,11 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
         // keep the pipeline busy where one chain waited on each subtraction.
         eligible.clear();
         for (size_t j = 0; j < n; ++j)
-            if (!passive[j] && !blocked[j] && G[j * ld + j] > 0) eligible.push_back(j);
+            if (!passive[j] && !blocked[j] && G[j * ld + j] > 0) {
+                if constexpr (Observer::kActive)
+                    if (j == observer.excluded) continue;
+                eligible.push_back(j);
+            }
         const size_t ne = eligible.size();
         gradient.resize(ne);
         size_t e = 0;
@@ -283,8 +316,14 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
             for (size_t r = 0; r < np; ++r) wj -= gj[member_at[r]] * x_at[r];
             gradient[e] = wj;
         }
+        [[maybe_unused]] bool noted = false;
         for (size_t t = 0; t < ne; ++t) {
             const size_t j = eligible[t];
+            if constexpr (Observer::kActive)
+                if (!noted && j > observer.excluded) {
+                    observer.before_excluded(best, best_score);
+                    noted = true;
+                }
             const double gjj = G[j * ld + j];
             const double wj = gradient[t];
             double sj = std::sqrt(gjj);
@@ -296,6 +335,8 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
                 best = j;
             }
         }
+        if constexpr (Observer::kActive)
+            if (!noted) observer.before_excluded(best, best_score);
         if (best == n) {
             report.converged = true;
             report.blocked = size_t(std::count(blocked.begin(), blocked.end(), char(1)));
@@ -318,7 +359,15 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
         make_feasible();
         std::fill(blocked.begin(), blocked.end(), 0);
     }
+    if constexpr (Observer::kActive) observer.finished(iter);
     return report;
+}
+
+NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, double* x, ActiveCholesky& chol,
+                         std::vector<char>& passive, double tolerance, double scale) {
+    std::vector<char> blocked(n, 0);
+    NoObserver none;
+    return lawson_hanson_loop(G, ld, b, n, x, chol, passive, blocked, 0, true, NnlsReport{}, tolerance, scale, none);
 }
 
 }  // namespace
@@ -337,6 +386,123 @@ NnlsReport nnls_gram(const double* G, const double* b, size_t n, double* x, doub
                 x[j] = 0;
         }
     return lawson_hanson(G, n, b, n, x, chol, passive, tolerance, scale);
+}
+
+// The recorded path: one snapshot per outer iteration of lawson_hanson_loop on the problem
+// with variable l left out, taken at the top of the iteration (before the entering test).
+struct NnlsFromZero::Impl {
+    size_t n = 0, l = 0;
+    double tolerance = 0, scale = 0;
+    // Per snapshot s: the iteration, report.iterations, the passive members (in factor order),
+    // their x, the factor's rows, the blocked flags, and the entering test's running best just
+    // before l's place in the scan (best_before[s] == n: none yet).
+    std::vector<size_t> iter, iterations, member_begin, row_begin;
+    std::vector<size_t> members;
+    std::vector<double> x_at, rows;
+    std::vector<char> blocked;
+    std::vector<size_t> best_before;
+    std::vector<double> best_score_before;
+    std::vector<double> final_x;
+    NnlsReport final_report;
+    // solve()'s scratch
+    ActiveCholesky chol{1};
+    std::vector<char> passive, blocked_now;
+
+    size_t snapshots() const { return iter.size(); }
+
+    struct Recorder {
+        static constexpr bool kActive = true;
+        size_t excluded;
+        Impl* path;
+        void at_iteration(size_t it, const ActiveCholesky& c, const double* x, const std::vector<char>& blk,
+                          const NnlsReport& report) {
+            Impl& p = *path;
+            p.iter.push_back(it);
+            p.iterations.push_back(report.iterations);
+            p.member_begin.push_back(p.members.size());
+            p.row_begin.push_back(p.rows.size());
+            for (size_t r = 0; r < c.size(); ++r) {
+                p.members.push_back(c.member(r));
+                p.x_at.push_back(x[c.member(r)]);
+                p.rows.insert(p.rows.end(), c.row(r), c.row(r) + r + 1);
+            }
+            p.blocked.insert(p.blocked.end(), blk.begin(), blk.end());
+        }
+        void before_excluded(size_t best, double best_score) {
+            path->best_before.push_back(best);
+            path->best_score_before.push_back(best_score);
+        }
+        void finished(size_t) {}
+    };
+};
+
+NnlsFromZero::NnlsFromZero() : impl_(std::make_unique<Impl>()) {}
+NnlsFromZero::~NnlsFromZero() = default;
+NnlsFromZero::NnlsFromZero(NnlsFromZero&&) noexcept = default;
+NnlsFromZero& NnlsFromZero::operator=(NnlsFromZero&&) noexcept = default;
+
+void NnlsFromZero::record(const double* G, const double* b, size_t n, size_t l, double tolerance, double scale) {
+    Impl& p = *impl_;
+    p = Impl();
+    p.n = n;
+    p.l = l;
+    p.tolerance = tolerance;
+    p.scale = scale;
+    p.final_x.assign(n, 0.0);
+    ActiveCholesky chol(n);
+    std::vector<char> passive(n, 0), blocked(n, 0);
+    Impl::Recorder recorder{l, &p};
+    p.final_report = lawson_hanson_loop(G, n, b, n, p.final_x.data(), chol, passive, blocked, 0, true, NnlsReport{},
+                                        tolerance, scale, recorder);
+    p.chol = ActiveCholesky(n);
+    p.passive.assign(n, 0);
+    p.blocked_now.assign(n, 0);
+}
+
+NnlsReport NnlsFromZero::solve(const double* G, const double* b, double* x, size_t* resumed_at) {
+    Impl& p = *impl_;
+    const size_t n = p.n, l = p.l, count = p.snapshots();
+    // The first snapshot whose entering test l would change (count: none). While l is at zero
+    // and outside the passive set, every other operation of the k-variable solve is the
+    // recorded one; l only takes part in the entering test, with the gradient and comparisons
+    // of lawson_hanson_loop (the same operations in the same order).
+    size_t s = count;
+    const double gll = G[l * n + l];
+    if (gll > 0) {
+        const double sl = std::sqrt(gll);
+        for (s = 0; s < count; ++s) {
+            const size_t m0 = p.member_begin[s], np = (s + 1 < count ? p.member_begin[s + 1] : p.members.size()) - m0;
+            const double* gl = G + l * n;
+            double wl = b[l];
+            for (size_t r = 0; r < np; ++r) wl -= gl[p.members[m0 + r]] * p.x_at[m0 + r];
+            if (wl <= p.tolerance * sl * p.scale) continue;
+            const double score = wl / sl;
+            const size_t best = p.best_before[s];
+            const double best_score = p.best_score_before[s];
+            const bool tie = best < n && std::fabs(score - best_score) <= 1e-9 * best_score;
+            if (tie ? gll > G[best * n + best] : score > best_score) break;
+        }
+    }
+    if (resumed_at) *resumed_at = s;
+    if (s == count) {
+        std::copy(p.final_x.begin(), p.final_x.end(), x);
+        return p.final_report;
+    }
+    const size_t m0 = p.member_begin[s], np = (s + 1 < count ? p.member_begin[s + 1] : p.members.size()) - m0;
+    p.chol.load(&p.members[m0], np, &p.rows[p.row_begin[s]]);
+    std::fill(x, x + n, 0.0);
+    std::fill(p.passive.begin(), p.passive.end(), char(0));
+    for (size_t r = 0; r < np; ++r) {
+        x[p.members[m0 + r]] = p.x_at[m0 + r];
+        p.passive[p.members[m0 + r]] = 1;
+    }
+    std::copy(p.blocked.begin() + static_cast<std::ptrdiff_t>(s * n),
+              p.blocked.begin() + static_cast<std::ptrdiff_t>((s + 1) * n), p.blocked_now.begin());
+    NnlsReport report;
+    report.iterations = p.iterations[s];
+    NoObserver none;
+    return lawson_hanson_loop(G, n, b, n, x, p.chol, p.passive, p.blocked_now, p.iter[s], false, report, p.tolerance,
+                              p.scale, none);
 }
 
 struct IncrementalNnls::Factor : ActiveCholesky {

@@ -32,6 +32,34 @@ struct NnlsReport {
 NnlsReport nnls_gram(const double* G, const double* b, size_t n, double* x, double tolerance,
                      double scale);
 
+// nnls_gram from x = 0 for many problems that differ only in one variable l's Gram row and
+// column and right-hand side (a light's trial points, every other light fixed). record() runs
+// Lawson-Hanson once with l left out and keeps its state at every outer iteration; solve()
+// finds the first iteration whose entering test l would change (l at zero takes part in
+// nothing else) and resumes the ordinary algorithm from that state. The result is nnls_gram's
+// (x and report) bit for bit: every operation after the resumption is nnls_gram's own, and
+// every one before it is the recorded one.
+class NnlsFromZero {
+public:
+    NnlsFromZero();
+    ~NnlsFromZero();
+    NnlsFromZero(NnlsFromZero&&) noexcept;
+    NnlsFromZero& operator=(NnlsFromZero&&) noexcept;
+    NnlsFromZero(const NnlsFromZero&) = delete;
+    NnlsFromZero& operator=(const NnlsFromZero&) = delete;
+
+    // G: n x n as for nnls_gram; its row and column l and b[l] are not read.
+    void record(const double* G, const double* b, size_t n, size_t l, double tolerance, double scale);
+    // nnls_gram(G, b, n, x, tolerance, scale) with x = 0 on entry, for G and b equal to the
+    // recorded ones outside l's row/column and b[l] (x: n entries, written). resumed_at (if
+    // given): the snapshot resumed from (the number of snapshots: the recorded end was used).
+    NnlsReport solve(const double* G, const double* b, double* x, size_t* resumed_at = nullptr);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
 // An NNLS problem in Gram form whose variables come and go, kept solved between changes: the
 // Cholesky factor of the passive set persists, so removing or appending a variable and solving
 // again costs O(n^2) (plus the Lawson-Hanson steps the change causes) instead of the O(n^3) of

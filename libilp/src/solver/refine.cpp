@@ -90,16 +90,20 @@ struct State {
                 x[p] = 0;
             }
             nnls_gram(G.data(), bb.data(), k, x.data(), 1e-10, std::sqrt(sys->yy()[c]));  // ScreenedMove's tolerance
-            double e = sys->yy()[c];
-            for (size_t p = 0; p < k; ++p) {
-                a[p][c] = x[p];
-                double gx = 0;
-                for (size_t q = 0; q < k; ++q) gx += G[q * k + p] * x[q];
-                e += x[p] * (gx - 2 * bb[p]);
-            }
-            sq[c] = std::max(0.0, e);
+            for (size_t p = 0; p < k; ++p) a[p][c] = x[p];
+            sq[c] = squared_error(G.data(), bb.data(), x.data(), k, sys->yy()[c]);
         }
         return sys->relative_error(sq);
+    }
+    // |y|^2 - 2 b.x + x.G x (>= 0) for one channel's solve (G: k x k, as solve builds it).
+    static double squared_error(const double* G, const double* bb, const double* x, size_t k, double yy) {
+        double e = yy;
+        for (size_t p = 0; p < k; ++p) {
+            double gx = 0;
+            for (size_t q = 0; q < k; ++q) gx += G[q * k + p] * x[q];
+            e += x[p] * (gx - 2 * bb[p]);
+        }
+        return std::max(0.0, e);
     }
 };
 
@@ -186,11 +190,47 @@ public:
         return {sys.relative_error(lo), sys.relative_error(hi), false, id};
     }
 
-    // State::solve with l's row replaced: the value the unscreened simplex used.
+    // State::solve with l's row replaced: the value the unscreened simplex used, bit for bit.
+    // Every other light's Gram entries and right-hand side are the same for all of this
+    // simplex's points, so State::solve's Lawson-Hanson from zero is recorded once per channel
+    // with l left out (NnlsFromZero) and each point resumes it where l would first enter.
     double exact(size_t id) override {
         ++stats_.exact_trials;
-        std::vector<Rgb3> tmp;
-        return st_.solve(tmp, l_, &gl_[id], &bl_[id]);
+        const size_t k = st_.size();
+        const LeastSquaresSystem& sys = *st_.sys;
+        if (from_zero_.empty()) {
+            full_g_.resize(size_t(channels_));
+            full_b_.resize(size_t(channels_));
+            from_zero_.resize(size_t(channels_));
+            for (int c = 0; c < channels_; ++c) {
+                std::vector<double>& G = full_g_[size_t(c)];
+                std::vector<double>& bb = full_b_[size_t(c)];
+                G.assign(k * k, 0.0);
+                bb.assign(k, 0.0);
+                for (size_t p = 0; p < k; ++p) {
+                    if (p == l_) continue;
+                    for (size_t q = 0; q < k; ++q)
+                        if (q != l_) G[q * k + p] = st_.g[p][q][size_t(c)];
+                    bb[p] = st_.b[p][size_t(c)];
+                }
+                from_zero_[size_t(c)].record(G.data(), bb.data(), k, l_, kTolerance, std::sqrt(sys.yy()[size_t(c)]));
+            }
+        }
+        Rgb3 sq{};
+        x_.resize(k);
+        for (int c = 0; c < channels_; ++c) {
+            std::vector<double>& G = full_g_[size_t(c)];
+            std::vector<double>& bb = full_b_[size_t(c)];
+            // State::solve's entries of l's row and column.
+            for (size_t q = 0; q < k; ++q) G[q * k + l_] = gl_[id][q][size_t(c)];
+            for (size_t p = 0; p < k; ++p)
+                if (p != l_) G[l_ * k + p] = gl_[id][p][size_t(c)];
+            bb[l_] = bl_[id][size_t(c)];
+            from_zero_[size_t(c)].solve(G.data(), bb.data(), x_.data());
+            sq[size_t(c)] = State::squared_error(G.data(), bb.data(), x_.data(), k, sys.yy()[size_t(c)]);
+        }
+        for (int c = channels_; c < 3; ++c) sq[size_t(c)] = sq[0];
+        return sys.relative_error(sq);
     }
 
 private:
@@ -210,6 +250,11 @@ private:
     std::vector<double> row_;
     std::vector<std::vector<Rgb3>> gl_;  // per screened point: its Gram row and right-hand side
     std::vector<Rgb3> bl_;
+    // exact()'s: per channel, State::solve's Gram matrix and right-hand side (l's row, column
+    // and entry rewritten per point) and the recorded solve without l.
+    std::vector<std::vector<double>> full_g_, full_b_;
+    std::vector<NnlsFromZero> from_zero_;
+    std::vector<double> x_;
 };
 
 // Recomputes light l's Gram row and right-hand side after its column changed.
