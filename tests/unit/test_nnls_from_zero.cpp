@@ -77,7 +77,23 @@ TEST_CASE("nnls: NnlsFromZero reproduces nnls_gram from zero bit for bit") {
         for (int trial = 0; trial < 12; ++trial) {
             Column& c = a[l];
             const double kind = rng.uniform();
-            const size_t other = size_t(rng.uniform() * double(n));
+            // The variable tied with: mostly the first to enter without l (the largest b_j /
+            // sqrt(G_jj)), so that l's tie is decided against the running best of the test.
+            size_t other = size_t(rng.uniform() * double(n));
+            if (rng.uniform() < 0.7) {
+                double top = 0;
+                for (size_t j = 0; j < n; ++j) {
+                    double gjj = 0, bj = 0;
+                    for (size_t i = 0; i < rows; ++i) {
+                        gjj += a[j][i] * a[j][i];
+                        bj += a[j][i] * y[i];
+                    }
+                    if (j != l && gjj > 0 && bj / std::sqrt(gjj) > top) {
+                        top = bj / std::sqrt(gjj);
+                        other = j;
+                    }
+                }
+            }
             if (kind < 0.15) {
                 for (double& v : c) v = 0;  // a zero column: never eligible
             } else if (kind < 0.3 && other != l) {
