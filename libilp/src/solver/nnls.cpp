@@ -172,9 +172,17 @@ private:
     mutable size_t fwd_valid_ = 0;
 };
 
+// (nnls_detail: NnlsFromZero::Impl holds one.) lawson_hanson_loop's working vectors (their contents are not read across calls): kept by a
+// caller that solves many times, so that a call allocates nothing once warm.
+struct LawsonHansonScratch {
+    std::vector<double> rhs, z, x_at, gradient;
+    std::vector<size_t> member_at, eligible;
+};
+
 }  // namespace nnls_detail
 
 using nnls_detail::ActiveCholesky;
+using nnls_detail::LawsonHansonScratch;
 
 namespace {
 
@@ -200,9 +208,9 @@ template <class Observer>
 NnlsReport lawson_hanson_loop(const double* G, size_t ld, const double* b, size_t n, double* x, ActiveCholesky& chol,
                               std::vector<char>& passive, std::vector<char>& blocked, size_t iter0,
                               bool initial_solve, NnlsReport report, double tolerance, double scale,
-                              Observer& observer) {
-    std::vector<double> rhs, z, x_at, gradient;
-    std::vector<size_t> member_at, eligible;
+                              Observer& observer, LawsonHansonScratch& scratch) {
+    std::vector<double>&rhs = scratch.rhs, &z = scratch.z, &x_at = scratch.x_at, &gradient = scratch.gradient;
+    std::vector<size_t>&member_at = scratch.member_at, &eligible = scratch.eligible;
     auto solve_passive = [&] {
         rhs.resize(chol.size());
         for (size_t r = 0; r < chol.size(); ++r) rhs[r] = b[chol.member(r)];
@@ -367,7 +375,9 @@ NnlsReport lawson_hanson(const double* G, size_t ld, const double* b, size_t n, 
                          std::vector<char>& passive, double tolerance, double scale) {
     std::vector<char> blocked(n, 0);
     NoObserver none;
-    return lawson_hanson_loop(G, ld, b, n, x, chol, passive, blocked, 0, true, NnlsReport{}, tolerance, scale, none);
+    LawsonHansonScratch scratch;
+    return lawson_hanson_loop(G, ld, b, n, x, chol, passive, blocked, 0, true, NnlsReport{}, tolerance, scale, none,
+                              scratch);
 }
 
 }  // namespace
@@ -407,6 +417,7 @@ struct NnlsFromZero::Impl {
     // solve()'s scratch
     ActiveCholesky chol{1};
     std::vector<char> passive, blocked_now;
+    LawsonHansonScratch scratch;
 
     size_t snapshots() const { return iter.size(); }
 
@@ -453,7 +464,7 @@ void NnlsFromZero::record(const double* G, const double* b, size_t n, size_t l, 
     std::vector<char> passive(n, 0), blocked(n, 0);
     Impl::Recorder recorder{l, &p};
     p.final_report = lawson_hanson_loop(G, n, b, n, p.final_x.data(), chol, passive, blocked, 0, true, NnlsReport{},
-                                        tolerance, scale, recorder);
+                                        tolerance, scale, recorder, p.scratch);
     p.chol = ActiveCholesky(n);
     p.passive.assign(n, 0);
     p.blocked_now.assign(n, 0);
@@ -502,7 +513,7 @@ NnlsReport NnlsFromZero::solve(const double* G, const double* b, double* x, size
     report.iterations = p.iterations[s];
     NoObserver none;
     return lawson_hanson_loop(G, n, b, n, x, p.chol, p.passive, p.blocked_now, p.iter[s], false, report, p.tolerance,
-                              p.scale, none);
+                              p.scale, none, p.scratch);
 }
 
 struct IncrementalNnls::Factor : ActiveCholesky {
