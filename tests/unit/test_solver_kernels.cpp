@@ -113,7 +113,7 @@ TEST_CASE("solver kernels: dot3f over a column's nonzero blocks (in place or pac
     CHECK(skipped > cases / 3);  // many cases did skip blocks
 }
 
-TEST_CASE("least-squares system: project_all equals the dense dot3f pass, packed (sparse matrix) or in place (dense)") {
+TEST_CASE("least-squares system: project_all and subtract_column equal the dense passes, packed (sparse matrix) or in place (dense)") {
     ilp::random::Random rng(31);
     const size_t ns = 203, nl = 60;
     for (double dark : {0.8, 0.1}) {  // 0.8: the nonzero blocks are packed; 0.1: read in place
@@ -142,5 +142,19 @@ TEST_CASE("least-squares system: project_all equals the dense dot3f pass, packed
                 CHECK(std::memcmp(&got[3 * j + c], &w, sizeof(float)) == 0);
             }
         }
+        // subtract_column over the same runs: the residual of a design (some factors 0) equals
+        // the loop over every entry, bit for bit.
+        std::vector<double> dense(sys.target().begin(), sys.target().end()), runs = dense;
+        for (size_t j = 0; j < nl; ++j) {
+            const double x[3] = {j % 5 == 0 ? 0.0 : rng.uniform(), rng.uniform() * 3, j % 7 == 0 ? 0.0 : rng.uniform()};
+            const float* col = m.column(j);
+            for (size_t e = 0; e < 3 * ns; e += 3) {
+                dense[e] -= x[0] * col[e];
+                dense[e + 1] -= x[1] * col[e + 1];
+                dense[e + 2] -= x[2] * col[e + 2];
+            }
+            sys.subtract_column(j, x, runs.data());
+        }
+        CHECK(std::memcmp(dense.data(), runs.data(), dense.size() * sizeof(double)) == 0);
     }
 }

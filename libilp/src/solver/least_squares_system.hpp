@@ -56,6 +56,33 @@ public:
         else
             dot3f_packed(packed_.data() + packed_offset_[j], column(j), v, n3(), runs, n_runs, out);
     }
+    // r[e] -= x[e % 3] * column(j)[e] for every entry e (double products and differences, as
+    // a loop over the whole column does), reading only the column's nonzero 8-sensor blocks and
+    // the tail: a skipped entry is 0 and x >= 0 is finite, so it would subtract a zero, which
+    // leaves r[e] unchanged (up to the sign of a zero r[e], were the column entry -0).
+    void subtract_column(size_t j, const double x[3], double* r) const {
+        const BlockRun* runs = runs_.data() + run_offset_[j];
+        const size_t n_runs = run_offset_[j + 1] - run_offset_[j];
+        const float* col = column(j);
+        const float* p = packed_.empty() ? nullptr : packed_.data() + packed_offset_[j];
+        const double x0 = x[0], x1 = x[1], x2 = x[2];
+        for (size_t k = 0; k < n_runs; ++k) {
+            const size_t e0 = 24 * size_t(runs[k].begin), e1 = 24 * size_t(runs[k].end);
+            const float* src = p ? p : col + e0;
+            double* rr = r + e0;
+            for (size_t e = 0; e < e1 - e0; e += 3) {
+                rr[e] -= x0 * src[e];
+                rr[e + 1] -= x1 * src[e + 1];
+                rr[e + 2] -= x2 * src[e + 2];
+            }
+            if (p) p += e1 - e0;
+        }
+        for (size_t e = n3() / 24 * 24; e < n3(); e += 3) {
+            r[e] -= x0 * col[e];
+            r[e + 1] -= x1 * col[e + 1];
+            r[e + 2] -= x2 * col[e + 2];
+        }
+    }
     // 8-sensor blocks read per pass over all candidates, and the dense count (for benchmarks).
     size_t blocks_read() const;
     size_t runs() const { return runs_.size(); }

@@ -80,24 +80,68 @@ public:
     }
 
     // Deletes the variable at position pos; Givens rotations on neighbouring columns restore
-    // the triangular shape (O(p^2)).
+    // the triangular shape (O(p^2)). Rotation r (columns r and r + 1, rows >= r) is set by row
+    // r as the rotations before it left that row, so the rows can be finished one at a time:
+    // row rr takes rotations pos..rr-1 in order, then sets and takes rotation rr. Every entry
+    // sees the same operations in the same order as rotating column pair by column pair (the
+    // same values bit for bit), but the factor is read along its rows: a column pair's walk
+    // down rows cap_ doubles apart missed the cache on every entry.
     void remove(size_t pos) {
         const size_t k = members_.size();
         fwd_valid_ = std::min(fwd_valid_, pos);
-        for (size_t r = pos; r + 1 < k; ++r)
-            std::copy(&l_[(r + 1) * cap_], &l_[(r + 1) * cap_] + r + 2, &l_[r * cap_]);
-        for (size_t r = pos; r + 1 < k; ++r) {
-            double a = l_[r * cap_ + r], b = l_[r * cap_ + r + 1];
-            double h = std::hypot(a, b);
-            double c = a / h, s = b / h;
-            for (size_t rr = r; rr + 1 < k; ++rr) {
-                double& x = l_[rr * cap_ + r];
-                double& y = l_[rr * cap_ + r + 1];
-                double nx = c * x + s * y, ny = -s * x + c * y;
-                x = nx;
-                y = ny;
+        rot_c_.resize(k);
+        rot_s_.resize(k);
+        const double* rc = rot_c_.data();
+        const double* rs = rot_s_.data();
+        auto rotate = [&](double* row, size_t r) {
+            const double x = row[r], y = row[r + 1];
+            row[r] = rc[r] * x + rs[r] * y;
+            row[r + 1] = -rs[r] * x + rc[r] * y;
+        };
+        // Row rr's own rotation, set from the row and applied to it (its new off-diagonal is 0).
+        auto finish = [&](double* row, size_t rr) {
+            const double a = row[rr], b = row[rr + 1];
+            const double h = std::hypot(a, b);
+            const double c = a / h, s = b / h;
+            rot_c_[rr] = c;
+            rot_s_[rr] = s;
+            row[rr] = c * a + s * b;
+            row[rr + 1] = 0;
+        };
+        // Rows move up first (row rr + 1's old contents are read before it is overwritten).
+        auto shift = [&](size_t rr) {
+            std::copy(&l_[(rr + 1) * cap_], &l_[(rr + 1) * cap_] + rr + 2, &l_[rr * cap_]);
+            return &l_[rr * cap_];
+        };
+        size_t rr = pos;
+        // Four rows at a time through the rotations they all take: four independent chains
+        // (one row's rotations depend on each other), each row still in rotation order.
+        for (; rr + 4 < k; rr += 4) {
+            double* r0 = shift(rr);
+            double* r1 = shift(rr + 1);
+            double* r2 = shift(rr + 2);
+            double* r3 = shift(rr + 3);
+            for (size_t r = pos; r < rr; ++r) {
+                rotate(r0, r);
+                rotate(r1, r);
+                rotate(r2, r);
+                rotate(r3, r);
             }
-            l_[r * cap_ + r + 1] = 0;
+            finish(r0, rr);
+            rotate(r1, rr);
+            finish(r1, rr + 1);
+            rotate(r2, rr);
+            rotate(r2, rr + 1);
+            finish(r2, rr + 2);
+            rotate(r3, rr);
+            rotate(r3, rr + 1);
+            rotate(r3, rr + 2);
+            finish(r3, rr + 3);
+        }
+        for (; rr + 1 < k; ++rr) {
+            double* row = shift(rr);
+            for (size_t r = pos; r < rr; ++r) rotate(row, r);
+            finish(row, rr);
         }
         members_.erase(members_.begin() + static_cast<std::ptrdiff_t>(pos));
     }
@@ -159,6 +203,7 @@ private:
     // solve()'s forward substitution: fwd_[r] for the rows r < fwd_valid_, from fwd_rhs_[r].
     mutable std::vector<double> fwd_, fwd_rhs_;
     mutable size_t fwd_valid_ = 0;
+    std::vector<double> rot_c_, rot_s_;  // remove()'s rotations (scratch)
 };
 
 }  // namespace nnls_detail
@@ -507,7 +552,10 @@ public:
     }
 
     // Extends the working-set Gram by the new columns: one GEMM per channel (the new columns
-    // against every member), appended to the factored problem, which is then solved.
+    // against every member), appended to the factored problem, which is then solved. The
+    // members' sqrt(w)-scaled columns are kept per channel between passes (scaled_[c], column a
+    // = member a), so only the new ones are gathered; the product reads the same values in the
+    // same ns x new_n column-major layout as a freshly gathered matrix, so the same bits.
     void extend(const std::vector<uint32_t>& fresh) {
         const size_t ns = system_.sensors();
         const size_t old_n = work_.size(), add_n = fresh.size(), new_n = old_n + add_n;
@@ -515,14 +563,26 @@ public:
             in_work_[j] = 1;
             work_.push_back(j);
         }
-        Eigen::MatrixXd all(ns, new_n);
+        if (new_n > scaled_cap_) {
+            const size_t cap = std::max(new_n, 2 * scaled_cap_);
+            for (int c = 0; c < channels_; ++c) {
+                std::vector<double> grown(ns * cap);
+                std::copy(scaled_[c].begin(), scaled_[c].begin() + static_cast<std::ptrdiff_t>(ns * old_n), grown.begin());
+                scaled_[c].swap(grown);
+            }
+            scaled_cap_ = cap;
+        }
+        for (size_t a = old_n; a < new_n; ++a) {
+            const float* col = system_.column(work_[a]);
+            for (int c = 0; c < channels_; ++c) {
+                double* out = scaled_[c].data() + a * ns;
+                for (size_t i = 0; i < ns; ++i) out[i] = double(sqrt_w_[i]) * col[3 * i + size_t(c)];
+            }
+        }
         std::vector<double> g(new_n);
         for (int c = 0; c < channels_; ++c) {
-            for (size_t a = 0; a < new_n; ++a) {
-                const float* col = system_.column(work_[a]);
-                for (size_t i = 0; i < ns; ++i) all(i, a) = double(sqrt_w_[i]) * col[3 * i + size_t(c)];
-            }
-            Eigen::MatrixXd block = all.transpose() * all.rightCols(add_n);
+            const Eigen::Map<const Eigen::MatrixXd> all(scaled_[c].data(), Eigen::Index(ns), Eigen::Index(new_n));
+            Eigen::MatrixXd block = all.transpose() * all.rightCols(Eigen::Index(add_n));
             for (size_t a = 0; a < add_n; ++a) {
                 for (size_t m = 0; m < old_n + a; ++m) g[m] = block(Eigen::Index(m), Eigen::Index(a));
                 sub_[size_t(c)].append(g.data(), block(Eigen::Index(old_n + a), Eigen::Index(a)),
@@ -542,6 +602,12 @@ public:
             if (!zero) continue;
             in_work_[work_[a]] = 0;
             for (auto& s : sub_) s.remove(a);
+            const size_t last = work_.size() - 1, ns = system_.sensors();
+            if (a != last)
+                for (int c = 0; c < channels_; ++c)
+                    std::copy(scaled_[c].begin() + static_cast<std::ptrdiff_t>(last * ns),
+                              scaled_[c].begin() + static_cast<std::ptrdiff_t>((last + 1) * ns),
+                              scaled_[c].begin() + static_cast<std::ptrdiff_t>(a * ns));
             work_[a] = work_.back();
             work_.pop_back();
         }
@@ -552,13 +618,8 @@ public:
         const size_t n3 = system_.n3();
         std::vector<double> r(system_.target().begin(), system_.target().end());
         for (size_t a = 0; a < work_.size(); ++a) {
-            const float* col = system_.column(work_[a]);
-            const double x0 = x(a, 0), x1 = x(a, 1), x2 = x(a, 2);
-            for (size_t e = 0; e < n3; e += 3) {
-                r[e] -= x0 * col[e];
-                r[e + 1] -= x1 * col[e + 1];
-                r[e + 2] -= x2 * col[e + 2];
-            }
+            const double xa[3] = {x(a, 0), x(a, 1), x(a, 2)};
+            system_.subtract_column(work_[a], xa, r.data());
         }
         std::vector<float> wr(n3);
         for (size_t e = 0; e < n3; ++e) wr[e] = float(system_.weights3()[e] * r[e]);
@@ -597,6 +658,8 @@ private:
     std::vector<IncrementalNnls> sub_;  // kept factored from one outer pass to the next
     std::vector<float> grad_;
     std::vector<float> sqrt_w_;
+    std::vector<double> scaled_[3];  // per channel: ns x scaled_cap_, column a = sqrt(w) .* member a
+    size_t scaled_cap_ = 0;
 };
 
 }  // namespace
