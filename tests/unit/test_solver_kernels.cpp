@@ -142,6 +142,13 @@ TEST_CASE("least-squares system: project_all and subtract_column equal the dense
                 CHECK(std::memcmp(&got[3 * j + c], &w, sizeof(float)) == 0);
             }
         }
+        // With a skip mask: the flagged entries stay as they were, the others as without it.
+        std::vector<char> skip(nl, 0);
+        for (size_t j = 0; j < nl; j += 3) skip[j] = 1;
+        std::vector<float> masked(3 * nl, -7.0f);
+        sys.project_all(v.data(), masked, &skip);
+        for (size_t e = 0; e < 3 * nl; ++e)
+            CHECK((skip[e / 3] ? masked[e] == -7.0f : std::memcmp(&masked[e], &got[e], sizeof(float)) == 0));
         // subtract_column over the same runs: the residual of a design (some factors 0) equals
         // the loop over every entry, bit for bit.
         std::vector<double> dense(sys.target().begin(), sys.target().end()), runs = dense;

@@ -109,11 +109,13 @@ void LeastSquaresSystem::ensure_gram(const std::vector<uint32_t>& set) {
     }
 }
 
-void LeastSquaresSystem::project_all(const float* v, std::vector<float>& out) const {
+void LeastSquaresSystem::project_all(const float* v, std::vector<float>& out, const std::vector<char>* skip) const {
     const size_t nl = candidates();
     out.resize(3 * nl);
+    const char* skipped = skip && skip->size() == nl ? skip->data() : nullptr;
     parallel::parallel_partition(nl, threads_, [&](size_t begin, size_t end, unsigned) {
         for (size_t j = begin; j < end; ++j) {
+            if (skipped && skipped[j]) continue;
             double d[3];
             dot3f_column(j, v, d);
             out[3 * j] = float(d[0]);

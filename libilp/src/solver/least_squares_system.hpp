@@ -45,7 +45,9 @@ public:
 
     // out[3j + c] = sum_i C(j, i, c) * v[3i + c] for every candidate (parallel, thread-count
     // independent). `v` is interleaved like a column, finite.
-    void project_all(const float* v, std::vector<float>& out) const;
+    // With `skip` (one flag per candidate): the flagged candidates' entries are left as they
+    // were (out must then hold 3 * candidates() entries already), the others as above.
+    void project_all(const float* v, std::vector<float>& out, const std::vector<char>* skip = nullptr) const;
     // One candidate's dot3f(column(j), v), bit for bit, reading only the column's nonzero
     // 8-sensor blocks (most columns are zero over most sensors: shadows, other rooms).
     void dot3f_column(size_t j, const float* v, double out[3]) const {

@@ -67,12 +67,7 @@ public:
         double* row = &l_[k * cap_];
         double s = G[j * ld + j];
         const double gjj = s;
-        for (size_t r = 0; r < k; ++r) {
-            const double* lr = &l_[r * cap_];
-            const double v = (G[j * ld + members_[r]] - dot(lr, row, r)) / lr[r];
-            row[r] = v;
-            s -= v * v;
-        }
+        forward(0, k, row, [&](size_t r) { return G[j * ld + members_[r]]; }, [&](double v) { s -= v * v; });
         if (!(s > 1e-11 * gjj) || !(gjj > 0)) return false;
         row[k] = std::sqrt(s);
         members_.push_back(j);
@@ -165,11 +160,8 @@ public:
         }
         fwd_.resize(std::max(fwd_.size(), k));
         fwd_rhs_.resize(std::max(fwd_rhs_.size(), k));
-        for (size_t r = r0; r < k; ++r) {
-            const double* lr = &l_[r * cap_];
-            fwd_[r] = (rhs[r] - dot(lr, fwd_.data(), r)) / lr[r];
-            fwd_rhs_[r] = rhs[r];
-        }
+        forward(r0, k, fwd_.data(), [&](size_t r) { return rhs[r]; }, [](double) {});
+        for (size_t r = r0; r < k; ++r) fwd_rhs_[r] = rhs[r];
         fwd_valid_ = k;
         z.assign(fwd_.begin(), fwd_.begin() + static_cast<std::ptrdiff_t>(k));
         for (size_t r = k; r-- > 0;) {
@@ -179,6 +171,73 @@ public:
             double* zp = z.data();
             for (size_t c = 0; c < r; ++c) zp[c] -= lr[c] * zr;
         }
+    }
+
+    // Forward substitution over rows [r0, r1): out[r] = (rhs(r) - dot(L_r, out, r)) / L_r[r],
+    // done(out[r]) called in row order. Rows 4q..4q+3 share dot()'s whole 4-entry chunks
+    // (q of them: [0, 4q)), so a group's four sums run side by side (four independent chains
+    // instead of one waiting on the next), each then finished with its own tail (its entries
+    // from 4q on, in order): the same operations as dot() row by row, so the same bits.
+    template <class Rhs, class Done>
+    void forward(size_t r0, size_t r1, double* out, Rhs rhs, Done done) const {
+        size_t r = r0;
+        auto single = [&](size_t row) {
+            const double* lr = &l_[row * cap_];
+            const double v = (rhs(row) - dot(lr, out, row)) / lr[row];
+            out[row] = v;
+            done(v);
+        };
+        for (; r < r1 && r % 4 != 0; ++r) single(r);
+        for (; r + 4 <= r1; r += 4) {
+            const double* l0 = &l_[r * cap_];
+            const double* l1 = &l_[(r + 1) * cap_];
+            const double* l2 = &l_[(r + 2) * cap_];
+            const double* l3 = &l_[(r + 3) * cap_];
+            double a0 = 0, a1 = 0, a2 = 0, a3 = 0, b0 = 0, b1 = 0, b2 = 0, b3 = 0;
+            double c0 = 0, c1 = 0, c2 = 0, c3 = 0, d0 = 0, d1 = 0, d2 = 0, d3 = 0;
+            for (size_t c = 0; c < r; c += 4) {
+                const double o0 = out[c], o1 = out[c + 1], o2 = out[c + 2], o3 = out[c + 3];
+                a0 += l0[c] * o0;
+                a1 += l0[c + 1] * o1;
+                a2 += l0[c + 2] * o2;
+                a3 += l0[c + 3] * o3;
+                b0 += l1[c] * o0;
+                b1 += l1[c + 1] * o1;
+                b2 += l1[c + 2] * o2;
+                b3 += l1[c + 3] * o3;
+                c0 += l2[c] * o0;
+                c1 += l2[c + 1] * o1;
+                c2 += l2[c + 2] * o2;
+                c3 += l2[c + 3] * o3;
+                d0 += l3[c] * o0;
+                d1 += l3[c + 1] * o1;
+                d2 += l3[c + 2] * o2;
+                d3 += l3[c + 3] * o3;
+            }
+            double s0 = (a0 + a1) + (a2 + a3);
+            const double v0 = (rhs(r) - s0) / l0[r];
+            out[r] = v0;
+            done(v0);
+            double s1 = (b0 + b1) + (b2 + b3);
+            s1 += l1[r] * out[r];
+            const double v1 = (rhs(r + 1) - s1) / l1[r + 1];
+            out[r + 1] = v1;
+            done(v1);
+            double s2 = (c0 + c1) + (c2 + c3);
+            s2 += l2[r] * out[r];
+            s2 += l2[r + 1] * out[r + 1];
+            const double v2 = (rhs(r + 2) - s2) / l2[r + 2];
+            out[r + 2] = v2;
+            done(v2);
+            double s3 = (d0 + d1) + (d2 + d3);
+            s3 += l3[r] * out[r];
+            s3 += l3[r + 1] * out[r + 1];
+            s3 += l3[r + 2] * out[r + 2];
+            const double v3 = (rhs(r + 3) - s3) / l3[r + 3];
+            out[r + 3] = v3;
+            done(v3);
+        }
+        for (; r < r1; ++r) single(r);
     }
 
     // sum_c a[c] b[c], four partial sums (vectorisable; a fixed order).
@@ -613,7 +672,8 @@ public:
         }
     }
 
-    // Residual and gradient over all candidates: one pass over the matrix.
+    // Residual and gradient over all candidates outside the working set (the only ones
+    // violators() reads; a member's entry is refreshed should it leave): one pass over the matrix.
     void update_gradient() {
         const size_t n3 = system_.n3();
         std::vector<double> r(system_.target().begin(), system_.target().end());
@@ -623,7 +683,7 @@ public:
         }
         std::vector<float> wr(n3);
         for (size_t e = 0; e < n3; ++e) wr[e] = float(system_.weights3()[e] * r[e]);
-        system_.project_all(wr.data(), grad_);
+        system_.project_all(wr.data(), grad_, &in_work_);
     }
 
     // The members with a positive factor, in candidate order (so callers see the same solution
