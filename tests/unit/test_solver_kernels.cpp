@@ -74,7 +74,7 @@ std::vector<float> blocky_column(ilp::random::Random& rng, size_t sensors, doubl
 
 }  // namespace
 
-TEST_CASE("solver kernels: dot3f over a column's nonzero blocks (in place or packed) equals dot3f bit for bit") {
+TEST_CASE("solver kernels: dot3f and dot3d over a column's nonzero blocks (in place or packed) equal the dense sums bit for bit") {
     ilp::random::Random rng(29);
     size_t skipped = 0, cases = 0;
     for (size_t sensors : {1u, 7u, 8u, 9u, 16u, 17u, 250u, 501u}) {
@@ -105,6 +105,16 @@ TEST_CASE("solver kernels: dot3f over a column's nonzero blocks (in place or pac
                 dot3f_packed(packed.data(), a.data(), b.data(), n3, runs.data(), runs.size(), from_packed);
                 CHECK(same_bits(want, in_place));
                 CHECK(same_bits(want, from_packed));
+                // dot3d over the same runs: A^T W y and the squared column norms.
+                std::vector<float> w(n3);
+                for (size_t i = 0; i < sensors; ++i) w[3 * i] = w[3 * i + 1] = w[3 * i + 2] = float(0.1 + rng.uniform());
+                double by[3], by_runs[3], cc[3], cc_runs[3];
+                dot3d(a.data(), b.data(), w.data(), n3, by);
+                dot3d_runs(a.data(), b.data(), w.data(), n3, runs.data(), runs.size(), by_runs);
+                dot3d(a.data(), a.data(), w.data(), n3, cc);
+                dot3d_runs(a.data(), a.data(), w.data(), n3, runs.data(), runs.size(), cc_runs);
+                CHECK(same_bits(by, by_runs));
+                CHECK(same_bits(cc, cc_runs));
                 skipped += read < n3 / 24;
                 ++cases;
             }

@@ -99,6 +99,26 @@ inline void dot3d(const float* a, const float* b, const float* w, size_t n3, dou
     out[2] = s[2];
 }
 
+// dot3d(a, b, w) bit for bit, reading only a's runs (dot3f_runs's blocks; 24 is a multiple of
+// dot3d's 6 lanes, so every lane keeps its channel), then dot3d's own tail past the last whole
+// block: a skipped entry adds (+-0) * b * w = +-0 to a lane, which leaves it unchanged (a lane
+// starts at +0 and a sum is -0 only if both terms are). `b` and `w` must be finite.
+inline void dot3d_runs(const float* a, const float* b, const float* w, size_t n3, const BlockRun* runs,
+                       size_t n_runs, double out[3]) {
+    double acc[6] = {};
+    for (size_t r = 0; r < n_runs; ++r)
+        for (size_t e = 24 * size_t(runs[r].begin), end = 24 * size_t(runs[r].end); e < end; e += 6)
+            for (int k = 0; k < 6; ++k) acc[k] += double(a[e + k]) * double(b[e + k]) * double(w[e + k]);
+    size_t e = n3 / 24 * 24;
+    for (; e + 6 <= n3; e += 6)
+        for (int k = 0; k < 6; ++k) acc[k] += double(a[e + k]) * double(b[e + k]) * double(w[e + k]);
+    double s[3] = {acc[0] + acc[3], acc[1] + acc[4], acc[2] + acc[5]};
+    for (; e < n3; ++e) s[e % 3] += double(a[e]) * double(b[e]) * double(w[e]);
+    out[0] = s[0];
+    out[1] = s[1];
+    out[2] = s[2];
+}
+
 // a .* w in double (exact: a float times a float fits a double's mantissa), for dot3w.
 inline void weighted_copy(const float* a, const float* w, size_t n3, double* aw) {
     for (size_t e = 0; e < n3; ++e) aw[e] = double(a[e]) * double(w[e]);

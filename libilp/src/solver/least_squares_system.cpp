@@ -43,8 +43,10 @@ LeastSquaresSystem::LeastSquaresSystem(const ContributionMatrix& matrix, const S
                 grey_columns[j] = g;
             }
             double by[3], cc[3];
-            dot3d(col, y_.data(), w3_.data(), n3v, by);
-            dot3d(col, col, w3_.data(), n3v, cc);
+            // Only the column's nonzero blocks (the same sums bit for bit: dot3d_runs).
+            const std::vector<BlockRun>& runs = column_runs[j];
+            dot3d_runs(col, y_.data(), w3_.data(), n3v, runs.data(), runs.size(), by);
+            dot3d_runs(col, col, w3_.data(), n3v, runs.data(), runs.size(), cc);
             for (int c = 0; c < 3; ++c) {
                 b_[j][c] = by[c];
                 norm_[j][c] = std::sqrt(cc[c]);
