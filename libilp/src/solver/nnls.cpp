@@ -108,6 +108,17 @@ public:
             std::copy(&l_[(rr + 1) * cap_], &l_[(rr + 1) * cap_] + rr + 2, &l_[rr * cap_]);
             return &l_[rr * cap_];
         };
+        if (k - pos < kRowWiseRemove) {
+            // Few rows (they stay in cache): rotation by rotation down the column pair, the
+            // operations the row-wise order does per entry (same bits), vectorised across rows.
+            for (size_t r = pos; r + 1 < k; ++r) shift(r);
+            for (size_t r = pos; r + 1 < k; ++r) {
+                finish(&l_[r * cap_], r);
+                for (size_t row = r + 1; row + 1 < k; ++row) rotate(&l_[row * cap_], r);
+            }
+            members_.erase(members_.begin() + static_cast<std::ptrdiff_t>(pos));
+            return;
+        }
         size_t rr = pos;
         // Four rows at a time through the rotations they all take: four independent chains
         // (one row's rotations depend on each other), each row still in rotation order.
@@ -263,6 +274,8 @@ private:
     mutable std::vector<double> fwd_, fwd_rhs_;
     mutable size_t fwd_valid_ = 0;
     std::vector<double> rot_c_, rot_s_;  // remove()'s rotations (scratch)
+    // remove() walks the factor row by row from this many rows to rotate on.
+    static constexpr size_t kRowWiseRemove = 48;
 };
 
 }  // namespace nnls_detail
