@@ -74,7 +74,7 @@ std::vector<float> blocky_column(ilp::random::Random& rng, size_t sensors, doubl
 
 }  // namespace
 
-TEST_CASE("solver kernels: dot3f over a column's nonzero blocks (in place or packed) equals dot3f bit for bit") {
+TEST_CASE("solver kernels: dot3f and dot3d over a column's nonzero blocks (in place or packed) equal the dense sums bit for bit") {
     ilp::random::Random rng(29);
     size_t skipped = 0, cases = 0;
     for (size_t sensors : {1u, 7u, 8u, 9u, 16u, 17u, 250u, 501u}) {
@@ -105,6 +105,16 @@ TEST_CASE("solver kernels: dot3f over a column's nonzero blocks (in place or pac
                 dot3f_packed(packed.data(), a.data(), b.data(), n3, runs.data(), runs.size(), from_packed);
                 CHECK(same_bits(want, in_place));
                 CHECK(same_bits(want, from_packed));
+                // dot3d over the same runs: A^T W y and the squared column norms.
+                std::vector<float> w(n3);
+                for (size_t i = 0; i < sensors; ++i) w[3 * i] = w[3 * i + 1] = w[3 * i + 2] = float(0.1 + rng.uniform());
+                double by[3], by_runs[3], cc[3], cc_runs[3];
+                dot3d(a.data(), b.data(), w.data(), n3, by);
+                dot3d_runs(a.data(), b.data(), w.data(), n3, runs.data(), runs.size(), by_runs);
+                dot3d(a.data(), a.data(), w.data(), n3, cc);
+                dot3d_runs(a.data(), a.data(), w.data(), n3, runs.data(), runs.size(), cc_runs);
+                CHECK(same_bits(by, by_runs));
+                CHECK(same_bits(cc, cc_runs));
                 skipped += read < n3 / 24;
                 ++cases;
             }
@@ -113,7 +123,7 @@ TEST_CASE("solver kernels: dot3f over a column's nonzero blocks (in place or pac
     CHECK(skipped > cases / 3);  // many cases did skip blocks
 }
 
-TEST_CASE("least-squares system: project_all equals the dense dot3f pass, packed (sparse matrix) or in place (dense)") {
+TEST_CASE("least-squares system: project_all and subtract_column equal the dense passes, packed (sparse matrix) or in place (dense)") {
     ilp::random::Random rng(31);
     const size_t ns = 203, nl = 60;
     for (double dark : {0.8, 0.1}) {  // 0.8: the nonzero blocks are packed; 0.1: read in place
@@ -142,5 +152,26 @@ TEST_CASE("least-squares system: project_all equals the dense dot3f pass, packed
                 CHECK(std::memcmp(&got[3 * j + c], &w, sizeof(float)) == 0);
             }
         }
+        // With a skip mask: the flagged entries stay as they were, the others as without it.
+        std::vector<char> skip(nl, 0);
+        for (size_t j = 0; j < nl; j += 3) skip[j] = 1;
+        std::vector<float> masked(3 * nl, -7.0f);
+        sys.project_all(v.data(), masked, &skip);
+        for (size_t e = 0; e < 3 * nl; ++e)
+            CHECK((skip[e / 3] ? masked[e] == -7.0f : std::memcmp(&masked[e], &got[e], sizeof(float)) == 0));
+        // subtract_column over the same runs: the residual of a design (some factors 0) equals
+        // the loop over every entry, bit for bit.
+        std::vector<double> dense(sys.target().begin(), sys.target().end()), runs = dense;
+        for (size_t j = 0; j < nl; ++j) {
+            const double x[3] = {j % 5 == 0 ? 0.0 : rng.uniform(), rng.uniform() * 3, j % 7 == 0 ? 0.0 : rng.uniform()};
+            const float* col = m.column(j);
+            for (size_t e = 0; e < 3 * ns; e += 3) {
+                dense[e] -= x[0] * col[e];
+                dense[e + 1] -= x[1] * col[e + 1];
+                dense[e + 2] -= x[2] * col[e + 2];
+            }
+            sys.subtract_column(j, x, runs.data());
+        }
+        CHECK(std::memcmp(dense.data(), runs.data(), dense.size() * sizeof(double)) == 0);
     }
 }

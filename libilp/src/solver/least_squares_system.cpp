@@ -43,8 +43,10 @@ LeastSquaresSystem::LeastSquaresSystem(const ContributionMatrix& matrix, const S
                 grey_columns[j] = g;
             }
             double by[3], cc[3];
-            dot3d(col, y_.data(), w3_.data(), n3v, by);
-            dot3d(col, col, w3_.data(), n3v, cc);
+            // Only the column's nonzero blocks (the same sums bit for bit: dot3d_runs).
+            const std::vector<BlockRun>& runs = column_runs[j];
+            dot3d_runs(col, y_.data(), w3_.data(), n3v, runs.data(), runs.size(), by);
+            dot3d_runs(col, col, w3_.data(), n3v, runs.data(), runs.size(), cc);
             for (int c = 0; c < 3; ++c) {
                 b_[j][c] = by[c];
                 norm_[j][c] = std::sqrt(cc[c]);
@@ -109,11 +111,13 @@ void LeastSquaresSystem::ensure_gram(const std::vector<uint32_t>& set) {
     }
 }
 
-void LeastSquaresSystem::project_all(const float* v, std::vector<float>& out) const {
+void LeastSquaresSystem::project_all(const float* v, std::vector<float>& out, const std::vector<char>* skip) const {
     const size_t nl = candidates();
     out.resize(3 * nl);
+    const char* skipped = skip && skip->size() == nl ? skip->data() : nullptr;
     parallel::parallel_partition(nl, threads_, [&](size_t begin, size_t end, unsigned) {
         for (size_t j = begin; j < end; ++j) {
+            if (skipped && skipped[j]) continue;
             double d[3];
             dot3f_column(j, v, d);
             out[3 * j] = float(d[0]);

@@ -67,12 +67,7 @@ public:
         double* row = &l_[k * cap_];
         double s = G[j * ld + j];
         const double gjj = s;
-        for (size_t r = 0; r < k; ++r) {
-            const double* lr = &l_[r * cap_];
-            const double v = (G[j * ld + members_[r]] - dot(lr, row, r)) / lr[r];
-            row[r] = v;
-            s -= v * v;
-        }
+        forward(0, k, row, [&](size_t r) { return G[j * ld + members_[r]]; }, [&](double v) { s -= v * v; });
         if (!(s > 1e-11 * gjj) || !(gjj > 0)) return false;
         row[k] = std::sqrt(s);
         members_.push_back(j);
@@ -80,24 +75,79 @@ public:
     }
 
     // Deletes the variable at position pos; Givens rotations on neighbouring columns restore
-    // the triangular shape (O(p^2)).
+    // the triangular shape (O(p^2)). Rotation r (columns r and r + 1, rows >= r) is set by row
+    // r as the rotations before it left that row, so the rows can be finished one at a time:
+    // row rr takes rotations pos..rr-1 in order, then sets and takes rotation rr. Every entry
+    // sees the same operations in the same order as rotating column pair by column pair (the
+    // same values bit for bit), but the factor is read along its rows: a column pair's walk
+    // down rows cap_ doubles apart missed the cache on every entry.
     void remove(size_t pos) {
         const size_t k = members_.size();
         fwd_valid_ = std::min(fwd_valid_, pos);
-        for (size_t r = pos; r + 1 < k; ++r)
-            std::copy(&l_[(r + 1) * cap_], &l_[(r + 1) * cap_] + r + 2, &l_[r * cap_]);
-        for (size_t r = pos; r + 1 < k; ++r) {
-            double a = l_[r * cap_ + r], b = l_[r * cap_ + r + 1];
-            double h = std::hypot(a, b);
-            double c = a / h, s = b / h;
-            for (size_t rr = r; rr + 1 < k; ++rr) {
-                double& x = l_[rr * cap_ + r];
-                double& y = l_[rr * cap_ + r + 1];
-                double nx = c * x + s * y, ny = -s * x + c * y;
-                x = nx;
-                y = ny;
+        rot_c_.resize(k);
+        rot_s_.resize(k);
+        const double* rc = rot_c_.data();
+        const double* rs = rot_s_.data();
+        auto rotate = [&](double* row, size_t r) {
+            const double x = row[r], y = row[r + 1];
+            row[r] = rc[r] * x + rs[r] * y;
+            row[r + 1] = -rs[r] * x + rc[r] * y;
+        };
+        // Row rr's own rotation, set from the row and applied to it (its new off-diagonal is 0).
+        auto finish = [&](double* row, size_t rr) {
+            const double a = row[rr], b = row[rr + 1];
+            const double h = std::hypot(a, b);
+            const double c = a / h, s = b / h;
+            rot_c_[rr] = c;
+            rot_s_[rr] = s;
+            row[rr] = c * a + s * b;
+            row[rr + 1] = 0;
+        };
+        // Rows move up first (row rr + 1's old contents are read before it is overwritten).
+        auto shift = [&](size_t rr) {
+            std::copy(&l_[(rr + 1) * cap_], &l_[(rr + 1) * cap_] + rr + 2, &l_[rr * cap_]);
+            return &l_[rr * cap_];
+        };
+        if (k - pos < kRowWiseRemove) {
+            // Few rows (they stay in cache): rotation by rotation down the column pair, the
+            // operations the row-wise order does per entry (same bits), vectorised across rows.
+            for (size_t r = pos; r + 1 < k; ++r) shift(r);
+            for (size_t r = pos; r + 1 < k; ++r) {
+                finish(&l_[r * cap_], r);
+                for (size_t row = r + 1; row + 1 < k; ++row) rotate(&l_[row * cap_], r);
             }
-            l_[r * cap_ + r + 1] = 0;
+            members_.erase(members_.begin() + static_cast<std::ptrdiff_t>(pos));
+            return;
+        }
+        size_t rr = pos;
+        // Four rows at a time through the rotations they all take: four independent chains
+        // (one row's rotations depend on each other), each row still in rotation order.
+        for (; rr + 4 < k; rr += 4) {
+            double* r0 = shift(rr);
+            double* r1 = shift(rr + 1);
+            double* r2 = shift(rr + 2);
+            double* r3 = shift(rr + 3);
+            for (size_t r = pos; r < rr; ++r) {
+                rotate(r0, r);
+                rotate(r1, r);
+                rotate(r2, r);
+                rotate(r3, r);
+            }
+            finish(r0, rr);
+            rotate(r1, rr);
+            finish(r1, rr + 1);
+            rotate(r2, rr);
+            rotate(r2, rr + 1);
+            finish(r2, rr + 2);
+            rotate(r3, rr);
+            rotate(r3, rr + 1);
+            rotate(r3, rr + 2);
+            finish(r3, rr + 3);
+        }
+        for (; rr + 1 < k; ++rr) {
+            double* row = shift(rr);
+            for (size_t r = pos; r < rr; ++r) rotate(row, r);
+            finish(row, rr);
         }
         members_.erase(members_.begin() + static_cast<std::ptrdiff_t>(pos));
     }
@@ -121,11 +171,8 @@ public:
         }
         fwd_.resize(std::max(fwd_.size(), k));
         fwd_rhs_.resize(std::max(fwd_rhs_.size(), k));
-        for (size_t r = r0; r < k; ++r) {
-            const double* lr = &l_[r * cap_];
-            fwd_[r] = (rhs[r] - dot(lr, fwd_.data(), r)) / lr[r];
-            fwd_rhs_[r] = rhs[r];
-        }
+        forward(r0, k, fwd_.data(), [&](size_t r) { return rhs[r]; }, [](double) {});
+        for (size_t r = r0; r < k; ++r) fwd_rhs_[r] = rhs[r];
         fwd_valid_ = k;
         z.assign(fwd_.begin(), fwd_.begin() + static_cast<std::ptrdiff_t>(k));
         for (size_t r = k; r-- > 0;) {
@@ -146,6 +193,73 @@ public:
         members_.assign(members, members + k);
         for (size_t r = 0; r < k; ++r, packed += r) std::copy(packed, packed + r + 1, &l_[r * cap_]);
         fwd_valid_ = 0;
+    }
+
+    // Forward substitution over rows [r0, r1): out[r] = (rhs(r) - dot(L_r, out, r)) / L_r[r],
+    // done(out[r]) called in row order. Rows 4q..4q+3 share dot()'s whole 4-entry chunks
+    // (q of them: [0, 4q)), so a group's four sums run side by side (four independent chains
+    // instead of one waiting on the next), each then finished with its own tail (its entries
+    // from 4q on, in order): the same operations as dot() row by row, so the same bits.
+    template <class Rhs, class Done>
+    void forward(size_t r0, size_t r1, double* out, Rhs rhs, Done done) const {
+        size_t r = r0;
+        auto single = [&](size_t row) {
+            const double* lr = &l_[row * cap_];
+            const double v = (rhs(row) - dot(lr, out, row)) / lr[row];
+            out[row] = v;
+            done(v);
+        };
+        for (; r < r1 && r % 4 != 0; ++r) single(r);
+        for (; r + 4 <= r1; r += 4) {
+            const double* l0 = &l_[r * cap_];
+            const double* l1 = &l_[(r + 1) * cap_];
+            const double* l2 = &l_[(r + 2) * cap_];
+            const double* l3 = &l_[(r + 3) * cap_];
+            double a0 = 0, a1 = 0, a2 = 0, a3 = 0, b0 = 0, b1 = 0, b2 = 0, b3 = 0;
+            double c0 = 0, c1 = 0, c2 = 0, c3 = 0, d0 = 0, d1 = 0, d2 = 0, d3 = 0;
+            for (size_t c = 0; c < r; c += 4) {
+                const double o0 = out[c], o1 = out[c + 1], o2 = out[c + 2], o3 = out[c + 3];
+                a0 += l0[c] * o0;
+                a1 += l0[c + 1] * o1;
+                a2 += l0[c + 2] * o2;
+                a3 += l0[c + 3] * o3;
+                b0 += l1[c] * o0;
+                b1 += l1[c + 1] * o1;
+                b2 += l1[c + 2] * o2;
+                b3 += l1[c + 3] * o3;
+                c0 += l2[c] * o0;
+                c1 += l2[c + 1] * o1;
+                c2 += l2[c + 2] * o2;
+                c3 += l2[c + 3] * o3;
+                d0 += l3[c] * o0;
+                d1 += l3[c + 1] * o1;
+                d2 += l3[c + 2] * o2;
+                d3 += l3[c + 3] * o3;
+            }
+            double s0 = (a0 + a1) + (a2 + a3);
+            const double v0 = (rhs(r) - s0) / l0[r];
+            out[r] = v0;
+            done(v0);
+            double s1 = (b0 + b1) + (b2 + b3);
+            s1 += l1[r] * out[r];
+            const double v1 = (rhs(r + 1) - s1) / l1[r + 1];
+            out[r + 1] = v1;
+            done(v1);
+            double s2 = (c0 + c1) + (c2 + c3);
+            s2 += l2[r] * out[r];
+            s2 += l2[r + 1] * out[r + 1];
+            const double v2 = (rhs(r + 2) - s2) / l2[r + 2];
+            out[r + 2] = v2;
+            done(v2);
+            double s3 = (d0 + d1) + (d2 + d3);
+            s3 += l3[r] * out[r];
+            s3 += l3[r + 1] * out[r + 1];
+            s3 += l3[r + 2] * out[r + 2];
+            const double v3 = (rhs(r + 3) - s3) / l3[r + 3];
+            out[r + 3] = v3;
+            done(v3);
+        }
+        for (; r < r1; ++r) single(r);
     }
 
     // sum_c a[c] b[c], four partial sums (vectorisable; a fixed order).
@@ -170,6 +284,9 @@ private:
     // solve()'s forward substitution: fwd_[r] for the rows r < fwd_valid_, from fwd_rhs_[r].
     mutable std::vector<double> fwd_, fwd_rhs_;
     mutable size_t fwd_valid_ = 0;
+    std::vector<double> rot_c_, rot_s_;  // remove()'s rotations (scratch)
+    // remove() walks the factor row by row from this many rows to rotate on.
+    static constexpr size_t kRowWiseRemove = 48;
 };
 
 // (nnls_detail: NnlsFromZero::Impl holds one.) lawson_hanson_loop's working vectors (their contents are not read across calls): kept by a
@@ -684,7 +801,10 @@ public:
     }
 
     // Extends the working-set Gram by the new columns: one GEMM per channel (the new columns
-    // against every member), appended to the factored problem, which is then solved.
+    // against every member), appended to the factored problem, which is then solved. The
+    // members' sqrt(w)-scaled columns are kept per channel between passes (scaled_[c], column a
+    // = member a), so only the new ones are gathered; the product reads the same values in the
+    // same ns x new_n column-major layout as a freshly gathered matrix, so the same bits.
     void extend(const std::vector<uint32_t>& fresh) {
         const size_t ns = system_.sensors();
         const size_t old_n = work_.size(), add_n = fresh.size(), new_n = old_n + add_n;
@@ -692,14 +812,26 @@ public:
             in_work_[j] = 1;
             work_.push_back(j);
         }
-        Eigen::MatrixXd all(ns, new_n);
+        if (new_n > scaled_cap_) {
+            const size_t cap = std::max(new_n, 2 * scaled_cap_);
+            for (int c = 0; c < channels_; ++c) {
+                std::vector<double> grown(ns * cap);
+                std::copy(scaled_[c].begin(), scaled_[c].begin() + static_cast<std::ptrdiff_t>(ns * old_n), grown.begin());
+                scaled_[c].swap(grown);
+            }
+            scaled_cap_ = cap;
+        }
+        for (size_t a = old_n; a < new_n; ++a) {
+            const float* col = system_.column(work_[a]);
+            for (int c = 0; c < channels_; ++c) {
+                double* out = scaled_[c].data() + a * ns;
+                for (size_t i = 0; i < ns; ++i) out[i] = double(sqrt_w_[i]) * col[3 * i + size_t(c)];
+            }
+        }
         std::vector<double> g(new_n);
         for (int c = 0; c < channels_; ++c) {
-            for (size_t a = 0; a < new_n; ++a) {
-                const float* col = system_.column(work_[a]);
-                for (size_t i = 0; i < ns; ++i) all(i, a) = double(sqrt_w_[i]) * col[3 * i + size_t(c)];
-            }
-            Eigen::MatrixXd block = all.transpose() * all.rightCols(add_n);
+            const Eigen::Map<const Eigen::MatrixXd> all(scaled_[c].data(), Eigen::Index(ns), Eigen::Index(new_n));
+            Eigen::MatrixXd block = all.transpose() * all.rightCols(Eigen::Index(add_n));
             for (size_t a = 0; a < add_n; ++a) {
                 for (size_t m = 0; m < old_n + a; ++m) g[m] = block(Eigen::Index(m), Eigen::Index(a));
                 sub_[size_t(c)].append(g.data(), block(Eigen::Index(old_n + a), Eigen::Index(a)),
@@ -719,27 +851,29 @@ public:
             if (!zero) continue;
             in_work_[work_[a]] = 0;
             for (auto& s : sub_) s.remove(a);
+            const size_t last = work_.size() - 1, ns = system_.sensors();
+            if (a != last)
+                for (int c = 0; c < channels_; ++c)
+                    std::copy(scaled_[c].begin() + static_cast<std::ptrdiff_t>(last * ns),
+                              scaled_[c].begin() + static_cast<std::ptrdiff_t>((last + 1) * ns),
+                              scaled_[c].begin() + static_cast<std::ptrdiff_t>(a * ns));
             work_[a] = work_.back();
             work_.pop_back();
         }
     }
 
-    // Residual and gradient over all candidates: one pass over the matrix.
+    // Residual and gradient over all candidates outside the working set (the only ones
+    // violators() reads; a member's entry is refreshed should it leave): one pass over the matrix.
     void update_gradient() {
         const size_t n3 = system_.n3();
         std::vector<double> r(system_.target().begin(), system_.target().end());
         for (size_t a = 0; a < work_.size(); ++a) {
-            const float* col = system_.column(work_[a]);
-            const double x0 = x(a, 0), x1 = x(a, 1), x2 = x(a, 2);
-            for (size_t e = 0; e < n3; e += 3) {
-                r[e] -= x0 * col[e];
-                r[e + 1] -= x1 * col[e + 1];
-                r[e + 2] -= x2 * col[e + 2];
-            }
+            const double xa[3] = {x(a, 0), x(a, 1), x(a, 2)};
+            system_.subtract_column(work_[a], xa, r.data());
         }
         std::vector<float> wr(n3);
         for (size_t e = 0; e < n3; ++e) wr[e] = float(system_.weights3()[e] * r[e]);
-        system_.project_all(wr.data(), grad_);
+        system_.project_all(wr.data(), grad_, &in_work_);
     }
 
     // The members with a positive factor, in candidate order (so callers see the same solution
@@ -774,6 +908,8 @@ private:
     std::vector<IncrementalNnls> sub_;  // kept factored from one outer pass to the next
     std::vector<float> grad_;
     std::vector<float> sqrt_w_;
+    std::vector<double> scaled_[3];  // per channel: ns x scaled_cap_, column a = sqrt(w) .* member a
+    size_t scaled_cap_ = 0;
 };
 
 }  // namespace
