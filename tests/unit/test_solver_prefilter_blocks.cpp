@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "solver/complement_search.hpp"
+#include "solver/light_configuration.hpp"
 #include "solver/prefilter_blocks.hpp"
 #include "random/random.hpp"
 #include "unit/test_solver_fixture.hpp"
