@@ -81,10 +81,10 @@ inline void append_block_runs(const float* a, size_t n3, size_t merge_gap, std::
     if (open) runs.push_back({uint32_t(begin), uint32_t(last_nonzero + 1)});
 }
 
-// Double accumulation of a * b * w (Gram entries and right-hand sides, where accuracy rules).
-inline void dot3d(const float* a, const float* b, const float* w, size_t n3, double out[3]) {
-    double acc[6] = {};
-    size_t e = 0;
+// dot3d's lanes continued from entry e to the end (whole groups of 6, then the tail), then summed
+// per channel: dot3d itself from e = 0, and dot3d_runs past its last whole block.
+inline void finish_dot3d(double acc[6], const float* a, const float* b, const float* w, size_t e, size_t n3,
+                         double out[3]) {
     for (; e + 6 <= n3; e += 6)
         for (int k = 0; k < 6; ++k) acc[k] += double(a[e + k]) * double(b[e + k]) * double(w[e + k]);
     double s[3] = {acc[0] + acc[3], acc[1] + acc[4], acc[2] + acc[5]};
@@ -92,6 +92,12 @@ inline void dot3d(const float* a, const float* b, const float* w, size_t n3, dou
     out[0] = s[0];
     out[1] = s[1];
     out[2] = s[2];
+}
+
+// Double accumulation of a * b * w (Gram entries and right-hand sides, where accuracy rules).
+inline void dot3d(const float* a, const float* b, const float* w, size_t n3, double out[3]) {
+    double acc[6] = {};
+    finish_dot3d(acc, a, b, w, 0, n3, out);
 }
 
 // dot3d(a, b, w) bit for bit, reading only a's runs (dot3f_runs's blocks; 24 is a multiple of
@@ -104,14 +110,7 @@ inline void dot3d_runs(const float* a, const float* b, const float* w, size_t n3
     for (size_t r = 0; r < n_runs; ++r)
         for (size_t e = 24 * size_t(runs[r].begin), end = 24 * size_t(runs[r].end); e < end; e += 6)
             for (int k = 0; k < 6; ++k) acc[k] += double(a[e + k]) * double(b[e + k]) * double(w[e + k]);
-    size_t e = n3 / 24 * 24;
-    for (; e + 6 <= n3; e += 6)
-        for (int k = 0; k < 6; ++k) acc[k] += double(a[e + k]) * double(b[e + k]) * double(w[e + k]);
-    double s[3] = {acc[0] + acc[3], acc[1] + acc[4], acc[2] + acc[5]};
-    for (; e < n3; ++e) s[e % 3] += double(a[e]) * double(b[e]) * double(w[e]);
-    out[0] = s[0];
-    out[1] = s[1];
-    out[2] = s[2];
+    finish_dot3d(acc, a, b, w, n3 / 24 * 24, n3, out);
 }
 
 // a .* w in double (exact: a float times a float fits a double's mantissa), for dot3w.

@@ -56,16 +56,19 @@ LeastSquaresSystem::LeastSquaresSystem(const ContributionMatrix& matrix, const S
         }
     });
     run_offset_.resize(nl + 1, 0);
-    for (size_t j = 0; j < nl; ++j) run_offset_[j + 1] = run_offset_[j] + column_runs[j].size();
+    std::vector<size_t> block_offset(nl + 1, 0);  // column j's nonzero blocks start at block_offset[j]
+    for (size_t j = 0; j < nl; ++j) {
+        run_offset_[j + 1] = run_offset_[j] + column_runs[j].size();
+        size_t blocks = 0;
+        for (const BlockRun& r : column_runs[j]) blocks += r.end - r.begin;
+        block_offset[j + 1] = block_offset[j] + blocks;
+    }
+    blocks_read_ = block_offset[nl];
     runs_.reserve(run_offset_[nl]);
     for (auto& r : column_runs) runs_.insert(runs_.end(), r.begin(), r.end());
-    if (double(blocks_read()) <= kPackedShare * double(blocks_dense())) {
-        packed_offset_.resize(nl + 1, 0);
-        for (size_t j = 0; j < nl; ++j) {
-            size_t blocks = 0;
-            for (const BlockRun& r : column_runs[j]) blocks += r.end - r.begin;
-            packed_offset_[j + 1] = packed_offset_[j] + 24 * blocks;
-        }
+    if (double(blocks_read_) <= kPackedShare * double(blocks_dense())) {
+        packed_offset_.resize(nl + 1);
+        for (size_t j = 0; j <= nl; ++j) packed_offset_[j] = 24 * block_offset[j];
         packed_.resize(packed_offset_[nl]);
         parallel::parallel_partition(nl, threads_, [&](size_t begin, size_t end, unsigned) {
             for (size_t j = begin; j < end; ++j) {
@@ -125,12 +128,6 @@ void LeastSquaresSystem::project_all(const float* v, std::vector<float>& out, co
             out[3 * j + 2] = float(d[2]);
         }
     });
-}
-
-size_t LeastSquaresSystem::blocks_read() const {
-    size_t n = 0;
-    for (const BlockRun& r : runs_) n += r.end - r.begin;
-    return n;
 }
 
 Rgb3 LeastSquaresSystem::squared_error(const std::vector<uint32_t>& set, const std::vector<Rgb3>& a) {

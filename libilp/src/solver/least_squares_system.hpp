@@ -86,7 +86,7 @@ public:
         }
     }
     // 8-sensor blocks read per pass over all candidates, and the dense count (for benchmarks).
-    size_t blocks_read() const;
+    size_t blocks_read() const { return blocks_read_; }
     size_t runs() const { return runs_.size(); }
     size_t blocks_dense() const { return candidates() * (n3() / 24); }
 
@@ -112,6 +112,7 @@ private:
     static constexpr size_t kRunMergeGap = 1;
     std::vector<size_t> run_offset_;  // column j's runs: runs_[run_offset_[j], run_offset_[j + 1])
     std::vector<BlockRun> runs_;
+    size_t blocks_read_ = 0;           // the runs' blocks, all columns
     // The runs' blocks copied out column by column (column j's from packed_offset_[j]), kept when
     // they are at most kPackedShare of the matrix (else the runs are read in place): a pass then
     // streams only the nonzero part. Empty when not kept.
