@@ -145,6 +145,17 @@ endif()
 
 # Unity builds (ILP_UNITY_BUILD, cmake/IlpUnity.cmake) for the targets with many sources; each
 # bench program and test-fixture plugin is a single file already.
+# Folders that share a unit (ilp_unity_unit): most of a unit's compile time is instantiating and
+# optimising the templates its files share (nlohmann/json, Eigen, doctest, the standard library),
+# once per unit, so few large units cost less CPU than many small ones (measured in
+# cmake/IlpUnity.cmake). The library's three: its readers and writers of files (JSON, OBJ,
+# glTF), the solver with the requirements' LP route, and the rest (candidates, estimators,
+# luminaires, geometry, render). A helper in an anonymous namespace needs a name unique within
+# its unit.
+ilp_unity_unit(io libilp/src/exporters libilp/src/goal libilp/src/report libilp/src/scene libilp/src/session)
+ilp_unity_unit(solver libilp/src/requirements libilp/src/solver libilp/src/solver/baselines)
+ilp_unity_unit(core libilp/src/candidates libilp/src/contribution libilp/src/core libilp/src/estimator
+  libilp/src/geometry libilp/src/luminaire libilp/src/parallel libilp/src/render)
 ilp_unity_by_folder(ilp_objects ilp_cli ilp_tests ilp_tests_internal estimator_pathtrace estimator_opencl)
 # The Python module: seven binding files that each parse pybind11's headers (12 s CPU apiece).
 if(TARGET ilp_python)

@@ -1,6 +1,6 @@
 # ilp_unity_by_folder(<target>...): with ILP_UNITY_BUILD on, compiles each target's C++ sources
-# as unity builds, one translation unit per source folder (split into chunks of at most
-# ILP_UNITY_MAX_FILES files). scripts/test.sh and scripts/sanitize.sh turn it on; it stays off by
+# as unity builds, one translation unit per source folder, or per named unit of folders
+# (ilp_unity_unit below), split into chunks of at most ILP_UNITY_MAX_FILES files. scripts/test.sh and scripts/sanitize.sh turn it on; it stays off by
 # default because an edit then recompiles the file's whole group.
 #
 # Why: much of a file's compile time is the headers (standard library, Eigen, nlohmann/json,
@@ -19,6 +19,12 @@
 #  - adding a file elsewhere never moves a file into a new group. (Fixed-size batches follow the
 #    alphabetical order of the whole target, so one new file reshuffles every later batch and can
 #    expose a clash between two files nobody touched.)
+# Named units (ilp_unity_unit) keep both properties for the folders they list: the list is fixed
+# in CMakeLists.txt, so a file shares a TU only with the files of its unit's folders. The library
+# has three (CMakeLists.txt): its nine JSON-reading and -writing files cost 43.15 s CPU at -O3 as
+# one TU against 63.36 s as their five folder TUs (same load, GCC 12), the whole library 18-20 %
+# less in both the Release and the sanitizer build (README.md has the test command's figures).
+#
 # A clash is a compile error in .../Unity/unity_<folder>_<n>_cxx.cxx naming both files. Fix it by
 # giving the helper a unique name (or moving the shared helper into a header); as a last resort
 # mark the file set_source_files_properties(<file> PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON) with
@@ -26,7 +32,24 @@
 include_guard(GLOBAL)
 
 option(ILP_UNITY_BUILD "Compile each source folder of a target as one unit (unity build), as scripts/test.sh does" OFF)
-set(ILP_UNITY_MAX_FILES 16 CACHE STRING "Most source files in one unity translation unit")
+set(ILP_UNITY_MAX_FILES 48 CACHE STRING "Most source files in one unity translation unit")
+
+# ilp_unity_unit(<unit> <folder>...): the sources of these folders (relative to the project)
+# share one unit, named <unit>, in every target that has them, instead of one unit per folder.
+# Call it before ilp_unity_by_folder. A file then shares a TU with the files of the unit's
+# folders only, and the list is written out here, so adding a file moves no other file between
+# units, as with folders alone.
+function(ilp_unity_unit unit)
+  string(MAKE_C_IDENTIFIER "${unit}" unit_key)
+  foreach(folder IN LISTS ARGN)
+    string(MAKE_C_IDENTIFIER "${folder}" key)
+    get_property(already GLOBAL PROPERTY ILP_UNITY_UNIT_OF_${key})
+    if(already AND NOT already STREQUAL unit_key)
+      message(FATAL_ERROR "ilp_unity_unit: ${folder} is already in unit ${already}")
+    endif()
+    set_property(GLOBAL PROPERTY ILP_UNITY_UNIT_OF_${key} "${unit_key}")
+  endforeach()
+endfunction()
 
 function(ilp_unity_by_folder)
   if(NOT ILP_UNITY_BUILD)
@@ -53,6 +76,10 @@ function(ilp_unity_by_folder)
       file(RELATIVE_PATH rel "${PROJECT_SOURCE_DIR}" "${abs}")
       get_filename_component(folder "${rel}" DIRECTORY)
       string(MAKE_C_IDENTIFIER "${folder}" key)
+      get_property(unit GLOBAL PROPERTY ILP_UNITY_UNIT_OF_${key})
+      if(unit)  # the folder shares a named unit with others (ilp_unity_unit)
+        set(key "${unit}")
+      endif()
       list(APPEND folders ${key})
       list(APPEND files_${key} "${abs}")
     endforeach()

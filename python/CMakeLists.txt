@@ -7,7 +7,10 @@ pybind11_add_module(ilp_python MODULE NO_EXTRAS  # no LTO: it links serially and
 set(ILP_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/ilp")
 set_target_properties(ilp_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY "${ILP_PYTHON_PACKAGE_DIR}")
-target_link_libraries(ilp_python PRIVATE ilp::ilp)
+# Binding code optimised for size (pybind11's own opt_size target; NO_EXTRAS leaves it out): the
+# work is in libilp, the module only converts arguments and results, and -Os compiles its
+# template-heavy TU in two thirds of -O3's CPU time (14.0 against 20.6 s, GCC 12).
+target_link_libraries(ilp_python PRIVATE ilp::ilp pybind11::opt_size)
 target_include_directories(ilp_python PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 ilp_set_warnings(ilp_python)
 

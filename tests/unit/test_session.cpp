@@ -25,9 +25,9 @@ using namespace ilp;
 namespace {
 
 // Counts the lights the estimator evaluates (the matrix is 2,000 of them, 256 per call).
-class CountingEstimator : public RadianceEstimator {
+class SessionCountingEstimator : public RadianceEstimator {
 public:
-    explicit CountingEstimator(RadianceEstimator& inner) : inner_(inner) {}
+    explicit SessionCountingEstimator(RadianceEstimator& inner) : inner_(inner) {}
     const EstimatorInfo& info() const override { return inner_.info(); }
     void set_scene(const Scene& scene) override { inner_.set_scene(scene); }
     void set_sensors(const std::vector<SensorPoint>& s) override { inner_.set_sensors(s); }
@@ -48,7 +48,7 @@ struct Flat {
     std::shared_ptr<const Scene> scene;
     PluginRegistry registry{{ILP_PLUGIN_DIR}, false, false};
     std::unique_ptr<RadianceEstimator> direct;
-    std::unique_ptr<CountingEstimator> counted;
+    std::unique_ptr<SessionCountingEstimator> counted;
     Goal goal;
     SessionOptions options;
     // The quality tests' size by default; the save/load test, which runs instrumented (see
@@ -60,7 +60,7 @@ struct Flat {
         goal.sensor_count = sensors;
         direct = registry.create("direct");
         direct->set_scene(*scene);
-        counted = std::make_unique<CountingEstimator>(*direct);
+        counted = std::make_unique<SessionCountingEstimator>(*direct);
         options.candidates = apply_placement(CandidateOptions{}, goal.placement);
         options.candidates.target_count = candidates;
     }

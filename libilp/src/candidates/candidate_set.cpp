@@ -33,7 +33,7 @@ namespace {
 
 constexpr size_t kMaxCells = size_t(1) << 26;  // 67M cells: 8 bytes of flags each is still sane
 
-std::string fmt(double v) {
+std::string fmt_number(double v) {
     return ::ilp::core::printf_number("%g", v);
 }
 
@@ -46,7 +46,7 @@ std::string fmt(double v) {
         advice = "the mounting surfaces offer no point inside the candidate domain; check the mounting "
                  "selector and box";
     else if (filter == "free space")
-        advice = "every cell lies within min_distance_geometry = " + fmt(o.min_distance_geometry) +
+        advice = "every cell lies within min_distance_geometry = " + fmt_number(o.min_distance_geometry) +
                  " of a surface; lower it (--min-distance-geometry) or use a finer cell_size";
     else if (filter == "admissible air")
         advice = "no cell lies in the air that the goal's surfaces face (the admissible space); check the "
@@ -54,10 +54,10 @@ std::string fmt(double v) {
     else if (filter == "admissible")
         advice = "no candidate passes the final placement check (mount offset, distances)";
     else if (filter == "away from goal")
-        advice = "every remaining cell lies within min_distance_goal = " + fmt(o.min_distance_goal) +
+        advice = "every remaining cell lies within min_distance_goal = " + fmt_number(o.min_distance_goal) +
                  " of a sensor; lower it (--min-distance-goal)";
     else if (filter == "near geometry")
-        advice = "no remaining cell lies within near_geometry = " + fmt(o.near_geometry) +
+        advice = "no remaining cell lies within near_geometry = " + fmt_number(o.near_geometry) +
                  " of a surface; raise it (--near-geometry) or use a finer cell_size";
     else
         advice = sensors.empty() ? "there are no sensors to see"
@@ -300,7 +300,7 @@ void mount_points(const Scene& scene, const SensorSet& sensors, const CandidateO
     if (table.triangles.empty()) bad("the mounting selector selects no triangles");
     double count_d = std::max(1.0, std::round(table.total() / (double(cell) * cell)));
     if (!(count_d <= double(kMaxCells)))
-        bad("the mounting surfaces would hold " + fmt(count_d) + " candidates; use a larger cell_size");
+        bad("the mounting surfaces would hold " + fmt_number(count_d) + " candidates; use a larger cell_size");
     size_t count = size_t(count_d);
     random::Random rng(random::stream_seed(0x6D6F756E74ull, 0));  // "mount": fixed, reproducible
     auto samples = geometry::sample_area(scene, table, count, rng);
@@ -319,7 +319,7 @@ void mount_points(const Scene& scene, const SensorSet& sensors, const CandidateO
     double md[3];
     for (int a = 0; a < 3; ++a) md[a] = std::ceil(double(loose.extent()[a]) / cell) + 1;
     if (!(md[0] * md[1] * md[2] <= double(kMaxCells)))
-        bad("the mounting domain needs too many cells of size " + fmt(cell) + "; use a larger cell_size");
+        bad("the mounting domain needs too many cells of size " + fmt_number(cell) + "; use a larger cell_size");
     for (int a = 0; a < 3; ++a) {
         n[a] = int64_t(md[a]);
         grid.n[a] = n[a];
@@ -376,12 +376,12 @@ CandidateSet CandidateSet::build(const Scene& scene, const SensorSet& sensors, c
         if (!(volume > 0)) bad("the candidate domain is flat; give a box or a cell_size");
         cell = float(std::cbrt(volume / double(o.target_count)));
     }
-    if (!(cell > 0) || !std::isfinite(cell)) bad("the cell size " + fmt(cell) + " is not a positive finite number");
+    if (!(cell > 0) || !std::isfinite(cell)) bad("the cell size " + fmt_number(cell) + " is not a positive finite number");
     // Counts in double first: an absurd extent / cell ratio must be refused, not overflow int64.
     double nd[3];
     for (int a = 0; a < 3; ++a) nd[a] = std::max(1.0, std::round(double(ext[a]) / double(cell)));
     if (nd[0] * nd[1] * nd[2] > double(kMaxCells))
-        bad("a cell size of " + fmt(cell) + " gives " + fmt(nd[0] * nd[1] * nd[2]) +
+        bad("a cell size of " + fmt_number(cell) + " gives " + fmt_number(nd[0] * nd[1] * nd[2]) +
             " cells; use a larger cell_size or a smaller target_count");
     int64_t n[3];
     // Rounded, and centred in the domain, so every centre lies inside it (see grid below).

@@ -11,7 +11,7 @@
 namespace ilp {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kEmissionPi = 3.14159265358979323846;
 
 // Index i with axis[i] <= x <= axis[i + 1] and the weight of axis[i + 1].
 void bracket(const std::vector<float>& axis, float x, size_t& i, float& t) {
@@ -48,8 +48,8 @@ float EmissionProfile::toward(Vec3 d, Vec3 nadir, Vec3 c0) const {
     const Vec3 c90 = cross(c0, nadir);
     const float z = dot(d, nadir);
     const float x = dot(d, c0), y = dot(d, c90);
-    const float gamma_deg = float(std::atan2(std::sqrt(double(x) * x + double(y) * y), double(z)) * 180.0 / kPi);
-    const float c_deg = (x == 0 && y == 0) ? 0.0f : float(std::atan2(double(y), double(x)) * 180.0 / kPi);
+    const float gamma_deg = float(std::atan2(std::sqrt(double(x) * x + double(y) * y), double(z)) * 180.0 / kEmissionPi);
+    const float c_deg = (x == 0 && y == 0) ? 0.0f : float(std::atan2(double(y), double(x)) * 180.0 / kEmissionPi);
     return at(gamma_deg, c_deg);
 }
 
@@ -61,9 +61,9 @@ double EmissionProfile::integrated() const {
     const size_t n = gamma.size();
     double total = 0;
     for (size_t ic = 0; ic + 1 < c_planes.size(); ++ic) {
-        const double dc = (double(c_planes[ic + 1]) - c_planes[ic]) * kPi / 180.0;
+        const double dc = (double(c_planes[ic + 1]) - c_planes[ic]) * kEmissionPi / 180.0;
         for (size_t ig = 0; ig + 1 < n; ++ig) {
-            const double g0 = gamma[ig] * kPi / 180.0, g1 = gamma[ig + 1] * kPi / 180.0;
+            const double g0 = gamma[ig] * kEmissionPi / 180.0, g1 = gamma[ig + 1] * kEmissionPi / 180.0;
             const double band = std::cos(g0) - std::cos(g1);
             const double w1 = (std::sin(g1) - std::sin(g0)) / (g1 - g0) - std::cos(g1);
             const double w0 = band - w1;

@@ -25,7 +25,7 @@ std::string label(double v) {
     return buf;
 }
 
-std::string escape(const std::string& s) {
+std::string xml_escape(const std::string& s) {
     std::string o;
     for (char c : s) {
         if (c == '&') o += "&amp;";
@@ -40,7 +40,7 @@ std::string escape(const std::string& s) {
 std::string text(double x, double y, const std::string& s, const char* anchor = "middle", int size = 13,
                  const char* extra = "") {
     return "<text x=\"" + num(x) + "\" y=\"" + num(y) + "\" text-anchor=\"" + anchor + "\" font-size=\"" +
-           std::to_string(size) + "\"" + extra + ">" + escape(s) + "</text>\n";
+           std::to_string(size) + "\"" + extra + ">" + xml_escape(s) + "</text>\n";
 }
 
 double nice_step(double range, int ticks) {
@@ -74,7 +74,7 @@ struct Axis {
     }
 };
 
-std::string frame(const std::string& title, const Axis& x, const Axis& y, const std::string& xlabel,
+std::string svg_frame(const std::string& title, const Axis& x, const Axis& y, const std::string& xlabel,
                   const std::string& ylabel) {
     std::string s;
     s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
@@ -100,7 +100,7 @@ std::string frame(const std::string& title, const Axis& x, const Axis& y, const 
          "\" height=\"" + num(kH - kTop - kBottom) + "\" fill=\"none\" stroke=\"black\"/>\n";
     s += text((kLeft + kW - kRight) / 2, kH - 18, xlabel, "middle", 13);
     s += "<text x=\"20\" y=\"" + num((kTop + kH - kBottom) / 2) + "\" text-anchor=\"middle\" font-size=\"13\" "
-         "transform=\"rotate(-90 20 " + num((kTop + kH - kBottom) / 2) + ")\">" + escape(ylabel) + "</text>\n";
+         "transform=\"rotate(-90 20 " + num((kTop + kH - kBottom) / 2) + ")\">" + xml_escape(ylabel) + "</text>\n";
     return s;
 }
 
@@ -149,7 +149,7 @@ std::string polyline(const std::vector<std::pair<double, double>>& pts, const st
 std::string empty_plot(const std::string& title, const std::string& why, const std::string& xl,
                        const std::string& yl) {
     Axis x{0, 1, false, kLeft, kW - kRight}, y{0, 1, false, kH - kBottom, kTop};
-    return frame(title, x, y, xl, yl) + text(kW / 2, kH / 2, why, "middle", 14, " fill=\"#a00\"") + "</svg>\n";
+    return svg_frame(title, x, y, xl, yl) + text(kW / 2, kH / 2, why, "middle", 14, " fill=\"#a00\"") + "</svg>\n";
 }
 
 double y_top(double max_error) { return std::max(1.0, max_error * 1.08); }
@@ -182,7 +182,7 @@ std::string plot_cuts_svg(const LightDesign& d) {
     Axis y{0, 0, false, kH - kBottom, kTop};
     y.hi = y_top(emax);
     y.hi = std::ceil(y.hi / nice_step(y.hi, 6)) * nice_step(y.hi, 6);
-    std::string s = frame(title, x, y, xl + (x.log ? " (log scale)" : ""), yl);
+    std::string s = svg_frame(title, x, y, xl + (x.log ? " (log scale)" : ""), yl);
 
     std::vector<std::pair<double, double>> tree, annealed;
     for (const auto& c : d.cuts) {
@@ -226,7 +226,7 @@ std::string plot_annealing_svg(const LightDesign& d) {
     Axis y{0, 0, false, kH - kBottom, kTop};
     y.hi = y_top(emax);
     y.hi = std::ceil(y.hi / nice_step(y.hi, 6)) * nice_step(y.hi, 6);
-    std::string s = frame(title, x, y, xl, yl);
+    std::string s = svg_frame(title, x, y, xl, yl);
     static const char* kTab10[10] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                                      "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
     std::vector<LegendItem> items;
