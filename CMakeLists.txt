@@ -156,6 +156,7 @@ ilp_unity_unit(io libilp/src/exporters libilp/src/goal libilp/src/report libilp/
 ilp_unity_unit(solver libilp/src/requirements libilp/src/solver libilp/src/solver/baselines)
 ilp_unity_unit(core libilp/src/candidates libilp/src/contribution libilp/src/core libilp/src/estimator
   libilp/src/geometry libilp/src/luminaire libilp/src/parallel libilp/src/render)
+ilp_unity_unit(tests tests/cli tests/conformance tests/hostile tests/package tests/plugin tests/unit)
 ilp_unity_by_folder(ilp_objects ilp_cli ilp_tests ilp_tests_internal estimator_pathtrace estimator_opencl)
 # The Python module: seven binding files that each parse pybind11's headers (12 s CPU apiece).
 if(TARGET ilp_python)

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "support/temp_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -21,12 +23,7 @@ struct Result {
     std::string out, err;
 };
 
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+using ilp::test::slurp;
 
 struct CliDir {
     std::string path;
@@ -63,7 +60,7 @@ struct CliDir {
     std::string scene_goal() const { return "--scene " + path + "/room.obj --goal " + path + "/goal.json"; }
 };
 
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using ilp::test::has;
 
 }  // namespace
 

@@ -19,7 +19,7 @@
 
 namespace {
 
-constexpr double kLumPi = 3.14159265358979323846;
+constexpr double kEmissionTestPi = 3.14159265358979323846;
 
 const ilp::PluginRegistry& lum_registry() {
     static ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
@@ -194,7 +194,7 @@ TEST_CASE("emission estimators: pathtrace's indirect light is linear in the prof
     down.c_planes = {0, 360};
     for (int c = 0; c < 2; ++c)
         for (float g : down.gamma) {
-            const float v = float(std::cos(g * kLumPi / 180) / (2 * kLumPi));
+            const float v = float(std::cos(g * kEmissionTestPi / 180) / (2 * kEmissionTestPi));
             down.intensity.push_back(std::max(v, 0.0f));
             up.intensity.push_back(std::max(-v, 0.0f));
             both.intensity.push_back(std::fabs(v));

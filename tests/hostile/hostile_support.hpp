@@ -44,18 +44,12 @@ struct TempDir : ilp::test::TempDir {
     }
 };
 
-inline std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-inline bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using ilp::test::has;
+using ilp::test::slurp;
 
 // The message of the ilp::Error that f throws; fails the test when it throws nothing or
 // something that is not an ilp::Error (a std::length_error from an absurd size, say).
-inline std::string error_of(const std::function<void()>& f) {
+inline std::string hostile_error(const std::function<void()>& f) {
     try {
         f();
     } catch (const ilp::Error& e) {
@@ -113,7 +107,7 @@ struct Room : TempDir {
 
 // The message of Goal::parse on `text` (as file g.json), or "" when it parses.
 inline std::string parse_error(const std::string& text) {
-    return error_of([&] { ilp::Goal::parse(text, "g.json"); });
+    return hostile_error([&] { ilp::Goal::parse(text, "g.json"); });
 }
 
 }  // namespace ilp::hostile

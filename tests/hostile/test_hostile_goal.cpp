@@ -94,30 +94,30 @@ TEST_CASE("hostile: absurd candidate counts are refused with the cell count, not
     ilp::SensorSet sensors = ilp::sample_sensors(s, g);
     ilp::CandidateOptions o;
     o.target_count = size_t(1e12);
-    CHECK(has(error_of([&] { ilp::CandidateSet::build(s, sensors, o); }), "room.obj: candidates: a cell size of"));
-    CHECK(has(error_of([&] { ilp::CandidateSet::build(s, sensors, o); }), "cells; use a larger cell_size or a smaller target_count"));
+    CHECK(has(hostile_error([&] { ilp::CandidateSet::build(s, sensors, o); }), "room.obj: candidates: a cell size of"));
+    CHECK(has(hostile_error([&] { ilp::CandidateSet::build(s, sensors, o); }), "cells; use a larger cell_size or a smaller target_count"));
     o.target_count = SIZE_MAX;
-    CHECK(has(error_of([&] { ilp::CandidateSet::build(s, sensors, o); }), "cells; use a larger cell_size"));
+    CHECK(has(hostile_error([&] { ilp::CandidateSet::build(s, sensors, o); }), "cells; use a larger cell_size"));
     o.target_count = 100;
     o.cell_size = 1e-9f;
-    CHECK(has(error_of([&] { ilp::CandidateSet::build(s, sensors, o); }), "room.obj: candidates: a cell size of 1e-09 gives"));
+    CHECK(has(hostile_error([&] { ilp::CandidateSet::build(s, sensors, o); }), "room.obj: candidates: a cell size of 1e-09 gives"));
     o.cell_size = -1;
-    CHECK(has(error_of([&] { ilp::CandidateSet::build(s, sensors, o); }), "room.obj: candidates: cell_size must be >= 0"));
+    CHECK(has(hostile_error([&] { ilp::CandidateSet::build(s, sensors, o); }), "room.obj: candidates: cell_size must be >= 0"));
     o.cell_size = std::numeric_limits<float>::quiet_NaN();
-    CHECK(has(error_of([&] { ilp::CandidateSet::build(s, sensors, o); }), "room.obj: candidates: cell_size must be >= 0"));
+    CHECK(has(hostile_error([&] { ilp::CandidateSet::build(s, sensors, o); }), "room.obj: candidates: cell_size must be >= 0"));
     o.cell_size = 0;
     o.target_count = 0;
-    CHECK(has(error_of([&] { ilp::CandidateSet::build(s, sensors, o); }), "target_count must be > 0 when cell_size is 0"));
+    CHECK(has(hostile_error([&] { ilp::CandidateSet::build(s, sensors, o); }), "target_count must be > 0 when cell_size is 0"));
 }
 
 TEST_CASE("hostile: unknown material and group names list what the scene has") {
     ilp::Scene s = room();
     Goal g = Goal::parse(R"({"regions": [{"name": "kitchen", "material": "flor", "target": 1}]})", "g.json");
-    std::string e = error_of([&] { ilp::sample_sensors(s, g); });
+    std::string e = hostile_error([&] { ilp::sample_sensors(s, g); });
     CHECK(has(e, "g.json: regions[0] \"kitchen\": unknown material 'flor'; room.obj has 2 materials: "));
     CHECK(has(e, "floor"));
     g = Goal::parse(R"({"regions": [{"target": 1}, {"group": ["floor", "cieling"], "target": 1}]})", "g.json");
-    e = error_of([&] { ilp::sample_sensors(s, g); });
+    e = hostile_error([&] { ilp::sample_sensors(s, g); });
     CHECK(has(e, "g.json: regions[1]: unknown group 'cieling'; room.obj has 2 groups: "));
     CHECK(has(e, "ceiling"));
 }
@@ -129,23 +129,23 @@ TEST_CASE("hostile: regions that select nothing are named, before any sensor is 
     Goal g = Goal::parse(R"({"regions": [{"name": "floor", "group": "floor", "target": 1},
                                          {"name": "upside", "group": "floor", "facing": "+x", "facing_tolerance": 0, "target": 1}]})",
                          "g.json");
-    CHECK(has(error_of([&] { ilp::sample_sensors(s, g); }),
+    CHECK(has(hostile_error([&] { ilp::sample_sensors(s, g); }),
               "g.json: regions[1] \"upside\" selects no triangles of room.obj (check its material / group / box / facing)"));
     g = Goal::parse(R"({"regions": [{"box": {"min": [10, 10, 10], "max": [11, 11, 11]}, "target": 1}]})", "g.json");
-    CHECK(has(error_of([&] { ilp::sample_sensors(s, g); }), "g.json: regions[0] selects no triangles of room.obj"));
+    CHECK(has(hostile_error([&] { ilp::sample_sensors(s, g); }), "g.json: regions[0] selects no triangles of room.obj"));
     // A painted goal on a scene without colours.
     g = Goal::parse(R"({"type": "painted"})", "p.json");
-    CHECK(has(error_of([&] { ilp::sample_sensors(s, g); }), "p.json: a painted goal needs a scene with vertex colours, and room.obj has none"));
+    CHECK(has(hostile_error([&] { ilp::sample_sensors(s, g); }), "p.json: a painted goal needs a scene with vertex colours, and room.obj has none"));
 }
 
 TEST_CASE("hostile: goal files that cannot be read name the path") {
     TempDir d;
-    CHECK(has(error_of([&] { Goal::load(d.file("absent.json")); }), "absent.json: cannot open the goal file"));
+    CHECK(has(hostile_error([&] { Goal::load(d.file("absent.json")); }), "absent.json: cannot open the goal file"));
     fs::create_directories(d.file("folder.json"));
-    std::string e = error_of([&] { Goal::load(d.file("folder.json")); });
+    std::string e = hostile_error([&] { Goal::load(d.file("folder.json")); });
     CHECK(has(e, "folder.json"));
     // A huge goal file of garbage is a JSON error with a position, not a hang.
     std::string junk(1 << 20, '[');
-    e = error_of([&] { Goal::load(d.write("deep.json", junk)); });
+    e = hostile_error([&] { Goal::load(d.write("deep.json", junk)); });
     CHECK(has(e, "deep.json:1: column"));
 }

@@ -34,7 +34,7 @@ TEST_CASE("hostile: balanced deep nesting is refused at once with its line and c
     // 63 levels inside the top-level object is still only a type error, not a depth error.
     CHECK(has(parse_error(nest(62)), "regions[0]: expected a region object {...}"));
     // Designs go through the same guard.
-    const std::string design = error_of([&] { ilp::design_from_json(nest(200000), "d.json"); });
+    const std::string design = hostile_error([&] { ilp::design_from_json(nest(200000), "d.json"); });
     CHECK(has(design, "d.json:1: column 92: JSON nested deeper than 64 levels"));
 }
 
@@ -77,14 +77,14 @@ TEST_CASE("hostile: a goal that is a FIFO, a device or a folder is refused witho
     };
     for (const Case& c : cases) {
         CAPTURE(c.goal);
-        CHECK(has(error_of([&] { Goal::load(c.goal[0] == '/' ? c.goal : d.file(c.goal)); }),
+        CHECK(has(hostile_error([&] { Goal::load(c.goal[0] == '/' ? c.goal : d.file(c.goal)); }),
                   c.says));
         const CliResult r = run_cli(d.path, "solve --scene room.obj --goal " + c.goal + " --out result.json");
         CHECK(r.status == 1);
         CHECK(has(r.err, "ilp solve: error: " + c.says));
         CHECK(!fs::exists(d.file("result.json")));
     }
-    CHECK(has(error_of([] { Goal::load(""); }), "the goal file path is empty"));
+    CHECK(has(hostile_error([] { Goal::load(""); }), "the goal file path is empty"));
 }
 
 TEST_CASE("hostile: oversized goals are refused before any sampling") {
@@ -102,7 +102,7 @@ TEST_CASE("hostile: oversized goals are refused before any sampling") {
         for (int i = 0; i < 33; ++i) f << pad;
         f << "]}";
     }
-    CHECK(has(error_of([&] { Goal::load(d.file("huge.json")); }), "huge.json: the goal file is 34603023 bytes; at most 32 MiB"));
+    CHECK(has(hostile_error([&] { Goal::load(d.file("huge.json")); }), "huge.json: the goal file is 34603023 bytes; at most 32 MiB"));
 }
 
 TEST_CASE("hostile: unknown units, duplicate region names and too few shared sensors are refused") {

@@ -55,7 +55,7 @@ TEST_CASE("hostile: a write the file system refuses leaves the old output and no
     std::string e;
     {
         FileSizeLimit limit(4096);
-        e = error_of([&] { ilp::write_file_atomic(path, big); });
+        e = hostile_error([&] { ilp::write_file_atomic(path, big); });
     }
     CHECK(has(e, path + ": write failed: File too large"));
     CHECK(slurp(path) == "old result\n");
@@ -63,7 +63,7 @@ TEST_CASE("hostile: a write the file system refuses leaves the old output and no
     // The same through the design writer.
     {
         FileSizeLimit limit(64);
-        e = error_of([&] { ilp::write_design_json(path, small_design()); });
+        e = hostile_error([&] { ilp::write_design_json(path, small_design()); });
     }
     CHECK(has(e, path + ": write failed: File too large"));
     CHECK(slurp(path) == "old result\n");
@@ -77,13 +77,13 @@ TEST_CASE("hostile: a write the file system refuses leaves the old output and no
 TEST_CASE("hostile: output paths that cannot be written are named, nothing is created") {
     TempDir d;
     fs::create_directories(d.file("folder"));
-    CHECK(has(error_of([&] { ilp::write_file_atomic(d.file("folder"), "x"); }), "folder: output path is a directory"));
-    CHECK(has(error_of([&] { ilp::write_file_atomic(d.file("missing/out.json"), "x"); }),
+    CHECK(has(hostile_error([&] { ilp::write_file_atomic(d.file("folder"), "x"); }), "folder: output path is a directory"));
+    CHECK(has(hostile_error([&] { ilp::write_file_atomic(d.file("missing/out.json"), "x"); }),
               "missing/out.json: output folder does not exist"));
     d.write("plain", "a file\n");
-    CHECK(has(error_of([&] { ilp::write_file_atomic(d.file("plain/out.json"), "x"); }),
+    CHECK(has(hostile_error([&] { ilp::write_file_atomic(d.file("plain/out.json"), "x"); }),
               "plain/out.json: output folder does not exist"));
-    CHECK(has(error_of([&] { ilp::write_file_atomic("", "x"); }), "output path is empty"));
+    CHECK(has(hostile_error([&] { ilp::write_file_atomic("", "x"); }), "output path is empty"));
     CHECK(slurp(d.file("plain")) == "a file\n");
     CHECK(d.entries() == (std::vector<std::string>{"folder", "plain"}));
     CHECK(fs::is_empty(d.file("folder")));
@@ -99,7 +99,7 @@ TEST_CASE("hostile: an output naming an input is refused by any spelling, the in
     for (const std::string& out : {input, d.file("./scene.obj"), d.file("sub/../scene.obj"), d.file("alias.obj"),
                                    d.file("hard.obj")}) {
         CAPTURE(out);
-        CHECK(has(error_of([&] { ilp::write_design_json(out, small_design(), inputs); }),
+        CHECK(has(hostile_error([&] { ilp::write_design_json(out, small_design(), inputs); }),
                   "refusing to overwrite an input file with an output"));
     }
     CHECK(slurp(input) == "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
@@ -129,7 +129,7 @@ TEST_CASE("hostile: a non-UTF-8 name in a design is refused as an ilp::Error nam
     TempDir d;
     ilp::LightDesign bad = small_design();
     bad.options.emplace_back("scene", "/data/r\xe9sidence.obj");
-    CHECK(has(error_of([&] { ilp::write_design_json(d.file("r.json"), bad); }),
+    CHECK(has(hostile_error([&] { ilp::write_design_json(d.file("r.json"), bad); }),
               "design: options.scene is not valid UTF-8 (byte 0xE9 at offset 7)"));
     CHECK(d.entries().empty());
     // Valid multi-byte UTF-8 passes through; overlong and surrogate encodings do not.
@@ -140,6 +140,6 @@ TEST_CASE("hostile: a non-UTF-8 name in a design is refused as an ilp::Error nam
     for (const char* s : {"\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "abc\xe2\x82"}) {
         ilp::LightDesign b2 = small_design();
         b2.method = s;
-        CHECK(has(error_of([&] { ilp::design_to_json(b2); }), "design: method is not valid UTF-8"));
+        CHECK(has(hostile_error([&] { ilp::design_to_json(b2); }), "design: method is not valid UTF-8"));
     }
 }

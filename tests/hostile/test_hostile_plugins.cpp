@@ -152,6 +152,6 @@ TEST_CASE("hostile: check-estimator survives plugins that crash, abort, hang, ex
     REQUIRE_FALSE(report.checks.empty());
     CHECK(report.checks.back().name == "survives");
     // An unknown name is still an ilp::Error with the registry's message.
-    CHECK(has(error_of([&] { ilp::check_estimator_isolated({kMisbehaving}, "no_such", o, 10); }),
+    CHECK(has(hostile_error([&] { ilp::check_estimator_isolated({kMisbehaving}, "no_such", o, 10); }),
               "no usable estimator plugin named 'no_such'"));
 }

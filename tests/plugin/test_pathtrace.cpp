@@ -138,12 +138,12 @@ double total_area(const ilp::Scene& scene) {
     return area;
 }
 
-struct Result {
+struct TraceResult {
     std::vector<float> value, error;
 };
 
-Result run(ilp::RadianceEstimator& est, const std::vector<Vec3>& lights, size_t sensor_count) {
-    Result r;
+TraceResult run(ilp::RadianceEstimator& est, const std::vector<Vec3>& lights, size_t sensor_count) {
+    TraceResult r;
     r.value.assign(lights.size() * sensor_count * 3, -1.0f);
     r.error.assign(r.value.size(), -1.0f);
     est.estimate(lights.data(), lights.size(), 0, sensor_count, r.value.data(), r.error.data());
@@ -175,7 +175,7 @@ void check_equals_direct(const ilp::PluginRegistry& reg, const ilp::Scene& scene
                          const std::vector<Vec3>& lights) {
     auto direct = make(reg, "direct", {}, scene, sensors);
     auto pt = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
-    Result d = run(*direct, lights, sensors.size()), p = run(*pt, lights, sensors.size());
+    TraceResult d = run(*direct, lights, sensors.size()), p = run(*pt, lights, sensors.size());
     double peak = *std::max_element(d.value.begin(), d.value.end());
     REQUIRE(peak > 0);
     size_t lit = std::count_if(d.value.begin(), d.value.end(), [](float x) { return x > 0; });
@@ -290,7 +290,7 @@ TEST_CASE("pathtrace: furnace, a closed sphere, matches the analytic indirect te
                                 {{"bounces", std::to_string(c.bounces)}, {"samples", "256"}, {"seed", "7"}, {"share", "1"},
                                  {"adaptive", "0"}},
                                 scene, sensors);
-        Result d = run(*direct, lights, sensors.size()), g = run(*gi, lights, sensors.size()),
+        TraceResult d = run(*direct, lights, sensors.size()), g = run(*gi, lights, sensors.size()),
                gd = run(*gi_default, lights, sensors.size()), gu = run(*gi_unshared, lights, sensors.size()),
                ge = run(*gi_equal, lights, sensors.size());
         for (int ch = 0; ch < 3; ++ch) {
@@ -365,7 +365,7 @@ TEST_CASE("pathtrace: light_paths (light-side first bounce, MIS) and the shared 
     // And the default gather paths (scrambled Sobol first bounce, paths shared among neighbours):
     // the same hot spot, found by the neighbours' paths instead of the light's.
     auto shared = make(reg, "pathtrace", {{"bounces", "2"}, {"samples", "1024"}, {"seed", "7"}}, scene, sensors);
-    Result d = run(*direct, lights, sensors.size()), p = run(*plain, lights, sensors.size()),
+    TraceResult d = run(*direct, lights, sensors.size()), p = run(*plain, lights, sensors.size()),
            m = run(*mis, lights, sensors.size()), sh = run(*shared, lights, sensors.size());
     for (int ch = 0; ch < 3; ++ch) {
         CAPTURE(ch);
@@ -405,17 +405,17 @@ TEST_CASE("pathtrace: light_paths results depend on each light alone, not its bl
     const auto lights = room_lights();
     auto a = make(reg, "pathtrace", {{"samples", "16"}, {"light_paths", "64"}, {"threads", "1"}}, scene, sensors);
     auto b = make(reg, "pathtrace", {{"samples", "16"}, {"light_paths", "64"}, {"threads", "3"}}, scene, sensors);
-    const Result all = run(*a, lights, sensors.size());
-    const Result all_b = run(*b, lights, sensors.size());
+    const TraceResult all = run(*a, lights, sensors.size());
+    const TraceResult all_b = run(*b, lights, sensors.size());
     CHECK(all.value == all_b.value);
     // Light 5 alone gives its column of the block, bit for bit.
     const std::vector<Vec3> one = {lights[5]};
-    const Result single = run(*a, one, sensors.size());
+    const TraceResult single = run(*a, one, sensors.size());
     const size_t n3 = 3 * sensors.size();
     CHECK(std::equal(single.value.begin(), single.value.end(), all.value.begin() + std::ptrdiff_t(5 * n3)));
     // And light paths change the answer only by noise: the room's total within 3 % of without.
     auto plain = make(reg, "pathtrace", {{"samples", "16"}, {"threads", "1"}}, scene, sensors);
-    const Result p = run(*plain, lights, sensors.size());
+    const TraceResult p = run(*plain, lights, sensors.size());
     double t_mis = 0, t_plain = 0;
     for (size_t e = 0; e < all.value.size(); ++e) {
         t_mis += all.value[e];
@@ -435,7 +435,7 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
         const std::vector<ilp::SensorPoint> sensors = facet_sensors(scene, 61);
         const std::vector<Vec3> lights = {{0.0f, radius - 0.05f, 0.0f}};
         auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
-        const Result d = run(*direct, lights, sensors.size());
+        const TraceResult d = run(*direct, lights, sensors.size());
         for (const std::string bounces : {"2", "3"}) {
             CAPTURE(bounces);
             const ilp::EstimatorOptions base = {{"bounces", bounces}, {"samples", "128"}, {"seed", "5"},
@@ -444,7 +444,7 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
             ilp::EstimatorOptions with = base;
             with.emplace_back("light_connections", "1");
             auto after = make(reg, "pathtrace", with, scene, sensors);
-            const Result b = run(*before, lights, sensors.size()), a = run(*after, lights, sensors.size());
+            const TraceResult b = run(*before, lights, sensors.size()), a = run(*after, lights, sensors.size());
             for (int ch = 0; ch < 3; ++ch) {
                 CAPTURE(ch);
                 const double rho = albedo[ch];
@@ -493,7 +493,7 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
                 ilp::EstimatorOptions o = options;
                 o.emplace_back("seed", std::to_string(seed));
                 auto est = make(reg, "pathtrace", o, scene, sensors);
-                const Result r = run(*est, lights, n);
+                const TraceResult r = run(*est, lights, n);
                 for (size_t s = 0; s < n; ++s) x[s].push_back(r.value[3 * s + 1] + r.value[3 * (n + s) + 1]);
             }
             for (size_t s = 0; s < n; ++s) {
@@ -526,7 +526,7 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
         auto plain = make(reg, "pathtrace",
                           {{"samples", "16384"}, {"share", "1"}, {"adaptive", "0"}, {"low_discrepancy", "0"}, {"seed", "9"}},
                           scene, sensors);
-        const Result p = run(*plain, lights, n);
+        const TraceResult p = run(*plain, lights, n);
         double plain_total = 0, plain_var = 0, after_total = 0, after_var = 0;
         for (size_t s = 0; s < n; ++s) {
             for (size_t l = 0; l < lights.size(); ++l) {
@@ -549,10 +549,10 @@ TEST_CASE("pathtrace: light_connections (light-side later bounces, MIS) keep the
         std::vector<Vec3> many(9, lights[0]);
         for (size_t l = 1; l < many.size(); ++l) many[l] = {0.4f + 0.35f * float(l), 2.55f - 0.2f * float(l % 3), 1.5f};
         auto e1 = make(reg, "pathtrace", t1, scene, sensors), e3 = make(reg, "pathtrace", t3, scene, sensors);
-        const Result all1 = run(*e1, many, n), all3 = run(*e3, many, n);
+        const TraceResult all1 = run(*e1, many, n), all3 = run(*e3, many, n);
         CHECK(all1.value == all3.value);
         for (size_t l : {size_t(0), size_t(8)}) {
-            const Result one = run(*e1, {many[l]}, n);
+            const TraceResult one = run(*e1, {many[l]}, n);
             CHECK(std::equal(one.value.begin(), one.value.end(), all1.value.begin() + std::ptrdiff_t(l * 3 * n)));
         }
         // light_connections without light paths has nothing to connect to: a clear error.
@@ -564,7 +564,7 @@ namespace {
 
 // Two 4 x 3 x 3 rooms side by side, joined by a 1 m wide, 2 m high door in the corner of the
 // shared wall at x = 4 (a single two-sided sheet).
-ilp::Scene two_rooms() {
+ilp::Scene door_rooms() {
     Mesh mesh;
     uint32_t walls = mesh.material({0.8f, 0.7f, 0.6f});
     mesh.box({0, 0, 0}, {8, 3, 3}, walls);
@@ -586,17 +586,17 @@ std::vector<ilp::SensorPoint> hidden_sensors() {
 
 TEST_CASE("pathtrace: light reaching a room only through a door, error falls like 1/sqrt(N)") {
     ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
-    const ilp::Scene scene = two_rooms();
+    const ilp::Scene scene = door_rooms();
     const auto sensors = hidden_sensors();
     const std::vector<Vec3> lights = {{3.0f, 1.5f, 1.3f}};
     const size_t ns = sensors.size();
 
     auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
-    Result d = run(*direct, lights, ns);
+    TraceResult d = run(*direct, lights, ns);
     for (float x : d.value) CHECK(x == 0.0f);  // no line of sight, exactly
 
     auto reference = make(reg, "pathtrace", {{"samples", "16384"}, {"seed", "999"}}, scene, sensors);
-    Result ref = run(*reference, lights, ns);
+    TraceResult ref = run(*reference, lights, ns);
     for (size_t i = 0; i < ref.value.size(); ++i) {
         CHECK(ref.value[i] > 0.0f);  // light does get round the corner
         CHECK(ref.error[i] < 0.05f * ref.value[i]);
@@ -611,7 +611,7 @@ TEST_CASE("pathtrace: light reaching a room only through a door, error falls lik
             auto est = make(reg, "pathtrace",
                             {{"samples", std::to_string(samples)}, {"seed", std::to_string(seed)}},
                             scene, sensors);
-            Result r = run(*est, lights, ns);
+            TraceResult r = run(*est, lights, ns);
             for (size_t i = 0; i < r.value.size(); ++i) {
                 const double rel = (double(r.value[i]) - ref.value[i]) / ref.value[i];
                 e2 += rel * rel;
@@ -648,17 +648,17 @@ TEST_CASE("pathtrace: a pure function of the seed, whatever the tiling, threads 
     };
 
     auto a = make(reg, "pathtrace", with({{"threads", "2"}}), scene, sensors);
-    const Result whole = run(*a, lights, ns);
+    const TraceResult whole = run(*a, lights, ns);
 
     SUBCASE("same seed, new instance, one thread") {
         auto b = make(reg, "pathtrace", with({{"threads", "1"}}), scene, sensors);
-        const Result r = run(*b, lights, ns);
+        const TraceResult r = run(*b, lights, ns);
         CHECK(r.value == whole.value);
         CHECK(r.error == whole.error);
     }
     SUBCASE("paths re-traced per block instead of cached") {
         auto b = make(reg, "pathtrace", with({{"threads", "3"}, {"max_cache_mb", "0"}}), scene, sensors);
-        const Result r = run(*b, lights, ns);
+        const TraceResult r = run(*b, lights, ns);
         CHECK(r.value == whole.value);
         CHECK(r.error == whole.error);
     }
@@ -696,7 +696,7 @@ TEST_CASE("pathtrace: a pure function of the seed, whatever the tiling, threads 
         // changes the estimate by about as much as it changes the exact answer.
         std::vector<Vec3> moved = lights;
         moved[3] = moved[3] + Vec3{1e-3f, 0, 0};
-        const Result r = run(*a, moved, ns);
+        const TraceResult r = run(*a, moved, ns);
         for (size_t l = 0; l < nl; ++l)
             for (size_t i = 0; i < ns * 3; ++i) {
                 const float x = r.value[l * ns * 3 + i], y = whole.value[l * ns * 3 + i];
@@ -709,7 +709,7 @@ TEST_CASE("pathtrace: a pure function of the seed, whatever the tiling, threads 
     }
     SUBCASE("a different seed gives different paths") {
         auto b = make(reg, "pathtrace", {{"samples", "16"}, {"bounces", "3"}, {"seed", "43"}}, scene, sensors);
-        const Result r = run(*b, lights, ns);
+        const TraceResult r = run(*b, lights, ns);
         CHECK(r.value != whole.value);
         // ... estimating the same thing: the totals over all entries agree closely.
         double sum_a = 0, sum_b = 0;
@@ -728,7 +728,7 @@ TEST_CASE("pathtrace: light_radius bounds the near-light spike and only the indi
     auto direct = make(reg, "pathtrace", {{"bounces", "0"}}, scene, sensors);
     auto unbiased = make(reg, "pathtrace", {{"samples", "64"}}, scene, sensors);
     auto clamped = make(reg, "pathtrace", {{"samples", "64"}, {"light_radius", "0.25"}}, scene, sensors);
-    const Result d = run(*direct, lights, ns), u = run(*unbiased, lights, ns), c = run(*clamped, lights, ns);
+    const TraceResult d = run(*direct, lights, ns), u = run(*unbiased, lights, ns), c = run(*clamped, lights, ns);
     double worst_u = 0, worst_c = 0;
     for (size_t i = 0; i < ns * 3; ++i) {  // the near-ceiling light
         // Clamping only lowers path contributions, never the exact direct term.
@@ -748,7 +748,7 @@ TEST_CASE("pathtrace: adaptive gives the room lit only through a door more paths
     // largest. The allocation (path_allocation.hpp) sees no light, only its proxy lights, most of
     // which room B's sensors see through the door only.
     ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
-    const ilp::Scene scene = two_rooms();
+    const ilp::Scene scene = door_rooms();
     std::vector<ilp::SensorPoint> sensors;
     for (int i = 0; i < 10; ++i)
         for (int j = 0; j < 8; ++j) sensors.push_back({{0.2f + 0.4f * i, 1e-3f, 0.2f + 0.37f * j}, {0, 1, 0}});
@@ -760,7 +760,7 @@ TEST_CASE("pathtrace: adaptive gives the room lit only through a door more paths
     auto reference = make(reg, "pathtrace",
                           {{"samples", "16384"}, {"seed", "999"}, {"share", "1"}, {"low_discrepancy", "0"}, {"adaptive", "0"}},
                           scene, sensors);
-    const Result ref = run(*reference, lights, ns);
+    const TraceResult ref = run(*reference, lights, ns);
     for (size_t i = 0; i < ref.value.size(); ++i) REQUIRE(ref.value[i] > 0.0f);
 
     struct Errors {
@@ -777,7 +777,7 @@ TEST_CASE("pathtrace: adaptive gives the room lit only through a door more paths
             ilp::EstimatorOptions o = options;
             o.push_back({"seed", std::to_string(seed)});
             auto est = make(reg, "pathtrace", o, scene, sensors);
-            const Result r = run(*est, lights, ns);
+            const TraceResult r = run(*est, lights, ns);
             double worst = 0, seed_sum = 0;
             for (size_t s = 0; s < ns; ++s) {
                 double v = 0, w = 0;
@@ -821,7 +821,7 @@ TEST_CASE("pathtrace: adaptive gives the room lit only through a door more paths
     auto a = make(reg, "pathtrace", {{"samples", "32"}, {"adaptive", "100"}, {"seed", "5"}, {"threads", "1"}}, scene, sensors);
     auto b = make(reg, "pathtrace", {{"samples", "32"}, {"adaptive", "100"}, {"seed", "5"}, {"threads", "3"}, {"max_cache_mb", "0"}},
                   scene, sensors);
-    const Result ra = run(*a, lights, ns), rb = run(*b, lights, ns);
+    const TraceResult ra = run(*a, lights, ns), rb = run(*b, lights, ns);
     CHECK(ra.value == rb.value);
     CHECK(ra.error == rb.error);
 }

@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir : ilp::test::TempDir {
-    TempDir() : ilp::test::TempDir("ilp_plugin_test") {}
+struct PluginDir : ilp::test::TempDir {
+    PluginDir() : ilp::test::TempDir("ilp_plugin_test") {}
 };
 using ilp::test::error_of;
 
@@ -111,7 +111,7 @@ TEST_CASE("plugin: broken fixture plugins are refused, each with its reason") {
 }
 
 TEST_CASE("plugin: a text file with a .so name is refused with the loader's reason") {
-    TempDir dir;
+    PluginDir dir;
     const std::string fake = dir.path + "/fake.so";
     std::ofstream(fake) << "this is not an ELF file\n";
     std::ofstream(dir.path + "/notes.txt") << "ignored: not a .so\n";
@@ -132,7 +132,7 @@ TEST_CASE("plugin: a missing explicit path is recorded, not ignored") {
 }
 
 TEST_CASE("plugin: the first plugin of a name wins, a later copy is refused as a duplicate") {
-    TempDir dir;
+    PluginDir dir;
     const std::string copy = dir.path + "/my_direct_copy.so";
     fs::copy_file(std::string(ILP_PLUGIN_DIR) + "/estimator_direct.so", copy);
     ilp::PluginRegistry reg({copy, ILP_PLUGIN_DIR}, false, false);

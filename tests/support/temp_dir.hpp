@@ -1,10 +1,13 @@
 // What the tests share for files and errors: a fresh temporary folder per use (tests run in
-// parallel processes), removed afterwards, and the message of the ilp::Error a call throws.
+// parallel processes), removed afterwards, a file's contents, whether a text has a part, and the
+// message of the ilp::Error a call throws.
 #pragma once
 #include <stdlib.h>
 
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -32,6 +35,16 @@ public:
 
     std::string path;
 };
+
+// A file's whole contents, as bytes ("" when it cannot be read).
+inline std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+inline bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 // The message of the ilp::Error that f() throws ("" when it throws none).
 inline std::string error_of(const std::function<void()>& f) {

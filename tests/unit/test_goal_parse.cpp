@@ -13,7 +13,7 @@ using ilp::GoalKind;
 namespace {
 
 // The message of the ilp::Error that parsing `text` throws ("" when it parses).
-std::string parse_error(const std::string& text) {
+std::string goal_parse_error(const std::string& text) {
     try {
         Goal::parse(text, "bad.json");
     } catch (const ilp::Error& e) {
@@ -90,77 +90,77 @@ TEST_CASE("goal: painted and ground-truth goals") {
 }
 
 TEST_CASE("goal: malformed JSON reports line and column") {
-    std::string e = parse_error("{\n  \"sensors\": 10,\n  \"regions\": [ {\"target\": 1,, } ]\n}");
+    std::string e = goal_parse_error("{\n  \"sensors\": 10,\n  \"regions\": [ {\"target\": 1,, } ]\n}");
     CHECK(contains(e, "bad.json:3:"));
     CHECK(contains(e, "column"));
     CHECK(contains(e, "malformed JSON"));
 }
 
 TEST_CASE("goal: unknown keys are refused with their path and line") {
-    std::string e = parse_error("{\"sensors\": 10,\n \"sensor\": 3, \"regions\": [{\"target\": 1}]}");
+    std::string e = goal_parse_error("{\"sensors\": 10,\n \"sensor\": 3, \"regions\": [{\"target\": 1}]}");
     CHECK(contains(e, "bad.json:2:"));
     CHECK(contains(e, "sensor: unknown key"));
     CHECK(contains(e, "did you mean \"sensors\""));
 
-    e = parse_error("{\"regions\": [{\"target\": 1},\n\n {\"tagret\": 1}]}");
+    e = goal_parse_error("{\"regions\": [{\"target\": 1},\n\n {\"tagret\": 1}]}");
     CHECK(contains(e, "bad.json:3:"));
     CHECK(contains(e, "regions[1].tagret: unknown key"));
     CHECK(contains(e, "did you mean \"target\""));
 
-    e = parse_error(R"({"regions": [{"target": 1, "box": {"min": [0,0,0], "max": [1,1,1], "mid": 2}}]})");
+    e = goal_parse_error(R"({"regions": [{"target": 1, "box": {"min": [0,0,0], "max": [1,1,1], "mid": 2}}]})");
     CHECK(contains(e, "regions[0].box.mid: unknown key"));
 }
 
 TEST_CASE("goal: wrong types name the field path") {
-    CHECK(contains(parse_error(R"({"regions": [{"target": 1}, {"target": 1}, {"target": "bright"}]})"),
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": 1}, {"target": 1}, {"target": "bright"}]})"),
                    "regions[2].target: expected a number or [r,g,b]"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": [1, 2]}]})"), "regions[0].target: expected a number or [r,g,b]"));
-    CHECK(contains(parse_error(R"({"sensors": "many", "regions": [{"target": 1}]})"), "sensors: expected an integer"));
-    CHECK(contains(parse_error(R"({"regions": {"target": 1}})"), "regions: expected an array"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": 1, "material": 3}]})"), "regions[0].material: expected a name"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": 1, "facing": "sideways"}]})"), "regions[0].facing: unknown direction"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": 1, "side": "inside"}]})"), "regions[0].side: unknown side"));
-    CHECK(contains(parse_error(R"({"type": "lamps"})"), "type: unknown goal type"));
-    CHECK(contains(parse_error("[1, 2]"), "top level"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": [1, 2]}]})"), "regions[0].target: expected a number or [r,g,b]"));
+    CHECK(contains(goal_parse_error(R"({"sensors": "many", "regions": [{"target": 1}]})"), "sensors: expected an integer"));
+    CHECK(contains(goal_parse_error(R"({"regions": {"target": 1}})"), "regions: expected an array"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": 1, "material": 3}]})"), "regions[0].material: expected a name"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": 1, "facing": "sideways"}]})"), "regions[0].facing: unknown direction"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": 1, "side": "inside"}]})"), "regions[0].side: unknown side"));
+    CHECK(contains(goal_parse_error(R"({"type": "lamps"})"), "type: unknown goal type"));
+    CHECK(contains(goal_parse_error("[1, 2]"), "top level"));
 }
 
 TEST_CASE("goal: out-of-range values are refused") {
-    CHECK(contains(parse_error(R"({"regions": [{"target": -1}]})"), "regions[0].target: must be >= 0"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": [1, -0.5, 1]}]})"), "regions[0].target: must be >= 0"));
-    CHECK(contains(parse_error("{\"regions\": [\n{\"target\": 1e999}]}"), "bad.json:2: invalid JSON: number overflow"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": 1, "weight": 0}]})"), "regions[0].weight: must be > 0"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": 1, "weight": -2}]})"), "regions[0].weight: must be > 0"));
-    CHECK(contains(parse_error(R"({"sensors": 0, "regions": [{"target": 1}]})"), "sensors: must lie in 1 .. 10000000"));
-    CHECK(contains(parse_error(R"({"sensors": 20000000, "regions": [{"target": 1}]})"), "sensors: must lie in"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": 1, "sensors": -5}]})"), "regions[0].sensors: must lie in"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": 1, "sensors": 2.5}]})"), "regions[0].sensors: expected an integer"));
-    CHECK(contains(parse_error(R"({"seed": -1, "regions": [{"target": 1}]})"), "seed: expected a non-negative integer"));
-    CHECK(contains(parse_error(R"({"offset": -0.1, "regions": [{"target": 1}]})"), "offset: must be >= 0"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": 1, "facing_tolerance": 120}]})"), "facing_tolerance"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": 1, "facing": [0, 0, 0]}]})"), "zero length"));
-    CHECK(contains(parse_error(R"({"regions": [{"target": 1, "box": {"min": [1,0,0], "max": [0,1,1]}}]})"),
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": -1}]})"), "regions[0].target: must be >= 0"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": [1, -0.5, 1]}]})"), "regions[0].target: must be >= 0"));
+    CHECK(contains(goal_parse_error("{\"regions\": [\n{\"target\": 1e999}]}"), "bad.json:2: invalid JSON: number overflow"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": 1, "weight": 0}]})"), "regions[0].weight: must be > 0"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": 1, "weight": -2}]})"), "regions[0].weight: must be > 0"));
+    CHECK(contains(goal_parse_error(R"({"sensors": 0, "regions": [{"target": 1}]})"), "sensors: must lie in 1 .. 10000000"));
+    CHECK(contains(goal_parse_error(R"({"sensors": 20000000, "regions": [{"target": 1}]})"), "sensors: must lie in"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": 1, "sensors": -5}]})"), "regions[0].sensors: must lie in"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": 1, "sensors": 2.5}]})"), "regions[0].sensors: expected an integer"));
+    CHECK(contains(goal_parse_error(R"({"seed": -1, "regions": [{"target": 1}]})"), "seed: expected a non-negative integer"));
+    CHECK(contains(goal_parse_error(R"({"offset": -0.1, "regions": [{"target": 1}]})"), "offset: must be >= 0"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": 1, "facing_tolerance": 120}]})"), "facing_tolerance"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": 1, "facing": [0, 0, 0]}]})"), "zero length"));
+    CHECK(contains(goal_parse_error(R"({"regions": [{"target": 1, "box": {"min": [1,0,0], "max": [0,1,1]}}]})"),
                    "regions[0].box: min must not exceed max"));
 }
 
 TEST_CASE("goal: what each goal type requires and refuses") {
-    CHECK(contains(parse_error(R"({"regions": [{"material": "floor"}]})"), "regions[0]: missing \"target\""));
-    CHECK(contains(parse_error(R"({"unit": "lx"})"), "a regions goal needs at least one region"));
-    CHECK(contains(parse_error(R"({"regions": []})"), "a regions goal needs at least one region"));
-    CHECK(contains(parse_error(R"({"type": "ground_truth"})"), "needs at least one light"));
-    CHECK(contains(parse_error(R"({"type": "ground_truth", "lights": []})"), "needs at least one light"));
-    CHECK(contains(parse_error(R"({"type": "ground_truth", "lights": [{"position": [0, 1, 0], "flux": -3}]})"),
+    CHECK(contains(goal_parse_error(R"({"regions": [{"material": "floor"}]})"), "regions[0]: missing \"target\""));
+    CHECK(contains(goal_parse_error(R"({"unit": "lx"})"), "a regions goal needs at least one region"));
+    CHECK(contains(goal_parse_error(R"({"regions": []})"), "a regions goal needs at least one region"));
+    CHECK(contains(goal_parse_error(R"({"type": "ground_truth"})"), "needs at least one light"));
+    CHECK(contains(goal_parse_error(R"({"type": "ground_truth", "lights": []})"), "needs at least one light"));
+    CHECK(contains(goal_parse_error(R"({"type": "ground_truth", "lights": [{"position": [0, 1, 0], "flux": -3}]})"),
                    "lights[0].flux: must be >= 0"));
-    CHECK(contains(parse_error(R"({"type": "ground_truth", "lights": [{"position": [0, 1], "flux": 3}]})"),
+    CHECK(contains(goal_parse_error(R"({"type": "ground_truth", "lights": [{"position": [0, 1], "flux": 3}]})"),
                    "lights[0].position: expected [x, y, z]"));
-    CHECK(contains(parse_error(R"({"type": "ground_truth", "lights": [{"flux": 3}]})"), "lights[0]: missing \"position\""));
-    CHECK(contains(parse_error(R"({"type": "ground_truth", "lights": [{"position": [0,0,0], "flux": 1}],
+    CHECK(contains(goal_parse_error(R"({"type": "ground_truth", "lights": [{"flux": 3}]})"), "lights[0]: missing \"position\""));
+    CHECK(contains(goal_parse_error(R"({"type": "ground_truth", "lights": [{"position": [0,0,0], "flux": 1}],
                                    "regions": [{"target": 3}]})"),
                    "regions[0].target"));
-    CHECK(contains(parse_error(R"({"lights": [{"position": [0,0,0], "flux": 1}], "regions": [{"target": 3}]})"),
+    CHECK(contains(goal_parse_error(R"({"lights": [{"position": [0,0,0], "flux": 1}], "regions": [{"target": 3}]})"),
                    "lights: only a ground_truth goal"));
-    CHECK(contains(parse_error(R"({"paint_scale": 2, "regions": [{"target": 3}]})"), "paint_scale: only a painted goal"));
-    CHECK(contains(parse_error(R"({"type": "painted", "paint_scale": 0})"), "paint_scale: must be > 0"));
-    CHECK(contains(parse_error(R"({"type": "painted", "unpainted": 0})"), "unpainted: expected [r,g,b]"));
+    CHECK(contains(goal_parse_error(R"({"paint_scale": 2, "regions": [{"target": 3}]})"), "paint_scale: only a painted goal"));
+    CHECK(contains(goal_parse_error(R"({"type": "painted", "paint_scale": 0})"), "paint_scale: must be > 0"));
+    CHECK(contains(goal_parse_error(R"({"type": "painted", "unpainted": 0})"), "unpainted: expected [r,g,b]"));
 }
 
 TEST_CASE("goal: files are named in every error") {
@@ -171,7 +171,7 @@ TEST_CASE("goal: files are named in every error") {
         CHECK(contains(e.what(), "/nonexistent/goal.json"));
         CHECK(e.file() == "/nonexistent/goal.json");
     }
-    std::string e = parse_error(R"({"regions": [{"target": -1}]})");
+    std::string e = goal_parse_error(R"({"regions": [{"target": -1}]})");
     CHECK(e.rfind("bad.json:", 0) == 0);
 }
 

@@ -16,21 +16,13 @@
 #include "ilp/output.hpp"
 #include "ilp/render.hpp"
 #include "ilp/scene.hpp"
+#include "support/temp_dir.hpp"
 #include "unit/test_render_support.hpp"
 
 using namespace ilp_test;
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string slurp(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
-
-}  // namespace
+using ilp::test::slurp;
 
 TEST_CASE("render: write_design_outputs writes every picture, plot, glTF, report and sensor cloud") {
     const ilp::Scene scene = floor_scene(true);

@@ -32,19 +32,19 @@ namespace {
 const std::string kMeshes = std::string(ILP_SOURCE_DIR) + "/tests/data/meshes/";
 
 // A private temporary folder per test process, removed at exit.
-struct TempDir {
+struct SceneDir {
     fs::path path;
-    TempDir() {
+    SceneDir() {
         path = fs::temp_directory_path() / ("ilp-test-scene-" + std::to_string(::getpid()));
         fs::create_directories(path);
     }
-    ~TempDir() {
+    ~SceneDir() {
         std::error_code ec;
         fs::remove_all(path, ec);
     }
 };
 const fs::path& tmp() {
-    static TempDir dir;
+    static SceneDir dir;
     return dir.path;
 }
 
