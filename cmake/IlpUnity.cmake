@@ -22,8 +22,11 @@
 # Named units (ilp_unity_unit) keep both properties for the folders they list: the list is fixed
 # in CMakeLists.txt, so a file shares a TU only with the files of its unit's folders. The library
 # has three (CMakeLists.txt): its nine JSON-reading and -writing files cost 43.15 s CPU at -O3 as
-# one TU against 63.36 s as their five folder TUs (same load, GCC 12), the whole library 18-20 %
-# less in both the Release and the sanitizer build (README.md has the test command's figures).
+# one TU against 63.36 s as their five folder TUs (same load, GCC 12); the whole library at -O3
+# 149.3 and 158.4 CPU s against 191.8 and 210.6 in folder units (clean builds, alternating), the
+# sanitizer build 207.1 against 248.9 (README.md has the test command's figures). Larger units
+# cost memory (1.25 GB for the solver's at -O3) and wall time (a unit compiles on one core), so
+# a unit holds at most ILP_UNITY_MAX_FILES files.
 #
 # A clash is a compile error in .../Unity/unity_<folder>_<n>_cxx.cxx naming both files. Fix it by
 # giving the helper a unique name (or moving the shared helper into a header); as a last resort
