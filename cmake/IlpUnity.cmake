@@ -1,7 +1,8 @@
 # ilp_unity_by_folder(<target>...): with ILP_UNITY_BUILD on, compiles each target's C++ sources
 # as unity builds, one translation unit per source folder, or per named unit of folders
-# (ilp_unity_unit below), split into chunks of at most ILP_UNITY_MAX_FILES files. scripts/test.sh and scripts/sanitize.sh turn it on; it stays off by
-# default because an edit then recompiles the file's whole group.
+# (ilp_unity_unit below), split into chunks of at most ILP_UNITY_MAX_FILES files.
+# scripts/test.sh and scripts/sanitize.sh turn it on; it stays off by default because an edit
+# then recompiles the file's whole group.
 #
 # Why: much of a file's compile time is the headers (standard library, Eigen, nlohmann/json,
 # doctest, Boost.Program_options): parsing them, then instantiating and optimising the same
@@ -34,7 +35,7 @@
 # a comment saying why. `cmake -DILP_UNITY_BUILD=ON` reproduces CI's groups locally.
 include_guard(GLOBAL)
 
-option(ILP_UNITY_BUILD "Compile each source folder of a target as one unit (unity build), as scripts/test.sh does" OFF)
+option(ILP_UNITY_BUILD "Compile each source folder (or named unit of folders) of a target as one unit (unity build), as scripts/test.sh does" OFF)
 set(ILP_UNITY_MAX_FILES 48 CACHE STRING "Most source files in one unity translation unit")
 
 # ilp_unity_unit(<unit> <folder>...): the sources of these folders (relative to the project)
