@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <set>
 
 #include "solver/complement_search.hpp"
@@ -132,4 +133,61 @@ TEST_CASE("solver: a complement shortlist answers a query with one more exclusio
     }
     CHECK(cases >= 150);
     CHECK(inside >= 20);  // the branch where the dropped light was in the shortlist ran
+}
+
+TEST_CASE("solver: the complement prefilter's scores are exact when the columns span at most d dimensions") {
+    // 700 candidates over 220 sensors whose columns mix 12 patterns, each lit on a random third
+    // of the sensors (the rest exact zeros, as shadows leave them), the channels unequal, the
+    // weights unequal: a 12-dimensional span inside d = 40 (one whole 32-wide panel and one
+    // padded one), sampled with stride 4 for the basis (700 >= 8 d). The prefilter's scores of
+    // its shortlist must then be the exact cosine scores, up to float rounding.
+    ilp::random::Random rng(23);
+    const size_t ns = 220, nl = 700, patterns = 12, d = 40;
+    std::vector<std::vector<float>> pattern(patterns, std::vector<float>(3 * ns, 0.0f));
+    for (auto& p : pattern)
+        for (size_t i = 0; i < ns; ++i)
+            if (rng.below(3) == 0)
+                for (size_t c = 0; c < 3; ++c) p[3 * i + c] = float(0.2 + rng.uniform()) * float(1 + c);
+    ContributionMatrix m(nl, ns);
+    for (size_t j = 0; j < nl; ++j) {
+        float* col = m.column(j);
+        for (size_t p = 0; p < patterns; ++p) {
+            if (rng.below(4) != 0) continue;
+            const float a = float(rng.uniform());
+            for (size_t e = 0; e < 3 * ns; ++e) col[e] += a * pattern[p][e];
+        }
+    }
+    SensorSet sensors(ns);
+    for (size_t i = 0; i < ns; ++i) {
+        sensors[i].target = Rgb(float(rng.uniform()), float(rng.uniform()), float(rng.uniform()));
+        sensors[i].weight = float(0.5 + rng.uniform());
+    }
+    LeastSquaresSystem sys(m, sensors, 2);
+    ComplementSearchOptions o;
+    o.prefilter_dims = d;
+    ComplementSearch pre(sys, o);
+    REQUIRE(pre.dims() == d);
+    const std::vector<float>& w3 = sys.weights3();
+    size_t compared = 0;
+    for (size_t q = 0; q < 6; ++q) {
+        std::vector<float> r(3 * ns);
+        for (float& v : r) v = float(rng.uniform() - 0.3);
+        // The exact score: sum over channels of the weighted cosine of c_jc and r+_c.
+        double rn[3] = {0, 0, 0};
+        for (size_t e = 0; e < 3 * ns; ++e) rn[e % 3] += double(w3[e]) * std::max(0.0f, r[e]) * std::max(0.0f, r[e]);
+        const ComplementShortlist list = pre.shortlist(r, 8, {});
+        REQUIRE(list.top.size() == o.rerank + 1);
+        for (const auto& [score, j] : list.top) {
+            double exact = 0;
+            for (size_t c = 0; c < 3; ++c) {
+                double dot = 0;
+                for (size_t i = 0; i < ns; ++i)
+                    dot += double(w3[3 * i + c]) * m.column(j)[3 * i + c] * std::max(0.0f, r[3 * i + c]);
+                if (sys.norm(j)[c] > 0) exact += dot / (sys.norm(j)[c] * std::sqrt(rn[c]));
+            }
+            CHECK(double(score) == doctest::Approx(exact).epsilon(2e-4));
+            ++compared;
+        }
+    }
+    CHECK(compared == 6 * (o.rerank + 1));
 }

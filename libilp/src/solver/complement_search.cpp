@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include <Eigen/Dense>
 
@@ -15,12 +16,97 @@ namespace ilp::solver {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using MatF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic>;
 
 // Fixed chunking for the basis sums, so the float summation order (and the basis) does not
 // depend on the thread count.
 constexpr size_t kChunks = 16;
 constexpr size_t kBlock = 256;
+
+// The nonzero entries (interleaved entry index, value) of consecutive columns, column c's from
+// start[c] to start[c + 1].
+struct SparseColumns {
+    std::vector<uint32_t> index;
+    std::vector<float> value;
+    std::vector<size_t> start{0};
+
+    void clear() {
+        index.clear();
+        value.clear();
+        start.assign(1, 0);
+    }
+};
+
+// A d-column matrix of n rows stored as panels of kPanel columns (the last one padded with
+// zeros): panel g holds rows 0 .. n - 1 of columns kPanel g .. kPanel g + kPanel - 1, row by
+// row. A product streams one panel at a time, which stays in cache (n3 = 1,500: 192 KB).
+constexpr size_t kPanel = 32;
+
+struct Panels {
+    size_t rows = 0, cols = 0, count = 0;
+    std::vector<float> data;
+
+    Panels(size_t n, size_t d) : rows(n), cols(d), count((d + kPanel - 1) / kPanel), data(count * n * kPanel, 0.0f) {}
+    float* panel(size_t g) { return data.data() + g * rows * kPanel; }
+    const float* panel(size_t g) const { return data.data() + g * rows * kPanel; }
+    float& at(size_t i, size_t k) { return data[(k / kPanel) * rows * kPanel + i * kPanel + k % kPanel]; }
+    float at(size_t i, size_t k) const { return data[(k / kPanel) * rows * kPanel + i * kPanel + k % kPanel]; }
+};
+
+// Four floats as one SSE register (GCC and Clang vector extension): the loops below are written
+// with them so that every build vectorises them the same way.
+using Float4 = float __attribute__((vector_size(16)));
+inline Float4 load4(const float* p) {
+    Float4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
+
+// out[0, kPanel) = sum_t value[t] * panel[index[t] * kPanel + (0, kPanel)], t in [t0, t1): eight
+// partial sums in registers.
+inline void gather_panel(const SparseColumns& v, size_t t0, size_t t1, const float* panel, float* out) {
+    Float4 a0{}, a1{}, a2{}, a3{}, a4{}, a5{}, a6{}, a7{};
+    for (size_t t = t0; t < t1; ++t) {
+        const float s = v.value[t];
+        const Float4 x{s, s, s, s};
+        const float* r = panel + size_t(v.index[t]) * kPanel;
+        a0 += x * load4(r);
+        a1 += x * load4(r + 4);
+        a2 += x * load4(r + 8);
+        a3 += x * load4(r + 12);
+        a4 += x * load4(r + 16);
+        a5 += x * load4(r + 20);
+        a6 += x * load4(r + 24);
+        a7 += x * load4(r + 28);
+    }
+    store4(out, a0);
+    store4(out + 4, a1);
+    store4(out + 8, a2);
+    store4(out + 12, a3);
+    store4(out + 16, a4);
+    store4(out + 20, a5);
+    store4(out + 24, a6);
+    store4(out + 28, a7);
+}
+
+// panel[index[t] * kPanel + (0, kPanel)] += value[t] * z[0, kPanel), t in [t0, t1).
+inline void scatter_panel(const SparseColumns& v, size_t t0, size_t t1, const float* z, float* panel) {
+    const Float4 z0 = load4(z), z1 = load4(z + 4), z2 = load4(z + 8), z3 = load4(z + 12), z4 = load4(z + 16),
+                 z5 = load4(z + 20), z6 = load4(z + 24), z7 = load4(z + 28);
+    for (size_t t = t0; t < t1; ++t) {
+        const float s = v.value[t];
+        const Float4 x{s, s, s, s};
+        float* r = panel + size_t(v.index[t]) * kPanel;
+        store4(r, load4(r) + x * z0);
+        store4(r + 4, load4(r + 4) + x * z1);
+        store4(r + 8, load4(r + 8) + x * z2);
+        store4(r + 12, load4(r + 12) + x * z3);
+        store4(r + 16, load4(r + 16) + x * z4);
+        store4(r + 20, load4(r + 20) + x * z5);
+        store4(r + 24, load4(r + 24) + x * z6);
+        store4(r + 28, load4(r + 28) + x * z7);
+    }
+}
 
 }  // namespace
 
@@ -42,76 +128,104 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
     std::vector<float> sw(n3);
     for (size_t e = 0; e < n3; ++e) sw[e] = std::sqrt(system.weights3()[e]);
     // v_j = W^1/2 c_j, each channel scaled to unit norm: then v_j . u = sum_c cos(c_jc, r+_c).
-    auto gather = [&](size_t j0, size_t j1, MatF& v) {
-        v.resize(Eigen::Index(n3), Eigen::Index(j1 - j0));
-        for (size_t j = j0; j < j1; ++j) {
-            const float* col = system.column(j);
-            for (size_t e = 0; e < n3; ++e) v(Eigen::Index(e), Eigen::Index(j - j0)) = col[e] * sw[e] * inv_norm_[3 * j + e % 3];
-        }
+    // Only v_j's nonzero entries take part in the products below (most columns are zero over
+    // most sensors: shadows, other rooms), so they cost in proportion to the nonzeros.
+    auto append_entries = [&](size_t j, SparseColumns& v) {
+        const float* col = system.column(j);
+        size_t n = v.index.size();
+        auto take = [&](size_t e0, size_t e1) {
+            v.index.resize(n + (e1 - e0));
+            v.value.resize(n + (e1 - e0));
+            for (size_t e = e0; e < e1; ++e) {
+                const float x = col[e] * sw[e] * inv_norm_[3 * j + e % 3];
+                v.index[n] = uint32_t(e);
+                v.value[n] = x;
+                n += x != 0;
+            }
+        };
+        size_t n_runs = 0;
+        const BlockRun* runs = system.column_runs(j, n_runs);
+        for (size_t r = 0; r < n_runs; ++r) take(24 * size_t(runs[r].begin), 24 * size_t(runs[r].end));
+        take(n3 / 24 * 24, n3);
+        v.index.resize(n);
+        v.value.resize(n);
+        v.start.push_back(n);
     };
     // The basis is found from a sample of the columns (every stride-th: neighbouring grid cells
     // are nearly parallel, so the sample spans almost the same space at a fraction of the cost);
     // only the final projection touches every column.
     const size_t stride = nl >= 8 * d ? 4 : 1;
     const size_t ns_cols = (nl + stride - 1) / stride;
-    auto gather_sample = [&](size_t s0, size_t s1, MatF& v) {
-        v.resize(Eigen::Index(n3), Eigen::Index(s1 - s0));
-        for (size_t s = s0; s < s1; ++s) {
-            const size_t j = s * stride;
-            const float* col = system.column(j);
-            for (size_t e = 0; e < n3; ++e) v(Eigen::Index(e), Eigen::Index(s - s0)) = col[e] * sw[e] * inv_norm_[3 * j + e % 3];
-        }
-    };
-    // Y = V_sample * Z summed over column blocks, chunk by chunk in a fixed order.
-    auto multiply = [&](const MatF& z /* sample x d */) {
-        std::vector<MatF> part(kChunks, MatF::Zero(Eigen::Index(n3), Eigen::Index(d)));
+    // Y = V_sample Z (z: sample x d, y: n3 x d), summed chunk by chunk in a fixed order.
+    auto multiply = [&](const Panels& z) {
+        std::vector<Panels> part(kChunks, Panels(0, 0));
         parallel::parallel_partition(kChunks, threads, [&](size_t c0, size_t c1, unsigned w) {
-            MatF v;
+            SparseColumns v;
+            float zrow[kPanel];
             for (size_t ch = c0; ch < c1; ++ch) {
                 if (w == 0) progress.report("tree", 0.0);
-                const size_t j0 = ns_cols * ch / kChunks, j1 = ns_cols * (ch + 1) / kChunks;
-                for (size_t b = j0; b < j1; b += kBlock) {
-                    const size_t e = std::min(j1, b + kBlock);
-                    gather_sample(b, e, v);
-                    part[ch].noalias() += v * z.middleRows(Eigen::Index(b), Eigen::Index(e - b));
-                }
+                progress.check();
+                part[ch] = Panels(n3, d);
+                const size_t s0 = ns_cols * ch / kChunks, s1 = ns_cols * (ch + 1) / kChunks;
+                v.clear();
+                for (size_t s = s0; s < s1; ++s) append_entries(s * stride, v);
+                for (size_t g = 0; g < z.count; ++g)
+                    for (size_t s = s0; s < s1; ++s) {
+                        std::copy_n(z.panel(g) + s * kPanel, kPanel, zrow);
+                        scatter_panel(v, v.start[s - s0], v.start[s - s0 + 1], zrow, part[ch].panel(g));
+                    }
             }
         });
-        MatF y = part[0];
-        for (size_t ch = 1; ch < kChunks; ++ch) y += part[ch];
+        Panels y = std::move(part[0]);
+        for (size_t ch = 1; ch < kChunks; ++ch)
+            for (size_t i = 0; i < y.data.size(); ++i) y.data[i] += part[ch].data[i];
         return y;
     };
-    auto transpose_multiply = [&](const MatF& q /* n3 x d */, bool sample) {
+    // Z = V^T Q (q: n3 x d, z: columns x d) over the sample or over every column.
+    auto transpose_multiply = [&](const Panels& q, bool sample) {
         const size_t n = sample ? ns_cols : nl;
-        MatF z{Eigen::Index(n), Eigen::Index(d)};
+        Panels z(n, d);
         parallel::parallel_partition((n + kBlock - 1) / kBlock, threads, [&](size_t b0, size_t b1, unsigned) {
-            MatF v;
+            SparseColumns v;
             for (size_t b = b0; b < b1; ++b) {
                 if (b == b0 || (b - b0) % 8 == 0) progress.check();
                 const size_t j0 = b * kBlock, j1 = std::min(n, j0 + kBlock);
-                if (sample) gather_sample(j0, j1, v); else gather(j0, j1, v);
-                z.middleRows(Eigen::Index(j0), Eigen::Index(j1 - j0)).noalias() = v.transpose() * q;
+                v.clear();
+                for (size_t j = j0; j < j1; ++j) append_entries(sample ? j * stride : j, v);
+                for (size_t g = 0; g < q.count; ++g)
+                    for (size_t j = j0; j < j1; ++j)
+                        gather_panel(v, v.start[j - j0], v.start[j - j0 + 1], q.panel(g), z.panel(g) + j * kPanel);
             }
         });
         return z;
     };
-    auto orthonormal = [&](const MatF& y) {
-        Eigen::MatrixXd yd = y.cast<double>();
+    // An orthonormal basis of the columns of y (n3 x d).
+    auto orthonormal = [&](const Panels& y) {
+        Eigen::MatrixXd yd{Eigen::Index(n3), Eigen::Index(d)};
+        for (size_t k = 0; k < d; ++k)
+            for (size_t e = 0; e < n3; ++e) yd(Eigen::Index(e), Eigen::Index(k)) = double(y.at(e, k));
         Eigen::HouseholderQR<Eigen::MatrixXd> qr(yd);
-        Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(yd.rows(), yd.cols());
-        return MatF(q.cast<float>());
+        Eigen::MatrixXd qd = qr.householderQ() * Eigen::MatrixXd::Identity(yd.rows(), yd.cols());
+        Panels q(n3, d);
+        for (size_t k = 0; k < d; ++k)
+            for (size_t e = 0; e < n3; ++e) q.at(e, k) = float(qd(Eigen::Index(e), Eigen::Index(k)));
+        return q;
     };
     random::Random rng(0x5EEDC0DEull);
-    MatF omega{Eigen::Index(ns_cols), Eigen::Index(d)};
-    for (Eigen::Index i = 0; i < omega.rows(); ++i)
-        for (Eigen::Index k = 0; k < omega.cols(); ++k) omega(i, k) = (rng.next() >> 63) ? 1.0f : -1.0f;
-    MatF q = orthonormal(multiply(omega));
+    Panels omega(ns_cols, d);
+    for (size_t s = 0; s < ns_cols; ++s)
+        for (size_t k = 0; k < d; ++k) omega.at(s, k) = (rng.next() >> 63) ? 1.0f : -1.0f;
+    Panels q = orthonormal(multiply(omega));
     q = orthonormal(multiply(transpose_multiply(q, true)));  // one power iteration
-    MatF p = transpose_multiply(q, false);                   // N_L x d
-    basis_.assign(q.data(), q.data() + q.size());
-    std::vector<float> projected(d * nl);
+    const Panels p = transpose_multiply(q, false);           // N_L x d
+    // A query vector is u = W r+ (scaled), and v_j . W^-1/2 u is the cosine score: the basis is
+    // kept as W^-1/2 Q, so that its coordinates of u are those of W^1/2 r+ (query_coordinates).
+    basis_.resize(n3 * d);
+    for (size_t k = 0; k < d; ++k)
+        for (size_t e = 0; e < n3; ++e) basis_[k * n3 + e] = sw[e] > 0 ? q.at(e, k) / sw[e] : 0.0f;
+    std::vector<float> projected(nl * d);
     for (size_t j = 0; j < nl; ++j)
-        for (size_t k = 0; k < d; ++k) projected[j * d + k] = p(Eigen::Index(j), Eigen::Index(k));
+        for (size_t k = 0; k < d; ++k) projected[j * d + k] = p.at(j, k);
     prefilter_ = PrefilterBlocks(projected, d);
     build_seconds_ = std::chrono::duration<double>(Clock::now() - start).count();
 }

@@ -88,7 +88,7 @@ private:
     const LeastSquaresSystem* system_;
     ComplementSearchOptions options_;
     size_t dims_ = 0;
-    std::vector<float> basis_;       // D x d, column-major (orthonormal)
+    std::vector<float> basis_;       // W^-1/2 Q: D x d, column-major (Q orthonormal)
     PrefilterBlocks prefilter_;      // basis^T v_j of every candidate, in blocks
     std::vector<float> inv_norm_;   // 1 / |c_jc|_w, 0 for a candidate that misses channel c
     mutable std::vector<float> dots_;

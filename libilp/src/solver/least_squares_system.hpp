@@ -85,6 +85,12 @@ public:
             r[e + 2] -= x2 * col[e + 2];
         }
     }
+    // Column j's nonzero 8-sensor blocks as runs [begin, end) of block indices (entries 24 begin
+    // to 24 end); the entries past the last whole block (from 24 (n3 / 24) on) are not covered.
+    const BlockRun* column_runs(size_t j, size_t& count) const {
+        count = run_offset_[j + 1] - run_offset_[j];
+        return runs_.data() + run_offset_[j];
+    }
     // 8-sensor blocks read per pass over all candidates, and the dense count (for benchmarks).
     size_t blocks_read() const { return blocks_read_; }
     size_t runs() const { return runs_.size(); }
