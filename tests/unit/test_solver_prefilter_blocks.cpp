@@ -34,7 +34,9 @@ bool same_selection(std::vector<ScoredCandidate> a, std::vector<ScoredCandidate>
 
 // Candidates of one kind: 0 gaussian; 1 tight clusters (the case blocks prune); 2 coordinates
 // on a coarse grid (many exactly equal scores between different vectors); 3 clusters of exact
-// duplicates (equal columns: ties broken by index only); 4 every vector the same.
+// duplicates (equal columns: ties broken by index only); 4 every vector the same; 5 gaussian with
+// a decaying spectrum (the leading coordinates carry most of the energy, as along the complement
+// search's principal axes: the members' early exit after their first coordinates then fires).
 std::vector<float> prefilter_candidates(int kind, size_t n, size_t d, ilp::random::Random& rng) {
     std::vector<float> p(n * d);
     std::vector<float> centres(16 * d);
@@ -47,6 +49,7 @@ std::vector<float> prefilter_candidates(int kind, size_t n, size_t d, ilp::rando
                 case 1: v = centres[(j % 16) * d + k] + 0.02f * prefilter_gaussian(rng); break;
                 case 2: v = float(int(rng.below(5)) - 2) * 0.25f; break;
                 case 3: v = centres[((j / 7) % 16) * d + k]; break;
+                case 5: v = prefilter_gaussian(rng) * std::pow(0.9f, float(k)); break;
                 default: v = centres[k]; break;
             }
         }
@@ -57,9 +60,9 @@ std::vector<float> prefilter_candidates(int kind, size_t n, size_t d, ilp::rando
 
 TEST_CASE("solver: the pruned prefilter selection equals the full scan, ties and exclusions included") {
     ilp::random::Random rng(2024);
-    size_t cases = 0, scored = 0, offered = 0;
+    size_t cases = 0, scored = 0, offered = 0, exited = 0;
     for (size_t d : {size_t(128), size_t(20), size_t(5)})
-        for (int kind = 0; kind < 5; ++kind) {
+        for (int kind = 0; kind < 6; ++kind) {
             const size_t n = d == 128 ? 1500 : 700;
             const std::vector<float> p = prefilter_candidates(kind, n, d, rng);
             const PrefilterBlocks blocks(p, d, kind == 2 ? 7 : 32);
@@ -106,10 +109,13 @@ TEST_CASE("solver: the pruned prefilter selection equals the full scan, ties and
                 CHECK(pa == pb);
                 ++cases;
             }
+            if (d == 128) exited += blocks.exited();
         }
-    CHECK(cases == 120);
-    MESSAGE("pruned selection scored " << scored << " of " << offered << " candidates");
+    CHECK(cases == 144);
+    MESSAGE("pruned selection scored " << scored << " of " << offered << " candidates, " << exited
+                                       << " stopped after their first coordinates");
     CHECK(scored < offered);
+    CHECK(exited > 0);  // the early exit ran, and the selections above stayed the full scan's
 }
 
 TEST_CASE("solver: pruning skips most of the blocks when the candidates cluster") {

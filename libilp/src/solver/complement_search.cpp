@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 
 #include <Eigen/Dense>
 
@@ -51,16 +50,6 @@ struct Panels {
     float& at(size_t i, size_t k) { return data[(k / kPanel) * rows * kPanel + i * kPanel + k % kPanel]; }
     float at(size_t i, size_t k) const { return data[(k / kPanel) * rows * kPanel + i * kPanel + k % kPanel]; }
 };
-
-// Four floats as one SSE register (GCC and Clang vector extension): the loops below are written
-// with them so that every build vectorises them the same way.
-using Float4 = float __attribute__((vector_size(16)));
-inline Float4 load4(const float* p) {
-    Float4 v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-}
-inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 
 // out[0, kPanel) = sum_t value[t] * panel[index[t] * kPanel + (0, kPanel)], t in [t0, t1): eight
 // partial sums in registers.
@@ -181,9 +170,9 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
             for (size_t i = 0; i < y.data.size(); ++i) y.data[i] += part[ch].data[i];
         return y;
     };
-    // Z = V^T Q (q: n3 x d, z: columns x d) over the sample or over every column.
-    auto transpose_multiply = [&](const Panels& q, bool sample) {
-        const size_t n = sample ? ns_cols : nl;
+    // Z = V^T Q (q: n3 x d, z: columns x d) over every every-th column.
+    auto transpose_multiply = [&](const Panels& q, size_t every) {
+        const size_t n = (nl + every - 1) / every;
         Panels z(n, d);
         parallel::parallel_partition((n + kBlock - 1) / kBlock, threads, [&](size_t b0, size_t b1, unsigned) {
             SparseColumns v;
@@ -191,7 +180,7 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
                 if (b == b0 || (b - b0) % 8 == 0) progress.check();
                 const size_t j0 = b * kBlock, j1 = std::min(n, j0 + kBlock);
                 v.clear();
-                for (size_t j = j0; j < j1; ++j) append_entries(sample ? j * stride : j, v);
+                for (size_t j = j0; j < j1; ++j) append_entries(j * every, v);
                 for (size_t g = 0; g < q.count; ++g)
                     for (size_t j = j0; j < j1; ++j)
                         gather_panel(v, v.start[j - j0], v.start[j - j0 + 1], q.panel(g), z.panel(g) + j * kPanel);
@@ -216,8 +205,25 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
     for (size_t s = 0; s < ns_cols; ++s)
         for (size_t k = 0; k < d; ++k) omega.at(s, k) = (rng.next() >> 63) ? 1.0f : -1.0f;
     Panels q = orthonormal(multiply(omega));
-    q = orthonormal(multiply(transpose_multiply(q, true)));  // one power iteration
-    const Panels p = transpose_multiply(q, false);           // N_L x d
+    q = orthonormal(multiply(transpose_multiply(q, stride)));  // one power iteration
+    // The basis turned to the sample's principal axes (largest energy first): the same span and
+    // scores, but the blocks' median splits (widest coordinate first) then follow the directions
+    // in which the candidates differ most, which keeps the blocks tight.
+    {
+        const Panels zs = transpose_multiply(q, 4 * stride);  // a quarter of the sample is enough
+        Eigen::MatrixXf zf{Eigen::Index(zs.rows), Eigen::Index(d)};
+        for (size_t k = 0; k < d; ++k)
+            for (size_t s = 0; s < zs.rows; ++s) zf(Eigen::Index(s), Eigen::Index(k)) = zs.at(s, k);
+        const Eigen::MatrixXd m = (zf.transpose() * zf).cast<double>();
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(m);
+        Eigen::MatrixXd qd{Eigen::Index(n3), Eigen::Index(d)};
+        for (size_t k = 0; k < d; ++k)
+            for (size_t e = 0; e < n3; ++e) qd(Eigen::Index(e), Eigen::Index(k)) = double(q.at(e, k));
+        const Eigen::MatrixXd turned = qd * eig.eigenvectors().rowwise().reverse();
+        for (size_t k = 0; k < d; ++k)
+            for (size_t e = 0; e < n3; ++e) q.at(e, k) = float(turned(Eigen::Index(e), Eigen::Index(k)));
+    }
+    const Panels p = transpose_multiply(q, 1);               // N_L x d
     // A query vector is u = W r+ (scaled), and v_j . W^-1/2 u is the cosine score: the basis is
     // kept as W^-1/2 Q, so that its coordinates of u are those of W^1/2 r+ (query_coordinates).
     basis_.resize(n3 * d);

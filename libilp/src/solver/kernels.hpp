@@ -4,6 +4,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace ilp::solver {
@@ -29,6 +30,17 @@ inline void dot3f(const float* a, const float* b, size_t n3, double out[3]) {
 
 // Runs of dot3f's 24-float blocks (8 sensors) where a column is not zero: [begin, end) block
 // indices. Every block outside the runs is zero in all 24 entries.
+// Four floats as one SSE register (GCC and Clang vector extension), for loops written so that
+// every build vectorises them the same way. Each lane is one IEEE operation per step, so a lane's
+// sums are those of the scalar loop it replaces, bit for bit.
+using Float4 = float __attribute__((vector_size(16)));
+inline Float4 load4(const float* p) {
+    Float4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
+
 struct BlockRun {
     uint32_t begin, end;
 };

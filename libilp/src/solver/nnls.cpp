@@ -637,6 +637,11 @@ struct IncrementalNnls::Factor : ActiveCholesky {
     using ActiveCholesky::ActiveCholesky;
 };
 
+struct IncrementalNnls::Scratch {
+    LawsonHansonScratch lawson_hanson;
+    std::vector<char> blocked;
+};
+
 IncrementalNnls::IncrementalNnls(double tolerance, double scale, size_t capacity)
     : tol_(tolerance), scale_(scale), cap_(std::max<size_t>(capacity, 4)), g_(cap_ * cap_, 0.0),
       chol_(std::make_unique<Factor>(cap_)) {}
@@ -728,7 +733,12 @@ void IncrementalNnls::set_x(const double* x) {
 }
 
 NnlsReport IncrementalNnls::solve() {
-    return lawson_hanson(g_.data(), cap_, b_.data(), n_, x_.data(), *chol_, passive_, tol_, scale_);
+    // lawson_hanson() with the working vectors kept: the same steps, bit for bit.
+    if (!scratch_) scratch_ = std::make_unique<Scratch>();
+    scratch_->blocked.assign(n_, 0);
+    NoObserver none;
+    return lawson_hanson_loop(g_.data(), cap_, b_.data(), n_, x_.data(), *chol_, passive_, scratch_->blocked, 0, true,
+                              NnlsReport{}, tol_, scale_, none, scratch_->lawson_hanson);
 }
 
 double IncrementalNnls::squared_error(double yy) const {

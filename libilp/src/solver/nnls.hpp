@@ -99,11 +99,13 @@ public:
 
 private:
     struct Factor;
+    struct Scratch;  // solve()'s working vectors, kept so that a solve allocates nothing once warm
     double tol_, scale_;
     size_t n_ = 0, cap_;
     std::vector<double> g_, b_, x_;
     std::vector<char> passive_;
     std::unique_ptr<Factor> chol_;
+    std::unique_ptr<Scratch> scratch_;  // not copied (its contents are not read across solves)
 };
 
 struct SparseSolution {

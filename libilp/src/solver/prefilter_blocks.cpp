@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "parallel/parallel_for.hpp"
+#include "solver/kernels.hpp"
 
 namespace ilp::solver {
 
@@ -41,6 +42,30 @@ inline float block_dot(const float* pj, const float* qv, size_t d) {
     for (; k < d; ++k) s += pj[k] * qv[k];
     return s;
 }
+
+// block_dot in two steps with the same accumulators, so the same float sums in the same order:
+// start() over the first h coordinates (h a multiple of 8), finish() over the rest. Between
+// them, head() is the partial sum so far (in double: a bound needs no particular order).
+struct SplitDot {
+    Float4 lo{}, hi{};  // block_dot's a0 .. a3 and a4 .. a7
+
+    void run(const float* pj, const float* qv, size_t k0, size_t k1) {
+        for (size_t k = k0; k + 8 <= k1; k += 8) {
+            lo += load4(pj + k) * load4(qv + k);
+            hi += load4(pj + k + 4) * load4(qv + k + 4);
+        }
+    }
+    double head() const {
+        const Float4 s = lo + hi;
+        return double(s[0]) + double(s[1]) + double(s[2]) + double(s[3]);
+    }
+    // block_dot's result, once run() has covered the whole multiples of 8 (d8 = d / 8 * 8).
+    float finish(const float* pj, const float* qv, size_t d8, size_t d) const {
+        float s = ((lo[0] + lo[1]) + (lo[2] + lo[3])) + ((hi[0] + hi[1]) + (hi[2] + hi[3]));
+        for (size_t k = d8; k < d; ++k) s += pj[k] * qv[k];
+        return s;
+    }
+};
 
 }  // namespace
 
@@ -91,31 +116,43 @@ PrefilterBlocks::PrefilterBlocks(const std::vector<float>& projected, size_t d, 
     for (size_t i = 0; i < n; ++i)
         std::copy_n(projected.begin() + std::ptrdiff_t(size_t(index_[i]) * d), d, projected_.begin() + std::ptrdiff_t(i * d));
     if (!finite_) return;
+    // Per candidate: |p_j| and the norm of its coordinates past the first head_ (the early exit
+    // of top()), both rounded up.
+    head_ = d >= 64 ? d / 4 / 8 * 8 : 0;
+    norm_.resize(n);
+    tail_.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        double all = 0, tail = 0;
+        for (size_t k = 0; k < d; ++k) {
+            const double v = double(projected_[i * d + k]) * double(projected_[i * d + k]);
+            all += v;
+            if (k >= head_) tail += v;
+        }
+        norm_[i] = std::sqrt(all) * (1 + 1e-10);
+        tail_[i] = std::sqrt(tail) * (1 + 1e-10);
+    }
     // Per block: a centre c_B (the mean, rounded to float, so that c_B . q is one more
     // block_dot), and the slack that turns block_dot(c_B, q) into a bound on every member's
     // block_dot, as a multiple of |q| (top()).
     const size_t nb = blocks();
     const double gamma = rounding_factor(d);
-    centre_.assign(nb * d, 0.0f);
-    slack_.assign(nb, 0.0);
-    scale_ = 0;
+    // The centre (the mean, rounded to float) and slack of the members at positions [p0, p1).
     std::vector<double> c(d);
-    for (size_t b = 0; b < nb; ++b) {
-        const size_t p0 = start_[b], p1 = start_[b + 1];
+    auto ball = [&](size_t p0, size_t p1, float* centre, double& slack) {
         std::fill(c.begin(), c.end(), 0.0);
         for (size_t i = p0; i < p1; ++i)
             for (size_t k = 0; k < d; ++k) c[k] += double(projected_[i * d + k]);
         double cc = 0;
         for (size_t k = 0; k < d; ++k) {
             const float v = float(c[k] / double(p1 - p0));
-            centre_[b * d + k] = v;
+            centre[k] = v;
             cc += double(v) * double(v);
         }
         double rho2 = 0, norm2 = 0;
         for (size_t i = p0; i < p1; ++i) {
             double r2 = 0, n2 = 0;
             for (size_t k = 0; k < d; ++k) {
-                const double v = double(projected_[i * d + k]), e = v - double(centre_[b * d + k]);
+                const double v = double(projected_[i * d + k]), e = v - double(centre[k]);
                 r2 += e * e;
                 n2 += v * v;
             }
@@ -126,9 +163,20 @@ PrefilterBlocks::PrefilterBlocks(const std::vector<float>& projected, size_t d, 
         // float sums are within gamma |c_B| |q| and gamma |p_j| |q| of theirs; the double sums
         // here and in top() carry relative errors near d 2^-53, covered by the 1e-10's.
         const double rho = std::sqrt(rho2), norm = std::sqrt(std::max(norm2, cc));
-        slack_[b] = rho * (1 + 1e-10) + (gamma + 1e-10) * (std::sqrt(cc) + norm) * (1 + 1e-10);
+        slack = rho * (1 + 1e-10) + (gamma + 1e-10) * (std::sqrt(cc) + norm) * (1 + 1e-10);
         scale_ = std::max(scale_, norm);
-    }
+    };
+    centre_.assign(nb * d, 0.0f);
+    slack_.assign(nb, 0.0);
+    scale_ = 0;
+    for (size_t b = 0; b < nb; ++b) ball(start_[b], start_[b + 1], &centre_[b * d], slack_[b]);
+    // Groups of kGroup consecutive blocks (subtrees of the splits), bounded the same way: a query
+    // bounds the groups first and only the blocks of the groups whose bound reaches the best so far.
+    const size_t ng = (nb + kGroup - 1) / kGroup;
+    group_centre_.assign(ng * d, 0.0f);
+    group_slack_.assign(ng, 0.0);
+    for (size_t g = 0; g < ng; ++g)
+        ball(start_[g * kGroup], start_[std::min(nb, (g + 1) * kGroup)], &group_centre_[g * d], group_slack_[g]);
 }
 
 std::vector<ScoredCandidate> PrefilterBlocks::top_full(const float* q, size_t want, const std::vector<uint32_t>& exclude,
@@ -171,41 +219,77 @@ std::vector<ScoredCandidate> PrefilterBlocks::top(const float* q, size_t want, c
     const size_t r = std::min(pool, want);
     offered_ += n;
     if (r == 0) return {};
-    // Block bounds, then the blocks with the highest bounds first (enough for about twice r
-    // members: they set a threshold near the final r-th best), then every other block whose
-    // bound reaches the r-th best so far. Any order gives the same result (a block is skipped
-    // only when none of its members can enter); this one keeps the skips predictable.
     const double qn = std::sqrt(q2) * (1 + 1e-10);
     if (!(scale_ * qn < 1e30)) return top_full(q, want, exclude, pool, threads);  // scores could overflow
-    const size_t nb = blocks();
-    std::vector<double> bound(nb);
-    for (size_t b = 0; b < nb; ++b) bound[b] = double(block_dot(&centre_[b * d], q, d)) + slack_[b] * qn + 1e-30;
-    std::vector<uint32_t> order(nb);
-    std::iota(order.begin(), order.end(), uint32_t(0));
-    const size_t first = std::min(nb, 2 * ((r + leaf_ - 1) / leaf_) + 1);
-    auto higher = [&](uint32_t x, uint32_t y) { return bound[x] > bound[y] || (bound[x] == bound[y] && x < y); };
-    std::nth_element(order.begin(), order.begin() + std::ptrdiff_t(first), order.end(), higher);
-    std::sort(order.begin(), order.begin() + std::ptrdiff_t(first), higher);
+    // Best first: the groups by bound, within a group its blocks by bound, each skipped (and
+    // with it every later one, their bounds being lower) once the r best so far all beat it. Any
+    // order gives the same result (a block is skipped only when none of its members can enter).
+    const size_t nb = blocks(), ng = (nb + kGroup - 1) / kGroup;
+    std::vector<double> group_bound(ng), bound(kGroup);
+    for (size_t g = 0; g < ng; ++g)
+        group_bound[g] = double(block_dot(&group_centre_[g * d], q, d)) + group_slack_[g] * qn + 1e-30;
+    std::vector<uint32_t> groups(ng), order;
+    std::iota(groups.begin(), groups.end(), uint32_t(0));
+    // Heaps whose top is the highest bound (ties: the lower index): popped in the order a sort
+    // would give, but only as far as the search goes.
+    auto lower_group = [&](uint32_t x, uint32_t y) {
+        return group_bound[x] < group_bound[y] || (group_bound[x] == group_bound[y] && x > y);
+    };
+    auto lower_block = [&](uint32_t x, uint32_t y) { return bound[x] < bound[y] || (bound[x] == bound[y] && x > y); };
+    std::make_heap(groups.begin(), groups.end(), lower_group);
     // The best r so far in a heap, the worst of them on top.
     std::vector<ScoredCandidate> heap;
     heap.reserve(r);
-    for (uint32_t b : order) {
-        if (heap.size() == r && bound[b] < double(heap.front().first)) continue;
-        for (size_t i = start_[b]; i < start_[b + 1]; ++i) {
-            const ScoredCandidate c{block_dot(&projected_[i * d], q, d), index_[i]};
-            ++scored_;
-            if (heap.size() == r && !ranks_before(c, heap.front())) continue;
-            if (std::binary_search(exclude.begin(), exclude.end(), c.second)) continue;
-            if (heap.size() < r) {
-                heap.push_back(c);
-                std::push_heap(heap.begin(), heap.end(), ranks_before);
-            } else {
-                std::pop_heap(heap.begin(), heap.end(), ranks_before);
-                heap.back() = c;
-                std::push_heap(heap.begin(), heap.end(), ranks_before);
+    // A member's early exit: after its first head_ coordinates, its score is at most the partial
+    // sum plus |p_tail| |q_tail| (Cauchy-Schwarz), plus the float rounding of both the partial
+    // and the full sum (each within gamma sum_k |p_k q_k| <= gamma |p_j| |q| of its exact value).
+    // Below the r-th best so far, it cannot enter, and the rest of its sum is skipped.
+    double q_tail2 = 0;
+    for (size_t k = head_; k < d; ++k) q_tail2 += double(q[k]) * double(q[k]);
+    const double q_tail = std::sqrt(q_tail2) * (1 + 1e-10), round = 2 * (rounding_factor(d) + 1e-10) * qn;
+    const size_t d8 = d / 8 * 8;
+    size_t exited = 0;
+    for (size_t left_groups = ng; left_groups > 0; --left_groups) {
+        std::pop_heap(groups.begin(), groups.begin() + std::ptrdiff_t(left_groups), lower_group);
+        const uint32_t g = groups[left_groups - 1];
+        if (heap.size() == r && group_bound[g] < double(heap.front().first)) break;
+        const size_t b0 = g * kGroup, b1 = std::min(nb, b0 + kGroup);
+        order.resize(b1 - b0);
+        for (size_t b = b0; b < b1; ++b) {
+            bound[b - b0] = double(block_dot(&centre_[b * d], q, d)) + slack_[b] * qn + 1e-30;
+            order[b - b0] = uint32_t(b - b0);
+        }
+        std::make_heap(order.begin(), order.end(), lower_block);
+        for (size_t left = order.size(); left > 0; --left) {
+            std::pop_heap(order.begin(), order.begin() + std::ptrdiff_t(left), lower_block);
+            const uint32_t o = order[left - 1];
+            if (heap.size() == r && bound[o] < double(heap.front().first)) break;
+            for (size_t i = start_[b0 + o]; i < start_[b0 + o + 1]; ++i) {
+                const float* pi = &projected_[i * d];
+                SplitDot dot;
+                dot.run(pi, q, 0, head_);
+                if (head_ > 0 && heap.size() == r &&
+                    dot.head() + tail_[i] * q_tail + round * norm_[i] + 1e-30 < double(heap.front().first)) {
+                    ++exited;
+                    continue;
+                }
+                dot.run(pi, q, head_, d8);
+                const ScoredCandidate c{dot.finish(pi, q, d8, d), index_[i]};
+                ++scored_;
+                if (heap.size() == r && !ranks_before(c, heap.front())) continue;
+                if (std::binary_search(exclude.begin(), exclude.end(), c.second)) continue;
+                if (heap.size() < r) {
+                    heap.push_back(c);
+                    std::push_heap(heap.begin(), heap.end(), ranks_before);
+                } else {
+                    std::pop_heap(heap.begin(), heap.end(), ranks_before);
+                    heap.back() = c;
+                    std::push_heap(heap.begin(), heap.end(), ranks_before);
+                }
             }
         }
     }
+    exited_ += exited;
     return heap;
 }
 

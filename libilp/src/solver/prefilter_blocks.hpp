@@ -44,6 +44,8 @@ public:
     // fraction of the candidates a query scores.
     size_t scored() const { return scored_; }
     size_t offered() const { return offered_; }
+    // Members whose sum stopped early (their bound after the first coordinates below the r-th best).
+    size_t exited() const { return exited_; }
 
 private:
     std::vector<ScoredCandidate> top_full(const float* q, size_t want, const std::vector<uint32_t>& exclude,
@@ -55,9 +57,14 @@ private:
     std::vector<size_t> start_;      // block b holds positions [start_[b], start_[b + 1])
     std::vector<float> centre_;      // blocks x d: c_B
     std::vector<double> slack_;      // bound_B = block_dot(c_B, q) + slack_B |q|
+    static constexpr size_t kGroup = 16;  // blocks per group
+    std::vector<float> group_centre_;     // groups x d, and their slacks: the groups' bounds
+    std::vector<double> group_slack_;
     double scale_ = 0;               // the largest |p_j| and |c_B|
     bool finite_ = true;             // every projected coordinate finite (else: the full scan)
-    mutable size_t scored_ = 0, offered_ = 0;
+    size_t head_ = 0;                // coordinates summed before a member's early exit (0: none)
+    std::vector<double> norm_, tail_; // per position: |p_j| and |p_j past head_|, rounded up
+    mutable size_t scored_ = 0, offered_ = 0, exited_ = 0;
 };
 
 }  // namespace ilp::solver

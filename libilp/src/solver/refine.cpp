@@ -53,11 +53,14 @@ struct State {
     // out[q] = c^T W col[q] per channel for every light q, except out[self] = c^T W c (the light
     // c replaces); dot3d's values bit for bit, with c weighted once.
     void inner_row(const std::vector<float>& c, size_t self, std::vector<Rgb3>& out) const {
+        out.resize(size());
+        inner_row(c, self, out.data());
+    }
+    void inner_row(const std::vector<float>& c, size_t self, Rgb3* out) const {
         const size_t n3 = sys->n3();
         weighted.resize(n3);
         weighted_copy(c.data(), sys->weights3().data(), n3, weighted.data());
         pattern.assign(c.data(), n3);
-        out.resize(size());
         double v[3];
         for (size_t q = 0; q < size(); ++q) {
             dot3s(weighted.data(), pattern, q == self ? c.data() : col[q].data(), v);
@@ -163,18 +166,19 @@ public:
             return ScreenedValue::known(std::numeric_limits<double>::infinity());
         st_.evaluate(source_, l_, p, column_);
         ++calls_;
-        const size_t id = gl_.size();
-        gl_.emplace_back();
-        st_.inner_row(column_, l_, gl_.back());
+        const size_t id = bl_.size(), k = st_.size();
+        gl_.resize((id + 1) * k);
+        st_.inner_row(column_, l_, &gl_[id * k]);
         bl_.push_back(st_.rhs(column_));
+        const Rgb3* gl = &gl_[id * k];
         const LeastSquaresSystem& sys = *st_.sys;
         Rgb3 lo{}, hi{};
         bool usable = true;
         for (int c = 0; c < channels_ && usable; ++c) {
             IncrementalNnls& n = work_[size_t(c)];
             n.copy_from(rest_[size_t(c)]);
-            for (size_t i = 0; i < others_.size(); ++i) row_[i] = gl_[id][others_[i]][size_t(c)];
-            n.append(row_.data(), gl_[id][l_][size_t(c)], bl_[id][size_t(c)]);
+            for (size_t i = 0; i < others_.size(); ++i) row_[i] = gl[others_[i]][size_t(c)];
+            n.append(row_.data(), gl[l_][size_t(c)], bl_[id][size_t(c)]);
             const NnlsReport r = n.solve();
             const double yy = sys.yy()[size_t(c)], sq = n.squared_error(yy), d = margin_ * yy;
             usable = r.converged && r.blocked == 0 && std::isfinite(sq) && std::isfinite(d);
@@ -222,9 +226,10 @@ public:
             std::vector<double>& G = full_g_[size_t(c)];
             std::vector<double>& bb = full_b_[size_t(c)];
             // State::solve's entries of l's row and column.
-            for (size_t q = 0; q < k; ++q) G[q * k + l_] = gl_[id][q][size_t(c)];
+            const Rgb3* gl = &gl_[id * k];
+            for (size_t q = 0; q < k; ++q) G[q * k + l_] = gl[q][size_t(c)];
             for (size_t p = 0; p < k; ++p)
-                if (p != l_) G[l_ * k + p] = gl_[id][p][size_t(c)];
+                if (p != l_) G[l_ * k + p] = gl[p][size_t(c)];
             bb[l_] = bl_[id][size_t(c)];
             from_zero_[size_t(c)].solve(G.data(), bb.data(), x_.data());
             sq[size_t(c)] = State::squared_error(G.data(), bb.data(), x_.data(), k, sys.yy()[size_t(c)]);
@@ -248,7 +253,7 @@ private:
     std::vector<IncrementalNnls> rest_;
     std::vector<IncrementalNnls> work_;  // a trial's copy of rest_, its storage reused from trial to trial
     std::vector<double> row_;
-    std::vector<std::vector<Rgb3>> gl_;  // per screened point: its Gram row and right-hand side
+    std::vector<Rgb3> gl_;  // per screened point (id): its Gram row (gl_[id k, id k + k)) and right-hand side
     std::vector<Rgb3> bl_;
     // exact()'s: per channel, State::solve's Gram matrix and right-hand side (l's row, column
     // and entry rewritten per point) and the recorded solve without l.
