@@ -652,7 +652,7 @@ IncrementalNnls& IncrementalNnls::operator=(IncrementalNnls&&) noexcept = defaul
 
 IncrementalNnls::IncrementalNnls(const IncrementalNnls& o)
     : tol_(o.tol_), scale_(o.scale_), n_(o.n_), cap_(o.cap_), g_(o.g_), b_(o.b_), x_(o.x_), passive_(o.passive_),
-      chol_(std::make_unique<Factor>(*o.chol_)) {}
+      chol_(std::make_unique<Factor>(*o.chol_)), solved_(o.solved_) {}
 
 IncrementalNnls& IncrementalNnls::operator=(const IncrementalNnls& o) {
     if (this != &o) *this = IncrementalNnls(o);
@@ -673,6 +673,7 @@ void IncrementalNnls::copy_from(const IncrementalNnls& o) {
     x_ = o.x_;
     passive_ = o.passive_;
     chol_->copy_from(*o.chol_);
+    solved_ = o.solved_;
 }
 
 void IncrementalNnls::append(const double* g, double gjj, double bj) {
@@ -694,6 +695,7 @@ void IncrementalNnls::append(const double* g, double gjj, double bj) {
 }
 
 void IncrementalNnls::remove(size_t i) {
+    solved_ = false;
     if (passive_[i])
         for (size_t r = 0; r < chol_->size(); ++r)
             if (chol_->member(r) == i) {
@@ -719,6 +721,7 @@ void IncrementalNnls::remove(size_t i) {
 }
 
 void IncrementalNnls::set_x(const double* x) {
+    solved_ = false;
     *chol_ = Factor(cap_);
     for (size_t j = 0; j < n_; ++j) {
         x_[j] = x[j] > 0 && g_[j * cap_ + j] > 0 ? x[j] : 0.0;
@@ -733,12 +736,18 @@ void IncrementalNnls::set_x(const double* x) {
 }
 
 NnlsReport IncrementalNnls::solve() {
-    // lawson_hanson() with the working vectors kept: the same steps, bit for bit.
+    // lawson_hanson() with the working vectors kept: the same steps, bit for bit. Its first step
+    // re-solves the passive set and makes it feasible; after a converged solve and appends only,
+    // that gives back x itself (the same factor and right-hand side, so the same z, all > 0), so
+    // it is skipped.
     if (!scratch_) scratch_ = std::make_unique<Scratch>();
     scratch_->blocked.assign(n_, 0);
     NoObserver none;
-    return lawson_hanson_loop(g_.data(), cap_, b_.data(), n_, x_.data(), *chol_, passive_, scratch_->blocked, 0, true,
-                              NnlsReport{}, tol_, scale_, none, scratch_->lawson_hanson);
+    const NnlsReport r = lawson_hanson_loop(g_.data(), cap_, b_.data(), n_, x_.data(), *chol_, passive_,
+                                            scratch_->blocked, 0, !solved_, NnlsReport{}, tol_, scale_, none,
+                                            scratch_->lawson_hanson);
+    solved_ = r.converged;
+    return r;
 }
 
 double IncrementalNnls::squared_error(double yy) const {

@@ -106,6 +106,9 @@ private:
     std::vector<char> passive_;
     std::unique_ptr<Factor> chol_;
     std::unique_ptr<Scratch> scratch_;  // not copied (its contents are not read across solves)
+    // The passive set's solution is x (the last solve converged, and only appends came since,
+    // which leave the factor and x alone): the next solve need not re-solve it first.
+    bool solved_ = false;
 };
 
 struct SparseSolution {

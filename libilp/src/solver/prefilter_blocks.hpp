@@ -1,11 +1,15 @@
 // The complement prefilter's selection (solver/complement_search.hpp): the r candidates with the
 // best approximate scores p_j . q, exact but pruned. The projected candidates p_j are grouped at
 // construction into blocks of nearby vectors (recursive median splits on the widest
-// coordinate), each with a centre c_B and a radius rho_B >= |p_j - c_B|. A query bounds every
-// score in block B by c_B . q + rho_B |q| plus the float rounding of the sums, scores the blocks
-// with the highest bounds first, then every other block whose bound reaches the r-th best score
-// found so far.
-// Every score it computes is the same float expression, in the same order, as the full scan's,
+// coordinate), each with a centre c_B and a radius rho_B >= |p_j - c_B|, and the blocks into
+// groups of 16 consecutive ones (subtrees of the splits) bounded the same way. A query bounds
+// every score in a group or block B by c_B . q + rho_B |q| plus the float rounding of the sums,
+// visits the groups and, inside each, the blocks best bound first, and stops at the first whose
+// bound cannot reach the r-th best score found so far. A member's sum stops after its first d / 4
+// coordinates when the partial sum plus |p_tail| |q_tail| (plus rounding) cannot reach it either
+// (effective when the leading coordinates carry most of the energy: the complement search turns
+// its basis to principal axes for this).
+// Every score it completes is the same float expression, in the same order, as the full scan's,
 // so the selection is the full scan's, bit for bit, ties included.
 #pragma once
 #include <cstddef>
