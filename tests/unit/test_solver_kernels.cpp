@@ -102,7 +102,9 @@ TEST_CASE("solver kernels: dot3f and dot3d over a column's nonzero blocks (in pl
                 double want[3], in_place[3], from_packed[3];
                 dot3f(a.data(), b.data(), n3, want);
                 dot3f_runs(a.data(), b.data(), n3, runs.data(), runs.size(), in_place);
-                dot3f_packed(packed.data(), a.data(), b.data(), n3, runs.data(), runs.size(), from_packed);
+                // The packed stream: the runs' blocks, then the tail past the last whole block.
+                packed.insert(packed.end(), a.begin() + std::ptrdiff_t(n3 / 24 * 24), a.end());
+                dot3f_packed(packed.data(), b.data(), n3, runs.data(), runs.size(), from_packed);
                 CHECK(same_bits(want, in_place));
                 CHECK(same_bits(want, from_packed));
                 // dot3d over the same runs: A^T W y and the squared column norms.

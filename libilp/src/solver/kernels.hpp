@@ -59,16 +59,25 @@ inline void dot3f_runs(const float* a, const float* b, size_t n3, const BlockRun
 }
 
 // dot3f_runs with the runs' blocks stored one after the other in `packed` (a column's nonzero
-// blocks copied out in order), the tail still read from the column `a`: the same sums, bit for
-// bit, from a sequential stream instead of jumps across the column.
-inline void dot3f_packed(const float* packed, const float* a, const float* b, size_t n3, const BlockRun* runs,
-                         size_t n_runs, double out[3]) {
+// blocks copied out in order), followed by the column's tail past its last whole block (n3 % 24
+// entries): the same sums, bit for bit, from one sequential stream instead of jumps across the
+// column (reading the tail from the column itself cost a cache miss per candidate).
+inline void dot3f_packed(const float* packed, const float* b, size_t n3, const BlockRun* runs, size_t n_runs,
+                         double out[3]) {
     float acc[24] = {};
     const float* p = packed;
     for (size_t r = 0; r < n_runs; ++r)
         for (size_t e = 24 * size_t(runs[r].begin), end = 24 * size_t(runs[r].end); e < end; e += 24, p += 24)
             for (int k = 0; k < 24; ++k) acc[k] += p[k] * b[e + k];
-    finish_dot3f(acc, a, b, n3, out);
+    // finish_dot3f, with the tail read from the stream (entry e0 + t at p[t], e0 a multiple of 24
+    // and so of 3: the same channels, the same order).
+    double s[3] = {0, 0, 0};
+    for (int k = 0; k < 24; ++k) s[k % 3] += acc[k];
+    const size_t e0 = n3 / 24 * 24;
+    for (size_t e = e0; e < n3; ++e) s[e % 3] += double(p[e - e0]) * double(b[e]);
+    out[0] = s[0];
+    out[1] = s[1];
+    out[2] = s[2];
 }
 
 // The runs of a column (appended to `runs`); zero gaps of at most `merge_gap` blocks are read

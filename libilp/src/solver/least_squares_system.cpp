@@ -67,16 +67,17 @@ LeastSquaresSystem::LeastSquaresSystem(const ContributionMatrix& matrix, const S
     runs_.reserve(run_offset_[nl]);
     for (auto& r : column_runs) runs_.insert(runs_.end(), r.begin(), r.end());
     if (double(blocks_read_) <= kPackedShare * double(blocks_dense())) {
+        const size_t tail0 = n3v / 24 * 24, tail = n3v - tail0;
         packed_offset_.resize(nl + 1);
-        for (size_t j = 0; j <= nl; ++j) packed_offset_[j] = 24 * block_offset[j];
+        for (size_t j = 0; j <= nl; ++j) packed_offset_[j] = 24 * block_offset[j] + tail * j;
         packed_.resize(packed_offset_[nl]);
         parallel::parallel_partition(nl, threads_, [&](size_t begin, size_t end, unsigned) {
             for (size_t j = begin; j < end; ++j) {
                 float* out = packed_.data() + packed_offset_[j];
-                for (const BlockRun& r : column_runs[j]) {
-                    const float* from = matrix.column(j) + 24 * size_t(r.begin);
-                    out = std::copy(from, from + 24 * size_t(r.end - r.begin), out);
-                }
+                const float* col = matrix.column(j);
+                for (const BlockRun& r : column_runs[j])
+                    out = std::copy(col + 24 * size_t(r.begin), col + 24 * size_t(r.end), out);
+                std::copy(col + tail0, col + n3v, out);
             }
         });
     }

@@ -56,7 +56,7 @@ public:
         if (packed_.empty())
             dot3f_runs(column(j), v, n3(), runs, n_runs, out);
         else
-            dot3f_packed(packed_.data() + packed_offset_[j], column(j), v, n3(), runs, n_runs, out);
+            dot3f_packed(packed_.data() + packed_offset_[j], v, n3(), runs, n_runs, out);
     }
     // r[e] -= x[e % 3] * column(j)[e] for every entry e (double products and differences, as
     // a loop over the whole column does), reading only the column's nonzero 8-sensor blocks and
@@ -79,10 +79,11 @@ public:
             }
             if (p) p += e1 - e0;
         }
-        for (size_t e = n3() / 24 * 24; e < n3(); e += 3) {
-            r[e] -= x0 * col[e];
-            r[e + 1] -= x1 * col[e + 1];
-            r[e + 2] -= x2 * col[e + 2];
+        const float* tail = p ? p : col + n3() / 24 * 24;  // past the runs in packed_, or in the column
+        for (size_t e = n3() / 24 * 24, t = 0; e < n3(); e += 3, t += 3) {
+            r[e] -= x0 * tail[t];
+            r[e + 1] -= x1 * tail[t + 1];
+            r[e + 2] -= x2 * tail[t + 2];
         }
     }
     // Column j's nonzero 8-sensor blocks as runs [begin, end) of block indices (entries 24 begin
@@ -119,9 +120,10 @@ private:
     std::vector<size_t> run_offset_;  // column j's runs: runs_[run_offset_[j], run_offset_[j + 1])
     std::vector<BlockRun> runs_;
     size_t blocks_read_ = 0;           // the runs' blocks, all columns
-    // The runs' blocks copied out column by column (column j's from packed_offset_[j]), kept when
-    // they are at most kPackedShare of the matrix (else the runs are read in place): a pass then
-    // streams only the nonzero part. Empty when not kept.
+    // The runs' blocks copied out column by column (column j's from packed_offset_[j]), each
+    // column's tail past its last whole block after them, kept when the blocks are at most
+    // kPackedShare of the matrix (else the runs are read in place): a pass then streams only the
+    // nonzero part. Empty when not kept.
     static constexpr double kPackedShare = 0.6;
     std::vector<float> packed_;
     std::vector<size_t> packed_offset_;
