@@ -49,20 +49,22 @@ inline float block_dot(const float* pj, const float* qv, size_t d) {
 struct SplitDot {
     Float4 lo{}, hi{};  // block_dot's a0 .. a3 and a4 .. a7
 
-    void run(const float* pj, const float* qv, size_t k0, size_t k1) {
-        for (size_t k = k0; k + 8 <= k1; k += 8) {
-            lo += load4(pj + k) * load4(qv + k);
-            hi += load4(pj + k + 4) * load4(qv + k + 4);
+    // The next `count` coordinates (a multiple of 8): p[0, count) against q[0, count).
+    void run(const float* p, const float* q, size_t count) {
+        for (size_t k = 0; k + 8 <= count; k += 8) {
+            lo += load4(p + k) * load4(q + k);
+            hi += load4(p + k + 4) * load4(q + k + 4);
         }
     }
     double head() const {
         const Float4 s = lo + hi;
         return double(s[0]) + double(s[1]) + double(s[2]) + double(s[3]);
     }
-    // block_dot's result, once run() has covered the whole multiples of 8 (d8 = d / 8 * 8).
-    float finish(const float* pj, const float* qv, size_t d8, size_t d) const {
+    // block_dot's result, once run() has covered the whole multiples of 8: the lanes summed, then
+    // the `left` remaining coordinates p[0, left) against q[0, left).
+    float finish(const float* p, const float* q, size_t left) const {
         float s = ((lo[0] + lo[1]) + (lo[2] + lo[3])) + ((hi[0] + hi[1]) + (hi[2] + hi[3]));
-        for (size_t k = d8; k < d; ++k) s += pj[k] * qv[k];
+        for (size_t k = 0; k < left; ++k) s += p[k] * q[k];
         return s;
     }
 };
@@ -112,13 +114,21 @@ PrefilterBlocks::PrefilterBlocks(const std::vector<float>& projected, size_t d, 
     } else if (n > 0) {
         start_.push_back(n);
     }
-    projected_.resize(n * d);
+    // In block order, each vector split into its first head_ coordinates and the rest, stored
+    // apart: a query that stops most members after their heads reads them from one stream.
+    head_ = d >= 64 ? d / 4 / 8 * 8 : 0;
+    std::vector<float> projected_(n * d);  // N x d in block order (construction only)
     for (size_t i = 0; i < n; ++i)
         std::copy_n(projected.begin() + std::ptrdiff_t(size_t(index_[i]) * d), d, projected_.begin() + std::ptrdiff_t(i * d));
+    heads_.resize(n * head_);
+    rests_.resize(n * (d - head_));
+    for (size_t i = 0; i < n; ++i) {
+        std::copy_n(&projected_[i * d], head_, heads_.data() + i * head_);
+        std::copy_n(&projected_[i * d + head_], d - head_, rests_.data() + i * (d - head_));
+    }
     if (!finite_) return;
     // Per candidate: |p_j| and the norm of its coordinates past the first head_ (the early exit
     // of top()), both rounded up.
-    head_ = d >= 64 ? d / 4 / 8 * 8 : 0;
     norm_.resize(n);
     tail_.resize(n);
     for (size_t i = 0; i < n; ++i) {
@@ -179,12 +189,21 @@ PrefilterBlocks::PrefilterBlocks(const std::vector<float>& projected, size_t d, 
         ball(start_[g * kGroup], start_[std::min(nb, (g + 1) * kGroup)], &group_centre_[g * d], group_slack_[g]);
 }
 
+float PrefilterBlocks::score(size_t i, const float* q) const {
+    const size_t d = d_, d8 = d / 8 * 8;
+    SplitDot dot;
+    dot.run(heads_.data() + i * head_, q, head_);
+    const float* rest = rests_.data() + i * (d - head_);
+    dot.run(rest, q + head_, d8 - head_);
+    return dot.finish(rest + (d8 - head_), q + d8, d - d8);
+}
+
 std::vector<ScoredCandidate> PrefilterBlocks::top_full(const float* q, size_t want, const std::vector<uint32_t>& exclude,
                                                        size_t& pool, unsigned threads) const {
-    const size_t n = index_.size(), d = d_;
+    const size_t n = index_.size();
     std::vector<float> approx(n);
     parallel::parallel_partition(n, n >= 4096 ? std::max(1u, threads) : 1, [&](size_t i0, size_t i1, unsigned) {
-        for (size_t i = i0; i < i1; ++i) approx[index_[i]] = block_dot(&projected_[i * d], q, d);
+        for (size_t i = i0; i < i1; ++i) approx[index_[i]] = score(i, q);
     });
     scored_ += n;
     offered_ += n;
@@ -265,16 +284,16 @@ std::vector<ScoredCandidate> PrefilterBlocks::top(const float* q, size_t want, c
             const uint32_t o = order[left - 1];
             if (heap.size() == r && bound[o] < double(heap.front().first)) break;
             for (size_t i = start_[b0 + o]; i < start_[b0 + o + 1]; ++i) {
-                const float* pi = &projected_[i * d];
                 SplitDot dot;
-                dot.run(pi, q, 0, head_);
+                dot.run(heads_.data() + i * head_, q, head_);
                 if (head_ > 0 && heap.size() == r &&
                     dot.head() + tail_[i] * q_tail + round * norm_[i] + 1e-30 < double(heap.front().first)) {
                     ++exited;
                     continue;
                 }
-                dot.run(pi, q, head_, d8);
-                const ScoredCandidate c{dot.finish(pi, q, d8, d), index_[i]};
+                const float* rest = rests_.data() + i * (d - head_);
+                dot.run(rest, q + head_, d8 - head_);
+                const ScoredCandidate c{dot.finish(rest + (d8 - head_), q + d8, d - d8), index_[i]};
                 ++scored_;
                 if (heap.size() == r && !ranks_before(c, heap.front())) continue;
                 if (std::binary_search(exclude.begin(), exclude.end(), c.second)) continue;

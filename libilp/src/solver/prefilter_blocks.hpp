@@ -52,11 +52,15 @@ public:
     size_t exited() const { return exited_; }
 
 private:
+    // The score of the candidate at block-order position i: block_dot's sums, bit for bit.
+    float score(size_t i, const float* q) const;
     std::vector<ScoredCandidate> top_full(const float* q, size_t want, const std::vector<uint32_t>& exclude,
                                           size_t& pool, unsigned threads) const;
 
     size_t d_ = 0, leaf_ = 1;
-    std::vector<float> projected_;   // N x d in block order
+    // p_j in block order, split: the first head_ coordinates (N x head_) and the rest
+    // (N x (d - head_)).
+    std::vector<float> heads_, rests_;
     std::vector<uint32_t> index_;    // block order -> candidate index
     std::vector<size_t> start_;      // block b holds positions [start_[b], start_[b + 1])
     std::vector<float> centre_;      // blocks x d: c_B
