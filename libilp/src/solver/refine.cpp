@@ -45,6 +45,14 @@ struct State {
         if (cache) cache->insert(p, out.data());
     }
 
+    // rhs(c) for the column inner_row() was last given, from its weighted copy and nonzero
+    // sensors: dot3s(c w, y) is dot3d(c, y, w) bit for bit ((c w) y and (c y) w round the same
+    // exact product once; a skipped sensor adds a zero), at the cost of c's nonzeros only.
+    Rgb3 rhs_after_inner_row() const {
+        double v[3];
+        dot3s(weighted.data(), pattern, sys->target().data(), v);
+        return {v[0], v[1], v[2]};
+    }
     Rgb3 rhs(const std::vector<float>& c) const {
         double v[3];
         dot3d(c.data(), sys->target().data(), sys->weights3().data(), sys->n3(), v);
@@ -169,7 +177,7 @@ public:
         const size_t id = bl_.size(), k = st_.size();
         gl_.resize((id + 1) * k);
         st_.inner_row(column_, l_, &gl_[id * k]);
-        bl_.push_back(st_.rhs(column_));
+        bl_.push_back(st_.rhs_after_inner_row());
         const Rgb3* gl = &gl_[id * k];
         const LeastSquaresSystem& sys = *st_.sys;
         Rgb3 lo{}, hi{};
@@ -267,7 +275,7 @@ void update_light(State& st, size_t l) {
     std::vector<Rgb3> row;
     st.inner_row(st.col[l], l, row);
     for (size_t q = 0; q < st.size(); ++q) st.g[l][q] = st.g[q][l] = row[q];
-    st.b[l] = st.rhs(st.col[l]);
+    st.b[l] = st.rhs_after_inner_row();
 }
 
 // Joint Levenberg-Marquardt on all positions and fluxes. The per-light simplex is a coordinate
@@ -513,7 +521,7 @@ double sweep_lights(State& st, const CandidateSet& candidates, const ColumnSourc
         st.evaluate(source, l, p, column);
         ++out.estimator_calls;
         st.inner_row(column, l, gl);
-        bl = st.rhs(column);
+        bl = st.rhs_after_inner_row();
         std::vector<Rgb3> tmp;
         return st.solve(tmp, l, &gl, &bl);
     };
