@@ -665,10 +665,19 @@ void IncrementalNnls::copy_from(const IncrementalNnls& o) {
         *this = o;
         return;
     }
+    for (size_t m = 0; m < o.n_; ++m) std::copy(&o.g_[m * cap_], &o.g_[m * cap_] + o.n_, &g_[m * cap_]);
+    restore_from(o);
+}
+
+void IncrementalNnls::restore_from(const IncrementalNnls& o) {
+    if (this == &o) return;
+    if (!chol_ || cap_ != o.cap_) {
+        *this = o;
+        return;
+    }
     tol_ = o.tol_;
     scale_ = o.scale_;
     n_ = o.n_;
-    for (size_t m = 0; m < n_; ++m) std::copy(&o.g_[m * cap_], &o.g_[m * cap_] + n_, &g_[m * cap_]);
     b_ = o.b_;
     x_ = o.x_;
     passive_ = o.passive_;

@@ -78,6 +78,9 @@ public:
     // warm) and copying only what the solver reads: for a scratch copy of one problem taken
     // per trial (the same state, the same results bit for bit).
     void copy_from(const IncrementalNnls& o);
+    // copy_from(o) for a copy of o on which only append() and solve() ran since (they leave the
+    // Gram entries of o's variables alone): those entries are not copied again.
+    void restore_from(const IncrementalNnls& o);
 
     size_t size() const { return n_; }
     // Appends a variable at zero: g[m] = G(new, m) for the current variables m < size(), gjj its

@@ -184,7 +184,7 @@ public:
         bool usable = true;
         for (int c = 0; c < channels_ && usable; ++c) {
             IncrementalNnls& n = work_[size_t(c)];
-            n.copy_from(rest_[size_t(c)]);
+            n.restore_from(rest_[size_t(c)]);  // work_ began as a copy of rest_ (appends and solves since)
             for (size_t i = 0; i < others_.size(); ++i) row_[i] = gl[others_[i]][size_t(c)];
             n.append(row_.data(), gl[l_][size_t(c)], bl_[id][size_t(c)]);
             const NnlsReport r = n.solve();
