@@ -56,7 +56,7 @@ void run(const Case& c, const ilp::PluginRegistry& registry) {
 
         // Complement queries as the tree and the annealing issue them (residuals of random
         // 8-light configurations): exact scan vs the 128-d prefilter with exact re-rank.
-        double query_ms = 0, prefilter_ms = 0, build_s = 0, top1 = 0, overlap = 0, scored = 0;
+        double query_ms = 0, prefilter_ms = 0, build_s = 0, top1 = 0, overlap = 0, scored = 0, exited = 0;
         {
             ilp::solver::LeastSquaresSystem sys(m, sensors, 0);
             ilp::solver::ComplementSearch exact(sys);
@@ -81,6 +81,7 @@ void run(const Case& c, const ilp::PluginRegistry& registry) {
             prefilter_ms = 1e3 * pre.seconds() / nq;
             top1 /= nq;
             scored = double(pre.prefilter_scored()) / double(std::max<size_t>(1, pre.prefilter_offered()));
+            exited = double(pre.prefilter_exited()) / double(std::max<size_t>(1, pre.prefilter_offered()));
             overlap /= 12.0 * nq;
         }
 
@@ -93,9 +94,9 @@ void run(const Case& c, const ilp::PluginRegistry& registry) {
                     cand.size(), d.initial_light_count, d.lights.size(), d.error_before_refine, d.error, check, setup,
                     matrix);
         for (const auto& t : d.timings) std::printf(" %6.2f", t.seconds);
-        std::printf(" %6.2f | query exact %.2f ms, prefilter %.2f ms (build %.2f s, %.0f%% of candidates scored), "
-                    "top-1 agree %.0f%%, top-12 overlap %.0f%%",
-                    cpu, query_ms, prefilter_ms, build_s, 100 * scored, 100 * top1, 100 * overlap);
+        std::printf(" %6.2f | query exact %.2f ms, prefilter %.2f ms (build %.2f s, %.0f%% of candidates scored, "
+                    "%.0f%% stopped early), top-1 agree %.0f%%, top-12 overlap %.0f%%",
+                    cpu, query_ms, prefilter_ms, build_s, 100 * scored, 100 * exited, 100 * top1, 100 * overlap);
         if (goal.kind == ilp::GoalKind::GroundTruth) {
             double worst = 0, sum = 0;
             for (const auto& g : goal.lights) {

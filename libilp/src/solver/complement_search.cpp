@@ -41,15 +41,27 @@ struct SparseColumns {
 constexpr size_t kPanel = 32;
 
 struct Panels {
-    size_t rows = 0, cols = 0, count = 0;
+    size_t rows = 0, count = 0;
     std::vector<float> data;
 
-    Panels(size_t n, size_t d) : rows(n), cols(d), count((d + kPanel - 1) / kPanel), data(count * n * kPanel, 0.0f) {}
+    Panels(size_t n, size_t d) : rows(n), count((d + kPanel - 1) / kPanel), data(count * n * kPanel, 0.0f) {}
     float* panel(size_t g) { return data.data() + g * rows * kPanel; }
     const float* panel(size_t g) const { return data.data() + g * rows * kPanel; }
     float& at(size_t i, size_t k) { return data[(k / kPanel) * rows * kPanel + i * kPanel + k % kPanel]; }
     float at(size_t i, size_t k) const { return data[(k / kPanel) * rows * kPanel + i * kPanel + k % kPanel]; }
 };
+
+// The first d columns of p (rows x d) as a double matrix, and back.
+Eigen::MatrixXd to_matrix(const Panels& p, size_t d) {
+    Eigen::MatrixXd m{Eigen::Index(p.rows), Eigen::Index(d)};
+    for (size_t k = 0; k < d; ++k)
+        for (size_t i = 0; i < p.rows; ++i) m(Eigen::Index(i), Eigen::Index(k)) = double(p.at(i, k));
+    return m;
+}
+void from_matrix(const Eigen::MatrixXd& m, Panels& p) {
+    for (Eigen::Index k = 0; k < m.cols(); ++k)
+        for (Eigen::Index i = 0; i < m.rows(); ++i) p.at(size_t(i), size_t(k)) = float(m(i, k));
+}
 
 // out[0, kPanel) = sum_t value[t] * panel[index[t] * kPanel + (0, kPanel)], t in [t0, t1): eight
 // partial sums in registers.
@@ -190,14 +202,10 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
     };
     // An orthonormal basis of the columns of y (n3 x d).
     auto orthonormal = [&](const Panels& y) {
-        Eigen::MatrixXd yd{Eigen::Index(n3), Eigen::Index(d)};
-        for (size_t k = 0; k < d; ++k)
-            for (size_t e = 0; e < n3; ++e) yd(Eigen::Index(e), Eigen::Index(k)) = double(y.at(e, k));
+        const Eigen::MatrixXd yd = to_matrix(y, d);
         Eigen::HouseholderQR<Eigen::MatrixXd> qr(yd);
-        Eigen::MatrixXd qd = qr.householderQ() * Eigen::MatrixXd::Identity(yd.rows(), yd.cols());
         Panels q(n3, d);
-        for (size_t k = 0; k < d; ++k)
-            for (size_t e = 0; e < n3; ++e) q.at(e, k) = float(qd(Eigen::Index(e), Eigen::Index(k)));
+        from_matrix(qr.householderQ() * Eigen::MatrixXd::Identity(yd.rows(), yd.cols()), q);
         return q;
     };
     random::Random rng(0x5EEDC0DEull);
@@ -210,18 +218,10 @@ ComplementSearch::ComplementSearch(const LeastSquaresSystem& system, const Compl
     // scores, but the blocks' median splits (widest coordinate first) then follow the directions
     // in which the candidates differ most, which keeps the blocks tight.
     {
-        const Panels zs = transpose_multiply(q, 4 * stride);  // a quarter of the sample is enough
-        Eigen::MatrixXf zf{Eigen::Index(zs.rows), Eigen::Index(d)};
-        for (size_t k = 0; k < d; ++k)
-            for (size_t s = 0; s < zs.rows; ++s) zf(Eigen::Index(s), Eigen::Index(k)) = zs.at(s, k);
-        const Eigen::MatrixXd m = (zf.transpose() * zf).cast<double>();
-        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(m);
-        Eigen::MatrixXd qd{Eigen::Index(n3), Eigen::Index(d)};
-        for (size_t k = 0; k < d; ++k)
-            for (size_t e = 0; e < n3; ++e) qd(Eigen::Index(e), Eigen::Index(k)) = double(q.at(e, k));
-        const Eigen::MatrixXd turned = qd * eig.eigenvectors().rowwise().reverse();
-        for (size_t k = 0; k < d; ++k)
-            for (size_t e = 0; e < n3; ++e) q.at(e, k) = float(turned(Eigen::Index(e), Eigen::Index(k)));
+        // A quarter of the sample is enough for the axes.
+        const Eigen::MatrixXf zf = to_matrix(transpose_multiply(q, 4 * stride), d).cast<float>();
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig((zf.transpose() * zf).cast<double>());
+        from_matrix(to_matrix(q, d) * eig.eigenvectors().rowwise().reverse(), q);
     }
     const Panels p = transpose_multiply(q, 1);               // N_L x d
     // A query vector is u = W r+ (scaled), and v_j . W^-1/2 u is the cosine score: the basis is

@@ -72,7 +72,7 @@ public:
     // ratio: the fraction of candidates a query scores).
     size_t prefilter_scored() const { return prefilter_.scored(); }
     size_t prefilter_offered() const { return prefilter_.offered(); }
-    size_t prefilter_exited() const { return prefilter_.exited(); }
+    size_t prefilter_exited() const { return prefilter_.exited(); }  // candidates whose score stopped early
 
 private:
     std::vector<float> query_vector(const std::vector<float>& residual) const;

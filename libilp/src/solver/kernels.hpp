@@ -9,27 +9,6 @@
 
 namespace ilp::solver {
 
-// dot3f's last steps: the 24 lanes summed per channel in lane order, then the tail past the last
-// whole block of 24 (8 sensors) in double.
-inline void finish_dot3f(const float acc[24], const float* a, const float* b, size_t n3, double out[3]) {
-    double s[3] = {0, 0, 0};
-    for (int k = 0; k < 24; ++k) s[k % 3] += acc[k];
-    for (size_t e = n3 / 24 * 24; e < n3; ++e) s[e % 3] += double(a[e]) * double(b[e]);
-    out[0] = s[0];
-    out[1] = s[1];
-    out[2] = s[2];
-}
-
-// Float accumulation (for the full passes over all candidates, where bandwidth rules).
-inline void dot3f(const float* a, const float* b, size_t n3, double out[3]) {
-    float acc[24] = {};
-    for (size_t e = 0; e + 24 <= n3; e += 24)
-        for (int k = 0; k < 24; ++k) acc[k] += a[e + k] * b[e + k];
-    finish_dot3f(acc, a, b, n3, out);
-}
-
-// Runs of dot3f's 24-float blocks (8 sensors) where a column is not zero: [begin, end) block
-// indices. Every block outside the runs is zero in all 24 entries.
 // Four floats as one SSE register (GCC and Clang vector extension), for loops written so that
 // every build vectorises them the same way. Each lane is one IEEE operation per step, so a lane's
 // sums are those of the scalar loop it replaces, bit for bit.
@@ -41,6 +20,29 @@ inline Float4 load4(const float* p) {
 }
 inline void store4(float* p, Float4 v) { std::memcpy(p, &v, sizeof v); }
 
+// dot3f's last steps: the 24 lanes summed per channel in lane order, then the tail past the last
+// whole block of 24 (8 sensors) in double; a_tail[t] is a's entry e0 + t, e0 = n3 / 24 * 24 (a
+// multiple of 3, so t and e0 + t are the same channel).
+inline void finish_dot3f(const float acc[24], const float* a_tail, const float* b, size_t n3, double out[3]) {
+    double s[3] = {0, 0, 0};
+    for (int k = 0; k < 24; ++k) s[k % 3] += acc[k];
+    const size_t e0 = n3 / 24 * 24;
+    for (size_t e = e0; e < n3; ++e) s[e % 3] += double(a_tail[e - e0]) * double(b[e]);
+    out[0] = s[0];
+    out[1] = s[1];
+    out[2] = s[2];
+}
+
+// Float accumulation (for the full passes over all candidates, where bandwidth rules).
+inline void dot3f(const float* a, const float* b, size_t n3, double out[3]) {
+    float acc[24] = {};
+    for (size_t e = 0; e + 24 <= n3; e += 24)
+        for (int k = 0; k < 24; ++k) acc[k] += a[e + k] * b[e + k];
+    finish_dot3f(acc, a + n3 / 24 * 24, b, n3, out);
+}
+
+// Runs of dot3f's 24-float blocks (8 sensors) where a column is not zero: [begin, end) block
+// indices. Every block outside the runs is zero in all 24 entries.
 struct BlockRun {
     uint32_t begin, end;
 };
@@ -55,7 +57,7 @@ inline void dot3f_runs(const float* a, const float* b, size_t n3, const BlockRun
     for (size_t r = 0; r < n_runs; ++r)
         for (size_t e = 24 * size_t(runs[r].begin), end = 24 * size_t(runs[r].end); e < end; e += 24)
             for (int k = 0; k < 24; ++k) acc[k] += a[e + k] * b[e + k];
-    finish_dot3f(acc, a, b, n3, out);
+    finish_dot3f(acc, a + n3 / 24 * 24, b, n3, out);
 }
 
 // dot3f_runs with the runs' blocks stored one after the other in `packed` (a column's nonzero
@@ -69,15 +71,7 @@ inline void dot3f_packed(const float* packed, const float* b, size_t n3, const B
     for (size_t r = 0; r < n_runs; ++r)
         for (size_t e = 24 * size_t(runs[r].begin), end = 24 * size_t(runs[r].end); e < end; e += 24, p += 24)
             for (int k = 0; k < 24; ++k) acc[k] += p[k] * b[e + k];
-    // finish_dot3f, with the tail read from the stream (entry e0 + t at p[t], e0 a multiple of 24
-    // and so of 3: the same channels, the same order).
-    double s[3] = {0, 0, 0};
-    for (int k = 0; k < 24; ++k) s[k % 3] += acc[k];
-    const size_t e0 = n3 / 24 * 24;
-    for (size_t e = e0; e < n3; ++e) s[e % 3] += double(p[e - e0]) * double(b[e]);
-    out[0] = s[0];
-    out[1] = s[1];
-    out[2] = s[2];
+    finish_dot3f(acc, p, b, n3, out);  // p: the tail, right after the runs' blocks
 }
 
 // The runs of a column (appended to `runs`); zero gaps of at most `merge_gap` blocks are read

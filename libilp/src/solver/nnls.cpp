@@ -660,13 +660,9 @@ IncrementalNnls& IncrementalNnls::operator=(const IncrementalNnls& o) {
 }
 
 void IncrementalNnls::copy_from(const IncrementalNnls& o) {
-    if (this == &o) return;
-    if (!chol_ || cap_ != o.cap_) {
-        *this = o;
-        return;
-    }
-    for (size_t m = 0; m < o.n_; ++m) std::copy(&o.g_[m * cap_], &o.g_[m * cap_] + o.n_, &g_[m * cap_]);
-    restore_from(o);
+    if (this != &o && chol_ && cap_ == o.cap_)
+        for (size_t m = 0; m < o.n_; ++m) std::copy(&o.g_[m * cap_], &o.g_[m * cap_] + o.n_, &g_[m * cap_]);
+    restore_from(o);  // the rest of the state (or everything, where the storage does not fit)
 }
 
 void IncrementalNnls::restore_from(const IncrementalNnls& o) {

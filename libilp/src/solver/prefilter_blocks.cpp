@@ -18,36 +18,15 @@ double rounding_factor(size_t d) {
     return 2 * depth * unit / (1 - depth * unit);
 }
 
-// The approximate score p . q over d coordinates: eight partial sums, so the full scan
-// vectorises, in a fixed order. Named accumulators rather than an array: the same sums in the
-// same order, but they stay in registers in every build (an array stays in memory at -O1, and
-// under AddressSanitizer every access to it is checked: 2.5x slower there, and 1.2x faster at
-// -O3, measured on 20,000 x 128). Every score of either path comes from here.
-inline float block_dot(const float* pj, const float* qv, size_t d) {
-    float a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, a6 = 0, a7 = 0;
-    size_t k = 0;
-    for (; k + 8 <= d; k += 8) {
-        const float* p = pj + k;
-        const float* r = qv + k;
-        a0 += p[0] * r[0];
-        a1 += p[1] * r[1];
-        a2 += p[2] * r[2];
-        a3 += p[3] * r[3];
-        a4 += p[4] * r[4];
-        a5 += p[5] * r[5];
-        a6 += p[6] * r[6];
-        a7 += p[7] * r[7];
-    }
-    float s = ((a0 + a1) + (a2 + a3)) + ((a4 + a5) + (a6 + a7));
-    for (; k < d; ++k) s += pj[k] * qv[k];
-    return s;
-}
-
-// block_dot in two steps with the same accumulators, so the same float sums in the same order:
-// start() over the first h coordinates (h a multiple of 8), finish() over the rest. Between
-// them, head() is the partial sum so far (in double: a bound needs no particular order).
+// The approximate score p . q over d coordinates, in a fixed order: eight partial sums (lane t
+// of lo / hi takes the coordinates k = t mod 8), which stay in registers in every build (an
+// array of accumulators stayed in memory at -O1 and was checked on every access under
+// AddressSanitizer), then the coordinates past the last multiple of 8. A sum can be taken in two
+// steps with the same accumulators (run() over the first coordinates, then over the rest), with
+// the same float sums in the same order; head() is the partial sum between them (in double: a
+// bound needs no particular order). Every score and centre bound comes from here.
 struct SplitDot {
-    Float4 lo{}, hi{};  // block_dot's a0 .. a3 and a4 .. a7
+    Float4 lo{}, hi{};
 
     // The next `count` coordinates (a multiple of 8): p[0, count) against q[0, count).
     void run(const float* p, const float* q, size_t count) {
@@ -60,8 +39,8 @@ struct SplitDot {
         const Float4 s = lo + hi;
         return double(s[0]) + double(s[1]) + double(s[2]) + double(s[3]);
     }
-    // block_dot's result, once run() has covered the whole multiples of 8: the lanes summed, then
-    // the `left` remaining coordinates p[0, left) against q[0, left).
+    // The sum, once run() has covered the whole multiples of 8: the lanes summed, then the `left`
+    // remaining coordinates p[0, left) against q[0, left).
     float finish(const float* p, const float* q, size_t left) const {
         float s = ((lo[0] + lo[1]) + (lo[2] + lo[3])) + ((hi[0] + hi[1]) + (hi[2] + hi[3]));
         for (size_t k = 0; k < left; ++k) s += p[k] * q[k];
@@ -69,12 +48,27 @@ struct SplitDot {
     }
 };
 
+// p . q in one go.
+inline float block_dot(const float* p, const float* q, size_t d) {
+    const size_t d8 = d / 8 * 8;
+    SplitDot dot;
+    dot.run(p, q, d8);
+    return dot.finish(p + d8, q + d8, d - d8);
+}
+
+// A split score finished: `dot` has run over the first `head` coordinates, `rest` holds the
+// other d - head of the vector.
+inline float finish_split(SplitDot& dot, const float* rest, const float* q, size_t head, size_t d) {
+    const size_t d8 = d / 8 * 8;
+    dot.run(rest, q + head, d8 - head);
+    return dot.finish(rest + (d8 - head), q + d8, d - d8);
+}
+
 }  // namespace
 
 PrefilterBlocks::PrefilterBlocks(const std::vector<float>& projected, size_t d, size_t leaf) : d_(d) {
     const size_t n = d == 0 ? 0 : projected.size() / d;
     leaf = std::max<size_t>(1, leaf);
-    leaf_ = leaf;
     index_.resize(n);
     std::iota(index_.begin(), index_.end(), uint32_t(0));
     for (float v : projected) finite_ = finite_ && std::isfinite(v);
@@ -117,14 +111,14 @@ PrefilterBlocks::PrefilterBlocks(const std::vector<float>& projected, size_t d, 
     // In block order, each vector split into its first head_ coordinates and the rest, stored
     // apart: a query that stops most members after their heads reads them from one stream.
     head_ = d >= 64 ? d / 4 / 8 * 8 : 0;
-    std::vector<float> projected_(n * d);  // N x d in block order (construction only)
+    std::vector<float> ordered(n * d);  // N x d in block order (construction only)
     for (size_t i = 0; i < n; ++i)
-        std::copy_n(projected.begin() + std::ptrdiff_t(size_t(index_[i]) * d), d, projected_.begin() + std::ptrdiff_t(i * d));
+        std::copy_n(projected.begin() + std::ptrdiff_t(size_t(index_[i]) * d), d, ordered.begin() + std::ptrdiff_t(i * d));
     heads_.resize(n * head_);
     rests_.resize(n * (d - head_));
     for (size_t i = 0; i < n; ++i) {
-        std::copy_n(&projected_[i * d], head_, heads_.data() + i * head_);
-        std::copy_n(&projected_[i * d + head_], d - head_, rests_.data() + i * (d - head_));
+        std::copy_n(&ordered[i * d], head_, heads_.data() + i * head_);
+        std::copy_n(&ordered[i * d + head_], d - head_, rests_.data() + i * (d - head_));
     }
     if (!finite_) return;
     // Per candidate: |p_j| and the norm of its coordinates past the first head_ (the early exit
@@ -134,7 +128,7 @@ PrefilterBlocks::PrefilterBlocks(const std::vector<float>& projected, size_t d, 
     for (size_t i = 0; i < n; ++i) {
         double all = 0, tail = 0;
         for (size_t k = 0; k < d; ++k) {
-            const double v = double(projected_[i * d + k]) * double(projected_[i * d + k]);
+            const double v = double(ordered[i * d + k]) * double(ordered[i * d + k]);
             all += v;
             if (k >= head_) tail += v;
         }
@@ -151,7 +145,7 @@ PrefilterBlocks::PrefilterBlocks(const std::vector<float>& projected, size_t d, 
     auto ball = [&](size_t p0, size_t p1, float* centre, double& slack) {
         std::fill(c.begin(), c.end(), 0.0);
         for (size_t i = p0; i < p1; ++i)
-            for (size_t k = 0; k < d; ++k) c[k] += double(projected_[i * d + k]);
+            for (size_t k = 0; k < d; ++k) c[k] += double(ordered[i * d + k]);
         double cc = 0;
         for (size_t k = 0; k < d; ++k) {
             const float v = float(c[k] / double(p1 - p0));
@@ -162,7 +156,7 @@ PrefilterBlocks::PrefilterBlocks(const std::vector<float>& projected, size_t d, 
         for (size_t i = p0; i < p1; ++i) {
             double r2 = 0, n2 = 0;
             for (size_t k = 0; k < d; ++k) {
-                const double v = double(projected_[i * d + k]), e = v - double(centre[k]);
+                const double v = double(ordered[i * d + k]), e = v - double(centre[k]);
                 r2 += e * e;
                 n2 += v * v;
             }
@@ -190,12 +184,9 @@ PrefilterBlocks::PrefilterBlocks(const std::vector<float>& projected, size_t d, 
 }
 
 float PrefilterBlocks::score(size_t i, const float* q) const {
-    const size_t d = d_, d8 = d / 8 * 8;
     SplitDot dot;
     dot.run(heads_.data() + i * head_, q, head_);
-    const float* rest = rests_.data() + i * (d - head_);
-    dot.run(rest, q + head_, d8 - head_);
-    return dot.finish(rest + (d8 - head_), q + d8, d - d8);
+    return finish_split(dot, rests_.data() + i * (d_ - head_), q, head_, d_);
 }
 
 std::vector<ScoredCandidate> PrefilterBlocks::top_full(const float* q, size_t want, const std::vector<uint32_t>& exclude,
@@ -266,7 +257,6 @@ std::vector<ScoredCandidate> PrefilterBlocks::top(const float* q, size_t want, c
     double q_tail2 = 0;
     for (size_t k = head_; k < d; ++k) q_tail2 += double(q[k]) * double(q[k]);
     const double q_tail = std::sqrt(q_tail2) * (1 + 1e-10), round = 2 * (rounding_factor(d) + 1e-10) * qn;
-    const size_t d8 = d / 8 * 8;
     size_t exited = 0;
     for (size_t left_groups = ng; left_groups > 0; --left_groups) {
         std::pop_heap(groups.begin(), groups.begin() + std::ptrdiff_t(left_groups), lower_group);
@@ -291,9 +281,7 @@ std::vector<ScoredCandidate> PrefilterBlocks::top(const float* q, size_t want, c
                     ++exited;
                     continue;
                 }
-                const float* rest = rests_.data() + i * (d - head_);
-                dot.run(rest, q + head_, d8 - head_);
-                const ScoredCandidate c{dot.finish(rest + (d8 - head_), q + d8, d - d8), index_[i]};
+                const ScoredCandidate c{finish_split(dot, rests_.data() + i * (d - head_), q, head_, d), index_[i]};
                 ++scored_;
                 if (heap.size() == r && !ranks_before(c, heap.front())) continue;
                 if (std::binary_search(exclude.begin(), exclude.end(), c.second)) continue;

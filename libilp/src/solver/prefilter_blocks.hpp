@@ -57,7 +57,7 @@ private:
     std::vector<ScoredCandidate> top_full(const float* q, size_t want, const std::vector<uint32_t>& exclude,
                                           size_t& pool, unsigned threads) const;
 
-    size_t d_ = 0, leaf_ = 1;
+    size_t d_ = 0;
     // p_j in block order, split: the first head_ coordinates (N x head_) and the rest
     // (N x (d - head_)).
     std::vector<float> heads_, rests_;
