@@ -17,6 +17,14 @@ namespace ilp::solver {
 
 namespace {
 
+// Lawson-Hanson's stopping test for every NNLS of the refinement (State::solve and the screened
+// moves): a variable at zero may enter while its gradient exceeds this times sqrt(G_jj) |y|.
+// The gradient's own rounding is about k^1.5 eps of that scale (~1e-13 at 64 lights), so 1e-12
+// stops above the noise up to a few hundred lights. The screened moves' brackets grow with it
+// (ScreenedMove): at the former 1e-10 they could not separate half the simplex points of a
+// 64-light design, each then solved from zero; at 1e-12 a third as many (same designs).
+constexpr double kRefineTolerance = 1e-12;
+
 // The configuration being refined: one contribution column per light, their Gram matrices and
 // right-hand sides, so that moving one light costs one estimator call and k inner products.
 struct State {
@@ -100,7 +108,7 @@ struct State {
                 bb[p] = (p == l && bl) ? (*bl)[c] : b[p][c];
                 x[p] = 0;
             }
-            nnls_gram(G.data(), bb.data(), k, x.data(), 1e-10, std::sqrt(sys->yy()[c]));  // ScreenedMove's tolerance
+            nnls_gram(G.data(), bb.data(), k, x.data(), kRefineTolerance, std::sqrt(sys->yy()[c]));
             for (size_t p = 0; p < k; ++p) a[p][c] = x[p];
             sq[c] = squared_error(G.data(), bb.data(), x.data(), k, sys->yy()[c]);
         }
@@ -247,7 +255,7 @@ public:
     }
 
 private:
-    static constexpr double kTolerance = 1e-10;  // State::solve's
+    static constexpr double kTolerance = kRefineTolerance;  // State::solve's
     const State& st_;
     size_t l_;
     const CandidateSet& candidates_;
