@@ -32,6 +32,11 @@ struct State {
     std::vector<Vec3> pos;
     std::vector<int64_t> candidate;
     std::vector<std::vector<float>> col;
+    // Per light, the blocks of sensors (64 runs of consecutive indices) where its column is
+    // nonzero: two lights whose masks do not meet share no sensor, so their Gram entry is an
+    // exact +0 (what the sum of zero products gives) without a pass over either column.
+    // Refreshed (refresh_mask) wherever a column is written.
+    std::vector<uint64_t> mask;
     std::vector<Rgb3> b;
     std::vector<std::vector<Rgb3>> g;  // g[p][q]
     // Per light, a column added to every estimator evaluation of it (RefineOptions::addend);
@@ -40,6 +45,22 @@ struct State {
     ColumnCache* cache = nullptr;  // RefineOptions::columns
 
     size_t size() const { return pos.size(); }
+
+    static uint64_t blocks_of(const NonzeroSensors& nz, size_t sensors) {
+        uint64_t m = 0;
+        for (const std::vector<uint32_t>* part : {&nz.even, &nz.odd, &nz.tail})
+            for (uint32_t i : *part) m |= uint64_t(1) << (uint64_t(i) * 64 / sensors);
+        return m;
+    }
+    void refresh_mask(size_t l) {
+        mask.resize(size());
+        NonzeroSensors nz;
+        nz.assign(col[l].data(), col[l].size());
+        mask[l] = blocks_of(nz, sys->n3() / 3);
+    }
+    void refresh_masks() {
+        for (size_t l = 0; l < size(); ++l) refresh_mask(l);
+    }
 
     // Light l's column at p: the estimator's, plus its addend.
     void evaluate(const ColumnSource& source, size_t l, Vec3 p, std::vector<float>& out) const {
@@ -77,8 +98,13 @@ struct State {
         weighted.resize(n3);
         weighted_copy(c.data(), sys->weights3().data(), n3, weighted.data());
         pattern.assign(c.data(), n3);
+        const uint64_t blocks = blocks_of(pattern, n3 / 3);
         double v[3];
         for (size_t q = 0; q < size(); ++q) {
+            if (q != self && (mask[q] & blocks) == 0) {
+                out[q] = {0, 0, 0};
+                continue;
+            }
             dot3s(weighted.data(), pattern, q == self ? c.data() : col[q].data(), v);
             out[q] = {v[0], v[1], v[2]};
         }
@@ -142,10 +168,14 @@ struct State {
 // sqrt(k) |y| (cross terms >= 0; x.G x <= |y|^2 where the error is >= 0). So either solve's
 // squared error (|y|^2 + 2 f) lies within 6 tau sqrt(k) |y|^2 above the optimum's, and its
 // evaluation adds a rounding of at most ~4 (k + 3) eps |y|^2: the two differ by at most
-// D = 6 tau sqrt(k) |y|^2 + 8 (k + 3) eps |y|^2 per channel. The bracket is 4 D on either side of
-// the incremental value (a factor 4 for what the bound's approximations leave out). It is not
-// used (the value is computed exactly at once) when the incremental solve did not converge or
-// left a numerically dependent variable out untested.
+// D = 6 tau sqrt(k) |y|^2 + 8 (k + 3) eps |y|^2 per channel. The incremental side is not
+// evaluated as |y|^2 - 2 b.x + x.G x (O(k^2)) but as |y|^2 - b.x (O(k)): on the passive set
+// (G x)_j = b_j - w_j, so the two differ by x.w <= c k^1.5 eps |y| sum_j s_j x_j <= c k^2 eps
+// |y|^2, and the shorter sum rounds by at most (k + 1)(1 + sqrt(k)) eps |y|^2 (|b_j| <= s_j |y|);
+// both are added to D. The bracket is 4 D on either side of the incremental value (a factor 4
+// for what the bound's approximations leave out). It is not used (the value is computed
+// exactly at once) when the incremental solve did not converge or left a numerically dependent
+// variable out untested.
 class ScreenedMove final : public ScreenedObjective {
 public:
     ScreenedMove(const State& st, size_t l, const std::vector<Rgb3>& a, const CandidateSet& candidates,
@@ -174,7 +204,7 @@ public:
         row_.resize(m);
         const double k = double(st.size()), eps = std::numeric_limits<double>::epsilon();
         const double tau = kTolerance + 8 * std::pow(k, 1.5) * eps;
-        margin_ = 4 * (6 * tau * std::sqrt(k) + 8 * (k + 3) * eps);
+        margin_ = 4 * (6 * tau * std::sqrt(k) + 8 * (k + 3) * eps + 8 * k * k * eps + (k + 1) * (1 + std::sqrt(k)) * eps);
     }
 
     ScreenedValue screen(Vec3 p) override {
@@ -196,7 +226,10 @@ public:
             for (size_t i = 0; i < others_.size(); ++i) row_[i] = gl[others_[i]][size_t(c)];
             n.append(row_.data(), gl[l_][size_t(c)], bl_[id][size_t(c)]);
             const NnlsReport r = n.solve();
-            const double yy = sys.yy()[size_t(c)], sq = n.squared_error(yy), d = margin_ * yy;
+            const double yy = sys.yy()[size_t(c)], d = margin_ * yy;
+            double bx = 0;
+            for (size_t i = 0; i < n.size(); ++i) bx += n.b(i) * n.x(i);
+            const double sq = yy - bx;
             usable = r.converged && r.blocked == 0 && std::isfinite(sq) && std::isfinite(d);
             lo[size_t(c)] = std::max(0.0, sq - d);
             hi[size_t(c)] = sq + d;
@@ -375,6 +408,7 @@ double joint_polish(State& st, const ColumnSource& source, const CandidateSet& c
                 trial_state.pos[l] = p;
                 trial_state.candidate[l] = -1;
                 column_at(l, p, trial_state.col[l]);
+                trial_state.refresh_mask(l);
             }
             if (ok) {
                 for (size_t l = 0; l < k; ++l)
@@ -413,6 +447,10 @@ void update_all(State& st) {
         weighted_copy(st.col[l].data(), st.sys->weights3().data(), n3, weighted.data());
         pattern.assign(st.col[l].data(), n3);
         for (size_t q = 0; q <= l; ++q) {
+            if (q != l && (st.mask[q] & st.mask[l]) == 0) {
+                st.g[l][q] = st.g[q][l] = {0, 0, 0};
+                continue;
+            }
             dot3s(weighted.data(), pattern, st.col[q].data(), v);
             st.g[l][q] = st.g[q][l] = {v[0], v[1], v[2]};
         }
@@ -426,6 +464,7 @@ State state_of(const LeastSquaresSystem& system, PlacedLights lights) {
     st.pos = std::move(lights.position);
     st.candidate = std::move(lights.candidate);
     st.col = std::move(lights.column);
+    st.refresh_masks();
     update_all(st);
     return st;
 }
@@ -484,6 +523,7 @@ RefineResult refine_positions(LeastSquaresSystem& system, const CandidateSet& ca
         st.candidate.push_back(j);
         st.col.emplace_back(system.column(j), system.column(j) + n3);
     }
+    st.refresh_masks();
     st.b.resize(k);
     st.g.assign(k, std::vector<Rgb3>(k));
     for (size_t p = 0; p < k; ++p) {
@@ -561,6 +601,7 @@ double sweep_lights(State& st, const CandidateSet& candidates, const ColumnSourc
                 st.pos[l] = p;
                 st.candidate[l] = -1;
                 st.col[l] = column;
+                st.refresh_mask(l);
                 update_light(st, l);
                 current = st.solve(a);
             }
@@ -593,6 +634,7 @@ double drop_weak_lights(State& st, std::vector<Rgb3>& a, double current) {
         without.pos.erase(without.pos.begin() + std::ptrdiff_t(weakest));
         without.candidate.erase(without.candidate.begin() + std::ptrdiff_t(weakest));
         without.col.erase(without.col.begin() + std::ptrdiff_t(weakest));
+        without.mask.erase(without.mask.begin() + std::ptrdiff_t(weakest));
         if (weakest < without.addend.size())
             without.addend.erase(without.addend.begin() + std::ptrdiff_t(weakest));
         without.b.erase(without.b.begin() + std::ptrdiff_t(weakest));
