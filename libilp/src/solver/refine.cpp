@@ -319,6 +319,38 @@ void update_light(State& st, size_t l) {
     st.b[l] = st.rhs_after_inner_row();
 }
 
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// J^T J and J^T r from each row's nonzero entries, rows in order. Most of J is zero (a light's
+// columns vanish where it is shadowed or faces away, a flux column outside its channel), so this
+// costs the rows' nonzero pairs instead of the dense product's n3 nv^2, and every entry is one
+// sum in one fixed order (the dense product's blocking, and so its rounding, follows the
+// machine's cache sizes).
+void normal_equations(const RowMajorMatrix& J, const Eigen::VectorXd& r, Eigen::MatrixXd& JtJ, Eigen::VectorXd& Jtr) {
+    const Eigen::Index rows = J.rows(), nv = J.cols();
+    JtJ = Eigen::MatrixXd::Zero(nv, nv);
+    Jtr = Eigen::VectorXd::Zero(nv);
+    std::vector<Eigen::Index> at;
+    std::vector<double> value;
+    for (Eigen::Index e = 0; e < rows; ++e) {
+        at.clear();
+        value.clear();
+        const double* row = J.data() + e * nv;
+        for (Eigen::Index i = 0; i < nv; ++i)
+            if (row[i] != 0) {
+                at.push_back(i);
+                value.push_back(row[i]);
+            }
+        for (size_t u = 0; u < at.size(); ++u) {
+            double* column = JtJ.data() + at[u] * nv;  // column at[u], rows >= at[u] (lower part)
+            for (size_t v = u; v < at.size(); ++v) column[at[v]] += value[v] * value[u];
+            Jtr[at[u]] += value[u] * r[e];
+        }
+    }
+    for (Eigen::Index j = 0; j < nv; ++j)
+        for (Eigen::Index i = j + 1; i < nv; ++i) JtJ(j, i) = JtJ(i, j);
+}
+
 // Joint Levenberg-Marquardt on all positions and fluxes. The per-light simplex is a coordinate
 // descent: where lights compensate each other (two neighbours sharing a room) it crawls along
 // the coupled valley, so a joint step finishes the job. Jacobian by central differences through
@@ -354,7 +386,7 @@ double joint_polish(State& st, const ColumnSource& source, const CandidateSet& c
             np += size_t(frame[l].dims);
         }
         const size_t nv = np + 3 * k;
-        Eigen::MatrixXd J = Eigen::MatrixXd::Zero(Eigen::Index(n3), Eigen::Index(nv));
+        RowMajorMatrix J = RowMajorMatrix::Zero(Eigen::Index(n3), Eigen::Index(nv));
         Eigen::VectorXd r = Eigen::VectorXd::Zero(Eigen::Index(n3));
         for (size_t e = 0; e < n3; ++e) {
             double v = y[e];
@@ -378,8 +410,9 @@ double joint_polish(State& st, const ColumnSource& source, const CandidateSet& c
             }
             for (size_t e = 0; e < n3; ++e) J(Eigen::Index(e), Eigen::Index(np + 3 * l + e % 3)) = sw[e] * st.col[l][e];
         }
-        Eigen::MatrixXd JtJ = J.transpose() * J;
-        Eigen::VectorXd Jtr = J.transpose() * r;
+        Eigen::MatrixXd JtJ;
+        Eigen::VectorXd Jtr;
+        normal_equations(J, r, JtJ, Jtr);
         bool accepted = false;
         for (int trial = 0; trial < 8 && !accepted; ++trial) {
             Eigen::MatrixXd A = JtJ;
