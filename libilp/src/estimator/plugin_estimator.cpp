@@ -4,6 +4,7 @@
 // (the host serialises calls); plugins parallelise inside estimate(). Distinct instances may be
 // used from different threads concurrently.
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -251,6 +252,11 @@ private:
 
     // A plugin's bad number must not reach the solver, where it would surface far from its cause.
     void check_output(const float* v, size_t n, const char* what, size_t ns) const {
+        // One branch-free pass (NaN fails both comparisons) before the entry-by-entry search for
+        // the first bad one: the refinement checks one light's column per call.
+        int bad = 0;
+        for (size_t k = 0; k < n; ++k) bad |= int(!(v[k] >= 0.0f)) | int(!(v[k] <= FLT_MAX));
+        if (!bad) return;
         for (size_t k = 0; k < n; ++k) {
             const float x = v[k];
             if (std::isfinite(x) && x >= 0.0f) continue;

@@ -167,6 +167,14 @@ struct NonzeroSensors {
     }
 };
 
+// weighted_copy(a, w) at a's nonzero sensors `nz` only (the entries dot3s reads); the others
+// are left as they were.
+inline void weighted_copy_at(const float* a, const float* w, const NonzeroSensors& nz, double* aw) {
+    for (const std::vector<uint32_t>* part : {&nz.even, &nz.odd, &nz.tail})
+        for (uint32_t i : *part)
+            for (size_t e = 3 * size_t(i); e < 3 * size_t(i) + 3; ++e) aw[e] = double(a[e]) * double(w[e]);
+}
+
 // dot3w(aw, b) bit for bit, from a's nonzero sensors only: a skipped term is an exact zero, and
 // the others are summed in dot3d's lanes in dot3d's order. Most columns are zero over most
 // sensors (shadows, back faces), so a light's Gram row costs a fraction of the dense pass.

@@ -96,8 +96,8 @@ struct State {
     void inner_row(const std::vector<float>& c, size_t self, Rgb3* out) const {
         const size_t n3 = sys->n3();
         weighted.resize(n3);
-        weighted_copy(c.data(), sys->weights3().data(), n3, weighted.data());
         pattern.assign(c.data(), n3);
+        weighted_copy_at(c.data(), sys->weights3().data(), pattern, weighted.data());
         const uint64_t blocks = blocks_of(pattern, n3 / 3);
         double v[3];
         for (size_t q = 0; q < size(); ++q) {
@@ -477,8 +477,8 @@ void update_all(State& st) {
     NonzeroSensors pattern;
     double v[3];
     for (size_t l = 0; l < k; ++l) {
-        weighted_copy(st.col[l].data(), st.sys->weights3().data(), n3, weighted.data());
         pattern.assign(st.col[l].data(), n3);
+        weighted_copy_at(st.col[l].data(), st.sys->weights3().data(), pattern, weighted.data());
         for (size_t q = 0; q <= l; ++q) {
             if (q != l && (st.mask[q] & st.mask[l]) == 0) {
                 st.g[l][q] = st.g[q][l] = {0, 0, 0};
