@@ -2,6 +2,7 @@
 // dot3d's values bit for bit, so a faster Gram row leaves every design unchanged.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -44,6 +45,13 @@ TEST_CASE("solver kernels: dot3w and dot3s equal dot3d bit for bit, zero sensors
             dot3s(aw.data(), nz, b.data(), got_s);
             CHECK(same_bits(want, got_w));
             CHECK(same_bits(want, got_s));
+            // ... and from the copy weighted at the nonzero sensors only (the refinement's): the
+            // entries left out are never read (NaN there would show).
+            std::vector<double> aw_at(n3, std::nan(""));
+            weighted_copy_at(a.data(), w.data(), nz, aw_at.data());
+            double got_at[3];
+            dot3s(aw_at.data(), nz, b.data(), got_at);
+            CHECK(same_bits(want, got_at));
             CHECK(nz.even.size() + nz.odd.size() + nz.tail.size() < sensors + 1);
             sparse_cases += nz.even.size() + nz.odd.size() + nz.tail.size() < sensors;
             // a against itself (a light's Gram diagonal) too.

@@ -165,14 +165,20 @@ struct NonzeroSensors {
             (e >= main ? tail : (i & 1) ? odd : even).push_back(i);
         }
     }
+    // f(i) for every nonzero sensor i (in no particular order).
+    template <class F>
+    void for_each(F f) const {
+        for (const std::vector<uint32_t>* part : {&even, &odd, &tail})
+            for (uint32_t i : *part) f(i);
+    }
 };
 
 // weighted_copy(a, w) at a's nonzero sensors `nz` only (the entries dot3s reads); the others
 // are left as they were.
 inline void weighted_copy_at(const float* a, const float* w, const NonzeroSensors& nz, double* aw) {
-    for (const std::vector<uint32_t>* part : {&nz.even, &nz.odd, &nz.tail})
-        for (uint32_t i : *part)
-            for (size_t e = 3 * size_t(i); e < 3 * size_t(i) + 3; ++e) aw[e] = double(a[e]) * double(w[e]);
+    nz.for_each([&](uint32_t i) {
+        for (size_t e = 3 * size_t(i); e < 3 * size_t(i) + 3; ++e) aw[e] = double(a[e]) * double(w[e]);
+    });
 }
 
 // dot3w(aw, b) bit for bit, from a's nonzero sensors only: a skipped term is an exact zero, and

@@ -48,8 +48,7 @@ struct State {
 
     static uint64_t blocks_of(const NonzeroSensors& nz, size_t sensors) {
         uint64_t m = 0;
-        for (const std::vector<uint32_t>* part : {&nz.even, &nz.odd, &nz.tail})
-            for (uint32_t i : *part) m |= uint64_t(1) << (uint64_t(i) * 64 / sensors);
+        nz.for_each([&](uint32_t i) { m |= uint64_t(1) << (uint64_t(i) * 64 / sensors); });
         return m;
     }
     void refresh_mask(size_t l) {
@@ -74,17 +73,21 @@ struct State {
         if (cache) cache->insert(p, out.data());
     }
 
-    // rhs(c) for the column inner_row() was last given, from its weighted copy and nonzero
-    // sensors: dot3s(c w, y) is dot3d(c, y, w) bit for bit ((c w) y and (c y) w round the same
-    // exact product once; a skipped sensor adds a zero), at the cost of c's nonzeros only.
-    Rgb3 rhs_after_inner_row() const {
+    // Column c's nonzero sensors and weighted copy there (the scratch below, for dot3s against
+    // c); returns c's sensor-block mask.
+    uint64_t weigh(const std::vector<float>& c) const {
+        const size_t n3 = sys->n3();
+        weighted.resize(n3);
+        pattern.assign(c.data(), n3);
+        weighted_copy_at(c.data(), sys->weights3().data(), pattern, weighted.data());
+        return blocks_of(pattern, n3 / 3);
+    }
+    // c^T W y for the column weigh() (inner_row() calls it) was last given: dot3s(c w, y) is
+    // dot3d(c, y, w) bit for bit ((c w) y and (c y) w round the same exact product once; a
+    // skipped sensor adds a zero), at the cost of c's nonzeros only.
+    Rgb3 weighed_rhs() const {
         double v[3];
         dot3s(weighted.data(), pattern, sys->target().data(), v);
-        return {v[0], v[1], v[2]};
-    }
-    Rgb3 rhs(const std::vector<float>& c) const {
-        double v[3];
-        dot3d(c.data(), sys->target().data(), sys->weights3().data(), sys->n3(), v);
         return {v[0], v[1], v[2]};
     }
     // out[q] = c^T W col[q] per channel for every light q, except out[self] = c^T W c (the light
@@ -94,11 +97,7 @@ struct State {
         inner_row(c, self, out.data());
     }
     void inner_row(const std::vector<float>& c, size_t self, Rgb3* out) const {
-        const size_t n3 = sys->n3();
-        weighted.resize(n3);
-        pattern.assign(c.data(), n3);
-        weighted_copy_at(c.data(), sys->weights3().data(), pattern, weighted.data());
-        const uint64_t blocks = blocks_of(pattern, n3 / 3);
+        const uint64_t blocks = weigh(c);
         double v[3];
         for (size_t q = 0; q < size(); ++q) {
             if (q != self && (mask[q] & blocks) == 0) {
@@ -109,7 +108,7 @@ struct State {
             out[q] = {v[0], v[1], v[2]};
         }
     }
-    mutable std::vector<double> weighted;  // inner_row's scratch
+    mutable std::vector<double> weighted;  // weigh()'s scratch
     mutable NonzeroSensors pattern;
 
     // NNLS on the current Gram, with light `l` optionally replaced by (gl, bl); returns the error
@@ -215,7 +214,7 @@ public:
         const size_t id = bl_.size(), k = st_.size();
         gl_.resize((id + 1) * k);
         st_.inner_row(column_, l_, &gl_[id * k]);
-        bl_.push_back(st_.rhs_after_inner_row());
+        bl_.push_back(st_.weighed_rhs());
         const Rgb3* gl = &gl_[id * k];
         const LeastSquaresSystem& sys = *st_.sys;
         Rgb3 lo{}, hi{};
@@ -316,7 +315,7 @@ void update_light(State& st, size_t l) {
     std::vector<Rgb3> row;
     st.inner_row(st.col[l], l, row);
     for (size_t q = 0; q < st.size(); ++q) st.g[l][q] = st.g[q][l] = row[q];
-    st.b[l] = st.rhs_after_inner_row();
+    st.b[l] = st.weighed_rhs();
 }
 
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -472,22 +471,18 @@ void update_all(State& st) {
     st.b.resize(k);
     st.g.assign(k, std::vector<Rgb3>(k));
     // Each pair once (inner products are symmetric bit for bit).
-    const size_t n3 = st.sys->n3();
-    std::vector<double> weighted(n3);
-    NonzeroSensors pattern;
     double v[3];
     for (size_t l = 0; l < k; ++l) {
-        pattern.assign(st.col[l].data(), n3);
-        weighted_copy_at(st.col[l].data(), st.sys->weights3().data(), pattern, weighted.data());
+        st.weigh(st.col[l]);
         for (size_t q = 0; q <= l; ++q) {
             if (q != l && (st.mask[q] & st.mask[l]) == 0) {
                 st.g[l][q] = st.g[q][l] = {0, 0, 0};
                 continue;
             }
-            dot3s(weighted.data(), pattern, st.col[q].data(), v);
+            dot3s(st.weighted.data(), st.pattern, st.col[q].data(), v);
             st.g[l][q] = st.g[q][l] = {v[0], v[1], v[2]};
         }
-        st.b[l] = st.rhs(st.col[l]);
+        st.b[l] = st.weighed_rhs();
     }
 }
 
@@ -602,7 +597,7 @@ double sweep_lights(State& st, const CandidateSet& candidates, const ColumnSourc
         st.evaluate(source, l, p, column);
         ++out.estimator_calls;
         st.inner_row(column, l, gl);
-        bl = st.rhs_after_inner_row();
+        bl = st.weighed_rhs();
         std::vector<Rgb3> tmp;
         return st.solve(tmp, l, &gl, &bl);
     };
