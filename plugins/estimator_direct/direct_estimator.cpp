@@ -29,7 +29,7 @@ namespace {
 constexpr float kInvFourPi = 0.0795774715459476679f;  // 1 / (4π)
 constexpr float kTNear = 1e-5f;         // well below any sensor offset (goal default 1e-3)
 constexpr float kTFarScale = 1.0f - 1e-4f;  // stop short of the light, which may sit on a surface
-constexpr size_t kPacketsPerTask = 256;  // 2048 rays: small enough to balance, big enough to amortise
+constexpr size_t kRaysPerTask = 2048;     // small enough to balance, big enough to amortise
 constexpr size_t kInlinePairs = 4096;   // refinement asks for ~one light: waking threads costs more
 
 uint32_t spread_bits(uint32_t x) {  // 10 bits -> every third bit of 30
@@ -67,6 +67,27 @@ std::vector<uint32_t> morton_order(const std::vector<ilp_sensor_desc>& sensors) 
     return order;
 }
 
+// Embree's ray packets of W lanes. Each lane's ray is traced on its own; the packet width only
+// changes how many run side by side, so 8 and 16 lanes give the same visibility (checked by
+// tests/unit/test_direct_estimator.cpp). 16 lanes where Embree runs them natively (AVX-512):
+// 1.1-1.2x the throughput of 8 there (bench_direct).
+template <size_t W>
+struct Packet;
+template <>
+struct Packet<8> {
+    using Ray = RTCRay8;
+    static void occluded(const int* valid, RTCScene scene, RTCIntersectContext* ctx, Ray* ray) {
+        rtcOccluded8(valid, scene, ctx, ray);
+    }
+};
+template <>
+struct Packet<16> {
+    using Ray = RTCRay16;
+    static void occluded(const int* valid, RTCScene scene, RTCIntersectContext* ctx, Ray* ray) {
+        rtcOccluded16(valid, scene, ctx, ray);
+    }
+};
+
 unsigned default_threads() {
     unsigned n = std::thread::hardware_concurrency();
     return n ? n : 1;
@@ -76,11 +97,19 @@ class DirectEstimator final : public ilp::plugin::Estimator {
 public:
     explicit DirectEstimator(ilp::plugin::Options& options)
         : threads_(static_cast<unsigned>(options.get_int("threads", default_threads(), 1, 1024))),
-          pool_(threads_) {}
+          pool_(threads_) {
+        const long long native =
+            rtcGetDeviceProperty(device_.handle(), RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) ? 16 : 8;
+        lanes_ = static_cast<size_t>(options.get_int("packet", native, 8, 16));
+        if (lanes_ != 8 && lanes_ != 16)
+            throw ilp::plugin::Failure(ILP_STATUS_INVALID_ARGUMENT,
+                                       "option packet=" + std::to_string(lanes_) + ": expected 8 or 16");
+    }
 
     static std::string describe() {
-        return "Embree " RTC_VERSION_STRING " shadow rays (rtcOccluded8 packets over Morton-ordered sensors); options: threads=N (default " +
-               std::to_string(default_threads()) + ")";
+        return "Embree " RTC_VERSION_STRING " shadow rays (rtcOccluded8/16 packets over Morton-ordered sensors); "
+               "options: threads=N (default " + std::to_string(default_threads()) +
+               "), packet=8|16 (rays per packet; default 16 where Embree traces 16 natively, else 8)";
     }
 
     // The descriptors arrive checked by the SDK's adapter (ilp/plugin_descriptors.hpp).
@@ -95,11 +124,25 @@ public:
     }
 
     void estimate(const ilp_estimate_args& args) override {
+        if (lanes_ == 16) {
+            trace<16>(args);
+        } else {
+            trace<8>(args);
+        }
+    }
+
+    void set_profiles(const ilp_emission_profile* profiles, size_t count) override {
+        profiles_.assign(profiles, count);
+    }
+
+private:
+    template <size_t W>
+    void trace(const ilp_estimate_args& args) {
         const ilp_light_emission* emission = ilp::plugin::emission_of(args);
         const size_t b = args.sensor_begin, ns = args.sensor_end - b;
         const size_t pairs = args.light_count * ns;
         if (pairs == 0) return;
-        // The block's sensors in spatial order, so that the 8 rays of a packet run close together.
+        // The block's sensors in spatial order, so that the W rays of a packet run close together.
         const std::vector<uint32_t>* order = &order_;
         std::vector<uint32_t> sub;
         if (ns != sensors_.size()) {
@@ -108,7 +151,8 @@ public:
                 if (i >= b && i < args.sensor_end) sub.push_back(i);
             order = &sub;
         }
-        const size_t per_light = (ns + 7) / 8;  // packets per light
+        const size_t per_light = (ns + W - 1) / W;  // packets per light
+        constexpr size_t kPacketsPerTask = kRaysPerTask / W;
         const size_t packets = args.light_count * per_light;
         RTCScene scene = scene_->handle();
         const ilp_sensor_desc* sensors = sensors_.data();
@@ -116,18 +160,18 @@ public:
             const size_t q0 = t * kPacketsPerTask, q1 = std::min(packets, q0 + kPacketsPerTask);
             RTCIntersectContext ctx;
             rtcInitIntersectContext(&ctx);
-            alignas(32) RTCRay8 ray;
-            alignas(32) int valid[8];
-            float value[8];
-            size_t slot[8];
+            alignas(4 * W) typename Packet<W>::Ray ray;
+            alignas(4 * W) int valid[W];
+            float value[W];
+            size_t slot[W];
             for (size_t q = q0; q < q1; ++q) {
-                const size_t l = q / per_light, first = (q - l * per_light) * 8;
+                const size_t l = q / per_light, first = (q - l * per_light) * W;
                 const float* p = args.lights + 3 * l;
                 const ilp_light_emission* em =
                     emission && emission[l].profile != ILP_ISOTROPIC ? &emission[l] : nullptr;
-                const size_t lanes = std::min<size_t>(8, ns - first);
+                const size_t lanes = std::min<size_t>(W, ns - first);
                 bool any = false;
-                for (size_t k = 0; k < 8; ++k) {
+                for (size_t k = 0; k < W; ++k) {
                     valid[k] = 0;
                     value[k] = 0.0f;
                     if (k >= lanes) continue;
@@ -157,7 +201,7 @@ public:
                     ray.id[k] = 0;
                     ray.flags[k] = 0;
                 }
-                if (any) rtcOccluded8(valid, scene, &ctx, &ray);
+                if (any) Packet<W>::occluded(valid, scene, &ctx, &ray);
                 for (size_t k = 0; k < lanes; ++k) {
                     // Embree marks an occluded ray by setting tfar to -inf.
                     float e = valid[k] && ray.tfar[k] >= 0.0f ? value[k] : 0.0f;
@@ -184,17 +228,13 @@ public:
         }
     }
 
-    void set_profiles(const ilp_emission_profile* profiles, size_t count) override {
-        profiles_.assign(profiles, count);
-    }
-
-private:
     unsigned threads_;
     ilp::plugin::EmissionProfiles profiles_;
     ilp::embree::Device device_{nullptr};  // Embree's default configuration
     std::unique_ptr<ilp::embree::TriangleScene> scene_;
     std::vector<ilp_sensor_desc> sensors_;
     std::vector<uint32_t> order_;  // sensor indices in Morton order of their positions
+    size_t lanes_ = 8;             // rays per packet: 8 or 16
     ilp::plugin::ThreadPool pool_;
 };
 

@@ -177,3 +177,44 @@ TEST_CASE("direct: sub-ranges of sensors and standard errors") {
     CHECK_THROWS_WITH_AS(est->estimate(&bad, 1, 0, 1, out, nullptr),
                          doctest::Contains("estimator direct: estimate: light 0 is not finite"), ilp::Error);
 }
+
+TEST_CASE("direct: 8- and 16-ray packets give the same visibility, and packet is checked") {
+    // The demo flat: walls, doors and furniture, so that most packets mix lit and shadowed rays.
+    ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
+    const ilp::Scene scene = ilp::Scene::load(std::string(ILP_SOURCE_DIR) + "/demo/apartment.obj");
+    const ilp::Bounds& b = scene.bounds();
+    auto at = [&](float u, float v, float w) {
+        const ilp::Vec3 e = b.extent();
+        return ilp::Vec3{b.lo.x + u * e.x, b.lo.y + v * e.y, b.lo.z + w * e.z};
+    };
+    std::vector<ilp::Vec3> lights;
+    for (int i = 0; i < 23; ++i)
+        lights.push_back(at(std::fmod(0.37f * i + 0.05f, 1.0f), 0.2f + 0.6f * std::fmod(0.61f * i, 1.0f),
+                            std::fmod(0.53f * i + 0.11f, 1.0f)));
+    std::vector<ilp::SensorPoint> sensors;  // 997: not a multiple of 8 or 16, so packets run partly full
+    for (int i = 0; i < 997; ++i) {
+        const float u = std::fmod(0.618034f * i, 1.0f), w = std::fmod(0.754878f * i, 1.0f);
+        const ilp::Vec3 n = i % 3 == 0 ? ilp::Vec3{1, 0, 0} : ilp::Vec3{0, 1, 0};
+        sensors.push_back({at(u, 0.01f + 0.3f * float(i % 7) / 7.0f, w), n});
+    }
+    std::vector<std::vector<float>> results;
+    for (const char* lanes : {"8", "16"}) {
+        auto est = reg.create("direct", {{"packet", lanes}, {"threads", "2"}});
+        est->set_scene(scene);
+        results.push_back(run(*est, lights, sensors));
+        // A block that starts mid-way: the sub-range's own packets.
+        std::vector<float> part(lights.size() * 300 * 3);
+        est->estimate(lights.data(), lights.size(), 101, 401, part.data(), nullptr);
+        for (size_t l = 0; l < lights.size(); ++l)
+            for (size_t s = 0; s < 300; ++s)
+                CHECK(part[(l * 300 + s) * 3] == results.back()[(l * sensors.size() + 101 + s) * 3]);
+    }
+    CHECK(results[0] == results[1]);
+    size_t zeros = 0;
+    for (float v : results[0]) zeros += v == 0.0f;
+    CHECK(zeros > results[0].size() / 10);  // walls shadow many pairs ...
+    CHECK(zeros < results[0].size() * 9 / 10);  // ... and many are lit
+    CHECK_THROWS_WITH_AS(reg.create("direct", {{"packet", "12"}}), doctest::Contains("packet=12: expected 8 or 16"),
+                         ilp::Error);
+    CHECK_THROWS_WITH_AS(reg.create("direct", {{"packet", "4"}}), doctest::Contains("packet=4"), ilp::Error);
+}
