@@ -24,37 +24,42 @@ ColumnCache::Key ColumnCache::key_of(Vec3 p) {
     return k;
 }
 
-void ColumnCache::keep(const Key& key, std::vector<float> column) {
-    current_[key] = std::move(column);
-    if (current_.size() >= per_generation_) {
-        previous_ = std::move(current_);
-        current_ = Generation{};
+void ColumnCache::keep(const Key& key, const float* column) {
+    const auto [it, added] = current_.slot.try_emplace(key, current_.data.size() / column_size_);
+    if (added) {
+        if (current_.data.capacity() == 0) current_.data.reserve(per_generation_ * column_size_);
+        current_.data.insert(current_.data.end(), column, column + column_size_);
+    } else {
+        std::copy(column, column + column_size_, current_.data.begin() + std::ptrdiff_t(it->second * column_size_));
+    }
+    if (current_.slot.size() >= per_generation_) {
+        std::swap(previous_, current_);
+        current_.clear();
     }
 }
 
 bool ColumnCache::find(Vec3 position, float* out) {
     const Key key = key_of(position);
-    auto it = current_.find(key);
-    if (it != current_.end()) {
-        std::copy(it->second.begin(), it->second.end(), out);
+    auto it = current_.slot.find(key);
+    if (it != current_.slot.end()) {
+        const float* c = current_.data.data() + it->second * column_size_;
+        std::copy(c, c + column_size_, out);
         ++hits_;
         return true;
     }
-    auto old = previous_.find(key);
-    if (old == previous_.end()) {
+    auto old = previous_.slot.find(key);
+    if (old == previous_.slot.end()) {
         ++misses_;
         return false;
     }
-    std::copy(old->second.begin(), old->second.end(), out);
-    std::vector<float> column = std::move(old->second);
-    previous_.erase(old);
-    keep(key, std::move(column));
+    const float* c = previous_.data.data() + old->second * column_size_;
+    std::copy(c, c + column_size_, out);
+    previous_.slot.erase(old);  // its floats stay in the buffer, unreferenced, until the generation goes
+    keep(key, out);
     ++hits_;
     return true;
 }
 
-void ColumnCache::insert(Vec3 position, const float* column) {
-    keep(key_of(position), std::vector<float>(column, column + column_size_));
-}
+void ColumnCache::insert(Vec3 position, const float* column) { keep(key_of(position), column); }
 
 }  // namespace ilp::solver

@@ -7,6 +7,9 @@
 //
 // Two generations bound the memory: columns go into the current one; when it is full it becomes
 // the previous one (the older is dropped), and a column found in the previous one moves back.
+// Each generation stores its columns one after another in one buffer that keeps its capacity
+// when the generation is dropped, so that a long refinement does not allocate and free a column
+// per estimator call (on the demo brief that churn was ~3 % of the solve, page faults included).
 #pragma once
 #include <array>
 #include <cstddef>
@@ -37,9 +40,16 @@ private:
     struct KeyHash {
         size_t operator()(const Key& k) const;
     };
-    using Generation = std::unordered_map<Key, std::vector<float>, KeyHash>;
+    struct Generation {
+        std::unordered_map<Key, size_t, KeyHash> slot;  // position -> index of its column in data
+        std::vector<float> data;                        // the columns, column_size_ floats each
+        void clear() {
+            slot.clear();
+            data.clear();  // the capacity stays
+        }
+    };
     static Key key_of(Vec3 p);
-    void keep(const Key& key, std::vector<float> column);
+    void keep(const Key& key, const float* column);
 
     size_t column_size_;
     size_t per_generation_;

@@ -369,6 +369,9 @@ double joint_polish(State& st, const ColumnSource& source, const CandidateSet& c
     double lambda = 1e-3;
     const float fd = 0.1f * h;
     std::vector<float> plus(n3), minus(n3);
+    // The Jacobian's buffer, zeroed every iteration (allocated again each time, its 1-2 MB came
+    // back from the system as fresh pages to fault in).
+    RowMajorMatrix J;
     auto column_at = [&](size_t l, Vec3 p, std::vector<float>& out) {
         st.evaluate(source, l, p, out);
         ++calls;
@@ -385,7 +388,7 @@ double joint_polish(State& st, const ColumnSource& source, const CandidateSet& c
             np += size_t(frame[l].dims);
         }
         const size_t nv = np + 3 * k;
-        RowMajorMatrix J = RowMajorMatrix::Zero(Eigen::Index(n3), Eigen::Index(nv));
+        J.setZero(Eigen::Index(n3), Eigen::Index(nv));
         Eigen::VectorXd r = Eigen::VectorXd::Zero(Eigen::Index(n3));
         for (size_t e = 0; e < n3; ++e) {
             double v = y[e];
