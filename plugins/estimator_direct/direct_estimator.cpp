@@ -88,6 +88,33 @@ struct Packet<16> {
     }
 };
 
+// Sensors in packet order, one array per coordinate (structure of arrays), padded with zero
+// normals to a whole number of 16-ray packets: a packet's lanes are consecutive entries, so
+// setting up its rays is a few vector operations instead of a gather per lane, and a padding
+// lane faces no light (never traced).
+struct LaneSensors {
+    std::vector<float> px, py, pz, nx, ny, nz;
+    std::vector<uint32_t> index;  // the sensor each entry is
+
+    LaneSensors() = default;
+    template <class Pick>
+    LaneSensors(const std::vector<ilp_sensor_desc>& sensors, const std::vector<uint32_t>& order, Pick pick) {
+        for (uint32_t i : order) {
+            if (!pick(i)) continue;
+            const ilp_sensor_desc& s = sensors[i];
+            px.push_back(s.position[0]);
+            py.push_back(s.position[1]);
+            pz.push_back(s.position[2]);
+            nx.push_back(s.normal[0]);
+            ny.push_back(s.normal[1]);
+            nz.push_back(s.normal[2]);
+            index.push_back(i);
+        }
+        const size_t padded = (index.size() + 15) / 16 * 16;
+        for (auto* v : {&px, &py, &pz, &nx, &ny, &nz}) v->resize(padded, 0.0f);
+    }
+};
+
 unsigned default_threads() {
     unsigned n = std::thread::hardware_concurrency();
     return n ? n : 1;
@@ -120,7 +147,7 @@ public:
 
     void set_sensors(const ilp_sensor_desc* sensors, size_t count) override {
         sensors_.assign(sensors, sensors + count);
-        order_ = morton_order(sensors_);
+        all_ = LaneSensors(sensors_, morton_order(sensors_), [](uint32_t) { return true; });
     }
 
     void estimate(const ilp_estimate_args& args) override {
@@ -143,63 +170,67 @@ private:
         const size_t pairs = args.light_count * ns;
         if (pairs == 0) return;
         // The block's sensors in spatial order, so that the W rays of a packet run close together.
-        const std::vector<uint32_t>* order = &order_;
-        std::vector<uint32_t> sub;
+        const LaneSensors* in = &all_;
+        LaneSensors sub;
         if (ns != sensors_.size()) {
-            sub.reserve(ns);
-            for (uint32_t i : order_)
-                if (i >= b && i < args.sensor_end) sub.push_back(i);
-            order = &sub;
+            sub = LaneSensors(sensors_, all_.index, [&](uint32_t i) { return i >= b && i < args.sensor_end; });
+            in = &sub;
         }
         const size_t per_light = (ns + W - 1) / W;  // packets per light
         constexpr size_t kPacketsPerTask = kRaysPerTask / W;
         const size_t packets = args.light_count * per_light;
         RTCScene scene = scene_->handle();
-        const ilp_sensor_desc* sensors = sensors_.data();
         auto task = [&](size_t t, unsigned) {
             const size_t q0 = t * kPacketsPerTask, q1 = std::min(packets, q0 + kPacketsPerTask);
             RTCIntersectContext ctx;
             rtcInitIntersectContext(&ctx);
             alignas(4 * W) typename Packet<W>::Ray ray;
             alignas(4 * W) int valid[W];
-            float value[W];
-            size_t slot[W];
+            alignas(4 * W) float value[W], n_dot_w[W], d2[W], d[W];
+            for (size_t k = 0; k < W; ++k) {
+                ray.time[k] = 0.0f;
+                ray.mask[k] = 0xFFFFFFFFu;
+                ray.id[k] = 0;
+                ray.flags[k] = 0;
+                ray.tnear[k] = kTNear;
+            }
             for (size_t q = q0; q < q1; ++q) {
                 const size_t l = q / per_light, first = (q - l * per_light) * W;
-                const float* p = args.lights + 3 * l;
+                const float lx = args.lights[3 * l], ly = args.lights[3 * l + 1], lz = args.lights[3 * l + 2];
                 const ilp_light_emission* em =
                     emission && emission[l].profile != ILP_ISOTROPIC ? &emission[l] : nullptr;
                 const size_t lanes = std::min<size_t>(W, ns - first);
-                bool any = false;
+                // Every lane computed, lit or not (no branch, so the loops vectorise); a lane is
+                // traced only where the light is in front of the sensor, and is exactly 0 otherwise
+                // (back side, light in the sensor's plane, padding). The same operations in the
+                // same order as one lane at a time, so the same bits.
+                const float *px = in->px.data() + first, *py = in->py.data() + first, *pz = in->pz.data() + first;
+                const float *nx = in->nx.data() + first, *ny = in->ny.data() + first, *nz = in->nz.data() + first;
                 for (size_t k = 0; k < W; ++k) {
-                    valid[k] = 0;
-                    value[k] = 0.0f;
-                    if (k >= lanes) continue;
-                    const uint32_t si = (*order)[first + k];
-                    slot[k] = l * ns + (si - b);
-                    const ilp_sensor_desc& x = sensors[si];
-                    const float wx = p[0] - x.position[0], wy = p[1] - x.position[1],
-                                wz = p[2] - x.position[2];
-                    const float n_dot_w = x.normal[0] * wx + x.normal[1] * wy + x.normal[2] * wz;
-                    if (!(n_dot_w > 0.0f)) continue;  // back side (or light in the sensor's plane): exactly 0
-                    const float d2 = wx * wx + wy * wy + wz * wz;
-                    const float d = std::sqrt(d2);
-                    // A luminaire's intensity is looked up after the shadow ray, for lit lanes only.
-                    value[k] = (em ? 1.0f : kInvFourPi) * n_dot_w / (d2 * d);
-                    valid[k] = -1;
-                    any = true;
-                    ray.org_x[k] = x.position[0];
-                    ray.org_y[k] = x.position[1];
-                    ray.org_z[k] = x.position[2];
-                    ray.dir_x[k] = wx / d;
-                    ray.dir_y[k] = wy / d;
-                    ray.dir_z[k] = wz / d;
-                    ray.tnear[k] = kTNear;
-                    ray.tfar[k] = d * kTFarScale;
-                    ray.time[k] = 0.0f;
-                    ray.mask[k] = 0xFFFFFFFFu;
-                    ray.id[k] = 0;
-                    ray.flags[k] = 0;
+                    const float wx = lx - px[k], wy = ly - py[k], wz = lz - pz[k];
+                    n_dot_w[k] = nx[k] * wx + ny[k] * wy + nz[k] * wz;
+                    d2[k] = wx * wx + wy * wy + wz * wz;
+                    ray.org_x[k] = px[k];
+                    ray.org_y[k] = py[k];
+                    ray.org_z[k] = pz[k];
+                    ray.dir_x[k] = wx;
+                    ray.dir_y[k] = wy;
+                    ray.dir_z[k] = wz;
+                }
+                for (size_t k = 0; k < W; ++k) d[k] = std::sqrt(d2[k]);
+                // A luminaire's intensity is looked up after the shadow ray, for lit lanes only.
+                const float intensity = em ? 1.0f : kInvFourPi;
+                int any = 0;
+                for (size_t k = 0; k < W; ++k) {
+                    const bool lit = n_dot_w[k] > 0.0f;
+                    const float e = intensity * n_dot_w[k] / (d2[k] * d[k]);
+                    valid[k] = lit ? -1 : 0;
+                    any |= valid[k];
+                    value[k] = lit ? e : 0.0f;
+                    ray.dir_x[k] /= d[k];
+                    ray.dir_y[k] /= d[k];
+                    ray.dir_z[k] /= d[k];
+                    ray.tfar[k] = d[k] * kTFarScale;
                 }
                 if (any) Packet<W>::occluded(valid, scene, &ctx, &ray);
                 for (size_t k = 0; k < lanes; ++k) {
@@ -209,10 +240,10 @@ private:
                         const float leaving[3] = {-ray.dir_x[k], -ray.dir_y[k], -ray.dir_z[k]};
                         e *= profiles_.toward(*em, leaving);
                     }
-                    float* out = args.irradiance + 3 * slot[k];
+                    float* out = args.irradiance + 3 * (l * ns + (in->index[first + k] - b));
                     out[0] = out[1] = out[2] = e;
                     if (args.std_error) {  // exact up to float rounding: no Monte Carlo error
-                        float* err = args.std_error + 3 * slot[k];
+                        float* err = args.std_error + (out - args.irradiance);
                         err[0] = err[1] = err[2] = 0.0f;
                     }
                 }
@@ -233,7 +264,7 @@ private:
     ilp::embree::Device device_{nullptr};  // Embree's default configuration
     std::unique_ptr<ilp::embree::TriangleScene> scene_;
     std::vector<ilp_sensor_desc> sensors_;
-    std::vector<uint32_t> order_;  // sensor indices in Morton order of their positions
+    LaneSensors all_;              // every sensor, in Morton order of their positions
     size_t lanes_ = 8;             // rays per packet: 8 or 16
     ilp::plugin::ThreadPool pool_;
 };
