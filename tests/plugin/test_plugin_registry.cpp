@@ -178,7 +178,7 @@ TEST_CASE("plugin: an unknown name is an error listing usable plugins and refuse
 TEST_CASE("plugin: option errors come back with the plugin's message") {
     ilp::PluginRegistry reg({ILP_PLUGIN_DIR}, false, false);
     std::string msg = error_of([&] { reg.create("direct", {{"bounces", "2"}}); });
-    CHECK(msg.find("estimator direct: unknown option 'bounces' (known: threads)") != std::string::npos);
+    CHECK(msg.find("estimator direct: unknown option 'bounces' (known: packet, threads)") != std::string::npos);
     msg = error_of([&] { reg.create("direct", {{"threads", "zero"}}); });
     CHECK(msg.find("threads=zero") != std::string::npos);
     CHECK_NOTHROW(reg.create("direct", {{"threads", "3"}}));
