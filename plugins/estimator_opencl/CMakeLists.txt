@@ -13,5 +13,5 @@ ilp_add_estimator_plugin(estimator_opencl
   LIBRARIES OpenCL::OpenCL ilp_plugin_common)
 # Order matters: the host concatenates the files in this order into one program.
 ilp_embed_kernels(estimator_opencl NAMESPACE ilp::opencl_kernels
-  FILES kernels/ray_triangle.cl kernels/bvh_occlusion.cl kernels/contribution.cl)
+  FILES kernels/ray_triangle.cl kernels/bvh_occlusion.cl kernels/bvh_packet.cl kernels/contribution.cl)
 target_compile_definitions(estimator_opencl PRIVATE CL_TARGET_OPENCL_VERSION=120)

@@ -35,13 +35,14 @@ struct Box {
 };
 
 constexpr int kBins = 16;
-constexpr size_t kLeafTarget = 4;  // SAH may stop earlier; never split below this
-constexpr size_t kLeafMax = 16;    // above this, split even when SAH prefers a leaf
+constexpr size_t kPacket = kPacketWidth;
+constexpr size_t kLeafTarget = kPacket;   // SAH may stop earlier; never split below this
+constexpr size_t kLeafMax = 4 * kPacket;  // above this, split even when SAH prefers a leaf
+constexpr size_t kPacketFloats = 9 * kPacket;
 // SAH costs relative to one triangle test: a box test is cheaper than a triangle test. 0.5
 // (deeper trees, smaller leaves) against 1.0: veach-ajar +9 %, sibenik +2 %, breakfast-room
 // -2 %, the rest within noise (bench_opencl, paired; see bench/RESULTS.md).
-constexpr float kTraversalCost = 0.5f;  // one 4-wide box test vs one 4-wide packet test
-constexpr size_t kPacket = 4;
+constexpr float kTraversalCost = 0.5f;  // one node's box test vs one packet test
 
 float packets_of(size_t n) { return float((n + kPacket - 1) / kPacket); }
 
@@ -66,7 +67,7 @@ public:
         build(0, order_.size(), 1, out.binary_depth);
         collapse(out);
         out.triangle_count = order_.size();
-        out.packet_count = out.packets.size() / 36;
+        out.packet_count = out.packets.size() / kPacketFloats;
         return out;
     }
 
@@ -104,7 +105,7 @@ private:
         return dx * dy + dy * dz + dz * dx;
     }
 
-    // Collapses the binary tree into 4-wide nodes, in depth-first order from the root.
+    // Collapses the binary tree into kNodeWidth-wide nodes, in depth-first order from the root.
     void collapse(FlatBvh& out) {
         out.nodes.clear();
         out.packets.clear();
@@ -120,32 +121,32 @@ private:
         out.stack_need = emit(out, 0);
     }
 
-    // Appends the leaf's triangles as packets of four (SoA); returns the first packet and count.
+    // Appends the leaf's triangles as packets (SoA); returns the first packet and count.
     void emit_packets(FlatBvh& out, const BvhNode& leaf, uint32_t& first, uint32_t& count) {
-        first = uint32_t(out.packets.size() / 36);
+        first = uint32_t(out.packets.size() / kPacketFloats);
         count = uint32_t(packets_of(leaf.b));
         size_t base = out.packets.size();
-        out.packets.resize(base + 36 * size_t(count), 0.0f);
+        out.packets.resize(base + kPacketFloats * size_t(count), 0.0f);
         for (uint32_t i = 0; i < leaf.b; ++i) {
             const uint32_t* tri = indices_ + 3 * size_t(order_[leaf.a + i]);
-            float* packet = &out.packets[base + 36 * (i / kPacket)];
+            float* packet = &out.packets[base + kPacketFloats * (i / kPacket)];
             for (int v = 0; v < 3; ++v) {
                 const float* p = positions_ + 3 * size_t(tri[v]);
-                for (int k = 0; k < 3; ++k) packet[(3 * v + k) * 4 + i % kPacket] = p[k];
+                for (int k = 0; k < 3; ++k) packet[(3 * v + k) * kPacket + i % kPacket] = p[k];
             }
         }
     }
 
-    static Bvh4Node empty_node() {
-        Bvh4Node n{};
-        for (int i = 0; i < 4; ++i) {
+    static BvhWideNode empty_node() {
+        BvhWideNode n{};
+        for (unsigned i = 0; i < kNodeWidth; ++i) {
             n.child[i] = kEmptyChild;
             n.count[i] = 0;
         }
         return n;
     }
 
-    static void put_child(Bvh4Node& n, int slot, const BvhNode& b, uint32_t child, uint32_t count) {
+    static void put_child(BvhWideNode& n, int slot, const BvhNode& b, uint32_t child, uint32_t count) {
         n.lo_x[slot] = b.lo[0];
         n.lo_y[slot] = b.lo[1];
         n.lo_z[slot] = b.lo[2];
@@ -156,12 +157,12 @@ private:
         n.count[slot] = count;
     }
 
-    // Emits the 4-wide node for binary interior node `b`; returns the stack entries its subtree
+    // Emits the wide node for binary interior node `b`; returns the stack entries its subtree
     // can need: the traversal pushes every hit interior child, then pops one.
     unsigned emit(FlatBvh& out, size_t b) {
-        size_t kids[4] = {b + 1, binary_[b].a, 0, 0};
+        size_t kids[kNodeWidth] = {b + 1, binary_[b].a};
         int k = 2;
-        while (k < 4) {  // open the interior child with the largest surface: best SAH collapse
+        while (k < int(kNodeWidth)) {  // open the interior child with the largest surface: best SAH collapse
             int pick = -1;
             for (int i = 0; i < k; ++i)
                 if (binary_[kids[i]].b == 0 && (pick < 0 || half_area(binary_[kids[i]]) > half_area(binary_[kids[pick]])))
@@ -270,6 +271,11 @@ private:
 };
 
 }  // namespace
+
+std::string kernel_defines() {
+    return "#define ILP_NODE_W " + std::to_string(kNodeWidth) + "u\n#define ILP_PACKET_W " +
+           std::to_string(kPacketWidth) + "u\n";
+}
 
 FlatBvh build_bvh(const float* positions, size_t vertex_count, const uint32_t* indices,
                   size_t triangle_count) {

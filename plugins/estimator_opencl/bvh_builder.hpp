@@ -6,6 +6,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace ilp::opencl {
@@ -18,23 +19,33 @@ struct BvhNode {
     uint32_t b;  // interior: 0; leaf: number of triangles (> 0)
 };
 
-// What the kernels traverse: the binary tree collapsed to 4 children per node, 128 bytes read as
-// eight float4. The bounds are stored per axis across the four children (structure of arrays),
-// so one float4 slab test checks all four children at once: SSE/AVX lanes on a CPU device, and
-// a quarter of the node fetches and stack operations of a binary tree on a GPU.
+// What the kernels traverse: the binary tree collapsed to kNodeWidth children per node, read as
+// eight vectors of kNodeWidth lanes. The bounds are stored per axis across the children
+// (structure of arrays), so one vector slab test checks all children at once: SIMD lanes on a
+// CPU device, and a fraction of the node fetches and stack operations of a binary tree on a GPU.
+// The kernels are compiled with the same widths (ILP_NODE_W, ILP_PACKET_W: kernel_defines()).
+// 8-wide nodes over packets of four triangles: bench_opencl on PoCL (AVX-512), opencl Mrays per
+// CPU second, medians of four alternating runs against 4/4: breakfast-room 5.13 -> 5.72,
+// sibenik 5.57 -> 6.25, the others within noise; 8/8 wastes lanes on small leaves (veach-ajar
+// 17.8 -> 16.0).
 constexpr uint32_t kEmptyChild = 0xFFFFFFFFu;
-struct Bvh4Node {
-    float lo_x[4], hi_x[4], lo_y[4], hi_y[4], lo_z[4], hi_z[4];
-    uint32_t child[4];  // interior: node index; leaf: first packet; kEmptyChild: unused slot
-    uint32_t count[4];  // 0: interior; > 0: leaf with that many triangle packets
+constexpr unsigned kNodeWidth = 8;
+constexpr unsigned kPacketWidth = 4;
+struct BvhWideNode {
+    float lo_x[kNodeWidth], hi_x[kNodeWidth], lo_y[kNodeWidth], hi_y[kNodeWidth], lo_z[kNodeWidth],
+        hi_z[kNodeWidth];
+    uint32_t child[kNodeWidth];  // interior: node index; leaf: first packet; kEmptyChild: unused slot
+    uint32_t count[kNodeWidth];  // 0: interior; > 0: leaf with that many triangle packets
 };
-static_assert(sizeof(Bvh4Node) == 128, "Bvh4Node must match the kernels' eight-float4 layout");
+static_assert(sizeof(BvhWideNode) == 32 * kNodeWidth, "BvhWideNode must match the kernels' layout");
+static_assert(kNodeWidth == 4 || kNodeWidth == 8, "OpenCL C vectors of 4 or 8 lanes");
+static_assert(kPacketWidth == 4 || kPacketWidth == 8, "OpenCL C vectors of 4 or 8 lanes");
 
 struct FlatBvh {
-    std::vector<Bvh4Node> nodes;
-    // Triangles in packets of four, structure of arrays: nine float4 per packet (v0.x, v0.y,
-    // v0.z, v1.x, ..., v2.z across the four triangles), so one float4 watertight test checks four
-    // triangles. A leaf's packets are contiguous; unused lanes hold a degenerate all-zero
+    std::vector<BvhWideNode> nodes;
+    // Triangles in packets of kPacketWidth, structure of arrays: nine vectors per packet (v0.x,
+    // v0.y, v0.z, v1.x, ..., v2.z across the packet's triangles), so one vector watertight test
+    // checks kPacketWidth triangles. A leaf's packets are contiguous; unused lanes hold a degenerate all-zero
     // triangle, which never hits. No index indirection is needed on the device.
     std::vector<float> packets;
     size_t packet_count = 0;
@@ -46,6 +57,9 @@ struct FlatBvh {
 // Entries in the kernels' traversal stack (ILP_STACK_SIZE in bvh_occlusion.cl): the builder
 // limits the tree's depth so that stack_need never exceeds it.
 constexpr unsigned kTraversalStackSize = 96;
+
+// The kernels' width macros, to put before their source.
+std::string kernel_defines();
 
 FlatBvh build_bvh(const float* positions, size_t vertex_count, const uint32_t* indices,
                   size_t triangle_count);

@@ -6,16 +6,20 @@
 // in two device buffers (set_profiles), the per-light frames in a third (estimate).
 //
 // computed by OpenCL 1.2 kernels (kernels/*.cl, embedded at build time) over a binned-SAH BVH
-// built on the host and collapsed to 4-wide nodes. The scene is uploaded once per set_scene, sensors once per set_sensors
+// built on the host and collapsed to 8-wide nodes over packets of four triangles
+// (bvh_builder.hpp). The scene is uploaded once per set_scene, sensors once per set_sensors
 // (with their Morton order: neighbouring work-items trace rays from neighbouring sensors, which
 // visit the same nodes, so the tree's working set stays in cache); estimate() uploads only the
 // block's light positions (in Morton order too), sets only the arguments that change, and waits
 // once per launch, on the map of its output: one value per pair in the launch's order, which the
-// host copies into the block's rows and columns (read_output). A work-item
-// traces a tile of 8 sensors x 8 lights and tries the occluders its earlier rays found before a
-// traversal (kernels/contribution.cl); a cached occluder counts only where its leaf box passes the
-// same slab test the traversal applies, so each entry is still the one an independent traversal
-// gives, and results do not depend on the block tiling, the sensor order or the work-group size.
+// host copies into the block's rows and columns (read_output). A work-item traces a tile of
+// 8 sensors x 8 lights (kernels/contribution.cl), its eight rays toward a light either one at a
+// time, each trying the occluders its tile's earlier rays found before a traversal
+// (kernels/bvh_occlusion.cl), or together as one packet (kernels/bvh_packet.cl; traversal=).
+// A cached occluder counts only where its leaf box passes the same slab test the traversal
+// applies, and each lane of a packet makes the decisions its ray alone makes, so each entry is
+// the one an independent traversal gives: results do not depend on the traversal, the block
+// tiling, the sensor order or the work-group size.
 //
 // Options:
 //   platform=<index | name or vendor substring>   default: every platform
@@ -23,6 +27,12 @@
 //   type=cpu|gpu|accelerator|all                  default all (a GPU is preferred when several match)
 //   work_group=N                                  work-items per group along the sensors; 0 = auto (a
 //                                                 multiple of the kernel's preferred multiple near 8)
+//   traversal=auto|packet|ray                     packet: a tile's eight rays toward a light traverse the
+//                                                 BVH together (kernels/bvh_packet.cl); ray: one at a
+//                                                 time (kernels/bvh_occlusion.cl); auto (default): on
+//                                                 CPU devices packet for scenes up to
+//                                                 kPacketMaxTriangles, ray above; ray elsewhere. The
+//                                                 same entries either way.
 //   threads=N                                     accepted for uniformity with `direct`, ignored: the
 //                                                 OpenCL runtime schedules (PoCL: POCL_MAX_PTHREAD_COUNT)
 //   inject_build_error=1                          TESTING AID: appends a syntax error to the kernel
@@ -56,6 +66,12 @@ constexpr size_t kMaxPairsPerLaunch = size_t(1) << 22;
 // 4 x 16, 8 x 16 and 16 x 8.
 constexpr size_t kSensorsPerItem = 8;
 constexpr size_t kLightsPerItem = 8;
+// traversal=auto on a CPU device: packets up to this many triangles. Measured with bench_opencl
+// on PoCL, five alternating runs (bench/RESULTS.md): packets 1.2x the single rays on a
+// 36-triangle box (mostly unoccluded rays: the single rays' occluder caches cost without
+// paying), equal at 4.5k triangles, 0.76x on the 2.3k-triangle demo flat (occluded rays: the
+// caches pay) and 0.4-0.6x on 66k-270k (a tile's rays spread over many small deep nodes).
+constexpr size_t kPacketMaxTriangles = 1024;
 
 class OpenclEstimator final : public ilp::plugin::Estimator {
 public:
@@ -65,6 +81,10 @@ public:
         sel.device = options.get("device", "");
         sel.type = options.get("type", "all");
         work_group_ = size_t(options.get_int("work_group", 0, 0, 1 << 16));
+        const std::string traversal = options.get("traversal", "auto");
+        if (traversal != "auto" && traversal != "packet" && traversal != "ray")
+            throw Failure(ILP_STATUS_INVALID_ARGUMENT,
+                          "option traversal=" + traversal + ": expected auto, packet or ray");
         (void)options.get_int("threads", 0, 0, 1 << 16);
         // Read only when given, so that the testing aid stays out of the "known options" list.
         bool inject_error =
@@ -80,19 +100,34 @@ public:
         queue_.reset(clCreateCommandQueue(context_.get(), device_.device, 0, &err));
         check(err, "clCreateCommandQueue");
 
-        std::string source = embedded_program_source();
+        std::string source = kernel_defines() + embedded_program_source();
         if (inject_error) source += "\n#line 1 \"inject_build_error\"\nthis is not OpenCL C (\n";
         program_ = build_program(context_.get(), device_.device, source, device_.c_version, device_.name);
-        kernel_.reset(clCreateKernel(program_.get(), "contribution", &err));
-        check(err, "clCreateKernel(contribution)");
-
-        size_t kernel_max = 0, multiple = 1;
-        check(clGetKernelWorkGroupInfo(kernel_.get(), device_.device, CL_KERNEL_WORK_GROUP_SIZE, sizeof kernel_max,
-                                       &kernel_max, nullptr),
-              "clGetKernelWorkGroupInfo(CL_KERNEL_WORK_GROUP_SIZE)");
-        check(clGetKernelWorkGroupInfo(kernel_.get(), device_.device, CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE,
-                                       sizeof multiple, &multiple, nullptr),
-              "clGetKernelWorkGroupInfo(CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE)");
+        // Two kernels for one result (kernels/contribution.cl). On CPU devices, where a
+        // work-item's vectors are SIMD lanes, `auto` picks per scene (set_scene): packets on small
+        // trees, one ray at a time on large ones (kPacketMaxTriangles). Elsewhere (a work-item is
+        // one SIMT lane, an 8-lane vector eight serial steps) `auto` means one ray at a time.
+        const bool cpu = (device_.type & CL_DEVICE_TYPE_CPU) != 0;
+        const bool want_ray = traversal == "ray" || traversal == "auto";
+        const bool want_packet = traversal == "packet" || (traversal == "auto" && cpu);
+        choose_by_scene_ = want_ray && want_packet;
+        size_t kernel_max = SIZE_MAX, multiple = 1;
+        for (int k = 0; k < 2; ++k) {
+            if (!(k == kRay ? want_ray : want_packet)) continue;
+            const char* name = k == kRay ? "contribution" : "contribution_packet";
+            kernels_[k].reset(clCreateKernel(program_.get(), name, &err));
+            check(err, k == kRay ? "clCreateKernel(contribution)" : "clCreateKernel(contribution_packet)");
+            size_t most = 0, m = 1;
+            check(clGetKernelWorkGroupInfo(kernels_[k].get(), device_.device, CL_KERNEL_WORK_GROUP_SIZE, sizeof most,
+                                           &most, nullptr),
+                  "clGetKernelWorkGroupInfo(CL_KERNEL_WORK_GROUP_SIZE)");
+            check(clGetKernelWorkGroupInfo(kernels_[k].get(), device_.device,
+                                           CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE, sizeof m, &m, nullptr),
+                  "clGetKernelWorkGroupInfo(CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE)");
+            kernel_max = std::min(kernel_max, most);
+            multiple = std::max(multiple, m);
+        }
+        active_ = want_ray ? kRay : kPacket;
         size_t item_max[3] = {0, 0, 0};
         check(clGetDeviceInfo(device_.device, CL_DEVICE_MAX_WORK_ITEM_SIZES, sizeof item_max, item_max, nullptr),
               "clGetDeviceInfo(CL_DEVICE_MAX_WORK_ITEM_SIZES)");
@@ -168,7 +203,7 @@ public:
         auto devices = enumerate_devices(&reason);
         std::string s =
             "OpenCL 1.2 kernels; options: platform=<index|name>, device=<index in its platform|name>, "
-            "type=cpu|gpu|all, work_group=N (0 = auto)";
+            "type=cpu|gpu|all, work_group=N (0 = auto), traversal=auto|packet|ray";
         if (devices.empty()) return s + "\n" + reason;
         return s + "\n" + describe_devices(devices);
     }
@@ -183,11 +218,12 @@ public:
         }
         if (bvh.stack_need > kTraversalStackSize)
             throw Failure(ILP_STATUS_INTERNAL, "set_scene: BVH needs a deeper stack than the kernels have");
-        BufferHandle nodes = upload(bvh.nodes.data(), bvh.nodes.size() * sizeof(Bvh4Node), "BVH nodes");
+        BufferHandle nodes = upload(bvh.nodes.data(), bvh.nodes.size() * sizeof(BvhWideNode), "BVH nodes");
         BufferHandle tris = upload(bvh.packets.data(), bvh.packets.size() * sizeof(float), "triangles");
         nodes_ = std::move(nodes);
         tris_ = std::move(tris);
         node_count_ = cl_uint(bvh.nodes.size());
+        if (choose_by_scene_) active_ = bvh.triangle_count <= kPacketMaxTriangles ? kPacket : kRay;
         set_buffer_arg(kArgNodes, nodes_.get());
         set_scalar_arg(kArgNodeCount, node_count_);
         set_buffer_arg(kArgTriangles, tris_.get());
@@ -296,12 +332,15 @@ private:
         kArgProfileData, kArgCount
     };
 
+    // Both kernels take the same arguments: each is set on every kernel this estimator holds.
     void set_buffer_arg(cl_uint index, cl_mem buffer) {
-        check(clSetKernelArg(kernel_.get(), index, sizeof(cl_mem), &buffer), "clSetKernelArg");
+        for (const KernelHandle& k : kernels_)
+            if (k) check(clSetKernelArg(k.get(), index, sizeof(cl_mem), &buffer), "clSetKernelArg");
     }
     template <class T>
     void set_scalar_arg(cl_uint index, T value) {
-        check(clSetKernelArg(kernel_.get(), index, sizeof(T), &value), "clSetKernelArg");
+        for (const KernelHandle& k : kernels_)
+            if (k) check(clSetKernelArg(k.get(), index, sizeof(T), &value), "clSetKernelArg");
     }
 
     void ensure_capacity(size_t lights, size_t sensors) {
@@ -361,8 +400,10 @@ private:
         set_scalar_arg(kArgTNear, kTNear);
         static_assert(kArgCount == 15, "every argument is set above");
         size_t global[2] = {work_group_, 1}, local[2] = {work_group_, 1};
-        check(clEnqueueNDRangeKernel(queue_.get(), kernel_.get(), 2, nullptr, global, local, 0, nullptr, nullptr),
-              "clEnqueueNDRangeKernel(warm-up)");
+        for (const KernelHandle& k : kernels_)
+            if (k)
+                check(clEnqueueNDRangeKernel(queue_.get(), k.get(), 2, nullptr, global, local, 0, nullptr, nullptr),
+                      "clEnqueueNDRangeKernel(warm-up)");
         check(clFinish(queue_.get()), "clFinish(warm-up)");
     }
 
@@ -404,16 +445,20 @@ private:
         size_t global[2] = {(items + work_group_ - 1) / work_group_ * work_group_,
                             (lights + kLightsPerItem - 1) / kLightsPerItem};
         size_t local[2] = {work_group_, 1};
-        check(clEnqueueNDRangeKernel(queue_.get(), kernel_.get(), 2, nullptr, global, local, 0, nullptr, nullptr),
+        check(clEnqueueNDRangeKernel(queue_.get(), kernels_[active_].get(), 2, nullptr, global, local, 0, nullptr,
+                                     nullptr),
               "clEnqueueNDRangeKernel(contribution)");
     }
 
     DeviceInfo device_;
     size_t work_group_ = 0;
+    static constexpr int kRay = 0, kPacket = 1;
     ContextHandle context_;
     QueueHandle queue_;
     ProgramHandle program_;
-    KernelHandle kernel_;
+    KernelHandle kernels_[2];      // contribution, contribution_packet: those the options allow
+    int active_ = kRay;            // the one estimate() launches
+    bool choose_by_scene_ = false;  // traversal=auto on a CPU device: set_scene picks
     BufferHandle nodes_, tris_, sensors_, sensor_order_, block_order_, lights_, out_;
     BufferHandle frames_, profile_header_, profile_data_, dummy_;
     cl_uint node_count_ = 0;

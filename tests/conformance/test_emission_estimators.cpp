@@ -115,6 +115,16 @@ TEST_CASE("emission estimators: opencl equals direct with profiles to 1e-5 relat
     const LumCase c = lum_case();
     const auto a = lum_run(*cl, c, sensors.size());
     const auto b = lum_run(*direct, c, sensors.size());
+    // The packet and the single-ray kernels look profiles up alike: the same bytes.
+    for (const char* traversal : {"packet", "ray"}) {
+        CAPTURE(traversal);
+        auto forced = lum_make("opencl", {{"traversal", traversal}});
+        REQUIRE(forced);
+        forced->set_scene(scene);
+        forced->set_sensors(sensors);
+        forced->set_profiles(profiles);
+        CHECK(lum_run(*forced, c, sensors.size()) == a);
+    }
     // Entry by entry, relative to the entry (everywhere, and where it is at least 5 % of its
     // light's peak) and relative to the light's peak. The kernel runs the SDK's lookup step for
     // step (the same derived tables); where a profile falls steeply to zero (a lobe's edge),

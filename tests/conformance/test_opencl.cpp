@@ -162,6 +162,13 @@ void check_conformance(const ilp::Scene& scene, const Inputs& in, const std::str
     }
     CHECK(bad_channels == 0);
     CHECK(negative == 0);
+    // Both traversals, whichever `auto` picked for this scene: the same bytes.
+    for (const char* traversal : {"packet", "ray"}) {
+        CAPTURE(traversal);
+        auto forced = make_opencl({{"traversal", traversal}});
+        REQUIRE(forced);
+        CHECK(run(*forced, scene, in) == got);
+    }
     Agreement a = compare(ref, got);
     MESSAGE(label << ": " << scene.triangle_count() << " triangles, " << in.lights.size() << " lights x "
                   << in.sensors.size() << " sensors; lit " << a.lit << " of " << a.entries
@@ -372,7 +379,9 @@ TEST_CASE("conformance: opencl matches direct on degenerate geometry") {
 TEST_CASE("opencl: results are identical across runs, block tilings and work-group sizes") {
     ilp::Scene scene = two_rooms();
     Inputs in = sample_inputs(scene, 53, 97, 3);
-    auto e = make_opencl();
+    for (const char* traversal : {"packet", "ray"}) {
+    CAPTURE(traversal);
+    auto e = make_opencl({{"traversal", traversal}});
     if (!e) return;
     std::vector<float> whole = run(*e, scene, in);
     std::vector<float> again = run(*e, scene, in);
@@ -395,9 +404,9 @@ TEST_CASE("opencl: results are identical across runs, block tilings and work-gro
     CHECK(tiled == whole);
 
     // A work-item's rays try the occluders of its earlier rays first (kernels/bvh_occlusion.cl):
-    // the neighbouring sensor's toward the same light, the same sensor's toward the light before.
-    // One sensor per call leaves the first empty on every ray, one light per call the second;
-    // neither may change an entry.
+    // the neighbouring sensor's toward the same light, the same sensor's toward the light before
+    // (a packet: its tile's last occluder, kernels/bvh_packet.cl). One sensor per call leaves the
+    // first empty on every ray, one light per call the second; neither may change an entry.
     std::vector<float> by_sensor(whole.size(), -1.0f), by_light(whole.size(), -1.0f);
     std::vector<float> column(in.lights.size() * 3);
     for (size_t s = 0; s < ns; ++s) {
@@ -409,9 +418,10 @@ TEST_CASE("opencl: results are identical across runs, block tilings and work-gro
         e->estimate(in.lights.data() + l, 1, 0, ns, &by_light[l * ns * 3], nullptr);
     CHECK(by_light == whole);
 
-    auto e16 = make_opencl({{"work_group", "16"}});
+    auto e16 = make_opencl({{"work_group", "16"}, {"traversal", traversal}});
     REQUIRE(e16);
     CHECK(run(*e16, scene, in) == whole);
+    }
 }
 
 TEST_CASE("opencl: a device that does not exist is a clear error listing the devices") {
@@ -427,6 +437,8 @@ TEST_CASE("opencl: a device that does not exist is a clear error listing the dev
     CHECK(err.find("type=quantum") != std::string::npos);
     err = error_of([] { registry().create("opencl", {{"work_group", "100000000"}}); });
     CHECK(err.find("work_group") != std::string::npos);
+    err = error_of([] { registry().create("opencl", {{"traversal", "sideways"}}); });
+    CHECK(err.find("traversal=sideways") != std::string::npos);
     err = error_of([] { registry().create("opencl", {{"devcie", "0"}}); });
     CHECK(err.find("unknown option 'devcie'") != std::string::npos);
 }

@@ -1,10 +1,25 @@
-// Any-hit traversal of the flattened 4-wide BVH (see Bvh4Node in bvh_builder.hpp): eight float4
-// per node (lo_x, hi_x, lo_y, hi_y, lo_z, hi_z across the four children, then the child
-// indices and leaf counts), triangles in packets of four (nine float4 each) in leaf order.
+// Any-hit traversal of the flattened wide BVH (see BvhWideNode in bvh_builder.hpp): eight vectors
+// of ILP_NODE_W lanes per node (lo_x, hi_x, lo_y, hi_y, lo_z, hi_z across the children, then the
+// child indices and leaf counts), triangles in packets of ILP_PACKET_W (nine vectors each) in
+// leaf order.
 
 // Must equal kTraversalStackSize in bvh_builder.hpp; the host checks each tree against it.
 #define ILP_STACK_SIZE 96
 #define ILP_EMPTY_CHILD 0xFFFFFFFFu
+
+#if ILP_NODE_W == 8
+typedef float8 nfloat;
+typedef uint8 nuint;
+typedef int8 nint;
+#define as_nuint as_uint8
+#elif ILP_NODE_W == 4
+typedef float4 nfloat;
+typedef uint4 nuint;
+typedef int4 nint;
+#define as_nuint as_uint4
+#else
+#error "ILP_NODE_W must be 4 or 8"
+#endif
 
 // Minimum and maximum without fmin/fmax's NaN rule, which costs a compare and a blend per call
 // on x86 (PoCL's CPU device: the slab test ran at a third of the speed). No operand here can be
@@ -29,7 +44,7 @@ typedef struct {
 
 // Tests the triangle packets of a leaf; the first packet with a hit, or ILP_NO_PACKET (no
 // closest hit needed).
-inline uint hit_leaf(const ShadowRay* ray, __global const float4* packets, uint first, uint count,
+inline uint hit_leaf(const ShadowRay* ray, __global const pfloat* packets, uint first, uint count,
                      float tmin, float tmax) {
     for (uint i = 0u; i < count; ++i)
         if (hit_packet(ray, packets + 9u * (first + i), tmin, tmax)) return first + i;
@@ -37,10 +52,10 @@ inline uint hit_leaf(const ShadowRay* ray, __global const float4* packets, uint 
 }
 
 // True when the cached packet blocks the ray (see ShadowCache).
-inline bool hit_cached(const ShadowCache* c, const ShadowRay* ray, __global const float4* tris, float3 org,
+inline bool hit_cached(const ShadowCache* c, const ShadowRay* ray, __global const pfloat* tris, float3 org,
                        float3 idir, float tmin, float tmax) {
     if (c->packet == ILP_NO_PACKET) return false;
-    // The same operations as one lane of the four-child test in occluded, so the same decision.
+    // The same operations as one lane of the children's test in occluded, so the same decision.
     float tx0 = (c->lo_x - org.x) * idir.x, tx1 = (c->hi_x - org.x) * idir.x;
     float ty0 = (c->lo_y - org.y) * idir.y, ty1 = (c->hi_y - org.y) * idir.y;
     float tz0 = (c->lo_z - org.z) * idir.z, tz1 = (c->hi_z - org.z) * idir.z;
@@ -53,7 +68,7 @@ inline bool hit_cached(const ShadowCache* c, const ShadowRay* ray, __global cons
 // True when anything blocks the segment org + t * dir, t in (tmin, tmax), for the ray set up by
 // make_shadow_rays8 (its constants and inverse direction idir). The two caches are tried first;
 // both hold the occluder found on return true.
-inline bool occluded(__global const float4* nodes, uint node_count, __global const float4* tris,
+inline bool occluded(__global const nfloat* nodes, uint node_count, __global const pfloat* tris,
                      const ShadowRay* rayp, float3 org, float3 idir, float tmin, float tmax, ShadowCache* cache,
                      ShadowCache* other) {
     if (node_count == 0u) return false;
@@ -66,23 +81,23 @@ inline bool occluded(__global const float4* nodes, uint node_count, __global con
         *cache = *other;
         return true;
     }
-    const float4 ox = (float4)(org.x), oy = (float4)(org.y), oz = (float4)(org.z);
-    const float4 ix = (float4)(idir.x), iy = (float4)(idir.y), iz = (float4)(idir.z);
+    const nfloat ox = (nfloat)(org.x), oy = (nfloat)(org.y), oz = (nfloat)(org.z);
+    const nfloat ix = (nfloat)(idir.x), iy = (nfloat)(idir.y), iz = (nfloat)(idir.z);
     uint stack[ILP_STACK_SIZE];
     int top = 0;
     uint node = 0u;
     for (;;) {
-        __global const float4* n = nodes + 8u * node;
-        // All four child boxes in one slab test (see hit_box for the 1 + 2^-22 widening).
-        float4 tx0 = (n[0] - ox) * ix, tx1 = (n[1] - ox) * ix;
-        float4 ty0 = (n[2] - oy) * iy, ty1 = (n[3] - oy) * iy;
-        float4 tz0 = (n[4] - oz) * iz, tz1 = (n[5] - oz) * iz;
-        float4 enter = ILP_MAX(ILP_MAX(ILP_MIN(tx0, tx1), ILP_MIN(ty0, ty1)), ILP_MAX(ILP_MIN(tz0, tz1), (float4)(tmin)));
-        float4 leave = ILP_MIN(ILP_MIN(ILP_MAX(tx0, tx1), ILP_MAX(ty0, ty1)), ILP_MIN(ILP_MAX(tz0, tz1), (float4)(tmax))) *
+        __global const nfloat* n = nodes + 8u * node;
+        // All the child boxes in one slab test (see hit_box for the 1 + 2^-22 widening).
+        nfloat tx0 = (n[0] - ox) * ix, tx1 = (n[1] - ox) * ix;
+        nfloat ty0 = (n[2] - oy) * iy, ty1 = (n[3] - oy) * iy;
+        nfloat tz0 = (n[4] - oz) * iz, tz1 = (n[5] - oz) * iz;
+        nfloat enter = ILP_MAX(ILP_MAX(ILP_MIN(tx0, tx1), ILP_MIN(ty0, ty1)), ILP_MAX(ILP_MIN(tz0, tz1), (nfloat)(tmin)));
+        nfloat leave = ILP_MIN(ILP_MIN(ILP_MAX(tx0, tx1), ILP_MAX(ty0, ty1)), ILP_MIN(ILP_MAX(tz0, tz1), (nfloat)(tmax))) *
                        1.00000024f;
-        uint4 child = as_uint4(n[6]);
-        uint4 count = as_uint4(n[7]);
-        int4 hit = (enter <= leave) & (child != (uint4)(ILP_EMPTY_CHILD));
+        nuint child = as_nuint(n[6]);
+        nuint count = as_nuint(n[7]);
+        nint hit = (enter <= leave) & (child != (nuint)(ILP_EMPTY_CHILD));
         // Leaves are tested as soon as they are reached (an early exit skips the rest);
         // interior children go on the stack.
 #define ILP_VISIT(c)                                                                        \
@@ -104,11 +119,17 @@ inline bool occluded(__global const float4* nodes, uint node_count, __global con
                 stack[top++] = child.c;                                                    \
             }                                                                              \
         }
-        if (any(hit)) {  // most nodes a ray reaches miss all four children: one test skips them
+        if (any(hit)) {  // most nodes a ray reaches miss all their children: one test skips them
             ILP_VISIT(s0)
             ILP_VISIT(s1)
             ILP_VISIT(s2)
             ILP_VISIT(s3)
+#if ILP_NODE_W == 8
+            ILP_VISIT(s4)
+            ILP_VISIT(s5)
+            ILP_VISIT(s6)
+            ILP_VISIT(s7)
+#endif
         }
 #undef ILP_VISIT
         if (top == 0) return false;

@@ -91,8 +91,8 @@ float profile_toward(__global const uint* header, __global const float* data, ui
     return a + tc * (b - a);
 }
 
-__kernel void contribution(__global const float4* nodes, uint node_count,
-                           __global const float4* tris,
+__kernel void contribution(__global const nfloat* nodes, uint node_count,
+                           __global const pfloat* tris,
                            __global const float4* sensors,  // position, normal per sensor
                            __global const uint* order,      // the block's sensors, spatially ordered
                            uint sensor_first, uint sensor_count,
@@ -169,5 +169,84 @@ __kernel void contribution(__global const float4* nodes, uint node_count,
             }
             row[k] = e;
         }
+    }
+}
+
+// The same entries as `contribution`, tile by tile, with each tile's eight rays toward a light
+// traced together as one packet (occluded8, bvh_packet.cl) instead of one by one: the CPU
+// devices' kernel (traversal=packet, the default there), where a work-item's vector lanes are
+// SIMD lanes. Lanes past the tile's last sensor and back-facing pairs start out of the packet.
+__kernel void contribution_packet(__global const float* nodes, uint node_count,
+                                  __global const float* tris,
+                                  __global const float4* sensors,
+                                  __global const uint* order,
+                                  uint sensor_first, uint sensor_count,
+                                  __global const float4* lights,
+                                  uint light_count,
+                                  float tnear,
+                                  __global float* out,
+                                  uint emission_on,
+                                  __global const float4* frames,
+                                  __global const uint* profile_header,
+                                  __global const float* profile_data) {
+    uint first = (uint)get_global_id(0) * ILP_SENSORS_PER_ITEM;
+    uint l0 = (uint)get_global_id(1) * ILP_LIGHTS_PER_ITEM;
+    if (l0 >= light_count || first >= sensor_count) return;
+    uint last = min(first + ILP_SENSORS_PER_ITEM, sensor_count);
+    uint l1 = min(l0 + ILP_LIGHTS_PER_ITEM, light_count);
+    const uint m = last - first;
+    float sp[3][ILP_SENSORS_PER_ITEM], sn[3][ILP_SENSORS_PER_ITEM];
+    for (uint k = 0u; k < ILP_SENSORS_PER_ITEM; ++k) {
+        uint s = order[first + min(k, m - 1u)];
+        float4 p = sensors[2u * (sensor_first + s)], n = sensors[2u * (sensor_first + s) + 1u];
+        sp[0][k] = p.x;
+        sp[1][k] = p.y;
+        sp[2][k] = p.z;
+        sn[0][k] = n.x;
+        sn[1][k] = n.y;
+        sn[2][k] = n.z;
+    }
+    const float8 px = vload8(0, sp[0]), py = vload8(0, sp[1]), pz = vload8(0, sp[2]);
+    const float8 nx = vload8(0, sn[0]), ny = vload8(0, sn[1]), nz = vload8(0, sn[2]);
+    const int8 in_tile = (int8)(0, 1, 2, 3, 4, 5, 6, 7) < (int8)((int)m);
+    PacketCache cache;
+    cache.packet = ILP_NO_PACKET;
+    for (uint l = l0; l < l1; ++l) {
+        const float3 q = lights[l].xyz;
+        __global float* row = out + (size_t)l * sensor_count + first;
+        const float8 wx = (float8)(q.x) - px, wy = (float8)(q.y) - py, wz = (float8)(q.z) - pz;
+        const float8 ndw = (nx * wx + ny * wy) + nz * wz;
+        const int8 front = in_tile & (ndw > 0.0f);
+        float e[ILP_SENSORS_PER_ITEM];
+        if (!any(front)) {
+            for (uint k = 0u; k < m; ++k) row[k] = 0.0f;
+            continue;
+        }
+        const float8 d2 = (wx * wx + wy * wy) + wz * wz;
+        const float8 d = sqrt(d2);
+        ShadowPacket8 rays;
+        make_shadow_packet8(&rays, px, py, pz, wx / d, wy / d, wz / d);
+        const int8 lit = front & ~occluded8(nodes, node_count, tris, &rays, tnear, d * ILP_TFAR_SCALE, front, &cache);
+        const float8 denominator = d2 * d;
+        vstore8(select((float8)(0.0f), (ILP_INV_4PI * ndw) / denominator, lit), 0, e);
+        if (emission_on != 0u && any(lit)) {
+            const float4 f0 = frames[2u * l], f1 = frames[2u * l + 1u];
+            if (f0.w >= 0.0f) {
+                int lit_lane[ILP_SENSORS_PER_ITEM];
+                float n_dot_w[ILP_SENSORS_PER_ITEM], dist[ILP_SENSORS_PER_ITEM], den[ILP_SENSORS_PER_ITEM];
+                vstore8(lit, 0, lit_lane);
+                vstore8(ndw, 0, n_dot_w);
+                vstore8(d, 0, dist);
+                vstore8(denominator, 0, den);
+                for (uint k = 0u; k < m; ++k)
+                    if (lit_lane[k] != 0) {
+                        const float3 p = (float3)(sp[0][k], sp[1][k], sp[2][k]);
+                        const float intensity =
+                            profile_toward(profile_header, profile_data, (uint)f0.w, -(q - p) / dist[k], f0.xyz, f1.xyz);
+                        e[k] = intensity * n_dot_w[k] / den[k];
+                    }
+            }
+        }
+        for (uint k = 0u; k < m; ++k) row[k] = e[k];
     }
 }
