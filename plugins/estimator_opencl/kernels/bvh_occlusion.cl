@@ -44,7 +44,7 @@ typedef struct {
 
 // Tests the triangle packets of a leaf; the first packet with a hit, or ILP_NO_PACKET (no
 // closest hit needed).
-inline uint hit_leaf(const ShadowRay* ray, __global const pfloat* packets, uint first, uint count,
+__attribute__((always_inline)) inline uint hit_leaf(const ShadowRay* ray, __global const pfloat* packets, uint first, uint count,
                      float tmin, float tmax) {
     for (uint i = 0u; i < count; ++i)
         if (hit_packet(ray, packets + 9u * (first + i), tmin, tmax)) return first + i;
@@ -52,7 +52,7 @@ inline uint hit_leaf(const ShadowRay* ray, __global const pfloat* packets, uint 
 }
 
 // True when the cached packet blocks the ray (see ShadowCache).
-inline bool hit_cached(const ShadowCache* c, const ShadowRay* ray, __global const pfloat* tris, float3 org,
+__attribute__((always_inline)) inline bool hit_cached(const ShadowCache* c, const ShadowRay* ray, __global const pfloat* tris, float3 org,
                        float3 idir, float tmin, float tmax) {
     if (c->packet == ILP_NO_PACKET) return false;
     // The same operations as one lane of the children's test in occluded, so the same decision.
@@ -68,7 +68,7 @@ inline bool hit_cached(const ShadowCache* c, const ShadowRay* ray, __global cons
 // True when anything blocks the segment org + t * dir, t in (tmin, tmax), for the ray set up by
 // make_shadow_rays8 (its constants and inverse direction idir). The two caches are tried first;
 // both hold the occluder found on return true.
-inline bool occluded(__global const nfloat* nodes, uint node_count, __global const pfloat* tris,
+__attribute__((always_inline)) inline bool occluded(__global const nfloat* nodes, uint node_count, __global const pfloat* tris,
                      const ShadowRay* rayp, float3 org, float3 idir, float tmin, float tmax, ShadowCache* cache,
                      ShadowCache* other) {
     if (node_count == 0u) return false;

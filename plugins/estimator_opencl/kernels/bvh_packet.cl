@@ -23,7 +23,7 @@ typedef struct {
 
 // Lanes of `live` whose ray passes the box, with the operations of one lane of occluded's
 // children test.
-inline int8 box_lanes8(const ShadowPacket8* r, float lo_x, float hi_x, float lo_y, float hi_y, float lo_z,
+__attribute__((always_inline)) inline int8 box_lanes8(const ShadowPacket8* r, float lo_x, float hi_x, float lo_y, float hi_y, float lo_z,
                        float hi_z, float tmin, float8 tmax, int8 live) {
     const float8 tx0 = ((float8)(lo_x) - r->px) * r->ix, tx1 = ((float8)(hi_x) - r->px) * r->ix;
     const float8 ty0 = ((float8)(lo_y) - r->py) * r->iy, ty1 = ((float8)(hi_y) - r->py) * r->iy;
@@ -36,7 +36,7 @@ inline int8 box_lanes8(const ShadowPacket8* r, float lo_x, float hi_x, float lo_
 }
 
 // Lanes of `reach` that a triangle of packet p blocks.
-inline int8 packet_lanes8(const ShadowPacket8* r, __global const float* p, float tmin, float8 tmax, int8 reach) {
+__attribute__((always_inline)) inline int8 packet_lanes8(const ShadowPacket8* r, __global const float* p, float tmin, float8 tmax, int8 reach) {
     int8 blocked = (int8)(0);
     for (uint t = 0u; t < ILP_PACKET_W; ++t) {
         const int8 h = hit_triangle8(r, p[t], p[ILP_PACKET_W + t], p[2u * ILP_PACKET_W + t], p[3u * ILP_PACKET_W + t],
@@ -51,7 +51,7 @@ inline int8 packet_lanes8(const ShadowPacket8* r, __global const float* p, float
 
 // The lanes of `live` whose segment (tmin, tmax) is blocked. The cache is tried first and holds
 // the leaf of the last block found.
-inline int8 occluded8(__global const float* nodes, uint node_count, __global const float* tris,
+__attribute__((always_inline)) inline int8 occluded8(__global const float* nodes, uint node_count, __global const float* tris,
                       const ShadowPacket8* r, float tmin, float8 tmax, int8 live, PacketCache* cache) {
     int8 blocked = (int8)(0);
     if (node_count == 0u || !any(live)) return blocked;

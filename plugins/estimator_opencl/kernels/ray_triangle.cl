@@ -16,7 +16,7 @@ typedef struct {
 
 // The divisor of an inverse direction: components below 1e-30 in magnitude become +-1e-30 (the
 // sign kept), so the slab tests never see an infinite inverse and no 0 * inf NaN can appear.
-inline float8 safe_inverse_operand8(float8 d) {
+__attribute__((always_inline)) inline float8 safe_inverse_operand8(float8 d) {
     const float8 tiny = (float8)(1e-30f);
     return select(copysign(tiny, d), d, fabs(d) > tiny);
 }
@@ -44,7 +44,7 @@ typedef struct {
     float8 ix, iy, iz;
 } ShadowPacket8;
 
-inline void make_shadow_packet8(ShadowPacket8* r, float8 px, float8 py, float8 pz, float8 dx, float8 dy,
+__attribute__((always_inline)) inline void make_shadow_packet8(ShadowPacket8* r, float8 px, float8 py, float8 pz, float8 dx, float8 dy,
                                 float8 dz) {
     const float8 ax = fabs(dx), ay = fabs(dy), az = fabs(dz);
     // kz: the axis of the largest component (ties to the lower axis).
@@ -75,7 +75,7 @@ inline void make_shadow_packet8(ShadowPacket8* r, float8 px, float8 py, float8 p
     r->iz = 1.0f / safe_inverse_operand8(dz);
 }
 
-inline void make_shadow_rays8(ShadowRays8* r, float8 px, float8 py, float8 pz, float8 dx, float8 dy, float8 dz) {
+__attribute__((always_inline)) inline void make_shadow_rays8(ShadowRays8* r, float8 px, float8 py, float8 pz, float8 dx, float8 dy, float8 dz) {
     ShadowPacket8 v;
     make_shadow_packet8(&v, px, py, pz, dx, dy, dz);
     vstore8(as_uint8(v.kx), 0, r->kx);
@@ -95,7 +95,7 @@ inline void make_shadow_rays8(ShadowRays8* r, float8 px, float8 py, float8 pz, f
 // Lanes of the packet that hit the triangle (a, b, c) strictly inside (tmin, tmax): per lane,
 // the operations hit_packet applies to one triangle lane for one ray, in the same order, so each
 // lane decides as the single-ray test does.
-inline int8 hit_triangle8(const ShadowPacket8* r, float a0, float a1, float a2, float b0, float b1, float b2,
+__attribute__((always_inline)) inline int8 hit_triangle8(const ShadowPacket8* r, float a0, float a1, float a2, float b0, float b1, float b2,
                           float c0, float c1, float c2, float tmin, float8 tmax) {
     const float8 Az = ILP_PICK8(r->kz, (float8)(a0), (float8)(a1), (float8)(a2)) - r->oz;
     const float8 Bz = ILP_PICK8(r->kz, (float8)(b0), (float8)(b1), (float8)(b2)) - r->oz;
@@ -124,7 +124,7 @@ inline int8 hit_triangle8(const ShadowPacket8* r, float a0, float a1, float a2, 
 #undef ILP_PICK8
 
 // Ray k of the eight.
-inline ShadowRay shadow_ray_of(const ShadowRays8* r, uint k) {
+__attribute__((always_inline)) inline ShadowRay shadow_ray_of(const ShadowRays8* r, uint k) {
     ShadowRay ray;
     ray.kx = r->kx[k];
     ray.ky = r->ky[k];
@@ -154,7 +154,7 @@ typedef int4 pint;
 // triangle per lane) is hit at a ray parameter strictly inside (tmin, tmax). Points on an edge
 // count as hits (inclusive test); degenerate triangles, the padding included, never hit. The
 // ray's axis permutation is a per-ray offset into the packet, so the lanes stay SIMD.
-inline bool hit_packet(const ShadowRay* r, __global const pfloat* p, float tmin, float tmax) {
+__attribute__((always_inline)) inline bool hit_packet(const ShadowRay* r, __global const pfloat* p, float tmin, float tmax) {
     const pfloat ox = (pfloat)(r->ox), oy = (pfloat)(r->oy), oz = (pfloat)(r->oz);
     pfloat Az = p[r->kz] - oz, Bz = p[3u + r->kz] - oz, Cz = p[6u + r->kz] - oz;
     pfloat Ax = (p[r->kx] - ox) - r->sx * Az, Ay = (p[r->ky] - oy) - r->sy * Az;
@@ -180,7 +180,7 @@ inline bool hit_packet(const ShadowRay* r, __global const pfloat* p, float tmin,
 // Slab test against [lo, hi] for parameters in [tmin, tmax]. idir has no infinite components
 // (see safe_inverse_operand8), so no 0 * inf NaN can appear. The far distance is widened by 2 ulp-scale
 // factors (Ize 2013) so that rounding never culls a box the ray grazes.
-inline bool hit_box(float3 lo, float3 hi, float3 org, float3 idir, float tmin, float tmax) {
+__attribute__((always_inline)) inline bool hit_box(float3 lo, float3 hi, float3 org, float3 idir, float tmin, float tmax) {
     float3 t0 = (lo - org) * idir;
     float3 t1 = (hi - org) * idir;
     float3 tn = fmin(t0, t1);
