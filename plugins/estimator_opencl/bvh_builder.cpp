@@ -274,7 +274,8 @@ private:
 
 std::string kernel_defines() {
     return "#define ILP_NODE_W " + std::to_string(kNodeWidth) + "u\n#define ILP_PACKET_W " +
-           std::to_string(kPacketWidth) + "u\n";
+           std::to_string(kPacketWidth) + "u\n#define ILP_STACK_SIZE " + std::to_string(kTraversalStackSize) +
+           "\n";
 }
 
 FlatBvh build_bvh(const float* positions, size_t vertex_count, const uint32_t* indices,

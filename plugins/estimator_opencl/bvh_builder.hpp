@@ -54,11 +54,11 @@ struct FlatBvh {
     unsigned stack_need = 0;    // most entries the kernels' traversal stack can hold at once
 };
 
-// Entries in the kernels' traversal stack (ILP_STACK_SIZE in bvh_occlusion.cl): the builder
+// Entries in the kernels' traversal stack (ILP_STACK_SIZE, from kernel_defines()): the builder
 // limits the tree's depth so that stack_need never exceeds it.
 constexpr unsigned kTraversalStackSize = 96;
 
-// The kernels' width macros, to put before their source.
+// The kernels' layout macros (widths, stack size), to put before their source.
 std::string kernel_defines();
 
 FlatBvh build_bvh(const float* positions, size_t vertex_count, const uint32_t* indices,

@@ -135,7 +135,7 @@ public:
         if (work_group_ > limit)
             throw Failure(ILP_STATUS_INVALID_ARGUMENT,
                           "option work_group=" + std::to_string(work_group_) + ": '" + device_.name +
-                              "' allows at most " + std::to_string(limit) + " for this kernel");
+                              "' allows at most " + std::to_string(limit) + " for this estimator's kernels");
         if (work_group_ == 0) {
             // Never leave the local size to the driver: PoCL compiles a work-group function per
             // local size it derives from each global size (~0.6 s each), and the solver's calls

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -123,7 +124,9 @@ TEST_CASE("emission estimators: opencl equals direct with profiles to 1e-5 relat
         forced->set_scene(scene);
         forced->set_sensors(sensors);
         forced->set_profiles(profiles);
-        CHECK(lum_run(*forced, c, sensors.size()) == a);
+        const auto f = lum_run(*forced, c, sensors.size());
+        CHECK(f.size() == a.size());
+        CHECK(std::memcmp(f.data(), a.data(), std::min(f.size(), a.size()) * sizeof(float)) == 0);
     }
     // Entry by entry, relative to the entry (everywhere, and where it is at least 5 % of its
     // light's peak) and relative to the light's peak. The kernel runs the SDK's lookup step for

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -67,6 +68,11 @@ std::unique_ptr<ilp::RadianceEstimator> make_direct() {
         return nullptr;
     }
     return registry().create("direct");
+}
+
+// Byte equality (== on floats would let -0 equal +0 and make NaN unequal to itself).
+bool same_bytes(const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
 // Appends an axis-aligned box (12 triangles).
@@ -167,7 +173,7 @@ void check_conformance(const ilp::Scene& scene, const Inputs& in, const std::str
         CAPTURE(traversal);
         auto forced = make_opencl({{"traversal", traversal}});
         REQUIRE(forced);
-        CHECK(run(*forced, scene, in) == got);
+        CHECK(same_bytes(run(*forced, scene, in), got));
     }
     Agreement a = compare(ref, got);
     MESSAGE(label << ": " << scene.triangle_count() << " triangles, " << in.lights.size() << " lights x "

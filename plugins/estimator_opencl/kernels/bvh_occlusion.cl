@@ -3,20 +3,18 @@
 // child indices and leaf counts), triangles in packets of ILP_PACKET_W (nine vectors each) in
 // leaf order.
 
-// Must equal kTraversalStackSize in bvh_builder.hpp; the host checks each tree against it.
-#define ILP_STACK_SIZE 96
+// ILP_STACK_SIZE: kTraversalStackSize in bvh_builder.hpp, defined by the host (kernel_defines());
+// the host checks each tree against it.
 #define ILP_EMPTY_CHILD 0xFFFFFFFFu
 
 #if ILP_NODE_W == 8
 typedef float8 nfloat;
 typedef uint8 nuint;
 typedef int8 nint;
-#define as_nuint as_uint8
 #elif ILP_NODE_W == 4
 typedef float4 nfloat;
 typedef uint4 nuint;
 typedef int4 nint;
-#define as_nuint as_uint4
 #else
 #error "ILP_NODE_W must be 4 or 8"
 #endif
@@ -95,8 +93,9 @@ __attribute__((always_inline)) inline bool occluded(__global const nfloat* nodes
         nfloat enter = ILP_MAX(ILP_MAX(ILP_MIN(tx0, tx1), ILP_MIN(ty0, ty1)), ILP_MAX(ILP_MIN(tz0, tz1), (nfloat)(tmin)));
         nfloat leave = ILP_MIN(ILP_MIN(ILP_MAX(tx0, tx1), ILP_MAX(ty0, ty1)), ILP_MIN(ILP_MAX(tz0, tz1), (nfloat)(tmax))) *
                        1.00000024f;
-        nuint child = as_nuint(n[6]);
-        nuint count = as_nuint(n[7]);
+        __global const nuint* links = (__global const nuint*)n;  // the child indices and leaf counts
+        nuint child = links[6];
+        nuint count = links[7];
         nint hit = (enter <= leave) & (child != (nuint)(ILP_EMPTY_CHILD));
         // Leaves are tested as soon as they are reached (an early exit skips the rest);
         // interior children go on the stack.

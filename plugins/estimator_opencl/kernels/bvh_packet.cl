@@ -70,14 +70,15 @@ __attribute__((always_inline)) inline int8 occluded8(__global const float* nodes
     uint node = 0u;
     for (;;) {
         __global const float* n = nodes + 8u * ILP_NODE_W * node;
+        __global const uint* links = (__global const uint*)n;  // the child indices and leaf counts
         for (uint c = 0u; c < ILP_NODE_W; ++c) {
-            const uint child = as_uint(n[6u * ILP_NODE_W + c]);
+            const uint child = links[6u * ILP_NODE_W + c];
             if (child == ILP_EMPTY_CHILD) continue;
             const float lo_x = n[c], hi_x = n[ILP_NODE_W + c], lo_y = n[2u * ILP_NODE_W + c],
                         hi_y = n[3u * ILP_NODE_W + c], lo_z = n[4u * ILP_NODE_W + c], hi_z = n[5u * ILP_NODE_W + c];
             const int8 reach = box_lanes8(r, lo_x, hi_x, lo_y, hi_y, lo_z, hi_z, tmin, tmax, live);
             if (!any(reach)) continue;
-            const uint count = as_uint(n[7u * ILP_NODE_W + c]);
+            const uint count = links[7u * ILP_NODE_W + c];
             if (count == 0u) {
                 stack[top++] = child;
                 continue;

@@ -10,10 +10,11 @@
 // that launch order, [light][sensor position], so that a work-item's stores are contiguous (the
 // host puts them into its block's rows and columns, and into all three channels). A work-item
 // traces its 64 rays light by light: the eight rays toward a light are set up together in float8
-// lanes (make_shadow_rays8), then traced one by one; each ray first tries the occluder of the ray
-// before it (the neighbouring sensor toward the same light) and the occluder of its own sensor
-// toward the light before (ShadowCache, bvh_occlusion.cl), which changes no result, only how soon
-// an occluded ray is known to be.
+// lanes (make_shadow_rays8), then, in `contribution`, traced one by one: each ray first tries the
+// occluder of the ray before it (the neighbouring sensor toward the same light) and the occluder
+// of its own sensor toward the light before (ShadowCache, bvh_occlusion.cl), which changes no
+// result, only how soon an occluded ray is known to be. `contribution_packet` (below) traces the
+// eight together as one packet instead; the host picks one (traversal=).
 
 // Sensors and lights per work-item (kSensorsPerItem, kLightsPerItem in opencl_estimator.cpp).
 #define ILP_SENSORS_PER_ITEM 8u
@@ -26,7 +27,7 @@
 #define ILP_DEGREES 57.2957795130823209f
 
 // i with axis[i] <= x <= axis[i + 1] (upper bound, clamped to the table) and the weight of i + 1.
-void profile_bracket(__global const float* axis, uint n, float x, uint* i, float* t) {
+__attribute__((always_inline)) inline void profile_bracket(__global const float* axis, uint n, float x, uint* i, float* t) {
     uint lo = 0u, hi = n;
     while (lo < hi) {
         uint mid = (lo + hi) / 2u;
@@ -47,7 +48,7 @@ void profile_bracket(__global const float* axis, uint n, float x, uint* i, float
 // C plane is the same), cos(gamma), sin(gamma), interval widths (radians), and the first
 // interval to try per bin of cos(gamma) (ILP_Z_BINS + 1 bins over [-1, 1], stored as floats).
 #define ILP_Z_BINS 512
-float profile_toward(__global const uint* header, __global const float* data, uint p, float3 d,
+__attribute__((always_inline)) inline float profile_toward(__global const uint* header, __global const float* data, uint p, float3 d,
                      float3 nadir, float3 c0) {
     __global const uint* h = header + 10u * p;
     uint gn = h[1], co = h[2], cn = h[3], io = h[4], rotational = h[5];
@@ -173,9 +174,10 @@ __kernel void contribution(__global const nfloat* nodes, uint node_count,
 }
 
 // The same entries as `contribution`, tile by tile, with each tile's eight rays toward a light
-// traced together as one packet (occluded8, bvh_packet.cl) instead of one by one: the CPU
-// devices' kernel (traversal=packet, the default there), where a work-item's vector lanes are
-// SIMD lanes. Lanes past the tile's last sensor and back-facing pairs start out of the packet.
+// traced together as one packet (occluded8, bvh_packet.cl) instead of one by one: for CPU
+// devices, where a work-item's vector lanes are SIMD lanes (traversal=packet, or auto on small
+// scenes). Lanes past the tile's last sensor and back-facing pairs start out of the packet. Each
+// entry is computed from its lane's values with the single-ray kernel's scalar expression.
 __kernel void contribution_packet(__global const float* nodes, uint node_count,
                                   __global const float* tris,
                                   __global const float4* sensors,
@@ -217,7 +219,6 @@ __kernel void contribution_packet(__global const float* nodes, uint node_count,
         const float8 wx = (float8)(q.x) - px, wy = (float8)(q.y) - py, wz = (float8)(q.z) - pz;
         const float8 ndw = (nx * wx + ny * wy) + nz * wz;
         const int8 front = in_tile & (ndw > 0.0f);
-        float e[ILP_SENSORS_PER_ITEM];
         if (!any(front)) {
             for (uint k = 0u; k < m; ++k) row[k] = 0.0f;
             continue;
@@ -227,26 +228,32 @@ __kernel void contribution_packet(__global const float* nodes, uint node_count,
         ShadowPacket8 rays;
         make_shadow_packet8(&rays, px, py, pz, wx / d, wy / d, wz / d);
         const int8 lit = front & ~occluded8(nodes, node_count, tris, &rays, tnear, d * ILP_TFAR_SCALE, front, &cache);
-        const float8 denominator = d2 * d;
-        vstore8(select((float8)(0.0f), (ILP_INV_4PI * ndw) / denominator, lit), 0, e);
-        if (emission_on != 0u && any(lit)) {
-            const float4 f0 = frames[2u * l], f1 = frames[2u * l + 1u];
-            if (f0.w >= 0.0f) {
-                int lit_lane[ILP_SENSORS_PER_ITEM];
-                float n_dot_w[ILP_SENSORS_PER_ITEM], dist[ILP_SENSORS_PER_ITEM], den[ILP_SENSORS_PER_ITEM];
-                vstore8(lit, 0, lit_lane);
-                vstore8(ndw, 0, n_dot_w);
-                vstore8(d, 0, dist);
-                vstore8(denominator, 0, den);
-                for (uint k = 0u; k < m; ++k)
-                    if (lit_lane[k] != 0) {
-                        const float3 p = (float3)(sp[0][k], sp[1][k], sp[2][k]);
-                        const float intensity =
-                            profile_toward(profile_header, profile_data, (uint)f0.w, -(q - p) / dist[k], f0.xyz, f1.xyz);
-                        e[k] = intensity * n_dot_w[k] / den[k];
-                    }
-            }
+        int lit_lane[ILP_SENSORS_PER_ITEM];
+        float n_dot_w[ILP_SENSORS_PER_ITEM], dist[ILP_SENSORS_PER_ITEM], denominator[ILP_SENSORS_PER_ITEM];
+        vstore8(lit, 0, lit_lane);
+        vstore8(ndw, 0, n_dot_w);
+        vstore8(d, 0, dist);
+        vstore8(d2 * d, 0, denominator);
+        // Lane by lane, as `contribution` does (a scalar and a vector division need not round
+        // alike where the build leaves division's accuracy to the device).
+        float4 f0 = (float4)(0.0f, 0.0f, 0.0f, -1.0f), f1 = (float4)(0.0f);
+        if (emission_on != 0u) {  // without profiles `frames` is a placeholder: never read
+            f0 = frames[2u * l];
+            f1 = frames[2u * l + 1u];
         }
-        for (uint k = 0u; k < m; ++k) row[k] = e[k];
+        const bool profiled = f0.w >= 0.0f;
+        for (uint k = 0u; k < m; ++k) {
+            float e = 0.0f;
+            if (lit_lane[k] != 0) {
+                float intensity = ILP_INV_4PI;
+                if (profiled) {
+                    const float3 p = (float3)(sp[0][k], sp[1][k], sp[2][k]);
+                    intensity = profile_toward(profile_header, profile_data, (uint)f0.w, -(q - p) / dist[k], f0.xyz,
+                                               f1.xyz);
+                }
+                e = intensity * n_dot_w[k] / denominator[k];
+            }
+            row[k] = e;
+        }
     }
 }
