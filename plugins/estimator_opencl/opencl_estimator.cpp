@@ -67,10 +67,12 @@ constexpr size_t kMaxPairsPerLaunch = size_t(1) << 22;
 constexpr size_t kSensorsPerItem = 8;
 constexpr size_t kLightsPerItem = 8;
 // traversal=auto on a CPU device: packets up to this many triangles. Measured with bench_opencl
-// on PoCL, five alternating runs (bench/RESULTS.md): packets 1.2x the single rays on a
-// 36-triangle box (mostly unoccluded rays: the single rays' occluder caches cost without
-// paying), equal at 4.5k triangles, 0.76x on the 2.3k-triangle demo flat (occluded rays: the
-// caches pay) and 0.4-0.6x on 66k-270k (a tile's rays spread over many small deep nodes).
+// on PoCL (bench/RESULTS.md), opencl's throughput with packets against single rays, alternating
+// runs: 1.11x on a 36-triangle box (ten pairs; mostly unoccluded rays, where the single rays'
+// occluder caches cost without paying), 0.86x on the 2.3k-triangle demo flat (five pairs;
+// occluded rays, where the caches pay), 0.89x at 4.5k (ten pairs), 0.4-0.6x at 66k-270k (one
+// run each, before the helpers were inlined: a tile's rays spread over many small deep nodes).
+// The crossover lies between 36 and 2,316 triangles; 1,024 is not measured.
 constexpr size_t kPacketMaxTriangles = 1024;
 
 class OpenclEstimator final : public ilp::plugin::Estimator {
