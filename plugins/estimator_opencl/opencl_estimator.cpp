@@ -61,6 +61,8 @@ constexpr float kTNear = 1e-5f;  // as estimator_direct: well below any sensor o
 // Output of one kernel launch. Bounds device memory, and on GPUs keeps each launch far below
 // display-watchdog limits; the block is computed in as many launches as needed.
 constexpr size_t kMaxPairsPerLaunch = size_t(1) << 22;
+// Outputs up to this size are read back rather than mapped (read_output).
+constexpr size_t kReadBackBytes = size_t(1) << 18;
 // Sensors and lights per work-item (ILP_SENSORS_PER_ITEM, ILP_LIGHTS_PER_ITEM in
 // kernels/contribution.cl): 8 x 8 measured 2-3 % faster than 16 x 4 and 16 x 2, within noise of
 // 4 x 16, 8 x 16 and 16 x 8.
@@ -414,13 +416,28 @@ private:
     // order from use_sensor_order), so that a work-item's stores are contiguous; the host puts
     // each light's values into its row of the block at their sensors' columns, in all three
     // channels. A row is 12 bytes per sensor: the scattered writes stay in one cache-resident row.
+    // Small outputs (the refinement's one-light calls) come back by one blocking read into a
+    // staging vector: one command, where a map needs an unmap that the next call must wait for
+    // (bench_opencl's one-light calls: 0.10-0.19 ms against 0.14-0.26 ms per call on PoCL).
+    // Large ones are mapped, which on a CPU device copies nothing.
     void read_output(float* block, size_t row_stride, const uint32_t* light_rows, size_t lights, size_t sensors) {
-        cl_int err = CL_SUCCESS;
         const size_t bytes = sizeof(float) * lights * sensors;
-        void* mapped = clEnqueueMapBuffer(queue_.get(), out_.get(), CL_TRUE, CL_MAP_READ, 0, bytes, 0, nullptr,
-                                          nullptr, &err);
-        check(err, "clEnqueueMapBuffer(irradiance)");
-        const float* src = static_cast<const float*>(mapped);
+        const bool small = bytes <= kReadBackBytes;
+        const float* src = nullptr;
+        void* mapped = nullptr;
+        if (small) {
+            read_stage_.resize(lights * sensors);
+            check(clEnqueueReadBuffer(queue_.get(), out_.get(), CL_TRUE, 0, bytes, read_stage_.data(), 0, nullptr,
+                                      nullptr),
+                  "clEnqueueReadBuffer(irradiance)");
+            src = read_stage_.data();
+        } else {
+            cl_int err = CL_SUCCESS;
+            mapped = clEnqueueMapBuffer(queue_.get(), out_.get(), CL_TRUE, CL_MAP_READ, 0, bytes, 0, nullptr, nullptr,
+                                        &err);
+            check(err, "clEnqueueMapBuffer(irradiance)");
+            src = static_cast<const float*>(mapped);
+        }
         const uint32_t* columns = launch_order_;
         for (size_t l = 0; l < lights; ++l) {
             float* row = block + 3 * row_stride * size_t(light_rows[l]);
@@ -432,8 +449,9 @@ private:
                 o[2] = v[i];
             }
         }
-        check(clEnqueueUnmapMemObject(queue_.get(), out_.get(), mapped, 0, nullptr, nullptr),
-              "clEnqueueUnmapMemObject(irradiance)");
+        if (mapped)
+            check(clEnqueueUnmapMemObject(queue_.get(), out_.get(), mapped, 0, nullptr, nullptr),
+                  "clEnqueueUnmapMemObject(irradiance)");
     }
 
     void launch(size_t sensor_first, size_t sensors, size_t lights, bool with_emission) {
@@ -471,6 +489,7 @@ private:
     std::vector<uint32_t> block_order_host_;          // the host side of block_order_
     const uint32_t* launch_order_ = nullptr;          // the order kArgOrder holds (order_ or block_order_host_)
     std::vector<float> light_stage_, frame_stage_;    // host sides of the non-blocking writes
+    std::vector<float> read_stage_;                   // read_output's small outputs
 };
 
 }  // namespace

@@ -430,6 +430,25 @@ TEST_CASE("opencl: results are identical across runs, block tilings and work-gro
     }
 }
 
+TEST_CASE("opencl: a block large enough to be mapped equals the same entries read back in small calls") {
+    // read_output maps launches above 256 KiB of output and reads smaller ones into a staging
+    // vector: 400 lights x 300 sensors (480,000 bytes) take the first path, one light per call
+    // (1,200 bytes) the second.
+    ilp::Scene scene = two_rooms();
+    Inputs in = sample_inputs(scene, 400, 300, 17);
+    auto e = make_opencl();
+    if (!e) return;
+    const std::vector<float> whole = run(*e, scene, in);
+    const size_t ns = in.sensors.size();
+    std::vector<float> by_light(whole.size(), -1.0f);
+    for (size_t l = 0; l < in.lights.size(); ++l)
+        e->estimate(in.lights.data() + l, 1, 0, ns, &by_light[l * ns * 3], nullptr);
+    CHECK(same_bytes(by_light, whole));
+    size_t lit = 0;
+    for (size_t i = 0; i < whole.size(); i += 3) lit += whole[i] > 0;
+    CHECK(lit > whole.size() / 30);  // a block with light in it, not zeros both ways
+}
+
 TEST_CASE("opencl: a device that does not exist is a clear error listing the devices") {
     if (!make_opencl()) return;
     std::string err = error_of([] { registry().create("opencl", {{"device", "nonexistent"}}); });
