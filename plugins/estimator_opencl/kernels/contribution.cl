@@ -92,6 +92,44 @@ __attribute__((always_inline)) inline float profile_toward(__global const uint* 
     return a + tc * (b - a);
 }
 
+// A work-item's tile: the block's sensors at positions [first, first + m) of `order`, one per
+// lane (lanes past m repeat the last one), and the launch's lights [l0, l1).
+typedef struct {
+    uint first, m, l0, l1;
+    float sp[3][ILP_SENSORS_PER_ITEM];  // positions [axis][lane]
+    float8 px, py, pz, nx, ny, nz;      // positions and normals as lanes
+} Tile;
+
+// This work-item's tile (get_global_id: 0 over the sensors, 1 over the lights); false when it
+// has no sensor or no light.
+__attribute__((always_inline)) inline bool tile_of(Tile* t, __global const float4* sensors,
+                                                   __global const uint* order, uint sensor_first,
+                                                   uint sensor_count, uint light_count) {
+    t->first = (uint)get_global_id(0) * ILP_SENSORS_PER_ITEM;
+    t->l0 = (uint)get_global_id(1) * ILP_LIGHTS_PER_ITEM;
+    if (t->l0 >= light_count || t->first >= sensor_count) return false;
+    t->m = min(t->first + ILP_SENSORS_PER_ITEM, sensor_count) - t->first;
+    t->l1 = min(t->l0 + ILP_LIGHTS_PER_ITEM, light_count);
+    float sn[3][ILP_SENSORS_PER_ITEM];
+    for (uint k = 0u; k < ILP_SENSORS_PER_ITEM; ++k) {
+        uint s = order[t->first + min(k, t->m - 1u)];
+        float4 p = sensors[2u * (sensor_first + s)], n = sensors[2u * (sensor_first + s) + 1u];
+        t->sp[0][k] = p.x;
+        t->sp[1][k] = p.y;
+        t->sp[2][k] = p.z;
+        sn[0][k] = n.x;
+        sn[1][k] = n.y;
+        sn[2][k] = n.z;
+    }
+    t->px = vload8(0, t->sp[0]);
+    t->py = vload8(0, t->sp[1]);
+    t->pz = vload8(0, t->sp[2]);
+    t->nx = vload8(0, sn[0]);
+    t->ny = vload8(0, sn[1]);
+    t->nz = vload8(0, sn[2]);
+    return true;
+}
+
 __kernel void contribution(__global const nfloat* nodes, uint node_count,
                            __global const pfloat* tris,
                            __global const float4* sensors,  // position, normal per sensor
@@ -105,26 +143,10 @@ __kernel void contribution(__global const nfloat* nodes, uint node_count,
                            __global const float4* frames,     // per light: (nadir, profile or -1), (c0, 0)
                            __global const uint* profile_header,
                            __global const float* profile_data) {
-    uint first = (uint)get_global_id(0) * ILP_SENSORS_PER_ITEM;
-    uint l0 = (uint)get_global_id(1) * ILP_LIGHTS_PER_ITEM;
-    if (l0 >= light_count || first >= sensor_count) return;
-    uint last = min(first + ILP_SENSORS_PER_ITEM, sensor_count);
-    uint l1 = min(l0 + ILP_LIGHTS_PER_ITEM, light_count);
-    const uint m = last - first;  // the tile's sensors; lanes past them repeat the last one
-    // The tile's sensors, the same for all its lights: lane k is sensor first + k.
-    float sp[3][ILP_SENSORS_PER_ITEM], sn[3][ILP_SENSORS_PER_ITEM];
-    for (uint k = 0u; k < ILP_SENSORS_PER_ITEM; ++k) {
-        uint s = order[first + min(k, m - 1u)];
-        float4 p = sensors[2u * (sensor_first + s)], n = sensors[2u * (sensor_first + s) + 1u];
-        sp[0][k] = p.x;
-        sp[1][k] = p.y;
-        sp[2][k] = p.z;
-        sn[0][k] = n.x;
-        sn[1][k] = n.y;
-        sn[2][k] = n.z;
-    }
-    const float8 px = vload8(0, sp[0]), py = vload8(0, sp[1]), pz = vload8(0, sp[2]);
-    const float8 nx = vload8(0, sn[0]), ny = vload8(0, sn[1]), nz = vload8(0, sn[2]);
+    Tile t;  // the tile's sensors, the same for all its lights: lane k is sensor first + k
+    if (!tile_of(&t, sensors, order, sensor_first, sensor_count, light_count)) return;
+    const uint first = t.first, m = t.m, l0 = t.l0, l1 = t.l1;
+    const float8 px = t.px, py = t.py, pz = t.pz, nx = t.nx, ny = t.ny, nz = t.nz;
     ShadowCache by_sensor[ILP_SENSORS_PER_ITEM];  // each sensor's occluder toward the light before
     for (uint k = 0u; k < ILP_SENSORS_PER_ITEM; ++k) by_sensor[k].packet = ILP_NO_PACKET;
     for (uint l = l0; l < l1; ++l) {
@@ -155,7 +177,7 @@ __kernel void contribution(__global const nfloat* nodes, uint node_count,
             float e = 0.0f;
             if (n_dot_w[k] > 0.0f) {
                 const ShadowRay ray = shadow_ray_of(&rays, k);
-                const float3 p = (float3)(sp[0][k], sp[1][k], sp[2][k]);
+                const float3 p = (float3)(t.sp[0][k], t.sp[1][k], t.sp[2][k]);
                 const float3 idir = (float3)(rays.ix[k], rays.iy[k], rays.iz[k]);
                 if (!occluded(nodes, node_count, tris, &ray, p, idir, tnear, tmax[k], &cache, &by_sensor[k])) {
                     float intensity = ILP_INV_4PI;
@@ -191,25 +213,10 @@ __kernel void contribution_packet(__global const float* nodes, uint node_count,
                                   __global const float4* frames,
                                   __global const uint* profile_header,
                                   __global const float* profile_data) {
-    uint first = (uint)get_global_id(0) * ILP_SENSORS_PER_ITEM;
-    uint l0 = (uint)get_global_id(1) * ILP_LIGHTS_PER_ITEM;
-    if (l0 >= light_count || first >= sensor_count) return;
-    uint last = min(first + ILP_SENSORS_PER_ITEM, sensor_count);
-    uint l1 = min(l0 + ILP_LIGHTS_PER_ITEM, light_count);
-    const uint m = last - first;
-    float sp[3][ILP_SENSORS_PER_ITEM], sn[3][ILP_SENSORS_PER_ITEM];
-    for (uint k = 0u; k < ILP_SENSORS_PER_ITEM; ++k) {
-        uint s = order[first + min(k, m - 1u)];
-        float4 p = sensors[2u * (sensor_first + s)], n = sensors[2u * (sensor_first + s) + 1u];
-        sp[0][k] = p.x;
-        sp[1][k] = p.y;
-        sp[2][k] = p.z;
-        sn[0][k] = n.x;
-        sn[1][k] = n.y;
-        sn[2][k] = n.z;
-    }
-    const float8 px = vload8(0, sp[0]), py = vload8(0, sp[1]), pz = vload8(0, sp[2]);
-    const float8 nx = vload8(0, sn[0]), ny = vload8(0, sn[1]), nz = vload8(0, sn[2]);
+    Tile t;
+    if (!tile_of(&t, sensors, order, sensor_first, sensor_count, light_count)) return;
+    const uint first = t.first, m = t.m, l0 = t.l0, l1 = t.l1;
+    const float8 px = t.px, py = t.py, pz = t.pz, nx = t.nx, ny = t.ny, nz = t.nz;
     const int8 in_tile = (int8)(0, 1, 2, 3, 4, 5, 6, 7) < (int8)((int)m);
     PacketCache cache;
     cache.packet = ILP_NO_PACKET;
@@ -247,7 +254,7 @@ __kernel void contribution_packet(__global const float* nodes, uint node_count,
             if (lit_lane[k] != 0) {
                 float intensity = ILP_INV_4PI;
                 if (profiled) {
-                    const float3 p = (float3)(sp[0][k], sp[1][k], sp[2][k]);
+                    const float3 p = (float3)(t.sp[0][k], t.sp[1][k], t.sp[2][k]);
                     intensity = profile_toward(profile_header, profile_data, (uint)f0.w, -(q - p) / dist[k], f0.xyz,
                                                f1.xyz);
                 }
