@@ -11,8 +11,9 @@
 // (with their Morton order: neighbouring work-items trace rays from neighbouring sensors, which
 // visit the same nodes, so the tree's working set stays in cache); estimate() uploads only the
 // block's light positions (in Morton order too), sets only the arguments that change, and waits
-// once per launch, on the map of its output: one value per pair in the launch's order, which the
-// host copies into the block's rows and columns (read_output). A work-item traces a tile of
+// once per launch, on the read-back of its output (a blocking read when small, a map when
+// large): one value per pair in the launch's order, which the host copies into the block's rows
+// and columns (read_output). A work-item traces a tile of
 // 8 sensors x 8 lights (kernels/contribution.cl), its eight rays toward a light either one at a
 // time, each trying the occluders its tile's earlier rays found before a traversal
 // (kernels/bvh_occlusion.cl), or together as one packet (kernels/bvh_packet.cl; traversal=).
@@ -40,6 +41,7 @@
 #include <CL/cl.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <vector>
