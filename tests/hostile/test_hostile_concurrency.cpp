@@ -111,7 +111,10 @@ TEST_CASE("hostile: compute_contributions stops within a block of a cancel from 
 }
 
 TEST_CASE("hostile: ilp::solve stops on a cancel from another thread, in any stage") {
-    // A problem big enough that no stage finishes in the delay: 12,000 candidates x 240 sensors.
+    // 12,000 candidates x 240 sensors. The other thread cancels as soon as the stage in turn first
+    // reports progress, so the request lands inside that stage whatever the machine's speed (fixed
+    // delays did not: at 300 ms it could land in the last milliseconds of a 305 ms solve, after
+    // its last check, and the solve rightly finished).
     ilp::test::TwoRoomEstimator est;
     ilp::SensorSet sensors = ilp::test::floor_sensors(20, 12);
     const std::vector<ilp::Vec3> truth = {{-3, 2.5f, 1}, {-1, 2.5f, 4}, {2, 2.5f, 2}, {3, 2.5f, 5}};
@@ -120,14 +123,14 @@ TEST_CASE("hostile: ilp::solve stops on a cancel from another thread, in any sta
     ilp::ContributionMatrix m = ilp::test::contributions_of(est, grid, sensors);
     ilp::CandidateSet cands = ilp::CandidateSet::from_positions(grid, ilp::test::room_bounds());
 
-    for (int delay : {0, 50, 300}) {
-        CAPTURE(delay);
-        DelayedCancel cancel(delay);
+    for (const std::string target : {"nnls", "tree", "cut search", "refine"}) {
+        CAPTURE(target);
+        DelayedCancel cancel(0);
         std::string last_stage;
         ilp::Progress p;
         p.cancel = &cancel.token;
         p.callback = [&](const std::string& stage, double) {
-            cancel.started = true;
+            if (stage == target) cancel.started = true;
             last_stage = stage;
             return true;
         };
@@ -142,11 +145,12 @@ TEST_CASE("hostile: ilp::solve stops on a cancel from another thread, in any sta
             cancelled = true;
             latency = ms_since(cancel.cancelled_at);
         }
+        cancel.started = true;  // releases the other thread should the stage never have come
         cancel.thread.join();
         const double total = ms_since(t0);
         CHECK(cancelled);
-        MESSAGE("ilp::solve cancel after " << delay << " ms: latency " << latency << " ms, in stage '" << last_stage
-                                           << "', " << total << " ms in all");
+        MESSAGE("ilp::solve cancelled at the start of '" << target << "': latency " << latency << " ms, in stage '"
+                                                          << last_stage << "', " << total << " ms in all");
     }
 }
 
