@@ -25,6 +25,10 @@ typedef int4 nint;
 // results are the same values fmin/fmax give.
 #define ILP_MIN(a, b) select((b), (a), (a) < (b))
 #define ILP_MAX(a, b) select((b), (a), (a) > (b))
+// Every slab test (the children's here, the cached leaf's, a packet's lanes in bvh_packet.cl)
+// widens the far distance by two ulp-scale factors (Ize 2013), so that rounding never culls a
+// box the ray grazes.
+#define ILP_FAR_WIDEN 1.00000024f
 
 // An occluder a work-item found: the triangle packet that blocked a ray and the box of its leaf,
 // tried first on a later ray of the same work-item (the neighbouring sensor's ray toward the same
@@ -39,6 +43,18 @@ typedef struct {
     float lo_x, hi_x, lo_y, hi_y, lo_z, hi_z;
     uint packet;  // ILP_NO_PACKET while empty
 } ShadowCache;
+
+// Keeps packet p, of the leaf with that box, as the cache's occluder.
+__attribute__((always_inline)) inline void remember(ShadowCache* c, float lo_x, float hi_x, float lo_y, float hi_y,
+                                                    float lo_z, float hi_z, uint p) {
+    c->lo_x = lo_x;
+    c->hi_x = hi_x;
+    c->lo_y = lo_y;
+    c->hi_y = hi_y;
+    c->lo_z = lo_z;
+    c->hi_z = hi_z;
+    c->packet = p;
+}
 
 // Tests the triangle packets of a leaf; the first packet with a hit, or ILP_NO_PACKET (no
 // closest hit needed).
@@ -59,7 +75,7 @@ __attribute__((always_inline)) inline bool hit_cached(const ShadowCache* c, cons
     float tz0 = (c->lo_z - org.z) * idir.z, tz1 = (c->hi_z - org.z) * idir.z;
     float enter = ILP_MAX(ILP_MAX(ILP_MIN(tx0, tx1), ILP_MIN(ty0, ty1)), ILP_MAX(ILP_MIN(tz0, tz1), tmin));
     float leave = ILP_MIN(ILP_MIN(ILP_MAX(tx0, tx1), ILP_MAX(ty0, ty1)), ILP_MIN(ILP_MAX(tz0, tz1), tmax)) *
-                  1.00000024f;
+                  ILP_FAR_WIDEN;
     return enter <= leave && hit_packet(ray, tris + 9u * c->packet, tmin, tmax);
 }
 
@@ -86,13 +102,13 @@ __attribute__((always_inline)) inline bool occluded(__global const nfloat* nodes
     uint node = 0u;
     for (;;) {
         __global const nfloat* n = nodes + 8u * node;
-        // All the child boxes in one slab test (see hit_box for the 1 + 2^-22 widening).
+        // All the child boxes in one slab test.
         nfloat tx0 = (n[0] - ox) * ix, tx1 = (n[1] - ox) * ix;
         nfloat ty0 = (n[2] - oy) * iy, ty1 = (n[3] - oy) * iy;
         nfloat tz0 = (n[4] - oz) * iz, tz1 = (n[5] - oz) * iz;
         nfloat enter = ILP_MAX(ILP_MAX(ILP_MIN(tx0, tx1), ILP_MIN(ty0, ty1)), ILP_MAX(ILP_MIN(tz0, tz1), (nfloat)(tmin)));
         nfloat leave = ILP_MIN(ILP_MIN(ILP_MAX(tx0, tx1), ILP_MAX(ty0, ty1)), ILP_MIN(ILP_MAX(tz0, tz1), (nfloat)(tmax))) *
-                       1.00000024f;
+                       ILP_FAR_WIDEN;
         __global const nuint* links = (__global const nuint*)n;  // the child indices and leaf counts
         nuint child = links[6];
         nuint count = links[7];
@@ -104,13 +120,7 @@ __attribute__((always_inline)) inline bool occluded(__global const nfloat* nodes
             if (count.c != 0u) {                                                           \
                 uint p = hit_leaf(&ray, tris, child.c, count.c, tmin, tmax);               \
                 if (p != ILP_NO_PACKET) {                                                  \
-                    cache->lo_x = n[0].c;                                                  \
-                    cache->hi_x = n[1].c;                                                  \
-                    cache->lo_y = n[2].c;                                                  \
-                    cache->hi_y = n[3].c;                                                  \
-                    cache->lo_z = n[4].c;                                                  \
-                    cache->hi_z = n[5].c;                                                  \
-                    cache->packet = p;                                                     \
+                    remember(cache, n[0].c, n[1].c, n[2].c, n[3].c, n[4].c, n[5].c, p);    \
                     *other = *cache;                                                       \
                     return true;                                                           \
                 }                                                                          \

@@ -13,14 +13,6 @@
 // boxes nest, the test is monotonic in the box), so every lane ends blocked exactly when an
 // independent traversal of its ray finds a hit.
 
-// The leaf (its box and one triangle packet) that last blocked a lane of this tile, tried first
-// for the tile's rays toward the next light: the same sensors, a nearby light (Morton order),
-// often the same occluder.
-typedef struct {
-    float lo_x, hi_x, lo_y, hi_y, lo_z, hi_z;
-    uint packet;  // ILP_NO_PACKET while empty
-} PacketCache;
-
 // Lanes of `live` whose ray passes the box, with the operations of one lane of occluded's
 // children test.
 __attribute__((always_inline)) inline int8 box_lanes8(const ShadowPacket8* r, float lo_x, float hi_x, float lo_y, float hi_y, float lo_z,
@@ -31,7 +23,7 @@ __attribute__((always_inline)) inline int8 box_lanes8(const ShadowPacket8* r, fl
     const float8 enter =
         ILP_MAX(ILP_MAX(ILP_MIN(tx0, tx1), ILP_MIN(ty0, ty1)), ILP_MAX(ILP_MIN(tz0, tz1), (float8)(tmin)));
     const float8 leave = ILP_MIN(ILP_MIN(ILP_MAX(tx0, tx1), ILP_MAX(ty0, ty1)), ILP_MIN(ILP_MAX(tz0, tz1), tmax)) *
-                         1.00000024f;
+                         ILP_FAR_WIDEN;
     return live & (enter <= leave);
 }
 
@@ -49,10 +41,11 @@ __attribute__((always_inline)) inline int8 packet_lanes8(const ShadowPacket8* r,
     return blocked;
 }
 
-// The lanes of `live` whose segment (tmin, tmax) is blocked. The cache is tried first and holds
-// the leaf of the last block found.
+// The lanes of `live` whose segment (tmin, tmax) is blocked. The cache (bvh_occlusion.cl's
+// ShadowCache, here the tile's: the leaf that last blocked a lane, tried first for the tile's rays
+// toward the next light) is tried first and holds the leaf of the last block found.
 __attribute__((always_inline)) inline int8 occluded8(__global const float* nodes, uint node_count, __global const float* tris,
-                      const ShadowPacket8* r, float tmin, float8 tmax, int8 live, PacketCache* cache) {
+                      const ShadowPacket8* r, float tmin, float8 tmax, int8 live, ShadowCache* cache) {
     int8 blocked = (int8)(0);
     if (node_count == 0u || !any(live)) return blocked;
     const uint packet_floats = 9u * ILP_PACKET_W;
@@ -89,13 +82,7 @@ __attribute__((always_inline)) inline int8 occluded8(__global const float* nodes
                 if (any(b)) {
                     blocked |= b;
                     live &= ~b;
-                    cache->lo_x = lo_x;
-                    cache->hi_x = hi_x;
-                    cache->lo_y = lo_y;
-                    cache->hi_y = hi_y;
-                    cache->lo_z = lo_z;
-                    cache->hi_z = hi_z;
-                    cache->packet = child + i;
+                    remember(cache, lo_x, hi_x, lo_y, hi_y, lo_z, hi_z, child + i);
                     if (!any(live)) return blocked;
                     if (!any(reach & live)) break;
                 }

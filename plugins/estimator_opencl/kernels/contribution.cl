@@ -130,6 +130,28 @@ __attribute__((always_inline)) inline bool tile_of(Tile* t, __global const float
     return true;
 }
 
+// A tile's eight rays toward one light, lane by lane with the operations a single ray uses:
+// w = q - p, n . w and w . w as dot() sums them ((x + y) + z), d = sqrt(w . w), the direction
+// w / d. aim_at sets w and n . w; aim_length, for a light some lane faces, the rest.
+typedef struct {
+    float8 wx, wy, wz, ndw, d2, d, dx, dy, dz;
+} Aim8;
+
+__attribute__((always_inline)) inline void aim_at(Aim8* a, const Tile* t, float3 q) {
+    a->wx = (float8)(q.x) - t->px;
+    a->wy = (float8)(q.y) - t->py;
+    a->wz = (float8)(q.z) - t->pz;
+    a->ndw = (t->nx * a->wx + t->ny * a->wy) + t->nz * a->wz;
+}
+
+__attribute__((always_inline)) inline void aim_length(Aim8* a) {
+    a->d2 = (a->wx * a->wx + a->wy * a->wy) + a->wz * a->wz;
+    a->d = sqrt(a->d2);
+    a->dx = a->wx / a->d;
+    a->dy = a->wy / a->d;
+    a->dz = a->wz / a->d;
+}
+
 __kernel void contribution(__global const nfloat* nodes, uint node_count,
                            __global const pfloat* tris,
                            __global const float4* sensors,  // position, normal per sensor
@@ -145,32 +167,27 @@ __kernel void contribution(__global const nfloat* nodes, uint node_count,
                            __global const float* profile_data) {
     Tile t;  // the tile's sensors, the same for all its lights: lane k is sensor first + k
     if (!tile_of(&t, sensors, order, sensor_first, sensor_count, light_count)) return;
-    const uint first = t.first, m = t.m, l0 = t.l0, l1 = t.l1;
-    const float8 px = t.px, py = t.py, pz = t.pz, nx = t.nx, ny = t.ny, nz = t.nz;
+    const uint first = t.first, m = t.m;
     ShadowCache by_sensor[ILP_SENSORS_PER_ITEM];  // each sensor's occluder toward the light before
     for (uint k = 0u; k < ILP_SENSORS_PER_ITEM; ++k) by_sensor[k].packet = ILP_NO_PACKET;
-    for (uint l = l0; l < l1; ++l) {
+    for (uint l = t.l0; l < t.l1; ++l) {
         const float3 q = lights[l].xyz;
         __global float* row = out + (size_t)l * sensor_count + first;
-        // The eight rays toward this light, set up lane by lane with the operations a single ray
-        // uses: w = q - p, n . w and w . w as dot() sums them ((x + y) + z), d = sqrt(w . w),
-        // the direction w / d.
-        const float8 wx = (float8)(q.x) - px, wy = (float8)(q.y) - py, wz = (float8)(q.z) - pz;
-        const float8 ndw = (nx * wx + ny * wy) + nz * wz;
-        if (!any(ndw > 0.0f)) {  // back-facing pairs (and lights in the sensor's plane) are exactly 0
+        Aim8 a;
+        aim_at(&a, &t, q);
+        if (!any(a.ndw > 0.0f)) {  // back-facing pairs (and lights in the sensor's plane) are exactly 0
             for (uint k = 0u; k < m; ++k) row[k] = 0.0f;
             continue;
         }
-        const float8 d2 = (wx * wx + wy * wy) + wz * wz;
-        const float8 d = sqrt(d2);
+        aim_length(&a);
         ShadowRays8 rays;
-        make_shadow_rays8(&rays, px, py, pz, wx / d, wy / d, wz / d);
+        make_shadow_rays8(&rays, t.px, t.py, t.pz, a.dx, a.dy, a.dz);
         float n_dot_w[ILP_SENSORS_PER_ITEM], tmax[ILP_SENSORS_PER_ITEM], dist[ILP_SENSORS_PER_ITEM],
             denominator[ILP_SENSORS_PER_ITEM];
-        vstore8(ndw, 0, n_dot_w);
-        vstore8(d * ILP_TFAR_SCALE, 0, tmax);
-        vstore8(d, 0, dist);
-        vstore8(d2 * d, 0, denominator);
+        vstore8(a.ndw, 0, n_dot_w);
+        vstore8(a.d * ILP_TFAR_SCALE, 0, tmax);
+        vstore8(a.d, 0, dist);
+        vstore8(a.d2 * a.d, 0, denominator);
         ShadowCache cache;  // the occluder of the ray before, from the neighbouring sensor
         cache.packet = ILP_NO_PACKET;
         for (uint k = 0u; k < m; ++k) {
@@ -215,32 +232,30 @@ __kernel void contribution_packet(__global const float* nodes, uint node_count,
                                   __global const float* profile_data) {
     Tile t;
     if (!tile_of(&t, sensors, order, sensor_first, sensor_count, light_count)) return;
-    const uint first = t.first, m = t.m, l0 = t.l0, l1 = t.l1;
-    const float8 px = t.px, py = t.py, pz = t.pz, nx = t.nx, ny = t.ny, nz = t.nz;
+    const uint first = t.first, m = t.m;
     const int8 in_tile = (int8)(0, 1, 2, 3, 4, 5, 6, 7) < (int8)((int)m);
-    PacketCache cache;
+    ShadowCache cache;  // the leaf that last blocked a lane of this tile (occluded8)
     cache.packet = ILP_NO_PACKET;
-    for (uint l = l0; l < l1; ++l) {
+    for (uint l = t.l0; l < t.l1; ++l) {
         const float3 q = lights[l].xyz;
         __global float* row = out + (size_t)l * sensor_count + first;
-        const float8 wx = (float8)(q.x) - px, wy = (float8)(q.y) - py, wz = (float8)(q.z) - pz;
-        const float8 ndw = (nx * wx + ny * wy) + nz * wz;
-        const int8 front = in_tile & (ndw > 0.0f);
+        Aim8 a;
+        aim_at(&a, &t, q);
+        const int8 front = in_tile & (a.ndw > 0.0f);
         if (!any(front)) {
             for (uint k = 0u; k < m; ++k) row[k] = 0.0f;
             continue;
         }
-        const float8 d2 = (wx * wx + wy * wy) + wz * wz;
-        const float8 d = sqrt(d2);
+        aim_length(&a);
         ShadowPacket8 rays;
-        make_shadow_packet8(&rays, px, py, pz, wx / d, wy / d, wz / d);
-        const int8 lit = front & ~occluded8(nodes, node_count, tris, &rays, tnear, d * ILP_TFAR_SCALE, front, &cache);
+        make_shadow_packet8(&rays, t.px, t.py, t.pz, a.dx, a.dy, a.dz);
+        const int8 lit = front & ~occluded8(nodes, node_count, tris, &rays, tnear, a.d * ILP_TFAR_SCALE, front, &cache);
         int lit_lane[ILP_SENSORS_PER_ITEM];
         float n_dot_w[ILP_SENSORS_PER_ITEM], dist[ILP_SENSORS_PER_ITEM], denominator[ILP_SENSORS_PER_ITEM];
         vstore8(lit, 0, lit_lane);
-        vstore8(ndw, 0, n_dot_w);
-        vstore8(d, 0, dist);
-        vstore8(d2 * d, 0, denominator);
+        vstore8(a.ndw, 0, n_dot_w);
+        vstore8(a.d, 0, dist);
+        vstore8(a.d2 * a.d, 0, denominator);
         // Lane by lane, as `contribution` does (a scalar and a vector division need not round
         // alike where the build leaves division's accuracy to the device).
         float4 f0 = (float4)(0.0f, 0.0f, 0.0f, -1.0f), f1 = (float4)(0.0f);

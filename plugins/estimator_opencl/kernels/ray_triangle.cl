@@ -177,16 +177,3 @@ __attribute__((always_inline)) inline bool hit_packet(const ShadowRay* r, __glob
     return any(hit);
 }
 
-// Slab test against [lo, hi] for parameters in [tmin, tmax]. idir has no infinite components
-// (see safe_inverse_operand8), so no 0 * inf NaN can appear. The far distance is widened by 2 ulp-scale
-// factors (Ize 2013) so that rounding never culls a box the ray grazes.
-__attribute__((always_inline)) inline bool hit_box(float3 lo, float3 hi, float3 org, float3 idir, float tmin, float tmax) {
-    float3 t0 = (lo - org) * idir;
-    float3 t1 = (hi - org) * idir;
-    float3 tn = fmin(t0, t1);
-    float3 tf = fmax(t0, t1);
-    float enter = fmax(fmax(tn.x, tn.y), fmax(tn.z, tmin));
-    float leave = fmin(fmin(tf.x, tf.y), fmin(tf.z, tmax)) * 1.00000024f;
-    return enter <= leave;
-}
-
