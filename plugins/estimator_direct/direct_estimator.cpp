@@ -20,6 +20,7 @@
 #include <embree3/rtcore.h>
 
 #include "embree_scene_builder.hpp"
+#include "morton_order.hpp"
 #include "ilp/plugin.hpp"
 #include "ilp/plugin_emission.hpp"
 #include "ilp/plugin_thread_pool.hpp"
@@ -32,39 +33,14 @@ constexpr float kTFarScale = 1.0f - 1e-4f;  // stop short of the light, which ma
 constexpr size_t kRaysPerTask = 2048;     // small enough to balance, big enough to amortise
 constexpr size_t kInlinePairs = 4096;   // refinement asks for ~one light: waking threads costs more
 
-uint32_t spread_bits(uint32_t x) {  // 10 bits -> every third bit of 30
-    x &= 1023u;
-    x = (x | (x << 16)) & 0x030000FFu;
-    x = (x | (x << 8)) & 0x0300F00Fu;
-    x = (x | (x << 4)) & 0x030C30C3u;
-    x = (x | (x << 2)) & 0x09249249u;
-    return x;
-}
-
 // Packets of rays from nearby sensors to one light traverse the same BVH nodes; measured on the
 // demo apartment and Sponza (10,000 x 1,000, 2 threads), rtcOccluded8 over Morton-ordered
-// sensors is 1.2-1.7x faster than rtcOccluded1 in the given order, with identical visibility.
+// sensors (ilp::common::morton_order) is 1.2-1.7x faster than rtcOccluded1 in the given order,
+// with identical visibility.
 std::vector<uint32_t> morton_order(const std::vector<ilp_sensor_desc>& sensors) {
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (const auto& s : sensors)
-        for (int k = 0; k < 3; ++k) {
-            lo[k] = std::min(lo[k], s.position[k]);
-            hi[k] = std::max(hi[k], s.position[k]);
-        }
-    std::vector<std::pair<uint32_t, uint32_t>> keyed(sensors.size());
-    for (size_t i = 0; i < sensors.size(); ++i) {
-        uint32_t key = 0;
-        for (int k = 0; k < 3; ++k) {
-            const float extent = hi[k] - lo[k];
-            const float f = extent > 0 ? (sensors[i].position[k] - lo[k]) / extent : 0.0f;
-            key |= spread_bits(static_cast<uint32_t>(std::clamp(f, 0.0f, 1.0f) * 1023.0f)) << k;
-        }
-        keyed[i] = {key, static_cast<uint32_t>(i)};
-    }
-    std::sort(keyed.begin(), keyed.end());
-    std::vector<uint32_t> order(sensors.size());
-    for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
-    return order;
+    std::vector<float> xyz(3 * sensors.size());
+    for (size_t i = 0; i < sensors.size(); ++i) std::copy_n(sensors[i].position, 3, &xyz[3 * i]);
+    return ilp::common::morton_order(xyz.data(), sensors.size(), 3);
 }
 
 // Embree's ray packets of W lanes. Each lane's ray is traced on its own; the packet width only
